@@ -49,6 +49,18 @@ VertexArray createVertexArray() {
     return VertexArray(id);
 }
 
+Sampler createSampler(GLenum filter, GLenum wrap) {
+    GLuint id = 0;
+    glCreateSamplers(1, &id);
+    glSamplerParameteri(id, GL_TEXTURE_MIN_FILTER, static_cast<GLint>(filter));
+    glSamplerParameteri(id, GL_TEXTURE_MAG_FILTER, static_cast<GLint>(filter));
+    glSamplerParameteri(id, GL_TEXTURE_WRAP_S, static_cast<GLint>(wrap));
+    glSamplerParameteri(id, GL_TEXTURE_WRAP_T, static_cast<GLint>(wrap));
+    const float border[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+    glSamplerParameterfv(id, GL_TEXTURE_BORDER_COLOR, border);
+    return Sampler(id);
+}
+
 void checkFramebuffer(GLuint fbo, const char* what) {
     const GLenum status = glCheckNamedFramebufferStatus(fbo, GL_FRAMEBUFFER);
     if (status != GL_FRAMEBUFFER_COMPLETE) throw Error(std::string("framebuffer '") + what + "' is incomplete (0x" + std::to_string(status) + ")");

@@ -1,11 +1,26 @@
 // The exposed frame's bright pass, fused with the first 2 x 2 box downsample (Post.cpp: brightPass on
-// scale * HDR at full size, then downsample2): each output texel averages the bright pass of four.
+// scale * HDR at full size, then downsample2): each output texel averages the bright pass of four. DUAL
+// writes a second bright pass (the glare's threshold) from the same reads to output 1.
 #include "post_common.glsl"
 layout(binding = 0) uniform sampler2D uSource;
-uniform float uThreshold, uKnee;
+uniform float uThreshold, uKnee, uThreshold2, uKnee2;
 layout(location = 0) out vec4 oColor;
-vec3 brightAt(ivec2 p) { return brightPass(fetchClamped(uSource, p).rgb * eScale, uThreshold, uKnee); }
+#ifdef DUAL
+layout(location = 1) out vec4 oColor2;
+#endif
 void main() {
     ivec2 c = 2 * ivec2(gl_FragCoord.xy);
-    oColor = vec4(0.25 * (brightAt(c) + brightAt(c + ivec2(1, 0)) + brightAt(c + ivec2(0, 1)) + brightAt(c + ivec2(1, 1))), 1.0);
+    vec3 t[4] = vec3[4](fetchClamped(uSource, c).rgb, fetchClamped(uSource, c + ivec2(1, 0)).rgb,
+                        fetchClamped(uSource, c + ivec2(0, 1)).rgb, fetchClamped(uSource, c + ivec2(1, 1)).rgb);
+    vec3 a = vec3(0.0), b = vec3(0.0);
+    for (int i = 0; i < 4; ++i) {
+        a += brightPass(t[i] * eScale, uThreshold, uKnee);
+#ifdef DUAL
+        b += brightPass(t[i] * eScale, uThreshold2, uKnee2);
+#endif
+    }
+    oColor = vec4(0.25 * a, 1.0);
+#ifdef DUAL
+    oColor2 = vec4(0.25 * b, 1.0);
+#endif
 }

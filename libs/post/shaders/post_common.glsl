@@ -1,5 +1,5 @@
-// Shared by the post passes: the same filters and curves as Post.cpp, on textures read with texelFetch
-// (no hardware filtering, so GPU and CPU agree to the storage precision). Image rows are taken as the
+// Shared by the post passes: the same filters and curves as Post.cpp. Point reads use texelFetch; bilinear
+// reads use the hardware filter (one tap instead of four fetches). Image rows are taken as the
 // CPU's (row 0 first); uFlipY (where declared) flips the glare's vertical direction for bottom-up frames.
 const float POST_PI = 3.14159265358979;
 
@@ -17,31 +17,15 @@ float luminance(vec3 c) { return dot(c, vec3(0.2126, 0.7152, 0.0722)); }
 
 vec4 fetchClamped(sampler2D t, ivec2 p) { return texelFetch(t, clamp(p, ivec2(0), textureSize(t, 0) - 1), 0); }
 
-vec4 fetchZero(sampler2D t, ivec2 p) {
-    ivec2 s = textureSize(t, 0);
-    if (any(lessThan(p, ivec2(0))) || any(greaterThanEqual(p, s))) return vec4(0.0);
-    return texelFetch(t, p, 0);
-}
+// Bilinear at continuous pixel coordinates f (texel centres at integer + 0.5), by the texture unit's
+// sampler: GpuPost binds linear clamp-to-edge samplers (Post.cpp bilinearClamped), and a zero border for
+// the glare source (bilinearZero). Hardware weights may be fixed point (8 fractional bits on most GPUs).
+// Measured on llvmpipe: one filtered tap costs less than four texelFetch and the weights, except in the
+// blur, whose integer-offset texelFetch taps beat half as many filtered ones (post_blur.frag).
+vec4 bilinear(sampler2D t, vec2 f) { return textureLod(t, f / vec2(textureSize(t, 0)), 0.0); }
 
-// Bilinear at continuous pixel coordinates (centres at integer + 0.5), edge-clamped or zero outside.
-vec4 fetchEdge(sampler2D t, ivec2 p, bool zeroOutside) { return zeroOutside ? fetchZero(t, p) : fetchClamped(t, p); }
-
-vec4 bilinear(sampler2D t, vec2 f, bool zeroOutside) {
-    vec2 x = f - 0.5;
-    ivec2 i0 = ivec2(floor(x));
-    vec2 a = x - vec2(i0);
-    return (1.0 - a.y) * ((1.0 - a.x) * fetchEdge(t, i0, zeroOutside) + a.x * fetchEdge(t, i0 + ivec2(1, 0), zeroOutside)) +
-           a.y * ((1.0 - a.x) * fetchEdge(t, i0 + ivec2(0, 1), zeroOutside) + a.x * fetchEdge(t, i0 + ivec2(1, 1), zeroOutside));
-}
-
-vec4 bilinearClamped(sampler2D t, vec2 f) { return bilinear(t, f, false); }
-vec4 bilinearZero(sampler2D t, vec2 f) { return bilinear(t, f, true); }
-
-// Average of the 2 x 2 texels around the corner (c.x, c.y).
-vec4 box4(sampler2D t, ivec2 c) {
-    return 0.25 * (fetchClamped(t, c - 1) + fetchClamped(t, c + ivec2(0, -1)) + fetchClamped(t, c + ivec2(-1, 0)) +
-                   fetchClamped(t, c));
-}
+// Average of the 2 x 2 texels around the corner (c.x, c.y): one bilinear tap at the corner (weights 1/2).
+vec4 box4(sampler2D t, ivec2 c) { return bilinear(t, vec2(c)); }
 
 vec3 brightPass(vec3 c, float threshold, float knee) {
     float br = max(c.r, max(c.g, c.b));

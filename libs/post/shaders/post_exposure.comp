@@ -25,7 +25,7 @@ void main() {
     for (int g = 0; g < uGroups; ++g) sum += partials[g];
     uint nonzero = 0u;
     for (int b = 0; b < 256; ++b) nonzero += histogram[b];
-    float logAverage = exp(sum / float(max(uCount, 1)));
+    float logAverage = exp2(sum / float(max(uCount, 1)));
     float low = nonzero > 0u ? percentile(0.01, nonzero) : 0.0;
     float high = nonzero > 0u ? percentile(0.99, nonzero) : 0.0;
     bool range = low > 0.0 && high > low;

@@ -9,7 +9,7 @@ uniform float uBloomStrength, uBloomWeight, uBloomLevels, uGlareStrength;
 uniform int uOperator;
 uniform float uWhiteOverride;  // > 0: this white point; else the metered one
 layout(location = 0) out vec4 oColor;
-vec4 up(sampler2D t, vec2 p) { return bilinearClamped(t, (p + 0.5) * vec2(textureSize(t, 0)) / vec2(textureSize(uSource, 0))); }
+vec4 up(sampler2D t, vec2 p) { return bilinear(t, (p + 0.5) * vec2(textureSize(t, 0)) / vec2(textureSize(uSource, 0))); }
 void main() {
     ivec2 p = ivec2(gl_FragCoord.xy);
     vec4 src = texelFetch(uSource, p, 0);

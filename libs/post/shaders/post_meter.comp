@@ -1,11 +1,10 @@
-// Metering, pass 1 of 2 (Post.cpp measureLuminance): per workgroup, the sum of log(1e-6 + L) and a
+// Metering, pass 1 of 2 (Post.cpp measureLuminance): per workgroup, the sum of log2(max(L, 1e-6)) and a
 // histogram of log2 L over [LOG2_MIN, LOG2_MAX] (zero pixels excluded), over every pixel or an N x N grid.
 layout(local_size_x = 256) in;
 layout(binding = 0) uniform sampler2D uSource;
 layout(std430, binding = 1) buffer Histogram { uint histogram[256]; };
 layout(std430, binding = 2) writeonly buffer Partials { float partials[]; };
 uniform int uGrid;  // 0: every pixel
-uniform int uCount;  // pixels (or grid cells) in all
 
 shared float sSum[256];
 shared uint sHist[256];
@@ -19,22 +18,17 @@ void main() {
     barrier();
     ivec2 size = textureSize(uSource, 0);
     float sum = 0.0;
-    // Each invocation strides over the pixels of the whole dispatch.
-    uint stride = gl_NumWorkGroups.x * 256u;
-    for (uint i = gl_GlobalInvocationID.x; i < uint(uCount); i += stride) {
-        ivec2 p;
-        if (uGrid <= 0) {
-            p = ivec2(int(i) % size.x, int(i) / size.x);
-        } else {
-            int cx = int(i) % uGrid, cy = int(i) / uGrid;
-            p = ivec2(min(size.x - 1, int((float(cx) + 0.5) * float(size.x) / float(uGrid))),
-                      min(size.y - 1, int((float(cy) + 0.5) * float(size.y) / float(uGrid))));
-        }
-        float l = luminance(texelFetch(uSource, p, 0).rgb);
-        sum += log(1e-6 + max(l, 0.0));
-        if (l > 0.0) {
-            float t = (log2(l) - (-20.0)) / 40.0;
-            atomicAdd(sHist[clamp(int(t * 256.0), 0, 255)], 1u);
+    // Workgroup g takes rows g, g + G, ... of the image (or of the grid), its invocations the columns:
+    // no integer division per pixel (it does not vectorise).
+    int cols = uGrid > 0 ? uGrid : size.x, rows = uGrid > 0 ? uGrid : size.y;
+    for (int r = int(gl_WorkGroupID.x); r < rows; r += int(gl_NumWorkGroups.x)) {
+        int y = uGrid > 0 ? min(size.y - 1, int((float(r) + 0.5) * float(size.y) / float(uGrid))) : r;
+        for (int c = int(lid); c < cols; c += 256) {
+            int x = uGrid > 0 ? min(size.x - 1, int((float(c) + 0.5) * float(size.x) / float(uGrid))) : c;
+            float l = luminance(texelFetch(uSource, ivec2(x, y), 0).rgb);
+            float lg = log2(max(l, 1e-6));
+            sum += lg;
+            if (l > 0.0) atomicAdd(sHist[clamp(int((lg + 20.0) * (256.0 / 40.0)), 0, 255)], 1u);
         }
     }
     sSum[lid] = sum;

@@ -9,6 +9,6 @@ void main() {
     vec2 f = (vec2(p) + 0.5) * scale;
     vec4 s = vec4(0.0);
     for (int j = -1; j <= 1; ++j)
-        for (int i = -1; i <= 1; ++i) s += float((2 - abs(i)) * (2 - abs(j))) / 16.0 * bilinearClamped(uLow, f + vec2(i, j));
+        for (int i = -1; i <= 1; ++i) s += float((2 - abs(i)) * (2 - abs(j))) / 16.0 * bilinear(uLow, f + vec2(i, j));
     oColor = texelFetch(uBase, p, 0) + s;
 }

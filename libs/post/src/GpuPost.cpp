@@ -47,15 +47,24 @@ Target makeTarget(int w, int h) {
 int half(int v) { return (v + 1) / 2; }
 
 constexpr int METER_GROUPS_MAX = 64;
+constexpr int MAX_STREAKS = 8;
+constexpr float GLARE_KNEE = 0.5f;  // the glare bright pass's soft knee (Post.cpp)
 
 }  // namespace
 
 struct GpuPost::Impl {
     gpu::ShaderLibrary shaders;
-    gpu::Program bright, down2, blur, down13First, down13, tent, glare, meter, exposure;
+    gpu::Program bright, brightDual, down2, blur, down13First, down13, tent, meter, exposure;
+    // The streak passes for each direction count: all directions into their own outputs, or summed.
+    struct GlarePrograms {
+        gpu::Program split, sum;
+    };
+    std::map<int, GlarePrograms> glare;
+    gpu::Framebuffer streakFbo[2], dualFbo;
     gpu::Program final[3][2];  // bloom off / paper / modern, glare off / on
     gpu::VertexArray vao;
     gpu::Buffer state, histogram, partials;
+    gpu::Sampler linearClamp, linearZero;  // bilinear taps, edge-clamped / zero outside
     std::map<std::string, Target> targets;
     Target result;
     float brighten = 0.6f, darken = 0.25f;
@@ -68,6 +77,15 @@ struct GpuPost::Impl {
         Target& t = targets[role];
         if (t.width != w || t.height != h) t = makeTarget(w, h);
         return t;
+    }
+    // The streak programs for n directions, built on first use.
+    GlarePrograms& glarePrograms(int n) {
+        auto it = glare.find(n);
+        if (it != glare.end()) return it->second;
+        const std::string def = "STREAKS " + std::to_string(n);
+        GlarePrograms p{shaders.build({"fullscreen.vert", "post_glare.frag"}, {def}),
+                        shaders.build({"fullscreen.vert", "post_glare.frag"}, {def, "SUM"})};
+        return glare.emplace(n, std::move(p)).first->second;
     }
     // Draws `program` over the whole of `out`.
     void draw(GLuint program, const Target& out) {
@@ -85,12 +103,17 @@ GpuPost::GpuPost() : mImpl(std::make_unique<Impl>()) {
         return m.shaders.build({"fullscreen.vert", f}, defines);
     };
     m.bright = frag("post_bright.frag");
+    m.brightDual = frag("post_bright.frag", {"DUAL"});
     m.down2 = frag("post_down2.frag");
     m.blur = frag("post_blur.frag");
     m.down13First = frag("post_down13.frag", {"SCALED", "KARIS"});
     m.down13 = frag("post_down13.frag");
     m.tent = frag("post_tent.frag");
-    m.glare = frag("post_glare.frag");
+    m.streakFbo[0] = gpu::createFramebuffer();
+    m.streakFbo[1] = gpu::createFramebuffer();
+    m.dualFbo = gpu::createFramebuffer();
+    const GLenum both[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+    glNamedFramebufferDrawBuffers(m.dualFbo.id(), 2, both);
     for (int b = 0; b < 3; ++b)
         for (int g = 0; g < 2; ++g) {
             std::vector<std::string> d;
@@ -102,6 +125,8 @@ GpuPost::GpuPost() : mImpl(std::make_unique<Impl>()) {
     m.meter = m.shaders.build({"post_meter.comp"});
     m.exposure = m.shaders.build({"post_exposure.comp"});
     m.vao = gpu::createVertexArray();
+    m.linearClamp = gpu::createSampler(GL_LINEAR, GL_CLAMP_TO_EDGE);
+    m.linearZero = gpu::createSampler(GL_LINEAR, GL_CLAMP_TO_BORDER);
     const float zeros[8] = {};
     m.state = gpu::createBuffer(sizeof zeros, zeros);
     m.histogram = gpu::createBuffer(256 * sizeof(std::uint32_t), nullptr);
@@ -129,6 +154,7 @@ void GpuPost::process(unsigned source, int w, int h, const PostSettings& s, floa
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_BLEND);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, m.state.id());
+    for (GLuint unit = 0; unit < 4; ++unit) glBindSampler(unit, m.linearClamp.id());
 
     // 1. Metering and exposure (compute), into the state buffer.
     const int count = s.exposure.sampleGrid > 0 ? s.exposure.sampleGrid * s.exposure.sampleGrid : w * h;
@@ -139,7 +165,6 @@ void GpuPost::process(unsigned source, int w, int h, const PostSettings& s, floa
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, m.partials.id());
     glBindTextureUnit(0, source);
     setUniform(m.meter.id(), "uGrid", s.exposure.sampleGrid);
-    setUniform(m.meter.id(), "uCount", count);
     glUseProgram(m.meter.id());
     glDispatchCompute(static_cast<GLuint>(groups), 1, 1);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
@@ -159,6 +184,7 @@ void GpuPost::process(unsigned source, int w, int h, const PostSettings& s, floa
 
     // 2. Bloom.
     GLuint bloomA = 0, bloomB = 0;
+    bool glareBrightDone = false;
     float levels = 1.0f;
     if (s.bloom.mode == BloomMode::Paper) {
         const BloomSettings& b = s.bloom;
@@ -170,14 +196,33 @@ void GpuPost::process(unsigned source, int w, int h, const PostSettings& s, floa
         float wsum = 0.0f;
         for (int k = -r; k <= r; ++k) wsum += std::exp(-0.5f * static_cast<float>(k * k) / (b.sigma * b.sigma));
         for (int k = 0; k <= r; ++k) wts[static_cast<std::size_t>(k)] = std::exp(-0.5f * static_cast<float>(k * k) / (b.sigma * b.sigma)) / wsum;
-        setUniform(m.blur.id(), "uRadius", r);
-        glProgramUniform1fv(m.blur.id(), glGetUniformLocation(m.blur.id(), "uWeights"), r + 1, wts.data());
+        const GLuint bl = m.blur.id();
+        setUniform(bl, "uRadius", r);
+        glProgramUniform1fv(bl, glGetUniformLocation(bl, "uWeights"), r + 1, wts.data());
         setUniform(m.bright.id(), "uThreshold", b.threshold);
         setUniform(m.bright.id(), "uKnee", b.knee);
         if (b.firstLevel < 1) throw Error("post: bloom firstLevel must be at least 1");
         Target* level0 = &m.target("paperdown0", half(w), half(h));
         glBindTextureUnit(0, source);
-        m.draw(m.bright.id(), *level0);
+        if (s.glare.preset != GlarePreset::Off) {
+            // The glare's bright pass from the same reads of the frame: one pass, two outputs.
+            const GLuint d = m.brightDual.id();
+            setUniform(d, "uThreshold", b.threshold);
+            setUniform(d, "uKnee", b.knee);
+            setUniform(d, "uThreshold2", s.glare.threshold);
+            setUniform(d, "uKnee2", GLARE_KNEE);
+            Target& glareHalf = m.target("ghalf", half(w), half(h));
+            glNamedFramebufferTexture(m.dualFbo.id(), GL_COLOR_ATTACHMENT0, level0->texture.id(), 0);
+            glNamedFramebufferTexture(m.dualFbo.id(), GL_COLOR_ATTACHMENT1, glareHalf.texture.id(), 0);
+            gpu::checkFramebuffer(m.dualFbo.id(), "bright passes");
+            glBindFramebuffer(GL_FRAMEBUFFER, m.dualFbo.id());
+            glViewport(0, 0, level0->width, level0->height);
+            glUseProgram(d);
+            glDrawArrays(GL_TRIANGLES, 0, 3);
+            glareBrightDone = true;
+        } else {
+            m.draw(m.bright.id(), *level0);
+        }
         for (int l = 1; l < b.firstLevel; ++l) {
             Target* next = &m.target("paperdown" + std::to_string(l), half(level0->width), half(level0->height));
             glBindTextureUnit(0, level0->texture.id());
@@ -192,12 +237,12 @@ void GpuPost::process(unsigned source, int w, int h, const PostSettings& s, floa
             Target& t = level == 0 ? half0 : quarter;
             Target& tmp = m.target("paper" + std::to_string(level) + "tmp", t.width, t.height);
             for (int i = 0; i < b.iterations; ++i) {
-                glProgramUniform2i(m.blur.id(), glGetUniformLocation(m.blur.id(), "uDirection"), 1, 0);
+                glProgramUniform2i(bl, glGetUniformLocation(bl, "uDirection"), 1, 0);
                 glBindTextureUnit(0, t.texture.id());
-                m.draw(m.blur.id(), tmp);
-                glProgramUniform2i(m.blur.id(), glGetUniformLocation(m.blur.id(), "uDirection"), 0, 1);
+                m.draw(bl, tmp);
+                glProgramUniform2i(bl, glGetUniformLocation(bl, "uDirection"), 0, 1);
                 glBindTextureUnit(0, tmp.texture.id());
-                m.draw(m.blur.id(), t);
+                m.draw(bl, t);
             }
             (level == 0 ? bloomA : bloomB) = t.texture.id();
         }
@@ -227,53 +272,70 @@ void GpuPost::process(unsigned source, int w, int h, const PostSettings& s, floa
         levels = static_cast<float>(mips.size());
     }
 
-    // 3. Glare: streaks from the quarter-size bright pass, summed over directions by additive blending.
+    // 3. Glare: streaks from the quarter-size bright pass, every direction in each pass's one draw.
     GLuint glareTex = 0;
     const GlareSettings& g = s.glare;
     if (g.preset != GlarePreset::Off) {
         Target& h2 = m.target("ghalf", half(w), half(h));
-        setUniform(m.bright.id(), "uThreshold", g.threshold);
-        setUniform(m.bright.id(), "uKnee", 0.5f);
-        glBindTextureUnit(0, source);
-        m.draw(m.bright.id(), h2);
+        if (!glareBrightDone) {
+            setUniform(m.bright.id(), "uThreshold", g.threshold);
+            setUniform(m.bright.id(), "uKnee", GLARE_KNEE);
+            glBindTextureUnit(0, source);
+            m.draw(m.bright.id(), h2);
+        }
         const int qw = half(half(w)), qh = half(half(h));
         Target& q = m.target("gquarter", qw, qh);
         glBindTextureUnit(0, h2.texture.id());
         m.draw(m.down2.id(), q);
+        // The streaks' ping-pong targets (one per direction, drawn together) and the sum.
+        const int n = g.streaks;
+        if (n < 1 || n > MAX_STREAKS || g.passes < 1) throw Error("post: glare needs 1 to 8 streaks and at least one pass");
+        Impl::GlarePrograms& prog = m.glarePrograms(n);
+        std::array<Target*, 2 * MAX_STREAKS> ping{};
+        for (int i = 0; i < 2 * n; ++i) ping[static_cast<std::size_t>(i)] = &m.target("gstreak" + std::to_string(i), qw, qh);
         Target& acc = m.target("gacc", qw, qh);
-        glBindFramebuffer(GL_FRAMEBUFFER, acc.fbo.id());
-        glClearColor(0, 0, 0, 0);
-        glClear(GL_COLOR_BUFFER_BIT);
-        Target* ping[2] = {&m.target("gping", qw, qh), &m.target("gpong", qw, qh)};
         const std::array<glm::vec3, 4> tints = glareTints(g.chromatic), white = glareTints(false);
-        for (int st = 0; st < g.streaks; ++st) {
-            const float angle = g.rotation + 2.0f * 3.14159265358979f * static_cast<float>(st) / static_cast<float>(g.streaks);
-            const glm::vec2 dir(std::cos(angle), flipY ? std::sin(angle) : -std::sin(angle));
-            glProgramUniform2f(m.glare.id(), glGetUniformLocation(m.glare.id(), "uDir"), dir.x, dir.y);
-            GLuint prev = q.texture.id();
-            for (int p = 0; p < g.passes; ++p) {
-                const bool last = p + 1 == g.passes;
-                const float step = std::pow(4.0f, static_cast<float>(p));
-                float wk[4], wsum = 0.0f;
-                for (int k = 0; k < 4; ++k) wsum += wk[k] = std::pow(g.attenuation, step * static_cast<float>(k));
-                for (float& v : wk) v /= wsum;
-                setUniform(m.glare.id(), "uStep", step);
-                glProgramUniform1fv(m.glare.id(), glGetUniformLocation(m.glare.id(), "uWeights"), 4, wk);
-                glProgramUniform3fv(m.glare.id(), glGetUniformLocation(m.glare.id(), "uTints"), 4,
-                                    &(last ? tints : white)[0].x);
-                glBindTextureUnit(0, prev);
-                if (last) {
-                    glEnable(GL_BLEND);
-                    glBlendFunc(GL_ONE, GL_ONE);
-                    m.draw(m.glare.id(), acc);
-                    glDisable(GL_BLEND);
-                } else {
-                    Target& out = *ping[p % 2];
-                    m.draw(m.glare.id(), out);
-                    prev = out.texture.id();
-                }
-            }
+        std::vector<glm::vec2> dirs(static_cast<std::size_t>(n));
+        for (int st = 0; st < n; ++st) {
+            const float angle = g.rotation + 2.0f * 3.14159265358979f * static_cast<float>(st) / static_cast<float>(n);
+            dirs[static_cast<std::size_t>(st)] = glm::vec2(std::cos(angle), flipY ? std::sin(angle) : -std::sin(angle));
         }
+        for (int st = 0; st < n; ++st) {
+            glBindSampler(static_cast<GLuint>(st), m.linearZero.id());
+            glBindTextureUnit(static_cast<GLuint>(st), q.texture.id());
+        }
+        for (int p = 0; p < g.passes; ++p) {
+            const bool last = p + 1 == g.passes;
+            const GLuint id = last ? prog.sum.id() : prog.split.id();
+            const float step = std::pow(4.0f, static_cast<float>(p));
+            float wk[4], wsum = 0.0f;
+            for (int k = 0; k < 4; ++k) wsum += wk[k] = std::pow(g.attenuation, step * static_cast<float>(k));
+            for (float& v : wk) v /= wsum;
+            setUniform(id, "uStep", step);
+            glProgramUniform1fv(id, glGetUniformLocation(id, "uWeights"), 4, wk);
+            glProgramUniform3fv(id, glGetUniformLocation(id, "uTints"), 4, &(last ? tints : white)[0].x);
+            glProgramUniform2fv(id, glGetUniformLocation(id, "uDirs"), n, &dirs[0].x);
+            if (last) {
+                m.draw(id, acc);
+                break;
+            }
+            // Pass p writes set p % 2, which pass p + 1 reads.
+            const int set = p % 2;
+            std::array<GLenum, MAX_STREAKS> buffers{};
+            for (int st = 0; st < n; ++st) {
+                glNamedFramebufferTexture(m.streakFbo[set].id(), GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(st),
+                                          ping[static_cast<std::size_t>(set * n + st)]->texture.id(), 0);
+                buffers[static_cast<std::size_t>(st)] = GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(st);
+            }
+            glNamedFramebufferDrawBuffers(m.streakFbo[set].id(), n, buffers.data());
+            gpu::checkFramebuffer(m.streakFbo[set].id(), "glare streaks");
+            glBindFramebuffer(GL_FRAMEBUFFER, m.streakFbo[set].id());
+            glViewport(0, 0, qw, qh);
+            glUseProgram(id);
+            glDrawArrays(GL_TRIANGLES, 0, 3);
+            for (int st = 0; st < n; ++st) glBindTextureUnit(static_cast<GLuint>(st), ping[static_cast<std::size_t>(set * n + st)]->texture.id());
+        }
+        for (int st = 0; st < MAX_STREAKS; ++st) glBindSampler(static_cast<GLuint>(st), st < 4 ? m.linearClamp.id() : 0);
         glareTex = acc.texture.id();
     }
 

@@ -109,10 +109,12 @@ LuminanceStats measureLuminance(const ImageRGBA& hdr, int grid) {
     std::size_t nonzero = 0;
     auto add = [&](glm::vec3 c) {
         const float l = luminance(c);
-        logSum += std::log(1e-6 + static_cast<double>(std::max(l, 0.0f)));
+        // One logarithm serves the log-average and the histogram (as on the GPU).
+        const float lg = std::log2(std::max(l, 1e-6f));
+        logSum += lg;
         ++s.count;
         if (!(l > 0.0f)) return;
-        const float t = (std::log2(l) - LOG2_MIN) / (LOG2_MAX - LOG2_MIN);
+        const float t = (lg - LOG2_MIN) / (LOG2_MAX - LOG2_MIN);
         ++hist[static_cast<std::size_t>(std::clamp(static_cast<int>(t * HISTOGRAM_BINS), 0, HISTOGRAM_BINS - 1))];
         ++nonzero;
     };
@@ -128,7 +130,7 @@ LuminanceStats measureLuminance(const ImageRGBA& hdr, int grid) {
                 add(glm::vec3(hdr.at(x, y)));
             }
     }
-    s.logAverage = std::exp(logSum / static_cast<double>(s.count));
+    s.logAverage = std::exp2(logSum / static_cast<double>(s.count));
     // Percentiles: the centre of the bin where the cumulative count passes 1% (99%) of the non-zero pixels.
     auto percentile = [&](double q) {
         const double target = q * static_cast<double>(nonzero);

@@ -114,11 +114,11 @@ TEST(Exposure, UniformImageMapsItsLogAverageToTheKey) {
     for (float l : {1e-4f, 0.02f, 1.0f, 50.0f, 3e4f}) {
         const ImageRGBA img(16, 8, glm::vec4(l, l, l, 1));
         const LuminanceStats st = measureLuminance(img, 0);
-        EXPECT_NEAR(st.logAverage / (1e-6 + l), 1.0, 1e-5);
+        EXPECT_NEAR(st.logAverage / l, 1.0, 1e-5);  // luminance is floored at 1e-6 only
         ExposureSettings e;
         e.key = 0.25f;
         const Exposure x = computeExposure(st, e);
-        EXPECT_NEAR(x.scale * l, 0.25f * l / (1e-6f + l), 1e-4f) << l;
+        EXPECT_NEAR(x.scale * l, 0.25f, 1e-5f) << l;
         // The 64 x 64 sampling of a uniform image is exact too.
         EXPECT_NEAR(measureLuminance(img, 64).logAverage, st.logAverage, 1e-9 * st.logAverage);
     }

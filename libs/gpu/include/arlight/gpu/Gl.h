@@ -49,6 +49,7 @@ inline void deleteRenderbuffer(GLuint id) { glDeleteRenderbuffers(1, &id); }
 inline void deleteVertexArray(GLuint id) { glDeleteVertexArrays(1, &id); }
 inline void deleteQuery(GLuint id) { glDeleteQueries(1, &id); }
 inline void deleteProgram(GLuint id) { glDeleteProgram(id); }
+inline void deleteSampler(GLuint id) { glDeleteSamplers(1, &id); }
 }  // namespace detail
 
 using Buffer = GlHandle<detail::deleteBuffer>;
@@ -58,6 +59,7 @@ using Renderbuffer = GlHandle<detail::deleteRenderbuffer>;
 using VertexArray = GlHandle<detail::deleteVertexArray>;
 using Query = GlHandle<detail::deleteQuery>;
 using Program = GlHandle<detail::deleteProgram>;
+using Sampler = GlHandle<detail::deleteSampler>;
 
 /// A new buffer holding `bytes` bytes (copied from data if not null), immutable storage.
 Buffer createBuffer(std::size_t bytes, const void* data, GLbitfield flags = GL_DYNAMIC_STORAGE_BIT);
@@ -67,6 +69,9 @@ Texture createTexture(GLenum target);
 Framebuffer createFramebuffer();
 /// A new vertex array object.
 VertexArray createVertexArray();
+/// A new sampler object with the given min/mag filter and wrap mode on both axes (and a transparent black
+/// border, for GL_CLAMP_TO_BORDER).
+Sampler createSampler(GLenum filter, GLenum wrap);
 /// Sets a uniform of `program` by name (glProgramUniform*; a name the linker removed is ignored).
 void setUniform(GLuint program, const char* name, float v);
 void setUniform(GLuint program, const char* name, int v);

@@ -87,10 +87,10 @@ GlarePreset parseGlarePreset(const std::string& text);
 /// Rec. 709 luminance of linear RGB.
 float luminance(glm::vec3 c);
 
-/// Luminance statistics of a frame: log-average (delta 1e-6), and the 1st and 99th percentiles from a
+/// Luminance statistics of a frame: log-average (luminance floored at 1e-6), and the 1st and 99th percentiles from a
 /// histogram of log2 luminance (HISTOGRAM_BINS bins over [LOG2_MIN, LOG2_MAX]; zero pixels excluded).
 struct LuminanceStats {
-    double logAverage = 0.0;      ///< exp(mean(log(1e-6 + L)))
+    double logAverage = 0.0;      ///< exp(mean(log(max(L, 1e-6))))
     float low = 0.0f, high = 0.0f;  ///< 1st and 99th percentile luminance (bin centres)
     std::size_t count = 0;
 };
