@@ -1,0 +1,243 @@
+#include "arlight/sh/Lights.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include <glm/geometric.hpp>
+
+#include "arlight/core/Color.h"
+#include "arlight/core/Error.h"
+#include "arlight/core/Math.h"
+#include "arlight/sh/Irradiance.h"
+#include "arlight/sh/Projection.h"
+
+namespace arlight::sh {
+
+namespace {
+
+float lum(const glm::vec3& c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; }
+
+// Union-find over texel indices.
+struct DisjointSets {
+    std::vector<int> parent;
+    explicit DisjointSets(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+    int find(int i) {
+        while (parent[static_cast<std::size_t>(i)] != i) {
+            parent[static_cast<std::size_t>(i)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
+            i = parent[static_cast<std::size_t>(i)];
+        }
+        return i;
+    }
+    void unite(int a, int b) {
+        a = find(a), b = find(b);
+        if (a != b) parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
+    }
+};
+
+}  // namespace
+
+double Light::halfAngle() const { return std::acos(std::clamp(1.0 - solidAngle / TWO_PI, -1.0, 1.0)); }
+
+namespace {
+
+// Extraction at one threshold factor (times the mean luminance), steps 1-5.
+LightExtraction extractAt(const envmap::EnvMap& env, float factor, const LightOptions& o) {
+    LightExtraction out;
+    const int w = env.width(), h = env.height();
+    const ImageRGB& img = env.image();
+    ImageRGB residual = img;
+    std::vector<double> solid(static_cast<std::size_t>(h));
+    for (int y = 0; y < h; ++y) solid[static_cast<std::size_t>(y)] = env.texelSolidAngle(0, y);
+
+    // 1. Threshold relative to the mean luminance.
+    double total = 0.0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) total += lum(img.at(x, y)) * solid[static_cast<std::size_t>(y)];
+    const double mean = total / FOUR_PI;
+    out.threshold = static_cast<float>(factor * mean);
+    if (o.maxLights == 0 || !(total > 0.0)) {
+        out.residual = envmap::EnvMap(residual, envmap::Projection::LatLong);
+        return out;
+    }
+
+    // 2. Connected bright regions on the sphere.
+    auto index = [w](int x, int y) { return y * w + x; };
+    std::vector<char> bright(static_cast<std::size_t>(w * h), 0);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) bright[static_cast<std::size_t>(index(x, y))] = lum(img.at(x, y)) > out.threshold;
+    DisjointSets sets(static_cast<std::size_t>(w * h));
+    auto isBright = [&](int x, int y) { return bright[static_cast<std::size_t>(index(x, y))] != 0; };
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            if (!isBright(x, y)) continue;
+            // Right neighbour (wrapping the seam) and the three below.
+            const int xr = (x + 1) % w;
+            if (isBright(xr, y)) sets.unite(index(x, y), index(xr, y));
+            if (y + 1 < h)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const int xn = (x + dx + w) % w;
+                    if (isBright(xn, y + 1)) sets.unite(index(x, y), index(xn, y + 1));
+                }
+            // Across the pole.
+            if (y == 0 || y == h - 1) {
+                const int xo = (x + w / 2) % w;
+                if (isBright(xo, y)) sets.unite(index(x, y), index(xo, y));
+            }
+        }
+
+    // 3-4. Per region: the surrounding ring's mean, the residual and the light.
+    struct Region {
+        std::vector<int> texels;
+        glm::dvec3 ring{0.0};
+        double ringWeight = 0.0;
+    };
+    std::vector<int> regionOf(static_cast<std::size_t>(w * h), -1);
+    std::vector<Region> regions;
+    for (int i = 0; i < w * h; ++i) {
+        if (!bright[static_cast<std::size_t>(i)]) continue;
+        const int root = sets.find(i);
+        if (regionOf[static_cast<std::size_t>(root)] < 0) {
+            regionOf[static_cast<std::size_t>(root)] = static_cast<int>(regions.size());
+            regions.emplace_back();
+        }
+        const int r = regionOf[static_cast<std::size_t>(root)];
+        regionOf[static_cast<std::size_t>(i)] = r;
+        regions[static_cast<std::size_t>(r)].texels.push_back(i);
+    }
+    for (Region& region : regions) {
+        // The ring: non-bright 8-neighbours (each counted once per region).
+        std::vector<int> ring;
+        for (int t : region.texels) {
+            const int x = t % w, y = t / w;
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const int yn = y + dy;
+                    if (yn < 0 || yn >= h) continue;
+                    const int n = index((x + dx + w) % w, yn);
+                    if (!bright[static_cast<std::size_t>(n)]) ring.push_back(n);
+                }
+        }
+        std::sort(ring.begin(), ring.end());
+        ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
+        for (int n : ring) {
+            const double sa = solid[static_cast<std::size_t>(n / w)];
+            region.ring += glm::dvec3(img.data()[n]) * sa;
+            region.ringWeight += sa;
+        }
+    }
+
+    struct Candidate {
+        Light light;
+        int region;
+        double luminancePower;
+    };
+    std::vector<Candidate> candidates;
+    for (std::size_t r = 0; r < regions.size(); ++r) {
+        const Region& region = regions[r];
+        const glm::vec3 fill = region.ringWeight > 0.0 ? glm::vec3(region.ring / region.ringWeight) : glm::vec3(out.threshold);
+        Light l;
+        glm::dvec3 dirSum(0.0);
+        double lumSum = 0.0, lumSq = 0.0, area = 0.0;
+        for (int t : region.texels) {
+            const int x = t % w, y = t / w;
+            const double sa = solid[static_cast<std::size_t>(y)];
+            const glm::vec3 c = img.data()[t];
+            const glm::vec3 excess = c - glm::min(c, fill);
+            const double dl = lum(excess);
+            l.power += glm::dvec3(excess) * sa;
+            glm::vec3 d;
+            env.texelDirection(x, y, d);
+            dirSum += glm::dvec3(d) * (dl * sa);
+            lumSum += dl * sa;
+            lumSq += dl * dl * sa;
+            area += sa;
+        }
+        if (!(lumSum > 0.0) || glm::length(dirSum) == 0.0) continue;
+        l.direction = glm::vec3(glm::normalize(dirSum));
+        l.solidAngle = lumSum * lumSum / lumSq;
+        l.radiance = glm::vec3(l.power / l.solidAngle);
+        l.texels = static_cast<int>(region.texels.size());
+        if (area > o.maxSolidAngle || lumSum < o.minShare * total) continue;
+        candidates.push_back({l, static_cast<int>(r), lumSum});
+    }
+
+    // 5. Brightest first; the kept regions leave the residual.
+    std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.luminancePower > b.luminancePower; });
+    if (candidates.size() > static_cast<std::size_t>(o.maxLights)) candidates.resize(static_cast<std::size_t>(o.maxLights));
+    for (const Candidate& c : candidates) {
+        const Region& region = regions[static_cast<std::size_t>(c.region)];
+        const glm::vec3 fill = region.ringWeight > 0.0 ? glm::vec3(region.ring / region.ringWeight) : glm::vec3(out.threshold);
+        for (int t : region.texels) residual.data()[t] = glm::min(img.data()[t], fill);
+        out.lights.push_back(c.light);
+    }
+    out.residual = envmap::EnvMap(residual, envmap::Projection::LatLong);
+    return out;
+}
+
+}  // namespace
+
+LightExtraction extractLights(const envmap::EnvMap& input, const LightOptions& o) {
+    if (o.maxLights < 0) throw Error("lights: the light count must be 0 or more");
+    if (!(o.minShare >= 0.0f) || !(o.maxSolidAngle > 0.0f)) throw Error("lights: bad share or solid-angle limit");
+    const envmap::EnvMap env =
+        input.projection() == envmap::Projection::LatLong ? input : input.convert(envmap::Projection::LatLong, std::max(64, 2 * input.sizeParameter()));
+    if (o.threshold > 0.0f || o.maxLights == 0) return extractAt(env, o.threshold > 0.0f ? o.threshold : 8.0f, o);
+
+    // Automatic threshold: the candidate whose SH9(residual) + lights irradiance is closest to the cosine
+    // integral of the probe, at 144 normals; the reference integral runs on a copy at most 256 texels wide
+    // (irradiance is smooth: the copy changes it by far less than the errors compared).
+    const envmap::EnvMap small = env.width() > 256 ? env.convert(envmap::Projection::LatLong, 256) : env;
+    std::vector<glm::vec3> normals;
+    for (int i = 0; i < 144; ++i) normals.push_back(uniformSampleDirection(i, 12));
+    std::vector<glm::dvec3> reference(normals.size(), glm::dvec3(0.0));
+    for (int y = 0; y < small.height(); ++y)
+        for (int x = 0; x < small.width(); ++x) {
+            glm::vec3 d;
+            small.texelDirection(x, y, d);
+            const glm::dvec3 v = glm::dvec3(small.image().at(x, y)) * small.texelSolidAngle(x, y);
+            for (std::size_t i = 0; i < normals.size(); ++i) reference[i] += v * std::max(0.0, static_cast<double>(glm::dot(normals[i], d)));
+        }
+    LightExtraction best;
+    double bestError = 1e300;
+    for (float factor : {2.0f, 3.0f, 4.0f, 6.0f, 8.0f, 12.0f, 16.0f, 32.0f}) {
+        LightExtraction x = extractAt(env, factor, o);
+        const ShCoeffs e = convolveCosine(projectExact(x.residual));
+        double err = 0.0;
+        for (std::size_t i = 0; i < normals.size(); ++i)
+            err += glm::length(glm::dvec3(irradianceWithLights(e, x.lights, normals[i])) - reference[i]) / std::max(glm::length(reference[i]), 1e-30);
+        if (err < bestError) {
+            bestError = err;
+            best = std::move(x);
+        }
+    }
+    return best;
+}
+
+glm::vec3 capIrradiance(const Light& light, const glm::vec3& n) {
+    const double cosT = std::clamp(static_cast<double>(glm::dot(n, light.direction)), -1.0, 1.0);
+    const double cosS = std::clamp(1.0 - light.solidAngle / TWO_PI, -1.0, 1.0);
+    const double sin2 = 1.0 - cosS * cosS;
+    double f;
+    if (cosT * cosT > sin2) {
+        f = PI * sin2 * std::max(cosT, 0.0);  // wholly above (or below) the horizon
+    } else {
+        // Straddling the horizon.
+        const double sinT = std::sqrt(std::max(0.0, 1.0 - cosT * cosT));
+        const double x = std::sqrt(std::max(1.0 / sin2 - 1.0, 0.0));
+        const double y = std::clamp(-x * cosT / std::max(sinT, 1e-12), -1.0, 1.0);
+        const double s = sinT * std::sqrt(std::max(0.0, 1.0 - y * y));
+        f = (cosT * std::acos(y) - x * s) * sin2 + std::atan2(s, x);
+        f = std::max(f, 0.0);
+    }
+    // f is the cap's projected solid angle; radiance times it is the irradiance.
+    return light.radiance * static_cast<float>(f);
+}
+
+glm::vec3 irradianceWithLights(const ShCoeffs& residualIrradiance, const std::vector<Light>& lights, const glm::vec3& n) {
+    glm::vec3 e = glm::max(irradiance(residualIrradiance, n), glm::vec3(0.0f));
+    for (const Light& l : lights) e += capIrradiance(l, n);
+    return e;
+}
+
+}  // namespace arlight::sh

@@ -1,0 +1,192 @@
+// Lights extracted from probes: cap irradiance against quadrature, a synthetic sun recovered, energy kept,
+// and the irradiance of SH9(residual) + lights against the brute-force cosine integral on every shipped
+// probe (the table is printed; run `sh_tests --gtest_filter='Lights*'`).
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+
+#include "arlight/core/Error.h"
+#include "arlight/core/Math.h"
+#include "arlight/core/Parallel.h"
+#include "arlight/sh/Irradiance.h"
+#include "arlight/sh/Lights.h"
+#include "arlight/sh/Projection.h"
+
+namespace fs = std::filesystem;
+using namespace arlight;
+using namespace arlight::sh;
+
+namespace {
+const char* kProbes[] = {"apartment", "park", "sunset", "studio"};
+
+envmap::EnvMap load(const char* name) { return envmap::loadEnvMap(fs::path(ARLIGHT_ASSET_DIR) / "hdri" / (std::string(name) + ".exr")); }
+
+// Brute-force cosine integral over every texel, at each normal.
+std::vector<glm::dvec3> bruteForce(const envmap::EnvMap& env, const std::vector<glm::vec3>& normals) {
+    struct Texel {
+        glm::dvec3 dir, value;
+    };
+    std::vector<Texel> ts;
+    for (int y = 0; y < env.height(); ++y)
+        for (int x = 0; x < env.width(); ++x) {
+            glm::vec3 d;
+            if (env.texelDirection(x, y, d)) ts.push_back({glm::dvec3(d), glm::dvec3(env.image().at(x, y)) * env.texelSolidAngle(x, y)});
+        }
+    std::vector<glm::dvec3> out(normals.size());
+    parallelFor(static_cast<std::int64_t>(normals.size()), [&](std::int64_t i) {
+        const glm::dvec3 n(normals[static_cast<std::size_t>(i)]);
+        glm::dvec3 e(0.0);
+        for (const Texel& t : ts) e += t.value * std::max(0.0, glm::dot(n, t.dir));
+        out[static_cast<std::size_t>(i)] = e;
+    });
+    return out;
+}
+
+std::vector<glm::vec3> sphereNormals(int n) {
+    std::vector<glm::vec3> out;
+    for (int i = 0; i < n * n; ++i) out.push_back(uniformSampleDirection(i, n));
+    return out;
+}
+
+// A uniform sky of radiance `sky` and a disc sun (half-angle `radius`, radiance `sun`) toward `dir`,
+// antialiased by 8 x 8 supersampling of each texel.
+envmap::EnvMap sunProbe(int width, glm::vec3 dir, double radius, float sky, float sun) {
+    ImageRGB img(width, width / 2, glm::vec3(sky));
+    const envmap::EnvMap grid(img, envmap::Projection::LatLong);
+    const double cosR = std::cos(radius);
+    for (int y = 0; y < img.height(); ++y)
+        for (int x = 0; x < img.width(); ++x) {
+            glm::vec3 c;
+            grid.texelDirection(x, y, c);
+            if (glm::dot(c, dir) < std::cos(radius + 0.05)) continue;
+            int inside = 0;
+            for (int j = 0; j < 8; ++j)
+                for (int i = 0; i < 8; ++i) {
+                    const double u = (x + (i + 0.5) / 8.0) / img.width(), v = (y + (j + 0.5) / 8.0) / img.height();
+                    const double phi = TWO_PI * (u - 0.5), theta = PI * v;
+                    const glm::dvec3 d(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
+                    inside += glm::dot(d, glm::dvec3(dir)) >= cosR;
+                }
+            img.at(x, y) = glm::vec3(sky + (sun - sky) * static_cast<float>(inside) / 64.0f);
+        }
+    return envmap::EnvMap(img, envmap::Projection::LatLong);
+}
+
+double meanRelative(const std::vector<glm::dvec3>& ref, const std::vector<glm::vec3>& got) {
+    double e = 0.0;
+    for (std::size_t i = 0; i < ref.size(); ++i) e += glm::length(glm::dvec3(got[i]) - ref[i]) / glm::length(ref[i]);
+    return e / static_cast<double>(ref.size());
+}
+}  // namespace
+
+TEST(Lights, ReportIrradianceAccuracyOnShippedProbes) {
+    std::printf("\n  diffuse irradiance vs brute-force cosine integral, 1024 normals (mean relative error):\n");
+    std::printf("  %-10s %10s %14s %8s\n", "probe", "SH9 only", "SH9 + lights", "lights");
+    const auto normals = sphereNormals(32);
+    for (const char* name : kProbes) {
+        const envmap::EnvMap env = load(name);
+        const std::vector<glm::dvec3> ref = bruteForce(env, normals);
+        const ShCoeffs before = convolveCosine(projectExact(env));
+        const LightExtraction x = extractLights(env);
+        const ShCoeffs after = convolveCosine(projectExact(x.residual));
+        std::vector<glm::vec3> a, b;
+        for (const glm::vec3& n : normals) {
+            a.push_back(glm::max(irradiance(before, n), glm::vec3(0.0f)));
+            b.push_back(irradianceWithLights(after, x.lights, n));
+        }
+        const double ea = meanRelative(ref, a), eb = meanRelative(ref, b);
+        std::printf("  %-10s %9.2f%% %13.2f%% %8zu\n", name, 100 * ea, 100 * eb, x.lights.size());
+        RecordProperty(std::string(name) + "_mean_rel_error_with_lights", std::to_string(eb));
+        EXPECT_LE(eb, 0.02) << name;
+    }
+}
+
+TEST(Lights, CapIrradianceMatchesQuadrature) {
+    for (double halfAngleDeg : {0.5, 5.0, 20.0, 40.0}) {
+        Light l;
+        l.direction = glm::vec3(0, 0, 1);
+        const double s = halfAngleDeg * PI / 180.0;
+        l.solidAngle = TWO_PI * (1.0 - std::cos(s));
+        l.radiance = glm::vec3(1.0f, 2.0f, 0.5f);
+        for (double t = 0.0; t <= 180.0; t += 7.5) {
+            const double tr = t * PI / 180.0;
+            const glm::dvec3 n(std::sin(tr), 0.0, std::cos(tr));
+            // Midpoint quadrature over the cap in its own polar coordinates.
+            double e = 0.0;
+            const int na = 400, np = 800;
+            for (int i = 0; i < na; ++i) {
+                const double a = (i + 0.5) * s / na;
+                for (int j = 0; j < np; ++j) {
+                    const double p = (j + 0.5) * TWO_PI / np;
+                    const glm::dvec3 w(std::sin(a) * std::cos(p), std::sin(a) * std::sin(p), std::cos(a));
+                    e += std::max(0.0, glm::dot(n, w)) * std::sin(a) * (s / na) * (TWO_PI / np);
+                }
+            }
+            const glm::vec3 got = capIrradiance(l, glm::vec3(n));
+            const double scale = PI * std::sin(s) * std::sin(s);  // the cap's irradiance facing it, per unit radiance
+            EXPECT_NEAR(got.g / 2.0, e, 2e-4 * scale + 1e-7) << "half-angle " << halfAngleDeg << " at " << t;
+            EXPECT_NEAR(got.r * 2.0f, got.g, 1e-6f * got.g + 1e-12f);
+        }
+    }
+}
+
+TEST(Lights, SyntheticSunIsRecovered) {
+    for (double radiusDeg : {3.0, 6.0}) {
+        const glm::vec3 dir = glm::normalize(glm::vec3(0.45f, 0.6f, -0.66f));
+        const double radius = radiusDeg * PI / 180.0;
+        const float sky = 1.0f, sun = 4000.0f;
+        const envmap::EnvMap env = sunProbe(1024, dir, radius, sky, sun);
+        const LightExtraction x = extractLights(env);
+        ASSERT_EQ(x.lights.size(), 1u) << radiusDeg;
+        const Light& l = x.lights[0];
+        const double omega = TWO_PI * (1.0 - std::cos(radius));
+        const double texel = PI / 512.0;
+        EXPECT_LT(std::acos(std::min(1.0f, glm::dot(l.direction, dir))), 0.5 * texel) << radiusDeg;
+        EXPECT_NEAR(l.solidAngle / omega, 1.0, 0.05) << radiusDeg;
+        EXPECT_NEAR(l.power.g / ((sun - sky) * omega), 1.0, 0.02) << radiusDeg;
+        EXPECT_NEAR(l.halfAngle() / radius, 1.0, 0.03) << radiusDeg;
+        // The residual is the sky again.
+        const glm::dvec3 r = x.residual.integral();
+        EXPECT_NEAR(r.g / (FOUR_PI * sky), 1.0, 0.01) << radiusDeg;
+    }
+}
+
+TEST(Lights, ResidualPlusLightsKeepsTheProbesEnergy) {
+    std::vector<envmap::EnvMap> probes;
+    for (const char* name : kProbes) probes.push_back(load(name));
+    probes.push_back(sunProbe(512, glm::normalize(glm::vec3(-0.2f, 0.9f, 0.3f)), 0.05, 0.5f, 2000.0f));
+    // A sun across the lat-long seam and one over the pole: one region each, not two.
+    const glm::vec3 seam = glm::normalize(glm::vec3(-1.0f, 0.3f, 0.0f)), pole(0.0f, 1.0f, 0.0f);
+    probes.push_back(sunProbe(1024, seam, 0.08, 0.5f, 2000.0f));
+    probes.push_back(sunProbe(1024, pole, 0.08, 0.5f, 2000.0f));
+    for (std::size_t p = 0; p < probes.size(); ++p) {
+        const LightExtraction x = extractLights(probes[p]);
+        glm::dvec3 sum = x.residual.integral();
+        for (const Light& l : x.lights) sum += l.power;
+        const glm::dvec3 orig = probes[p].integral();
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(sum[c] / orig[c], 1.0, 0.005) << "probe " << p << " channel " << c;
+        if (p >= 5) {
+            ASSERT_EQ(x.lights.size(), 1u) << "probe " << p;
+            EXPECT_NEAR(x.lights[0].solidAngle / (TWO_PI * (1.0 - std::cos(0.08))), 1.0, 0.05) << "probe " << p;
+            EXPECT_GT(glm::dot(x.lights[0].direction, p == 5 ? seam : pole), std::cos(0.5 * PI / 512.0)) << "probe " << p;
+        }
+    }
+}
+
+TEST(Lights, OptionsAreHonoured) {
+    const envmap::EnvMap env = load("studio");
+    LightOptions none;
+    none.maxLights = 0;
+    const LightExtraction x0 = extractLights(env, none);
+    EXPECT_TRUE(x0.lights.empty());
+    EXPECT_EQ(x0.residual.image().at(10, 10), env.image().at(10, 10));
+    LightOptions one;
+    one.maxLights = 1;
+    EXPECT_LE(extractLights(env, one).lights.size(), 1u);
+    LightOptions bad;
+    bad.maxLights = -1;
+    EXPECT_THROW(extractLights(env, bad), Error);
+}
