@@ -3,9 +3,20 @@
 #include <memory>
 #include <string>
 
+#include <cmath>
+#include <fstream>
+#include <vector>
+
+#include <glm/geometric.hpp>
+#include <nlohmann/json.hpp>
+
 #include "Commands.h"
 #include "arlight/core/Error.h"
+#include "arlight/core/Math.h"
 #include "arlight/envmap/EnvMap.h"
+#include "arlight/sh/Irradiance.h"
+#include "arlight/sh/Lights.h"
+#include "arlight/sh/Projection.h"
 
 namespace arlight::tool {
 
@@ -14,6 +25,44 @@ struct ConvertOptions {
     std::string input, output, to, from = "auto";
     int size = 0;
 };
+
+struct LightsOptions {
+    std::string env, projection = "auto", lights = "auto", normals;
+    bool json = false;
+};
+
+nlohmann::ordered_json lightJson(const sh::Light& l) {
+    return {{"direction", {l.direction.x, l.direction.y, l.direction.z}},
+            {"solid_angle_sr", l.solidAngle},
+            {"half_angle_deg", l.halfAngle() * 180.0 / PI},
+            {"radiance", {l.radiance.r, l.radiance.g, l.radiance.b}},
+            {"power", {l.power.r, l.power.g, l.power.b}},
+            {"texels", l.texels}};
+}
+
+// Reads [[x, y, z], ...] (each normalised); throws Error naming the file.
+std::vector<glm::vec3> readNormals(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw Error(path + ": cannot open the normals file");
+    nlohmann::json j;
+    try {
+        in >> j;
+    } catch (const std::exception& e) {
+        throw Error(path + ": not valid JSON (" + std::string(e.what()) + ")");
+    }
+    if (!j.is_array()) throw Error(path + ": expected a JSON array of [x, y, z] normals");
+    std::vector<glm::vec3> out;
+    for (std::size_t i = 0; i < j.size(); ++i) {
+        const nlohmann::json& v = j[i];
+        if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number())
+            throw Error(path + ": entry " + std::to_string(i) + " is not an [x, y, z] array of numbers");
+        const glm::vec3 n(v[0].get<float>(), v[1].get<float>(), v[2].get<float>());
+        const float len = glm::length(n);
+        if (!(len > 0.0f) || !std::isfinite(len)) throw Error(path + ": entry " + std::to_string(i) + " has no direction (zero or not finite)");
+        out.push_back(n / len);
+    }
+    return out;
+}
 }  // namespace
 
 Action addProbeCommand(CLI::App& app) {
@@ -28,7 +77,55 @@ Action addProbeCommand(CLI::App& app) {
     convert->add_option("--from", o->from, "Input projection (default: from the aspect ratio; 1:1 means mirror ball)")->capture_default_str();
     convert->add_option("--size", o->size, "Width (lat-long), side (mirror ball, angular) or face side (cross); default keeps the detail")
         ->check(CLI::Range(1, 16384));
-    return [o]() {
+
+    auto lo = std::make_shared<LightsOptions>();
+    CLI::App* lights = probe->add_subcommand("lights", "List the probe's small bright sources (sun, lamps, windows) as lights:\n"
+                                                       "direction (world axes, +Y up), solid angle, radiance and power (docs/lights.md)");
+    lights->add_option("env", lo->env, "Environment file")->required();
+    lights->add_option("--projection", lo->projection, "Projection of the file: auto, latlong, mirrorball, angular, hcross, vcross")->capture_default_str();
+    lights->add_option("--lights", lo->lights, "off, auto, or at most N lights")->capture_default_str();
+    lights->add_flag("--json", lo->json, "Print JSON");
+    CLI::App* irr = probe->add_subcommand("irradiance", "Print, as JSON, the diffuse irradiance (RGB) the renderer uses at each normal of a list:\n"
+                                                        "SH9 of the residual probe plus each light's cap (world axes, +Y up)");
+    irr->add_option("env", lo->env, "Environment file")->required();
+    irr->add_option("--projection", lo->projection, "Projection of the file: auto, latlong, mirrorball, angular, hcross, vcross")->capture_default_str();
+    irr->add_option("--lights", lo->lights, "off (nine coefficients of the whole probe), auto, or at most N lights")->capture_default_str();
+    irr->add_option("--normals", lo->normals, "JSON file: [[x, y, z], ...]")->required();
+
+    return [o, lo, lights, irr]() {
+        if (lights->parsed() || irr->parsed()) {
+            const sh::LightOptions options = sh::parseLights(lo->lights);
+            const std::vector<glm::vec3> normals = irr->parsed() ? readNormals(lo->normals) : std::vector<glm::vec3>{};
+            const envmap::EnvMap env = envmap::loadEnvMap(lo->env, envmap::parseProjectionOrAuto(lo->projection, "--projection"));
+            const sh::LightExtraction x = sh::extractLights(env, options);
+            if (irr->parsed()) {
+                const sh::ShCoeffs E = sh::convolveCosine(sh::projectExact(x.residual));
+                nlohmann::json out = nlohmann::json::array();
+                for (const glm::vec3& n : normals) {
+                    const glm::vec3 e = sh::irradianceWithLights(E, x.lights, n);
+                    out.push_back({e.r, e.g, e.b});
+                }
+                std::printf("%s\n", out.dump().c_str());
+                return 0;
+            }
+            if (lo->json) {
+                nlohmann::ordered_json j;
+                j["env"] = lo->env;
+                j["threshold"] = x.threshold;
+                j["lights"] = nlohmann::ordered_json::array();
+                for (const sh::Light& l : x.lights) j["lights"].push_back(lightJson(l));
+                std::printf("%s\n", j.dump(2).c_str());
+                return 0;
+            }
+            std::printf("%s: %zu light(s), threshold %.4g (luminance, probe units)\n", lo->env.c_str(), x.lights.size(), x.threshold);
+            std::printf("  %-3s %-26s %10s %10s %-32s\n", "#", "direction", "half-angle", "solid ang.", "power (RGB)");
+            for (std::size_t i = 0; i < x.lights.size(); ++i) {
+                const sh::Light& l = x.lights[i];
+                std::printf("  %-3zu (%7.4f %7.4f %7.4f) %9.2f° %9.5f  (%.4g %.4g %.4g)\n", i, l.direction.x, l.direction.y, l.direction.z,
+                            l.halfAngle() * 180.0 / PI, l.solidAngle, l.power.r, l.power.g, l.power.b);
+            }
+            return 0;
+        }
         if (o->to == "auto") throw Error("--to: name a projection");
         const envmap::Projection to = *envmap::parseProjectionOrAuto(o->to, "--to");
         const std::optional<envmap::Projection> from = envmap::parseProjectionOrAuto(o->from, "--from");

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "Commands.h"
+#include "arlight/sh/Lights.h"
 #include "arlight/core/Error.h"
 #include "arlight/core/Log.h"
 #include "arlight/gpu/Context.h"
@@ -22,7 +23,7 @@ struct RenderOptions {
     int width = 0, height = 0;
     float exposure = 0.0f;
     bool exposureSet = false;
-    std::string ao, aoMethod, aoShadow, aoDevice, aoSide, aoBlend;
+    std::string lights, ao, aoMethod, aoShadow, aoDevice, aoSide, aoBlend;
     int aoPasses = 0, frames = 0;
     std::string post, op, key, white, bloom, glare;
     float aoOpening = 0.0f, fps = 0.0f;
@@ -48,6 +49,7 @@ Action addRenderCommand(CLI::App& app) {
     cmd->add_option("--model", o->model, "Model file (overrides the scene): OBJ, glTF, GLB");
     cmd->add_option("--exposure", o->exposure, "Exposure in EV added before display encoding (overrides the scene)")
         ->each([o](const std::string&) { o->exposureSet = true; });
+    cmd->add_option("--lights", o->lights, "Lights extracted from the probe: off, auto, or at most N (overrides the scene)");
     cmd->add_option("--ao", o->ao, "Ambient occlusion on or off (overrides the scene)")->check(CLI::IsMember({"on", "off"}));
     cmd->add_option("--ao-method", o->aoMethod, "AO method: pairs (O(n^2)) or tree (O(n log n))")->check(CLI::IsMember({"pairs", "tree"}));
     cmd->add_option("--ao-passes", o->aoPasses, "AO passes: 1, 2 or 3")->check(CLI::Range(1, 3));
@@ -78,6 +80,10 @@ Action addRenderCommand(CLI::App& app) {
         if (o->width) desc.output.width = o->width;
         if (o->height) desc.output.height = o->height;
         if (o->exposureSet) desc.output.exposure = o->exposure;
+        if (!o->lights.empty()) {
+            sh::parseLights(o->lights);  // validated here, so the error names the option
+            desc.environment.lights = o->lights;
+        }
         if (!o->ao.empty()) desc.ao.enabled = o->ao == "on";
         if (!o->aoMethod.empty()) desc.ao.method = o->aoMethod;
         if (o->aoPasses) desc.ao.passes = o->aoPasses;

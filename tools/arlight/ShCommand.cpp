@@ -9,13 +9,14 @@
 #include "arlight/envmap/EnvMap.h"
 #include "arlight/io/ImageIO.h"
 #include "arlight/sh/Irradiance.h"
+#include "arlight/sh/Lights.h"
 #include "arlight/sh/Projection.h"
 
 namespace arlight::tool {
 
 namespace {
 struct ShOptions {
-    std::string env, projection = "auto", window = "off", diem;
+    std::string env, projection = "auto", window = "off", diem, lights = "auto";
     int samples = 0;
     bool exact = false, json = false;
 };
@@ -37,6 +38,8 @@ Action addShCommand(CLI::App& app) {
     cmd->add_option("--window", o->window, "Lanczos deringing window: off, auto, or a width W > 0")->capture_default_str();
     cmd->add_option("--projection", o->projection, "Projection of the file: auto, latlong, mirrorball, angular, hcross, vcross")->capture_default_str();
     cmd->add_option("--diem", o->diem, "Also write the diffuse irradiance map E(n) (lat-long, 128 x 64) to this EXR/HDR file");
+    cmd->add_option("--lights", o->lights, "Also report the lights extracted from the probe and the residual's coefficients:\n"
+                                           "off, auto, or at most N lights")->capture_default_str();
     cmd->add_flag("--json", o->json, "Print JSON (the default output is JSON too; kept for scripts)");
     return [o]() {
         const std::optional<envmap::Projection> projection = envmap::parseProjectionOrAuto(o->projection, "--projection");
@@ -55,6 +58,7 @@ Action addShCommand(CLI::App& app) {
             if (!(w > 0)) throw Error("--window: the width must be positive");
         }
         if (w > 0) L = sh::windowed(L, w);
+        const sh::LightOptions lightOptions = sh::parseLights(o->lights);
         const sh::ShCoeffs E = sh::convolveCosine(L);
         nlohmann::json j;
         j["radiance"] = toJson(L);
@@ -62,6 +66,18 @@ Action addShCommand(CLI::App& app) {
         j["samples"] = uniform ? nlohmann::json(o->samples * o->samples) : nlohmann::json(env.width() * env.height());
         j["method"] = uniform ? "uniform" : "exact";
         j["window"] = w;
+        if (lightOptions.maxLights > 0) {
+            // The probe without its lights, projected the same way (what the renderer lights with).
+            const sh::LightExtraction x = sh::extractLights(env, lightOptions);
+            sh::ShCoeffs R = uniform ? sh::projectUniform(x.residual, o->samples) : sh::projectExact(x.residual);
+            if (w > 0) R = sh::windowed(R, w);
+            j["residual"] = {{"radiance", toJson(R)}, {"irradiance", toJson(sh::convolveCosine(R))}};
+            nlohmann::json ls = nlohmann::json::array();
+            for (const sh::Light& l : x.lights)
+                ls.push_back({{"direction", {l.direction.x, l.direction.y, l.direction.z}}, {"solid_angle_sr", l.solidAngle},
+                              {"radiance", {l.radiance.r, l.radiance.g, l.radiance.b}}, {"power", {l.power.r, l.power.g, l.power.b}}});
+            j["lights"] = ls;
+        }
         if (!o->diem.empty()) {
             const envmap::EnvMap diem = sh::diffuseIrradianceMap(E, envmap::Projection::LatLong, 128);
             envmap::saveEnvMap(o->diem, diem);

@@ -104,11 +104,25 @@ SceneDesc parseScene(const std::string& textIn, const std::string& origin, const
     r.allowOnly(j, "", {"environment", "model", "material", "camera", "output", "sh", "specular", "ao", "animation", "post"});
     if (j.contains("environment")) {
         const json& e = j["environment"];
-        r.allowOnly(e, "environment", {"file", "projection", "rotation", "intensity"});
+        r.allowOnly(e, "environment", {"file", "projection", "rotation", "intensity", "lights"});
         r.path(e, "environment", "file", s.environment.file);
         r.text(e, "environment", "projection", s.environment.projection, {"auto", "latlong", "mirrorball", "angular", "hcross", "vcross", "cross"});
         r.number(e, "environment", "rotation", s.environment.rotationDegrees, -3600.0f, 3600.0f);
         r.number(e, "environment", "intensity", s.environment.intensity, 0.0f, 1e6f);
+        if (e.contains("lights")) {
+            // "off", "auto" or a count (a number or its text).
+            const json& v = e.at("lights");
+            if (v.is_number_integer()) {
+                int n = 0;
+                r.integer(e, "environment", "lights", n, 0, 64);
+                s.environment.lights = std::to_string(n);
+            } else {
+                r.text(e, "environment", "lights", s.environment.lights);
+                const std::string& t = s.environment.lights;
+                if (t != "off" && t != "auto" && (t.empty() || t.find_first_not_of("0123456789") != std::string::npos || t.size() > 2))
+                    r.error("environment.lights", "must be off, auto or a light count (got '" + t + "')");
+            }
+        }
     }
     if (j.contains("model")) {
         const json& m = j["model"];

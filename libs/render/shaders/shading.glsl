@@ -2,7 +2,8 @@
 // Diffuse: albedo / pi * E(n) with E from the nine irradiance coefficients. Specular: split sum,
 // prefiltered(R, roughness) * (f0 A + f90 B), f90 = saturate(50 * 0.33 * f0) (Filament), and the diffuse
 // part scaled by (1 - specular albedo) so that energy is not created. Ambient accessibility `ao` scales the
-// diffuse part, and the specular part through Lagarde's specular occlusion (Shading.h).
+// diffuse part, and the specular part through Lagarde's specular occlusion (Shading.h). The lights
+// extracted from the probe add their cap irradiance and GGX highlights (Shading.h: lightSpecular).
 layout(std430, binding = 1) readonly buffer Coeffs { vec4 shRadiance[9]; vec4 shIrradiance[9]; };
 
 vec3 shIrradianceAt(vec3 n) {
@@ -18,6 +19,48 @@ float specularOcclusion(float NoV, float ao, float roughness) {
     return clamp(pow(NoV + ao, exp2(-16.0 * alpha - 1.0)) - 1.0 + ao, 0.0, 1.0);
 }
 
+// Lights extracted from the probe (render/Shading.h, sh/Lights.h), environment axes: direction and solid
+// angle (w), and power (radiance times solid angle).
+const int MAX_LIGHTS = 8;
+uniform int uLightCount;
+uniform vec4 uLightDir[MAX_LIGHTS];
+uniform vec3 uLightPower[MAX_LIGHTS];
+
+// Projected solid angle of a cap (cos of its half-angle cosS) centred at cosT from the normal.
+float capProjectedSolidAngle(float cosT, float cosS) {
+    float sin2 = 1.0 - cosS * cosS;
+    if (cosT * cosT > sin2) return PI * sin2 * max(cosT, 0.0);
+    float sinT = sqrt(max(0.0, 1.0 - cosT * cosT));
+    float x = sqrt(max(1.0 / sin2 - 1.0, 0.0));
+    float y = clamp(-x * cosT / max(sinT, 1e-12), -1.0, 1.0);
+    float s = sinT * sqrt(max(0.0, 1.0 - y * y));
+    return max((cosT * acos(y) - x * s) * sin2 + atan(s, x), 0.0);
+}
+
+vec3 lightSpecular(vec3 dir, float cosS, vec3 power, vec3 n, vec3 v, vec3 f0, float f90, float roughness) {
+    float NoV = clamp(dot(n, v), 1e-4, 1.0);
+    vec3 r = reflect(-v, n);
+    float sinS = sqrt(max(0.0, 1.0 - cosS * cosS));
+    float cosDR = dot(dir, r);
+    vec3 l = r;
+    if (cosDR < cosS) {
+        vec3 t = r - cosDR * dir;
+        float tl = length(t);
+        l = tl > 1e-6 ? normalize(cosS * dir + sinS * t / tl) : dir;
+    }
+    float NoL = dot(n, l);
+    if (!(NoL > 0.0)) return vec3(0.0);
+    vec3 h = normalize(v + l);
+    float NoH = clamp(dot(n, h), 0.0, 1.0), VoH = clamp(dot(v, h), 0.0, 1.0);
+    float a = max(roughness * roughness, 1e-3), a2 = a * a;
+    float dd = NoH * NoH * (a2 - 1.0) + 1.0;
+    float D = a2 / (PI * dd * dd);
+    float Vis = 0.5 / (NoL * sqrt(NoV * NoV * (1.0 - a2) + a2) + NoV * sqrt(NoL * NoL * (1.0 - a2) + a2));
+    vec3 F = f0 + (f90 - f0) * pow(1.0 - VoH, 5.0);
+    float ap = min(1.0, a + 0.5 * sinS);
+    return D * Vis * F * NoL * (a / ap) * (a / ap) * power;
+}
+
 vec3 shadeIbl(vec3 n, vec3 v, vec3 baseColor, float metallic, float roughness, float reflectance, float ao,
               samplerCube prefiltered, float maxLod, sampler2D dfgLut, mat3 toEnv) {
     float NoV = clamp(dot(n, v), 1e-4, 1.0);
@@ -29,5 +72,12 @@ vec3 shadeIbl(vec3 n, vec3 v, vec3 baseColor, float metallic, float roughness, f
     vec3 E = shIrradianceAt(toEnv * n);
     vec3 r = reflect(-v, n);
     vec3 spec = textureLod(prefiltered, toEnv * r, roughness * maxLod).rgb;
-    return diffuseColor / PI * E * ao * (1.0 - specAlbedo) + spec * specAlbedo * specularOcclusion(NoV, ao, roughness);
+    vec3 direct = vec3(0.0), directSpec = vec3(0.0);
+    vec3 nE = toEnv * n, vE = toEnv * v;
+    for (int i = 0; i < uLightCount; ++i) {
+        float cosS = clamp(1.0 - uLightDir[i].w / (2.0 * PI), -1.0, 1.0);
+        direct += uLightPower[i] / uLightDir[i].w * capProjectedSolidAngle(clamp(dot(nE, uLightDir[i].xyz), -1.0, 1.0), cosS);
+        if (f90 > 0.0) directSpec += lightSpecular(uLightDir[i].xyz, cosS, uLightPower[i], nE, vE, f0, f90, roughness);
+    }
+    return diffuseColor / PI * (E * ao + direct) * (1.0 - specAlbedo) + spec * specAlbedo * specularOcclusion(NoV, ao, roughness) + directSpec;
 }

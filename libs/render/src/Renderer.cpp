@@ -30,6 +30,7 @@ using gpu::setUniform;
 namespace {
 
 constexpr int kMaxProjectionGroups = 128;
+constexpr std::size_t MAX_SHADER_LIGHTS = 8;  // shading.glsl MAX_LIGHTS
 
 // Direction of GL cube face texel (s, t) (t = 0 is the first row uploaded), per the GL specification's
 // face table; filling each GL face this way makes texture(cube, d) return the radiance from d.
@@ -70,9 +71,10 @@ struct Renderer::Impl {
     gpu::ShaderLibrary shaders;
     gpu::Program shUniform, shExact, shReduce, background, mesh, display;
     gpu::VertexArray emptyVao;
-    gpu::Texture envTex, cubeTex, dfgTex, whiteTex;
+    gpu::Texture envTex, residualTex, cubeTex, dfgTex, whiteTex;
     gpu::Buffer partials, coeffs;
-    envmap::EnvMap env;
+    envmap::EnvMap env, residual;
+    std::vector<sh::Light> lights;
     envmap::PrefilteredCube cube;
     Image<glm::vec2> dfgTable;
     EnvironmentSettings envSettings;
@@ -200,18 +202,27 @@ void Renderer::setEnvironment(const envmap::EnvMap& envIn, const EnvironmentSett
         const int width = std::clamp(envIn.projection() == envmap::Projection::HorizontalCross ? envIn.width() : 2 * envIn.width(), 64, 8192);
         m.env = envIn.convert(envmap::Projection::LatLong, width);
     }
-    ImageRGBA rgba(m.env.width(), m.env.height());
-    for (std::size_t i = 0; i < rgba.size(); ++i) rgba.data()[i] = glm::vec4(m.env.image().data()[i], 1.0f);
-    m.envTex = gpu::createTexture(GL_TEXTURE_2D);
-    glTextureStorage2D(m.envTex.id(), 1, GL_RGBA32F, rgba.width(), rgba.height());
-    glTextureSubImage2D(m.envTex.id(), 0, 0, 0, rgba.width(), rgba.height(), GL_RGBA, GL_FLOAT, rgba.data());
-    glTextureParameteri(m.envTex.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    glTextureParameteri(m.envTex.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    glTextureParameteri(m.envTex.id(), GL_TEXTURE_WRAP_S, GL_REPEAT);
-    glTextureParameteri(m.envTex.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    // The lights leave the probe: SH projection and prefiltered cube read the residual.
+    sh::LightExtraction extraction = sh::extractLights(m.env, settings.lights);
+    m.lights = std::move(extraction.lights);
+    m.residual = m.lights.empty() ? m.env : std::move(extraction.residual);
+    auto upload = [](const envmap::EnvMap& e) {
+        ImageRGBA rgba(e.width(), e.height());
+        for (std::size_t i = 0; i < rgba.size(); ++i) rgba.data()[i] = glm::vec4(e.image().data()[i], 1.0f);
+        gpu::Texture t = gpu::createTexture(GL_TEXTURE_2D);
+        glTextureStorage2D(t.id(), 1, GL_RGBA32F, rgba.width(), rgba.height());
+        glTextureSubImage2D(t.id(), 0, 0, 0, rgba.width(), rgba.height(), GL_RGBA, GL_FLOAT, rgba.data());
+        glTextureParameteri(t.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+        glTextureParameteri(t.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+        glTextureParameteri(t.id(), GL_TEXTURE_WRAP_S, GL_REPEAT);
+        glTextureParameteri(t.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+        return t;
+    };
+    m.envTex = upload(m.env);
+    m.residualTex = m.lights.empty() ? gpu::Texture() : upload(m.residual);
 
     // Prefiltered specular cube, remapped texel for texel from arlight's faces to GL's.
-    m.cube = envmap::prefilterGgx(m.env, settings.specularSize, settings.specularLevels, settings.specularSamples);
+    m.cube = envmap::prefilterGgx(m.residual, settings.specularSize, settings.specularLevels, settings.specularSamples);
     const int levels = static_cast<int>(m.cube.levels.size());
     m.cubeTex = gpu::createTexture(GL_TEXTURE_CUBE_MAP);
     glTextureStorage2D(m.cubeTex.id(), levels, GL_RGBA16F, settings.specularSize, settings.specularSize);
@@ -420,13 +431,13 @@ void Renderer::projectSh() {
     const bool uniform = m.method == ShMethod::Uniform;
     m.begin(0);
     const GLuint p = uniform ? m.shUniform.id() : m.shExact.id();
-    const int count = uniform ? m.uniformN * m.uniformN : m.env.width() * m.env.height();
+    const int count = uniform ? m.uniformN * m.uniformN : m.residual.width() * m.residual.height();
     // Enough groups to fill the GPU, few enough for a cheap second pass.
     m.projectionGroups = std::clamp((count + 1023) / 1024, 1, kMaxProjectionGroups);
     glUseProgram(p);
     setUniform(p, "uCount", count);
-    setUniform(p, "uN", uniform ? m.uniformN : m.env.width());
-    glBindTextureUnit(0, m.envTex.id());
+    setUniform(p, "uN", uniform ? m.uniformN : m.residual.width());
+    glBindTextureUnit(0, m.residualTex.id() ? m.residualTex.id() : m.envTex.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, m.partials.id());
     glDispatchCompute(static_cast<GLuint>(m.projectionGroups), 1, 1);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
@@ -487,6 +498,19 @@ void Renderer::drawFrame(const Camera& camera) {
         setUniform(p, "uMaxLod", static_cast<float>(m.cube.levels.size() - 1));
         setUniform(p, "uToEnv", toEnv);
         setUniform(p, "uIntensity", m.envSettings.intensity);
+        const int lightCount = static_cast<int>(std::min<std::size_t>(m.lights.size(), MAX_SHADER_LIGHTS));
+        setUniform(p, "uLightCount", lightCount);
+        if (lightCount > 0) {
+            std::vector<glm::vec4> dirs;
+            std::vector<glm::vec3> powers;
+            for (int i = 0; i < lightCount; ++i) {
+                const sh::Light& l = m.lights[static_cast<std::size_t>(i)];
+                dirs.emplace_back(l.direction, static_cast<float>(l.solidAngle));
+                powers.emplace_back(l.power);
+            }
+            glProgramUniform4fv(p, glGetUniformLocation(p, "uLightDir"), lightCount, glm::value_ptr(dirs[0]));
+            glProgramUniform3fv(p, glGetUniformLocation(p, "uLightPower"), lightCount, glm::value_ptr(powers[0]));
+        }
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, m.coeffs.id());
         glBindTextureUnit(1, m.cubeTex.id());
         glBindTextureUnit(2, m.dfgTex.id());
@@ -576,6 +600,8 @@ void Renderer::setTiming(bool on) {
 PassTimings Renderer::lastTimings() const { return mImpl->timings; }
 
 const envmap::EnvMap& Renderer::environment() const { return mImpl->env; }
+const envmap::EnvMap& Renderer::residual() const { return mImpl->residual; }
+const std::vector<sh::Light>& Renderer::lights() const { return mImpl->lights; }
 const envmap::PrefilteredCube& Renderer::prefiltered() const { return mImpl->cube; }
 const Image<glm::vec2>& Renderer::dfg() const { return mImpl->dfgTable; }
 int Renderer::width() const { return mImpl->width; }

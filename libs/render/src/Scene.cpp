@@ -21,6 +21,7 @@ Scene loadScene(const io::SceneDesc& d) {
     s.environment = envmap::loadEnvMap(d.environment.file, projection);
     s.environmentSettings.rotation = static_cast<float>(d.environment.rotationDegrees * PI / 180.0);
     s.environmentSettings.intensity = d.environment.intensity;
+    s.environmentSettings.lights = sh::parseLights(d.environment.lights, "environment.lights");
     s.environmentSettings.specularSize = d.specular.size;
     s.environmentSettings.specularLevels = d.specular.levels;
     s.environmentSettings.specularSamples = d.specular.samples;

@@ -26,8 +26,36 @@ float specularOcclusion(float NoV, float ao, float roughness) {
     return std::clamp(std::pow(NoV + ao, std::exp2(-16.0f * alpha - 1.0f)) - 1.0f + ao, 0.0f, 1.0f);
 }
 
+glm::vec3 lightSpecular(const sh::Light& light, const glm::vec3& n, const glm::vec3& v, const glm::vec3& f0, float f90, float roughness) {
+    const float NoV = std::clamp(glm::dot(n, v), 1e-4f, 1.0f);
+    const glm::vec3 r = glm::reflect(-v, n);
+    // The representative direction: the point of the cap nearest the mirror direction.
+    const float cosS = std::clamp(1.0f - static_cast<float>(light.solidAngle / TWO_PI), -1.0f, 1.0f);
+    const float sinS = std::sqrt(std::max(0.0f, 1.0f - cosS * cosS));
+    const float cosDR = glm::dot(light.direction, r);
+    glm::vec3 l = r;
+    if (cosDR < cosS) {
+        const glm::vec3 t = r - cosDR * light.direction;
+        const float tl = glm::length(t);
+        l = tl > 1e-6f ? glm::normalize(cosS * light.direction + sinS * t / tl) : light.direction;
+    }
+    const float NoL = glm::dot(n, l);
+    if (!(NoL > 0.0f)) return glm::vec3(0.0f);
+    const glm::vec3 h = glm::normalize(v + l);
+    const float NoH = std::clamp(glm::dot(n, h), 0.0f, 1.0f), VoH = std::clamp(glm::dot(v, h), 0.0f, 1.0f);
+    const float a = std::max(roughness * roughness, 1e-3f), a2 = a * a;
+    const float dd = NoH * NoH * (a2 - 1.0f) + 1.0f;
+    const float D = a2 / (PI_F * dd * dd);
+    const float Vis = 0.5f / (NoL * std::sqrt(NoV * NoV * (1.0f - a2) + a2) + NoV * std::sqrt(NoL * NoL * (1.0f - a2) + a2));
+    const glm::vec3 F = f0 + (f90 - f0) * std::pow(1.0f - VoH, 5.0f);
+    // Karis' normalisation: the lobe widened by the source, alpha' = alpha + sin(half-angle) / 2.
+    const float ap = std::min(1.0f, a + 0.5f * sinS);
+    const float energy = (a / ap) * (a / ap);
+    return D * Vis * F * NoL * energy * glm::vec3(light.power);
+}
+
 glm::vec3 shadeCpu(const SurfacePoint& s, const glm::vec3& n, const glm::vec3& v, const sh::ShCoeffs& E,
-                   const envmap::PrefilteredCube* prefiltered, const Image<glm::vec2>* dfg) {
+                   const envmap::PrefilteredCube* prefiltered, const Image<glm::vec2>* dfg, const std::vector<sh::Light>& lights) {
     const float NoV = std::clamp(glm::dot(n, v), 1e-4f, 1.0f);
     const glm::vec3 f0 = glm::mix(glm::vec3(0.16f * s.reflectance * s.reflectance), s.baseColor, s.metallic);
     const float f90 = std::clamp((f0.r + f0.g + f0.b) * 50.0f * 0.33f, 0.0f, 1.0f);
@@ -45,8 +73,14 @@ glm::vec3 shadeCpu(const SurfacePoint& s, const glm::vec3& n, const glm::vec3& v
     }
     const glm::vec3 irradiance = glm::max(sh::evaluate(E, n), glm::vec3(0.0f));
     const glm::vec3 diffuseColor = s.baseColor * (1.0f - s.metallic);
-    return diffuseColor / PI_F * irradiance * s.occlusion * (1.0f - specAlbedo) +
-           spec * specAlbedo * specularOcclusion(NoV, s.occlusion, s.roughness);
+    // The lights: cap irradiance (direct light: not ambient-occluded) and their GGX highlights.
+    glm::vec3 direct(0.0f), directSpec(0.0f);
+    for (const sh::Light& l : lights) {
+        direct += sh::capIrradiance(l, n);
+        if (f90 > 0.0f) directSpec += lightSpecular(l, n, v, f0, f90, s.roughness);
+    }
+    return diffuseColor / PI_F * (irradiance * s.occlusion + direct) * (1.0f - specAlbedo) +
+           spec * specAlbedo * specularOcclusion(NoV, s.occlusion, s.roughness) + directSpec;
 }
 
 }  // namespace arlight::render

@@ -65,13 +65,13 @@ void writeDiff(const std::string& name, const ImageRGBA& got, const ImageRGBA& w
 TEST_F(RenderTest, GpuShProjectionMatchesCpu) {
     Renderer r;
     r.resize(8, 8, 1);
-    r.setEnvironment(park(), EnvironmentSettings{0.0f, 1.0f, 16, 2, 8});
+    r.setEnvironment(park(), EnvironmentSettings{0.0f, 1.0f, 16, 2, 8, {}});
     for (const auto& [method, n] : {std::pair{ShMethod::Exact, 0}, std::pair{ShMethod::Uniform, 32}, std::pair{ShMethod::Uniform, 7}}) {
         r.setShProjection(method, std::max(n, 1));
         r.projectSh();
         sh::ShCoeffs gpuL, gpuE;
         r.readShCoefficients(gpuL, gpuE);
-        const sh::ShCoeffs cpuL = method == ShMethod::Exact ? sh::projectExact(r.environment()) : sh::projectUniform(r.environment(), n);
+        const sh::ShCoeffs cpuL = method == ShMethod::Exact ? sh::projectExact(r.residual()) : sh::projectUniform(r.residual(), n);
         const sh::ShCoeffs cpuE = sh::convolveCosine(cpuL);
         // Exact: float against double sums. Uniform: GPU bilinear filtering has coarse fixed-point weights
         // (8 bits on llvmpipe), which matters when a few samples land next to the sun.
@@ -86,7 +86,7 @@ TEST_F(RenderTest, GpuShProjectionMatchesCpu) {
 TEST_F(RenderTest, WhiteFurnaceLambertianRendersAtRadianceOne) {
     Renderer r;
     r.resize(96, 96, 4);
-    r.setEnvironment(envmap::EnvMap(ImageRGB(64, 32, glm::vec3(1.0f)), envmap::Projection::LatLong), EnvironmentSettings{0.0f, 1.0f, 16, 3, 16});
+    r.setEnvironment(envmap::EnvMap(ImageRGB(64, 32, glm::vec3(1.0f)), envmap::Projection::LatLong), EnvironmentSettings{0.0f, 1.0f, 16, 3, 16, {}});
     r.setMesh(io::uvSphere(1.0f), glm::mat4(1.0f));
     r.setMaterialOverride(MaterialOverride{glm::vec3(1.0f), 0.0f, 1.0f, 0.0f});
     r.setShProjection(ShMethod::Exact, 1);
@@ -101,10 +101,11 @@ TEST_F(RenderTest, DiffuseAndGlossySphereMatchCpuShading) {
     const int W = 160, H = 120;
     Renderer r;
     r.resize(W, H, 1);
-    r.setEnvironment(park(), EnvironmentSettings{0.0f, 1.0f, 64, 6, 64});
+    r.setEnvironment(park(), EnvironmentSettings{0.0f, 1.0f, 64, 6, 64, {}});
     r.setMesh(io::uvSphere(1.0f), glm::mat4(1.0f));
     r.setShProjection(ShMethod::Exact, 1);
-    const sh::ShCoeffs E = sh::convolveCosine(sh::projectExact(r.environment()));
+    ASSERT_FALSE(r.lights().empty()) << "park.exr's sun is extracted, and its light is held against the CPU shading too";
+    const sh::ShCoeffs E = sh::convolveCosine(sh::projectExact(r.residual()));
     const Camera cam = frontCamera();
     for (const MaterialOverride& m : {MaterialOverride{glm::vec3(0.8f, 0.5f, 0.3f), 0.0f, 1.0f, 0.0f}, MaterialOverride{glm::vec3(0.6f), 0.0f, 0.4f, 0.5f},
                                       MaterialOverride{glm::vec3(0.9f), 1.0f, 0.2f, 0.5f}}) {
@@ -119,7 +120,7 @@ TEST_F(RenderTest, DiffuseAndGlossySphereMatchCpuShading) {
                 glm::vec3 normal;
                 if (!sphereNormalAt(cam, W, H, x, y, normal) || normal.z < 0.3f) continue;  // away from the silhouette
                 const glm::vec3 v = glm::normalize(cam.position - normal);
-                const glm::vec3 ref = shadeCpu({m.baseColor, m.metallic, m.roughness, m.reflectance}, normal, v, E, &r.prefiltered(), &r.dfg());
+                const glm::vec3 ref = shadeCpu({m.baseColor, m.metallic, m.roughness, m.reflectance}, normal, v, E, &r.prefiltered(), &r.dfg(), r.lights());
                 const glm::vec3 got(hdr.at(x, y));
                 want.at(x, y) = glm::vec4(ref, 1.0f);
                 const double e = glm::length(got - ref) / std::max(0.05f, glm::length(ref));
@@ -138,7 +139,7 @@ TEST_F(RenderTest, DiffuseAndGlossySphereMatchCpuShading) {
 TEST_F(RenderTest, DisplayEncodingMatchesCpu) {
     Renderer r;
     r.resize(64, 32, 1);
-    r.setEnvironment(park(), EnvironmentSettings{0.0f, 1.0f, 16, 2, 8});
+    r.setEnvironment(park(), EnvironmentSettings{0.0f, 1.0f, 16, 2, 8, {}});
     r.setShProjection(ShMethod::Exact, 1);
     r.render(frontCamera());
     const float ev = -1.5f;
@@ -158,7 +159,7 @@ TEST_F(RenderTest, BackgroundFollowsTheLatLongConvention) {
     img.at(32, 16) = img.at(31, 16) = img.at(32, 15) = img.at(31, 15) = glm::vec3(10.0f);
     Renderer r;
     r.resize(33, 33, 1);
-    r.setEnvironment(envmap::EnvMap(img, envmap::Projection::LatLong), EnvironmentSettings{0.0f, 1.0f, 16, 2, 8});
+    r.setEnvironment(envmap::EnvMap(img, envmap::Projection::LatLong), EnvironmentSettings{0.0f, 1.0f, 16, 2, 8, {}});
     Camera c;
     c.position = glm::vec3(0.0f);
     c.target = glm::vec3(1, 0, 0);
@@ -167,7 +168,7 @@ TEST_F(RenderTest, BackgroundFollowsTheLatLongConvention) {
     r.render(c);
     EXPECT_GT(r.readHdr().at(16, 16).r, 5.0f);
     // Turned a quarter about +Y, the light that came from +X comes from rotateY(+X, pi/2) = -Z.
-    r.setEnvironment(envmap::EnvMap(img, envmap::Projection::LatLong), EnvironmentSettings{static_cast<float>(PI / 2), 1.0f, 16, 2, 8});
+    r.setEnvironment(envmap::EnvMap(img, envmap::Projection::LatLong), EnvironmentSettings{static_cast<float>(PI / 2), 1.0f, 16, 2, 8, {}});
     c.target = glm::vec3(0, 0, -1);
     r.render(c);
     EXPECT_GT(r.readHdr().at(16, 16).r, 5.0f);
@@ -199,7 +200,7 @@ TEST_F(RenderTest, AmbientOcclusionGpuAndCpuPathsAgree) {
     const glm::mat4 model = glm::scale(glm::mat4(1.0f), glm::vec3(0.5f));
     Renderer r;
     r.resize(96, 72, 1);
-    r.setEnvironment(park(), EnvironmentSettings{0.0f, 1.0f, 16, 3, 16});
+    r.setEnvironment(park(), EnvironmentSettings{0.0f, 1.0f, 16, 3, 16, {}});
     r.setMesh(mesh, model);
     Camera cam = frontCamera();
     ImageRGBA images[2];
@@ -227,7 +228,7 @@ TEST_F(RenderTest, AmbientOcclusionGpuAndCpuPathsAgree) {
 TEST_F(RenderTest, AmbientOcclusionDarkensOnlyWhereOccluded) {
     Renderer r;
     r.resize(128, 96, 1);
-    r.setEnvironment(park(), EnvironmentSettings{0.0f, 1.0f, 16, 3, 16});
+    r.setEnvironment(park(), EnvironmentSettings{0.0f, 1.0f, 16, 3, 16, {}});
     r.setMesh(suzanne(), glm::scale(glm::mat4(1.0f), glm::vec3(0.5f)));
     r.setMaterialOverride(MaterialOverride{glm::vec3(0.8f), 0.0f, 1.0f, 0.0f});
     AoOptions o;
@@ -255,7 +256,7 @@ TEST_F(RenderTest, DeformingMeshUpdatesTheOcclusion) {
     io::Mesh torus = io::torus(1.0f, 0.4f, 48, 24);
     Renderer r;
     r.resize(32, 32, 1);
-    r.setEnvironment(park(), EnvironmentSettings{0.0f, 1.0f, 16, 2, 8});
+    r.setEnvironment(park(), EnvironmentSettings{0.0f, 1.0f, 16, 2, 8, {}});
     r.setMesh(torus, glm::mat4(1.0f));
     // All pairs: the result does not depend on how the tree was refitted, so a fresh solve must match.
     AoOptions o;
@@ -284,7 +285,7 @@ TEST_F(RenderTest, PostChainOnTheFrameMatchesTheCpuReference) {
     // same both ways up.
     Renderer r;
     r.resize(96, 64, 1);
-    r.setEnvironment(park(), EnvironmentSettings{0.0f, 1.0f, 16, 3, 16});
+    r.setEnvironment(park(), EnvironmentSettings{0.0f, 1.0f, 16, 3, 16, {}});
     r.setMesh(io::uvSphere(1.0f, 24, 48), glm::mat4(1.0f));
     r.setMaterialOverride(MaterialOverride{glm::vec3(0.9f), 1.0f, 0.05f, 0.5f});
     post::PostSettings s;

@@ -37,6 +37,25 @@ struct DisjointSets {
 
 }  // namespace
 
+LightOptions parseLights(const std::string& text, const std::string& what) {
+    LightOptions o;
+    if (text == "auto") return o;
+    if (text == "off") {
+        o.maxLights = 0;
+        return o;
+    }
+    std::size_t used = 0;
+    int n = -1;
+    try {
+        n = std::stoi(text, &used);
+    } catch (const std::exception&) {
+        used = 0;
+    }
+    if (used != text.size() || n < 0 || n > 64) throw Error(what + ": expected off, auto or a light count 0 to 64, got '" + text + "'");
+    o.maxLights = n;
+    return o;
+}
+
 double Light::halfAngle() const { return std::acos(std::clamp(1.0 - solidAngle / TWO_PI, -1.0, 1.0)); }
 
 namespace {

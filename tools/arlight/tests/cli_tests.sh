@@ -32,6 +32,13 @@ if "$ARLIGHT" render -o "$OUT/demo.png" --width 320 --height 180 >"$OUT/render.t
 if "$ARLIGHT" render -o "$OUT/demo.exr" --width 64 --height 48 >/dev/null 2>&1 && [ -s "$OUT/demo.exr" ]; then pass "render to EXR"; else fail "render to EXR"; fi
 if "$ARLIGHT" sh "$ASSETS/hdri/studio.exr" --json 2>/dev/null | grep -q '"method": "exact"'; then pass "sh exact"; else fail "sh exact"; fi
 if "$ARLIGHT" sh "$ASSETS/hdri/studio.exr" --samples 32 --window auto 2>/dev/null | grep -q '"samples": 1024'; then pass "sh uniform"; else fail "sh uniform"; fi
+if "$ARLIGHT" sh "$ASSETS/hdri/studio.exr" 2>/dev/null | grep -q '"residual"'; then pass "sh reports the residual"; else fail "sh reports the residual"; fi
+if "$ARLIGHT" probe lights "$ASSETS/hdri/studio.exr" --json 2>/dev/null | grep -q '"solid_angle_sr"'; then pass "probe lights"; else fail "probe lights"; fi
+echo '[[0, 1, 0], [1, 0, 0], [0, 0, -2]]' >"$OUT/normals.json"
+if [ "$("$ARLIGHT" probe irradiance "$ASSETS/hdri/park.exr" --normals "$OUT/normals.json" 2>/dev/null | grep -o '\],\[' | wc -l)" -eq 2 ]; then
+    pass "probe irradiance: one RGB per normal"; else fail "probe irradiance: one RGB per normal"; fi
+echo '[[0, 1, 0], [1, 0]]' >"$OUT/short.json"
+echo '[[0, 1, 0],' >"$OUT/broken.json"
 if "$ARLIGHT" probe convert "$ASSETS/hdri/apartment.exr" "$OUT/cross.exr" --to cross --size 32 >/dev/null 2>&1 \
     && "$ARLIGHT" probe convert "$OUT/cross.exr" "$OUT/ball.hdr" --to mirrorball --size 64 >/dev/null 2>&1 \
     && "$ARLIGHT" probe convert "$OUT/ball.hdr" "$OUT/back.exr" --to latlong --size 128 >/dev/null 2>&1 \
@@ -118,6 +125,10 @@ expect_error "tonemap LDR input" "$OUT/o19.png" "needs an HDR image" -- "$ARLIGH
 expect_error "tonemap corrupt EXR" "$OUT/o20.png" "garbage.exr" -- "$ARLIGHT" tonemap "$OUT/garbage.exr" -o "$OUT/o20.png"
 expect_error "tonemap bad key" "$OUT/o21.png" "--key" -- "$ARLIGHT" tonemap "$ASSETS/hdri/park.exr" -o "$OUT/o21.png" --key -3
 expect_error "output folder missing" "" "does not exist" -- "$ARLIGHT" render -o "$OUT/no/such/dir/x.png" --width 16 --height 16
+expect_error "probe irradiance: a normal of two numbers" "" "short.json: entry 1" -- "$ARLIGHT" probe irradiance "$ASSETS/hdri/park.exr" --normals "$OUT/short.json"
+expect_error "probe irradiance: truncated JSON" "" "broken.json: not valid JSON" -- "$ARLIGHT" probe irradiance "$ASSETS/hdri/park.exr" --normals "$OUT/broken.json"
+expect_error "probe irradiance: missing normals file" "" "nothere.json: cannot open" -- "$ARLIGHT" probe irradiance "$ASSETS/hdri/park.exr" --normals "$OUT/nothere.json"
+expect_error "render: bad --lights" "$OUT/badlights.png" "--lights" -- "$ARLIGHT" render --lights many -o "$OUT/badlights.png"
 
 if [ $failures -ne 0 ]; then echo "$failures CLI test(s) failed"; exit 1; fi
 echo "all CLI tests passed"

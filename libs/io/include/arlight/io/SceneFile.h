@@ -19,6 +19,7 @@ struct SceneDesc {
         std::string projection = "auto";  ///< auto | latlong | mirrorball | angular | hcross | vcross
         float rotationDegrees = 0.0f;     ///< about +Y
         float intensity = 1.0f;           ///< radiance scale
+        std::string lights = "auto";      ///< lights extracted from the probe: off | auto | a count
     } environment;
     struct Model {
         std::filesystem::path file;

@@ -5,7 +5,8 @@
 //   2. Background: the environment through the camera.
 //   2b. Ambient occlusion of the object (ao module, GPU or CPU), per vertex, when the mesh moved.
 //   3. Object: albedo / pi * E(n) * AO + split-sum GGX specular from the prefiltered cube, with specular
-//      occlusion (Shading.h).
+//      occlusion, plus each light extracted from the probe (Shading.h); E and the cube then come from the
+//      residual probe.
 //   Into an RGBA16F multisampled target, resolved; then exposure and sRGB encoding for display.
 // Requires a current GL 4.5 context (gpu::HeadlessContext).
 
@@ -25,6 +26,7 @@
 #include "arlight/post/Post.h"
 #include "arlight/render/Camera.h"
 #include "arlight/sh/Basis.h"
+#include "arlight/sh/Lights.h"
 
 namespace arlight::render {
 
@@ -36,6 +38,7 @@ struct EnvironmentSettings {
     float rotation = 0.0f;   ///< radians about +Y
     float intensity = 1.0f;  ///< radiance scale
     int specularSize = 128, specularLevels = 6, specularSamples = 128;
+    sh::LightOptions lights;  ///< lights extracted from the probe (sh/Lights.h; maxLights 0: none)
 };
 
 /// A material that replaces the mesh's own, for every primitive.
@@ -125,8 +128,13 @@ public:
     /// Per-pass GPU times of the last projectSh() / drawFrame() with timing on.
     PassTimings lastTimings() const;
 
-    /// The lat-long environment as uploaded (what the GPU projection reads).
+    /// The lat-long environment as uploaded (what the background shows).
     const envmap::EnvMap& environment() const;
+    /// The residual environment the GPU projection and the prefiltered cube read (the environment
+    /// itself when no lights were extracted).
+    const envmap::EnvMap& residual() const;
+    /// The lights extracted from the environment (environment axes; at most 8 reach the shader).
+    const std::vector<sh::Light>& lights() const;
     /// The prefiltered cube as uploaded.
     const envmap::PrefilteredCube& prefiltered() const;
     /// The DFG table as uploaded.

@@ -11,11 +11,18 @@
 // which is 1 when ao is 1 and 0 when ao is 0, leaves a smooth surface seen head-on less occluded than
 // its diffuse part (sqrt(NoV + ao) - 1 + ao at roughness 0: a narrow reflected lobe around the normal
 // escapes through the opening that ao measures) and tends to ao as the lobe widens with roughness.
+// Lights extracted from the probe (sh/Lights.h) add diffuseColor / pi * capIrradiance * (1 - S) and a GGX
+// highlight D V F NoL * power (representative point on the cap nearest R, Karis 2013, with the energy
+// normalisation (alpha / alpha')^2, alpha' = alpha + sin(half-angle) / 2); the environment terms then use
+// the residual probe, so no light is counted twice.
+
+#include <vector>
 
 #include <glm/vec3.hpp>
 
 #include "arlight/envmap/Prefilter.h"
 #include "arlight/sh/Basis.h"
+#include "arlight/sh/Lights.h"
 
 namespace arlight::render {
 
@@ -29,9 +36,15 @@ struct SurfacePoint {
 /// Lagarde's specular occlusion for accessibility ao at NoV and perceptual roughness.
 float specularOcclusion(float NoV, float ao, float roughness);
 
+/// GGX highlight (radiance toward v) of one extracted light, Karis' representative point and energy
+/// normalisation (the highlight grows with the light's size).
+glm::vec3 lightSpecular(const sh::Light& light, const glm::vec3& n, const glm::vec3& v, const glm::vec3& f0, float f90, float roughness);
+
 /// Outgoing radiance toward v (unit, pointing to the viewer) at unit normal n, in probe units.
 /// `prefiltered` and `dfg` may be null when the surface has no specular part (reflectance 0, metallic 0).
+/// With lights, E and prefiltered are the residual probe's, and each light adds its cap irradiance and
+/// highlight (unshadowed: the renderer casts no shadows from them yet).
 glm::vec3 shadeCpu(const SurfacePoint& s, const glm::vec3& n, const glm::vec3& v, const sh::ShCoeffs& irradianceCoeffs,
-                   const envmap::PrefilteredCube* prefiltered, const Image<glm::vec2>* dfg);
+                   const envmap::PrefilteredCube* prefiltered, const Image<glm::vec2>* dfg, const std::vector<sh::Light>& lights = {});
 
 }  // namespace arlight::render

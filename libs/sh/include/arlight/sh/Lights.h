@@ -21,6 +21,7 @@
 // Lagarde & de Rousiers, "Moving Frostbite to PBR", 2014, eq. 38): pi sin^2 s cos t * L while the cap is
 // above the horizon (t <= pi/2 - s), 0 below (t >= pi/2 + s), and the horizon-clipped closed form between.
 
+#include <string>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -48,6 +49,10 @@ struct LightOptions {
     float minShare = 0.01f;        ///< a light holds at least this share of the total luminance power
     float maxSolidAngle = 0.5f;    ///< steradians; larger bright regions stay in the residual
 };
+
+/// Parses the --lights / scene "lights" setting: "off" (none), "auto" (the defaults) or a count N >= 0;
+/// throws Error naming `what` otherwise.
+LightOptions parseLights(const std::string& text, const std::string& what = "--lights");
 
 /// The lights and the probe without them.
 struct LightExtraction {
