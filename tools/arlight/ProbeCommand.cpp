@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "Commands.h"
+#include "LightJson.h"
 #include "arlight/core/Error.h"
 #include "arlight/core/Math.h"
 #include "arlight/envmap/EnvMap.h"
@@ -30,15 +31,6 @@ struct LightsOptions {
     std::string env, projection = "auto", lights = "auto", normals;
     bool json = false;
 };
-
-nlohmann::ordered_json lightJson(const sh::Light& l) {
-    return {{"direction", {l.direction.x, l.direction.y, l.direction.z}},
-            {"solid_angle_sr", l.solidAngle},
-            {"half_angle_deg", l.halfAngle() * 180.0 / PI},
-            {"radiance", {l.radiance.r, l.radiance.g, l.radiance.b}},
-            {"power", {l.power.r, l.power.g, l.power.b}},
-            {"texels", l.texels}};
-}
 
 // Reads [[x, y, z], ...] (each normalised); throws Error naming the file.
 std::vector<glm::vec3> readNormals(const std::string& path) {

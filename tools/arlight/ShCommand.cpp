@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "Commands.h"
+#include "LightJson.h"
 #include "arlight/core/Error.h"
 #include "arlight/envmap/EnvMap.h"
 #include "arlight/io/ImageIO.h"
@@ -73,9 +74,7 @@ Action addShCommand(CLI::App& app) {
             if (w > 0) R = sh::windowed(R, w);
             j["residual"] = {{"radiance", toJson(R)}, {"irradiance", toJson(sh::convolveCosine(R))}};
             nlohmann::json ls = nlohmann::json::array();
-            for (const sh::Light& l : x.lights)
-                ls.push_back({{"direction", {l.direction.x, l.direction.y, l.direction.z}}, {"solid_angle_sr", l.solidAngle},
-                              {"radiance", {l.radiance.r, l.radiance.g, l.radiance.b}}, {"power", {l.power.r, l.power.g, l.power.b}}});
+            for (const sh::Light& l : x.lights) ls.push_back(nlohmann::json(lightJson(l)));
             j["lights"] = ls;
         }
         if (!o->diem.empty()) {
