@@ -4,6 +4,7 @@ arlight_add_module(render
   PRIVATE_DEPS arlight::gpu arlight::ao_gpu arlight::post_gpu)
 arlight_embed_shaders(arlight_render FILES
   shaders/common.glsl shaders/shading.glsl shaders/sh_project.comp shaders/sh_reduce.comp
-  shaders/background.vert shaders/background.frag shaders/mesh.vert shaders/mesh.frag shaders/display.frag)
+  shaders/background.vert shaders/background.frag shaders/mesh.vert shaders/mesh.frag shaders/display.frag
+  shaders/shadow.vert shaders/shadow.frag shaders/shadow.glsl)
 arlight_add_test(render_tests SOURCES tests/RenderTests.cpp DEPS arlight::render arlight::gpu_testing LABELS gpu)
 arlight_add_test(shading_tests SOURCES tests/ShadingTests.cpp DEPS arlight::render LABELS cpu)

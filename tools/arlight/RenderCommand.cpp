@@ -24,7 +24,8 @@ struct RenderOptions {
     float exposure = 0.0f;
     bool exposureSet = false;
     std::string lights, ao, aoMethod, aoShadow, aoDevice, aoSide, aoBlend;
-    int aoPasses = 0, frames = 0;
+    int aoPasses = 0, frames = 0, shadows = -1;
+    std::string ground;
     std::string post, op, key, white, bloom, glare;
     float aoOpening = 0.0f, fps = 0.0f;
 };
@@ -50,6 +51,8 @@ Action addRenderCommand(CLI::App& app) {
     cmd->add_option("--exposure", o->exposure, "Exposure in EV added before display encoding (overrides the scene)")
         ->each([o](const std::string&) { o->exposureSet = true; });
     cmd->add_option("--lights", o->lights, "Lights extracted from the probe: off, auto, or at most N (overrides the scene)");
+    cmd->add_option("--shadows", o->shadows, "How many of the lights cast shadows, 0 to 4 (overrides the scene)")->check(CLI::Range(0, 4));
+    cmd->add_option("--ground", o->ground, "A ground receiver under the model, on or off (overrides the scene)")->check(CLI::IsMember({"on", "off"}));
     cmd->add_option("--ao", o->ao, "Ambient occlusion on or off (overrides the scene)")->check(CLI::IsMember({"on", "off"}));
     cmd->add_option("--ao-method", o->aoMethod, "AO method: pairs (O(n^2)) or tree (O(n log n))")->check(CLI::IsMember({"pairs", "tree"}));
     cmd->add_option("--ao-passes", o->aoPasses, "AO passes: 1, 2 or 3")->check(CLI::Range(1, 3));
@@ -84,6 +87,8 @@ Action addRenderCommand(CLI::App& app) {
             sh::parseLights(o->lights);  // validated here, so the error names the option
             desc.environment.lights = o->lights;
         }
+        if (o->shadows >= 0) desc.shadows.lights = o->shadows;
+        if (!o->ground.empty()) desc.ground.enabled = o->ground == "on";
         if (!o->ao.empty()) desc.ao.enabled = o->ao == "on";
         if (!o->aoMethod.empty()) desc.ao.method = o->aoMethod;
         if (o->aoPasses) desc.ao.passes = o->aoPasses;

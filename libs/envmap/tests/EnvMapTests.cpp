@@ -8,6 +8,7 @@
 #include "arlight/core/Error.h"
 #include "arlight/core/Math.h"
 #include "arlight/envmap/EnvMap.h"
+#include "arlight/envmap/Synthetic.h"
 
 namespace fs = std::filesystem;
 using namespace arlight;
@@ -192,4 +193,35 @@ TEST(Load, RejectsWrongAspect) {
     saveEnvMap(dir / "odd.exr", EnvMap(ImageRGB(5, 3, glm::vec3(1)), Projection::LatLong));
     EXPECT_THROW(loadEnvMap(dir / "odd.exr"), Error);
     EXPECT_THROW(loadEnvMap(dir / "odd.exr", Projection::LatLong), Error);
+}
+
+TEST(Synthetic, SunAndSkyIntegratesToItsParts) {
+    // Sky and ground each fill a hemisphere (2 pi sr); each sun replaces them over its cap of 2 pi (1 - cos s).
+    const glm::vec3 up(0.0f, 1.0f, 0.0f), down = glm::normalize(glm::vec3(-0.5f, -0.4f, 0.6f));
+    const double s1 = 0.05, s2 = 0.1;
+    const envmap::SunAndSky desc{512, {{up, s1, glm::vec3(500.0f, 400.0f, 300.0f)}, {down, s2, glm::vec3(50.0f)}}, glm::vec3(0.5f, 0.6f, 0.9f), glm::vec3(0.2f), 8};
+    const envmap::EnvMap env = envmap::sunAndSky(desc);
+    glm::dvec3 sum(0.0);
+    for (int y = 0; y < env.height(); ++y)
+        for (int x = 0; x < env.width(); ++x) sum += glm::dvec3(env.image().at(x, y)) * env.texelSolidAngle(x, y);
+    const double c1 = TWO_PI * (1 - std::cos(s1)), c2 = TWO_PI * (1 - std::cos(s2));
+    const glm::dvec3 want = TWO_PI * glm::dvec3(desc.skyRadiance) + TWO_PI * glm::dvec3(desc.groundRadiance) +
+                            c1 * (glm::dvec3(desc.suns[0].radiance) - glm::dvec3(desc.skyRadiance)) +
+                            c2 * (glm::dvec3(desc.suns[1].radiance) - glm::dvec3(desc.groundRadiance));
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(sum[c] / want[c], 1.0, 1e-3) << "channel " << c;
+    EXPECT_THROW(envmap::sunAndSky({7, {}, glm::vec3(1.0f), glm::vec3(1.0f), 8}), Error);
+    EXPECT_THROW(envmap::sunAndSky({64, {{glm::vec3(0.0f, 2.0f, 0.0f), 0.1, glm::vec3(1.0f)}}, glm::vec3(1.0f), glm::vec3(1.0f), 8}), Error);
+}
+TEST(Synthetic, SunDiscAreaHoldsAtThePoleAndElsewhere) {
+    // A unit-radiance disc on black integrates to its cap's solid angle: exactly for a disc on the pole
+    // (rows are circles about it), within 0.3% off it, and 1% for a disc under three texels across.
+    for (double s : {0.02, 0.05, 0.1})
+        for (int w : {256, 512, 1024})
+            for (float up : {1.0f, 0.9f, 0.3f}) {
+                const glm::vec3 d = glm::normalize(glm::vec3(std::sqrt(1.0f - up * up), up, 0.0f));
+                const envmap::EnvMap env = envmap::sunAndSky({w, {{d, s, glm::vec3(1.0f)}}, glm::vec3(0.0f), glm::vec3(0.0f), 8});
+                const double ratio = env.integral().g / (TWO_PI * (1 - std::cos(s)));
+                const double texels = 2.0 * s / (PI / (w / 2));
+                EXPECT_NEAR(ratio, 1.0, up == 1.0f ? 1e-5 : (texels < 3.0 ? 1e-2 : 3e-3)) << "half-angle " << s << " width " << w << " y " << up;
+            }
 }

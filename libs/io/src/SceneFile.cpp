@@ -101,7 +101,7 @@ SceneDesc parseScene(const std::string& textIn, const std::string& origin, const
     }
     const Reader r(origin, base);
     SceneDesc s;
-    r.allowOnly(j, "", {"environment", "model", "material", "camera", "output", "sh", "specular", "ao", "animation", "post"});
+    r.allowOnly(j, "", {"environment", "model", "material", "camera", "output", "sh", "specular", "ao", "animation", "post", "shadows", "ground"});
     if (j.contains("environment")) {
         const json& e = j["environment"];
         r.allowOnly(e, "environment", {"file", "projection", "rotation", "intensity", "lights"});
@@ -191,6 +191,31 @@ SceneDesc parseScene(const std::string& textIn, const std::string& origin, const
         if (s.specular.size & (s.specular.size - 1)) r.error("specular.size", "must be a power of two");
         r.integer(p, "specular", "levels", s.specular.levels, 1, 12);
         r.integer(p, "specular", "samples", s.specular.samples, 1, 65536);
+    }
+    if (j.contains("shadows")) {
+        const json& h = j["shadows"];
+        r.allowOnly(h, "shadows", {"lights", "mapSize", "blockerSamples", "filterSamples"});
+        r.integer(h, "shadows", "lights", s.shadows.lights, 0, 4);
+        r.integer(h, "shadows", "mapSize", s.shadows.mapSize, 256, 8192);
+        r.integer(h, "shadows", "blockerSamples", s.shadows.blockerSamples, 1, 64);
+        r.integer(h, "shadows", "filterSamples", s.shadows.filterSamples, 1, 64);
+    }
+    if (j.contains("ground")) {
+        const json& g = j["ground"];
+        r.allowOnly(g, "ground", {"enabled", "height", "size", "baseColor", "metallic", "roughness", "reflectance"});
+        s.ground.enabled = true;
+        r.boolean(g, "ground", "enabled", s.ground.enabled);
+        if (g.contains("height") && !(g.at("height").is_string() && g.at("height").get<std::string>() == "auto")) {
+            float h = 0.0f;
+            if (!g.at("height").is_number()) r.error("ground.height", "must be a number or \"auto\"");
+            r.number(g, "ground", "height", h, -1e6f, 1e6f);
+            s.ground.height = h;
+        }
+        r.number(g, "ground", "size", s.ground.size, 0.0f, 1e6f);
+        r.vector<3>(g, "ground", "baseColor", s.ground.baseColor);
+        r.number(g, "ground", "metallic", s.ground.metallic, 0.0f, 1.0f);
+        r.number(g, "ground", "roughness", s.ground.roughness, 0.0f, 1.0f);
+        r.number(g, "ground", "reflectance", s.ground.reflectance, 0.0f, 1.0f);
     }
     if (j.contains("ao")) {
         const json& a = j["ao"];

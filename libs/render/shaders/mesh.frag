@@ -1,5 +1,6 @@
 #include "common.glsl"
 #include "shading.glsl"
+#include "shadow.glsl"
 in vec3 vWorldPos;
 in vec3 vNormal;
 in vec2 vUv;
@@ -32,6 +33,10 @@ void main() {
         roughness *= mr.g;
         metallic *= mr.b;
     }
-    vec3 color = shadeIbl(n, v, base.rgb, metallic, roughness, uReflectance, vAo, uPrefiltered, uMaxLod, uDfg, uToEnv);
+    float visibility[MAX_LIGHTS];
+    vec3 geometric = normalize(cross(dFdx(vWorldPos), dFdy(vWorldPos)));
+    if (dot(geometric, n) < 0.0) geometric = -geometric;
+    for (int i = 0; i < MAX_LIGHTS; ++i) visibility[i] = i < uShadowCount ? shadowVisibility(i, vWorldPos, geometric) : 1.0;
+    vec3 color = shadeIbl(n, v, base.rgb, metallic, roughness, uReflectance, vAo, uPrefiltered, uMaxLod, uDfg, uToEnv, visibility);
     oColor = vec4(color * uIntensity, 1.0);
 }

@@ -3,7 +3,8 @@
 // prefiltered(R, roughness) * (f0 A + f90 B), f90 = saturate(50 * 0.33 * f0) (Filament), and the diffuse
 // part scaled by (1 - specular albedo) so that energy is not created. Ambient accessibility `ao` scales the
 // diffuse part, and the specular part through Lagarde's specular occlusion (Shading.h). The lights
-// extracted from the probe add their cap irradiance and GGX highlights (Shading.h: lightSpecular).
+// extracted from the probe add their cap irradiance and GGX highlights (Shading.h: lightSpecular), times
+// their visibility (shadow.glsl; 1 for lights that cast no shadow).
 layout(std430, binding = 1) readonly buffer Coeffs { vec4 shRadiance[9]; vec4 shIrradiance[9]; };
 
 vec3 shIrradianceAt(vec3 n) {
@@ -62,7 +63,7 @@ vec3 lightSpecular(vec3 dir, float cosS, vec3 power, vec3 n, vec3 v, vec3 f0, fl
 }
 
 vec3 shadeIbl(vec3 n, vec3 v, vec3 baseColor, float metallic, float roughness, float reflectance, float ao,
-              samplerCube prefiltered, float maxLod, sampler2D dfgLut, mat3 toEnv) {
+              samplerCube prefiltered, float maxLod, sampler2D dfgLut, mat3 toEnv, float visibility[MAX_LIGHTS]) {
     float NoV = clamp(dot(n, v), 1e-4, 1.0);
     vec3 f0 = mix(vec3(0.16 * reflectance * reflectance), baseColor, metallic);
     float f90 = clamp(dot(f0, vec3(50.0 * 0.33)), 0.0, 1.0);
@@ -76,8 +77,9 @@ vec3 shadeIbl(vec3 n, vec3 v, vec3 baseColor, float metallic, float roughness, f
     vec3 nE = toEnv * n, vE = toEnv * v;
     for (int i = 0; i < uLightCount; ++i) {
         float cosS = clamp(1.0 - uLightDir[i].w / (2.0 * PI), -1.0, 1.0);
-        direct += uLightPower[i] / uLightDir[i].w * capProjectedSolidAngle(clamp(dot(nE, uLightDir[i].xyz), -1.0, 1.0), cosS);
-        if (f90 > 0.0) directSpec += lightSpecular(uLightDir[i].xyz, cosS, uLightPower[i], nE, vE, f0, f90, roughness);
+        if (!(visibility[i] > 0.0)) continue;
+        direct += visibility[i] * uLightPower[i] / uLightDir[i].w * capProjectedSolidAngle(clamp(dot(nE, uLightDir[i].xyz), -1.0, 1.0), cosS);
+        if (f90 > 0.0) directSpec += visibility[i] * lightSpecular(uLightDir[i].xyz, cosS, uLightPower[i], nE, vE, f0, f90, roughness);
     }
     return diffuseColor / PI * (E * ao + direct) * (1.0 - specAlbedo) + spec * specAlbedo * specularOcclusion(NoV, ao, roughness) + directSpec;
 }

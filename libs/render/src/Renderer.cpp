@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <span>
 #include <string>
 
 #include <glm/gtc/matrix_inverse.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
 #include "arlight/ao/GpuOcclusion.h"
@@ -17,6 +19,7 @@
 #include "arlight/gpu/Context.h"
 #include "arlight/gpu/Gl.h"
 #include "arlight/gpu/ShaderLibrary.h"
+#include "arlight/io/Shapes.h"
 #include "arlight/post/GpuPost.h"
 
 namespace arlight::gpu::embedded {
@@ -65,11 +68,39 @@ struct GpuMaterial {
     gpu::Texture baseColorTex, metalRoughTex;
 };
 
+// One shadowed light's map placement: an orthographic view along the light, fitted to the casters'
+// bounding sphere (centre c, radius r) with a margin for the penumbra; depth from the plane r in front
+// of c to `range` behind it.
+struct ShadowView {
+    glm::mat4 viewProj{1.0f};  // world -> clip
+    glm::mat4 toMap{1.0f};     // world -> (u, v, depth) in [0, 1]
+    glm::mat3 rotation{1.0f};  // world -> light view axes
+    float extent = 1.0f, range = 1.0f, tanHalfAngle = 0.0f, texel = 0.0f;
+};
+
+ShadowView fitShadowView(const glm::vec3& towardLight, double halfAngle, const glm::vec3& centre, float radius, float sceneRadius, int mapSize) {
+    ShadowView s;
+    const glm::vec3 up = std::abs(towardLight.y) > 0.99f ? glm::vec3(1.0f, 0.0f, 0.0f) : glm::vec3(0.0f, 1.0f, 0.0f);
+    const glm::mat4 view = glm::lookAt(centre + towardLight * radius, centre, up);
+    s.tanHalfAngle = static_cast<float>(std::tan(std::min(halfAngle, 1.2)));
+    // Penumbrae reach at most the receivers' distance times tan(s) past the casters' footprint.
+    const float half = radius + std::min(2.0f * radius * s.tanHalfAngle, radius);
+    s.range = radius + sceneRadius + radius;
+    const glm::mat4 proj = glm::ortho(-half, half, -half, half, 0.0f, s.range);
+    s.viewProj = proj * view;
+    const glm::mat4 bias = glm::translate(glm::mat4(1.0f), glm::vec3(0.5f)) * glm::scale(glm::mat4(1.0f), glm::vec3(0.5f));
+    s.toMap = bias * s.viewProj;
+    s.rotation = glm::mat3(view);
+    s.extent = 2.0f * half;
+    s.texel = s.extent / static_cast<float>(mapSize);
+    return s;
+}
+
 }  // namespace
 
 struct Renderer::Impl {
     gpu::ShaderLibrary shaders;
-    gpu::Program shUniform, shExact, shReduce, background, mesh, display;
+    gpu::Program shUniform, shExact, shReduce, background, mesh, display, shadowDepth;
     gpu::VertexArray emptyVao;
     gpu::Texture envTex, residualTex, cubeTex, dfgTex, whiteTex;
     gpu::Buffer partials, coeffs;
@@ -101,6 +132,24 @@ struct Renderer::Impl {
     std::vector<GpuMaterial> materials;
     std::optional<MaterialOverride> override_;
     glm::mat4 model{1.0f};
+    glm::vec3 boundsCentre{0.0f};  // world bounding sphere of the object (shadow map fit)
+    float boundsRadius = 0.0f;
+    void updateBounds(std::span<const glm::vec3> world);
+
+    // Ground receiver.
+    std::optional<GroundPlane> ground;
+    gpu::VertexArray groundVao;
+    gpu::Buffer groundVertices, groundIndices;
+    GLsizei groundIndexCount = 0;
+
+    // Shadow maps: one layer per shadowed light.
+    ShadowSettings shadowSettings;
+    gpu::Texture shadowTex;
+    gpu::Sampler shadowDepthSampler, shadowCompareSampler;
+    std::vector<gpu::Framebuffer> shadowFbos;
+    int shadowTexSize = 0;
+    std::vector<ShadowView> shadowViews;
+    void renderShadowMaps(const glm::mat3& toEnv);
 
     int width = 0, height = 0, samples = 1;
     gpu::Framebuffer msaaFbo, resolveFbo, displayFbo;
@@ -108,7 +157,7 @@ struct Renderer::Impl {
     gpu::Texture resolveTex, displayTex;
 
     bool timing = false;
-    std::unique_ptr<gpu::GpuTimer> timers[6];
+    std::unique_ptr<gpu::GpuTimer> timers[7];
     // Post chain.
     std::optional<post::PostSettings> postSettings;
     std::unique_ptr<post::GpuPost> gpuPost;
@@ -133,6 +182,11 @@ Renderer::Renderer() : mImpl(std::make_unique<Impl>()) {
     m.background = m.shaders.build({"background.vert", "background.frag"});
     m.mesh = m.shaders.build({"mesh.vert", "mesh.frag"});
     m.display = m.shaders.build({"fullscreen.vert", "display.frag"});
+    m.shadowDepth = m.shaders.build({"shadow.vert", "shadow.frag"});
+    m.shadowDepthSampler = gpu::createSampler(GL_NEAREST, GL_CLAMP_TO_EDGE);
+    m.shadowCompareSampler = gpu::createSampler(GL_LINEAR, GL_CLAMP_TO_EDGE);
+    glSamplerParameteri(m.shadowCompareSampler.id(), GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+    glSamplerParameteri(m.shadowCompareSampler.id(), GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
     m.emptyVao = gpu::createVertexArray();
     m.partials = gpu::createBuffer(sizeof(float) * 4 * 9 * kMaxProjectionGroups, nullptr, 0);
     m.coeffs = gpu::createBuffer(sizeof(float) * 4 * 18, nullptr, GL_DYNAMIC_STORAGE_BIT);
@@ -266,6 +320,17 @@ void Renderer::Impl::uploadVertices(std::span<const glm::vec3> positions, std::s
         vertices = gpu::createBuffer(bytes, interleaved.empty() ? nullptr : interleaved.data());
 }
 
+void Renderer::Impl::updateBounds(std::span<const glm::vec3> world) {
+    glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+    for (const glm::vec3& p : world) {
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+    }
+    boundsCentre = world.empty() ? glm::vec3(0.0f) : 0.5f * (lo + hi);
+    boundsRadius = 0.0f;
+    for (const glm::vec3& p : world) boundsRadius = std::max(boundsRadius, glm::length(p - boundsCentre));
+}
+
 void Renderer::setMesh(const io::Mesh& mesh, const glm::mat4& model) {
     Impl& m = *mImpl;
     m.model = model;
@@ -289,6 +354,7 @@ void Renderer::setMesh(const io::Mesh& mesh, const glm::mat4& model) {
     glVertexArrayAttribBinding(vao, 3, 1);
     std::vector<glm::vec3> world(mesh.positions.size());
     for (std::size_t i = 0; i < world.size(); ++i) world[i] = glm::vec3(model * glm::vec4(mesh.positions[i], 1.0f));
+    m.updateBounds(world);
     m.surfels.emplace(world, mesh.indices);
     m.cpuAo.invalidateTopology();
     if (m.gpuAo) m.gpuAo->invalidateTopology();
@@ -315,6 +381,7 @@ void Renderer::updateMeshVertices(std::span<const glm::vec3> positions, std::spa
     m.uploadVertices(positions, normals);
     std::vector<glm::vec3> world(positions.size());
     for (std::size_t i = 0; i < world.size(); ++i) world[i] = glm::vec3(m.model * glm::vec4(positions[i], 1.0f));
+    m.updateBounds(world);
     m.surfels->update(world);
     m.aoDirty = true;
 }
@@ -418,6 +485,113 @@ ImageRGBA Renderer::readPostLinear() const {
 
 void Renderer::setMaterialOverride(std::optional<MaterialOverride> o) { mImpl->override_ = o; }
 
+void validate(const ShadowSettings& s) {
+    auto check = [](int value, int lo, int hi, const char* name) {
+        if (value < lo || value > hi)
+            throw Error(std::string("shadow setting '") + name + "' must be between " + std::to_string(lo) + " and " + std::to_string(hi) + " (got " + std::to_string(value) + ")");
+    };
+    check(s.lights, 0, kMaxShadowedLights, "lights");
+    check(s.mapSize, 256, 8192, "mapSize");
+    check(s.blockerSamples, 1, 64, "blockerSamples");
+    check(s.filterSamples, 1, 64, "filterSamples");
+}
+
+void Renderer::setShadows(const ShadowSettings& settings) {
+    validate(settings);
+    mImpl->shadowSettings = settings;
+}
+
+void Renderer::setGround(std::optional<GroundPlane> ground) {
+    Impl& m = *mImpl;
+    if (ground && !(ground->size > 0.0f && std::isfinite(ground->size) && std::isfinite(ground->height)))
+        throw Error("the ground needs a finite size > 0 and a finite height");
+    m.ground = ground;
+    if (!ground) return;
+    const io::Mesh plane = io::planeGrid(ground->size, 2);
+    std::vector<float> interleaved;
+    for (std::size_t i = 0; i < plane.positions.size(); ++i) {
+        const glm::vec3 p = plane.positions[i], n = plane.normals[i];
+        interleaved.insert(interleaved.end(), {p.x, p.y, p.z, n.x, n.y, n.z, plane.uvs[i].x, plane.uvs[i].y});
+    }
+    m.groundVertices = gpu::createBuffer(interleaved.size() * sizeof(float), interleaved.data());
+    m.groundIndices = gpu::createBuffer(plane.indices.size() * sizeof(std::uint32_t), plane.indices.data());
+    m.groundIndexCount = static_cast<GLsizei>(plane.indices.size());
+    m.groundVao = gpu::createVertexArray();
+    const GLuint vao = m.groundVao.id();
+    glVertexArrayVertexBuffer(vao, 0, m.groundVertices.id(), 0, 8 * sizeof(float));
+    glVertexArrayElementBuffer(vao, m.groundIndices.id());
+    for (GLuint a = 0; a < 3; ++a) {
+        glEnableVertexArrayAttrib(vao, a);
+        glVertexArrayAttribFormat(vao, a, a == 2 ? 2 : 3, GL_FLOAT, GL_FALSE, a * 3 * sizeof(float));
+        glVertexArrayAttribBinding(vao, a, 0);
+    }
+    gpu::checkGlError("Renderer::setGround");
+}
+
+int Renderer::shadowedLightCount() const {
+    const Impl& m = *mImpl;
+    if (!m.meshVao.id() || m.boundsRadius <= 0.0f) return 0;
+    return static_cast<int>(std::min({m.lights.size(), MAX_SHADER_LIGHTS, static_cast<std::size_t>(m.shadowSettings.lights)}));
+}
+
+void Renderer::Impl::renderShadowMaps(const glm::mat3& toEnv) {
+    shadowViews.clear();
+    const int count = static_cast<int>(std::min({lights.size(), MAX_SHADER_LIGHTS, static_cast<std::size_t>(shadowSettings.lights)}));
+    if (count == 0 || !meshVao.id() || boundsRadius <= 0.0f) return;
+    const int size = shadowSettings.mapSize;
+    if (!shadowTex.id() || shadowTexSize != size) {
+        shadowTex = gpu::createTexture(GL_TEXTURE_2D_ARRAY);
+        glTextureStorage3D(shadowTex.id(), 1, GL_DEPTH_COMPONENT32F, size, size, kMaxShadowedLights);
+        shadowFbos.clear();
+        for (int layer = 0; layer < kMaxShadowedLights; ++layer) {
+            gpu::Framebuffer fbo = gpu::createFramebuffer();
+            glNamedFramebufferTextureLayer(fbo.id(), GL_DEPTH_ATTACHMENT, shadowTex.id(), 0, layer);
+            glNamedFramebufferDrawBuffer(fbo.id(), GL_NONE);
+            gpu::checkFramebuffer(fbo.id(), "shadow map");
+            shadowFbos.push_back(std::move(fbo));
+        }
+        shadowTexSize = size;
+    }
+    // The casters: the object, and the ground when set (it hides lights from below its plane).
+    float sceneRadius = boundsRadius;
+    glm::mat4 groundModel(1.0f);
+    if (ground) {
+        groundModel = glm::translate(glm::mat4(1.0f), glm::vec3(boundsCentre.x, ground->height, boundsCentre.z));
+        sceneRadius = std::max(sceneRadius, std::hypot(boundsCentre.y - ground->height, ground->size * 0.70710678f));
+    }
+    const glm::mat3 toWorld = glm::transpose(toEnv);
+    const GLuint p = shadowDepth.id();
+    glUseProgram(p);
+    glViewport(0, 0, size, size);
+    glEnable(GL_DEPTH_TEST);
+    glDepthMask(GL_TRUE);
+    glDepthFunc(GL_LESS);
+    glEnable(GL_DEPTH_CLAMP);  // casters in front of the near plane still cast
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(1.5f, 2.0f);
+    for (int i = 0; i < count; ++i) {
+        const sh::Light& light = lights[static_cast<std::size_t>(i)];
+        shadowViews.push_back(fitShadowView(glm::normalize(toWorld * light.direction), light.halfAngle(), boundsCentre, boundsRadius, sceneRadius, size));
+        glBindFramebuffer(GL_FRAMEBUFFER, shadowFbos[static_cast<std::size_t>(i)].id());
+        glClearDepth(1.0);
+        glClear(GL_DEPTH_BUFFER_BIT);
+        setUniform(p, "uLightViewProj", shadowViews.back().viewProj);
+        setUniform(p, "uModel", model);
+        glBindVertexArray(meshVao.id());
+        for (const io::Primitive& prim : primitives)
+            glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(prim.indexCount), GL_UNSIGNED_INT,
+                           reinterpret_cast<const void*>(static_cast<std::uintptr_t>(prim.firstIndex) * sizeof(std::uint32_t)));
+        if (ground) {
+            setUniform(p, "uModel", groundModel);
+            glBindVertexArray(groundVao.id());
+            glDrawElements(GL_TRIANGLES, groundIndexCount, GL_UNSIGNED_INT, nullptr);
+        }
+    }
+    glDisable(GL_POLYGON_OFFSET_FILL);
+    glDisable(GL_DEPTH_CLAMP);
+    gpu::checkGlError("Renderer: shadow maps");
+}
+
 void Renderer::setShProjection(ShMethod method, int uniformN, glm::vec3 windowFactors) {
     if (uniformN < 1) throw Error("SH uniform sampling needs N >= 1");
     mImpl->method = method;
@@ -461,6 +635,12 @@ void Renderer::drawFrame(const Camera& camera) {
     // rotateY(d, -rotation) as a matrix: the environment direction of a world direction.
     const float c = std::cos(-m.envSettings.rotation), sn = std::sin(-m.envSettings.rotation);
     const glm::mat3 toEnv(glm::vec3(c, 0.0f, -sn), glm::vec3(0.0f, 1.0f, 0.0f), glm::vec3(sn, 0.0f, c));
+
+    // Shadow maps.
+    m.begin(6);
+    m.renderShadowMaps(toEnv);
+    m.end(6, m.timings.shadowMs);
+
     glBindFramebuffer(GL_FRAMEBUFFER, m.msaaFbo.id());
     glViewport(0, 0, m.width, m.height);
     glClearColor(0, 0, 0, 0);
@@ -483,7 +663,7 @@ void Renderer::drawFrame(const Camera& camera) {
     glDrawArrays(GL_TRIANGLES, 0, 3);
     m.end(1, m.timings.backgroundMs);
 
-    // Object.
+    // Object, then the ground.
     m.begin(2);
     if (m.meshVao.id()) {
         glEnable(GL_DEPTH_TEST);
@@ -491,8 +671,6 @@ void Renderer::drawFrame(const Camera& camera) {
         glDepthFunc(GL_LESS);
         const GLuint p = m.mesh.id();
         glUseProgram(p);
-        setUniform(p, "uModel", m.model);
-        setUniform(p, "uNormalMatrix", glm::mat3(glm::inverseTranspose(glm::mat3(m.model))));
         setUniform(p, "uViewProj", viewProj);
         setUniform(p, "uCameraPos", camera.position);
         setUniform(p, "uMaxLod", static_cast<float>(m.cube.levels.size() - 1));
@@ -511,24 +689,44 @@ void Renderer::drawFrame(const Camera& camera) {
             glProgramUniform4fv(p, glGetUniformLocation(p, "uLightDir"), lightCount, glm::value_ptr(dirs[0]));
             glProgramUniform3fv(p, glGetUniformLocation(p, "uLightPower"), lightCount, glm::value_ptr(powers[0]));
         }
+        const int shadowCount = static_cast<int>(m.shadowViews.size());
+        setUniform(p, "uShadowCount", shadowCount);
+        if (shadowCount > 0) {
+            std::vector<glm::mat4> toMap;
+            std::vector<glm::mat3> rotation;
+            std::vector<glm::vec4> params;
+            for (const ShadowView& v : m.shadowViews) {
+                toMap.push_back(v.toMap);
+                rotation.push_back(v.rotation);
+                params.emplace_back(v.extent, v.range, v.tanHalfAngle, v.texel);
+            }
+            glProgramUniformMatrix4fv(p, glGetUniformLocation(p, "uShadowMatrix"), shadowCount, GL_FALSE, glm::value_ptr(toMap[0]));
+            glProgramUniformMatrix3fv(p, glGetUniformLocation(p, "uShadowRotation"), shadowCount, GL_FALSE, glm::value_ptr(rotation[0]));
+            glProgramUniform4fv(p, glGetUniformLocation(p, "uShadowParams"), shadowCount, glm::value_ptr(params[0]));
+            setUniform(p, "uBlockerSamples", m.shadowSettings.blockerSamples);
+            setUniform(p, "uFilterSamples", m.shadowSettings.filterSamples);
+            glBindTextureUnit(5, m.shadowTex.id());
+            glBindTextureUnit(6, m.shadowTex.id());
+            glBindSampler(5, m.shadowDepthSampler.id());
+            glBindSampler(6, m.shadowCompareSampler.id());
+        }
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, m.coeffs.id());
         glBindTextureUnit(1, m.cubeTex.id());
         glBindTextureUnit(2, m.dfgTex.id());
+        auto setMaterial = [&](const MaterialOverride& mat) {
+            setUniform(p, "uBaseColor", glm::vec4(mat.baseColor, 1.0f));
+            setUniform(p, "uMetallic", mat.metallic);
+            setUniform(p, "uRoughness", mat.roughness);
+            setUniform(p, "uReflectance", mat.reflectance);
+        };
+        setUniform(p, "uModel", m.model);
+        setUniform(p, "uNormalMatrix", glm::mat3(glm::inverseTranspose(glm::mat3(m.model))));
         glBindVertexArray(m.meshVao.id());
         glVertexAttrib1f(3, 1.0f);  // the accessibility when AO is off (attribute 3 disabled)
         for (const io::Primitive& prim : m.primitives) {
             const GpuMaterial& mat = m.materials[static_cast<std::size_t>(prim.material)];
-            if (m.override_) {
-                setUniform(p, "uBaseColor", glm::vec4(m.override_->baseColor, 1.0f));
-                setUniform(p, "uMetallic", m.override_->metallic);
-                setUniform(p, "uRoughness", m.override_->roughness);
-                setUniform(p, "uReflectance", m.override_->reflectance);
-            } else {
-                setUniform(p, "uBaseColor", mat.baseColor);
-                setUniform(p, "uMetallic", mat.metallic);
-                setUniform(p, "uRoughness", mat.roughness);
-                setUniform(p, "uReflectance", 0.5f);
-            }
+            setMaterial(m.override_ ? *m.override_ : MaterialOverride{glm::vec3(mat.baseColor), mat.metallic, mat.roughness, 0.5f});
+            if (!m.override_) setUniform(p, "uBaseColor", mat.baseColor);
             const bool useTex = !m.override_;
             setUniform(p, "uHasBaseColorTex", static_cast<int>(useTex && mat.baseColorTex.id() != 0));
             setUniform(p, "uHasMetalRoughTex", static_cast<int>(useTex && mat.metalRoughTex.id() != 0));
@@ -537,6 +735,20 @@ void Renderer::drawFrame(const Camera& camera) {
             glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(prim.indexCount), GL_UNSIGNED_INT,
                            reinterpret_cast<const void*>(static_cast<std::uintptr_t>(prim.firstIndex) * sizeof(std::uint32_t)));
         }
+        if (m.ground) {
+            const glm::mat4 groundModel = glm::translate(glm::mat4(1.0f), glm::vec3(m.boundsCentre.x, m.ground->height, m.boundsCentre.z));
+            setUniform(p, "uModel", groundModel);
+            setUniform(p, "uNormalMatrix", glm::mat3(1.0f));
+            setMaterial(m.ground->material);
+            setUniform(p, "uHasBaseColorTex", 0);
+            setUniform(p, "uHasMetalRoughTex", 0);
+            glBindVertexArray(m.groundVao.id());
+            glDisableVertexArrayAttrib(m.groundVao.id(), 3);
+            glVertexAttrib1f(3, 1.0f);
+            glDrawElements(GL_TRIANGLES, m.groundIndexCount, GL_UNSIGNED_INT, nullptr);
+        }
+        glBindSampler(5, 0);
+        glBindSampler(6, 0);
     }
     m.end(2, m.timings.objectMs);
     m.begin(3);

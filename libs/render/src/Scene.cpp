@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -41,6 +42,21 @@ Scene loadScene(const io::SceneDesc& d) {
     }
     s.model = glm::translate(glm::mat4(1.0f), d.model.position) *
               glm::rotate(glm::mat4(1.0f), static_cast<float>(d.model.rotationDegrees * PI / 180.0), glm::vec3(0, 1, 0)) * fit;
+
+    s.shadows.lights = d.shadows.lights;
+    s.shadows.mapSize = d.shadows.mapSize;
+    s.shadows.blockerSamples = d.shadows.blockerSamples;
+    s.shadows.filterSamples = d.shadows.filterSamples;
+    validate(s.shadows);
+    if (d.ground.enabled) {
+        GroundPlane g;
+        float lowest = std::numeric_limits<float>::max();
+        for (const glm::vec3& p : s.mesh.positions) lowest = std::min(lowest, (s.model * glm::vec4(p, 1.0f)).y);
+        g.height = d.ground.height ? *d.ground.height : (s.mesh.positions.empty() ? 0.0f : lowest);
+        g.size = d.ground.size > 0.0f ? d.ground.size : 8.0f * std::max(radius, 1e-3f);
+        g.material = MaterialOverride{d.ground.baseColor, d.ground.metallic, d.ground.roughness, d.ground.reflectance};
+        s.ground = g;
+    }
 
     if (d.material.enabled) {
         MaterialOverride m;
@@ -122,6 +138,8 @@ void applyScene(Renderer& r, const Scene& s) {
     r.setMaterialOverride(s.material);
     r.setShProjection(s.shMethod, s.shSamples, s.shWindow);
     r.setAmbientOcclusion(s.ao);
+    r.setShadows(s.shadows);
+    r.setGround(s.ground);
     r.setPost(s.post, s.brighten, s.darken);
 }
 

@@ -55,7 +55,8 @@ glm::vec3 lightSpecular(const sh::Light& light, const glm::vec3& n, const glm::v
 }
 
 glm::vec3 shadeCpu(const SurfacePoint& s, const glm::vec3& n, const glm::vec3& v, const sh::ShCoeffs& E,
-                   const envmap::PrefilteredCube* prefiltered, const Image<glm::vec2>* dfg, const std::vector<sh::Light>& lights) {
+                   const envmap::PrefilteredCube* prefiltered, const Image<glm::vec2>* dfg, const std::vector<sh::Light>& lights,
+                   std::span<const float> visibility) {
     const float NoV = std::clamp(glm::dot(n, v), 1e-4f, 1.0f);
     const glm::vec3 f0 = glm::mix(glm::vec3(0.16f * s.reflectance * s.reflectance), s.baseColor, s.metallic);
     const float f90 = std::clamp((f0.r + f0.g + f0.b) * 50.0f * 0.33f, 0.0f, 1.0f);
@@ -75,9 +76,11 @@ glm::vec3 shadeCpu(const SurfacePoint& s, const glm::vec3& n, const glm::vec3& v
     const glm::vec3 diffuseColor = s.baseColor * (1.0f - s.metallic);
     // The lights: cap irradiance (direct light: not ambient-occluded) and their GGX highlights.
     glm::vec3 direct(0.0f), directSpec(0.0f);
-    for (const sh::Light& l : lights) {
-        direct += sh::capIrradiance(l, n);
-        if (f90 > 0.0f) directSpec += lightSpecular(l, n, v, f0, f90, s.roughness);
+    for (std::size_t i = 0; i < lights.size(); ++i) {
+        const float vis = i < visibility.size() ? visibility[i] : 1.0f;
+        if (!(vis > 0.0f)) continue;
+        direct += vis * sh::capIrradiance(lights[i], n);
+        if (f90 > 0.0f) directSpec += vis * lightSpecular(lights[i], n, v, f0, f90, s.roughness);
     }
     return diffuseColor / PI_F * (irradiance * s.occlusion + direct) * (1.0f - specAlbedo) +
            spec * specAlbedo * specularOcclusion(NoV, s.occlusion, s.roughness) + directSpec;

@@ -11,6 +11,7 @@
 #include "arlight/core/Error.h"
 #include "arlight/core/Math.h"
 #include "arlight/core/Parallel.h"
+#include "arlight/envmap/Synthetic.h"
 #include "arlight/sh/Irradiance.h"
 #include "arlight/sh/Lights.h"
 #include "arlight/sh/Projection.h"
@@ -51,28 +52,9 @@ std::vector<glm::vec3> sphereNormals(int n) {
     return out;
 }
 
-// A uniform sky of radiance `sky` and a disc sun (half-angle `radius`, radiance `sun`) toward `dir`,
-// antialiased by 8 x 8 supersampling of each texel.
+// A uniform sky of radiance `sky` and a disc sun (half-angle `radius`, radiance `sun`) toward `dir`.
 envmap::EnvMap sunProbe(int width, glm::vec3 dir, double radius, float sky, float sun) {
-    ImageRGB img(width, width / 2, glm::vec3(sky));
-    const envmap::EnvMap grid(img, envmap::Projection::LatLong);
-    const double cosR = std::cos(radius);
-    for (int y = 0; y < img.height(); ++y)
-        for (int x = 0; x < img.width(); ++x) {
-            glm::vec3 c;
-            grid.texelDirection(x, y, c);
-            if (glm::dot(c, dir) < std::cos(radius + 0.05)) continue;
-            int inside = 0;
-            for (int j = 0; j < 8; ++j)
-                for (int i = 0; i < 8; ++i) {
-                    const double u = (x + (i + 0.5) / 8.0) / img.width(), v = (y + (j + 0.5) / 8.0) / img.height();
-                    const double phi = TWO_PI * (u - 0.5), theta = PI * v;
-                    const glm::dvec3 d(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
-                    inside += glm::dot(d, glm::dvec3(dir)) >= cosR;
-                }
-            img.at(x, y) = glm::vec3(sky + (sun - sky) * static_cast<float>(inside) / 64.0f);
-        }
-    return envmap::EnvMap(img, envmap::Projection::LatLong);
+    return envmap::sunAndSky({width, {{dir, radius, glm::vec3(sun)}}, glm::vec3(sky), glm::vec3(sky), 8});
 }
 
 double meanRelative(const std::vector<glm::dvec3>& ref, const std::vector<glm::vec3>& got) {

@@ -79,6 +79,20 @@ struct SceneDesc {
         std::string glare = "off";        ///< off | cross | snow | sunny
         float brighten = 0.6f, darken = 0.25f;  ///< adaptation half-lives, seconds
     } post;
+    /// Shadows of the lights extracted from the probe (render::ShadowSettings).
+    struct Shadows {
+        int lights = 4;                     ///< the brightest this many lights cast shadows (0 .. 4)
+        int mapSize = 2048;                 ///< texels per side
+        int blockerSamples = 16, filterSamples = 32;  ///< PCSS taps
+    } shadows;
+    /// A ground receiver under the model (render::GroundPlane); present in the file: on.
+    struct Ground {
+        bool enabled = false;
+        std::optional<float> height;        ///< world Y; none: the model's lowest point
+        float size = 0.0f;                  ///< side in metres; 0: eight times the model's bounding radius
+        glm::vec3 baseColor{0.5f};
+        float metallic = 0.0f, roughness = 1.0f, reflectance = 0.0f;
+    } ground;
     struct Animation {
         std::string deform = "none";        ///< none | twist | bend
         float amountDegrees = 0.0f;         ///< peak twist (end to end) or bend angle

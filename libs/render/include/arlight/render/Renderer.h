@@ -4,9 +4,15 @@
 //      uniform N x N sampling or the exact per-texel sum; clamped-cosine factors and optional window.
 //   2. Background: the environment through the camera.
 //   2b. Ambient occlusion of the object (ao module, GPU or CPU), per vertex, when the mesh moved.
-//   3. Object: albedo / pi * E(n) * AO + split-sum GGX specular from the prefiltered cube, with specular
-//      occlusion, plus each light extracted from the probe (Shading.h); E and the cube then come from the
-//      residual probe.
+//   2a. Shadow maps: one orthographic depth map per shadowed light (the brightest kMaxShadowedLights of
+//      the lights extracted from the probe), fitted to the object's bounding sphere; object and ground
+//      both cast.
+//   3. Object (and the ground, when set): albedo / pi * E(n) * AO + split-sum GGX specular from the
+//      prefiltered cube, with specular occlusion, plus each light extracted from the probe (Shading.h)
+//      times its shadow visibility; E and the cube then come from the residual probe. Shadows are
+//      percentage-closer soft shadows (Fernando 2005): a blocker search, then a filter whose radius is
+//      the penumbra of a cap of the light's half-angle s at the blocker distance, (d_receiver -
+//      d_blocker) tan s, with per-tap receiver-plane depths (docs/lights.md).
 //   Into an RGBA16F multisampled target, resolved; then exposure and sRGB encoding for display.
 // Requires a current GL 4.5 context (gpu::HeadlessContext).
 
@@ -62,9 +68,32 @@ struct AoOptions {
     ao::Settings settings;
 };
 
+/// At most this many lights cast shadows (shading.glsl MAX_SHADOWS).
+inline constexpr int kMaxShadowedLights = 4;
+
+/// Shadows of the lights extracted from the probe.
+struct ShadowSettings {
+    int lights = kMaxShadowedLights;  ///< the brightest this many lights cast shadows (0 .. kMaxShadowedLights; 0: none)
+    int mapSize = 2048;               ///< shadow map side in texels (256 .. 8192)
+    int blockerSamples = 16;          ///< PCSS blocker-search taps (1 .. 64)
+    int filterSamples = 32;           ///< PCSS filter taps, each a bilinear depth comparison (1 .. 64)
+};
+
+/// Checks a ShadowSettings; throws Error naming the field.
+void validate(const ShadowSettings& settings);
+
+/// A receiver under the object: a horizontal square (normal +Y) at `height`, centred below the object,
+/// shaded like the object with its own material, receiving (and casting) the lights' shadows. Its ambient
+/// accessibility is 1: the object's ambient occlusion is computed on the object alone.
+struct GroundPlane {
+    float height = 0.0f;  ///< world Y, metres
+    float size = 4.0f;    ///< side, metres
+    MaterialOverride material{glm::vec3(0.5f), 0.0f, 1.0f, 0.0f};  ///< Lambertian grey by default
+};
+
 /// GPU time of each pass of the last frame (timer queries), when timing is on.
 struct PassTimings {
-    double projectionMs = 0, aoMs = 0, backgroundMs = 0, objectMs = 0, resolveMs = 0, postMs = 0;
+    double projectionMs = 0, aoMs = 0, backgroundMs = 0, objectMs = 0, resolveMs = 0, postMs = 0, shadowMs = 0;
 };
 
 class Renderer {
@@ -101,6 +130,10 @@ public:
     void applyPost(float dt = -1.0f);
     /// The exposure the post chain used last (read back).
     post::Exposure postExposure() const;
+    /// Sets the shadow settings (validated; throws Error). Shadows are on by default.
+    void setShadows(const ShadowSettings& settings);
+    /// Sets the ground receiver, or none (nullopt, the default).
+    void setGround(std::optional<GroundPlane> ground);
     /// Replaces every material (or restores the mesh's own with nullopt).
     void setMaterialOverride(std::optional<MaterialOverride> m);
     /// Chooses the SH projection run by projectSh(); `windowFactors` scale bands 0, 1, 2.
@@ -135,6 +168,8 @@ public:
     const envmap::EnvMap& residual() const;
     /// The lights extracted from the environment (environment axes; at most 8 reach the shader).
     const std::vector<sh::Light>& lights() const;
+    /// How many of lights() cast shadows in the next frame (the first ones: they are brightest first).
+    int shadowedLightCount() const;
     /// The prefiltered cube as uploaded.
     const envmap::PrefilteredCube& prefiltered() const;
     /// The DFG table as uploaded.

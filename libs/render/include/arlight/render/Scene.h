@@ -26,6 +26,8 @@ struct Scene {
     int width = 960, height = 540, samples = 4;
     float exposure = 0.0f;
     AoOptions ao;
+    ShadowSettings shadows;
+    std::optional<GroundPlane> ground;
     std::optional<post::PostSettings> post;  ///< none: HDR times 2^exposure, clamped
     float brighten = 0.6f, darken = 0.25f;
     Deformation deformation;

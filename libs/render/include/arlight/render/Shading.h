@@ -16,6 +16,7 @@
 // normalisation (alpha / alpha')^2, alpha' = alpha + sin(half-angle) / 2); the environment terms then use
 // the residual probe, so no light is counted twice.
 
+#include <span>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -43,8 +44,10 @@ glm::vec3 lightSpecular(const sh::Light& light, const glm::vec3& n, const glm::v
 /// Outgoing radiance toward v (unit, pointing to the viewer) at unit normal n, in probe units.
 /// `prefiltered` and `dfg` may be null when the surface has no specular part (reflectance 0, metallic 0).
 /// With lights, E and prefiltered are the residual probe's, and each light adds its cap irradiance and
-/// highlight (unshadowed: the renderer casts no shadows from them yet).
+/// highlight times its visibility (the fraction of the cap not in shadow; `visibility` empty or shorter
+/// than `lights`: 1 for the rest).
 glm::vec3 shadeCpu(const SurfacePoint& s, const glm::vec3& n, const glm::vec3& v, const sh::ShCoeffs& irradianceCoeffs,
-                   const envmap::PrefilteredCube* prefiltered, const Image<glm::vec2>* dfg, const std::vector<sh::Light>& lights = {});
+                   const envmap::PrefilteredCube* prefiltered, const Image<glm::vec2>* dfg, const std::vector<sh::Light>& lights = {},
+                   std::span<const float> visibility = {});
 
 }  // namespace arlight::render
