@@ -84,3 +84,29 @@ TEST(SceneFile, AoPostAndAnimationKeys) {
     EXPECT_EQ(errorOf(R"({"post": {"glare": "star"}})"), "scene.json: key 'post.glare' must be one of off, cross, snow, sunny (got 'star')");
     EXPECT_EQ(errorOf(R"({"animation": {"deform": "melt"}})"), "scene.json: key 'animation.deform' must be one of none, twist, bend (got 'melt')");
 }
+
+TEST(SceneFile, ShadowAndGroundKeys) {
+    const io::SceneDesc s = io::parseScene(R"({
+        "shadows": {"lights": 2, "mapSize": 512, "blockerSamples": 8, "filterSamples": 24},
+        "ground": {"height": -0.25, "size": 3, "baseColor": [0.4, 0.3, 0.2], "roughness": 0.8, "reflectance": 0.5}})",
+                                           "scene.json", "/base");
+    EXPECT_EQ(s.shadows.lights, 2);
+    EXPECT_EQ(s.shadows.mapSize, 512);
+    EXPECT_EQ(s.shadows.blockerSamples, 8);
+    EXPECT_EQ(s.shadows.filterSamples, 24);
+    EXPECT_TRUE(s.ground.enabled);
+    ASSERT_TRUE(s.ground.height.has_value());
+    EXPECT_FLOAT_EQ(*s.ground.height, -0.25f);
+    EXPECT_FLOAT_EQ(s.ground.size, 3.0f);
+    EXPECT_FLOAT_EQ(s.ground.baseColor.z, 0.2f);
+    EXPECT_FLOAT_EQ(s.ground.reflectance, 0.5f);
+    // Absent: no ground; "auto" height: the model's lowest point (none here); enabled false turns it off.
+    EXPECT_FALSE(io::parseScene("{}", "scene.json", "/base").ground.enabled);
+    EXPECT_FALSE(io::parseScene(R"({"ground": {"height": "auto"}})", "scene.json", "/base").ground.height.has_value());
+    EXPECT_FALSE(io::parseScene(R"({"ground": {"enabled": false}})", "scene.json", "/base").ground.enabled);
+    EXPECT_EQ(errorOf(R"({"shadows": {"lights": 5}})"), "scene.json: key 'shadows.lights' must be between 0 and 4");
+    EXPECT_EQ(errorOf(R"({"shadows": {"mapSize": 100}})"), "scene.json: key 'shadows.mapSize' must be between 256 and 8192");
+    EXPECT_EQ(errorOf(R"({"ground": {"height": "low"}})"), "scene.json: key 'ground.height' must be a number or \"auto\"");
+    EXPECT_EQ(errorOf(R"({"ground": {"size": -1}})"), "scene.json: key 'ground.size' must be between 0 and 1e+06");
+    EXPECT_EQ(errorOf(R"({"ground": {"colour": [1, 1, 1]}})"), "scene.json: unknown key 'ground.colour'");
+}

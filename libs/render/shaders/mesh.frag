@@ -34,9 +34,12 @@ void main() {
         metallic *= mr.b;
     }
     float visibility[MAX_LIGHTS];
-    vec3 geometric = normalize(cross(dFdx(vWorldPos), dFdy(vWorldPos)));
-    if (dot(geometric, n) < 0.0) geometric = -geometric;
-    for (int i = 0; i < MAX_LIGHTS; ++i) visibility[i] = i < uShadowCount ? shadowVisibility(i, vWorldPos, geometric) : 1.0;
+    for (int i = 0; i < MAX_LIGHTS; ++i) visibility[i] = 1.0;
+    if (uShadowCount > 0) {
+        vec3 geometric = normalize(cross(dFdx(vWorldPos), dFdy(vWorldPos)));
+        if (dot(geometric, n) < 0.0) geometric = -geometric;
+        for (int i = 0; i < uShadowCount; ++i) visibility[i] = shadowVisibility(i, vWorldPos, geometric);
+    }
     vec3 color = shadeIbl(n, v, base.rgb, metallic, roughness, uReflectance, vAo, uPrefiltered, uMaxLod, uDfg, uToEnv, visibility);
     oColor = vec4(color * uIntensity, 1.0);
 }

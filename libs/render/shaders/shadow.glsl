@@ -4,7 +4,7 @@
 // the visible fraction of the cap is the fraction of that disc not covered by blockers (exact for a
 // blocker plane parallel to the map). Steps per light:
 //   1. Blocker search over a disc of radius (d_receiver - d_near) tan s: the mean depth of the taps in
-//      front of the receiver. None: fully lit.
+//      front of the receiver. None: fully lit; all: in the umbra (the filter disc below is never wider).
 //   2. Filter: the fraction of taps, each a bilinear depth comparison, that the receiver passes, over a
 //      disc of radius (d_receiver - d_blocker) tan s (at least one texel).
 // Each tap compares against the receiver's plane at that tap (receiver-plane depth, Isidoro 2006), so wide
@@ -17,14 +17,12 @@ uniform mat3 uShadowRotation[MAX_SHADOWS];  // world -> light view axes (z towar
 uniform vec4 uShadowParams[MAX_SHADOWS];  // x: map extent (world units per uv), y: depth range (world), z: tan s, w: texel (world)
 uniform int uBlockerSamples;
 uniform int uFilterSamples;
+// The Vogel discs of uBlockerSamples and uFilterSamples taps (unit radius), k -> sqrt((k + 0.5) / n) at
+// angle k times the golden angle; turned per pixel.
+uniform vec2 uBlockerDisc[64];
+uniform vec2 uFilterDisc[64];
 layout(binding = 5) uniform sampler2DArray uShadowDepth;       // nearest, no comparison
 layout(binding = 6) uniform sampler2DArrayShadow uShadowCompare;  // bilinear comparison
-
-vec2 vogelDisc(int k, int count, float turn) {
-    float r = sqrt((float(k) + 0.5) / float(count));
-    float a = float(k) * 2.39996323 + turn;
-    return r * vec2(cos(a), sin(a));
-}
 
 float interleavedGradientNoise(vec2 pixel) {
     return fract(52.9829189 * fract(dot(pixel, vec2(0.06711056, 0.00583715))));
@@ -46,13 +44,14 @@ float shadowVisibility(int i, vec3 p, vec3 n) {
     gradient = clamp(gradient, vec2(-20.0), vec2(20.0));
     float bias = 1.5 * texel;
     float turn = 6.28318531 * interleavedGradientNoise(gl_FragCoord.xy);
+    mat2 rotate = mat2(cos(turn), sin(turn), -sin(turn), cos(turn));
 
     // 1. Blockers.
     float searchRadius = max(dr * tanS, texel);
     float blockerSum = 0.0;
     int blockers = 0;
     for (int k = 0; k < uBlockerSamples; ++k) {
-        vec2 o = vogelDisc(k, uBlockerSamples, turn) * searchRadius;
+        vec2 o = rotate * uBlockerDisc[k] * searchRadius;
         float d = texture(uShadowDepth, vec3(c.xy + o / extent, float(i))).r * range;
         if (d < dr + dot(gradient, o) - bias) {
             blockerSum += d;
@@ -60,13 +59,15 @@ float shadowVisibility(int i, vec3 p, vec3 n) {
         }
     }
     if (blockers == 0) return 1.0;
+    // Every tap blocked: the filter disc, never wider than the search disc, is in the umbra.
+    if (blockers == uBlockerSamples) return 0.0;
     float db = blockerSum / float(blockers);
 
     // 2. Filter over the penumbra.
     float radius = max((dr - db) * tanS, texel);
     float lit = 0.0;
     for (int k = 0; k < uFilterSamples; ++k) {
-        vec2 o = vogelDisc(k, uFilterSamples, turn) * radius;
+        vec2 o = rotate * uFilterDisc[k] * radius;
         float ref = (dr + dot(gradient, o) - bias) / range;
         lit += texture(uShadowCompare, vec4(c.xy + o / extent, float(i), ref));
     }

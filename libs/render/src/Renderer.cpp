@@ -149,6 +149,7 @@ struct Renderer::Impl {
     std::vector<gpu::Framebuffer> shadowFbos;
     int shadowTexSize = 0;
     std::vector<ShadowView> shadowViews;
+    bool shadowsDirty = true;  // the casters, lights or settings changed since the maps were drawn
     void renderShadowMaps(const glm::mat3& toEnv);
 
     int width = 0, height = 0, samples = 1;
@@ -183,6 +184,7 @@ Renderer::Renderer() : mImpl(std::make_unique<Impl>()) {
     m.mesh = m.shaders.build({"mesh.vert", "mesh.frag"});
     m.display = m.shaders.build({"fullscreen.vert", "display.frag"});
     m.shadowDepth = m.shaders.build({"shadow.vert", "shadow.frag"});
+
     m.shadowDepthSampler = gpu::createSampler(GL_NEAREST, GL_CLAMP_TO_EDGE);
     m.shadowCompareSampler = gpu::createSampler(GL_LINEAR, GL_CLAMP_TO_EDGE);
     glSamplerParameteri(m.shadowCompareSampler.id(), GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
@@ -273,6 +275,7 @@ void Renderer::setEnvironment(const envmap::EnvMap& envIn, const EnvironmentSett
         return t;
     };
     m.envTex = upload(m.env);
+    m.shadowsDirty = true;
     m.residualTex = m.lights.empty() ? gpu::Texture() : upload(m.residual);
 
     // Prefiltered specular cube, remapped texel for texel from arlight's faces to GL's.
@@ -355,6 +358,7 @@ void Renderer::setMesh(const io::Mesh& mesh, const glm::mat4& model) {
     std::vector<glm::vec3> world(mesh.positions.size());
     for (std::size_t i = 0; i < world.size(); ++i) world[i] = glm::vec3(model * glm::vec4(mesh.positions[i], 1.0f));
     m.updateBounds(world);
+    m.shadowsDirty = true;
     m.surfels.emplace(world, mesh.indices);
     m.cpuAo.invalidateTopology();
     if (m.gpuAo) m.gpuAo->invalidateTopology();
@@ -382,6 +386,7 @@ void Renderer::updateMeshVertices(std::span<const glm::vec3> positions, std::spa
     std::vector<glm::vec3> world(positions.size());
     for (std::size_t i = 0; i < world.size(); ++i) world[i] = glm::vec3(m.model * glm::vec4(positions[i], 1.0f));
     m.updateBounds(world);
+    m.shadowsDirty = true;
     m.surfels->update(world);
     m.aoDirty = true;
 }
@@ -499,6 +504,7 @@ void validate(const ShadowSettings& s) {
 void Renderer::setShadows(const ShadowSettings& settings) {
     validate(settings);
     mImpl->shadowSettings = settings;
+    mImpl->shadowsDirty = true;
 }
 
 void Renderer::setGround(std::optional<GroundPlane> ground) {
@@ -506,6 +512,7 @@ void Renderer::setGround(std::optional<GroundPlane> ground) {
     if (ground && !(ground->size > 0.0f && std::isfinite(ground->size) && std::isfinite(ground->height)))
         throw Error("the ground needs a finite size > 0 and a finite height");
     m.ground = ground;
+    m.shadowsDirty = true;
     if (!ground) return;
     const io::Mesh plane = io::planeGrid(ground->size, 2);
     std::vector<float> interleaved;
@@ -535,6 +542,8 @@ int Renderer::shadowedLightCount() const {
 }
 
 void Renderer::Impl::renderShadowMaps(const glm::mat3& toEnv) {
+    if (!shadowsDirty) return;
+    shadowsDirty = false;
     shadowViews.clear();
     const int count = static_cast<int>(std::min({lights.size(), MAX_SHADER_LIGHTS, static_cast<std::size_t>(shadowSettings.lights)}));
     if (count == 0 || !meshVao.id() || boundsRadius <= 0.0f) return;
@@ -589,6 +598,7 @@ void Renderer::Impl::renderShadowMaps(const glm::mat3& toEnv) {
     }
     glDisable(GL_POLYGON_OFFSET_FILL);
     glDisable(GL_DEPTH_CLAMP);
+
     gpu::checkGlError("Renderer: shadow maps");
 }
 
@@ -705,10 +715,22 @@ void Renderer::drawFrame(const Camera& camera) {
             glProgramUniform4fv(p, glGetUniformLocation(p, "uShadowParams"), shadowCount, glm::value_ptr(params[0]));
             setUniform(p, "uBlockerSamples", m.shadowSettings.blockerSamples);
             setUniform(p, "uFilterSamples", m.shadowSettings.filterSamples);
+            auto vogel = [](int n) {
+                std::vector<glm::vec2> disc;
+                for (int k = 0; k < n; ++k) {
+                    const float r = std::sqrt((static_cast<float>(k) + 0.5f) / static_cast<float>(n)), a = static_cast<float>(k) * 2.39996323f;
+                    disc.emplace_back(r * std::cos(a), r * std::sin(a));
+                }
+                return disc;
+            };
+            const std::vector<glm::vec2> blockerDisc = vogel(m.shadowSettings.blockerSamples), filterDisc = vogel(m.shadowSettings.filterSamples);
+            glProgramUniform2fv(p, glGetUniformLocation(p, "uBlockerDisc"), static_cast<GLsizei>(blockerDisc.size()), glm::value_ptr(blockerDisc[0]));
+            glProgramUniform2fv(p, glGetUniformLocation(p, "uFilterDisc"), static_cast<GLsizei>(filterDisc.size()), glm::value_ptr(filterDisc[0]));
             glBindTextureUnit(5, m.shadowTex.id());
             glBindTextureUnit(6, m.shadowTex.id());
             glBindSampler(5, m.shadowDepthSampler.id());
             glBindSampler(6, m.shadowCompareSampler.id());
+
         }
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, m.coeffs.id());
         glBindTextureUnit(1, m.cubeTex.id());

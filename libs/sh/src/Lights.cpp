@@ -1,6 +1,7 @@
 #include "arlight/sh/Lights.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 
@@ -61,7 +62,9 @@ double Light::halfAngle() const { return std::acos(std::clamp(1.0 - solidAngle /
 namespace {
 
 // Extraction at one threshold factor (times the mean luminance), steps 1-5.
-LightExtraction extractAt(const envmap::EnvMap& env, float factor, const LightOptions& o) {
+// `removed` (optional): the SH projection of original - residual, so that the residual's coefficients are
+// the original's minus it (projection is linear) without projecting the whole residual again.
+LightExtraction extractAt(const envmap::EnvMap& env, float factor, const LightOptions& o, ShCoeffs* removed = nullptr) {
     LightExtraction out;
     const int w = env.width(), h = env.height();
     const ImageRGB& img = env.image();
@@ -188,6 +191,14 @@ LightExtraction extractAt(const envmap::EnvMap& env, float factor, const LightOp
         const Region& region = regions[static_cast<std::size_t>(c.region)];
         const glm::vec3 fill = region.ringWeight > 0.0 ? glm::vec3(region.ring / region.ringWeight) : glm::vec3(out.threshold);
         for (int t : region.texels) residual.data()[t] = glm::min(img.data()[t], fill);
+        if (removed)
+            for (int t : region.texels) {
+                glm::vec3 d;
+                env.texelDirection(t % w, t / w, d);
+                const std::array<float, 9> b = basis(d);
+                const glm::vec3 delta = (img.data()[t] - residual.data()[t]) * static_cast<float>(solid[static_cast<std::size_t>(t / w)]);
+                for (std::size_t k = 0; k < 9; ++k) (*removed)[k] += delta * b[k];
+            }
         out.lights.push_back(c.light);
     }
     out.residual = envmap::EnvMap(residual, envmap::Projection::LatLong);
@@ -204,9 +215,12 @@ LightExtraction extractLights(const envmap::EnvMap& input, const LightOptions& o
     if (o.threshold > 0.0f || o.maxLights == 0) return extractAt(env, o.threshold > 0.0f ? o.threshold : 8.0f, o);
 
     // Automatic threshold: the candidate whose SH9(residual) + lights irradiance is closest to the cosine
-    // integral of the probe, at 144 normals; the reference integral runs on a copy at most 256 texels wide
-    // (irradiance is smooth: the copy changes it by far less than the errors compared).
-    const envmap::EnvMap small = env.width() > 256 ? env.convert(envmap::Projection::LatLong, 256) : env;
+    // integral of the probe, at 144 normals. The search runs on a copy at most 512 texels wide, the
+    // reference integral on one at most 256 wide (irradiance is smooth: the copies change it by far less
+    // than the errors compared); each candidate's residual coefficients are the copy's minus what its
+    // lights took. Then the chosen factor is applied to the probe itself.
+    const envmap::EnvMap search = env.width() > 512 ? env.convert(envmap::Projection::LatLong, 512) : env;
+    const envmap::EnvMap small = search.width() > 256 ? search.convert(envmap::Projection::LatLong, 256) : search;
     std::vector<glm::vec3> normals;
     for (int i = 0; i < 144; ++i) normals.push_back(uniformSampleDirection(i, 12));
     std::vector<glm::dvec3> reference(normals.size(), glm::dvec3(0.0));
@@ -217,20 +231,26 @@ LightExtraction extractLights(const envmap::EnvMap& input, const LightOptions& o
             const glm::dvec3 v = glm::dvec3(small.image().at(x, y)) * small.texelSolidAngle(x, y);
             for (std::size_t i = 0; i < normals.size(); ++i) reference[i] += v * std::max(0.0, static_cast<double>(glm::dot(normals[i], d)));
         }
+    const ShCoeffs whole = projectExact(search);
+    float bestFactor = 8.0f;
     LightExtraction best;
     double bestError = 1e300;
     for (float factor : {2.0f, 3.0f, 4.0f, 6.0f, 8.0f, 12.0f, 16.0f, 32.0f}) {
-        LightExtraction x = extractAt(env, factor, o);
-        const ShCoeffs e = convolveCosine(projectExact(x.residual));
+        ShCoeffs removed{};
+        LightExtraction x = extractAt(search, factor, o, &removed);
+        ShCoeffs residual = whole;
+        for (std::size_t k = 0; k < 9; ++k) residual[k] -= removed[k];
+        const ShCoeffs e = convolveCosine(residual);
         double err = 0.0;
         for (std::size_t i = 0; i < normals.size(); ++i)
             err += glm::length(glm::dvec3(irradianceWithLights(e, x.lights, normals[i])) - reference[i]) / std::max(glm::length(reference[i]), 1e-30);
         if (err < bestError) {
             bestError = err;
+            bestFactor = factor;
             best = std::move(x);
         }
     }
-    return best;
+    return search.width() == env.width() ? best : extractAt(env, bestFactor, o);
 }
 
 glm::vec3 capIrradiance(const Light& light, const glm::vec3& n) {

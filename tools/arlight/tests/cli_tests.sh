@@ -128,6 +128,12 @@ expect_error "output folder missing" "" "does not exist" -- "$ARLIGHT" render -o
 expect_error "probe irradiance: a normal of two numbers" "" "short.json: entry 1" -- "$ARLIGHT" probe irradiance "$ASSETS/hdri/park.exr" --normals "$OUT/short.json"
 expect_error "probe irradiance: truncated JSON" "" "broken.json: not valid JSON" -- "$ARLIGHT" probe irradiance "$ASSETS/hdri/park.exr" --normals "$OUT/broken.json"
 expect_error "probe irradiance: missing normals file" "" "nothere.json: cannot open" -- "$ARLIGHT" probe irradiance "$ASSETS/hdri/park.exr" --normals "$OUT/nothere.json"
+if "$ARLIGHT" render "$ASSETS/scenes/shadows.json" --width 96 --height 54 -o "$OUT/shadows.png" >/dev/null 2>&1 && [ -s "$OUT/shadows.png" ] \
+    && "$ARLIGHT" render --ground on --shadows 1 --width 64 --height 36 -o "$OUT/ground.exr" >/dev/null 2>&1 && [ -s "$OUT/ground.exr" ]; then
+    pass "render with shadows on a ground"; else fail "render with shadows on a ground"; fi
+echo '{"ground": {"size": -2}}' >"$OUT/badground.json"
+expect_error "bad ground scene key" "$OUT/o22.png" "badground.json: key 'ground.size' must be between 0" -- "$ARLIGHT" render "$OUT/badground.json" -o "$OUT/o22.png"
+expect_error "render: bad --shadows" "$OUT/o23.png" "--shadows" -- "$ARLIGHT" render --shadows 5 -o "$OUT/o23.png"
 expect_error "render: bad --lights" "$OUT/badlights.png" "--lights" -- "$ARLIGHT" render --lights many -o "$OUT/badlights.png"
 
 if [ $failures -ne 0 ]; then echo "$failures CLI test(s) failed"; exit 1; fi

@@ -82,7 +82,7 @@ struct SceneDesc {
     /// Shadows of the lights extracted from the probe (render::ShadowSettings).
     struct Shadows {
         int lights = 4;                     ///< the brightest this many lights cast shadows (0 .. 4)
-        int mapSize = 2048;                 ///< texels per side
+        int mapSize = 1024;                 ///< texels per side
         int blockerSamples = 16, filterSamples = 32;  ///< PCSS taps
     } shadows;
     /// A ground receiver under the model (render::GroundPlane); present in the file: on.

@@ -74,7 +74,7 @@ inline constexpr int kMaxShadowedLights = 4;
 /// Shadows of the lights extracted from the probe.
 struct ShadowSettings {
     int lights = kMaxShadowedLights;  ///< the brightest this many lights cast shadows (0 .. kMaxShadowedLights; 0: none)
-    int mapSize = 2048;               ///< shadow map side in texels (256 .. 8192)
+    int mapSize = 1024;               ///< shadow map side in texels (256 .. 8192)
     int blockerSamples = 16;          ///< PCSS blocker-search taps (1 .. 64)
     int filterSamples = 32;           ///< PCSS filter taps, each a bilinear depth comparison (1 .. 64)
 };

@@ -4,7 +4,8 @@
 //
 // Extraction (lat-long; other projections are converted first):
 //   1. Threshold: texels whose luminance exceeds `threshold` times the probe's mean luminance (solid-angle
-//      weighted; automatic: 8 times).
+//      weighted; automatic: of 2, 3, 4, 6, 8, 12, 16 and 32, the factor whose irradiance is closest to the
+//      probe's cosine integral, searched on a copy at most 512 texels wide).
 //   2. Connected regions on the sphere (8-neighbourhood; the lat-long seam wraps; every texel of the top
 //      and bottom rows touches the texel half a turn away on the same row, across the pole).
 //   3. Each region's fill: the mean radiance of the ring of texels around it. The residual keeps, inside
@@ -45,7 +46,7 @@ struct Light {
 /// Extraction parameters; the defaults are automatic.
 struct LightOptions {
     int maxLights = 8;             ///< at most this many lights (0: none)
-    float threshold = 0.0f;        ///< times the mean luminance; <= 0: automatic (8)
+    float threshold = 0.0f;        ///< times the mean luminance; <= 0: automatic (the best of 2 .. 32)
     float minShare = 0.01f;        ///< a light holds at least this share of the total luminance power
     float maxSolidAngle = 0.5f;    ///< steradians; larger bright regions stay in the residual
 };
