@@ -5,7 +5,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libopenexr-dev libstb-dev libtinygltf-dev libtinyobjloader-dev libglm-dev libcli11-dev nlohmann-json3-dev
   libepoxy-dev libegl-dev libgl-dev libegl1 libegl-mesa0 libgl1-mesa-dri
-  libembree-dev pfstools pfstmo
+  libembree-dev pfstools pfstmo libopencv-dev libexif-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 missing=()

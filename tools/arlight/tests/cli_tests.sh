@@ -134,6 +134,18 @@ if "$ARLIGHT" render "$ASSETS/scenes/shadows.json" --width 96 --height 54 -o "$O
 echo '{"ground": {"size": -2}}' >"$OUT/badground.json"
 expect_error "bad ground scene key" "$OUT/o22.png" "badground.json: key 'ground.size' must be between 0" -- "$ARLIGHT" render "$OUT/badground.json" -o "$OUT/o22.png"
 expect_error "render: bad --shadows" "$OUT/o23.png" "--shadows" -- "$ARLIGHT" render --shadows 5 -o "$OUT/o23.png"
+# Brackets: five exposures of a shipped probe (linear tone curve, manual EV), merged back, the response saved
+# and reused.
+for ev in -4 -2 0 2 4; do "$ARLIGHT" tonemap "$ASSETS/hdri/apartment.exr" -o "$OUT/bracket$ev.png" --operator linear --exposure $ev >/dev/null 2>&1; done
+if "$ARLIGHT" probe merge "$OUT"/bracket-4.png "$OUT"/bracket-2.png "$OUT"/bracket0.png "$OUT"/bracket2.png "$OUT"/bracket4.png \
+        --times 0.0625 0.25 1 4 16 --align --save-response "$OUT/response.json" -o "$OUT/merged.exr" >/dev/null 2>&1 \
+    && "$ARLIGHT" probe merge "$OUT"/bracket0.png "$OUT"/bracket2.png --times 1 4 --response "$OUT/response.json" -o "$OUT/merged2.hdr" >/dev/null 2>&1 \
+    && [ -s "$OUT/merged.exr" ] && [ -s "$OUT/merged2.hdr" ] && grep -q arlight-response "$OUT/response.json"; then
+    pass "probe merge brackets"; else fail "probe merge brackets"; fi
+expect_error "probe merge: no EXIF time" "$OUT/o24.exr" "bracket0.png: has no EXIF exposure time" -- "$ARLIGHT" probe merge "$OUT/bracket0.png" "$OUT/bracket2.png" -o "$OUT/o24.exr"
+expect_error "probe merge: not an image" "$OUT/o25.exr" "normals.json: cannot be read as an image" -- "$ARLIGHT" probe merge "$OUT/normals.json" "$OUT/bracket2.png" --times 1 2 -o "$OUT/o25.exr"
+expect_error "probe merge: sizes differ" "$OUT/o26.exr" "is 320x180, the first image is 512x256" -- "$ARLIGHT" probe merge "$OUT/bracket0.png" "$OUT/demo.png" --times 1 2 -o "$OUT/o26.exr"
+expect_error "probe merge: bad response file" "$OUT/o27.exr" "normals.json: is not an arlight response curve" -- "$ARLIGHT" probe merge "$OUT/bracket0.png" "$OUT/bracket2.png" --times 1 4 --response "$OUT/normals.json" -o "$OUT/o27.exr"
 expect_error "render: bad --lights" "$OUT/badlights.png" "--lights" -- "$ARLIGHT" render --lights many -o "$OUT/badlights.png"
 
 if [ $failures -ne 0 ]; then echo "$failures CLI test(s) failed"; exit 1; fi

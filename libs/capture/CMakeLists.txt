@@ -1,0 +1,5 @@
+arlight_add_module(capture
+  SOURCES src/Brackets.cpp
+  PUBLIC_DEPS arlight::core arlight::envmap
+  PRIVATE_DEPS opencv_core opencv_imgproc opencv_imgcodecs opencv_photo PkgConfig::EXIF nlohmann_json::nlohmann_json)
+arlight_add_test(capture_tests SOURCES tests/BracketsTests.cpp DEPS arlight::capture arlight::io opencv_core opencv_imgcodecs PkgConfig::EXIF LABELS cpu)
