@@ -146,6 +146,15 @@ expect_error "probe merge: no EXIF time" "$OUT/o24.exr" "bracket0.png: has no EX
 expect_error "probe merge: not an image" "$OUT/o25.exr" "normals.json: cannot be read as an image" -- "$ARLIGHT" probe merge "$OUT/normals.json" "$OUT/bracket2.png" --times 1 2 -o "$OUT/o25.exr"
 expect_error "probe merge: sizes differ" "$OUT/o26.exr" "is 320x180, the first image is 512x256" -- "$ARLIGHT" probe merge "$OUT/bracket0.png" "$OUT/demo.png" --times 1 2 -o "$OUT/o26.exr"
 expect_error "probe merge: bad response file" "$OUT/o27.exr" "normals.json: is not an arlight response curve" -- "$ARLIGHT" probe merge "$OUT/bracket0.png" "$OUT/bracket2.png" --times 1 4 --response "$OUT/normals.json" -o "$OUT/o27.exr"
+# Mirror balls: a probe made into a ball photograph and unwrapped back, given and detected, one and two balls.
+if "$ARLIGHT" probe convert "$ASSETS/hdri/studio.exr" "$OUT/ball.exr" --to mirrorball --size 200 >/dev/null 2>&1 \
+    && "$ARLIGHT" probe unwrap "$OUT/ball.exr" --circle 100,100,100 -o "$OUT/unwrapped.exr" >/dev/null 2>&1 \
+    && "$ARLIGHT" probe unwrap "$OUT/ball.exr" "$OUT/ball.exr" --detect --yaw 0 90 --to cross -o "$OUT/unwrapped-cross.exr" >/dev/null 2>&1 \
+    && [ -s "$OUT/unwrapped.exr" ] && [ -s "$OUT/unwrapped-cross.exr" ] && "$ARLIGHT" sh "$OUT/unwrapped.exr" >/dev/null 2>&1; then
+    pass "probe unwrap"; else fail "probe unwrap"; fi
+expect_error "probe unwrap: circle outside" "$OUT/o28.exr" "ball.exr: the ball's circle (centre 150.00, 100.00, radius 100.00) leaves the 200x200 image" -- "$ARLIGHT" probe unwrap "$OUT/ball.exr" --circle 150,100,100 -o "$OUT/o28.exr"
+expect_error "probe unwrap: bad circle text" "$OUT/o29.exr" "expected CX,CY,R" -- "$ARLIGHT" probe unwrap "$OUT/ball.exr" --circle 100,100 -o "$OUT/o29.exr"
+expect_error "probe unwrap: circle and detect" "$OUT/o30.exr" "--circle or --detect" -- "$ARLIGHT" probe unwrap "$OUT/ball.exr" -o "$OUT/o30.exr"
 expect_error "render: bad --lights" "$OUT/badlights.png" "--lights" -- "$ARLIGHT" render --lights many -o "$OUT/badlights.png"
 
 if [ $failures -ne 0 ]; then echo "$failures CLI test(s) failed"; exit 1; fi
