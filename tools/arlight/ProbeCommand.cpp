@@ -18,7 +18,9 @@
 #include "arlight/core/Error.h"
 #include "arlight/core/Math.h"
 #include "arlight/envmap/EnvMap.h"
+#include "arlight/envmap/Prefilter.h"
 #include "arlight/io/ImageIO.h"
+#include "arlight/sh/Interchange.h"
 #include "arlight/sh/Irradiance.h"
 #include "arlight/sh/Lights.h"
 #include "arlight/sh/Projection.h"
@@ -57,6 +59,77 @@ capture::Circle parseCircle(const std::string& text) {
     if (!(in >> c.cx >> a >> c.cy >> b >> c.radius) || a != ',' || b != ',' || !(in >> std::ws).eof())
         throw Error("--circle: expected CX,CY,R in pixels, got '" + text + "'");
     return c;
+}
+
+struct BakeOptions {
+    std::string env, output, lights = "auto", arcore;
+    int size = 128, levels = 6, samples = 128, diemWidth = 128, width = 256;
+};
+
+// Bakes what the renderer lights with into `dir`: written in a scratch folder beside it, then moved in,
+// so a failure leaves `dir` as it was.
+void bakeProbe(const envmap::EnvMap& env, const BakeOptions& o) {
+    namespace fs = std::filesystem;
+    const fs::path dir = o.output;
+    if (fs::exists(dir) && !fs::is_directory(dir)) fail(dir.string(), "exists and is not a folder");
+    const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
+    if (!fs::is_directory(parent)) fail(dir.string(), "cannot write: folder '" + parent.string() + "' does not exist");
+    const fs::path scratch = parent / (dir.filename().string() + ".partial");
+    fs::remove_all(scratch);
+    fs::create_directories(scratch);
+    try {
+        const sh::LightExtraction x = sh::extractLights(env, sh::parseLights(o.lights));
+        const sh::ShCoeffs L = sh::projectExact(x.residual), E = sh::convolveCosine(L);
+        // The diffuse irradiance the renderer uses at every normal (residual SH9 + the lights' caps).
+        const glm::ivec2 dims = envmap::imageSizeFor(envmap::Projection::LatLong, o.diemWidth);
+        ImageRGBA diem(dims.x, dims.y);
+        const envmap::EnvMap grid(ImageRGB(dims.x, dims.y), envmap::Projection::LatLong);
+        for (int y = 0; y < dims.y; ++y)
+            for (int xx = 0; xx < dims.x; ++xx) {
+                glm::vec3 d;
+                grid.texelDirection(xx, y, d);
+                diem.at(xx, y) = glm::vec4(sh::irradianceWithLights(E, x.lights, d), 1.0f);
+            }
+        io::writeImage(scratch / "irradiance.exr", diem, io::ExrPixelType::Float);
+        // The prefiltered specular chain of the residual, one file per level and face.
+        const envmap::PrefilteredCube cube = envmap::prefilterGgx(x.residual, o.size, o.levels, o.samples);
+        nlohmann::ordered_json levels = nlohmann::ordered_json::array();
+        for (std::size_t l = 0; l < cube.levels.size(); ++l) {
+            const std::string pattern = "specular_" + std::to_string(l) + "_{face}.exr";
+            for (int f = 0; f < 6; ++f) {
+                const ImageRGB& face = cube.levels[l][static_cast<std::size_t>(f)];
+                ImageRGBA rgba(face.width(), face.height());
+                for (std::size_t k = 0; k < rgba.size(); ++k) rgba.data()[k] = glm::vec4(face.data()[k], 1.0f);
+                std::string name = pattern;
+                name.replace(name.find("{face}"), 6, std::string(envmap::cubeFaceTag(static_cast<envmap::CubeFace>(f))));
+                io::writeImage(scratch / name, rgba, io::ExrPixelType::Half);
+            }
+            levels.push_back({{"files", pattern}, {"roughness", cube.roughnessOf(static_cast<int>(l))}, {"size", cube.levels[l][0].width()}});
+        }
+        nlohmann::ordered_json j;
+        j["source"] = o.env;
+        j["conventions"] = "docs/conventions.md: world axes +Y up; cube faces px nx py ny pz nz as seen from inside; SH index l(l+1)+m";
+        j["irradiance_map"] = {{"file", "irradiance.exr"}, {"projection", "latlong"},
+                               {"meaning", "diffuse irradiance E(n) at each normal: SH9 of the residual plus the lights' caps"}};
+        j["specular"] = {{"levels", levels}, {"meaning", "GGX-prefiltered residual (split sum); level l has perceptual roughness l / (levels - 1)"}};
+        auto coeffs = [](const sh::ShCoeffs& c) {
+            nlohmann::json a = nlohmann::json::array();
+            for (const glm::vec3& v : c) a.push_back({v.r, v.g, v.b});
+            return a;
+        };
+        j["sh"] = {{"radiance", coeffs(L)}, {"irradiance", coeffs(E)}, {"arcore", sh::toArcore(L)}, {"of", x.lights.empty() ? "the probe" : "the residual (lights removed)"}};
+        j["lights"] = nlohmann::ordered_json::array();
+        for (const sh::Light& l : x.lights) j["lights"].push_back(lightJson(l));
+        const std::string text = j.dump(2) + "\n";
+        std::ofstream(scratch / "probe.json") << text;
+        fs::create_directories(dir);
+        for (const fs::directory_entry& e : fs::directory_iterator(scratch)) fs::rename(e.path(), dir / e.path().filename());
+        fs::remove_all(scratch);
+    } catch (...) {
+        std::error_code ec;
+        fs::remove_all(scratch, ec);
+        throw;
+    }
 }
 
 struct LightsOptions {
@@ -148,7 +221,41 @@ Action addProbeCommand(CLI::App& app) {
     unwrap->add_option("--rim", uo->rimLimit, "Degrees from each camera's direction beyond which the rim is not trusted")
         ->check(CLI::Range(90.0, 180.0))->capture_default_str();
 
-    return [o, lo, mo, uo, lights, irr, merge, unwrap]() {
+    auto bo = std::make_shared<BakeOptions>();
+    CLI::App* bake = probe->add_subcommand("bake", "Bake what the renderer lights with into a folder: irradiance.exr (the diffuse irradiance map,\n"
+                                                   "lat-long), specular_<level>_<face>.exr (the GGX-prefiltered cube chain of the residual),\n"
+                                                   "probe.json (SH coefficients, also in ARCore's layout, the lights, and what each file is)");
+    bake->add_option("env", bo->env, "Environment file")->required();
+    bake->add_option("-o,--output", bo->output, "Output folder (created; its files are replaced)")->required();
+    bake->add_option("--lights", bo->lights, "Lights extracted from the probe: off, auto, or at most N")->capture_default_str();
+    bake->add_option("--size", bo->size, "Face side of the specular level 0 (power of two)")->check(CLI::Range(4, 4096))->capture_default_str();
+    bake->add_option("--levels", bo->levels, "Specular mip levels")->check(CLI::Range(1, 13))->capture_default_str();
+    bake->add_option("--samples", bo->samples, "GGX samples per texel")->check(CLI::Range(1, 4096))->capture_default_str();
+    bake->add_option("--diem-width", bo->diemWidth, "Width of the irradiance map (lat-long)")->check(CLI::Range(8, 4096))->capture_default_str();
+    CLI::App* fromArcore = probe->add_subcommand("from-arcore", "Make an environment from SH lighting in ARCore's convention (27 numbers: a JSON array,\n"
+                                                                 "or an object with an \"arcore\" key, as arlight sh writes): the radiance the nine\n"
+                                                                 "coefficients describe, clamped at 0, as a lat-long image");
+    fromArcore->add_option("sh", bo->arcore, "JSON file with ARCore's 27 numbers")->required();
+    fromArcore->add_option("-o,--output", bo->output, "Output environment (.exr, .hdr)")->required();
+    fromArcore->add_option("--width", bo->width, "Lat-long width")->check(CLI::Range(8, 8192))->capture_default_str();
+
+    return [o, lo, mo, uo, bo, lights, irr, merge, unwrap, bake, fromArcore]() {
+        if (bake->parsed()) {
+            if ((bo->size & (bo->size - 1)) != 0) throw Error("--size: must be a power of two (got " + std::to_string(bo->size) + ")");
+            if (bo->levels > 1 + static_cast<int>(std::log2(bo->size))) throw Error("--levels: at most log2(size) + 1 for size " + std::to_string(bo->size));
+            sh::parseLights(bo->lights);
+            bakeProbe(envmap::loadEnvMap(bo->env), *bo);
+            std::printf("%s\n", bo->output.c_str());
+            return 0;
+        }
+        if (fromArcore->parsed()) {
+            const std::string ext = std::filesystem::path(bo->output).extension().string();
+            if (ext != ".exr" && ext != ".hdr") fail(bo->output, "output must be .exr or .hdr");
+            const sh::ShCoeffs L = sh::readArcoreFile(bo->arcore);
+            envmap::saveEnvMap(bo->output, sh::evaluateMap(L, envmap::Projection::LatLong, bo->width + bo->width % 2));
+            std::printf("%s\n", bo->output.c_str());
+            return 0;
+        }
         if (unwrap->parsed()) {
             if (uo->detect == !uo->circles.empty()) throw Error("--circle or --detect: give one circle per photograph, or --detect");
             if (!uo->circles.empty() && uo->circles.size() != uo->balls.size())

@@ -9,6 +9,7 @@
 #include "arlight/core/Error.h"
 #include "arlight/envmap/EnvMap.h"
 #include "arlight/io/ImageIO.h"
+#include "arlight/sh/Interchange.h"
 #include "arlight/sh/Irradiance.h"
 #include "arlight/sh/Lights.h"
 #include "arlight/sh/Projection.h"
@@ -63,6 +64,7 @@ Action addShCommand(CLI::App& app) {
         const sh::ShCoeffs E = sh::convolveCosine(L);
         nlohmann::json j;
         j["radiance"] = toJson(L);
+        j["arcore"] = sh::toArcore(L);  // the radiance coefficients in ARCore's layout (sh/Interchange.h)
         j["irradiance"] = toJson(E);
         j["samples"] = uniform ? nlohmann::json(o->samples * o->samples) : nlohmann::json(env.width() * env.height());
         j["method"] = uniform ? "uniform" : "exact";

@@ -66,7 +66,7 @@ double autoWindow(const ShCoeffs& L) {
     return lo;
 }
 
-envmap::EnvMap diffuseIrradianceMap(const ShCoeffs& E, envmap::Projection p, int size) {
+envmap::EnvMap evaluateMap(const ShCoeffs& E, envmap::Projection p, int size) {
     const glm::ivec2 dims = envmap::imageSizeFor(p, size);
     ImageRGB img(dims.x, dims.y, glm::vec3(0.0f));
     envmap::EnvMap shape(img, p);

@@ -155,6 +155,17 @@ if "$ARLIGHT" probe convert "$ASSETS/hdri/studio.exr" "$OUT/ball.exr" --to mirro
 expect_error "probe unwrap: circle outside" "$OUT/o28.exr" "ball.exr: the ball's circle (centre 150.00, 100.00, radius 100.00) leaves the 200x200 image" -- "$ARLIGHT" probe unwrap "$OUT/ball.exr" --circle 150,100,100 -o "$OUT/o28.exr"
 expect_error "probe unwrap: bad circle text" "$OUT/o29.exr" "expected CX,CY,R" -- "$ARLIGHT" probe unwrap "$OUT/ball.exr" --circle 100,100 -o "$OUT/o29.exr"
 expect_error "probe unwrap: circle and detect" "$OUT/o30.exr" "--circle or --detect" -- "$ARLIGHT" probe unwrap "$OUT/ball.exr" -o "$OUT/o30.exr"
+# Baked maps and ARCore's SH: the folder's files, and an environment made from ARCore's 27 numbers.
+if "$ARLIGHT" probe bake "$ASSETS/hdri/studio.exr" -o "$OUT/baked" --size 32 --levels 4 --samples 16 >/dev/null 2>&1 \
+    && [ -s "$OUT/baked/irradiance.exr" ] && [ -s "$OUT/baked/specular_3_nz.exr" ] && [ ! -e "$OUT/baked.partial" ] \
+    && python3 -c "import json; j = json.load(open('$OUT/baked/probe.json')); assert len(j['sh']['arcore']) == 27 and len(j['specular']['levels']) == 4" 2>/dev/null \
+    && "$ARLIGHT" sh "$ASSETS/hdri/studio.exr" >"$OUT/studio-sh.json" 2>/dev/null \
+    && "$ARLIGHT" probe from-arcore "$OUT/studio-sh.json" -o "$OUT/from-arcore.exr" >/dev/null 2>&1 && [ -s "$OUT/from-arcore.exr" ]; then
+    pass "probe bake and from-arcore"; else fail "probe bake and from-arcore"; fi
+echo '[1, 2, 3]' >"$OUT/short-sh.json"
+expect_error "probe from-arcore: 3 numbers" "$OUT/o31.exr" "short-sh.json: ARCore spherical harmonics need 27 numbers" -- "$ARLIGHT" probe from-arcore "$OUT/short-sh.json" -o "$OUT/o31.exr"
+expect_error "probe bake: onto a file" "" "normals.json: exists and is not a folder" -- "$ARLIGHT" probe bake "$ASSETS/hdri/studio.exr" -o "$OUT/normals.json"
+expect_error "probe bake: size not a power of two" "$OUT/o32" "--size: must be a power of two" -- "$ARLIGHT" probe bake "$ASSETS/hdri/studio.exr" -o "$OUT/o32" --size 48
 expect_error "render: bad --lights" "$OUT/badlights.png" "--lights" -- "$ARLIGHT" render --lights many -o "$OUT/badlights.png"
 
 if [ $failures -ne 0 ]; then echo "$failures CLI test(s) failed"; exit 1; fi

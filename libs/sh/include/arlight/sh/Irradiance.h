@@ -33,8 +33,14 @@ double autoWindow(const ShCoeffs& radiance);
 /// Smallest irradiance value (over channels and a dense set of directions) of irradiance coefficients.
 float minimumIrradiance(const ShCoeffs& irradianceCoeffs);
 
+/// Any coefficients evaluated at every texel of a map of projection p (size as EnvMap::convert), clamped
+/// at 0: radiance coefficients give the band-limited environment, irradiance ones the DIEM.
+envmap::EnvMap evaluateMap(const ShCoeffs& coeffs, envmap::Projection p, int size);
+
 /// The diffuse irradiance environment map (DIEM): E(n) stored per texel of any projection
 /// (size as EnvMap::convert).
-envmap::EnvMap diffuseIrradianceMap(const ShCoeffs& irradianceCoeffs, envmap::Projection p, int size);
+inline envmap::EnvMap diffuseIrradianceMap(const ShCoeffs& irradianceCoeffs, envmap::Projection p, int size) {
+    return evaluateMap(irradianceCoeffs, p, size);
+}
 
 }  // namespace arlight::sh
