@@ -1,10 +1,12 @@
 // SH projection, pass 2 of 2: sums the partials, applies the clamped-cosine factors A_l and an optional
-// Lanczos window, and writes radiance and irradiance coefficients for the shading passes (no readback).
+// Lanczos window, and writes radiance and irradiance coefficients for the shading passes (no readback),
+// optionally blended with the previous frame's (exponential smoothing with a time constant).
 layout(local_size_x = 9) in;
 layout(std430, binding = 0) readonly buffer Partials { vec4 partials[]; };
-layout(std430, binding = 1) writeonly buffer Coeffs { vec4 radiance[9]; vec4 irradiance[9]; };
+layout(std430, binding = 1) buffer Coeffs { vec4 radiance[9]; vec4 irradiance[9]; };
 uniform int uGroups;
 uniform float uWindow[3];  // per-band window factor (1 when off)
+uniform float uBlend;      // temporal smoothing: the new sums' weight, 1 - exp(-dt / tau) (1: none)
 
 void main() {
     uint k = gl_LocalInvocationID.x;
@@ -12,6 +14,7 @@ void main() {
     for (int g = 0; g < uGroups; ++g) s += partials[uint(g) * 9u + k].rgb;
     int band = k == 0u ? 0 : (k < 4u ? 1 : 2);
     const float A[3] = float[3](3.14159265358979, 2.09439510239320, 0.78539816339745);
-    radiance[k] = vec4(s, 0.0);
-    irradiance[k] = vec4(s * A[band] * uWindow[band], 0.0);
+    vec3 L = mix(radiance[k].rgb, s, uBlend);
+    radiance[k] = vec4(L, 0.0);
+    irradiance[k] = vec4(L * A[band] * uWindow[band], 0.0);
 }

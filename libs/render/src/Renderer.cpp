@@ -49,6 +49,50 @@ glm::vec3 glCubeDirection(int face, float s, float t) {
     }
 }
 
+// The GL face and face point (s, t) of direction d: the inverse of glCubeDirection (major axis).
+int glCubeFace(const glm::vec3& d, float& s, float& t) {
+    const glm::vec3 a = glm::abs(d);
+    int face;
+    float sc, tc, ma;
+    if (a.x >= a.y && a.x >= a.z) {
+        face = d.x > 0 ? 0 : 1, sc = d.x > 0 ? -d.z : d.z, tc = -d.y, ma = a.x;
+    } else if (a.y >= a.z) {
+        face = d.y > 0 ? 2 : 3, sc = d.x, tc = d.y > 0 ? d.z : -d.z, ma = a.y;
+    } else {
+        face = d.z > 0 ? 4 : 5, sc = d.z > 0 ? d.x : -d.x, tc = -d.y, ma = a.z;
+    }
+    s = 0.5f * (sc / ma + 1.0f);
+    t = 0.5f * (tc / ma + 1.0f);
+    return face;
+}
+
+// A lat-long copy of any environment at a resolution that keeps its detail (the GPU reads lat-long).
+envmap::EnvMap toLatLong(const envmap::EnvMap& e) {
+    if (e.projection() == envmap::Projection::LatLong) return e;
+    const int width = std::clamp(e.projection() == envmap::Projection::HorizontalCross ? e.width() : 2 * e.width(), 64, 8192);
+    return e.convert(envmap::Projection::LatLong, width);
+}
+
+// Uploads a lat-long environment as an RGBA32F texture (wrapping in u), reusing `tex` when the size matches.
+void uploadEnvironment(const envmap::EnvMap& e, gpu::Texture& tex) {
+    std::vector<glm::vec4> rgba(static_cast<std::size_t>(e.width()) * e.height());
+    for (std::size_t i = 0; i < rgba.size(); ++i) rgba[i] = glm::vec4(e.image().data()[i], 1.0f);
+    GLint w = 0, h = 0;
+    if (tex.id()) {
+        glGetTextureLevelParameteriv(tex.id(), 0, GL_TEXTURE_WIDTH, &w);
+        glGetTextureLevelParameteriv(tex.id(), 0, GL_TEXTURE_HEIGHT, &h);
+    }
+    if (!tex.id() || w != e.width() || h != e.height()) {
+        tex = gpu::createTexture(GL_TEXTURE_2D);
+        glTextureStorage2D(tex.id(), 1, GL_RGBA32F, e.width(), e.height());
+        glTextureParameteri(tex.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+        glTextureParameteri(tex.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+        glTextureParameteri(tex.id(), GL_TEXTURE_WRAP_S, GL_REPEAT);
+        glTextureParameteri(tex.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    }
+    glTextureSubImage2D(tex.id(), 0, 0, 0, e.width(), e.height(), GL_RGBA, GL_FLOAT, rgba.data());
+}
+
 gpu::Texture uploadTexture2D(const ImageRGBA& img, bool mipmaps) {
     gpu::Texture tex = gpu::createTexture(GL_TEXTURE_2D);
     const int levels = mipmaps ? 1 + static_cast<int>(std::floor(std::log2(std::max(img.width(), img.height())))) : 1;
@@ -100,9 +144,14 @@ ShadowView fitShadowView(const glm::vec3& towardLight, double halfAngle, const g
 
 struct Renderer::Impl {
     gpu::ShaderLibrary shaders;
-    gpu::Program shUniform, shExact, shReduce, background, mesh, display, shadowDepth;
+    gpu::Program shUniform, shExact, shReduce, background, mesh, display, shadowDepth, prefilterBase, prefilterGgx;
     gpu::VertexArray emptyVao;
     gpu::Texture envTex, residualTex, cubeTex, dfgTex, whiteTex;
+    gpu::Texture sourceCube;  // per-frame prefilter: the residual as a cube with its mip chain
+    int sourceCubeSize = 0, cubeSize = 0, cubeLevels = 0;
+    void prefilterOnGpu();
+    float shTimeConstant = 0.0f;  // seconds; 0: no temporal smoothing
+    bool shProjected = false;     // the coefficient buffer holds a projection to blend with
     gpu::Buffer partials, coeffs;
     envmap::EnvMap env, residual;
     std::vector<sh::Light> lights;
@@ -184,6 +233,9 @@ Renderer::Renderer() : mImpl(std::make_unique<Impl>()) {
     m.mesh = m.shaders.build({"mesh.vert", "mesh.frag"});
     m.display = m.shaders.build({"fullscreen.vert", "display.frag"});
     m.shadowDepth = m.shaders.build({"shadow.vert", "shadow.frag"});
+    m.prefilterBase = m.shaders.build({"prefilter_base.comp"});
+    m.prefilterGgx = m.shaders.build({"prefilter_ggx.comp"});
+    glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
 
     m.shadowDepthSampler = gpu::createSampler(GL_NEAREST, GL_CLAMP_TO_EDGE);
     m.shadowCompareSampler = gpu::createSampler(GL_LINEAR, GL_CLAMP_TO_EDGE);
@@ -251,32 +303,15 @@ void Renderer::resize(int width, int height, int samples) {
 void Renderer::setEnvironment(const envmap::EnvMap& envIn, const EnvironmentSettings& settings) {
     Impl& m = *mImpl;
     m.envSettings = settings;
-    // The GPU reads lat-long: convert other forms once, at a resolution that keeps their detail.
-    if (envIn.projection() == envmap::Projection::LatLong) {
-        m.env = envIn;
-    } else {
-        const int width = std::clamp(envIn.projection() == envmap::Projection::HorizontalCross ? envIn.width() : 2 * envIn.width(), 64, 8192);
-        m.env = envIn.convert(envmap::Projection::LatLong, width);
-    }
+    m.env = toLatLong(envIn);
     // The lights leave the probe: SH projection and prefiltered cube read the residual.
     sh::LightExtraction extraction = sh::extractLights(m.env, settings.lights);
     m.lights = std::move(extraction.lights);
     m.residual = m.lights.empty() ? m.env : std::move(extraction.residual);
-    auto upload = [](const envmap::EnvMap& e) {
-        ImageRGBA rgba(e.width(), e.height());
-        for (std::size_t i = 0; i < rgba.size(); ++i) rgba.data()[i] = glm::vec4(e.image().data()[i], 1.0f);
-        gpu::Texture t = gpu::createTexture(GL_TEXTURE_2D);
-        glTextureStorage2D(t.id(), 1, GL_RGBA32F, rgba.width(), rgba.height());
-        glTextureSubImage2D(t.id(), 0, 0, 0, rgba.width(), rgba.height(), GL_RGBA, GL_FLOAT, rgba.data());
-        glTextureParameteri(t.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-        glTextureParameteri(t.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-        glTextureParameteri(t.id(), GL_TEXTURE_WRAP_S, GL_REPEAT);
-        glTextureParameteri(t.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-        return t;
-    };
-    m.envTex = upload(m.env);
+    uploadEnvironment(m.env, m.envTex);
     m.shadowsDirty = true;
-    m.residualTex = m.lights.empty() ? gpu::Texture() : upload(m.residual);
+    if (m.lights.empty()) m.residualTex.reset();
+    else uploadEnvironment(m.residual, m.residualTex);
 
     // Prefiltered specular cube, remapped texel for texel from arlight's faces to GL's.
     m.cube = envmap::prefilterGgx(m.residual, settings.specularSize, settings.specularLevels, settings.specularSamples);
@@ -302,7 +337,110 @@ void Renderer::setEnvironment(const envmap::EnvMap& envIn, const EnvironmentSett
     glTextureParameteri(m.cubeTex.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
     glTextureParameteri(m.cubeTex.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     glTextureParameteri(m.cubeTex.id(), GL_TEXTURE_MAX_LEVEL, levels - 1);
+    m.cubeSize = settings.specularSize;
+    m.cubeLevels = levels;
     gpu::checkGlError("Renderer::setEnvironment");
+}
+
+void Renderer::updateEnvironment(const envmap::EnvMap& envIn) {
+    Impl& m = *mImpl;
+    if (!m.envTex.id()) throw Error("Renderer: updateEnvironment needs a setEnvironment first (it sets the settings)");
+    m.env = toLatLong(envIn);
+    if (m.envSettings.lights.maxLights > 0) {
+        sh::LightExtraction extraction = sh::extractLights(m.env, m.envSettings.lights);
+        m.lights = std::move(extraction.lights);
+        m.residual = m.lights.empty() ? m.env : std::move(extraction.residual);
+    } else {
+        m.lights.clear();
+        m.residual = m.env;
+    }
+    uploadEnvironment(m.env, m.envTex);
+    if (m.lights.empty()) m.residualTex.reset();
+    else uploadEnvironment(m.residual, m.residualTex);
+    m.prefilterOnGpu();
+    m.cube.levels.clear();  // the CPU copy no longer describes the GPU cube
+    m.shadowsDirty = true;
+    gpu::checkGlError("Renderer::updateEnvironment");
+}
+
+void Renderer::Impl::prefilterOnGpu() {
+    const int size = envSettings.specularSize;
+    const int maxLevels = 1 + static_cast<int>(std::log2(size));
+    const int levels = std::clamp(envSettings.specularLevels, 1, maxLevels);
+    if (!sourceCube.id() || sourceCubeSize != size) {
+        sourceCube = gpu::createTexture(GL_TEXTURE_CUBE_MAP);
+        glTextureStorage2D(sourceCube.id(), maxLevels, GL_RGBA16F, size, size);
+        glTextureParameteri(sourceCube.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+        glTextureParameteri(sourceCube.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+        sourceCubeSize = size;
+    }
+    if (!cubeTex.id() || cubeSize != size || cubeLevels != levels) {
+        cubeTex = gpu::createTexture(GL_TEXTURE_CUBE_MAP);
+        glTextureStorage2D(cubeTex.id(), levels, GL_RGBA16F, size, size);
+        glTextureParameteri(cubeTex.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+        glTextureParameteri(cubeTex.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+        glTextureParameteri(cubeTex.id(), GL_TEXTURE_MAX_LEVEL, levels - 1);
+        cubeSize = size;
+        cubeLevels = levels;
+    }
+    // Level 0: the residual resampled into the faces (k x k samples per texel, as envmap::toCubeFaces).
+    const double texelsPerFaceTexel = static_cast<double>(residual.width()) * residual.height() / (6.0 * size * size);
+    const int k = std::clamp(static_cast<int>(std::ceil(std::sqrt(texelsPerFaceTexel) * 1.5)), 1, 8);
+    const GLuint base = prefilterBase.id();
+    glUseProgram(base);
+    setUniform(base, "uSize", size);
+    setUniform(base, "uK", k);
+    glBindTextureUnit(0, residualTex.id() ? residualTex.id() : envTex.id());
+    glBindImageTexture(0, sourceCube.id(), 0, GL_TRUE, 0, GL_WRITE_ONLY, GL_RGBA16F);
+    const GLuint groups = static_cast<GLuint>((size + 7) / 8);
+    glDispatchCompute(groups, groups, 6);
+    glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT | GL_TEXTURE_UPDATE_BARRIER_BIT);
+    glGenerateTextureMipmap(sourceCube.id());
+    glCopyImageSubData(sourceCube.id(), GL_TEXTURE_CUBE_MAP, 0, 0, 0, 0, cubeTex.id(), GL_TEXTURE_CUBE_MAP, 0, 0, 0, 0, size, size, 6);
+    // Levels 1 ..: GGX lobes read from the source's mip chain.
+    const GLuint ggx = prefilterGgx.id();
+    glUseProgram(ggx);
+    glBindTextureUnit(0, sourceCube.id());
+    setUniform(ggx, "uSamples", std::max(1, envSettings.specularSamples));
+    setUniform(ggx, "uBaseTexelSolidAngle", static_cast<float>(4.0 * 3.14159265358979323846 / (6.0 * size * size)));
+    setUniform(ggx, "uMaxLod", static_cast<float>(maxLevels - 1));
+    for (int level = 1; level < levels; ++level) {
+        const float roughness = static_cast<float>(level) / static_cast<float>(levels - 1);
+        const int n = std::max(1, size >> level);
+        setUniform(ggx, "uSize", n);
+        setUniform(ggx, "uAlpha", std::max(roughness * roughness, 1e-4f));
+        glBindImageTexture(0, cubeTex.id(), level, GL_TRUE, 0, GL_WRITE_ONLY, GL_RGBA16F);
+        const GLuint g = static_cast<GLuint>((n + 7) / 8);
+        glDispatchCompute(g, g, 6);
+    }
+    glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+}
+
+envmap::PrefilteredCube Renderer::readPrefiltered() const {
+    const Impl& m = *mImpl;
+    envmap::PrefilteredCube out;
+    for (int level = 0; level < m.cubeLevels; ++level) {
+        const int n = std::max(1, m.cubeSize >> level);
+        std::vector<glm::vec4> gl(static_cast<std::size_t>(n) * n * 6);
+        glGetTextureImage(m.cubeTex.id(), level, GL_RGBA, GL_FLOAT, static_cast<GLsizei>(gl.size() * sizeof(glm::vec4)), gl.data());
+        envmap::CubeLevel faces;
+        for (int f = 0; f < 6; ++f) {
+            ImageRGB img(n, n);
+            for (int y = 0; y < n; ++y)
+                for (int x = 0; x < n; ++x) {
+                    // The same texel of GL's face layout: the uploads' remapping, inverted.
+                    const glm::vec3 d = envmap::cubeFaceDirection(static_cast<envmap::CubeFace>(f), (static_cast<float>(x) + 0.5f) / static_cast<float>(n),
+                                                                  (static_cast<float>(y) + 0.5f) / static_cast<float>(n));
+                    float s = 0, t = 0;
+                    const int g = glCubeFace(glm::normalize(d), s, t);
+                    const int gx = std::min(static_cast<int>(s * static_cast<float>(n)), n - 1), gy = std::min(static_cast<int>(t * static_cast<float>(n)), n - 1);
+                    img.at(x, y) = glm::vec3(gl[(static_cast<std::size_t>(g) * n + gy) * n + gx]);
+                }
+            faces[static_cast<std::size_t>(f)] = std::move(img);
+        }
+        out.levels.push_back(std::move(faces));
+    }
+    return out;
 }
 
 void Renderer::Impl::uploadVertices(std::span<const glm::vec3> positions, std::span<const glm::vec3> normals) {
@@ -609,7 +747,12 @@ void Renderer::setShProjection(ShMethod method, int uniformN, glm::vec3 windowFa
     mImpl->window = windowFactors;
 }
 
-void Renderer::projectSh() {
+void Renderer::setShSmoothing(float timeConstant) {
+    if (!(timeConstant >= 0.0f) || !std::isfinite(timeConstant)) throw Error("SH smoothing: the time constant must be a finite number of seconds >= 0");
+    mImpl->shTimeConstant = timeConstant;
+}
+
+void Renderer::projectSh(float dt) {
     Impl& m = *mImpl;
     if (!m.envTex.id()) throw Error("Renderer: no environment set");
     const bool uniform = m.method == ShMethod::Uniform;
@@ -630,6 +773,10 @@ void Renderer::projectSh() {
     setUniform(r, "uGroups", m.projectionGroups);
     const float w[3] = {m.window.x, m.window.y, m.window.z};
     glProgramUniform1fv(r, glGetUniformLocation(r, "uWindow"), 3, w);
+    // First projection, no elapsed time, or no smoothing: the new coefficients as they are.
+    const bool smooth = m.shTimeConstant > 0.0f && dt >= 0.0f && m.shProjected;
+    setUniform(r, "uBlend", smooth ? 1.0f - std::exp(-dt / m.shTimeConstant) : 1.0f);
+    m.shProjected = true;
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, m.coeffs.id());
     glDispatchCompute(1, 1, 1);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
@@ -780,7 +927,7 @@ void Renderer::drawFrame(const Camera& camera) {
 }
 
 void Renderer::render(const Camera& camera, float dt) {
-    projectSh();
+    projectSh(dt);
     computeAo();
     drawFrame(camera);
     applyPost(dt);

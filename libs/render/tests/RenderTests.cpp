@@ -596,3 +596,97 @@ TEST_F(RenderTest, ObjectShadowsItselfAndTheGroundWithoutAcne) {
         }
     EXPECT_EQ(acne, 0) << "of " << n << " lit tile points";
 }
+
+// ---------------------------------------------------------------------------------------------------------
+// Environments that change every frame.
+
+TEST_F(RenderTest, GpuPrefilterMatchesTheCpuReference) {
+    const envmap::EnvMap env = envmap::loadEnvMap(fs::path(ARLIGHT_ASSET_DIR) / "hdri" / "apartment.exr");
+    EnvironmentSettings settings{0.0f, 1.0f, 32, 6, 64, {}};
+    settings.lights.maxLights = 0;
+    Renderer r;
+    r.resize(8, 8, 1);
+    r.setEnvironment(env, settings);
+    const envmap::PrefilteredCube cpu = r.prefiltered();
+    r.updateEnvironment(env);
+    const envmap::PrefilteredCube gpu = r.readPrefiltered();
+    ASSERT_EQ(gpu.levels.size(), cpu.levels.size());
+    for (std::size_t l = 0; l < cpu.levels.size(); ++l) {
+        double sum = 0.0, ref = 0.0, worst = 0.0;
+        int n = 0;
+        for (int f = 0; f < 6; ++f) {
+            const ImageRGB& a = gpu.levels[l][static_cast<std::size_t>(f)];
+            const ImageRGB& b = cpu.levels[l][static_cast<std::size_t>(f)];
+            ASSERT_EQ(a.width(), b.width());
+            for (std::size_t i = 0; i < a.size(); ++i, ++n) {
+                const double e = glm::length(a.data()[i] - b.data()[i]);
+                sum += e;
+                ref += glm::length(b.data()[i]);
+                worst = std::max(worst, e / std::max(0.05, static_cast<double>(glm::length(b.data()[i]))));
+            }
+        }
+        std::printf("prefilter level %zu (%dx%d): GPU against CPU, mean error %.3f%% of the mean, worst texel %.1f%%\n", l, gpu.levels[l][0].width(),
+                    gpu.levels[l][0].width(), 100.0 * sum / ref, 100.0 * worst);
+        // Half-float storage and seamless cube filtering on the GPU against clamped faces on the CPU.
+        EXPECT_LT(sum / ref, 0.02) << "level " << l;
+    }
+}
+
+TEST_F(RenderTest, RotatingEnvironmentGivesRotatingCoefficients) {
+    const envmap::EnvMap env = envmap::loadEnvMap(fs::path(ARLIGHT_ASSET_DIR) / "hdri" / "studio.exr");
+    EnvironmentSettings settings{0.0f, 1.0f, 16, 3, 16, {}};
+    settings.lights.maxLights = 0;
+    Renderer r;
+    r.resize(8, 8, 1);
+    r.setEnvironment(env, settings);
+    r.setShProjection(ShMethod::Exact, 1);
+    const sh::ShCoeffs L0 = sh::projectExact(env);
+    double worstCpu = 0.0, worstRotation = 0.0;
+    for (int frame = 0; frame < 60; ++frame) {
+        const float angle = static_cast<float>(frame) * static_cast<float>(TWO_PI) / 60.0f;
+        const envmap::EnvMap turned = env.rotatedY(angle);
+        r.updateEnvironment(turned);
+        r.projectSh(1.0f / 30.0f);
+        sh::ShCoeffs gpuL, gpuE;
+        r.readShCoefficients(gpuL, gpuE);
+        const sh::ShCoeffs cpuL = sh::projectExact(turned), rotated = sh::rotateY(L0, angle);
+        for (std::size_t k = 0; k < 9; ++k) {
+            worstCpu = std::max(worstCpu, static_cast<double>(glm::length(gpuL[k] - cpuL[k]) / glm::length(L0[0])));
+            worstRotation = std::max(worstRotation, static_cast<double>(glm::length(gpuL[k] - rotated[k]) / glm::length(L0[0])));
+        }
+    }
+    std::printf("60 frames of a turning probe: GPU coefficients within %.2e of each frame's CPU projection, %.2e of the rotated first frame's (x |L00|)\n",
+                worstCpu, worstRotation);
+    EXPECT_LT(worstCpu, 2e-4);
+    // The resampling of a rotated lat-long map blurs it a little; the rotation of the coefficients is exact.
+    EXPECT_LT(worstRotation, 1e-3);
+}
+
+TEST_F(RenderTest, SmoothedCoefficientsFollowAStepWithTheirTimeConstant) {
+    const envmap::EnvMap dim(ImageRGB(64, 32, glm::vec3(1.0f)), envmap::Projection::LatLong);
+    const envmap::EnvMap bright(ImageRGB(64, 32, glm::vec3(3.0f)), envmap::Projection::LatLong);
+    EnvironmentSettings settings{0.0f, 1.0f, 16, 2, 8, {}};
+    settings.lights.maxLights = 0;
+    Renderer r;
+    r.resize(8, 8, 1);
+    r.setEnvironment(dim, settings);
+    r.setShProjection(ShMethod::Exact, 1);
+    const float tau = 0.5f, dt = 1.0f / 30.0f;
+    r.setShSmoothing(tau);
+    r.projectSh(dt);  // the first projection is taken as it is
+    sh::ShCoeffs L, E;
+    r.readShCoefficients(L, E);
+    const float a = L[0].g, b = 3.0f * a;
+    EXPECT_NEAR(a, std::sqrt(4.0f * PI_F), 1e-3f) << "a uniform probe of radiance 1 has L00 = sqrt(4 pi)";
+    r.updateEnvironment(bright);
+    for (int frame = 1; frame <= 45; ++frame) {
+        r.projectSh(dt);
+        r.readShCoefficients(L, E);
+        const float t = static_cast<float>(frame) * dt, want = b - (b - a) * std::exp(-t / tau);
+        EXPECT_NEAR(L[0].g, want, 1e-4f * b) << "frame " << frame;
+        if (frame == 15) {
+            EXPECT_NEAR((L[0].g - a) / (b - a), 1.0f - std::exp(-1.0f), 1e-4f) << "63% of the step after one time constant";
+        }
+    }
+    EXPECT_THROW(r.setShSmoothing(-1.0f), Error);
+}

@@ -1,7 +1,9 @@
 #pragma once
 // Renderer: the image-based-lighting frame on OpenGL 4.5.
 //   1. SH projection of the environment on the GPU (compute, two passes, no readback): the paper's
-//      uniform N x N sampling or the exact per-texel sum; clamped-cosine factors and optional window.
+//      uniform N x N sampling or the exact per-texel sum; clamped-cosine factors and optional window;
+//      optional temporal smoothing of the coefficients. A changing environment (updateEnvironment) also
+//      has its prefiltered specular cube rebuilt on the GPU each frame.
 //   2. Background: the environment through the camera.
 //   2b. Ambient occlusion of the object (ao module, GPU or CPU), per vertex, when the mesh moved.
 //   2a. Shadow maps: one orthographic depth map per shadowed light (the brightest kMaxShadowedLights of
@@ -109,6 +111,19 @@ public:
     /// Uploads an environment (any projection; converted to lat-long on the GPU side) and builds its
     /// prefiltered specular cube on the CPU.
     void setEnvironment(const envmap::EnvMap& env, const EnvironmentSettings& settings);
+    /// A new frame of a changing environment (a probe sequence, a video of a mirror ball, live input),
+    /// with setEnvironment's settings: uploaded, and the prefiltered cube rebuilt on the GPU (compute;
+    /// the CPU reference is envmap::prefilterGgx) without reading anything back. Lights are re-extracted
+    /// on the CPU when the settings ask for them (settings.lights.maxLights > 0; set 0 for the cheapest
+    /// update). prefiltered() is empty afterwards: readPrefiltered() reads the GPU cube. Throws Error
+    /// before any setEnvironment.
+    void updateEnvironment(const envmap::EnvMap& env);
+    /// The prefiltered cube the shading reads, read back from the GPU (arlight's face layout).
+    envmap::PrefilteredCube readPrefiltered() const;
+    /// Temporal smoothing of the SH coefficients across projectSh(dt) calls: each projection moves the
+    /// coefficients toward the new ones by 1 - exp(-dt / timeConstant) (a first-order low-pass: after a
+    /// step change, 63% of the way in one time constant). 0 (the default): none. Throws Error if negative.
+    void setShSmoothing(float timeConstant);
     /// Uploads a mesh and its materials, placed by `model` (object -> world).
     void setMesh(const io::Mesh& mesh, const glm::mat4& model);
     /// Moves the mesh's vertices (same count and triangles as setMesh's: a deforming mesh), object space;
@@ -139,11 +154,12 @@ public:
     /// Chooses the SH projection run by projectSh(); `windowFactors` scale bands 0, 1, 2.
     void setShProjection(ShMethod method, int uniformN, glm::vec3 windowFactors = glm::vec3(1.0f));
 
-    /// Runs the GPU SH projection (step 1).
-    void projectSh();
+    /// Runs the GPU SH projection (step 1); dt = seconds since the previous projection, for the temporal
+    /// smoothing (negative: none, the coefficients are replaced).
+    void projectSh(float dt = -1.0f);
     /// Draws background and object into the HDR target and resolves it (steps 2, 3).
     void drawFrame(const Camera& camera);
-    /// projectSh(), computeAo(), drawFrame(), then applyPost(dt).
+    /// projectSh(dt), computeAo(), drawFrame(), then applyPost(dt).
     void render(const Camera& camera, float dt = -1.0f);
 
     /// The resolved linear HDR frame (RGBA, row 0 at the top).
@@ -170,7 +186,7 @@ public:
     const std::vector<sh::Light>& lights() const;
     /// How many of lights() cast shadows in the next frame (the first ones: they are brightest first).
     int shadowedLightCount() const;
-    /// The prefiltered cube as uploaded.
+    /// The prefiltered cube as uploaded by setEnvironment (CPU-built; empty after updateEnvironment).
     const envmap::PrefilteredCube& prefiltered() const;
     /// The DFG table as uploaded.
     const Image<glm::vec2>& dfg() const;
