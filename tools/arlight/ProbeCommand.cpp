@@ -51,16 +51,6 @@ struct UnwrapOptions {
     double cameraCap = 15.0, rimLimit = 170.0;
 };
 
-// "CX,CY,R" in pixels.
-capture::Circle parseCircle(const std::string& text) {
-    capture::Circle c;
-    char a = 0, b = 0;
-    std::istringstream in(text);
-    if (!(in >> c.cx >> a >> c.cy >> b >> c.radius) || a != ',' || b != ',' || !(in >> std::ws).eof())
-        throw Error("--circle: expected CX,CY,R in pixels, got '" + text + "'");
-    return c;
-}
-
 struct BakeOptions {
     std::string env, output, lights = "auto", arcore;
     int size = 128, levels = 6, samples = 128, diemWidth = 128, width = 256;
@@ -273,7 +263,7 @@ Action addProbeCommand(CLI::App& app) {
                 for (std::size_t k = 0; k < photo.size(); ++k) photo.data()[k] = glm::vec3(rgba.data()[k]);
                 capture::Circle circle;
                 try {
-                    circle = uo->detect ? capture::detectBall(photo) : parseCircle(uo->circles[i]);
+                    circle = uo->detect ? capture::detectBall(photo) : capture::parseCircle(uo->circles[i], "--circle");
                     views.push_back({capture::cropBall(photo, circle), static_cast<float>((uo->yaws.empty() ? 360.0 * i / uo->balls.size() : uo->yaws[i]) * PI / 180.0)});
                 } catch (const Error& e) {
                     fail(uo->balls[i], e.what());

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "Commands.h"
+#include "arlight/capture/Sequence.h"
 #include "arlight/sh/Lights.h"
 #include "arlight/core/Error.h"
 #include "arlight/core/Log.h"
@@ -25,7 +26,8 @@ struct RenderOptions {
     bool exposureSet = false;
     std::string lights, ao, aoMethod, aoShadow, aoDevice, aoSide, aoBlend;
     int aoPasses = 0, frames = 0, shadows = -1;
-    std::string ground;
+    std::string ground, envSequence, envVideo, ball;
+    float smoothing = -1.0f;
     std::string post, op, key, white, bloom, glare;
     float aoOpening = 0.0f, fps = 0.0f;
 };
@@ -50,6 +52,10 @@ Action addRenderCommand(CLI::App& app) {
     cmd->add_option("--model", o->model, "Model file (overrides the scene): OBJ, glTF, GLB");
     cmd->add_option("--exposure", o->exposure, "Exposure in EV added before display encoding (overrides the scene)")
         ->each([o](const std::string&) { o->exposureSet = true; });
+    cmd->add_option("--env-sequence", o->envSequence, "A probe per frame: a file pattern with one %d field (probes/frame_%04d.exr)");
+    cmd->add_option("--env-video", o->envVideo, "A video of a mirror ball: one environment per frame (unwrapped)");
+    cmd->add_option("--ball", o->ball, "The ball's outline in the video: CX,CY,R in pixels, or detect (in the first frame)");
+    cmd->add_option("--smoothing", o->smoothing, "Seconds: time constant of the SH smoothing over frames (0: off)")->check(CLI::Range(0.0f, 1e4f));
     cmd->add_option("--lights", o->lights, "Lights extracted from the probe: off, auto, or at most N (overrides the scene)");
     cmd->add_option("--shadows", o->shadows, "How many of the lights cast shadows, 0 to 4 (overrides the scene)")->check(CLI::Range(0, 4));
     cmd->add_option("--ground", o->ground, "A ground receiver under the model, on or off (overrides the scene)")->check(CLI::IsMember({"on", "off"}));
@@ -88,6 +94,10 @@ Action addRenderCommand(CLI::App& app) {
             desc.environment.lights = o->lights;
         }
         if (o->shadows >= 0) desc.shadows.lights = o->shadows;
+        if (!o->envSequence.empty()) desc.environment.sequence = o->envSequence;
+        if (!o->envVideo.empty()) desc.environment.video = o->envVideo;
+        if (!o->ball.empty()) desc.environment.ball = o->ball;
+        if (o->smoothing >= 0.0f) desc.environment.smoothing = o->smoothing;
         if (!o->ground.empty()) desc.ground.enabled = o->ground == "on";
         if (!o->ao.empty()) desc.ao.enabled = o->ao == "on";
         if (!o->aoMethod.empty()) desc.ao.method = o->aoMethod;
@@ -118,7 +128,24 @@ Action addRenderCommand(CLI::App& app) {
         const fs::path outDir = out.has_parent_path() ? out.parent_path() : fs::path(".");
         if (!fs::is_directory(outDir)) fail(out.string(), "cannot write: folder '" + outDir.string() + "' does not exist");
 
-        const render::Scene scene = render::loadScene(desc);
+        // A changing environment: its first frame replaces the environment file.
+        if (!desc.environment.sequence.empty() && !desc.environment.video.empty()) throw Error("give a probe sequence or a ball video, not both");
+        std::unique_ptr<capture::EnvironmentSource> source;
+        if (!desc.environment.sequence.empty()) source = capture::openProbeSequence(desc.environment.sequence);
+        if (!desc.environment.video.empty()) {
+            std::optional<capture::Circle> circle;
+            if (desc.environment.ball != "detect") circle = capture::parseCircle(desc.environment.ball, "--ball");
+            source = capture::openBallVideo(desc.environment.video, circle);
+        }
+        std::optional<envmap::EnvMap> first;
+        if (source) {
+            const int available = source->frameCount();
+            first.emplace();
+            if (!source->next(*first)) throw Error("the environment sequence has no frame");
+            // Every frame of the source unless --frames or the scene asks for fewer.
+            desc.animation.frames = o->frames ? std::min(o->frames, std::max(1, available)) : std::max(1, available);
+        }
+        const render::Scene scene = render::loadScene(desc, std::move(first));
         auto context = gpu::HeadlessContext::create(false);
         log::info("rendering " + std::to_string(scene.width) + "x" + std::to_string(scene.height) + " on " + context->renderer() +
                   " (EGL " + context->platform() + ")");
@@ -126,6 +153,11 @@ Action addRenderCommand(CLI::App& app) {
         render::applyScene(renderer, scene);
         for (int k = 0; k < scene.frames; ++k) {
             render::applyFrame(renderer, scene, k);
+            if (source && k > 0) {
+                envmap::EnvMap env;
+                if (!source->next(env)) break;
+                renderer.updateEnvironment(env);
+            }
             // Eye adaptation runs over a sequence; a single frame uses its own exposure.
             renderer.render(scene.camera, k == 0 ? -1.0f : 1.0f / scene.fps);
             const fs::path path = scene.frames > 1 ? framePath(out, k) : out;

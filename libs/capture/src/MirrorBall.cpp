@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 #include <string>
 
 #include <glm/geometric.hpp>
@@ -41,6 +42,15 @@ double edgeStrength(const cv::Mat& lum, double cx, double cy, double r) {
 }
 
 }  // namespace
+
+Circle parseCircle(const std::string& text, const std::string& what) {
+    Circle c;
+    char a = 0, b = 0;
+    std::istringstream in(text);
+    if (!(in >> c.cx >> a >> c.cy >> b >> c.radius) || a != ',' || b != ',' || !(in >> std::ws).eof())
+        throw Error(what + ": expected CX,CY,R in pixels, got '" + text + "'");
+    return c;
+}
 
 Circle detectBall(const ImageRGB& photo) {
     if (photo.width() < 16 || photo.height() < 16) throw Error("ball detection needs an image of at least 16x16 pixels");

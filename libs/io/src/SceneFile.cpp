@@ -104,7 +104,22 @@ SceneDesc parseScene(const std::string& textIn, const std::string& origin, const
     r.allowOnly(j, "", {"environment", "model", "material", "camera", "output", "sh", "specular", "ao", "animation", "post", "shadows", "ground"});
     if (j.contains("environment")) {
         const json& e = j["environment"];
-        r.allowOnly(e, "environment", {"file", "projection", "rotation", "intensity", "lights"});
+        r.allowOnly(e, "environment", {"file", "projection", "rotation", "intensity", "lights", "sequence", "video", "ball", "smoothing"});
+        r.text(e, "environment", "sequence", s.environment.sequence);
+        if (!s.environment.sequence.empty() && !std::filesystem::path(s.environment.sequence).is_absolute())
+            s.environment.sequence = (base / s.environment.sequence).string();
+        r.path(e, "environment", "video", s.environment.video);
+        if (e.contains("ball")) {
+            const json& b = e.at("ball");
+            if (b.is_array()) {
+                glm::vec3 c(0.0f);
+                r.vector<3>(e, "environment", "ball", c);
+                s.environment.ball = std::to_string(c.x) + "," + std::to_string(c.y) + "," + std::to_string(c.z);
+            } else {
+                r.text(e, "environment", "ball", s.environment.ball, {"detect"});
+            }
+        }
+        r.number(e, "environment", "smoothing", s.environment.smoothing, 0.0f, 1e4f);
         r.path(e, "environment", "file", s.environment.file);
         r.text(e, "environment", "projection", s.environment.projection, {"auto", "latlong", "mirrorball", "angular", "hcross", "vcross", "cross"});
         r.number(e, "environment", "rotation", s.environment.rotationDegrees, -3600.0f, 3600.0f);

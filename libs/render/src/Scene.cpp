@@ -14,12 +14,13 @@
 
 namespace arlight::render {
 
-Scene loadScene(const io::SceneDesc& d) {
+Scene loadScene(const io::SceneDesc& d, std::optional<envmap::EnvMap> environment) {
     Scene s;
-    if (d.environment.file.empty()) throw Error("the scene names no environment (key 'environment.file' or --env)");
+    if (d.environment.file.empty() && !environment) throw Error("the scene names no environment (key 'environment.file' or --env)");
     if (d.model.file.empty()) throw Error("the scene names no model (key 'model.file' or --model)");
     const std::optional<envmap::Projection> projection = envmap::parseProjectionOrAuto(d.environment.projection, "environment.projection");
-    s.environment = envmap::loadEnvMap(d.environment.file, projection);
+    s.environment = environment ? std::move(*environment) : envmap::loadEnvMap(d.environment.file, projection);
+    s.shSmoothing = d.environment.smoothing;
     s.environmentSettings.rotation = static_cast<float>(d.environment.rotationDegrees * PI / 180.0);
     s.environmentSettings.intensity = d.environment.intensity;
     s.environmentSettings.lights = sh::parseLights(d.environment.lights, "environment.lights");
@@ -137,6 +138,7 @@ void applyScene(Renderer& r, const Scene& s) {
     r.setMesh(s.mesh, s.model);
     r.setMaterialOverride(s.material);
     r.setShProjection(s.shMethod, s.shSamples, s.shWindow);
+    r.setShSmoothing(s.shSmoothing);
     r.setAmbientOcclusion(s.ao);
     r.setShadows(s.shadows);
     r.setGround(s.ground);

@@ -166,6 +166,15 @@ echo '[1, 2, 3]' >"$OUT/short-sh.json"
 expect_error "probe from-arcore: 3 numbers" "$OUT/o31.exr" "short-sh.json: ARCore spherical harmonics need 27 numbers" -- "$ARLIGHT" probe from-arcore "$OUT/short-sh.json" -o "$OUT/o31.exr"
 expect_error "probe bake: onto a file" "" "normals.json: exists and is not a folder" -- "$ARLIGHT" probe bake "$ASSETS/hdri/studio.exr" -o "$OUT/normals.json"
 expect_error "probe bake: size not a power of two" "$OUT/o32" "--size: must be a power of two" -- "$ARLIGHT" probe bake "$ASSETS/hdri/studio.exr" -o "$OUT/o32" --size 48
+# A probe per frame: three files, three frames rendered with the SH smoothed over them.
+mkdir -p "$OUT/seq"
+for k in 000 001 002; do cp "$ASSETS/hdri/studio.exr" "$OUT/seq/probe_$k.exr"; done
+cp "$ASSETS/hdri/apartment.exr" "$OUT/seq/probe_002.exr"
+if "$ARLIGHT" render --env-sequence "$OUT/seq/probe_%03d.exr" --smoothing 0.1 --width 48 --height 32 -o "$OUT/seq/frame.png" >/dev/null 2>&1 \
+    && [ -s "$OUT/seq/frame_0000.png" ] && [ -s "$OUT/seq/frame_0002.png" ] && [ ! -e "$OUT/seq/frame_0003.png" ] \
+    && ! cmp -s "$OUT/seq/frame_0001.png" "$OUT/seq/frame_0002.png"; then pass "render a probe sequence"; else fail "render a probe sequence"; fi
+expect_error "render: missing probe sequence" "$OUT/seq/none.png" "no first frame" -- "$ARLIGHT" render --env-sequence "$OUT/seq/none_%03d.exr" -o "$OUT/seq/none.png"
+expect_error "render: missing ball video" "$OUT/o33.png" "nothere.avi: cannot open" -- "$ARLIGHT" render --env-video "$OUT/nothere.avi" --ball 10,10,5 -o "$OUT/o33.png"
 expect_error "render: bad --lights" "$OUT/badlights.png" "--lights" -- "$ARLIGHT" render --lights many -o "$OUT/badlights.png"
 
 if [ $failures -ne 0 ]; then echo "$failures CLI test(s) failed"; exit 1; fi

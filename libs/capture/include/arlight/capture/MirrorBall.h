@@ -11,6 +11,7 @@
 // direction is therefore cos(theta/2) = sqrt(1 - rho^2) (the radial resolution), 0 inside a cap of
 // `cameraCap` around +Z (the camera's reflection) and past `rimLimit` from it.
 
+#include <string>
 #include <vector>
 
 #include "arlight/core/Image.h"
@@ -22,6 +23,9 @@ namespace arlight::capture {
 struct Circle {
     double cx = 0.0, cy = 0.0, radius = 0.0;
 };
+
+/// Parses "CX,CY,R" (pixels); throws Error starting with `what` otherwise.
+Circle parseCircle(const std::string& text, const std::string& what = "circle");
 
 /// Finds the ball: the strongest circle of the Hough transform (cv::HoughCircles, gradient method) on the
 /// blurred luminance, radius between a sixth of and the whole shorter side, then refined to the sub-pixel

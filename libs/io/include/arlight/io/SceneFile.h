@@ -20,6 +20,10 @@ struct SceneDesc {
         float rotationDegrees = 0.0f;     ///< about +Y
         float intensity = 1.0f;           ///< radiance scale
         std::string lights = "auto";      ///< lights extracted from the probe: off | auto | a count
+        std::string sequence;             ///< a probe per frame: a file pattern with one %d field ("" = none)
+        std::filesystem::path video;      ///< a video of a mirror ball, one environment per frame ("" = none)
+        std::string ball = "detect";      ///< the ball's outline in the video: "CX,CY,R" in pixels, or detect
+        float smoothing = 0.25f;          ///< seconds: time constant of the SH smoothing over frames (0 = off)
     } environment;
     struct Model {
         std::filesystem::path file;

@@ -33,10 +33,13 @@ struct Scene {
     Deformation deformation;
     int frames = 1;
     float fps = 30.0f;
+    float shSmoothing = 0.25f;  ///< seconds (environment.smoothing), used over frame sequences
 };
 
 /// Loads the files a description names and derives the model transform and camera; throws Error.
-Scene loadScene(const io::SceneDesc& desc);
+/// `environment`, when given, replaces the description's environment file (the first frame of a probe
+/// sequence or a ball video).
+Scene loadScene(const io::SceneDesc& desc, std::optional<envmap::EnvMap> environment = std::nullopt);
 
 /// Gives a loaded scene to a renderer (size, environment, mesh, material, SH projection, AO).
 void applyScene(Renderer& renderer, const Scene& scene);

@@ -1,0 +1,104 @@
+#include "arlight/capture/Sequence.h"
+
+#include <cstdio>
+#include <regex>
+
+#include <opencv2/videoio.hpp>
+
+#include "arlight/core/Color.h"
+#include "arlight/core/Error.h"
+
+namespace arlight::capture {
+namespace fs = std::filesystem;
+
+namespace {
+
+class ProbeSequence : public EnvironmentSource {
+public:
+    ProbeSequence(std::string pattern, int first, int count) : mPattern(std::move(pattern)), mNext(first), mEnd(first + count) {}
+    bool next(envmap::EnvMap& out) override {
+        if (mNext >= mEnd) return false;
+        out = envmap::loadEnvMap(sequenceFileName(mPattern, mNext++));
+        return true;
+    }
+    int frameCount() const override { return mEnd - mNext; }
+
+private:
+    std::string mPattern;
+    int mNext, mEnd;
+};
+
+class BallVideo : public EnvironmentSource {
+public:
+    BallVideo(const fs::path& path, std::optional<Circle> circle, int width) : mPath(path), mCircle(circle), mWidth(width) {
+        if (!fs::exists(path)) fail(path.string(), "cannot open: no such file");
+        if (!mCapture.open(path.string()) || !mCapture.isOpened()) fail(path.string(), "cannot be opened as a video");
+        mCount = static_cast<int>(mCapture.get(cv::CAP_PROP_FRAME_COUNT));
+    }
+    bool next(envmap::EnvMap& out) override {
+        cv::Mat frame;
+        if (!mCapture.read(frame) || frame.empty()) {
+            if (mDecoded == 0) fail(mPath.string(), "has no frame that can be decoded");
+            return false;
+        }
+        ++mDecoded;
+        ImageRGB photo(frame.cols, frame.rows);
+        for (int y = 0; y < frame.rows; ++y) {
+            const unsigned char* p = frame.ptr<unsigned char>(y);
+            for (int x = 0; x < frame.cols; ++x)
+                photo.at(x, y) = glm::vec3(srgbToLinear(p[3 * x + 2] / 255.0f), srgbToLinear(p[3 * x + 1] / 255.0f), srgbToLinear(p[3 * x] / 255.0f));
+        }
+        if (!mCircle) {
+            try {
+                mCircle = detectBall(photo);
+            } catch (const Error& e) {
+                fail(mPath.string(), e.what());
+            }
+        }
+        const int width = mWidth > 0 ? mWidth : std::max(64, 2 * static_cast<int>(std::ceil(mCircle->radius)));
+        try {
+            out = unwrapBalls({{cropBall(photo, *mCircle), 0.0f}}, width + width % 2).env;
+        } catch (const Error& e) {
+            fail(mPath.string(), e.what());
+        }
+        return true;
+    }
+    int frameCount() const override { return std::max(0, mCount - mDecoded); }
+
+private:
+    fs::path mPath;
+    std::optional<Circle> mCircle;
+    int mWidth;
+    cv::VideoCapture mCapture;
+    int mCount = 0, mDecoded = 0;
+};
+
+}  // namespace
+
+std::string sequenceFileName(const std::string& pattern, int index) {
+    static const std::regex field("%(0?)([0-9]*)d");
+    std::smatch m;
+    const auto count = std::distance(std::sregex_iterator(pattern.begin(), pattern.end(), field), std::sregex_iterator());
+    if (count != 1 || !std::regex_search(pattern, m, field))
+        throw Error("probe sequence '" + pattern + "': the name needs exactly one frame-number field such as %04d");
+    const int digits = m[2].length() ? std::stoi(m[2].str()) : 0;
+    std::string number = std::to_string(index);
+    if (static_cast<int>(number.size()) < digits) number.insert(0, static_cast<std::size_t>(digits - static_cast<int>(number.size())), m[1].length() ? '0' : ' ');
+    return m.prefix().str() + number + m.suffix().str();
+}
+
+std::unique_ptr<EnvironmentSource> openProbeSequence(const std::string& pattern) {
+    int first = 0;
+    if (!fs::exists(sequenceFileName(pattern, 0))) first = 1;
+    if (!fs::exists(sequenceFileName(pattern, first)))
+        throw Error("probe sequence '" + pattern + "': no first frame (" + sequenceFileName(pattern, 0) + " or " + sequenceFileName(pattern, 1) + ")");
+    int count = 0;
+    while (fs::exists(sequenceFileName(pattern, first + count))) ++count;
+    return std::make_unique<ProbeSequence>(pattern, first, count);
+}
+
+std::unique_ptr<EnvironmentSource> openBallVideo(const fs::path& video, std::optional<Circle> circle, int width) {
+    return std::make_unique<BallVideo>(video, circle, width);
+}
+
+}  // namespace arlight::capture
