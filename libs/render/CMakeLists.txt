@@ -6,6 +6,6 @@ arlight_embed_shaders(arlight_render FILES
   shaders/common.glsl shaders/shading.glsl shaders/sh_project.comp shaders/sh_reduce.comp
   shaders/background.vert shaders/background.frag shaders/mesh.vert shaders/mesh.frag shaders/display.frag
   shaders/shadow.vert shaders/shadow.frag shaders/shadow.glsl
-  shaders/cube.glsl shaders/prefilter_base.comp shaders/prefilter_ggx.comp)
+  shaders/cube.glsl shaders/prefilter_base.comp shaders/prefilter_mip.comp shaders/prefilter_ggx.comp)
 arlight_add_test(render_tests SOURCES tests/RenderTests.cpp DEPS arlight::render arlight::gpu_testing LABELS gpu)
 arlight_add_test(shading_tests SOURCES tests/ShadingTests.cpp DEPS arlight::render LABELS cpu)

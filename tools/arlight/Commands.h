@@ -22,7 +22,7 @@ Action addAoCommand(CLI::App& app);
 /// `arlight tonemap`: the post chain on an HDR image.
 Action addTonemapCommand(CLI::App& app);
 
-/// `arlight bench ibl|ao|post|lights`: the paper's Figures 9 and 10 on this machine, the post chain, the lights.
+/// `arlight bench ibl|ao|post|lights|probe`: the paper's Figures 9 and 10 on this machine, the post chain, the lights.
 Action addBenchCommand(CLI::App& app);
 
 /// Options of `arlight bench ao`.
@@ -39,5 +39,7 @@ int runPostBench(int frames, bool json);
 /// Runs `arlight bench lights`: extraction and projection per probe, and the frame with 0, 1, 2, 4
 /// shadowed lights; returns the exit code.
 int runLightsBench(int frames, int width, int height, bool json);
+/// Runs `arlight bench probe`: SH projection and specular prefilter per frame, CPU and GPU, per probe size.
+int runProbeBench(int frames, bool json);
 
 }  // namespace arlight::tool

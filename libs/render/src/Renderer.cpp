@@ -144,7 +144,7 @@ ShadowView fitShadowView(const glm::vec3& towardLight, double halfAngle, const g
 
 struct Renderer::Impl {
     gpu::ShaderLibrary shaders;
-    gpu::Program shUniform, shExact, shReduce, background, mesh, display, shadowDepth, prefilterBase, prefilterGgx;
+    gpu::Program shUniform, shExact, shReduce, background, mesh, display, shadowDepth, prefilterBase, prefilterMip, prefilterGgx;
     gpu::VertexArray emptyVao;
     gpu::Texture envTex, residualTex, cubeTex, dfgTex, whiteTex;
     gpu::Texture sourceCube;  // per-frame prefilter: the residual as a cube with its mip chain
@@ -234,6 +234,7 @@ Renderer::Renderer() : mImpl(std::make_unique<Impl>()) {
     m.display = m.shaders.build({"fullscreen.vert", "display.frag"});
     m.shadowDepth = m.shaders.build({"shadow.vert", "shadow.frag"});
     m.prefilterBase = m.shaders.build({"prefilter_base.comp"});
+    m.prefilterMip = m.shaders.build({"prefilter_mip.comp"});
     m.prefilterGgx = m.shaders.build({"prefilter_ggx.comp"});
     glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
 
@@ -383,7 +384,8 @@ void Renderer::Impl::prefilterOnGpu() {
         cubeSize = size;
         cubeLevels = levels;
     }
-    // Level 0: the residual resampled into the faces (k x k samples per texel, as envmap::toCubeFaces).
+    // Level 0: the residual resampled into the faces (k x k samples per texel, as envmap::toCubeFaces),
+    // then its mip chain.
     const double texelsPerFaceTexel = static_cast<double>(residual.width()) * residual.height() / (6.0 * size * size);
     const int k = std::clamp(static_cast<int>(std::ceil(std::sqrt(texelsPerFaceTexel) * 1.5)), 1, 8);
     const GLuint base = prefilterBase.id();
@@ -395,7 +397,17 @@ void Renderer::Impl::prefilterOnGpu() {
     const GLuint groups = static_cast<GLuint>((size + 7) / 8);
     glDispatchCompute(groups, groups, 6);
     glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT | GL_TEXTURE_UPDATE_BARRIER_BIT);
-    glGenerateTextureMipmap(sourceCube.id());
+    const GLuint mip = prefilterMip.id();
+    glUseProgram(mip);
+    for (int level = 1; level < maxLevels; ++level) {
+        const int n = std::max(1, size >> level);
+        setUniform(mip, "uSize", n);
+        glBindImageTexture(1, sourceCube.id(), level - 1, GL_TRUE, 0, GL_READ_ONLY, GL_RGBA16F);
+        glBindImageTexture(0, sourceCube.id(), level, GL_TRUE, 0, GL_WRITE_ONLY, GL_RGBA16F);
+        const GLuint g = static_cast<GLuint>((n + 7) / 8);
+        glDispatchCompute(g, g, 6);
+        glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT);
+    }
     glCopyImageSubData(sourceCube.id(), GL_TEXTURE_CUBE_MAP, 0, 0, 0, 0, cubeTex.id(), GL_TEXTURE_CUBE_MAP, 0, 0, 0, 0, size, size, 6);
     // Levels 1 ..: GGX lobes read from the source's mip chain.
     const GLuint ggx = prefilterGgx.id();
