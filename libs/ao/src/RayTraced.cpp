@@ -51,47 +51,62 @@ float hashUnit(std::uint32_t x) {
 
 }  // namespace
 
-RayTraceResult rayTracedAccessibility(const Surfels& s, const RayTraceSettings& st) {
+namespace {
+
+void checkSettings(const RayTraceSettings& st) {
     if (st.rays < 0 || (st.rays == 0 && !(st.targetError > 0.0f)) || st.minRays < 1 || st.maxRays < st.minRays)
         throw Error("ao: ray count must be positive (or 0 with a positive target error)");
-    RayTraceResult result;
-    const std::size_t n = s.size();
-    result.accessibility.assign(n, 1.0f);
-    result.rays.assign(n, 0);
-    const std::size_t triCount = s.triangles().size() / 3;
-    if (n == 0 || triCount == 0) return result;
+}
 
-    // The scene: the surfels' own welded triangles.
-    std::unique_ptr<RTCDeviceTy, DeviceDeleter> device(rtcNewDevice(nullptr));
-    if (!device) throw Error("ao: cannot create an Embree device");
-    std::unique_ptr<RTCSceneTy, SceneDeleter> scene(rtcNewScene(device.get()));
-    rtcSetSceneBuildQuality(scene.get(), RTC_BUILD_QUALITY_HIGH);
-    RTCGeometry geom = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
+// The scene: the surfels' own welded triangles (null when there are none).
+struct EmbreeScene {
+    std::unique_ptr<RTCDeviceTy, DeviceDeleter> device;
+    std::unique_ptr<RTCSceneTy, SceneDeleter> scene;
+};
+
+EmbreeScene buildScene(const Surfels& s) {
+    EmbreeScene e;
+    const std::size_t n = s.size(), triCount = s.triangles().size() / 3;
+    if (n == 0 || triCount == 0) return e;
+    e.device.reset(rtcNewDevice(nullptr));
+    if (!e.device) throw Error("ao: cannot create an Embree device");
+    e.scene.reset(rtcNewScene(e.device.get()));
+    rtcSetSceneBuildQuality(e.scene.get(), RTC_BUILD_QUALITY_HIGH);
+    RTCGeometry geom = rtcNewGeometry(e.device.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
     auto* vb = static_cast<float*>(
         rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), n));
     auto* ib = static_cast<unsigned*>(
         rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), triCount));
-    check(device.get(), "allocate geometry");
+    check(e.device.get(), "allocate geometry");
     for (std::size_t i = 0; i < n; ++i) vb[3 * i] = s.px()[i], vb[3 * i + 1] = s.py()[i], vb[3 * i + 2] = s.pz()[i];
     std::copy(s.triangles().begin(), s.triangles().end(), ib);
     rtcCommitGeometry(geom);
-    rtcAttachGeometry(scene.get(), geom);
+    rtcAttachGeometry(e.scene.get(), geom);
     rtcReleaseGeometry(geom);
-    rtcCommitScene(scene.get());
-    check(device.get(), "build the scene");
+    rtcCommitScene(e.scene.get());
+    check(e.device.get(), "build the scene");
+    return e;
+}
 
+// Cosine-weighted rays from `count` receivers; receiver(i, origin, normal) gives each one's ray origin
+// (already lifted off its surface) and unit normal.
+template <class Receiver>
+RayTraceResult trace(const EmbreeScene& e, std::size_t count, Receiver&& receiver, const RayTraceSettings& st) {
+    RayTraceResult result;
+    result.accessibility.assign(count, 1.0f);
+    result.rays.assign(count, 0);
+    if (count == 0 || !e.scene) return result;
     std::atomic<double> totalRays{0.0};
-    std::vector<float> stdError(n, 0.0f);
+    std::vector<float> stdError(count, 0.0f);
     const float g = 1.32471795724474602596f;  // plastic number: the R2 sequence
     const float a1 = 1.0f / g, a2 = 1.0f / (g * g);
     parallelFor(
-        static_cast<std::int64_t>(n),
+        static_cast<std::int64_t>(count),
         [&](std::int64_t i) {
-            const glm::vec3 p = s.position(i), nrm = s.normal(i);
+            glm::vec3 origin, nrm;
+            receiver(static_cast<std::size_t>(i), origin, nrm);
             glm::vec3 t, b;
             basis(nrm, t, b);
-            const float lift = 1e-3f * std::sqrt(std::max(s.area()[i], 1e-12f) / static_cast<float>(PI_D));
-            const glm::vec3 origin = p + lift * nrm;
             const float shift1 = hashUnit(static_cast<std::uint32_t>(i) * 2 + st.seed * 7919u);
             const float shift2 = hashUnit(static_cast<std::uint32_t>(i) * 2 + 1 + st.seed * 7919u);
             RTCIntersectContext ctx;
@@ -119,24 +134,52 @@ RayTraceResult rayTracedAccessibility(const Surfels& s, const RayTraceSettings& 
                     ray.mask = 0xFFFFFFFFu;
                     ray.time = 0.0f;
                     ray.flags = 0;
-                    rtcOccluded1(scene.get(), &ctx, &ray);
+                    rtcOccluded1(e.scene.get(), &ctx, &ray);
                     if (ray.tfar == -std::numeric_limits<float>::infinity()) ++hits;
                 }
                 const double pHit = static_cast<double>(hits) / cast;
                 const double se = std::sqrt(pHit * (1.0 - pHit) / cast);
                 if (fixed > 0 || cast >= st.maxRays || (cast >= st.minRays && se < st.targetError)) {
-                    result.accessibility[i] = static_cast<float>(1.0 - pHit);
-                    stdError[i] = static_cast<float>(se);
+                    result.accessibility[static_cast<std::size_t>(i)] = static_cast<float>(1.0 - pHit);
+                    stdError[static_cast<std::size_t>(i)] = static_cast<float>(se);
                     break;
                 }
             }
-            result.rays[i] = cast;
+            result.rays[static_cast<std::size_t>(i)] = cast;
             totalRays.fetch_add(static_cast<double>(cast), std::memory_order_relaxed);
         },
         8);
     result.totalRays = totalRays.load();
     result.maxStandardError = *std::max_element(stdError.begin(), stdError.end());
     return result;
+}
+
+}  // namespace
+
+RayTraceResult rayTracedAccessibility(const Surfels& s, const RayTraceSettings& st) {
+    checkSettings(st);
+    const EmbreeScene scene = buildScene(s);
+    return trace(scene, scene.scene ? s.size() : 0, [&](std::size_t i, glm::vec3& origin, glm::vec3& nrm) {
+        nrm = s.normal(i);
+        const float lift = 1e-3f * std::sqrt(std::max(s.area()[i], 1e-12f) / static_cast<float>(PI_D));
+        origin = s.position(i) + lift * nrm;
+    }, st);
+}
+
+RayTraceResult rayTracedAccessibilityAt(const Surfels& occluders, std::span<const glm::vec3> points, std::span<const glm::vec3> normals,
+                                        const RayTraceSettings& st) {
+    checkSettings(st);
+    if (points.size() != normals.size()) throw Error("ao: one normal per receiver point");
+    const EmbreeScene scene = buildScene(occluders);
+    RayTraceResult r = trace(scene, points.size(), [&](std::size_t i, glm::vec3& origin, glm::vec3& nrm) {
+        nrm = glm::normalize(normals[i]);
+        origin = points[i] + 1e-5f * nrm;
+    }, st);
+    if (!scene.scene) {
+        r.accessibility.assign(points.size(), 1.0f);
+        r.rays.assign(points.size(), 0);
+    }
+    return r;
 }
 
 }  // namespace arlight::ao

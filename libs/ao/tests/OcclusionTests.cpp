@@ -457,3 +457,21 @@ TEST(RayTraced, MaximumDistance) {
     // with L = 2 sin(theta); L < 0.5 is sin(theta) < 0.25: cosine-weighted fraction 1 - sin^2 = 0.9375 open.
     EXPECT_NEAR(mean, 1.0 - 0.0625, 0.01);
 }
+
+TEST(RayTraced, OtherReceiversSeeTheMeshAsACap) {
+    // A ball of radius R centred h above a ground point hides a cap of half-angle asin(R / h) around the
+    // point's normal: the cosine-weighted hidden share is sin^2 = (R / h)^2.
+    const io::Mesh ball = io::uvSphere(0.5f, 64, 128);
+    std::vector<glm::vec3> moved;
+    for (const glm::vec3& p : ball.positions) moved.push_back(p + glm::vec3(0.0f, 2.0f, 0.0f));
+    const ao::Surfels s(moved, ball.indices);
+    const std::vector<glm::vec3> points{glm::vec3(0.0f), glm::vec3(10.0f, 0.0f, 0.0f)}, normals(2, glm::vec3(0.0f, 1.0f, 0.0f));
+    ao::RayTraceSettings st;
+    st.targetError = 0.002f;
+    const ao::RayTraceResult r = ao::rayTracedAccessibilityAt(s, points, normals, st);
+    EXPECT_NEAR(r.accessibility[0], 1.0 - 0.25 * 0.25, 0.006);
+    EXPECT_NEAR(r.accessibility[1], 1.0 - 0.5 * 0.5 / (100.0 + 4.0) * (2.0 / std::sqrt(104.0)), 0.006) << "far away: a small cap near the horizon";
+    EXPECT_THROW(ao::rayTracedAccessibilityAt(s, points, std::vector<glm::vec3>(1), st), Error);
+    const ao::Surfels none;
+    EXPECT_EQ(ao::rayTracedAccessibilityAt(none, points, normals, st).accessibility, std::vector<float>(2, 1.0f));
+}

@@ -20,6 +20,7 @@ uniform mat3 uToEnv;  // world direction -> environment map direction
 uniform float uIntensity;
 uniform bool uHasBaseColorTex;
 uniform bool uHasMetalRoughTex;
+uniform bool uCatcher;  // the ground as a shadow catcher: output the shadow ratio (multiplied onto the plate)
 
 void main() {
     vec3 n = normalize(vNormal);
@@ -39,6 +40,10 @@ void main() {
         vec3 geometric = normalize(cross(dFdx(vWorldPos), dFdy(vWorldPos)));
         if (dot(geometric, n) < 0.0) geometric = -geometric;
         for (int i = 0; i < uShadowCount; ++i) visibility[i] = shadowVisibility(i, vWorldPos, geometric);
+    }
+    if (uCatcher) {
+        oColor = vec4(shadowRatio(n, vAo, uToEnv, visibility), 1.0);
+        return;
     }
     vec3 color = shadeIbl(n, v, base.rgb, metallic, roughness, uReflectance, vAo, uPrefiltered, uMaxLod, uDfg, uToEnv, visibility);
     oColor = vec4(color * uIntensity, 1.0);

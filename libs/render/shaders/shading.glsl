@@ -83,3 +83,20 @@ vec3 shadeIbl(vec3 n, vec3 v, vec3 baseColor, float metallic, float roughness, f
     }
     return diffuseColor / PI * (E * ao + direct) * (1.0 - specAlbedo) + spec * specAlbedo * specularOcclusion(NoV, ao, roughness) + directSpec;
 }
+
+// Differential rendering (Debevec 1998) on a Lambertian receiver: the share of its diffuse light the
+// object leaves it, per channel, (E without the object - what the object takes) / E without, where the
+// object takes (1 - ao) of the ambient (SH) part and (1 - visibility) of each light's cap. Exactly 1 where
+// nothing is taken, so the plate passes unchanged.
+vec3 shadowRatio(vec3 n, float ao, mat3 toEnv, float visibility[MAX_LIGHTS]) {
+    vec3 nE = toEnv * n;
+    vec3 ambient = shIrradianceAt(nE);
+    vec3 full = ambient, taken = ambient * (1.0 - ao);
+    for (int i = 0; i < uLightCount; ++i) {
+        float cosS = clamp(1.0 - uLightDir[i].w / (2.0 * PI), -1.0, 1.0);
+        vec3 cap = uLightPower[i] / uLightDir[i].w * capProjectedSolidAngle(clamp(dot(nE, uLightDir[i].xyz), -1.0, 1.0), cosS);
+        full += cap;
+        taken += cap * (1.0 - visibility[i]);
+    }
+    return clamp(1.0 - taken / max(full, vec3(1e-20)), 0.0, 1.0);
+}

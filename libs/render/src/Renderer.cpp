@@ -13,6 +13,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "arlight/ao/GpuOcclusion.h"
+#include "arlight/ao/RayTraced.h"
 #include "arlight/ao/Surfels.h"
 #include "arlight/core/Error.h"
 #include "arlight/core/Log.h"
@@ -188,8 +189,20 @@ struct Renderer::Impl {
     // Ground receiver.
     std::optional<GroundPlane> ground;
     gpu::VertexArray groundVao;
-    gpu::Buffer groundVertices, groundIndices;
+    gpu::Buffer groundVertices, groundIndices, groundAoBuffer;
     GLsizei groundIndexCount = 0;
+    std::vector<glm::vec3> groundLocal;  // grid vertices, ground space
+    std::vector<float> groundAo;
+    bool groundAoDirty = true;
+    glm::mat4 groundModel() const {
+        return glm::translate(glm::mat4(1.0f), glm::vec3(boundsCentre.x, ground ? ground->height : 0.0f, boundsCentre.z));
+    }
+    void computeGroundAo();
+
+    // Background plate (AR).
+    gpu::Program backgroundPlate;
+    gpu::Texture plateTex;
+    int plateWidth = 0, plateHeight = 0;
 
     // Shadow maps: one layer per shadowed light.
     ShadowSettings shadowSettings;
@@ -230,6 +243,7 @@ Renderer::Renderer() : mImpl(std::make_unique<Impl>()) {
     m.shExact = m.shaders.build({"sh_project.comp"});
     m.shReduce = m.shaders.build({"sh_reduce.comp"});
     m.background = m.shaders.build({"background.vert", "background.frag"});
+    m.backgroundPlate = m.shaders.build({"background.vert", "background.frag"}, {"PLATE"});
     m.mesh = m.shaders.build({"mesh.vert", "mesh.frag"});
     m.display = m.shaders.build({"fullscreen.vert", "display.frag"});
     m.shadowDepth = m.shaders.build({"shadow.vert", "shadow.frag"});
@@ -569,7 +583,10 @@ bool Renderer::aoOnGpu() const {
 
 void Renderer::computeAo() {
     Impl& m = *mImpl;
-    if (!m.aoDirty || !m.surfels || !m.meshVao.id()) return;
+    if (!m.aoDirty || !m.surfels || !m.meshVao.id()) {
+        m.computeGroundAo();  // a ground set after the object's AO
+        return;
+    }
     const GLuint vao = m.meshVao.id();
     m.begin(4);
     if (!m.aoOptions.enabled) {
@@ -588,6 +605,8 @@ void Renderer::computeAo() {
         glVertexArrayVertexBuffer(vao, 1, m.cpuAoBuffer.id(), 0, sizeof(float));
         glEnableVertexArrayAttrib(vao, 3);
     }
+    m.groundAoDirty = true;
+    m.computeGroundAo();
     m.end(4, m.timings.aoMs);
     m.aoDirty = false;
     gpu::checkGlError("Renderer::computeAo");
@@ -657,6 +676,52 @@ void Renderer::setShadows(const ShadowSettings& settings) {
     mImpl->shadowsDirty = true;
 }
 
+void Renderer::Impl::computeGroundAo() {
+    if (!ground || !groundAoDirty) return;
+    groundAoDirty = false;
+    if (!aoOptions.enabled || !surfels || surfels->empty()) {
+        groundAo.assign(groundLocal.size(), 1.0f);
+    } else {
+        // Rays from the grid vertices against the object (cosine-weighted, 256 each: a ray is 0.4%), for
+        // the vertices within 10 bounding radii of the object's centre; beyond, a sphere of that radius
+        // hides at most (1/10)^3 = 0.1% of the sky, and they keep 1.
+        const glm::mat4 toWorld = groundModel();
+        std::vector<glm::vec3> points;
+        std::vector<std::size_t> which;
+        for (std::size_t i = 0; i < groundLocal.size(); ++i) {
+            const glm::vec3 p = glm::vec3(toWorld * glm::vec4(groundLocal[i], 1.0f));
+            if (glm::length(p - boundsCentre) > 10.0f * boundsRadius) continue;
+            points.push_back(p);
+            which.push_back(i);
+        }
+        ao::RayTraceSettings st;
+        st.rays = 256;
+        const std::vector<float> near =
+            ao::rayTracedAccessibilityAt(*surfels, points, std::vector<glm::vec3>(points.size(), glm::vec3(0.0f, 1.0f, 0.0f)), st).accessibility;
+        groundAo.assign(groundLocal.size(), 1.0f);
+        for (std::size_t k = 0; k < which.size(); ++k) groundAo[which[k]] = near[k];
+    }
+    glNamedBufferSubData(groundAoBuffer.id(), 0, static_cast<GLsizeiptr>(groundAo.size() * sizeof(float)), groundAo.data());
+}
+
+std::vector<float> Renderer::readGroundAo() const { return mImpl->ground ? mImpl->groundAo : std::vector<float>{}; }
+
+void Renderer::setPlate(std::optional<ImageRGBA> plate) {
+    Impl& m = *mImpl;
+    if (!plate) {
+        m.plateTex.reset();
+        m.plateWidth = m.plateHeight = 0;
+        return;
+    }
+    if (plate->width() < 1 || plate->height() < 1) throw Error("Renderer: the background plate is empty");
+    m.plateTex = gpu::createTexture(GL_TEXTURE_2D);
+    glTextureStorage2D(m.plateTex.id(), 1, GL_RGBA32F, plate->width(), plate->height());
+    glTextureSubImage2D(m.plateTex.id(), 0, 0, 0, plate->width(), plate->height(), GL_RGBA, GL_FLOAT, plate->data());
+    m.plateWidth = plate->width();
+    m.plateHeight = plate->height();
+    gpu::checkGlError("Renderer::setPlate");
+}
+
 void Renderer::setGround(std::optional<GroundPlane> ground) {
     Impl& m = *mImpl;
     if (ground && !(ground->size > 0.0f && std::isfinite(ground->size) && std::isfinite(ground->height)))
@@ -664,7 +729,10 @@ void Renderer::setGround(std::optional<GroundPlane> ground) {
     m.ground = ground;
     m.shadowsDirty = true;
     if (!ground) return;
-    const io::Mesh plane = io::planeGrid(ground->size, 2);
+    const io::Mesh plane = io::planeGrid(ground->size, kGroundGrid);
+    m.groundLocal = plane.positions;
+    m.groundAo.assign(plane.positions.size(), 1.0f);
+    m.groundAoDirty = true;
     std::vector<float> interleaved;
     for (std::size_t i = 0; i < plane.positions.size(); ++i) {
         const glm::vec3 p = plane.positions[i], n = plane.normals[i];
@@ -682,6 +750,12 @@ void Renderer::setGround(std::optional<GroundPlane> ground) {
         glVertexArrayAttribFormat(vao, a, a == 2 ? 2 : 3, GL_FLOAT, GL_FALSE, a * 3 * sizeof(float));
         glVertexArrayAttribBinding(vao, a, 0);
     }
+    // Attribute 3: the ground's accessibility (computeAo).
+    m.groundAoBuffer = gpu::createBuffer(m.groundAo.size() * sizeof(float), m.groundAo.data(), GL_DYNAMIC_STORAGE_BIT);
+    glVertexArrayVertexBuffer(vao, 1, m.groundAoBuffer.id(), 0, sizeof(float));
+    glVertexArrayAttribFormat(vao, 3, 1, GL_FLOAT, GL_FALSE, 0);
+    glVertexArrayAttribBinding(vao, 3, 1);
+    glEnableVertexArrayAttrib(vao, 3);
     gpu::checkGlError("Renderer::setGround");
 }
 
@@ -713,9 +787,9 @@ void Renderer::Impl::renderShadowMaps(const glm::mat3& toEnv) {
     }
     // The casters: the object, and the ground when set (it hides lights from below its plane).
     float sceneRadius = boundsRadius;
-    glm::mat4 groundModel(1.0f);
+    glm::mat4 groundMatrix(1.0f);
     if (ground) {
-        groundModel = glm::translate(glm::mat4(1.0f), glm::vec3(boundsCentre.x, ground->height, boundsCentre.z));
+        groundMatrix = groundModel();
         sceneRadius = std::max(sceneRadius, std::hypot(boundsCentre.y - ground->height, ground->size * 0.70710678f));
     }
     const glm::mat3 toWorld = glm::transpose(toEnv);
@@ -741,7 +815,7 @@ void Renderer::Impl::renderShadowMaps(const glm::mat3& toEnv) {
             glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(prim.indexCount), GL_UNSIGNED_INT,
                            reinterpret_cast<const void*>(static_cast<std::uintptr_t>(prim.firstIndex) * sizeof(std::uint32_t)));
         if (ground) {
-            setUniform(p, "uModel", groundModel);
+            setUniform(p, "uModel", groundMatrix);
             glBindVertexArray(groundVao.id());
             glDrawElements(GL_TRIANGLES, groundIndexCount, GL_UNSIGNED_INT, nullptr);
         }
@@ -821,13 +895,17 @@ void Renderer::drawFrame(const Camera& camera) {
     m.begin(1);
     glDisable(GL_DEPTH_TEST);
     glDepthMask(GL_FALSE);
-    const GLuint bg = m.background.id();
+    if (m.plateTex.id() && (m.plateWidth != m.width || m.plateHeight != m.height))
+        throw Error("Renderer: the frame is " + std::to_string(m.width) + "x" + std::to_string(m.height) + " but the background plate is " +
+                    std::to_string(m.plateWidth) + "x" + std::to_string(m.plateHeight));
+    const GLuint bg = m.plateTex.id() ? m.backgroundPlate.id() : m.background.id();
     glUseProgram(bg);
     setUniform(bg, "uInvViewProj", glm::inverse(viewProj));
     setUniform(bg, "uToEnv", toEnv);
     setUniform(bg, "uCameraPos", camera.position);
     setUniform(bg, "uIntensity", m.envSettings.intensity);
     glBindTextureUnit(0, m.envTex.id());
+    glBindTextureUnit(1, m.plateTex.id());
     glBindVertexArray(m.emptyVao.id());
     glDrawArrays(GL_TRIANGLES, 0, 3);
     m.end(1, m.timings.backgroundMs);
@@ -917,16 +995,26 @@ void Renderer::drawFrame(const Camera& camera) {
                            reinterpret_cast<const void*>(static_cast<std::uintptr_t>(prim.firstIndex) * sizeof(std::uint32_t)));
         }
         if (m.ground) {
-            const glm::mat4 groundModel = glm::translate(glm::mat4(1.0f), glm::vec3(m.boundsCentre.x, m.ground->height, m.boundsCentre.z));
-            setUniform(p, "uModel", groundModel);
+            setUniform(p, "uModel", m.groundModel());
             setUniform(p, "uNormalMatrix", glm::mat3(1.0f));
             setMaterial(m.ground->material);
             setUniform(p, "uHasBaseColorTex", 0);
             setUniform(p, "uHasMetalRoughTex", 0);
             glBindVertexArray(m.groundVao.id());
-            glDisableVertexArrayAttrib(m.groundVao.id(), 3);
-            glVertexAttrib1f(3, 1.0f);
+            if (m.ground->catcher) {
+                // What is behind (the plate) times the share of light the object leaves the ground; the
+                // object, drawn first, hides the ground by depth.
+                setUniform(p, "uCatcher", 1);
+                glDepthMask(GL_FALSE);
+                glEnable(GL_BLEND);
+                glBlendFunc(GL_DST_COLOR, GL_ZERO);
+            }
             glDrawElements(GL_TRIANGLES, m.groundIndexCount, GL_UNSIGNED_INT, nullptr);
+            if (m.ground->catcher) {
+                glDisable(GL_BLEND);
+                glDepthMask(GL_TRUE);
+                setUniform(p, "uCatcher", 0);
+            }
         }
         glBindSampler(5, 0);
         glBindSampler(6, 0);

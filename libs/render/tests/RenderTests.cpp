@@ -690,3 +690,156 @@ TEST_F(RenderTest, SmoothedCoefficientsFollowAStepWithTheirTimeConstant) {
     }
     EXPECT_THROW(r.setShSmoothing(-1.0f), Error);
 }
+
+// ---------------------------------------------------------------------------------------------------------
+// AR: a plate behind the object, the ground as a shadow catcher (differential rendering).
+namespace {
+
+struct ArScene {
+    Camera camera;
+    ImageRGBA plate;
+    std::vector<unsigned char> plateBytes;
+    int width = 320, height = 240;
+};
+
+ArScene arScene() {
+    ArScene s;
+    s.camera.position = {0.0f, 1.6f, 2.6f};
+    s.camera.target = {0.0f, 0.1f, 0.0f};
+    s.camera.intrinsics = Intrinsics{290.0, 290.0, 161.5, 118.0, s.width, s.height};
+    // An 8-bit sRGB "photo": smooth gradients and a texture, so that any change shows.
+    s.plate = ImageRGBA(s.width, s.height);
+    for (int y = 0; y < s.height; ++y)
+        for (int x = 0; x < s.width; ++x) {
+            const int r = (x * 255) / (s.width - 1), g = (y * 255) / (s.height - 1), b = ((x / 8 + y / 8) % 2) ? 200 : 60;
+            s.plate.at(x, y) = glm::vec4(srgb8ToLinear(static_cast<std::uint8_t>(r)), srgb8ToLinear(static_cast<std::uint8_t>(g)), srgb8ToLinear(static_cast<std::uint8_t>(b)), 1.0f);
+            for (int c : {r, g, b, 255}) s.plateBytes.push_back(static_cast<unsigned char>(c));
+        }
+    return s;
+}
+
+// Renders the AR frame: the plate, a ball of radius 0.3 on the ground (none when `ball` is false), the
+// ground as a shadow catcher; `probe` lights it.
+std::vector<unsigned char> renderAr(const ArScene& s, const envmap::EnvMap& probe, float rotation, bool ball) {
+    Renderer r;
+    r.resize(s.width, s.height, 4);
+    EnvironmentSettings settings{rotation, 1.0f, 16, 2, 8, {}};
+    r.setEnvironment(probe, settings);
+    r.setPlate(s.plate);
+    if (ball) r.setMesh(io::uvSphere(0.3f, 48, 96), glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 0.3f, 0.0f)));
+    r.setMaterialOverride(MaterialOverride{glm::vec3(0.7f), 0.0f, 0.6f, 0.5f});
+    GroundPlane g;
+    g.size = 6.0f;
+    g.catcher = true;
+    r.setGround(g);
+    r.setShProjection(ShMethod::Exact, 1);
+    r.render(s.camera);
+    return r.readDisplay(0.0f);
+}
+
+// The ground point seen through pixel (x, y): false above the horizon, and where the ball (radius 0.3
+// on the ground at the origin) or its antialiased edge is in the way.
+bool groundAt(const ArScene& s, int x, int y, glm::vec3& p) {
+    const glm::mat4 inv = glm::inverse(s.camera.projection(1.0f) * s.camera.view());
+    const glm::vec2 ndc(2.0f * (static_cast<float>(x) + 0.5f) / static_cast<float>(s.width) - 1.0f, 1.0f - 2.0f * (static_cast<float>(y) + 0.5f) / static_cast<float>(s.height));
+    const glm::vec4 a = inv * glm::vec4(ndc, -1, 1), b = inv * glm::vec4(ndc, 1, 1);
+    const glm::vec3 o = glm::vec3(a) / a.w, d = glm::normalize(glm::vec3(b) / b.w - o);
+    if (d.y >= 0.0f) return false;
+    const glm::vec3 oc = o - glm::vec3(0.0f, 0.3f, 0.0f);
+    const float bq = glm::dot(oc, d), r = 0.3f * 1.04f;
+    if (bq * bq - (glm::dot(oc, oc) - r * r) > 0.0f && bq < 0.0f) return false;
+    p = o - (o.y / d.y) * d;
+    return true;
+}
+
+// Centroid (x, z) of the light the ground lost against the plate, weighted by the loss.
+glm::dvec2 lossCentroid(const ArScene& s, const std::vector<unsigned char>& got, double& total) {
+    glm::dvec2 c(0.0);
+    total = 0.0;
+    for (int y = 0; y < s.height; ++y)
+        for (int x = 0; x < s.width; ++x) {
+            glm::vec3 p;
+            if (!groundAt(s, x, y, p) || std::hypot(p.x, p.z) < 0.32f) continue;  // the ball itself
+            const std::size_t i = (static_cast<std::size_t>(y) * s.width + x) * 4;
+            const double loss = std::max(0, int(s.plateBytes[i + 1]) - int(got[i + 1]));
+            c += loss * glm::dvec2(p.x, p.z);
+            total += loss;
+        }
+    return total > 0 ? c / total : c;
+}
+
+}  // namespace
+
+TEST_F(RenderTest, ArCompositeWithoutTheObjectIsThePlate) {
+    const ArScene s = arScene();
+    const envmap::EnvMap probe = envmap::sunAndSky({256, {{glm::normalize(glm::vec3(1.0f, 1.0f, 0.3f)), 0.05, glm::vec3(800.0f)}}, glm::vec3(0.5f), glm::vec3(0.2f), 8});
+    const std::vector<unsigned char> got = renderAr(s, probe, 0.0f, false);
+    ASSERT_EQ(got.size(), s.plateBytes.size());
+    EXPECT_TRUE(got == s.plateBytes) << "every byte of an 8-bit plate passes through";
+}
+
+TEST_F(RenderTest, ArShadowFallsAwayFromTheLightAndTurnsWithTheProbe) {
+    const ArScene s = arScene();
+    const glm::vec3 sun = glm::normalize(glm::vec3(1.0f, 1.0f, 0.0f));
+    const envmap::EnvMap probe = envmap::sunAndSky({256, {{sun, 0.05, glm::vec3(800.0f)}}, glm::vec3(0.4f), glm::vec3(0.2f), 8});
+    for (float rotation : {0.0f, static_cast<float>(PI / 2)}) {
+        const std::vector<unsigned char> got = renderAr(s, probe, rotation, true);
+        // The sun in world axes: rotateY(probe direction, rotation).
+        const glm::vec3 w(std::cos(rotation) * sun.x + std::sin(rotation) * sun.z, sun.y, -std::sin(rotation) * sun.x + std::cos(rotation) * sun.z);
+        double total = 0.0;
+        const glm::dvec2 c = lossCentroid(s, got, total);
+        ASSERT_GT(total, 0.0) << "the ball darkens the ground";
+        const glm::dvec2 away = -glm::normalize(glm::dvec2(w.x, w.z)), dir = glm::normalize(c);
+        std::printf("rotation %.0f deg: shadow centroid (%.3f, %.3f), away from the sun (%.3f, %.3f)\n", rotation * 180.0 / PI, c.x, c.y, away.x, away.y);
+        EXPECT_GT(glm::dot(dir, away), 0.9) << "rotation " << rotation;
+        // On the sun's side, two ball sizes from the ball, the plate is within 1%.
+        int checked = 0, changed = 0;
+        for (int y = 0; y < s.height; ++y)
+            for (int x = 0; x < s.width; ++x) {
+                glm::vec3 p;
+                if (!groundAt(s, x, y, p) || std::hypot(p.x, p.z) < 1.5f || glm::dot(glm::dvec2(p.x, p.z), away) > 0.0) continue;
+                const std::size_t i = (static_cast<std::size_t>(y) * s.width + x) * 4;
+                ++checked;
+                for (int ch = 0; ch < 3; ++ch) {
+                    const double plate = srgb8ToLinear(s.plateBytes[i + ch]), value = srgb8ToLinear(got[i + ch]);
+                    changed += std::abs(value - plate) > 0.01 * plate + 1e-3;
+                }
+            }
+        EXPECT_GT(checked, 1000);
+        EXPECT_EQ(changed, 0) << "channels more than 1% off, of " << checked << " far ground pixels on the sun's side";
+    }
+}
+
+TEST_F(RenderTest, ArContactShadowDarkensUnderTheObjectOnly) {
+    // Overcast: a uniform sky, no light to extract; only ambient occlusion darkens the ground.
+    const ArScene s = arScene();
+    const envmap::EnvMap probe(ImageRGB(128, 64, glm::vec3(1.0f)), envmap::Projection::LatLong);
+    const std::vector<unsigned char> got = renderAr(s, probe, 0.0f, true);
+    double nearLoss = 0.0, farWorst = 0.0;
+    int nearCount = 0, farCount = 0;
+    for (int y = 0; y < s.height; ++y)
+        for (int x = 0; x < s.width; ++x) {
+            glm::vec3 p;
+            if (!groundAt(s, x, y, p)) continue;
+            const std::size_t i = (static_cast<std::size_t>(y) * s.width + x) * 4;
+            const double plate = srgb8ToLinear(s.plateBytes[i + 1]), value = srgb8ToLinear(got[i + 1]);
+            if (plate < 0.05) continue;
+            const float r = std::hypot(p.x, p.z);
+            if (r > 0.3f && r < 0.45f) {
+                nearLoss += 1.0 - value / plate;
+                ++nearCount;
+            } else if (r > 1.5f) {  // two ball sizes from the ball
+                // Less one 8-bit step of the output (3% of a dark code by itself).
+                const int code = s.plateBytes[i + 1];
+                const double step = srgb8ToLinear(static_cast<std::uint8_t>(std::min(code + 1, 255))) - srgb8ToLinear(static_cast<std::uint8_t>(code));
+                farWorst = std::max(farWorst, std::max(0.0, std::abs(value - plate) - step) / plate);
+                ++farCount;
+            }
+        }
+    ASSERT_GT(nearCount, 20);
+    ASSERT_GT(farCount, 1000);
+    std::printf("contact shadow: %.1f%% darker right around the ball; at most %.2f%% off the plate (beyond one 8-bit step) two ball sizes away\n", 100.0 * nearLoss / nearCount,
+                100.0 * farWorst);
+    EXPECT_GT(nearLoss / nearCount, 0.2);
+    EXPECT_LT(farWorst, 0.01);
+}

@@ -4,6 +4,7 @@
 
 #include "arlight/core/Math.h"
 #include "arlight/envmap/Prefilter.h"
+#include "arlight/render/Camera.h"
 #include "arlight/render/Shading.h"
 #include "arlight/sh/Irradiance.h"
 #include "arlight/sh/Projection.h"
@@ -55,5 +56,26 @@ TEST(Shading, AmbientOcclusionScalesDiffuseAndSpecularOcclusionHasItsLimits) {
         const float so = render::specularOcclusion(0.6f, ao, 0.4f);
         EXPECT_GE(so, previous - 1e-6f) << "monotone in ao";
         previous = so;
+    }
+}
+
+TEST(Camera, IntrinsicsProjectLikeOpenCv) {
+    // u = fx X / Z + cx, v = fy Y / Z + cy in OpenCV's camera frame (y down, z forward) for points seen by
+    // a camera placed anywhere; the GL window pixel is (u + 0.5, H - (v + 0.5)).
+    render::Camera cam;
+    cam.position = {0.4f, 1.2f, 2.5f};
+    cam.target = {0.1f, 0.2f, -0.3f};
+    cam.intrinsics = render::Intrinsics{812.5, 790.0, 655.3, 338.9, 1280, 720};
+    const glm::mat4 view = cam.view(), proj = cam.projection(1.0f);
+    for (const glm::vec3& p : {glm::vec3(0.0f), glm::vec3(0.5f, 0.1f, -0.2f), glm::vec3(-0.3f, 0.6f, 0.4f), glm::vec3(0.2f, -0.4f, -1.0f)}) {
+        const glm::vec3 c = glm::vec3(view * glm::vec4(p, 1.0f));  // GL camera frame
+        const double X = c.x, Y = -c.y, Z = -c.z;
+        const double u = 812.5 * X / Z + 655.3, v = 790.0 * Y / Z + 338.9;
+        const glm::vec4 clip = proj * glm::vec4(c, 1.0f);
+        const double wx = (clip.x / clip.w * 0.5 + 0.5) * 1280.0, wy = (clip.y / clip.w * 0.5 + 0.5) * 720.0;
+        EXPECT_NEAR(wx, u + 0.5, 1e-3);
+        EXPECT_NEAR(wy, 720.0 - (v + 0.5), 1e-3);
+        EXPECT_GT(clip.z / clip.w, -1.0f);
+        EXPECT_LT(clip.z / clip.w, 1.0f);
     }
 }

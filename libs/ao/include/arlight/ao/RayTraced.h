@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <vector>
 
 #include "arlight/ao/Surfels.h"
@@ -34,5 +35,11 @@ struct RayTraceResult {
 
 /// Ray-traced accessibility of every surfel against the surfels' own triangles.
 RayTraceResult rayTracedAccessibility(const Surfels& surfels, const RayTraceSettings& settings = {});
+
+/// Ray-traced accessibility of other receivers (points with normals, such as a ground under the mesh,
+/// lifted 1e-5 along the normal) against the surfels' triangles: how much of each point's sky the mesh
+/// hides. All 1 when the mesh has no triangles; throws Error on a count mismatch or bad settings.
+RayTraceResult rayTracedAccessibilityAt(const Surfels& occluders, std::span<const glm::vec3> points, std::span<const glm::vec3> normals,
+                                        const RayTraceSettings& settings = {});
 
 }  // namespace arlight::ao

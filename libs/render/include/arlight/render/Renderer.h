@@ -85,13 +85,21 @@ struct ShadowSettings {
 void validate(const ShadowSettings& settings);
 
 /// A receiver under the object: a horizontal square (normal +Y) at `height`, centred below the object,
-/// shaded like the object with its own material, receiving (and casting) the lights' shadows. Its ambient
-/// accessibility is 1: the object's ambient occlusion is computed on the object alone.
+/// receiving (and casting) the lights' shadows and the object's ambient occlusion (ray traced against the
+/// object, 256 rays per vertex of a kGroundGrid^2 grid within 10 bounding radii of it, when AO is on). Either drawn, shaded like the object with
+/// its own material, or, as a shadow catcher (AR), not drawn at all: what is behind it (the plate) is
+/// multiplied by the share of diffuse light the object leaves it (differential rendering, Debevec 1998:
+/// (E - taken) / E, per channel, with the ambient part times (1 - AO) and each light's cap times
+/// (1 - visibility) taken), so that without the object the plate stays exactly as it was.
 struct GroundPlane {
     float height = 0.0f;  ///< world Y, metres
     float size = 4.0f;    ///< side, metres
     MaterialOverride material{glm::vec3(0.5f), 0.0f, 1.0f, 0.0f};  ///< Lambertian grey by default
+    bool catcher = false;  ///< a shadow catcher: darken what is behind instead of being drawn
 };
+
+/// Vertices per side of the ground's grid (its ambient occlusion is computed at them).
+inline constexpr int kGroundGrid = 97;
 
 /// GPU time of each pass of the last frame (timer queries), when timing is on.
 struct PassTimings {
@@ -149,6 +157,12 @@ public:
     void setShadows(const ShadowSettings& settings);
     /// Sets the ground receiver, or none (nullopt, the default).
     void setGround(std::optional<GroundPlane> ground);
+    /// A background plate (a photograph, linear RGBA, row 0 at the top) drawn instead of the environment,
+    /// texel for pixel, or none (nullopt). The frame must then be the plate's size (drawFrame throws
+    /// otherwise). With a catcher ground, the frame is the AR composite.
+    void setPlate(std::optional<ImageRGBA> plate);
+    /// The ground's per-vertex accessibility (kGroundGrid^2, row-major; empty without a ground).
+    std::vector<float> readGroundAo() const;
     /// Replaces every material (or restores the mesh's own with nullopt).
     void setMaterialOverride(std::optional<MaterialOverride> m);
     /// Chooses the SH projection run by projectSh(); `windowFactors` scale bands 0, 1, 2.
