@@ -1,7 +1,7 @@
 #include "arlight/capture/Sequence.h"
 
 #include <cstdio>
-#include <regex>
+#include <cctype>
 
 #include <opencv2/videoio.hpp>
 
@@ -76,15 +76,26 @@ private:
 }  // namespace
 
 std::string sequenceFileName(const std::string& pattern, int index) {
-    static const std::regex field("%(0?)([0-9]*)d");
-    std::smatch m;
-    const auto count = std::distance(std::sregex_iterator(pattern.begin(), pattern.end(), field), std::sregex_iterator());
-    if (count != 1 || !std::regex_search(pattern, m, field))
-        throw Error("probe sequence '" + pattern + "': the name needs exactly one frame-number field such as %04d");
-    const int digits = m[2].length() ? std::stoi(m[2].str()) : 0;
+    // One field: '%', an optional '0' (pad with zeros, else spaces), an optional width, 'd'.
+    std::size_t fieldStart = std::string::npos, fieldEnd = 0;
+    bool zeros = false;
+    int digits = 0, fields = 0;
+    for (std::size_t i = 0; i < pattern.size(); ++i) {
+        if (pattern[i] != '%') continue;
+        std::size_t j = i + 1;
+        const bool z = j < pattern.size() && pattern[j] == '0';
+        if (z) ++j;
+        int w = 0;
+        while (j < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[j]))) w = 10 * w + (pattern[j++] - '0');
+        if (j < pattern.size() && pattern[j] == 'd') {
+            ++fields;
+            fieldStart = i, fieldEnd = j + 1, zeros = z, digits = w;
+        }
+    }
+    if (fields != 1) throw Error("probe sequence '" + pattern + "': the name needs exactly one frame-number field such as %04d");
     std::string number = std::to_string(index);
-    if (static_cast<int>(number.size()) < digits) number.insert(0, static_cast<std::size_t>(digits - static_cast<int>(number.size())), m[1].length() ? '0' : ' ');
-    return m.prefix().str() + number + m.suffix().str();
+    if (static_cast<int>(number.size()) < digits) number.insert(0, static_cast<std::size_t>(digits - static_cast<int>(number.size())), zeros ? '0' : ' ');
+    return pattern.substr(0, fieldStart) + number + pattern.substr(fieldEnd);
 }
 
 std::unique_ptr<EnvironmentSource> openProbeSequence(const std::string& pattern) {
