@@ -6,6 +6,7 @@
 #include <string>
 
 #include "Commands.h"
+#include "arlight/capture/Calibration.h"
 #include "arlight/capture/Sequence.h"
 #include "arlight/sh/Lights.h"
 #include "arlight/core/Error.h"
@@ -26,7 +27,7 @@ struct RenderOptions {
     bool exposureSet = false;
     std::string lights, ao, aoMethod, aoShadow, aoDevice, aoSide, aoBlend;
     int aoPasses = 0, frames = 0, shadows = -1;
-    std::string ground, envSequence, envVideo, ball;
+    std::string ground, envSequence, envVideo, ball, background, intrinsics, demo;
     float smoothing = -1.0f;
     std::string post, op, key, white, bloom, glare;
     float aoOpening = 0.0f, fps = 0.0f;
@@ -44,7 +45,11 @@ Action addRenderCommand(CLI::App& app) {
     auto o = std::make_shared<RenderOptions>();
     CLI::App* cmd = app.add_subcommand("render", "Render a scene: the object lit by the environment, in front of it.\n"
                                                  "With no scene file, renders the shipped demo scene.");
-    cmd->add_option("scene", o->scene, "Scene file (JSON, see docs/scene-format.md); default: the demo scene");
+    auto* sceneOpt = cmd->add_option("scene", o->scene, "Scene file (JSON, see docs/scene-format.md); default: the demo scene");
+    cmd->add_option("--demo", o->demo, "A shipped demo scene instead of a file: demo (Suzanne in the park), ar (the bunny on a table in a\n"
+                                       "photograph, with its shadows), shadows, twist, dazzle")
+        ->check(CLI::IsMember({"demo", "ar", "shadows", "twist", "dazzle"}))
+        ->excludes(sceneOpt);
     cmd->add_option("-o,--output", o->output, "Output image: .png (exposed, sRGB 8-bit) or .exr (linear HDR, half)")->capture_default_str();
     cmd->add_option("--width", o->width, "Frame width in pixels (overrides the scene)")->check(CLI::Range(1, 16384));
     cmd->add_option("--height", o->height, "Frame height in pixels (overrides the scene)")->check(CLI::Range(1, 16384));
@@ -52,6 +57,10 @@ Action addRenderCommand(CLI::App& app) {
     cmd->add_option("--model", o->model, "Model file (overrides the scene): OBJ, glTF, GLB");
     cmd->add_option("--exposure", o->exposure, "Exposure in EV added before display encoding (overrides the scene)")
         ->each([o](const std::string&) { o->exposureSet = true; });
+    cmd->add_option("--background", o->background, "AR: a photograph behind the object (PNG, JPEG, EXR, HDR); the frame takes its size,\n"
+                                                   "a shadow-catching ground goes under the object, the post chain is off unless --post on");
+    cmd->add_option("--intrinsics", o->intrinsics, "AR: the plate's camera, an OpenCV calibration (camera_matrix, distortion_coefficients,\n"
+                                                   "image_width, image_height; YAML or XML); a distorted plate is undistorted");
     cmd->add_option("--env-sequence", o->envSequence, "A probe per frame: a file pattern with one %d field (probes/frame_%04d.exr)");
     cmd->add_option("--env-video", o->envVideo, "A video of a mirror ball: one environment per frame (unwrapped)");
     cmd->add_option("--ball", o->ball, "The ball's outline in the video: CX,CY,R in pixels, or detect (in the first frame)");
@@ -82,7 +91,8 @@ Action addRenderCommand(CLI::App& app) {
         ->check(CLI::Range(1, 100000));
     cmd->add_option("--fps", o->fps, "Frames per second of the animation time (overrides the scene)")->check(CLI::Range(1e-3f, 1e4f));
     return [o]() {
-        const fs::path scenePath = o->scene.empty() ? fs::path(ARLIGHT_ASSET_DIR) / "scenes" / "demo.json" : fs::path(o->scene);
+        const fs::path scenePath = !o->scene.empty() ? fs::path(o->scene)
+                                   : fs::path(ARLIGHT_ASSET_DIR) / "scenes" / ((o->demo.empty() ? std::string("demo") : o->demo) + ".json");
         io::SceneDesc desc = io::readSceneFile(scenePath);
         if (!o->env.empty()) desc.environment.file = o->env;
         if (!o->model.empty()) desc.model.file = o->model;
@@ -94,6 +104,11 @@ Action addRenderCommand(CLI::App& app) {
             desc.environment.lights = o->lights;
         }
         if (o->shadows >= 0) desc.shadows.lights = o->shadows;
+        if (!o->background.empty()) desc.background.file = o->background;
+        if (!o->intrinsics.empty()) desc.background.intrinsics = o->intrinsics;
+        // The plate is display-referred: no tone curve or metering over it unless asked for.
+        if (!desc.background.file.empty() && o->post.empty() && !desc.post.present) desc.post.enabled = false;
+        if (!desc.background.intrinsics.empty() && desc.background.file.empty()) fail(desc.background.intrinsics.string(), "intrinsics need a background plate (--background)");
         if (!o->envSequence.empty()) desc.environment.sequence = o->envSequence;
         if (!o->envVideo.empty()) desc.environment.video = o->envVideo;
         if (!o->ball.empty()) desc.environment.ball = o->ball;
@@ -145,7 +160,17 @@ Action addRenderCommand(CLI::App& app) {
             // Every frame of the source unless --frames or the scene asks for fewer.
             desc.animation.frames = o->frames ? std::min(o->frames, std::max(1, available)) : std::max(1, available);
         }
-        const render::Scene scene = render::loadScene(desc, std::move(first));
+        render::Scene scene = render::loadScene(desc, std::move(first));
+        if (!desc.background.intrinsics.empty()) {
+            // The plate's camera: its intrinsics (checked against the plate), the plate undistorted.
+            const capture::Calibration cal = capture::readCalibration(desc.background.intrinsics);
+            if (cal.width != scene.plate->width() || cal.height != scene.plate->height())
+                fail(desc.background.file.string(), "is " + std::to_string(scene.plate->width()) + "x" + std::to_string(scene.plate->height()) +
+                                                      " but the intrinsics " + desc.background.intrinsics.string() + " are for " +
+                                                      std::to_string(cal.width) + "x" + std::to_string(cal.height));
+            scene.plate = capture::undistortPlate(*scene.plate, cal);
+            scene.camera.intrinsics = render::Intrinsics{cal.fx, cal.fy, cal.cx, cal.cy, cal.width, cal.height};
+        }
         auto context = gpu::HeadlessContext::create(false);
         log::info("rendering " + std::to_string(scene.width) + "x" + std::to_string(scene.height) + " on " + context->renderer() +
                   " (EGL " + context->platform() + ")");

@@ -101,7 +101,13 @@ SceneDesc parseScene(const std::string& textIn, const std::string& origin, const
     }
     const Reader r(origin, base);
     SceneDesc s;
-    r.allowOnly(j, "", {"environment", "model", "material", "camera", "output", "sh", "specular", "ao", "animation", "post", "shadows", "ground"});
+    r.allowOnly(j, "", {"environment", "model", "material", "camera", "output", "sh", "specular", "ao", "animation", "post", "shadows", "ground", "background"});
+    if (j.contains("background")) {
+        const json& b = j["background"];
+        r.allowOnly(b, "background", {"file", "intrinsics"});
+        r.path(b, "background", "file", s.background.file);
+        r.path(b, "background", "intrinsics", s.background.intrinsics);
+    }
     if (j.contains("environment")) {
         const json& e = j["environment"];
         r.allowOnly(e, "environment", {"file", "projection", "rotation", "intensity", "lights", "sequence", "video", "ball", "smoothing"});
@@ -217,7 +223,12 @@ SceneDesc parseScene(const std::string& textIn, const std::string& origin, const
     }
     if (j.contains("ground")) {
         const json& g = j["ground"];
-        r.allowOnly(g, "ground", {"enabled", "height", "size", "baseColor", "metallic", "roughness", "reflectance"});
+        r.allowOnly(g, "ground", {"enabled", "height", "size", "baseColor", "metallic", "roughness", "reflectance", "catcher"});
+        if (g.contains("catcher")) {
+            bool c = false;
+            r.boolean(g, "ground", "catcher", c);
+            s.ground.catcher = c;
+        }
         s.ground.enabled = true;
         r.boolean(g, "ground", "enabled", s.ground.enabled);
         if (g.contains("height") && !(g.at("height").is_string() && g.at("height").get<std::string>() == "auto")) {
@@ -264,6 +275,7 @@ SceneDesc parseScene(const std::string& textIn, const std::string& origin, const
     }
     if (j.contains("post")) {
         const json& q = j["post"];
+        s.post.present = true;
         r.allowOnly(q, "post", {"enabled", "operator", "key", "white", "exposure", "samples", "bloom", "glare", "adaptation"});
         r.boolean(q, "post", "enabled", s.post.enabled);
         r.text(q, "post", "operator", s.post.op, {"reinhard", "aces", "neutral", "linear"});

@@ -506,7 +506,7 @@ void Renderer::setMesh(const io::Mesh& mesh, const glm::mat4& model) {
     m.meshIndices = mesh.indices;
     m.vertices.reset();
     m.uploadVertices(mesh.positions, mesh.normals);
-    m.indices = gpu::createBuffer(mesh.indices.size() * sizeof(std::uint32_t), mesh.indices.data());
+    m.indices = gpu::createBuffer(std::max<std::size_t>(mesh.indices.size(), 1) * sizeof(std::uint32_t), mesh.indices.empty() ? nullptr : mesh.indices.data());
     m.meshVao = gpu::createVertexArray();
     const GLuint vao = m.meshVao.id();
     glVertexArrayVertexBuffer(vao, 0, m.vertices.id(), 0, 8 * sizeof(float));

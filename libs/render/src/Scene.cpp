@@ -8,6 +8,7 @@
 
 #include "arlight/core/Error.h"
 #include "arlight/core/Math.h"
+#include "arlight/io/ImageIO.h"
 #include "arlight/io/MeshIO.h"
 #include "arlight/sh/Irradiance.h"
 #include "arlight/sh/Projection.h"
@@ -17,7 +18,7 @@ namespace arlight::render {
 Scene loadScene(const io::SceneDesc& d, std::optional<envmap::EnvMap> environment) {
     Scene s;
     if (d.environment.file.empty() && !environment) throw Error("the scene names no environment (key 'environment.file' or --env)");
-    if (d.model.file.empty()) throw Error("the scene names no model (key 'model.file' or --model)");
+    // No model: an empty mesh (a plate of the ground alone, for instance).
     const std::optional<envmap::Projection> projection = envmap::parseProjectionOrAuto(d.environment.projection, "environment.projection");
     s.environment = environment ? std::move(*environment) : envmap::loadEnvMap(d.environment.file, projection);
     s.shSmoothing = d.environment.smoothing;
@@ -29,7 +30,11 @@ Scene loadScene(const io::SceneDesc& d, std::optional<envmap::EnvMap> environmen
     s.environmentSettings.specularSamples = d.specular.samples;
 
     // Model: optionally centred with its largest side scaled to `scale` metres.
-    s.mesh = io::readMesh(d.model.file);
+    if (!d.model.file.empty()) {
+        s.mesh = io::readMesh(d.model.file);
+    } else {
+        s.mesh.materials.emplace_back();
+    }
     glm::vec3 lo, hi;
     s.mesh.bounds(lo, hi);
     glm::mat4 fit(1.0f);
@@ -49,13 +54,20 @@ Scene loadScene(const io::SceneDesc& d, std::optional<envmap::EnvMap> environmen
     s.shadows.blockerSamples = d.shadows.blockerSamples;
     s.shadows.filterSamples = d.shadows.filterSamples;
     validate(s.shadows);
-    if (d.ground.enabled) {
+    // AR: a plate behind the object, a shadow-catching ground under it unless the scene says otherwise.
+    io::SceneDesc::Ground groundDesc = d.ground;
+    if (!d.background.file.empty()) {
+        s.plate = io::readImage(d.background.file);
+        if (!groundDesc.enabled && !groundDesc.catcher) groundDesc.enabled = true;
+    }
+    if (groundDesc.enabled) {
         GroundPlane g;
         float lowest = std::numeric_limits<float>::max();
         for (const glm::vec3& p : s.mesh.positions) lowest = std::min(lowest, (s.model * glm::vec4(p, 1.0f)).y);
-        g.height = d.ground.height ? *d.ground.height : (s.mesh.positions.empty() ? 0.0f : lowest);
-        g.size = d.ground.size > 0.0f ? d.ground.size : 8.0f * std::max(radius, 1e-3f);
-        g.material = MaterialOverride{d.ground.baseColor, d.ground.metallic, d.ground.roughness, d.ground.reflectance};
+        g.height = groundDesc.height ? *groundDesc.height : (s.mesh.positions.empty() ? 0.0f : lowest);
+        g.size = groundDesc.size > 0.0f ? groundDesc.size : 8.0f * std::max(radius, 1e-3f);
+        g.material = MaterialOverride{groundDesc.baseColor, groundDesc.metallic, groundDesc.roughness, groundDesc.reflectance};
+        g.catcher = groundDesc.catcher.value_or(s.plate.has_value());
         s.ground = g;
     }
 
@@ -76,7 +88,8 @@ Scene loadScene(const io::SceneDesc& d, std::optional<envmap::EnvMap> environmen
         s.camera.fovY = fov;
     } else {
         const glm::vec3 target = d.model.fit ? d.model.position + d.camera.target : d.camera.target;
-        const float aspect = static_cast<float>(d.output.width) / static_cast<float>(d.output.height);
+        const float aspect = s.plate ? static_cast<float>(s.plate->width()) / static_cast<float>(s.plate->height())
+                                     : static_cast<float>(d.output.width) / static_cast<float>(d.output.height);
         const float halfFov = 0.5f * std::min(fov, 2.0f * std::atan(std::tan(0.5f * fov) * aspect));
         const float distance = d.camera.distance > 0 ? d.camera.distance : 1.05f * radius / std::sin(halfFov);
         s.camera = Camera::orbit(target, static_cast<float>(d.camera.yawDegrees * PI / 180.0),
@@ -94,8 +107,8 @@ Scene loadScene(const io::SceneDesc& d, std::optional<envmap::EnvMap> environmen
         const auto f = sh::lanczosFactors(s.shWindowWidth);
         s.shWindow = glm::vec3(static_cast<float>(f[0]), static_cast<float>(f[1]), static_cast<float>(f[2]));
     }
-    s.width = d.output.width;
-    s.height = d.output.height;
+    s.width = s.plate ? s.plate->width() : d.output.width;
+    s.height = s.plate ? s.plate->height() : d.output.height;
     s.samples = d.output.samples;
     s.exposure = d.output.exposure;
 
@@ -142,6 +155,7 @@ void applyScene(Renderer& r, const Scene& s) {
     r.setAmbientOcclusion(s.ao);
     r.setShadows(s.shadows);
     r.setGround(s.ground);
+    r.setPlate(s.plate);
     r.setPost(s.post, s.brighten, s.darken);
 }
 

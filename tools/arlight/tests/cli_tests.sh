@@ -175,6 +175,34 @@ if "$ARLIGHT" render --env-sequence "$OUT/seq/probe_%03d.exr" --smoothing 0.1 --
     && ! cmp -s "$OUT/seq/frame_0001.png" "$OUT/seq/frame_0002.png"; then pass "render a probe sequence"; else fail "render a probe sequence"; fi
 expect_error "render: missing probe sequence" "$OUT/seq/none.png" "no first frame" -- "$ARLIGHT" render --env-sequence "$OUT/seq/none_%03d.exr" -o "$OUT/seq/none.png"
 expect_error "render: missing ball video" "$OUT/o33.png" "nothere.avi: cannot open" -- "$ARLIGHT" render --env-video "$OUT/nothere.avi" --ball 10,10,5 -o "$OUT/o33.png"
+# AR: the shipped demo (the bunny on a table in a photograph), a plate with intrinsics, and bad input.
+if "$ARLIGHT" render --demo ar -o "$OUT/ar.png" >/dev/null 2>&1 && [ -s "$OUT/ar.png" ] \
+    && python3 -c "import struct; d = open('$OUT/ar.png', 'rb').read(24); assert struct.unpack('>II', d[16:24]) == (960, 540)" 2>/dev/null; then
+    pass "render --demo ar at the plate's size"; else fail "render --demo ar at the plate's size"; fi
+cat >"$OUT/cam.yml" <<YML
+%YAML:1.0
+---
+image_width: 960
+image_height: 540
+camera_matrix: !!opencv-matrix
+   rows: 3
+   cols: 3
+   dt: d
+   data: [ 651.9, 0., 479.5, 0., 651.9, 269.5, 0., 0., 1. ]
+distortion_coefficients: !!opencv-matrix
+   rows: 1
+   cols: 5
+   dt: d
+   data: [ -0.05, 0.01, 0., 0., 0. ]
+YML
+if "$ARLIGHT" render --demo ar --intrinsics "$OUT/cam.yml" -o "$OUT/ar-k.png" >/dev/null 2>&1 && [ -s "$OUT/ar-k.png" ]; then
+    pass "render AR with OpenCV intrinsics"; else fail "render AR with OpenCV intrinsics"; fi
+sed 's/image_width: 960/image_width: 640/' "$OUT/cam.yml" >"$OUT/cam640.yml"
+expect_error "render: intrinsics for another size" "$OUT/o34.png" "table.png: is 960x540 but the intrinsics" -- "$ARLIGHT" render --demo ar --intrinsics "$OUT/cam640.yml" -o "$OUT/o34.png"
+expect_error "render: intrinsics without a plate" "$OUT/o35.png" "need a background plate" -- "$ARLIGHT" render --intrinsics "$OUT/cam.yml" -o "$OUT/o35.png"
+echo 'not: [yaml' >"$OUT/badcam.yml"
+expect_error "render: malformed intrinsics" "$OUT/o36.png" "badcam.yml: " -- "$ARLIGHT" render --demo ar --intrinsics "$OUT/badcam.yml" -o "$OUT/o36.png"
+expect_error "render: missing plate" "$OUT/o37.png" "noplate.jpg" -- "$ARLIGHT" render --background "$OUT/noplate.jpg" -o "$OUT/o37.png"
 expect_error "render: bad --lights" "$OUT/badlights.png" "--lights" -- "$ARLIGHT" render --lights many -o "$OUT/badlights.png"
 
 if [ $failures -ne 0 ]; then echo "$failures CLI test(s) failed"; exit 1; fi

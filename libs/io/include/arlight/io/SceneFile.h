@@ -73,6 +73,7 @@ struct SceneDesc {
     } ao;
     /// The post chain (docs/scene-format.md); output.exposure is its EV (compensation when metered).
     struct Post {
+        bool present = false;             ///< the file has a "post" object
         bool enabled = true;
         std::string op = "reinhard";      ///< reinhard | aces | neutral | linear
         std::string key = "0.18";         ///< a number or "auto"
@@ -89,9 +90,15 @@ struct SceneDesc {
         int mapSize = 1024;                 ///< texels per side
         int blockerSamples = 16, filterSamples = 32;  ///< PCSS taps
     } shadows;
+    /// A background plate for AR compositing: a photograph behind the object, and its camera.
+    struct Background {
+        std::filesystem::path file;        ///< PNG, JPEG (sRGB), EXR, HDR ("" = none: the environment)
+        std::filesystem::path intrinsics;  ///< OpenCV calibration YAML/XML ("" = the camera's fov)
+    } background;
     /// A ground receiver under the model (render::GroundPlane); present in the file: on.
     struct Ground {
         bool enabled = false;
+        std::optional<bool> catcher;        ///< a shadow catcher; none: one when there is a background
         std::optional<float> height;        ///< world Y; none: the model's lowest point
         float size = 0.0f;                  ///< side in metres; 0: eight times the model's bounding radius
         glm::vec3 baseColor{0.5f};
