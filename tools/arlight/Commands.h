@@ -19,6 +19,8 @@ Action addShCommand(CLI::App& app);
 Action addProbeCommand(CLI::App& app);
 /// `arlight ao`: per-vertex ambient occlusion of a mesh (surfels on CPU/GPU, or Embree ray tracing).
 Action addAoCommand(CLI::App& app);
+/// `arlight pose`: the camera's pose from a chessboard or an ArUco marker in a picture.
+Action addPoseCommand(CLI::App& app);
 /// `arlight tonemap`: the post chain on an HDR image.
 Action addTonemapCommand(CLI::App& app);
 

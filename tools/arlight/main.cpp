@@ -1,5 +1,6 @@
 // arlight: photorealistic lighting for augmented reality (Pessoa et al., SVR 2008, and beyond).
 #include <cstdio>
+#include <iterator>
 #include <exception>
 
 #include "Commands.h"
@@ -16,7 +17,7 @@ int main(int argc, char** argv) {
     bool verbose = false;
     app.add_flag("-v,--verbose", verbose, "Print debug messages (GL renderer, timings)");
     const tool::Action actions[] = {tool::addRenderCommand(app), tool::addShCommand(app), tool::addProbeCommand(app), tool::addBenchCommand(app),
-                                    tool::addAoCommand(app), tool::addTonemapCommand(app)};
+                                    tool::addAoCommand(app), tool::addTonemapCommand(app), tool::addPoseCommand(app)};
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -25,8 +26,9 @@ int main(int argc, char** argv) {
     if (verbose) log::setLevel(log::Level::Debug);
     try {
         const CLI::App* sub = app.get_subcommands().front();
-        const char* names[] = {"render", "sh", "probe", "bench", "ao", "tonemap"};
-        for (int i = 0; i < 6; ++i)
+        const char* names[] = {"render", "sh", "probe", "bench", "ao", "tonemap", "pose"};
+        static_assert(std::size(names) == std::size(actions), "one name per subcommand");
+        for (std::size_t i = 0; i < std::size(names); ++i)
             if (sub->get_name() == names[i]) return actions[i]();
         return 2;
     } catch (const Error& e) {

@@ -172,7 +172,8 @@ SceneDesc parseScene(const std::string& textIn, const std::string& origin, const
     }
     if (j.contains("camera")) {
         const json& c = j["camera"];
-        r.allowOnly(c, "camera", {"position", "target", "fov", "yaw", "pitch", "distance"});
+        r.allowOnly(c, "camera", {"position", "target", "up", "fov", "yaw", "pitch", "distance"});
+        r.vector<3>(c, "camera", "up", s.camera.up);
         if (c.contains("position")) {
             glm::vec3 p(0.0f);
             r.vector<3>(c, "camera", "position", p);

@@ -85,6 +85,8 @@ Scene loadScene(const io::SceneDesc& d, std::optional<envmap::EnvMap> environmen
     if (d.camera.position) {
         s.camera.position = *d.camera.position;
         s.camera.target = d.camera.target;
+        if (!(glm::length(d.camera.up) > 0.0f)) throw Error("the scene's camera.up has no direction");
+        s.camera.up = glm::normalize(d.camera.up);
         s.camera.fovY = fov;
     } else {
         const glm::vec3 target = d.model.fit ? d.model.position + d.camera.target : d.camera.target;

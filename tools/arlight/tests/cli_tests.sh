@@ -203,6 +203,40 @@ expect_error "render: intrinsics without a plate" "$OUT/o35.png" "need a backgro
 echo 'not: [yaml' >"$OUT/badcam.yml"
 expect_error "render: malformed intrinsics" "$OUT/o36.png" "badcam.yml: " -- "$ARLIGHT" render --demo ar --intrinsics "$OUT/badcam.yml" -o "$OUT/o36.png"
 expect_error "render: missing plate" "$OUT/o37.png" "noplate.jpg" -- "$ARLIGHT" render --background "$OUT/noplate.jpg" -o "$OUT/o37.png"
+# Pose: a fronto-parallel 9x6 chessboard (40-pixel squares) half a metre from a 500-pixel-focal camera.
+python3 - "$OUT" <<'PY'
+import struct, sys, zlib
+def png(path, w, h, pixel):
+    rows = b"".join(b"\x00" + bytes(pixel(x, y) for x in range(w)) for y in range(h))
+    chunk = lambda t, d: struct.pack(">I", len(d)) + t + d + struct.pack(">I", zlib.crc32(t + d) & 0xffffffff)
+    open(path, "wb").write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 0, 0, 0, 0)) + chunk(b"IDAT", zlib.compress(rows)) + chunk(b"IEND", b""))
+def board(x, y):
+    u, v = x - 320 + 200, y - 240 + 140  # 10 x 7 squares of 40 pixels centred in 640 x 480
+    if not (0 <= u < 400 and 0 <= v < 280): return 230
+    return 230 if (u // 40 + v // 40) % 2 else 20
+png(sys.argv[1] + "/board.png", 640, 480, board)
+png(sys.argv[1] + "/flat.png", 640, 480, lambda x, y: 128)
+PY
+cat >"$OUT/cam640x480.yml" <<YML
+%YAML:1.0
+---
+image_width: 640
+image_height: 480
+camera_matrix: !!opencv-matrix
+   rows: 3
+   cols: 3
+   dt: d
+   data: [ 500., 0., 319.5, 0., 500., 239.5, 0., 0., 1. ]
+YML
+if "$ARLIGHT" pose "$OUT/board.png" --intrinsics "$OUT/cam640x480.yml" --chessboard 9x6 --square 0.04 2>/dev/null | python3 -c "
+import json, sys
+j = json.load(sys.stdin)
+assert j['points'] == 54 and j['reprojection_error_px'] < 0.5, j
+assert abs(j['camera']['position'][1] - 0.5) < 0.01, j['camera']" 2>/dev/null; then pass "pose from a chessboard"; else fail "pose from a chessboard"; fi
+expect_error "pose: no board" "" "flat.png: no 9x6 chessboard found" -- "$ARLIGHT" pose "$OUT/flat.png" --intrinsics "$OUT/cam640x480.yml" --chessboard 9x6 --square 0.04
+expect_error "pose: no marker" "" "flat.png: no ArUco marker of DICT_4X4_50 found" -- "$ARLIGHT" pose "$OUT/flat.png" --intrinsics "$OUT/cam640x480.yml" --aruco DICT_4X4_50 --marker-length 0.1
+expect_error "pose: picture of another size" "" "board.png: the picture is 640x480 but the calibration is for 960x540" -- "$ARLIGHT" pose "$OUT/board.png" --intrinsics "$OUT/cam.yml" --chessboard 9x6 --square 0.04
+expect_error "pose: no target" "" "give --chessboard" -- "$ARLIGHT" pose "$OUT/board.png" --intrinsics "$OUT/cam640x480.yml"
 expect_error "render: bad --lights" "$OUT/badlights.png" "--lights" -- "$ARLIGHT" render --lights many -o "$OUT/badlights.png"
 
 if [ $failures -ne 0 ]; then echo "$failures CLI test(s) failed"; exit 1; fi

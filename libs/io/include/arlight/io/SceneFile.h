@@ -41,6 +41,7 @@ struct SceneDesc {
     struct Camera {
         std::optional<glm::vec3> position;  ///< none: orbit framing the model
         glm::vec3 target{0.0f};
+        glm::vec3 up{0.0f, 1.0f, 0.0f};     ///< with position: the picture's up (arlight pose prints it)
         float fovDegrees = 40.0f;           ///< vertical
         float yawDegrees = 20.0f, pitchDegrees = 10.0f;  ///< orbit angles when position is absent
         float distance = 0.0f;              ///< orbit distance; 0 = frame the model

@@ -1,0 +1,46 @@
+#pragma once
+// The camera's pose found in the picture: a chessboard (cv::findChessboardCorners, refined with
+// cornerSubPix) or an ArUco marker (cv::aruco::detectMarkers), then cv::solvePnP with the calibration.
+//
+// Frames. The board's own frame is OpenCV's: a chessboard's origin at its first inner corner, x along its
+// columns, y along its rows, z = x cross y (into the table for a board seen from above); a marker's origin
+// at its centre, x right, y up, z out of it (the lowest id found, when there are several). arlight's world
+// puts the board on the ground: world = (board x, -board z, board y) for the chessboard, and
+// (marker x, marker z, -marker y) for a marker, so that in both +Y is the board's up side.
+
+#include <string>
+#include <vector>
+
+#include <glm/mat3x3.hpp>
+#include <glm/vec3.hpp>
+
+#include "arlight/capture/Calibration.h"
+#include "arlight/core/Image.h"
+
+namespace arlight::capture {
+
+/// A camera pose.
+struct Pose {
+    glm::dmat3 rotation{1.0};         ///< board frame -> OpenCV camera frame (x right, y down, z forward)
+    glm::dvec3 translation{0.0};      ///< of the board's origin in the camera frame, board units (metres)
+    double reprojectionError = 0.0;   ///< RMS, pixels
+    int points = 0;                   ///< 2D-3D correspondences used
+    std::string target;               ///< "chessboard 9x6" or "aruco id 7"
+    glm::mat3 boardToWorld{1.0f};     ///< the board frame in arlight's world axes (header comment)
+    /// The camera's position in arlight's world axes (the board's origin at the world origin).
+    glm::vec3 cameraPosition() const;
+    /// A point the camera looks at (one metre ahead) and its up vector, in world axes.
+    glm::vec3 lookAt() const;
+    glm::vec3 up() const;
+};
+
+/// Pose from a chessboard of cols x rows *inner* corners and square side `square` (metres); throws Error
+/// when the board is not found ("no 9x6 chessboard found").
+Pose chessboardPose(const ImageRGB& photo, const Calibration& calibration, int cols, int rows, double square);
+
+/// Pose from the ArUco marker of the dictionary `dictionary` (OpenCV's name, e.g. "DICT_4X4_50") with the
+/// lowest id in the picture, of side `markerLength` (metres); throws Error when none is found or the name
+/// is unknown.
+Pose arucoPose(const ImageRGB& photo, const Calibration& calibration, const std::string& dictionary, double markerLength);
+
+}  // namespace arlight::capture

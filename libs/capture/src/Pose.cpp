@@ -1,0 +1,124 @@
+#include "arlight/capture/Pose.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+#include <opencv2/aruco.hpp>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "arlight/core/Color.h"
+#include "arlight/core/Error.h"
+
+namespace arlight::capture {
+
+namespace {
+
+cv::Mat greyOf(const ImageRGB& photo) {
+    cv::Mat grey(photo.height(), photo.width(), CV_8U);
+    for (int y = 0; y < photo.height(); ++y)
+        for (int x = 0; x < photo.width(); ++x)
+            grey.at<unsigned char>(y, x) = static_cast<unsigned char>(std::lround(255.0f * linearToSrgb(std::clamp(luminance(photo.at(x, y)), 0.0f, 1.0f))));
+    return grey;
+}
+
+cv::Mat cameraMatrix(const Calibration& c) { return (cv::Mat_<double>(3, 3) << c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1); }
+
+cv::Mat distortionOf(const Calibration& c) { return c.distortion.empty() ? cv::Mat::zeros(1, 5, CV_64F) : cv::Mat(c.distortion).reshape(1, 1).clone(); }
+
+void checkSize(const ImageRGB& photo, const Calibration& c) {
+    if (photo.width() != c.width || photo.height() != c.height)
+        throw Error("the picture is " + std::to_string(photo.width()) + "x" + std::to_string(photo.height()) + " but the calibration is for " +
+                    std::to_string(c.width) + "x" + std::to_string(c.height));
+}
+
+// solvePnP, then the RMS reprojection error.
+Pose solve(const std::vector<cv::Point3f>& object, const std::vector<cv::Point2f>& image, const Calibration& c, int flags) {
+    const cv::Mat k = cameraMatrix(c), d = distortionOf(c);
+    cv::Mat rvec, tvec;
+    if (!cv::solvePnP(object, image, k, d, rvec, tvec, false, flags)) throw Error("solvePnP found no pose");
+    cv::solvePnPRefineLM(object, image, k, d, rvec, tvec);
+    std::vector<cv::Point2f> projected;
+    cv::projectPoints(object, rvec, tvec, k, d, projected);
+    double sum = 0.0;
+    for (std::size_t i = 0; i < image.size(); ++i) {
+        const cv::Point2f e = projected[i] - image[i];
+        sum += e.x * e.x + e.y * e.y;
+    }
+    cv::Mat r;
+    cv::Rodrigues(rvec, r);
+    Pose p;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) p.rotation[j][i] = r.at<double>(i, j);  // glm is column-major
+    p.translation = glm::dvec3(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2));
+    p.reprojectionError = std::sqrt(sum / static_cast<double>(image.size()));
+    p.points = static_cast<int>(image.size());
+    return p;
+}
+
+}  // namespace
+
+glm::vec3 Pose::cameraPosition() const {
+    // Camera centre in the board frame: -R^T t.
+    const glm::dvec3 c = -glm::transpose(rotation) * translation;
+    return boardToWorld * glm::vec3(c);
+}
+
+glm::vec3 Pose::lookAt() const {
+    const glm::dvec3 forward = glm::transpose(rotation) * glm::dvec3(0, 0, 1);  // camera +z in the board frame
+    return cameraPosition() + boardToWorld * glm::vec3(forward);
+}
+
+glm::vec3 Pose::up() const {
+    const glm::dvec3 up = glm::transpose(rotation) * glm::dvec3(0, -1, 0);  // OpenCV's y is down
+    return glm::normalize(boardToWorld * glm::vec3(up));
+}
+
+Pose chessboardPose(const ImageRGB& photo, const Calibration& c, int cols, int rows, double square) {
+    checkSize(photo, c);
+    if (cols < 2 || rows < 2 || !(square > 0.0)) throw Error("a chessboard needs at least 2 x 2 inner corners and a positive square size");
+    const cv::Mat grey = greyOf(photo);
+    std::vector<cv::Point2f> corners;
+    const std::string name = std::to_string(cols) + "x" + std::to_string(rows);
+    if (!cv::findChessboardCorners(grey, cv::Size(cols, rows), corners, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE))
+        throw Error("no " + name + " chessboard found (inner corners, columns x rows)");
+    cv::cornerSubPix(grey, corners, cv::Size(7, 7), cv::Size(-1, -1), cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50, 1e-4));
+    std::vector<cv::Point3f> object;
+    for (int j = 0; j < rows; ++j)
+        for (int i = 0; i < cols; ++i) object.emplace_back(static_cast<float>(i * square), static_cast<float>(j * square), 0.0f);
+    Pose p = solve(object, corners, c, cv::SOLVEPNP_ITERATIVE);
+    p.target = "chessboard " + name;
+    p.boardToWorld = glm::mat3(glm::vec3(1, 0, 0), glm::vec3(0, 0, 1), glm::vec3(0, -1, 0));  // columns: images of board x, y, z
+    return p;
+}
+
+Pose arucoPose(const ImageRGB& photo, const Calibration& c, const std::string& dictionary, double markerLength) {
+    checkSize(photo, c);
+    if (!(markerLength > 0.0)) throw Error("an ArUco marker needs a positive side length");
+    static const std::map<std::string, int> names{
+        {"DICT_4X4_50", cv::aruco::DICT_4X4_50}, {"DICT_4X4_100", cv::aruco::DICT_4X4_100}, {"DICT_4X4_250", cv::aruco::DICT_4X4_250},
+        {"DICT_5X5_50", cv::aruco::DICT_5X5_50}, {"DICT_5X5_100", cv::aruco::DICT_5X5_100}, {"DICT_6X6_50", cv::aruco::DICT_6X6_50},
+        {"DICT_6X6_250", cv::aruco::DICT_6X6_250}, {"DICT_7X7_50", cv::aruco::DICT_7X7_50}, {"DICT_ARUCO_ORIGINAL", cv::aruco::DICT_ARUCO_ORIGINAL}};
+    const auto it = names.find(dictionary);
+    if (it == names.end()) throw Error("unknown ArUco dictionary '" + dictionary + "' (for example DICT_4X4_50, DICT_5X5_100, DICT_6X6_250)");
+    const cv::Ptr<cv::aruco::Dictionary> dict = cv::aruco::getPredefinedDictionary(it->second);
+    std::vector<std::vector<cv::Point2f>> corners;
+    std::vector<int> ids;
+    const cv::Ptr<cv::aruco::DetectorParameters> params = cv::aruco::DetectorParameters::create();
+    params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
+    cv::aruco::detectMarkers(greyOf(photo), dict, corners, ids, params);
+    if (ids.empty()) throw Error("no ArUco marker of " + dictionary + " found");
+    const std::size_t k = static_cast<std::size_t>(std::min_element(ids.begin(), ids.end()) - ids.begin());
+    // The marker's corners (top-left first, clockwise) around its centre, z out of the marker.
+    const float h = static_cast<float>(markerLength / 2.0);
+    const std::vector<cv::Point3f> object{{-h, h, 0}, {h, h, 0}, {h, -h, 0}, {-h, -h, 0}};
+    Pose p = solve(object, corners[k], c, cv::SOLVEPNP_IPPE_SQUARE);
+    p.target = "aruco id " + std::to_string(ids[k]);
+    p.boardToWorld = glm::mat3(glm::vec3(1, 0, 0), glm::vec3(0, 0, -1), glm::vec3(0, 1, 0));
+    return p;
+}
+
+}  // namespace arlight::capture

@@ -1,0 +1,111 @@
+// Poses recovered from synthesised pictures of a chessboard and an ArUco marker at known poses.
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+#include <gtest/gtest.h>
+#include <opencv2/aruco.hpp>
+
+#include "arlight/capture/Pose.h"
+#include "arlight/core/Error.h"
+#include "arlight/core/Math.h"
+
+using namespace arlight;
+
+namespace {
+
+const capture::Calibration kCamera{900.0, 900.0, 639.5, 359.5, 1280, 720, {}};
+
+// Board -> camera rotation of a camera at c (board frame) looking at `target` with `up` (board frame)
+// pointing up in the picture (OpenCV camera: x right, y down, z forward).
+glm::dmat3 lookRotation(const glm::dvec3& c, const glm::dvec3& target, const glm::dvec3& up) {
+    const glm::dvec3 z = glm::normalize(target - c);
+    const glm::dvec3 y = glm::normalize(-(up - glm::dot(up, z) * z));
+    const glm::dvec3 x = glm::cross(y, z);
+    return glm::transpose(glm::dmat3(x, y, z));  // rows x, y, z
+}
+
+// A picture of the plane z = 0 of the board frame, colour(x, y) on it, grey elsewhere; 4 x 4 samples a pixel.
+template <class F>
+ImageRGB photograph(const glm::dmat3& R, const glm::dvec3& t, F&& colour) {
+    ImageRGB img(kCamera.width, kCamera.height);
+    const glm::dmat3 Rt = glm::transpose(R);
+    const glm::dvec3 rt = Rt * t;
+    for (int v = 0; v < kCamera.height; ++v)
+        for (int u = 0; u < kCamera.width; ++u) {
+            glm::vec3 sum(0.0f);
+            for (int j = 0; j < 4; ++j)
+                for (int i = 0; i < 4; ++i) {
+                    // OpenCV pixel coordinates: the pixel's centre at (u, v).
+                    const glm::dvec3 d((u - 0.5 + (i + 0.5) / 4.0 - kCamera.cx) / kCamera.fx, (v - 0.5 + (j + 0.5) / 4.0 - kCamera.cy) / kCamera.fy, 1.0);
+                    const glm::dvec3 rd = Rt * d;
+                    const double s = rt.z / rd.z;
+                    const glm::dvec3 p = s * rd - rt;
+                    sum += s > 0.0 ? colour(p.x, p.y) : glm::vec3(0.5f);
+                }
+            img.at(u, v) = sum / 16.0f;
+        }
+    return img;
+}
+
+double angleBetween(const glm::dmat3& a, const glm::dmat3& b) {
+    const glm::dmat3 r = a * glm::transpose(b);
+    return std::acos(std::clamp((r[0][0] + r[1][1] + r[2][2] - 1.0) / 2.0, -1.0, 1.0));
+}
+
+}  // namespace
+
+TEST(Pose, ChessboardAtAKnownPose) {
+    const int cols = 9, rows = 6;
+    const double square = 0.04;
+    // Camera 60 cm from the board's middle, 50 degrees above it, turned; board z points into the table.
+    const glm::dvec3 centre(4 * square, 2.5 * square, 0.0);
+    const glm::dvec3 c = centre + 0.6 * glm::dvec3(std::cos(0.4) * std::cos(0.87), std::sin(0.4) * std::cos(0.87), -std::sin(0.87));
+    const glm::dmat3 R = lookRotation(c, centre, glm::dvec3(0, 0, -1));
+    const glm::dvec3 t = -(R * c);
+    const ImageRGB photo = photograph(R, t, [&](double x, double y) {
+        if (x < -square || y < -square || x > cols * square || y > rows * square) return glm::vec3(0.9f);
+        const int k = static_cast<int>(std::floor(x / square)) + static_cast<int>(std::floor(y / square));
+        return (k & 1) ? glm::vec3(0.9f) : glm::vec3(0.02f);
+    });
+    const capture::Pose p = capture::chessboardPose(photo, kCamera, cols, rows, square);
+    const double angle = angleBetween(p.rotation, R) * 180.0 / PI, dt = glm::length(p.translation - t) / glm::length(t);
+    std::printf("chessboard: rotation off by %.4f deg, translation by %.3f%%, reprojection %.3f px over %d corners\n", angle, 100.0 * dt, p.reprojectionError,
+                p.points);
+    EXPECT_LT(angle, 0.5);
+    EXPECT_LT(dt, 0.01);
+    EXPECT_EQ(p.points, cols * rows);
+    // In arlight's world the camera is above the ground (+Y).
+    const glm::vec3 world = p.cameraPosition();
+    EXPECT_GT(world.y, 0.3f);
+    EXPECT_NEAR(world.y, static_cast<float>(-c.z), 0.01f);
+    EXPECT_THROW(capture::chessboardPose(photo, kCamera, 7, 7, square), Error);
+}
+
+TEST(Pose, ArucoMarkerAtAKnownPose) {
+    const double side = 0.1;
+    cv::Mat marker;
+    cv::aruco::drawMarker(cv::aruco::getPredefinedDictionary(cv::aruco::DICT_4X4_50), 7, 120, marker, 1);
+    // Camera 50 cm from the marker, 55 degrees above it; the marker's z is up from the table.
+    const glm::dvec3 c = 0.5 * glm::dvec3(std::cos(0.96) * std::sin(0.5), -std::cos(0.96) * std::cos(0.5), std::sin(0.96));
+    const glm::dmat3 R = lookRotation(c, glm::dvec3(0.0), glm::dvec3(0, 0, 1));
+    const glm::dvec3 t = -(R * c);
+    const ImageRGB photo = photograph(R, t, [&](double x, double y) {
+        const double h = side / 2.0;
+        if (std::abs(x) > 1.5 * h || std::abs(y) > 1.5 * h) return glm::vec3(0.5f);
+        if (std::abs(x) > h || std::abs(y) > h) return glm::vec3(0.95f);  // the white margin
+        const int px = std::clamp(static_cast<int>((x + h) / side * 120.0), 0, 119), py = std::clamp(static_cast<int>((h - y) / side * 120.0), 0, 119);
+        return marker.at<unsigned char>(py, px) > 127 ? glm::vec3(0.95f) : glm::vec3(0.02f);
+    });
+    const capture::Pose p = capture::arucoPose(photo, kCamera, "DICT_4X4_50", side);
+    const double angle = angleBetween(p.rotation, R) * 180.0 / PI, dt = glm::length(p.translation - t) / glm::length(t);
+    std::printf("aruco: %s, rotation off by %.4f deg, translation by %.3f%%, reprojection %.3f px\n", p.target.c_str(), angle, 100.0 * dt, p.reprojectionError);
+    EXPECT_EQ(p.target, "aruco id 7");
+    EXPECT_LT(angle, 0.5);
+    EXPECT_LT(dt, 0.01);
+    EXPECT_NEAR(p.cameraPosition().y, static_cast<float>(c.z), 0.01f);
+    EXPECT_THROW(capture::arucoPose(photo, kCamera, "DICT_9X9", side), Error);
+    EXPECT_THROW(capture::arucoPose(ImageRGB(1280, 720, glm::vec3(0.5f)), kCamera, "DICT_4X4_50", side), Error);
+    EXPECT_THROW(capture::arucoPose(ImageRGB(640, 480), kCamera, "DICT_4X4_50", side), Error);
+}

@@ -1,0 +1,73 @@
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "Commands.h"
+#include "arlight/capture/Pose.h"
+#include "arlight/core/Error.h"
+#include "arlight/io/ImageIO.h"
+
+namespace arlight::tool {
+
+namespace {
+struct PoseOptions {
+    std::string image, intrinsics, chessboard, aruco;
+    double square = 0.0, markerLength = 0.0;
+    bool json = false;
+};
+}  // namespace
+
+Action addPoseCommand(CLI::App& app) {
+    auto o = std::make_shared<PoseOptions>();
+    CLI::App* cmd = app.add_subcommand("pose", "Find the camera's pose in a picture from a chessboard or an ArUco marker (OpenCV solvePnP) and\n"
+                                               "print it: rotation and translation (OpenCV's camera frame), the reprojection error, and the\n"
+                                               "camera in arlight's world (the board on the ground, +Y up) for a scene's \"camera\" key");
+    cmd->add_option("image", o->image, "The picture (PNG, JPEG, EXR, HDR)")->required();
+    cmd->add_option("--intrinsics", o->intrinsics, "OpenCV calibration of the camera (YAML or XML)")->required();
+    auto* board = cmd->add_option("--chessboard", o->chessboard, "Inner corners COLSxROWS of a chessboard");
+    cmd->add_option("--square", o->square, "Chessboard square side, metres")->check(CLI::PositiveNumber);
+    auto* marker = cmd->add_option("--aruco", o->aruco, "ArUco dictionary of the marker (DICT_4X4_50, DICT_5X5_100, DICT_6X6_250, ...)");
+    cmd->add_option("--marker-length", o->markerLength, "Marker side, metres")->check(CLI::PositiveNumber);
+    board->excludes(marker);
+    cmd->add_flag("--json", o->json, "Print JSON (the default output is JSON too)");
+    return [o]() {
+        if (o->chessboard.empty() == o->aruco.empty()) throw Error("pose: give --chessboard COLSxROWS --square M or --aruco DICT --marker-length M");
+        const capture::Calibration cal = capture::readCalibration(o->intrinsics);
+        const ImageRGBA rgba = io::readImage(o->image);
+        ImageRGB photo(rgba.width(), rgba.height());
+        for (std::size_t i = 0; i < photo.size(); ++i) photo.data()[i] = glm::vec3(rgba.data()[i]);
+        capture::Pose p;
+        try {
+            if (!o->chessboard.empty()) {
+                int cols = 0, rows = 0;
+                char x = 0;
+                if (std::sscanf(o->chessboard.c_str(), "%d%c%d", &cols, &x, &rows) != 3 || (x != 'x' && x != 'X'))
+                    throw Error("--chessboard: expected COLSxROWS (inner corners), got '" + o->chessboard + "'");
+                if (!(o->square > 0.0)) throw Error("--square: the chessboard's square side is needed");
+                p = capture::chessboardPose(photo, cal, cols, rows, o->square);
+            } else {
+                if (!(o->markerLength > 0.0)) throw Error("--marker-length: the marker's side is needed");
+                p = capture::arucoPose(photo, cal, o->aruco, o->markerLength);
+            }
+        } catch (const Error& e) {
+            fail(o->image, e.what());
+        }
+        nlohmann::ordered_json j;
+        j["image"] = o->image;
+        j["target"] = p.target;
+        nlohmann::json rot = nlohmann::json::array();
+        for (int r = 0; r < 3; ++r) rot.push_back({p.rotation[0][r], p.rotation[1][r], p.rotation[2][r]});
+        j["rotation"] = rot;
+        j["translation"] = {p.translation.x, p.translation.y, p.translation.z};
+        j["reprojection_error_px"] = p.reprojectionError;
+        j["points"] = p.points;
+        const glm::vec3 pos = p.cameraPosition(), at = p.lookAt(), up = p.up();
+        j["camera"] = {{"position", {pos.x, pos.y, pos.z}}, {"target", {at.x, at.y, at.z}}, {"up", {up.x, up.y, up.z}}};
+        std::printf("%s\n", j.dump(2).c_str());
+        return 0;
+    };
+}
+
+}  // namespace arlight::tool
