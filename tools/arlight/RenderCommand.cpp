@@ -27,7 +27,7 @@ struct RenderOptions {
     bool exposureSet = false;
     std::string lights, ao, aoMethod, aoShadow, aoDevice, aoSide, aoBlend;
     int aoPasses = 0, frames = 0, shadows = -1;
-    std::string ground, envSequence, envVideo, ball, background, intrinsics, demo;
+    std::string ground, envSequence, envVideo, ball, background, intrinsics, demo, passes;
     float smoothing = -1.0f;
     std::string post, op, key, white, bloom, glare;
     float aoOpening = 0.0f, fps = 0.0f;
@@ -61,6 +61,8 @@ Action addRenderCommand(CLI::App& app) {
                                                    "a shadow-catching ground goes under the object, the post chain is off unless --post on");
     cmd->add_option("--intrinsics", o->intrinsics, "AR: the plate's camera, an OpenCV calibration (camera_matrix, distortion_coefficients,\n"
                                                    "image_width, image_height; YAML or XML); a distorted plate is undistorted");
+    cmd->add_option("--passes", o->passes, "AR: also write a compositor's layers to this folder: object.exr (premultiplied RGBA), shadow.exr\n"
+                                           "(the catcher's ratio), depth.exr (metres along the view axis); frames get _0000, ...");
     cmd->add_option("--env-sequence", o->envSequence, "A probe per frame: a file pattern with one %d field (probes/frame_%04d.exr)");
     cmd->add_option("--env-video", o->envVideo, "A video of a mirror ball: one environment per frame (unwrapped)");
     cmd->add_option("--ball", o->ball, "The ball's outline in the video: CX,CY,R in pixels, or detect (in the first frame)");
@@ -137,6 +139,8 @@ Action addRenderCommand(CLI::App& app) {
                 fail(v == &desc.post.key ? "--key" : "--white", "expected auto or a positive number, got '" + *v + "'");
         }
         if (o->fps > 0) desc.animation.fps = o->fps;
+        if (!o->passes.empty() && (!fs::is_directory(fs::path(o->passes).has_parent_path() ? fs::path(o->passes).parent_path() : fs::path("."))))
+            fail(o->passes, "cannot write: its parent folder does not exist");
         const fs::path out = o->output;
         std::string ext = out.extension().string();
         if (ext != ".png" && ext != ".exr") fail(out.string(), "output must be .png or .exr");
@@ -192,6 +196,17 @@ Action addRenderCommand(CLI::App& app) {
                 io::writePngRgba8(path, scene.width, scene.height, renderer.readDisplay(scene.exposure));
             }
             std::printf("%s\n", fs::absolute(path).string().c_str());
+            if (!o->passes.empty()) {
+                const render::ArPasses layers = renderer.renderPasses(scene.camera);
+                const fs::path dir = o->passes;
+                fs::create_directories(dir);
+                const std::string suffix = scene.frames > 1 ? framePath(fs::path("x"), k).string().substr(1) : std::string();
+                ImageRGBA depth(layers.depth.width(), layers.depth.height());
+                for (std::size_t i = 0; i < depth.size(); ++i) depth.data()[i] = glm::vec4(glm::vec3(layers.depth.data()[i]), 1.0f);
+                io::writeImage(dir / ("object" + suffix + ".exr"), layers.object, io::ExrPixelType::Half);
+                io::writeImage(dir / ("shadow" + suffix + ".exr"), layers.shadow, io::ExrPixelType::Half);
+                io::writeImage(dir / ("depth" + suffix + ".exr"), depth, io::ExrPixelType::Float);
+            }
         }
         return 0;
     };

@@ -32,7 +32,8 @@ class BallVideo : public EnvironmentSource {
 public:
     BallVideo(const fs::path& path, std::optional<Circle> circle, int width) : mPath(path), mCircle(circle), mWidth(width) {
         if (!fs::exists(path)) fail(path.string(), "cannot open: no such file");
-        if (!mCapture.open(path.string()) || !mCapture.isOpened()) fail(path.string(), "cannot be opened as a video");
+        // FFmpeg reads video files; naming it skips probing the camera backends (libdc1394 and others).
+        if (!mCapture.open(path.string(), cv::CAP_FFMPEG) || !mCapture.isOpened()) fail(path.string(), "cannot be opened as a video");
         mCount = static_cast<int>(mCapture.get(cv::CAP_PROP_FRAME_COUNT));
     }
     bool next(envmap::EnvMap& out) override {

@@ -66,7 +66,7 @@ TEST(Sequence, MirrorBallVideoUnwrapsFrameByFrame) {
     const int side = 128, frames = 6;
     std::vector<envmap::EnvMap> truth;
     {
-        cv::VideoWriter writer(video.string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10.0, cv::Size(side + 32, side + 16));
+        cv::VideoWriter writer(video.string(), cv::CAP_FFMPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10.0, cv::Size(side + 32, side + 16));
         ASSERT_TRUE(writer.isOpened());
         for (int k = 0; k < frames; ++k) {
             truth.push_back(probe.rotatedY(static_cast<float>(k) * 0.5f));

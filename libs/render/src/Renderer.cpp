@@ -214,8 +214,13 @@ struct Renderer::Impl {
     bool shadowsDirty = true;  // the casters, lights or settings changed since the maps were drawn
     void renderShadowMaps(const glm::mat3& toEnv);
 
+    // What drawFrame draws: the composite, or one of renderPasses' layers.
+    enum class Pass { Composite, Object, Shadow };
+    Pass pass = Pass::Composite;
+
     int width = 0, height = 0, samples = 1;
-    gpu::Framebuffer msaaFbo, resolveFbo, displayFbo;
+    gpu::Framebuffer msaaFbo, resolveFbo, displayFbo, depthFbo;
+    gpu::Renderbuffer depthResolved;
     gpu::Renderbuffer msaaColor, msaaDepth;
     gpu::Texture resolveTex, displayTex;
 
@@ -311,6 +316,16 @@ void Renderer::resize(int width, int height, int samples) {
         gpu::checkFramebuffer(fbo.id(), name);
     };
     makeTarget(GL_RGBA16F, m.resolveTex, m.resolveFbo, "resolved HDR");
+    // One-sample depth for the depth pass.
+    GLuint depthId = 0;
+    glCreateRenderbuffers(1, &depthId);
+    glNamedRenderbufferStorage(depthId, GL_DEPTH_COMPONENT24, width, height);
+    m.depthResolved = gpu::Renderbuffer(depthId);
+    m.depthFbo = gpu::createFramebuffer();
+    glNamedFramebufferRenderbuffer(m.depthFbo.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, m.depthResolved.id());
+    glNamedFramebufferDrawBuffer(m.depthFbo.id(), GL_NONE);
+    glNamedFramebufferReadBuffer(m.depthFbo.id(), GL_NONE);
+    gpu::checkFramebuffer(m.depthFbo.id(), "resolved depth");
     makeTarget(GL_RGBA8, m.displayTex, m.displayFbo, "display");
     gpu::checkGlError("Renderer::resize");
 }
@@ -886,7 +901,9 @@ void Renderer::drawFrame(const Camera& camera) {
 
     glBindFramebuffer(GL_FRAMEBUFFER, m.msaaFbo.id());
     glViewport(0, 0, m.width, m.height);
-    glClearColor(0, 0, 0, 0);
+    // The shadow pass multiplies white; the object pass draws over nothing.
+    const float clear = m.pass == Impl::Pass::Shadow ? 1.0f : 0.0f;
+    glClearColor(clear, clear, clear, clear);
     glClearDepth(1.0);
     glDepthMask(GL_TRUE);  // glClear honours the depth mask, which the background pass leaves off
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
@@ -907,7 +924,7 @@ void Renderer::drawFrame(const Camera& camera) {
     glBindTextureUnit(0, m.envTex.id());
     glBindTextureUnit(1, m.plateTex.id());
     glBindVertexArray(m.emptyVao.id());
-    glDrawArrays(GL_TRIANGLES, 0, 3);
+    if (m.pass == Impl::Pass::Composite) glDrawArrays(GL_TRIANGLES, 0, 3);
     m.end(1, m.timings.backgroundMs);
 
     // Object, then the ground.
@@ -982,6 +999,7 @@ void Renderer::drawFrame(const Camera& camera) {
         setUniform(p, "uNormalMatrix", glm::mat3(glm::inverseTranspose(glm::mat3(m.model))));
         glBindVertexArray(m.meshVao.id());
         glVertexAttrib1f(3, 1.0f);  // the accessibility when AO is off (attribute 3 disabled)
+        if (m.pass == Impl::Pass::Shadow) glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);  // the object only hides the ground
         for (const io::Primitive& prim : m.primitives) {
             const GpuMaterial& mat = m.materials[static_cast<std::size_t>(prim.material)];
             setMaterial(m.override_ ? *m.override_ : MaterialOverride{glm::vec3(mat.baseColor), mat.metallic, mat.roughness, 0.5f});
@@ -994,7 +1012,10 @@ void Renderer::drawFrame(const Camera& camera) {
             glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(prim.indexCount), GL_UNSIGNED_INT,
                            reinterpret_cast<const void*>(static_cast<std::uintptr_t>(prim.firstIndex) * sizeof(std::uint32_t)));
         }
-        if (m.ground) {
+        glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+        // The catcher belongs to the shadow pass and the composite; a drawn ground to the object pass too.
+        const bool drawGround = m.ground && (m.ground->catcher ? m.pass != Impl::Pass::Object : m.pass != Impl::Pass::Shadow);
+        if (drawGround) {
             setUniform(p, "uModel", m.groundModel());
             setUniform(p, "uNormalMatrix", glm::mat3(1.0f));
             setMaterial(m.ground->material);
@@ -1024,6 +1045,42 @@ void Renderer::drawFrame(const Camera& camera) {
     glBlitNamedFramebuffer(m.msaaFbo.id(), m.resolveFbo.id(), 0, 0, m.width, m.height, 0, 0, m.width, m.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     m.end(3, m.timings.resolveMs);
     gpu::checkGlError("Renderer::drawFrame");
+}
+
+ArPasses Renderer::renderPasses(const Camera& camera) {
+    Impl& m = *mImpl;
+    ArPasses out;
+    const auto draw = [&](Impl::Pass pass) {
+        m.pass = pass;
+        try {
+            drawFrame(camera);
+        } catch (...) {
+            m.pass = Impl::Pass::Composite;
+            throw;
+        }
+        m.pass = Impl::Pass::Composite;
+    };
+    draw(Impl::Pass::Object);
+    out.object = readHdr();
+    // Depth: the object pass's depth buffer, one sample, as distance along the view axis.
+    glBlitNamedFramebuffer(m.msaaFbo.id(), m.depthFbo.id(), 0, 0, m.width, m.height, 0, 0, m.width, m.height, GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+    std::vector<float> d(static_cast<std::size_t>(m.width) * m.height);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, m.depthFbo.id());
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    glReadPixels(0, 0, m.width, m.height, GL_DEPTH_COMPONENT, GL_FLOAT, d.data());
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+    out.depth = Image<float>(m.width, m.height);
+    const double n = camera.nearPlane, f = camera.farPlane;
+    for (int y = 0; y < m.height; ++y)
+        for (int x = 0; x < m.width; ++x) {
+            const double z = d[static_cast<std::size_t>(m.height - 1 - y) * m.width + x];
+            out.depth.at(x, y) = z >= 1.0 ? 1e10f : static_cast<float>(2.0 * n * f / ((f + n) - (2.0 * z - 1.0) * (f - n)));
+        }
+    draw(Impl::Pass::Shadow);
+    out.shadow = readHdr();
+    draw(Impl::Pass::Composite);
+    gpu::checkGlError("Renderer::renderPasses");
+    return out;
 }
 
 void Renderer::render(const Camera& camera, float dt) {

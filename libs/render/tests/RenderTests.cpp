@@ -843,3 +843,55 @@ TEST_F(RenderTest, ArContactShadowDarkensUnderTheObjectOnly) {
     EXPECT_GT(nearLoss / nearCount, 0.2);
     EXPECT_LT(farWorst, 0.01);
 }
+
+TEST_F(RenderTest, ArPassesRebuildTheComposite) {
+    const ArScene s = arScene();
+    const glm::vec3 sun = glm::normalize(glm::vec3(1.0f, 1.0f, 0.0f));
+    const envmap::EnvMap probe = envmap::sunAndSky({256, {{sun, 0.05, glm::vec3(800.0f)}}, glm::vec3(0.4f), glm::vec3(0.2f), 8});
+    Renderer r;
+    r.resize(s.width, s.height, 4);
+    r.setEnvironment(probe, EnvironmentSettings{0.0f, 1.0f, 16, 2, 8, {}});
+    r.setPlate(s.plate);
+    r.setMesh(io::uvSphere(0.3f, 48, 96), glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 0.3f, 0.0f)));
+    GroundPlane g;
+    g.size = 6.0f;
+    g.catcher = true;
+    r.setGround(g);
+    r.setShProjection(ShMethod::Exact, 1);
+    r.render(s.camera);
+    const ImageRGBA composite = r.readHdr();
+    const ArPasses passes = r.renderPasses(s.camera);
+    const ImageRGBA again = r.readHdr();
+    double sum = 0.0, worst = 0.0;
+    int ball = 0, shadowed = 0;
+    for (int y = 0; y < s.height; ++y)
+        for (int x = 0; x < s.width; ++x) {
+            const glm::vec4 o = passes.object.at(x, y), sh = passes.shadow.at(x, y), plate = s.plate.at(x, y);
+            // Over: the plate times the shadow ratio under the object's premultiplied colour.
+            const glm::vec3 rebuilt = glm::vec3(plate) * glm::vec3(sh) * (1.0f - o.a) + glm::vec3(o);
+            const double e = glm::length(rebuilt - glm::vec3(composite.at(x, y)));
+            sum += e;
+            worst = std::max(worst, e);
+            ball += o.a > 0.99f;
+            shadowed += sh.g < 0.8f;
+            EXPECT_EQ(again.at(x, y), composite.at(x, y)) << "the composite again after the passes";
+            if (HasFailure()) return;
+        }
+    std::printf("passes: object covers %d pixels, shadow under 0.8 on %d; rebuilt composite off by %.2e on average, %.3f at worst\n", ball, shadowed,
+                sum / (s.width * s.height), worst);
+    EXPECT_GT(ball, 1000);
+    EXPECT_GT(shadowed, 200);
+    EXPECT_LT(sum / (s.width * s.height), 2e-3);
+    // Depth at the ball's centre pixel: the view-axis distance of the sphere's near side.
+    const glm::vec4 clip = s.camera.projection(1.0f) * s.camera.view() * glm::vec4(0.0f, 0.3f, 0.0f, 1.0f);
+    const int cx = static_cast<int>((clip.x / clip.w * 0.5f + 0.5f) * s.width), cy = static_cast<int>((0.5f - clip.y / clip.w * 0.5f) * s.height);
+    const glm::mat4 inv = glm::inverse(s.camera.projection(1.0f) * s.camera.view());
+    const glm::vec2 ndc(2.0f * (static_cast<float>(cx) + 0.5f) / static_cast<float>(s.width) - 1.0f, 1.0f - 2.0f * (static_cast<float>(cy) + 0.5f) / static_cast<float>(s.height));
+    const glm::vec4 a = inv * glm::vec4(ndc, -1, 1), b = inv * glm::vec4(ndc, 1, 1);
+    const glm::vec3 o = glm::vec3(a) / a.w, d = glm::normalize(glm::vec3(b) / b.w - o), oc = o - glm::vec3(0.0f, 0.3f, 0.0f);
+    const float bq = glm::dot(oc, d), t = -bq - std::sqrt(bq * bq - (glm::dot(oc, oc) - 0.09f));
+    const glm::vec3 hit = o + t * d;
+    const float want = -(s.camera.view() * glm::vec4(hit, 1.0f)).z;
+    EXPECT_NEAR(passes.depth.at(cx, cy), want, 0.01f * want);
+    EXPECT_GT(passes.depth.at(2, 2), 1e9f) << "nothing in the corner";
+}

@@ -195,8 +195,9 @@ distortion_coefficients: !!opencv-matrix
    dt: d
    data: [ -0.05, 0.01, 0., 0., 0. ]
 YML
-if "$ARLIGHT" render --demo ar --intrinsics "$OUT/cam.yml" -o "$OUT/ar-k.png" >/dev/null 2>&1 && [ -s "$OUT/ar-k.png" ]; then
-    pass "render AR with OpenCV intrinsics"; else fail "render AR with OpenCV intrinsics"; fi
+if "$ARLIGHT" render --demo ar --intrinsics "$OUT/cam.yml" -o "$OUT/ar-k.png" --passes "$OUT/layers" >/dev/null 2>&1 && [ -s "$OUT/ar-k.png" ] \
+    && [ -s "$OUT/layers/object.exr" ] && [ -s "$OUT/layers/shadow.exr" ] && [ -s "$OUT/layers/depth.exr" ]; then
+    pass "render AR with OpenCV intrinsics and passes"; else fail "render AR with OpenCV intrinsics and passes"; fi
 sed 's/image_width: 960/image_width: 640/' "$OUT/cam.yml" >"$OUT/cam640.yml"
 expect_error "render: intrinsics for another size" "$OUT/o34.png" "table.png: is 960x540 but the intrinsics" -- "$ARLIGHT" render --demo ar --intrinsics "$OUT/cam640.yml" -o "$OUT/o34.png"
 expect_error "render: intrinsics without a plate" "$OUT/o35.png" "need a background plate" -- "$ARLIGHT" render --intrinsics "$OUT/cam.yml" -o "$OUT/o35.png"

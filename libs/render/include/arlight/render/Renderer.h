@@ -101,6 +101,13 @@ struct GroundPlane {
 /// Vertices per side of the ground's grid (its ambient occlusion is computed at them).
 inline constexpr int kGroundGrid = 97;
 
+/// The layers a compositor needs to redo the AR composite (Renderer::renderPasses), row 0 at the top.
+struct ArPasses {
+    ImageRGBA object;   ///< the object (and a drawn ground) over nothing: linear, premultiplied alpha (coverage)
+    ImageRGBA shadow;   ///< the shadow catcher's ratio (1 where nothing is taken; multiply the plate by it)
+    Image<float> depth; ///< camera distance along the view axis, metres, of the object (1e10 where none)
+};
+
 /// GPU time of each pass of the last frame (timer queries), when timing is on.
 struct PassTimings {
     double projectionMs = 0, aoMs = 0, backgroundMs = 0, objectMs = 0, resolveMs = 0, postMs = 0, shadowMs = 0;
@@ -173,6 +180,9 @@ public:
     void projectSh(float dt = -1.0f);
     /// Draws background and object into the HDR target and resolves it (steps 2, 3).
     void drawFrame(const Camera& camera);
+    /// The compositor's passes of the frame drawFrame(camera) draws (three more draws; the resolved frame
+    /// is the composite again afterwards).
+    ArPasses renderPasses(const Camera& camera);
     /// projectSh(dt), computeAo(), drawFrame(), then applyPost(dt).
     void render(const Camera& camera, float dt = -1.0f);
 
