@@ -24,7 +24,7 @@ Action addPoseCommand(CLI::App& app);
 /// `arlight tonemap`: the post chain on an HDR image.
 Action addTonemapCommand(CLI::App& app);
 
-/// `arlight bench ibl|ao|post|lights|probe`: the paper's Figures 9 and 10 on this machine, the post chain, the lights.
+/// `arlight bench ibl|ao|post|lights|probe|ar`: the paper's Figures 9 and 10 on this machine, the post chain, the lights.
 Action addBenchCommand(CLI::App& app);
 
 /// Options of `arlight bench ao`.
@@ -43,5 +43,7 @@ int runPostBench(int frames, bool json);
 int runLightsBench(int frames, int width, int height, bool json);
 /// Runs `arlight bench probe`: SH projection and specular prefilter per frame, CPU and GPU, per probe size.
 int runProbeBench(int frames, bool json);
+/// Runs `arlight bench ar`: the full AR frame and each step's share at 1280x720 and 1920x1080.
+int runArBench(int frames, bool json);
 
 }  // namespace arlight::tool

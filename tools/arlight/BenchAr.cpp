@@ -1,0 +1,102 @@
+// `arlight bench ar`: the full AR frame of the shipped AR demo (the bunny on a table in a plate: the plate,
+// the object with IBL and AO, the ground's shadows and contact AO, the post chain) at 1280x720 and
+// 1920x1080, with each step's share; for a still object (AO and shadow maps kept) and a moving one
+// (both redone every frame), measured in the same run.
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "BenchUtil.h"
+#include "Commands.h"
+#include "arlight/core/Parallel.h"
+#include "arlight/gpu/Context.h"
+#include "arlight/io/SceneFile.h"
+#include "arlight/render/Scene.h"
+
+namespace arlight::tool {
+namespace fs = std::filesystem;
+
+namespace {
+// The plate resampled (bilinear) to w x h.
+ImageRGBA resized(const ImageRGBA& src, int w, int h) {
+    ImageRGBA out(w, h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const float fx = std::clamp((x + 0.5f) * src.width() / w - 0.5f, 0.0f, src.width() - 1.0f);
+            const float fy = std::clamp((y + 0.5f) * src.height() / h - 0.5f, 0.0f, src.height() - 1.0f);
+            const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy), x1 = std::min(x0 + 1, src.width() - 1), y1 = std::min(y0 + 1, src.height() - 1);
+            const float ax = fx - x0, ay = fy - y0;
+            out.at(x, y) = (1 - ay) * ((1 - ax) * src.at(x0, y0) + ax * src.at(x1, y0)) + ay * ((1 - ax) * src.at(x0, y1) + ax * src.at(x1, y1));
+        }
+    return out;
+}
+}  // namespace
+
+int runArBench(int frames, bool json) {
+    auto context = gpu::HeadlessContext::create(false);
+    io::SceneDesc desc = io::readSceneFile(fs::path(ARLIGHT_ASSET_DIR) / "scenes" / "ar.json");
+    desc.post.enabled = true;  // everything on: exposure, paper bloom, glare
+    desc.post.bloom = "paper";
+    desc.post.glare = "cross";
+    desc.post.exposure = "manual";
+    nlohmann::ordered_json sizes = nlohmann::ordered_json::array();
+    for (auto [w, h] : {std::pair{1280, 720}, std::pair{1920, 1080}}) {
+        render::Scene scene = render::loadScene(desc);
+        scene.plate = resized(*scene.plate, w, h);
+        scene.width = w;
+        scene.height = h;
+        render::Renderer r;
+        render::applyScene(r, scene);
+        r.render(scene.camera);
+        const double dt = 1.0 / 30.0;
+        const double projection = timeMs(frames, [&] { r.projectSh(static_cast<float>(dt)); });
+        const double ao = timeMs(frames, [&] {
+            r.updateMeshVertices(scene.mesh.positions, scene.mesh.normals);  // a moving mesh: AO and ground AO redone
+            r.computeAo();
+        });
+        const double shadowMaps = timeMs(frames, [&] {
+            r.setShadows(scene.shadows);  // stale maps: redrawn by the next frame
+            r.drawFrame(scene.camera);
+        });
+        const double draw = timeMs(frames, [&] { r.drawFrame(scene.camera); });
+        const double post = timeMs(frames, [&] { r.applyPost(static_cast<float>(dt)); });
+        const double still = timeMs(frames, [&] { r.render(scene.camera, static_cast<float>(dt)); });
+        const double moving = timeMs(frames, [&] {
+            r.updateMeshVertices(scene.mesh.positions, scene.mesh.normals);
+            r.setShadows(scene.shadows);
+            r.render(scene.camera, static_cast<float>(dt));
+        });
+        const double maps = std::max(0.0, shadowMaps - draw);
+        sizes.push_back({{"width", w},
+                         {"height", h},
+                         {"still_frame_ms", still},
+                         {"still_fps", 1000.0 / still},
+                         {"moving_frame_ms", moving},
+                         {"moving_fps", 1000.0 / moving},
+                         {"steps_ms", {{"sh_projection", projection}, {"ao_object_and_ground", ao}, {"shadow_maps", maps}, {"draw", draw}, {"post", post}}}});
+    }
+    nlohmann::ordered_json j;
+    j["renderer"] = context->renderer();
+    j["cpu_threads"] = threadCount();
+    j["sizes"] = sizes;
+    if (json) {
+        std::printf("%s\n", j.dump(2).c_str());
+        return 0;
+    }
+    std::printf("arlight bench ar: the AR demo frame (plate, bunny with IBL and AO, ground shadows and contact AO, exposure + bloom + glare)\n");
+    std::printf("GL renderer %s, CPU threads %d; target on llvmpipe: 30 FPS at 1280x720 with everything on\n\n", context->renderer().c_str(), threadCount());
+    std::printf("  size         still ms   FPS   moving ms   FPS  | SH ms  AO ms  maps ms  draw ms  post ms (moving: all of them)\n");
+    for (const auto& s : sizes) {
+        const auto& st = s["steps_ms"];
+        std::printf("  %4dx%-5d %9.1f %6.1f %10.1f %6.1f | %5.2f %6.1f %8.1f %8.1f %8.1f\n", s["width"].get<int>(), s["height"].get<int>(),
+                    s["still_frame_ms"].get<double>(), s["still_fps"].get<double>(), s["moving_frame_ms"].get<double>(), s["moving_fps"].get<double>(),
+                    st["sh_projection"].get<double>(), st["ao_object_and_ground"].get<double>(), st["shadow_maps"].get<double>(), st["draw"].get<double>(),
+                    st["post"].get<double>());
+    }
+    return 0;
+}
+
+}  // namespace arlight::tool
