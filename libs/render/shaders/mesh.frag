@@ -20,7 +20,6 @@ uniform mat3 uToEnv;  // world direction -> environment map direction
 uniform float uIntensity;
 uniform bool uHasBaseColorTex;
 uniform bool uHasMetalRoughTex;
-uniform bool uCatcher;  // the ground as a shadow catcher: output the shadow ratio (multiplied onto the plate)
 
 void main() {
     vec3 n = normalize(vNormal);
@@ -41,10 +40,11 @@ void main() {
         if (dot(geometric, n) < 0.0) geometric = -geometric;
         for (int i = 0; i < uShadowCount; ++i) visibility[i] = shadowVisibility(i, vWorldPos, geometric);
     }
-    if (uCatcher) {
-        oColor = vec4(shadowRatio(n, vAo, uToEnv, visibility), 1.0);
-        return;
-    }
+#ifdef CATCHER
+    // The ground as a shadow catcher: the shadow ratio, multiplied onto the plate by blending.
+    oColor = vec4(shadowRatio(n, vAo, uToEnv, visibility), 1.0);
+#else
     vec3 color = shadeIbl(n, v, base.rgb, metallic, roughness, uReflectance, vAo, uPrefiltered, uMaxLod, uDfg, uToEnv, visibility);
     oColor = vec4(color * uIntensity, 1.0);
+#endif
 }

@@ -145,7 +145,7 @@ ShadowView fitShadowView(const glm::vec3& towardLight, double halfAngle, const g
 
 struct Renderer::Impl {
     gpu::ShaderLibrary shaders;
-    gpu::Program shUniform, shExact, shReduce, background, mesh, display, shadowDepth, prefilterBase, prefilterMip, prefilterGgx;
+    gpu::Program shUniform, shExact, shReduce, background, mesh, meshCatcher, display, shadowDepth, prefilterBase, prefilterMip, prefilterGgx;
     gpu::VertexArray emptyVao;
     gpu::Texture envTex, residualTex, cubeTex, dfgTex, whiteTex;
     gpu::Texture sourceCube;  // per-frame prefilter: the residual as a cube with its mip chain
@@ -250,6 +250,7 @@ Renderer::Renderer() : mImpl(std::make_unique<Impl>()) {
     m.background = m.shaders.build({"background.vert", "background.frag"});
     m.backgroundPlate = m.shaders.build({"background.vert", "background.frag"}, {"PLATE"});
     m.mesh = m.shaders.build({"mesh.vert", "mesh.frag"});
+    m.meshCatcher = m.shaders.build({"mesh.vert", "mesh.frag"}, {"CATCHER"});
     m.display = m.shaders.build({"fullscreen.vert", "display.frag"});
     m.shadowDepth = m.shaders.build({"shadow.vert", "shadow.frag"});
     m.prefilterBase = m.shaders.build({"prefilter_base.comp"});
@@ -933,59 +934,63 @@ void Renderer::drawFrame(const Camera& camera) {
         glEnable(GL_DEPTH_TEST);
         glDepthMask(GL_TRUE);
         glDepthFunc(GL_LESS);
+        // The frame's uniforms, for the mesh program and the shadow catcher's.
+        const auto setFrameUniforms = [&](GLuint p) {
+            setUniform(p, "uViewProj", viewProj);
+            setUniform(p, "uCameraPos", camera.position);
+            setUniform(p, "uMaxLod", static_cast<float>(m.cube.levels.size() - 1));
+            setUniform(p, "uToEnv", toEnv);
+            setUniform(p, "uIntensity", m.envSettings.intensity);
+            const int lightCount = static_cast<int>(std::min<std::size_t>(m.lights.size(), MAX_SHADER_LIGHTS));
+            setUniform(p, "uLightCount", lightCount);
+            if (lightCount > 0) {
+                std::vector<glm::vec4> dirs;
+                std::vector<glm::vec3> powers;
+                for (int i = 0; i < lightCount; ++i) {
+                    const sh::Light& l = m.lights[static_cast<std::size_t>(i)];
+                    dirs.emplace_back(l.direction, static_cast<float>(l.solidAngle));
+                    powers.emplace_back(l.power);
+                }
+                glProgramUniform4fv(p, glGetUniformLocation(p, "uLightDir"), lightCount, glm::value_ptr(dirs[0]));
+                glProgramUniform3fv(p, glGetUniformLocation(p, "uLightPower"), lightCount, glm::value_ptr(powers[0]));
+            }
+            const int shadowCount = static_cast<int>(m.shadowViews.size());
+            setUniform(p, "uShadowCount", shadowCount);
+            if (shadowCount > 0) {
+                std::vector<glm::mat4> toMap;
+                std::vector<glm::mat3> rotation;
+                std::vector<glm::vec4> params;
+                for (const ShadowView& v : m.shadowViews) {
+                    toMap.push_back(v.toMap);
+                    rotation.push_back(v.rotation);
+                    params.emplace_back(v.extent, v.range, v.tanHalfAngle, v.texel);
+                }
+                glProgramUniformMatrix4fv(p, glGetUniformLocation(p, "uShadowMatrix"), shadowCount, GL_FALSE, glm::value_ptr(toMap[0]));
+                glProgramUniformMatrix3fv(p, glGetUniformLocation(p, "uShadowRotation"), shadowCount, GL_FALSE, glm::value_ptr(rotation[0]));
+                glProgramUniform4fv(p, glGetUniformLocation(p, "uShadowParams"), shadowCount, glm::value_ptr(params[0]));
+                setUniform(p, "uBlockerSamples", m.shadowSettings.blockerSamples);
+                setUniform(p, "uFilterSamples", m.shadowSettings.filterSamples);
+                auto vogel = [](int n) {
+                    std::vector<glm::vec2> disc;
+                    for (int k = 0; k < n; ++k) {
+                        const float r = std::sqrt((static_cast<float>(k) + 0.5f) / static_cast<float>(n)), a = static_cast<float>(k) * 2.39996323f;
+                        disc.emplace_back(r * std::cos(a), r * std::sin(a));
+                    }
+                    return disc;
+                };
+                const std::vector<glm::vec2> blockerDisc = vogel(m.shadowSettings.blockerSamples), filterDisc = vogel(m.shadowSettings.filterSamples);
+                glProgramUniform2fv(p, glGetUniformLocation(p, "uBlockerDisc"), static_cast<GLsizei>(blockerDisc.size()), glm::value_ptr(blockerDisc[0]));
+                glProgramUniform2fv(p, glGetUniformLocation(p, "uFilterDisc"), static_cast<GLsizei>(filterDisc.size()), glm::value_ptr(filterDisc[0]));
+                glBindTextureUnit(5, m.shadowTex.id());
+                glBindTextureUnit(6, m.shadowTex.id());
+                glBindSampler(5, m.shadowDepthSampler.id());
+                glBindSampler(6, m.shadowCompareSampler.id());
+
+            }
+        };
         const GLuint p = m.mesh.id();
         glUseProgram(p);
-        setUniform(p, "uViewProj", viewProj);
-        setUniform(p, "uCameraPos", camera.position);
-        setUniform(p, "uMaxLod", static_cast<float>(m.cube.levels.size() - 1));
-        setUniform(p, "uToEnv", toEnv);
-        setUniform(p, "uIntensity", m.envSettings.intensity);
-        const int lightCount = static_cast<int>(std::min<std::size_t>(m.lights.size(), MAX_SHADER_LIGHTS));
-        setUniform(p, "uLightCount", lightCount);
-        if (lightCount > 0) {
-            std::vector<glm::vec4> dirs;
-            std::vector<glm::vec3> powers;
-            for (int i = 0; i < lightCount; ++i) {
-                const sh::Light& l = m.lights[static_cast<std::size_t>(i)];
-                dirs.emplace_back(l.direction, static_cast<float>(l.solidAngle));
-                powers.emplace_back(l.power);
-            }
-            glProgramUniform4fv(p, glGetUniformLocation(p, "uLightDir"), lightCount, glm::value_ptr(dirs[0]));
-            glProgramUniform3fv(p, glGetUniformLocation(p, "uLightPower"), lightCount, glm::value_ptr(powers[0]));
-        }
-        const int shadowCount = static_cast<int>(m.shadowViews.size());
-        setUniform(p, "uShadowCount", shadowCount);
-        if (shadowCount > 0) {
-            std::vector<glm::mat4> toMap;
-            std::vector<glm::mat3> rotation;
-            std::vector<glm::vec4> params;
-            for (const ShadowView& v : m.shadowViews) {
-                toMap.push_back(v.toMap);
-                rotation.push_back(v.rotation);
-                params.emplace_back(v.extent, v.range, v.tanHalfAngle, v.texel);
-            }
-            glProgramUniformMatrix4fv(p, glGetUniformLocation(p, "uShadowMatrix"), shadowCount, GL_FALSE, glm::value_ptr(toMap[0]));
-            glProgramUniformMatrix3fv(p, glGetUniformLocation(p, "uShadowRotation"), shadowCount, GL_FALSE, glm::value_ptr(rotation[0]));
-            glProgramUniform4fv(p, glGetUniformLocation(p, "uShadowParams"), shadowCount, glm::value_ptr(params[0]));
-            setUniform(p, "uBlockerSamples", m.shadowSettings.blockerSamples);
-            setUniform(p, "uFilterSamples", m.shadowSettings.filterSamples);
-            auto vogel = [](int n) {
-                std::vector<glm::vec2> disc;
-                for (int k = 0; k < n; ++k) {
-                    const float r = std::sqrt((static_cast<float>(k) + 0.5f) / static_cast<float>(n)), a = static_cast<float>(k) * 2.39996323f;
-                    disc.emplace_back(r * std::cos(a), r * std::sin(a));
-                }
-                return disc;
-            };
-            const std::vector<glm::vec2> blockerDisc = vogel(m.shadowSettings.blockerSamples), filterDisc = vogel(m.shadowSettings.filterSamples);
-            glProgramUniform2fv(p, glGetUniformLocation(p, "uBlockerDisc"), static_cast<GLsizei>(blockerDisc.size()), glm::value_ptr(blockerDisc[0]));
-            glProgramUniform2fv(p, glGetUniformLocation(p, "uFilterDisc"), static_cast<GLsizei>(filterDisc.size()), glm::value_ptr(filterDisc[0]));
-            glBindTextureUnit(5, m.shadowTex.id());
-            glBindTextureUnit(6, m.shadowTex.id());
-            glBindSampler(5, m.shadowDepthSampler.id());
-            glBindSampler(6, m.shadowCompareSampler.id());
-
-        }
+        setFrameUniforms(p);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, m.coeffs.id());
         glBindTextureUnit(1, m.cubeTex.id());
         glBindTextureUnit(2, m.dfgTex.id());
@@ -1016,16 +1021,24 @@ void Renderer::drawFrame(const Camera& camera) {
         // The catcher belongs to the shadow pass and the composite; a drawn ground to the object pass too.
         const bool drawGround = m.ground && (m.ground->catcher ? m.pass != Impl::Pass::Object : m.pass != Impl::Pass::Shadow);
         if (drawGround) {
-            setUniform(p, "uModel", m.groundModel());
-            setUniform(p, "uNormalMatrix", glm::mat3(1.0f));
-            setMaterial(m.ground->material);
-            setUniform(p, "uHasBaseColorTex", 0);
-            setUniform(p, "uHasMetalRoughTex", 0);
+            // The catcher has its own program (CATCHER: the shadow ratio only, no shading to pay for).
+            const GLuint g = m.ground->catcher ? m.meshCatcher.id() : p;
+            if (g != p) {
+                glUseProgram(g);
+                setFrameUniforms(g);
+            }
+            setUniform(g, "uModel", m.groundModel());
+            setUniform(g, "uNormalMatrix", glm::mat3(1.0f));
+            setUniform(g, "uBaseColor", glm::vec4(m.ground->material.baseColor, 1.0f));
+            setUniform(g, "uMetallic", m.ground->material.metallic);
+            setUniform(g, "uRoughness", m.ground->material.roughness);
+            setUniform(g, "uReflectance", m.ground->material.reflectance);
+            setUniform(g, "uHasBaseColorTex", 0);
+            setUniform(g, "uHasMetalRoughTex", 0);
             glBindVertexArray(m.groundVao.id());
             if (m.ground->catcher) {
                 // What is behind (the plate) times the share of light the object leaves the ground; the
                 // object, drawn first, hides the ground by depth.
-                setUniform(p, "uCatcher", 1);
                 glDepthMask(GL_FALSE);
                 glEnable(GL_BLEND);
                 glBlendFunc(GL_DST_COLOR, GL_ZERO);
@@ -1034,7 +1047,6 @@ void Renderer::drawFrame(const Camera& camera) {
             if (m.ground->catcher) {
                 glDisable(GL_BLEND);
                 glDepthMask(GL_TRUE);
-                setUniform(p, "uCatcher", 0);
             }
         }
         glBindSampler(5, 0);
