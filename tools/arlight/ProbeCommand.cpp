@@ -20,6 +20,7 @@
 #include "arlight/envmap/EnvMap.h"
 #include "arlight/envmap/Prefilter.h"
 #include "arlight/io/ImageIO.h"
+#include "arlight/io/JsonFile.h"
 #include "arlight/sh/Interchange.h"
 #include "arlight/sh/Irradiance.h"
 #include "arlight/sh/Lights.h"
@@ -129,14 +130,7 @@ struct LightsOptions {
 
 // Reads [[x, y, z], ...] (each normalised); throws Error naming the file.
 std::vector<glm::vec3> readNormals(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw Error(path + ": cannot open the normals file");
-    nlohmann::json j;
-    try {
-        in >> j;
-    } catch (const std::exception& e) {
-        throw Error(path + ": not valid JSON (" + std::string(e.what()) + ")");
-    }
+    const nlohmann::json j = io::readJsonFile(path);
     if (!j.is_array()) throw Error(path + ": expected a JSON array of [x, y, z] normals");
     std::vector<glm::vec3> out;
     for (std::size_t i = 0; i < j.size(); ++i) {

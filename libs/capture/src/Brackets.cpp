@@ -1,8 +1,6 @@
 #include "arlight/capture/Brackets.h"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include <libexif/exif-data.h>
@@ -13,6 +11,7 @@
 
 #include "arlight/core/AtomicFile.h"
 #include "arlight/core/Error.h"
+#include "arlight/io/JsonFile.h"
 
 namespace arlight::capture {
 namespace fs = std::filesystem;
@@ -172,16 +171,7 @@ void saveResponse(const fs::path& path, const ResponseCurve& r) {
 }
 
 ResponseCurve loadResponse(const fs::path& path) {
-    std::ifstream in(path);
-    if (!in) fail(path.string(), "cannot open");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    nlohmann::json j;
-    try {
-        j = nlohmann::json::parse(ss.str());
-    } catch (const nlohmann::json::parse_error&) {
-        fail(path.string(), "not valid JSON");
-    }
+    const nlohmann::json j = io::readJsonFile(path);
     if (!j.is_object() || j.value("format", "") != "arlight-response") fail(path.string(), "is not an arlight response curve (no \"format\": \"arlight-response\")");
     const auto it = j.find("exposure");
     if (it == j.end() || !it->is_array() || it->size() != 256) fail(path.string(), "needs 'exposure': 256 entries of [r, g, b]");

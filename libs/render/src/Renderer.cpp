@@ -107,6 +107,23 @@ gpu::Texture uploadTexture2D(const ImageRGBA& img, bool mipmaps) {
     return tex;
 }
 
+// A vertex array over interleaved (position, normal, uv) vertices at binding 0, and attribute 3, the
+// per-vertex accessibility, at binding 1 (its buffer is bound later).
+gpu::VertexArray meshVertexArray(GLuint vertices, GLuint indices) {
+    gpu::VertexArray vao = gpu::createVertexArray();
+    const GLuint id = vao.id();
+    glVertexArrayVertexBuffer(id, 0, vertices, 0, 8 * sizeof(float));
+    glVertexArrayElementBuffer(id, indices);
+    for (GLuint a = 0; a < 3; ++a) {
+        glEnableVertexArrayAttrib(id, a);
+        glVertexArrayAttribFormat(id, a, a == 2 ? 2 : 3, GL_FLOAT, GL_FALSE, a * 3 * sizeof(float));
+        glVertexArrayAttribBinding(id, a, 0);
+    }
+    glVertexArrayAttribFormat(id, 3, 1, GL_FLOAT, GL_FALSE, 0);
+    glVertexArrayAttribBinding(id, 3, 1);
+    return vao;
+}
+
 struct GpuMaterial {
     glm::vec4 baseColor{1.0f};
     float metallic = 0.0f, roughness = 0.5f, reflectance = 0.5f;
@@ -523,18 +540,7 @@ void Renderer::setMesh(const io::Mesh& mesh, const glm::mat4& model) {
     m.vertices.reset();
     m.uploadVertices(mesh.positions, mesh.normals);
     m.indices = gpu::createBuffer(std::max<std::size_t>(mesh.indices.size(), 1) * sizeof(std::uint32_t), mesh.indices.empty() ? nullptr : mesh.indices.data());
-    m.meshVao = gpu::createVertexArray();
-    const GLuint vao = m.meshVao.id();
-    glVertexArrayVertexBuffer(vao, 0, m.vertices.id(), 0, 8 * sizeof(float));
-    glVertexArrayElementBuffer(vao, m.indices.id());
-    for (GLuint a = 0; a < 3; ++a) {
-        glEnableVertexArrayAttrib(vao, a);
-        glVertexArrayAttribFormat(vao, a, a == 2 ? 2 : 3, GL_FLOAT, GL_FALSE, a * 3 * sizeof(float));
-        glVertexArrayAttribBinding(vao, a, 0);
-    }
-    // Attribute 3: per-vertex accessibility from buffer binding 1 (set by computeAo).
-    glVertexArrayAttribFormat(vao, 3, 1, GL_FLOAT, GL_FALSE, 0);
-    glVertexArrayAttribBinding(vao, 3, 1);
+    m.meshVao = meshVertexArray(m.vertices.id(), m.indices.id());  // accessibility bound by computeAo
     std::vector<glm::vec3> world(mesh.positions.size());
     for (std::size_t i = 0; i < world.size(); ++i) world[i] = glm::vec3(model * glm::vec4(mesh.positions[i], 1.0f));
     m.updateBounds(world);
@@ -757,21 +763,11 @@ void Renderer::setGround(std::optional<GroundPlane> ground) {
     m.groundVertices = gpu::createBuffer(interleaved.size() * sizeof(float), interleaved.data());
     m.groundIndices = gpu::createBuffer(plane.indices.size() * sizeof(std::uint32_t), plane.indices.data());
     m.groundIndexCount = static_cast<GLsizei>(plane.indices.size());
-    m.groundVao = gpu::createVertexArray();
-    const GLuint vao = m.groundVao.id();
-    glVertexArrayVertexBuffer(vao, 0, m.groundVertices.id(), 0, 8 * sizeof(float));
-    glVertexArrayElementBuffer(vao, m.groundIndices.id());
-    for (GLuint a = 0; a < 3; ++a) {
-        glEnableVertexArrayAttrib(vao, a);
-        glVertexArrayAttribFormat(vao, a, a == 2 ? 2 : 3, GL_FLOAT, GL_FALSE, a * 3 * sizeof(float));
-        glVertexArrayAttribBinding(vao, a, 0);
-    }
+    m.groundVao = meshVertexArray(m.groundVertices.id(), m.groundIndices.id());
     // Attribute 3: the ground's accessibility (computeAo).
     m.groundAoBuffer = gpu::createBuffer(m.groundAo.size() * sizeof(float), m.groundAo.data(), GL_DYNAMIC_STORAGE_BIT);
-    glVertexArrayVertexBuffer(vao, 1, m.groundAoBuffer.id(), 0, sizeof(float));
-    glVertexArrayAttribFormat(vao, 3, 1, GL_FLOAT, GL_FALSE, 0);
-    glVertexArrayAttribBinding(vao, 3, 1);
-    glEnableVertexArrayAttrib(vao, 3);
+    glVertexArrayVertexBuffer(m.groundVao.id(), 1, m.groundAoBuffer.id(), 0, sizeof(float));
+    glEnableVertexArrayAttrib(m.groundVao.id(), 3);
     gpu::checkGlError("Renderer::setGround");
 }
 

@@ -1,13 +1,12 @@
 #include "arlight/sh/Interchange.h"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "arlight/core/Error.h"
+#include "arlight/io/JsonFile.h"
 
 namespace arlight::sh {
 
@@ -36,20 +35,11 @@ ShCoeffs fromArcore(std::span<const float> a) {
 }
 
 ShCoeffs readArcoreFile(const std::filesystem::path& path) {
-    std::ifstream in(path);
-    if (!in) fail(path.string(), "cannot open");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    nlohmann::json j;
-    try {
-        j = nlohmann::json::parse(ss.str());
-    } catch (const nlohmann::json::parse_error&) {
-        fail(path.string(), "not valid JSON");
-    }
+    const nlohmann::json j = io::readJsonFile(path);
     const nlohmann::json* array = &j;
     if (j.is_object()) {
         if (!j.contains("arcore")) fail(path.string(), "has no \"arcore\" key (27 numbers in ARCore's convention)");
-        array = &j["arcore"];
+        array = &j.at("arcore");
     }
     if (!array->is_array()) fail(path.string(), "expected an array of 27 numbers (ARCore's spherical harmonics)");
     std::vector<float> values;
