@@ -1,5 +1,5 @@
 arlight_add_module(render
-  SOURCES src/Camera.cpp src/Shading.cpp src/Renderer.cpp src/Scene.cpp src/Deformation.cpp
+  SOURCES src/Camera.cpp src/Shading.cpp src/Renderer.cpp src/Scene.cpp src/Deformation.cpp src/PlateMatch.cpp
   PUBLIC_DEPS arlight::sh arlight::envmap arlight::io arlight::ao arlight::post
   PRIVATE_DEPS arlight::gpu arlight::ao_gpu arlight::post_gpu)
 arlight_embed_shaders(arlight_render FILES

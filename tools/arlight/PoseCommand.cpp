@@ -33,24 +33,14 @@ Action addPoseCommand(CLI::App& app) {
     board->excludes(marker);
     cmd->add_flag("--json", o->json, "Print JSON (the default output is JSON too)");
     return [o]() {
-        if (o->chessboard.empty() == o->aruco.empty()) throw Error("pose: give --chessboard COLSxROWS --square M or --aruco DICT --marker-length M");
+        const capture::BoardTarget target = capture::parseBoardTarget(o->chessboard, o->square, o->aruco, o->markerLength);
         const capture::Calibration cal = capture::readCalibration(o->intrinsics);
         const ImageRGBA rgba = io::readImage(o->image);
         ImageRGB photo(rgba.width(), rgba.height());
         for (std::size_t i = 0; i < photo.size(); ++i) photo.data()[i] = glm::vec3(rgba.data()[i]);
         capture::Pose p;
         try {
-            if (!o->chessboard.empty()) {
-                int cols = 0, rows = 0;
-                char x = 0;
-                if (std::sscanf(o->chessboard.c_str(), "%d%c%d", &cols, &x, &rows) != 3 || (x != 'x' && x != 'X'))
-                    throw Error("--chessboard: expected COLSxROWS (inner corners), got '" + o->chessboard + "'");
-                if (!(o->square > 0.0)) throw Error("--square: the chessboard's square side is needed");
-                p = capture::chessboardPose(photo, cal, cols, rows, o->square);
-            } else {
-                if (!(o->markerLength > 0.0)) throw Error("--marker-length: the marker's side is needed");
-                p = capture::arucoPose(photo, cal, o->aruco, o->markerLength);
-            }
+            p = capture::findPose(photo, cal, target);
         } catch (const Error& e) {
             fail(o->image, e.what());
         }

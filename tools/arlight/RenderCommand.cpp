@@ -6,14 +6,19 @@
 #include <string>
 
 #include "Commands.h"
+#include "Progress.h"
 #include "arlight/capture/Calibration.h"
+#include "arlight/capture/Plate.h"
 #include "arlight/capture/Sequence.h"
+#include "arlight/capture/Video.h"
 #include "arlight/sh/Lights.h"
 #include "arlight/core/Error.h"
 #include "arlight/core/Log.h"
 #include "arlight/gpu/Context.h"
 #include "arlight/io/ImageIO.h"
 #include "arlight/io/SceneFile.h"
+#include "arlight/post/Adaptation.h"
+#include "arlight/render/PlateMatch.h"
 #include "arlight/render/Scene.h"
 
 namespace arlight::tool {
@@ -27,7 +32,9 @@ struct RenderOptions {
     bool exposureSet = false;
     std::string lights, ao, aoMethod, aoShadow, aoDevice, aoSide, aoBlend;
     int aoPasses = 0, frames = 0, shadows = -1;
-    std::string ground, envSequence, envVideo, ball, background, intrinsics, demo, passes;
+    std::string ground, envSequence, envVideo, ball, background, intrinsics, demo, passes, match, chessboard, aruco;
+    double square = 0.0, markerLength = 0.0;
+    float intensity = 0.0f;
     float smoothing = -1.0f;
     std::string post, op, key, white, bloom, glare;
     float aoOpening = 0.0f, fps = 0.0f;
@@ -50,17 +57,27 @@ Action addRenderCommand(CLI::App& app) {
                                        "photograph, with its shadows), shadows, twist, dazzle")
         ->check(CLI::IsMember({"demo", "ar", "shadows", "twist", "dazzle"}))
         ->excludes(sceneOpt);
-    cmd->add_option("-o,--output", o->output, "Output image: .png (exposed, sRGB 8-bit) or .exr (linear HDR, half)")->capture_default_str();
+    cmd->add_option("-o,--output", o->output, "Output: .png (exposed, sRGB 8-bit) or .exr (linear HDR, half); a sequence is numbered\n"
+                                              "(OUT_0000.png, ...), or one video: .mp4, .m4v, .mov, .mkv (MPEG-4), .avi (Motion JPEG)")->capture_default_str();
     cmd->add_option("--width", o->width, "Frame width in pixels (overrides the scene)")->check(CLI::Range(1, 16384));
     cmd->add_option("--height", o->height, "Frame height in pixels (overrides the scene)")->check(CLI::Range(1, 16384));
     cmd->add_option("--env", o->env, "Environment file (overrides the scene): EXR, HDR, PNG, JPEG; {face} for six faces");
     cmd->add_option("--model", o->model, "Model file (overrides the scene): OBJ, glTF, GLB");
     cmd->add_option("--exposure", o->exposure, "Exposure in EV added before display encoding (overrides the scene)")
         ->each([o](const std::string&) { o->exposureSet = true; });
-    cmd->add_option("--background", o->background, "AR: a photograph behind the object (PNG, JPEG, EXR, HDR); the frame takes its size,\n"
+    cmd->add_option("--background", o->background, "AR: a photograph (PNG, JPEG, EXR, HDR) or a video (one plate per frame) behind the object; the frame takes its size,\n"
                                                    "a shadow-catching ground goes under the object, the post chain is off unless --post on");
     cmd->add_option("--intrinsics", o->intrinsics, "AR: the plate's camera, an OpenCV calibration (camera_matrix, distortion_coefficients,\n"
                                                    "image_width, image_height; YAML or XML); a distorted plate is undistorted");
+    cmd->add_option("--match", o->match, "AR: the probe's intensity matched to the plate's exposure, auto or off (render/PlateMatch.h);\n"
+                                         "--intensity then scales the match")->check(CLI::IsMember({"auto", "off"}));
+    cmd->add_option("--intensity", o->intensity, "Scale of the environment's radiance (overrides the scene)")->check(CLI::Range(1e-9f, 1e9f));
+    auto* board = cmd->add_option("--chessboard", o->chessboard, "AR: the camera's pose from a chessboard in the plate (every frame of a video):\n"
+                                                                  "COLSxROWS inner corners; the board is the ground, the model stands on it at model.position");
+    cmd->add_option("--square", o->square, "AR: the chessboard's square side, metres")->check(CLI::PositiveNumber);
+    auto* marker = cmd->add_option("--aruco", o->aruco, "AR: the camera's pose from an ArUco marker in the plate: its dictionary (DICT_4X4_50, ...)");
+    cmd->add_option("--marker-length", o->markerLength, "AR: the marker's side, metres")->check(CLI::PositiveNumber);
+    board->excludes(marker);
     cmd->add_option("--passes", o->passes, "AR: also write a compositor's layers to this folder: object.exr (premultiplied RGBA), shadow.exr\n"
                                            "(the catcher's ratio), depth.exr (metres along the view axis); frames get _0000, ...");
     cmd->add_option("--env-sequence", o->envSequence, "A probe per frame: a file pattern with one %d field (probes/frame_%04d.exr)");
@@ -108,6 +125,20 @@ Action addRenderCommand(CLI::App& app) {
         if (o->shadows >= 0) desc.shadows.lights = o->shadows;
         if (!o->background.empty()) desc.background.file = o->background;
         if (!o->intrinsics.empty()) desc.background.intrinsics = o->intrinsics;
+        if (!o->match.empty()) desc.background.match = o->match;
+        if (o->intensity > 0.0f) desc.environment.intensity = o->intensity;
+        if (!o->chessboard.empty() || !o->aruco.empty()) {
+            desc.background.board = {};
+            desc.background.board.chessboard = o->chessboard, desc.background.board.aruco = o->aruco;
+            desc.background.board.square = static_cast<float>(o->square), desc.background.board.markerLength = static_cast<float>(o->markerLength);
+        }
+        std::optional<capture::BoardTarget> target;
+        if (desc.background.board.present()) {
+            const auto& b = desc.background.board;
+            target = capture::parseBoardTarget(b.chessboard, b.square, b.aruco, b.markerLength);
+            if (desc.background.file.empty()) throw Error("finding the pose in the plate needs a background plate (--background)");
+        }
+        if (desc.background.match == "auto" && desc.background.file.empty()) throw Error("--match auto needs a background plate (--background)");
         // The plate is display-referred: no tone curve or metering over it unless asked for.
         if (!desc.background.file.empty() && o->post.empty() && !desc.post.present) desc.post.enabled = false;
         if (!desc.background.intrinsics.empty() && desc.background.file.empty()) fail(desc.background.intrinsics.string(), "intrinsics need a background plate (--background)");
@@ -142,8 +173,9 @@ Action addRenderCommand(CLI::App& app) {
         if (!o->passes.empty() && (!fs::is_directory(fs::path(o->passes).has_parent_path() ? fs::path(o->passes).parent_path() : fs::path("."))))
             fail(o->passes, "cannot write: its parent folder does not exist");
         const fs::path out = o->output;
-        std::string ext = out.extension().string();
-        if (ext != ".png" && ext != ".exr") fail(out.string(), "output must be .png or .exr");
+        const std::string ext = out.extension().string();
+        const bool video = capture::isVideoFile(out);
+        if (ext != ".png" && ext != ".exr" && !video) fail(out.string(), "output must be .png, .exr or a video (.mp4, .m4v, .mov, .mkv, .avi)");
         const fs::path outDir = out.has_parent_path() ? out.parent_path() : fs::path(".");
         if (!fs::is_directory(outDir)) fail(out.string(), "cannot write: folder '" + outDir.string() + "' does not exist");
 
@@ -156,46 +188,94 @@ Action addRenderCommand(CLI::App& app) {
             if (desc.environment.ball != "detect") circle = capture::parseCircle(desc.environment.ball, "--ball");
             source = capture::openBallVideo(desc.environment.video, circle);
         }
+        // Every frame of a changing source unless --frames or the scene asks for fewer; the shortest
+        // source ends the sequence.
+        std::optional<int> available;
         std::optional<envmap::EnvMap> first;
         if (source) {
-            const int available = source->frameCount();
+            available = std::max(1, source->frameCount());
             first.emplace();
             if (!source->next(*first)) throw Error("the environment sequence has no frame");
-            // Every frame of the source unless --frames or the scene asks for fewer.
-            desc.animation.frames = o->frames ? std::min(o->frames, std::max(1, available)) : std::max(1, available);
         }
-        render::Scene scene = render::loadScene(desc, std::move(first));
-        if (!desc.background.intrinsics.empty()) {
-            // The plate's camera: its intrinsics (checked against the plate), the plate undistorted.
-            const capture::Calibration cal = capture::readCalibration(desc.background.intrinsics);
-            if (cal.width != scene.plate->width() || cal.height != scene.plate->height())
-                fail(desc.background.file.string(), "is " + std::to_string(scene.plate->width()) + "x" + std::to_string(scene.plate->height()) +
-                                                      " but the intrinsics " + desc.background.intrinsics.string() + " are for " +
-                                                      std::to_string(cal.width) + "x" + std::to_string(cal.height));
-            scene.plate = capture::undistortPlate(*scene.plate, cal);
+        // The plate: a picture or a video, undistorted, with the pose found in it.
+        std::unique_ptr<capture::PlateSource> plates;
+        capture::PlateFrame plate;
+        if (!desc.background.file.empty()) {
+            plates = std::make_unique<capture::PlateSource>(desc.background.file, desc.background.intrinsics, target);
+            plates->next(plate);
+            if (plates->isVideo()) {
+                const int count = std::max(1, plates->framesLeft() + 1);
+                available = available ? std::min(*available, count) : count;
+                if (!(o->fps > 0) && plates->fps() > 0) desc.animation.fps = static_cast<float>(plates->fps());
+            }
+        }
+        if (available) desc.animation.frames = o->frames ? std::min(o->frames, *available) : *available;
+        render::Scene scene = render::loadScene(desc, std::move(first), plates ? std::optional<ImageRGBA>(plate.image) : std::nullopt);
+        if (plates && plates->calibration()) {
+            const capture::Calibration& cal = *plates->calibration();
             scene.camera.intrinsics = render::Intrinsics{cal.fx, cal.fy, cal.cx, cal.cy, cal.width, cal.height};
         }
+        const auto placeCamera = [&](const capture::Pose& pose) {
+            scene.camera.position = pose.cameraPosition();
+            scene.camera.target = pose.lookAt();
+            scene.camera.up = pose.up();
+        };
+        if (plate.pose) placeCamera(*plate.pose);
+
         auto context = gpu::HeadlessContext::create(false);
         log::info("rendering " + std::to_string(scene.width) + "x" + std::to_string(scene.height) + " on " + context->renderer() +
                   " (EGL " + context->platform() + ")");
         render::Renderer renderer;
         render::applyScene(renderer, scene);
+        std::unique_ptr<capture::VideoWriter> writer;
+        if (video) writer = std::make_unique<capture::VideoWriter>(out, scene.width, scene.height, scene.fps);
+        // The automatic intensity match follows a video at the same speed up and down.
+        const bool autoMatch = desc.background.match == "auto";
+        post::EyeAdaptation match(desc.background.matchHalfLife, desc.background.matchHalfLife);
+        envmap::EnvMap latest;
+        const envmap::EnvMap* probe = &scene.environment;
+        Progress progress(scene.frames, "frames");
+        const float dt = 1.0f / scene.fps;
         for (int k = 0; k < scene.frames; ++k) {
             render::applyFrame(renderer, scene, k);
             if (source && k > 0) {
-                envmap::EnvMap env;
-                if (!source->next(env)) break;
-                renderer.updateEnvironment(env);
+                if (!source->next(latest)) break;
+                renderer.updateEnvironment(latest);
+                probe = &latest;
+            }
+            if (plates && k > 0) {
+                if (!plates->next(plate)) break;
+                renderer.setPlate(plate.image);
+                if (plate.pose) {
+                    placeCamera(*plate.pose);
+                } else if (target) {
+                    log::warn(desc.background.file.string() + ": frame " + std::to_string(k) + ": no board found, the last pose is kept");
+                }
+            }
+            if (autoMatch) {
+                const render::PlateMatch m = render::matchPlate(plate.image, scene.camera, *probe, scene.environmentSettings.rotation);
+                if (m.samples == 0) log::warn(desc.background.file.string() + ": frame " + std::to_string(k) + ": no pixel to match the probe to (all clipped or black)");
+                const float factor = m.samples > 0 ? match.update(m.factor, k == 0 ? -1.0f : dt) : match.scale();
+                renderer.setEnvironmentIntensity(scene.environmentSettings.intensity * factor);
+                if (k == 0) {
+                    char line[200];
+                    std::snprintf(line, sizeof line, "the probe matched to the plate: intensity x %.4g (%d pixels, spread %.2f stops)", m.factor, m.samples, m.spread);
+                    log::info(line);
+                }
             }
             // Eye adaptation runs over a sequence; a single frame uses its own exposure.
-            renderer.render(scene.camera, k == 0 ? -1.0f : 1.0f / scene.fps);
-            const fs::path path = scene.frames > 1 ? framePath(out, k) : out;
-            if (ext == ".exr") {
-                io::writeImage(path, renderer.readHdr(), io::ExrPixelType::Half);
+            renderer.render(scene.camera, k == 0 ? -1.0f : dt);
+            if (writer) {
+                writer->write(renderer.readDisplay(scene.exposure));
             } else {
-                io::writePngRgba8(path, scene.width, scene.height, renderer.readDisplay(scene.exposure));
+                const fs::path path = scene.frames > 1 ? framePath(out, k) : out;
+                if (ext == ".exr") {
+                    io::writeImage(path, renderer.readHdr(), io::ExrPixelType::Half);
+                } else {
+                    io::writePngRgba8(path, scene.width, scene.height, renderer.readDisplay(scene.exposure));
+                }
+                progress.print(fs::absolute(path).string());
             }
-            std::printf("%s\n", fs::absolute(path).string().c_str());
             if (!o->passes.empty()) {
                 const render::ArPasses layers = renderer.renderPasses(scene.camera);
                 const fs::path dir = o->passes;
@@ -207,6 +287,11 @@ Action addRenderCommand(CLI::App& app) {
                 io::writeImage(dir / ("shadow" + suffix + ".exr"), layers.shadow, io::ExrPixelType::Half);
                 io::writeImage(dir / ("depth" + suffix + ".exr"), depth, io::ExrPixelType::Float);
             }
+            progress.step();
+        }
+        if (writer) {
+            writer->close();
+            progress.print(fs::absolute(out).string());
         }
         return 0;
     };

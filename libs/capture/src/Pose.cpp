@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 
 #include <glm/geometric.hpp>
@@ -119,6 +120,30 @@ Pose arucoPose(const ImageRGB& photo, const Calibration& c, const std::string& d
     p.target = "aruco id " + std::to_string(ids[k]);
     p.boardToWorld = glm::mat3(glm::vec3(1, 0, 0), glm::vec3(0, 0, -1), glm::vec3(0, 1, 0));
     return p;
+}
+
+BoardTarget parseBoardTarget(const std::string& chessboard, double square, const std::string& aruco, double markerLength) {
+    if (chessboard.empty() == aruco.empty()) throw Error("give --chessboard COLSxROWS --square M or --aruco DICT --marker-length M");
+    BoardTarget t;
+    if (!chessboard.empty()) {
+        char x = 0, extra = 0;
+        if (std::sscanf(chessboard.c_str(), "%d%c%d%c", &t.cols, &x, &t.rows, &extra) != 3 || (x != 'x' && x != 'X') || t.cols < 2 || t.rows < 2)
+            throw Error("--chessboard: expected COLSxROWS (inner corners, at least 2x2), got '" + chessboard + "'");
+        if (!(square > 0.0) || !std::isfinite(square)) throw Error("--square: the chessboard's square side (metres) is needed");
+        t.kind = BoardTarget::Kind::Chessboard;
+        t.square = square;
+    } else {
+        if (!(markerLength > 0.0) || !std::isfinite(markerLength)) throw Error("--marker-length: the marker's side (metres) is needed");
+        t.kind = BoardTarget::Kind::Aruco;
+        t.dictionary = aruco;
+        t.markerLength = markerLength;
+    }
+    return t;
+}
+
+Pose findPose(const ImageRGB& photo, const Calibration& calibration, const BoardTarget& t) {
+    return t.kind == BoardTarget::Kind::Chessboard ? chessboardPose(photo, calibration, t.cols, t.rows, t.square)
+                                                   : arucoPose(photo, calibration, t.dictionary, t.markerLength);
 }
 
 }  // namespace arlight::capture

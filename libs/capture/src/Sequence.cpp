@@ -1,11 +1,11 @@
 #include "arlight/capture/Sequence.h"
 
-#include <cstdio>
+#include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <cstdio>
 
-#include <opencv2/videoio.hpp>
-
-#include "arlight/core/Color.h"
+#include "arlight/capture/Video.h"
 #include "arlight/core/Error.h"
 
 namespace arlight::capture {
@@ -30,48 +30,34 @@ private:
 
 class BallVideo : public EnvironmentSource {
 public:
-    BallVideo(const fs::path& path, std::optional<Circle> circle, int width) : mPath(path), mCircle(circle), mWidth(width) {
-        if (!fs::exists(path)) fail(path.string(), "cannot open: no such file");
-        // FFmpeg reads video files; naming it skips probing the camera backends (libdc1394 and others).
-        if (!mCapture.open(path.string(), cv::CAP_FFMPEG) || !mCapture.isOpened()) fail(path.string(), "cannot be opened as a video");
-        mCount = static_cast<int>(mCapture.get(cv::CAP_PROP_FRAME_COUNT));
-    }
+    BallVideo(const fs::path& path, std::optional<Circle> circle, int width) : mVideo(path), mCircle(circle), mWidth(width) {}
     bool next(envmap::EnvMap& out) override {
-        cv::Mat frame;
-        if (!mCapture.read(frame) || frame.empty()) {
-            if (mDecoded == 0) fail(mPath.string(), "has no frame that can be decoded");
-            return false;
-        }
-        ++mDecoded;
-        ImageRGB photo(frame.cols, frame.rows);
-        for (int y = 0; y < frame.rows; ++y) {
-            const unsigned char* p = frame.ptr<unsigned char>(y);
-            for (int x = 0; x < frame.cols; ++x)
-                photo.at(x, y) = glm::vec3(srgbToLinear(p[3 * x + 2] / 255.0f), srgbToLinear(p[3 * x + 1] / 255.0f), srgbToLinear(p[3 * x] / 255.0f));
-        }
+        if (!mVideo.next(mFrame)) return false;
+        ImageRGB photo(mFrame.width(), mFrame.height());
+        for (std::size_t i = 0; i < photo.size(); ++i) photo.data()[i] = glm::vec3(mFrame.data()[i]);
+        const std::string name = mVideo.path().string();
         if (!mCircle) {
             try {
                 mCircle = detectBall(photo);
             } catch (const Error& e) {
-                fail(mPath.string(), e.what());
+                fail(name, e.what());
             }
         }
         const int width = mWidth > 0 ? mWidth : std::max(64, 2 * static_cast<int>(std::ceil(mCircle->radius)));
         try {
             out = unwrapBalls({{cropBall(photo, *mCircle), 0.0f}}, width + width % 2).env;
         } catch (const Error& e) {
-            fail(mPath.string(), e.what());
+            fail(name, e.what());
         }
         return true;
     }
-    int frameCount() const override { return std::max(0, mCount - mDecoded); }
+    int frameCount() const override { return mVideo.framesLeft(); }
 
 private:
-    fs::path mPath;
+    VideoReader mVideo;
     std::optional<Circle> mCircle;
     int mWidth;
-    cv::VideoCapture mCapture;
-    int mCount = 0, mDecoded = 0;
+    ImageRGBA mFrame;
 };
 
 }  // namespace

@@ -104,9 +104,23 @@ SceneDesc parseScene(const std::string& textIn, const std::string& origin, const
     r.allowOnly(j, "", {"environment", "model", "material", "camera", "output", "sh", "specular", "ao", "animation", "post", "shadows", "ground", "background"});
     if (j.contains("background")) {
         const json& b = j["background"];
-        r.allowOnly(b, "background", {"file", "intrinsics"});
+        r.allowOnly(b, "background", {"file", "intrinsics", "match", "matchHalfLife", "board"});
         r.path(b, "background", "file", s.background.file);
         r.path(b, "background", "intrinsics", s.background.intrinsics);
+        r.text(b, "background", "match", s.background.match, {"off", "auto"});
+        r.number(b, "background", "matchHalfLife", s.background.matchHalfLife, 1e-3f, 1e4f);
+        if (b.contains("board")) {
+            const json& o = b["board"];
+            SceneDesc::Background::Board& board = s.background.board;
+            r.allowOnly(o, "background.board", {"chessboard", "square", "aruco", "markerLength"});
+            r.text(o, "background.board", "chessboard", board.chessboard);
+            r.text(o, "background.board", "aruco", board.aruco);
+            r.number(o, "background.board", "square", board.square, 1e-6f, 1e3f);
+            r.number(o, "background.board", "markerLength", board.markerLength, 1e-6f, 1e3f);
+            if (board.chessboard.empty() == board.aruco.empty()) r.error("background.board", "needs either 'chessboard' (with 'square') or 'aruco' (with 'markerLength')");
+            if (!board.chessboard.empty() && !(board.square > 0.0f)) r.error("background.board.square", "is needed with a chessboard");
+            if (!board.aruco.empty() && !(board.markerLength > 0.0f)) r.error("background.board.markerLength", "is needed with an ArUco marker");
+        }
     }
     if (j.contains("environment")) {
         const json& e = j["environment"];

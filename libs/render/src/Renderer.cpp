@@ -735,13 +735,25 @@ void Renderer::setPlate(std::optional<ImageRGBA> plate) {
         m.plateWidth = m.plateHeight = 0;
         return;
     }
-    if (plate->width() < 1 || plate->height() < 1) throw Error("Renderer: the background plate is empty");
-    m.plateTex = gpu::createTexture(GL_TEXTURE_2D);
-    glTextureStorage2D(m.plateTex.id(), 1, GL_RGBA32F, plate->width(), plate->height());
-    glTextureSubImage2D(m.plateTex.id(), 0, 0, 0, plate->width(), plate->height(), GL_RGBA, GL_FLOAT, plate->data());
-    m.plateWidth = plate->width();
-    m.plateHeight = plate->height();
+    setPlate(*plate);
+}
+
+void Renderer::setPlate(const ImageRGBA& plate) {
+    Impl& m = *mImpl;
+    if (plate.width() < 1 || plate.height() < 1) throw Error("Renderer: the background plate is empty");
+    if (!m.plateTex.id() || m.plateWidth != plate.width() || m.plateHeight != plate.height()) {
+        m.plateTex = gpu::createTexture(GL_TEXTURE_2D);
+        glTextureStorage2D(m.plateTex.id(), 1, GL_RGBA32F, plate.width(), plate.height());
+    }
+    glTextureSubImage2D(m.plateTex.id(), 0, 0, 0, plate.width(), plate.height(), GL_RGBA, GL_FLOAT, plate.data());
+    m.plateWidth = plate.width();
+    m.plateHeight = plate.height();
     gpu::checkGlError("Renderer::setPlate");
+}
+
+void Renderer::setEnvironmentIntensity(float intensity) {
+    if (!(intensity > 0.0f) || !std::isfinite(intensity)) throw Error("the environment's intensity must be a finite number > 0");
+    mImpl->envSettings.intensity = intensity;
 }
 
 void Renderer::setGround(std::optional<GroundPlane> ground) {

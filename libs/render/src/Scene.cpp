@@ -15,7 +15,7 @@
 
 namespace arlight::render {
 
-Scene loadScene(const io::SceneDesc& d, std::optional<envmap::EnvMap> environment) {
+Scene loadScene(const io::SceneDesc& d, std::optional<envmap::EnvMap> environment, std::optional<ImageRGBA> plate) {
     Scene s;
     if (d.environment.file.empty() && !environment) throw Error("the scene names no environment (key 'environment.file' or --env)");
     // No model: an empty mesh (a plate of the ground alone, for instance).
@@ -48,6 +48,12 @@ Scene loadScene(const io::SceneDesc& d, std::optional<envmap::EnvMap> environmen
     }
     s.model = glm::translate(glm::mat4(1.0f), d.model.position) *
               glm::rotate(glm::mat4(1.0f), static_cast<float>(d.model.rotationDegrees * PI / 180.0), glm::vec3(0, 1, 0)) * fit;
+    if (d.background.board.present() && !s.mesh.positions.empty()) {
+        // On the board: the lowest point at the offset's height.
+        float lowest = std::numeric_limits<float>::max();
+        for (const glm::vec3& p : s.mesh.positions) lowest = std::min(lowest, (s.model * glm::vec4(p, 1.0f)).y);
+        s.model = glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, d.model.position.y - lowest, 0.0f)) * s.model;
+    }
 
     s.shadows.lights = d.shadows.lights;
     s.shadows.mapSize = d.shadows.mapSize;
@@ -56,10 +62,13 @@ Scene loadScene(const io::SceneDesc& d, std::optional<envmap::EnvMap> environmen
     validate(s.shadows);
     // AR: a plate behind the object, a shadow-catching ground under it unless the scene says otherwise.
     io::SceneDesc::Ground groundDesc = d.ground;
-    if (!d.background.file.empty()) {
+    if (plate) {
+        s.plate = std::move(plate);
+    } else if (!d.background.file.empty()) {
         s.plate = io::readImage(d.background.file);
-        if (!groundDesc.enabled && !groundDesc.catcher) groundDesc.enabled = true;
     }
+    // (Without an object there is nothing to catch.)
+    if (s.plate && !s.mesh.positions.empty() && !groundDesc.enabled && !groundDesc.catcher) groundDesc.enabled = true;
     if (groundDesc.enabled) {
         GroundPlane g;
         float lowest = std::numeric_limits<float>::max();

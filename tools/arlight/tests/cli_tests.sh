@@ -238,6 +238,24 @@ expect_error "pose: no board" "" "flat.png: no 9x6 chessboard found" -- "$ARLIGH
 expect_error "pose: no marker" "" "flat.png: no ArUco marker of DICT_4X4_50 found" -- "$ARLIGHT" pose "$OUT/flat.png" --intrinsics "$OUT/cam640x480.yml" --aruco DICT_4X4_50 --marker-length 0.1
 expect_error "pose: picture of another size" "" "board.png: the picture is 640x480 but the calibration is for 960x540" -- "$ARLIGHT" pose "$OUT/board.png" --intrinsics "$OUT/cam.yml" --chessboard 9x6 --square 0.04
 expect_error "pose: no target" "" "give --chessboard" -- "$ARLIGHT" pose "$OUT/board.png" --intrinsics "$OUT/cam640x480.yml"
+# Video round trip: a 30-frame plate video made by arlight (the twisting demo over its first quarter
+# period, so every frame differs from the others; Motion JPEG), composited
+# into an MPEG-4 video (no model: the composite is the plate), read back as numbered frames: 30 frames,
+# the same size, in the same order as the demo's own PNG frames.
+mkdir -p "$OUT/vid"
+echo "{\"environment\": {\"file\": \"$ASSETS/hdri/park.exr\"}}" >"$OUT/vid/plate-only.json"
+FRAMES="$(dirname "$0")/frames.py"
+if "$ARLIGHT" render --demo twist --frames 30 --fps 120 --width 192 --height 108 -o "$OUT/vid/twist.png" >/dev/null 2>&1 \
+    && "$ARLIGHT" render --demo twist --frames 30 --fps 120 --width 192 --height 108 -o "$OUT/vid/plate.avi" >/dev/null 2>&1 \
+    && "$ARLIGHT" render "$OUT/vid/plate-only.json" --background "$OUT/vid/plate.avi" -o "$OUT/vid/comp.mp4" >"$OUT/vid/comp.txt" 2>/dev/null \
+    && [ "$(cat "$OUT/vid/comp.txt")" = "$OUT/vid/comp.mp4" ] \
+    && "$ARLIGHT" render "$OUT/vid/plate-only.json" --background "$OUT/vid/comp.mp4" -o "$OUT/vid/back.png" >/dev/null 2>&1 \
+    && python3 "$FRAMES" order "$OUT/vid/back_%04d.png" "$OUT/vid/twist_%04d.png" 30 192 108 >/dev/null; then
+    pass "video round trip: 30 frames in, 30 out, same size and order"; else fail "video round trip: 30 frames in, 30 out, same size and order"; fi
+echo "not a video" >"$OUT/vid/junk.mp4"
+expect_error "render: a plate video that cannot be opened" "$OUT/vid/o40.mp4" "junk.mp4: " -- "$ARLIGHT" render "$OUT/vid/plate-only.json" --background "$OUT/vid/junk.mp4" -o "$OUT/vid/o40.mp4"
+expect_error "render: a missing plate video" "$OUT/vid/o41.png" "gone.mp4: cannot open: no such file" -- "$ARLIGHT" render "$OUT/vid/plate-only.json" --background "$OUT/vid/gone.mp4" -o "$OUT/vid/o41.png"
+expect_error "render: video to a missing folder" "" "cannot write: folder" -- "$ARLIGHT" render --demo twist --frames 2 -o "$OUT/vid/nowhere/x.mp4"
 expect_error "render: bad --lights" "$OUT/badlights.png" "--lights" -- "$ARLIGHT" render --lights many -o "$OUT/badlights.png"
 
 if [ $failures -ne 0 ]; then echo "$failures CLI test(s) failed"; exit 1; fi

@@ -43,4 +43,21 @@ Pose chessboardPose(const ImageRGB& photo, const Calibration& calibration, int c
 /// is unknown.
 Pose arucoPose(const ImageRGB& photo, const Calibration& calibration, const std::string& dictionary, double markerLength);
 
+/// What to look for in a picture: a chessboard or an ArUco marker, and its size.
+struct BoardTarget {
+    enum class Kind { Chessboard, Aruco } kind = Kind::Chessboard;
+    int cols = 0, rows = 0;       ///< chessboard inner corners
+    double square = 0.0;          ///< chessboard square side, metres
+    std::string dictionary;       ///< ArUco dictionary (DICT_4X4_50, ...)
+    double markerLength = 0.0;    ///< marker side, metres
+};
+
+/// A target from its user-facing spelling: `chessboard` "COLSxROWS" with `square`, or `aruco` a dictionary
+/// with `markerLength` (exactly one of the two names); throws Error naming the option (`--chessboard`,
+/// `--square`, `--marker-length`, or "give ..." when neither or both are given).
+BoardTarget parseBoardTarget(const std::string& chessboard, double square, const std::string& aruco, double markerLength);
+
+/// The pose from the target (chessboardPose or arucoPose).
+Pose findPose(const ImageRGB& photo, const Calibration& calibration, const BoardTarget& target);
+
 }  // namespace arlight::capture

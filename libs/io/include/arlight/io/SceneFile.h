@@ -95,6 +95,15 @@ struct SceneDesc {
     struct Background {
         std::filesystem::path file;        ///< PNG, JPEG (sRGB), EXR, HDR ("" = none: the environment)
         std::filesystem::path intrinsics;  ///< OpenCV calibration YAML/XML ("" = the camera's fov)
+        std::string match = "off";         ///< off | auto: the probe's intensity matched to the plate (render/PlateMatch.h)
+        float matchHalfLife = 0.5f;        ///< seconds: how fast the automatic match follows a video
+        /// The camera's pose found in the plate (capture::BoardTarget): a chessboard "COLSxROWS" with its
+        /// square side, or an ArUco dictionary with its marker side. The board is the world's ground.
+        struct Board {
+            std::string chessboard, aruco;
+            float square = 0.0f, markerLength = 0.0f;
+            bool present() const { return !chessboard.empty() || !aruco.empty(); }
+        } board;
     } background;
     /// A ground receiver under the model (render::GroundPlane); present in the file: on.
     struct Ground {

@@ -133,6 +133,9 @@ public:
     /// update). prefiltered() is empty afterwards: readPrefiltered() reads the GPU cube. Throws Error
     /// before any setEnvironment.
     void updateEnvironment(const envmap::EnvMap& env);
+    /// Changes only the environment's radiance scale (EnvironmentSettings::intensity; > 0, finite): a
+    /// uniform, nothing rebuilt. Throws Error on a bad value.
+    void setEnvironmentIntensity(float intensity);
     /// The prefiltered cube the shading reads, read back from the GPU (arlight's face layout).
     envmap::PrefilteredCube readPrefiltered() const;
     /// Temporal smoothing of the SH coefficients across projectSh(dt) calls: each projection moves the
@@ -168,6 +171,8 @@ public:
     /// texel for pixel, or none (nullopt). The frame must then be the plate's size (drawFrame throws
     /// otherwise). With a catcher ground, the frame is the AR composite.
     void setPlate(std::optional<ImageRGBA> plate);
+    /// setPlate by reference: a plate of the same size as the last one reuses its texture (video frames).
+    void setPlate(const ImageRGBA& plate);
     /// The ground's per-vertex accessibility (kGroundGrid^2, row-major; empty without a ground).
     std::vector<float> readGroundAo() const;
     /// Replaces every material (or restores the mesh's own with nullopt).

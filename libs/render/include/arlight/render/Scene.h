@@ -39,8 +39,11 @@ struct Scene {
 
 /// Loads the files a description names and derives the model transform and camera; throws Error.
 /// `environment`, when given, replaces the description's environment file (the first frame of a probe
-/// sequence or a ball video).
-Scene loadScene(const io::SceneDesc& desc, std::optional<envmap::EnvMap> environment = std::nullopt);
+/// sequence or a ball video); `plate` likewise replaces reading background.file (the first frame of a
+/// video plate, undistorted: capture::PlateSource). With a board in the background, the board's plane is
+/// the ground (world y = 0) and the model stands on it: its lowest point at model.position.y.
+Scene loadScene(const io::SceneDesc& desc, std::optional<envmap::EnvMap> environment = std::nullopt,
+                std::optional<ImageRGBA> plate = std::nullopt);
 
 /// Gives a loaded scene to a renderer (size, environment, mesh, material, SH projection, AO).
 void applyScene(Renderer& renderer, const Scene& scene);
