@@ -78,8 +78,9 @@ Action addRenderCommand(CLI::App& app) {
     auto* marker = cmd->add_option("--aruco", o->aruco, "AR: the camera's pose from an ArUco marker in the plate: its dictionary (DICT_4X4_50, ...)");
     cmd->add_option("--marker-length", o->markerLength, "AR: the marker's side, metres")->check(CLI::PositiveNumber);
     board->excludes(marker);
-    cmd->add_option("--passes", o->passes, "AR: also write a compositor's layers to this folder: object.exr (premultiplied RGBA), shadow.exr\n"
-                                           "(the catcher's ratio), depth.exr (metres along the view axis); frames get _0000, ...");
+    cmd->add_option("--passes", o->passes, "AR: also write a compositor's layers: to a folder, object.exr (premultiplied RGBA), shadow.exr\n"
+                                           "(the catcher's ratio), depth.exr (metres along the view axis); to FILE.exr, one multi-layer EXR\n"
+                                           "(RGBA the composite, object.RGBA, shadow.RGB, depth.Z); frames get _0000, ...");
     cmd->add_option("--env-sequence", o->envSequence, "A probe per frame: a file pattern with one %d field (probes/frame_%04d.exr)");
     cmd->add_option("--env-video", o->envVideo, "A video of a mirror ball: one environment per frame (unwrapped)");
     cmd->add_option("--ball", o->ball, "The ball's outline in the video: CX,CY,R in pixels, or detect (in the first frame)");
@@ -278,14 +279,24 @@ Action addRenderCommand(CLI::App& app) {
             }
             if (!o->passes.empty()) {
                 const render::ArPasses layers = renderer.renderPasses(scene.camera);
-                const fs::path dir = o->passes;
-                fs::create_directories(dir);
-                const std::string suffix = scene.frames > 1 ? framePath(fs::path("x"), k).string().substr(1) : std::string();
                 ImageRGBA depth(layers.depth.width(), layers.depth.height());
                 for (std::size_t i = 0; i < depth.size(); ++i) depth.data()[i] = glm::vec4(glm::vec3(layers.depth.data()[i]), 1.0f);
-                io::writeImage(dir / ("object" + suffix + ".exr"), layers.object, io::ExrPixelType::Half);
-                io::writeImage(dir / ("shadow" + suffix + ".exr"), layers.shadow, io::ExrPixelType::Half);
-                io::writeImage(dir / ("depth" + suffix + ".exr"), depth, io::ExrPixelType::Float);
+                const fs::path passes = o->passes;
+                if (passes.extension() == ".exr") {
+                    // One multi-layer file: the composite as the default layer, then the compositor's layers.
+                    const ImageRGBA composite = renderer.readHdr();
+                    const io::ExrLayer all[] = {{"", &composite, {"R", "G", "B", "A"}, io::ExrPixelType::Half},
+                                                {"object", &layers.object, {"R", "G", "B", "A"}, io::ExrPixelType::Half},
+                                                {"shadow", &layers.shadow, {"R", "G", "B"}, io::ExrPixelType::Half},
+                                                {"depth", &depth, {"Z"}, io::ExrPixelType::Float}};
+                    io::writeExrLayers(scene.frames > 1 ? framePath(passes, k) : passes, all);
+                } else {
+                    fs::create_directories(passes);
+                    const std::string suffix = scene.frames > 1 ? framePath(fs::path("x"), k).string().substr(1) : std::string();
+                    io::writeImage(passes / ("object" + suffix + ".exr"), layers.object, io::ExrPixelType::Half);
+                    io::writeImage(passes / ("shadow" + suffix + ".exr"), layers.shadow, io::ExrPixelType::Half);
+                    io::writeImage(passes / ("depth" + suffix + ".exr"), depth, io::ExrPixelType::Float);
+                }
             }
             progress.step();
         }

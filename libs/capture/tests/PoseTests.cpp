@@ -1,16 +1,21 @@
 // Poses recovered from synthesised pictures of a chessboard and an ArUco marker at known poses.
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
 #include <gtest/gtest.h>
 #include <opencv2/aruco.hpp>
 
+#include "arlight/capture/Plate.h"
 #include "arlight/capture/Pose.h"
+#include "arlight/capture/Video.h"
+#include "arlight/core/Color.h"
 #include "arlight/core/Error.h"
 #include "arlight/core/Math.h"
 
+namespace fs = std::filesystem;
 using namespace arlight;
 
 namespace {
@@ -108,4 +113,54 @@ TEST(Pose, ArucoMarkerAtAKnownPose) {
     EXPECT_THROW(capture::arucoPose(photo, kCamera, "DICT_9X9", side), Error);
     EXPECT_THROW(capture::arucoPose(ImageRGB(1280, 720, glm::vec3(0.5f)), kCamera, "DICT_4X4_50", side), Error);
     EXPECT_THROW(capture::arucoPose(ImageRGB(640, 480), kCamera, "DICT_4X4_50", side), Error);
+}
+
+// A video plate with a board target: the pose is found in every frame as the camera moves, and a frame
+// without the board has none (the renderer keeps the last one).
+TEST(Pose, AVideoPlateTracksTheBoardFrameByFrame) {
+    const int cols = 9, rows = 6;
+    const double square = 0.04;
+    const glm::dvec3 centre(4 * square, 2.5 * square, 0.0);
+    const auto chessboard = [&](double x, double y) {
+        if (x < -square || y < -square || x > cols * square || y > rows * square) return glm::vec3(0.9f);
+        const int k = static_cast<int>(std::floor(x / square)) + static_cast<int>(std::floor(y / square));
+        return (k & 1) ? glm::vec3(0.9f) : glm::vec3(0.02f);
+    };
+    const fs::path dir = fs::path(ARLIGHT_TEST_OUTPUT_DIR) / "capture" / "pose";
+    fs::create_directories(dir);
+    const fs::path video = dir / "tracking.avi";
+    std::vector<glm::dmat3> rotations;
+    std::vector<glm::dvec3> translations;
+    {
+        capture::VideoWriter writer(video, kCamera.width, kCamera.height, 30.0);
+        for (int k = 0; k < 4; ++k) {
+            const double yaw = 0.3 + 0.15 * k;
+            const glm::dvec3 c = centre + 0.6 * glm::dvec3(std::cos(yaw) * std::cos(0.9), std::sin(yaw) * std::cos(0.9), -std::sin(0.9));
+            const glm::dmat3 R = lookRotation(c, centre, glm::dvec3(0, 0, -1));
+            rotations.push_back(R);
+            translations.push_back(-(R * c));
+            // Frame 2: the board is covered.
+            const ImageRGB photo = k == 2 ? ImageRGB(kCamera.width, kCamera.height, glm::vec3(0.5f)) : photograph(R, translations.back(), chessboard);
+            std::vector<unsigned char> rgba;
+            for (const glm::vec3& p : photo.pixels()) rgba.insert(rgba.end(), {linearToSrgb8(p.r), linearToSrgb8(p.g), linearToSrgb8(p.b), 255});
+            writer.write(rgba);
+        }
+        writer.close();
+    }
+    const fs::path cal = dir / "camera.yml";
+    capture::writeCalibration(cal, kCamera);
+    capture::PlateSource plates(video, cal, capture::parseBoardTarget("9x6", square, "", 0.0));
+    capture::PlateFrame frame;
+    for (int k = 0; k < 4; ++k) {
+        SCOPED_TRACE(k);
+        ASSERT_TRUE(plates.next(frame));
+        if (k == 2) {
+            EXPECT_FALSE(frame.pose.has_value());
+            continue;
+        }
+        ASSERT_TRUE(frame.pose.has_value());
+        EXPECT_LT(angleBetween(frame.pose->rotation, rotations[k]) * 180.0 / PI, 0.5);
+        EXPECT_LT(glm::length(frame.pose->translation - translations[k]) / glm::length(translations[k]), 0.01);
+    }
+    EXPECT_FALSE(plates.next(frame));
 }

@@ -247,43 +247,62 @@ void writeImage(const fs::path& path, const ImageRGBA& image, ExrPixelType exrTy
             return;
         }
         case Format::Exr: {
-            writeFileAtomically(path, [&](const fs::path& tmp) {
-                try {
-                    Imf::Header header(w, h);
-                    header.compression() = Imf::ZIP_COMPRESSION;
-                    const Imf::PixelType type = exrType == ExrPixelType::Half ? Imf::HALF : Imf::FLOAT;
-                    for (const char* c : {"R", "G", "B", "A"}) header.channels().insert(c, Imf::Channel(type));
-                    Imf::OutputFile file(tmp.c_str(), header);
-                    Imf::FrameBuffer fb;
-                    const char* names[] = {"R", "G", "B", "A"};
-                    std::vector<half> halves;
-                    const char* base = reinterpret_cast<const char*>(image.data());
-                    std::size_t xs = sizeof(glm::vec4), cs = sizeof(float);
-                    if (type == Imf::HALF) {
-                        // The output file takes half slices for half channels.
-                        halves.resize(image.size() * 4);
-                        for (std::size_t i = 0; i < image.size(); ++i)
-                            for (int c = 0; c < 4; ++c) halves[4 * i + static_cast<std::size_t>(c)] = half(image.data()[i][c]);
-                        base = reinterpret_cast<const char*>(halves.data());
-                        xs = 4 * sizeof(half);
-                        cs = sizeof(half);
-                    }
-                    const std::size_t ys = xs * static_cast<std::size_t>(w);
-                    for (int c = 0; c < 4; ++c)
-                        fb.insert(names[c], Imf::Slice(type, const_cast<char*>(base + static_cast<std::size_t>(c) * cs), xs, ys));
-                    file.setFrameBuffer(fb);
-                    file.writePixels(h);
-                } catch (const Error&) {
-                    throw;
-                } catch (const std::exception& e) {
-                    fail(path.string(), "cannot write OpenEXR: " + exrMessage(e));
-                }
-            });
+            const ExrLayer layer{"", &image, {"R", "G", "B", "A"}, exrType};
+            writeExrLayers(path, std::span<const ExrLayer>(&layer, 1));
             return;
         }
         default:
             fail(path.string(), "unknown output image format (use .png, .exr or .hdr)");
     }
+}
+
+void writeExrLayers(const fs::path& path, std::span<const ExrLayer> layers) {
+    if (layers.empty() || !layers[0].image || layers[0].image->empty()) fail(path.string(), "cannot write an empty image");
+    const int w = layers[0].image->width(), h = layers[0].image->height();
+    for (const ExrLayer& l : layers) {
+        if (!l.image || l.image->width() != w || l.image->height() != h)
+            fail(path.string(), "layer '" + l.name + "' is not " + std::to_string(w) + "x" + std::to_string(h));
+        if (l.channels.empty() || l.channels.size() > 4) fail(path.string(), "layer '" + l.name + "' needs 1 to 4 channels");
+    }
+    writeFileAtomically(path, [&](const fs::path& tmp) {
+        try {
+            Imf::Header header(w, h);
+            header.compression() = Imf::ZIP_COMPRESSION;
+            Imf::FrameBuffer fb;
+            // One plane per channel, in the type the file stores (the output file takes half slices for
+            // half channels).
+            std::vector<std::vector<half>> halves;
+            std::vector<std::vector<float>> floats;
+            halves.reserve(16), floats.reserve(16);
+            for (const ExrLayer& l : layers)
+                for (std::size_t c = 0; c < l.channels.size(); ++c) {
+                    const std::string name = l.name.empty() ? l.channels[c] : l.name + "." + l.channels[c];
+                    if (header.channels().findChannel(name)) fail(path.string(), "channel '" + name + "' given twice");
+                    const std::size_t n = l.image->size();
+                    char* base = nullptr;
+                    std::size_t xs = 0;
+                    if (l.type == ExrPixelType::Half) {
+                        std::vector<half>& plane = halves.emplace_back(n);
+                        for (std::size_t i = 0; i < n; ++i) plane[i] = half(l.image->data()[i][static_cast<int>(c)]);
+                        base = reinterpret_cast<char*>(plane.data()), xs = sizeof(half);
+                    } else {
+                        std::vector<float>& plane = floats.emplace_back(n);
+                        for (std::size_t i = 0; i < n; ++i) plane[i] = l.image->data()[i][static_cast<int>(c)];
+                        base = reinterpret_cast<char*>(plane.data()), xs = sizeof(float);
+                    }
+                    const Imf::PixelType type = l.type == ExrPixelType::Half ? Imf::HALF : Imf::FLOAT;
+                    header.channels().insert(name, Imf::Channel(type));
+                    fb.insert(name, Imf::Slice(type, base, xs, xs * static_cast<std::size_t>(w)));
+                }
+            Imf::OutputFile file(tmp.c_str(), header);
+            file.setFrameBuffer(fb);
+            file.writePixels(h);
+        } catch (const Error&) {
+            throw;
+        } catch (const std::exception& e) {
+            fail(path.string(), "cannot write OpenEXR: " + exrMessage(e));
+        }
+    });
 }
 
 }  // namespace arlight::io

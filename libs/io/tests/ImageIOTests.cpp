@@ -5,6 +5,7 @@
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
+#include <ImfInputFile.h>
 #include <ImfTiledOutputFile.h>
 #include <gtest/gtest.h>
 #include <stb_image_write.h>
@@ -70,6 +71,41 @@ TEST(ImageIO, ExrHalfAndFloatRoundTrip) {
             for (int c = 0; c < 4; ++c)
                 EXPECT_NEAR(back.data()[i][c], img.data()[i][c], tol * std::max(1.0f, img.data()[i][c]));
     }
+}
+
+// A multi-layer EXR: named channels ("object.R", "depth.Z"), each layer's values back through OpenEXR
+// itself, and readImage reads the default layer.
+TEST(ImageIO, MultiLayerExrHasNamedChannels) {
+    const ImageRGBA beauty = ramp(6, 4);
+    ImageRGBA depth(6, 4);
+    for (std::size_t i = 0; i < depth.size(); ++i) depth.data()[i] = glm::vec4(1.0f + 0.25f * static_cast<float>(i), 0.0f, 0.0f, 1.0f);
+    const io::ExrLayer layers[] = {{"", &beauty, {"R", "G", "B", "A"}, io::ExrPixelType::Half},
+                                   {"shadow", &beauty, {"R", "G", "B"}, io::ExrPixelType::Half},
+                                   {"depth", &depth, {"Z"}, io::ExrPixelType::Float}};
+    const fs::path p = outDir() / "layers.exr";
+    io::writeExrLayers(p, layers);
+    Imf::InputFile file(p.c_str());
+    std::vector<std::string> names;
+    for (auto it = file.header().channels().begin(); it != file.header().channels().end(); ++it) names.push_back(it.name());
+    EXPECT_EQ(names, (std::vector<std::string>{"A", "B", "G", "R", "depth.Z", "shadow.B", "shadow.G", "shadow.R"}));
+    EXPECT_EQ(file.header().channels().findChannel("depth.Z")->type, Imf::FLOAT);
+    std::vector<float> z(depth.size()), g(depth.size());
+    Imf::FrameBuffer fb;
+    fb.insert("depth.Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(z.data()), sizeof(float), 6 * sizeof(float)));
+    fb.insert("shadow.G", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(g.data()), sizeof(float), 6 * sizeof(float)));
+    file.setFrameBuffer(fb);
+    file.readPixels(0, 3);
+    for (std::size_t i = 0; i < depth.size(); ++i) {
+        EXPECT_EQ(z[i], depth.data()[i].r);
+        EXPECT_NEAR(g[i], beauty.data()[i].g, 1e-3f * std::max(1.0f, beauty.data()[i].g));
+    }
+    const ImageRGBA back = io::readImage(p);
+    for (std::size_t i = 0; i < beauty.size(); ++i) EXPECT_NEAR(back.data()[i].b, beauty.data()[i].b, 1e-3f * std::max(1.0f, beauty.data()[i].b));
+    // Layers of different sizes are an error, and nothing is written.
+    const ImageRGBA small(3, 3);
+    const io::ExrLayer bad[] = {{"", &beauty, {"R", "G", "B", "A"}, io::ExrPixelType::Half}, {"x", &small, {"R"}, io::ExrPixelType::Half}};
+    EXPECT_THROW(io::writeExrLayers(outDir() / "bad-layers.exr", bad), Error);
+    EXPECT_FALSE(fs::exists(outDir() / "bad-layers.exr"));
 }
 
 TEST(ImageIO, TiledExrWithOffsetDataWindowAndDwa) {

@@ -19,6 +19,7 @@
 #include "arlight/io/MeshIO.h"
 #include "arlight/io/Shapes.h"
 #include "arlight/post/Post.h"
+#include "arlight/render/PlateMatch.h"
 #include "arlight/render/Renderer.h"
 #include "arlight/render/Shading.h"
 #include "arlight/sh/Irradiance.h"
@@ -894,4 +895,34 @@ TEST_F(RenderTest, ArPassesRebuildTheComposite) {
     const float want = -(s.camera.view() * glm::vec4(hit, 1.0f)).z;
     EXPECT_NEAR(passes.depth.at(cx, cy), want, 0.01f * want);
     EXPECT_GT(passes.depth.at(2, 2), 1e9f) << "nothing in the corner";
+}
+
+// The automatic intensity match recovers the exposure a plate was taken at: the plate is the probe itself
+// drawn by the GPU's background pass through a calibrated camera, scaled by k and stored as 8-bit sRGB
+// (clipped highlights included); the match (CPU, EnvMap::sample) must find k.
+TEST_F(RenderTest, PlateMatchRecoversThePlatesExposure) {
+    const envmap::EnvMap probe = park();
+    const float rotation = 0.9f;
+    Camera cam;
+    cam.position = {0.0f, 1.2f, 0.0f};
+    cam.target = {1.0f, 1.0f, 0.4f};
+    cam.intrinsics = Intrinsics{300.0, 300.0, 159.5, 89.5, 320, 180};
+    for (const float k : {0.37f, 2.5f}) {
+        SCOPED_TRACE(k);
+        Renderer r;
+        r.resize(320, 180, 1);
+        r.setEnvironment(probe, EnvironmentSettings{rotation, k, 16, 2, 8, {}});
+        r.setShProjection(ShMethod::Exact, 1);
+        r.render(cam);
+        const std::vector<unsigned char> bytes = r.readDisplay(0.0f);
+        ImageRGBA plate(320, 180);
+        for (std::size_t i = 0; i < plate.size(); ++i)
+            plate.data()[i] = glm::vec4(srgb8ToLinear(bytes[4 * i]), srgb8ToLinear(bytes[4 * i + 1]), srgb8ToLinear(bytes[4 * i + 2]), 1.0f);
+        const PlateMatch m = matchPlate(plate, cam, probe, rotation);
+        EXPECT_GT(m.samples, 320 * 180 / 2);
+        EXPECT_NEAR(m.factor / k, 1.0f, 0.005f);
+        EXPECT_LT(m.spread, 0.05f) << "stops";
+        // The wrong rotation pairs pixels with other directions: the ratios scatter.
+        EXPECT_GT(matchPlate(plate, cam, probe, rotation + 1.5f).spread, 0.5f);
+    }
 }

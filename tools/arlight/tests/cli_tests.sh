@@ -198,6 +198,10 @@ YML
 if "$ARLIGHT" render --demo ar --intrinsics "$OUT/cam.yml" -o "$OUT/ar-k.png" --passes "$OUT/layers" >/dev/null 2>&1 && [ -s "$OUT/ar-k.png" ] \
     && [ -s "$OUT/layers/object.exr" ] && [ -s "$OUT/layers/shadow.exr" ] && [ -s "$OUT/layers/depth.exr" ]; then
     pass "render AR with OpenCV intrinsics and passes"; else fail "render AR with OpenCV intrinsics and passes"; fi
+if "$ARLIGHT" render --demo ar -o "$OUT/ar-l.png" --passes "$OUT/ar-layers.exr" --match auto >/dev/null 2>"$OUT/ar-l.txt" && [ -s "$OUT/ar-layers.exr" ] \
+    && grep -q "the probe matched to the plate: intensity x" "$OUT/ar-l.txt" \
+    && grep -aq object.A "$OUT/ar-layers.exr" && grep -aq shadow.R "$OUT/ar-layers.exr" && grep -aq depth.Z "$OUT/ar-layers.exr"; then
+    pass "render AR passes as one multi-layer EXR, with the automatic match"; else fail "render AR passes as one multi-layer EXR, with the automatic match"; fi
 sed 's/image_width: 960/image_width: 640/' "$OUT/cam.yml" >"$OUT/cam640.yml"
 expect_error "render: intrinsics for another size" "$OUT/o34.png" "table.png: is 960x540 but the intrinsics" -- "$ARLIGHT" render --demo ar --intrinsics "$OUT/cam640.yml" -o "$OUT/o34.png"
 expect_error "render: intrinsics without a plate" "$OUT/o35.png" "need a background plate" -- "$ARLIGHT" render --intrinsics "$OUT/cam.yml" -o "$OUT/o35.png"
@@ -234,6 +238,23 @@ import json, sys
 j = json.load(sys.stdin)
 assert j['points'] == 54 and j['reprojection_error_px'] < 0.5, j
 assert abs(j['camera']['position'][1] - 0.5) < 0.01, j['camera']" 2>/dev/null; then pass "pose from a chessboard"; else fail "pose from a chessboard"; fi
+# The pose found in the plate places the camera; the model stands on the board at its offset (the
+# board's centre, which this fronto-parallel board has at the picture's centre); the corner toward the
+# probe's low window light stays the plate (the other corners lie in the long shadow).
+cat >"$OUT/onboard.json" <<JSON
+{"environment": {"file": "$ASSETS/hdri/apartment.exr"},
+ "model": {"file": "$ASSETS/models/bunny.obj", "scale": 0.12, "position": [0.16, 0, 0.10]},
+ "material": {"preset": "glossy", "baseColor": [0.8, 0.3, 0.2]}}
+JSON
+echo "{\"environment\": {\"file\": \"$ASSETS/hdri/apartment.exr\"}}" >"$OUT/boardonly.json"
+if "$ARLIGHT" render "$OUT/onboard.json" --background "$OUT/board.png" --intrinsics "$OUT/cam640x480.yml" --chessboard 9x6 --square 0.04 -o "$OUT/onboard.png" >/dev/null 2>&1 \
+    && "$ARLIGHT" render "$OUT/boardonly.json" --background "$OUT/board.png" -o "$OUT/boardonly.png" >/dev/null 2>&1 \
+    && [ "$(python3 "$(dirname "$0")/frames.py" pixeldiff "$OUT/onboard.png" "$OUT/boardonly.png" 320 240)" -gt 40 ] \
+    && [ "$(python3 "$(dirname "$0")/frames.py" pixeldiff "$OUT/onboard.png" "$OUT/boardonly.png" 620 460)" -eq 0 ]; then
+    pass "render: the pose from the plate puts the model on the board"; else fail "render: the pose from the plate puts the model on the board"; fi
+expect_error "render: no board in the plate" "$OUT/o42.png" "flat.png: no 9x6 chessboard found" -- "$ARLIGHT" render "$OUT/onboard.json" --background "$OUT/flat.png" --intrinsics "$OUT/cam640x480.yml" --chessboard 9x6 --square 0.04 -o "$OUT/o42.png"
+expect_error "render: a pose without intrinsics" "$OUT/o43.png" "needs its intrinsics" -- "$ARLIGHT" render "$OUT/onboard.json" --background "$OUT/board.png" --chessboard 9x6 --square 0.04 -o "$OUT/o43.png"
+expect_error "render: --match auto without a plate" "$OUT/o44.png" "needs a background plate" -- "$ARLIGHT" render --match auto -o "$OUT/o44.png"
 expect_error "pose: no board" "" "flat.png: no 9x6 chessboard found" -- "$ARLIGHT" pose "$OUT/flat.png" --intrinsics "$OUT/cam640x480.yml" --chessboard 9x6 --square 0.04
 expect_error "pose: no marker" "" "flat.png: no ArUco marker of DICT_4X4_50 found" -- "$ARLIGHT" pose "$OUT/flat.png" --intrinsics "$OUT/cam640x480.yml" --aruco DICT_4X4_50 --marker-length 0.1
 expect_error "pose: picture of another size" "" "board.png: the picture is 640x480 but the calibration is for 960x540" -- "$ARLIGHT" pose "$OUT/board.png" --intrinsics "$OUT/cam.yml" --chessboard 9x6 --square 0.04

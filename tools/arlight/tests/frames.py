@@ -2,10 +2,12 @@
 """Checks numbered PNG frames against reference frames, for the CLI tests (no numpy or PIL needed).
 
     frames.py order GOT_PATTERN WANT_PATTERN COUNT WIDTH HEIGHT
+    frames.py pixeldiff A.png B.png X Y
 
 GOT_PATTERN and WANT_PATTERN are printf patterns with one %d field (frame_%04d.png). Passes when both
 sequences have COUNT frames of WIDTH x HEIGHT, and every frame k of GOT is closer (mean absolute
 difference of its 8-bit RGB) to frame k of WANT than to any other: the same frames in the same order.
+pixeldiff prints the largest 8-bit channel difference of two same-size PNGs at pixel (X, Y).
 """
 import struct
 import sys
@@ -79,7 +81,19 @@ def order(got_pattern, want_pattern, count, width, height):
     print(f"{count} frames of {width}x{height} in order")
 
 
+def pixeldiff(a_path, b_path, x, y):
+    wa, ha, a = read_png(a_path)
+    wb, hb, b = read_png(b_path)
+    if (wa, ha) != (wb, hb):
+        raise SystemExit(f"{a_path} is {wa}x{ha} but {b_path} is {wb}x{hb}")
+    i = 3 * (y * wa + x)
+    print(max(abs(a[i + c] - b[i + c]) for c in range(3)))
+
+
 if __name__ == "__main__":
-    if len(sys.argv) != 7 or sys.argv[1] != "order":
+    if len(sys.argv) == 7 and sys.argv[1] == "order":
+        order(sys.argv[2], sys.argv[3], int(sys.argv[4]), int(sys.argv[5]), int(sys.argv[6]))
+    elif len(sys.argv) == 6 and sys.argv[1] == "pixeldiff":
+        pixeldiff(sys.argv[2], sys.argv[3], int(sys.argv[4]), int(sys.argv[5]))
+    else:
         raise SystemExit(__doc__)
-    order(sys.argv[2], sys.argv[3], int(sys.argv[4]), int(sys.argv[5]), int(sys.argv[6]))

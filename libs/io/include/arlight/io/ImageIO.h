@@ -11,6 +11,9 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <span>
+#include <string>
+#include <vector>
 
 #include "arlight/core/Image.h"
 
@@ -32,6 +35,19 @@ enum class ExrPixelType { Half, Float };
 /// ZIP-compressed), .hdr (RGBE). The file appears complete or not at all; throws Error on failure.
 void writeImage(const std::filesystem::path& path, const ImageRGBA& image,
                 ExrPixelType exrType = ExrPixelType::Half);
+
+/// One layer of a multi-layer EXR: channels "<name>.<channel>" (just "<channel>" for an unnamed layer,
+/// the one readers show), taken from the image's components in order (R, G, B, A; a lone "Z" from R).
+struct ExrLayer {
+    std::string name;
+    const ImageRGBA* image = nullptr;
+    std::vector<std::string> channels{"R", "G", "B", "A"};
+    ExrPixelType type = ExrPixelType::Half;
+};
+
+/// Writes layers of the same size into one single-part EXR (ZIP), atomically; throws Error naming the
+/// file when sizes differ or a channel repeats.
+void writeExrLayers(const std::filesystem::path& path, std::span<const ExrLayer> layers);
 
 /// Writes already-encoded 8-bit sRGB RGBA bytes (row 0 at the top) as a PNG, atomically.
 void writePngRgba8(const std::filesystem::path& path, int width, int height, const std::vector<unsigned char>& rgba);
