@@ -62,6 +62,11 @@ int runArBench(int frames, bool json) {
             r.drawFrame(scene.camera);
         });
         const double draw = timeMs(frames, [&] { r.drawFrame(scene.camera); });
+        // The draw's passes (each fenced by glFinish, one more frame).
+        r.setTiming(true);
+        r.drawFrame(scene.camera);
+        const render::PassTimings passes = r.lastTimings();
+        r.setTiming(false);
         const double post = timeMs(frames, [&] { r.applyPost(static_cast<float>(dt)); });
         const double still = timeMs(frames, [&] { r.render(scene.camera, static_cast<float>(dt)); });
         const double moving = timeMs(frames, [&] {
@@ -76,7 +81,8 @@ int runArBench(int frames, bool json) {
                          {"still_fps", 1000.0 / still},
                          {"moving_frame_ms", moving},
                          {"moving_fps", 1000.0 / moving},
-                         {"steps_ms", {{"sh_projection", projection}, {"ao_object_and_ground", ao}, {"shadow_maps", maps}, {"draw", draw}, {"post", post}}}});
+                         {"steps_ms", {{"sh_projection", projection}, {"ao_object_and_ground", ao}, {"shadow_maps", maps}, {"draw", draw}, {"post", post}}},
+                         {"draw_passes_ms", {{"background", passes.backgroundMs}, {"object_and_ground", passes.objectMs}, {"resolve", passes.resolveMs}}}});
     }
     nlohmann::ordered_json j;
     j["renderer"] = context->renderer();
@@ -95,6 +101,12 @@ int runArBench(int frames, bool json) {
                     s["still_frame_ms"].get<double>(), s["still_fps"].get<double>(), s["moving_frame_ms"].get<double>(), s["moving_fps"].get<double>(),
                     st["sh_projection"].get<double>(), st["ao_object_and_ground"].get<double>(), st["shadow_maps"].get<double>(), st["draw"].get<double>(),
                     st["post"].get<double>());
+    }
+    std::printf("\n  the draw's passes (each fenced by glFinish):\n");
+    for (const auto& s : sizes) {
+        const auto& d = s["draw_passes_ms"];
+        std::printf("  %4dx%-5d background %.1f ms, object and ground %.1f ms, MSAA resolve %.1f ms\n", s["width"].get<int>(), s["height"].get<int>(),
+                    d["background"].get<double>(), d["object_and_ground"].get<double>(), d["resolve"].get<double>());
     }
     return 0;
 }

@@ -1,6 +1,7 @@
 #include "arlight/render/Renderer.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -242,19 +243,23 @@ struct Renderer::Impl {
     gpu::Texture resolveTex, displayTex;
 
     bool timing = false;
-    std::unique_ptr<gpu::GpuTimer> timers[7];
+    std::chrono::steady_clock::time_point passStart;
     // Post chain.
     std::optional<post::PostSettings> postSettings;
     std::unique_ptr<post::GpuPost> gpuPost;
     bool postDone = false;
     PassTimings timings;
-    void begin(int i) {
-        if (timing) timers[i]->begin();
-    }
-    void end(int i, double& out) {
+    // Pass times: wall-clock between two glFinish fences. (A timer query would measure next to nothing
+    // on llvmpipe, which rasterises at the flush; fences give the pass's whole cost on any driver.)
+    void begin(int) {
         if (!timing) return;
-        timers[i]->end();
-        out = timers[i]->milliseconds();
+        glFinish();
+        passStart = std::chrono::steady_clock::now();
+    }
+    void end(int, double& out) {
+        if (!timing) return;
+        glFinish();
+        out = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - passStart).count();
     }
 };
 
@@ -1148,12 +1153,7 @@ void Renderer::readShCoefficients(sh::ShCoeffs& radiance, sh::ShCoeffs& irradian
     }
 }
 
-void Renderer::setTiming(bool on) {
-    Impl& m = *mImpl;
-    m.timing = on;
-    if (on && !m.timers[0])
-        for (auto& t : m.timers) t = std::make_unique<gpu::GpuTimer>();
-}
+void Renderer::setTiming(bool on) { mImpl->timing = on; }
 
 PassTimings Renderer::lastTimings() const { return mImpl->timings; }
 

@@ -108,7 +108,7 @@ struct ArPasses {
     Image<float> depth; ///< camera distance along the view axis, metres, of the object (1e10 where none)
 };
 
-/// GPU time of each pass of the last frame (timer queries), when timing is on.
+/// Time of each pass of the last frame (fenced by glFinish), when timing is on.
 struct PassTimings {
     double projectionMs = 0, aoMs = 0, backgroundMs = 0, objectMs = 0, resolveMs = 0, postMs = 0, shadowMs = 0;
 };
@@ -201,9 +201,10 @@ public:
     /// The SH radiance and irradiance coefficients the GPU computed last (for tests and tools).
     void readShCoefficients(sh::ShCoeffs& radiance, sh::ShCoeffs& irradiance) const;
 
-    /// Turns per-pass GPU timer queries on or off (off by default: they serialise the GPU a little).
+    /// Turns per-pass timing on or off (off by default): each pass is fenced by glFinish and timed on the
+    /// wall clock, which serialises CPU and GPU.
     void setTiming(bool on);
-    /// Per-pass GPU times of the last projectSh() / drawFrame() with timing on.
+    /// Per-pass times of the last projectSh() / drawFrame() with timing on.
     PassTimings lastTimings() const;
 
     /// The lat-long environment as uploaded (what the background shows).
