@@ -89,7 +89,7 @@ Action addBenchCommand(CLI::App& app) {
             const double projection = timeMs(o->frames, [&] { renderer.projectSh(); });
             rows.push_back({{"n", n}, {"frame_ms", frame}, {"fps", 1000.0 / frame}, {"projection_ms", projection}});
         }
-        // Per-pass GPU times (timer queries) of one 32 x 32 frame.
+        // Per-pass times (each fenced by glFinish) of one 32 x 32 frame.
         renderer.setShProjection(render::ShMethod::Uniform, 32);
         renderer.setTiming(true);
         renderer.render(scene.camera);

@@ -1,6 +1,6 @@
-add_executable(arlight main.cpp RenderCommand.cpp ShCommand.cpp ProbeCommand.cpp BenchCommand.cpp BenchAo.cpp BenchPost.cpp BenchLights.cpp BenchProbe.cpp BenchAr.cpp PoseCommand.cpp AoCommand.cpp TonemapCommand.cpp)
+add_executable(arlight main.cpp RenderCommand.cpp ShCommand.cpp ProbeCommand.cpp BenchCommand.cpp BenchAo.cpp BenchPost.cpp BenchLights.cpp BenchProbe.cpp BenchAr.cpp PoseCommand.cpp AoCommand.cpp TonemapCommand.cpp ViewCommand.cpp)
 target_link_libraries(arlight PRIVATE arlight::capture arlight::render arlight::post arlight::ao arlight::ao_gpu arlight::gpu arlight::sh arlight::envmap arlight::io CLI11::CLI11
-                                      nlohmann_json::nlohmann_json PkgConfig::EPOXY)
+                                      nlohmann_json::nlohmann_json PkgConfig::EPOXY PkgConfig::GLFW PkgConfig::IMGUI)
 target_compile_definitions(arlight PRIVATE ARLIGHT_ASSET_DIR="${ARLIGHT_ASSET_DIR}")
 arlight_target_defaults(arlight)
 
@@ -9,4 +9,8 @@ if(ARLIGHT_BUILD_TESTS)
   add_test(NAME cli_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_tests.sh $<TARGET_FILE:arlight>
                                   ${ARLIGHT_ASSET_DIR} ${CMAKE_BINARY_DIR}/test-output/cli)
   set_tests_properties(cli_tests PROPERTIES LABELS "gpu;cli" TIMEOUT 1800)
+  # The viewer in a window on a virtual X display (xvfb-run, from scripts/install-deps.sh).
+  add_test(NAME viewer_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/viewer_tests.sh $<TARGET_FILE:arlight>
+                                     ${ARLIGHT_ASSET_DIR} ${CMAKE_BINARY_DIR}/test-output/viewer)
+  set_tests_properties(viewer_tests PROPERTIES LABELS "gpu;viewer" TIMEOUT 1200)
 endif()

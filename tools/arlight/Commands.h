@@ -21,6 +21,8 @@ Action addProbeCommand(CLI::App& app);
 Action addAoCommand(CLI::App& app);
 /// `arlight pose`: the camera's pose from a chessboard or an ArUco marker in a picture.
 Action addPoseCommand(CLI::App& app);
+/// `arlight view`: the interactive viewer (GLFW window, Dear ImGui panel).
+Action addViewCommand(CLI::App& app);
 /// `arlight tonemap`: the post chain on an HDR image.
 Action addTonemapCommand(CLI::App& app);
 

@@ -244,22 +244,30 @@ struct Renderer::Impl {
 
     bool timing = false;
     std::chrono::steady_clock::time_point passStart;
+    std::unique_ptr<gpu::GpuTimer> timers[7];
+    PassTimings gpuTimings;
     // Post chain.
     std::optional<post::PostSettings> postSettings;
     std::unique_ptr<post::GpuPost> gpuPost;
     bool postDone = false;
     PassTimings timings;
-    // Pass times: wall-clock between two glFinish fences. (A timer query would measure next to nothing
-    // on llvmpipe, which rasterises at the flush; fences give the pass's whole cost on any driver.)
-    void begin(int) {
+    // The display pass: the frame encoded to 8-bit sRGB in displayTex.
+    void encodeDisplay(float exposureEv);
+    // Pass times: wall-clock between two glFinish fences, and a GL timer query inside them. (A timer
+    // query measures next to nothing on llvmpipe, which rasterises at the flush; the fences give the
+    // pass's whole cost on any driver.)
+    void begin(int i) {
         if (!timing) return;
         glFinish();
         passStart = std::chrono::steady_clock::now();
+        timers[i]->begin();
     }
-    void end(int, double& out) {
+    void end(int i, double PassTimings::*slot) {
         if (!timing) return;
+        timers[i]->end();
         glFinish();
-        out = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - passStart).count();
+        timings.*slot = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - passStart).count();
+        gpuTimings.*slot = timers[i]->milliseconds();
     }
 };
 
@@ -634,7 +642,7 @@ void Renderer::computeAo() {
     }
     m.groundAoDirty = true;
     m.computeGroundAo();
-    m.end(4, m.timings.aoMs);
+    m.end(4, &PassTimings::aoMs);
     m.aoDirty = false;
     gpu::checkGlError("Renderer::computeAo");
 }
@@ -666,7 +674,7 @@ void Renderer::applyPost(float dt) {
     m.begin(5);
     // The resolved frame is bottom-up: the glare's vertical direction is flipped to match the picture.
     m.gpuPost->process(m.resolveTex.id(), m.width, m.height, *m.postSettings, dt, true);
-    m.end(5, m.timings.postMs);
+    m.end(5, &PassTimings::postMs);
     m.postDone = true;
 }
 
@@ -754,6 +762,12 @@ void Renderer::setPlate(const ImageRGBA& plate) {
     m.plateWidth = plate.width();
     m.plateHeight = plate.height();
     gpu::checkGlError("Renderer::setPlate");
+}
+
+void Renderer::setEnvironmentRotation(float radians) {
+    if (!std::isfinite(radians)) throw Error("the environment's rotation must be finite");
+    mImpl->envSettings.rotation = radians;
+    mImpl->shadowsDirty = true;  // the lights turn with the probe
 }
 
 void Renderer::setEnvironmentIntensity(float intensity) {
@@ -895,7 +909,7 @@ void Renderer::projectSh(float dt) {
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, m.coeffs.id());
     glDispatchCompute(1, 1, 1);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
-    m.end(0, m.timings.projectionMs);
+    m.end(0, &PassTimings::projectionMs);
 }
 
 void Renderer::drawFrame(const Camera& camera) {
@@ -911,7 +925,7 @@ void Renderer::drawFrame(const Camera& camera) {
     // Shadow maps.
     m.begin(6);
     m.renderShadowMaps(toEnv);
-    m.end(6, m.timings.shadowMs);
+    m.end(6, &PassTimings::shadowMs);
 
     glBindFramebuffer(GL_FRAMEBUFFER, m.msaaFbo.id());
     glViewport(0, 0, m.width, m.height);
@@ -939,7 +953,7 @@ void Renderer::drawFrame(const Camera& camera) {
     glBindTextureUnit(1, m.plateTex.id());
     glBindVertexArray(m.emptyVao.id());
     if (m.pass == Impl::Pass::Composite) glDrawArrays(GL_TRIANGLES, 0, 3);
-    m.end(1, m.timings.backgroundMs);
+    m.end(1, &PassTimings::backgroundMs);
 
     // Object, then the ground.
     m.begin(2);
@@ -1065,10 +1079,10 @@ void Renderer::drawFrame(const Camera& camera) {
         glBindSampler(5, 0);
         glBindSampler(6, 0);
     }
-    m.end(2, m.timings.objectMs);
+    m.end(2, &PassTimings::objectMs);
     m.begin(3);
     glBlitNamedFramebuffer(m.msaaFbo.id(), m.resolveFbo.id(), 0, 0, m.width, m.height, 0, 0, m.width, m.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-    m.end(3, m.timings.resolveMs);
+    m.end(3, &PassTimings::resolveMs);
     gpu::checkGlError("Renderer::drawFrame");
 }
 
@@ -1124,24 +1138,36 @@ ImageRGBA Renderer::readHdr() const {
     return img;
 }
 
-std::vector<unsigned char> Renderer::readDisplay(float exposureEv) {
-    Impl& m = *mImpl;
-    glBindFramebuffer(GL_FRAMEBUFFER, m.displayFbo.id());
-    glViewport(0, 0, m.width, m.height);
+void Renderer::Impl::encodeDisplay(float exposureEv) {
+    glBindFramebuffer(GL_FRAMEBUFFER, displayFbo.id());
+    glViewport(0, 0, width, height);
     glDisable(GL_DEPTH_TEST);
-    const GLuint p = m.display.id();
+    const GLuint p = display.id();
     glUseProgram(p);
     // The post chain's display-linear result, or the HDR frame times 2^exposure.
-    setUniform(p, "uExposureScale", m.postDone ? 1.0f : std::exp2(exposureEv));
-    glBindTextureUnit(0, m.postDone ? m.gpuPost->resultTexture() : m.resolveTex.id());
-    glBindVertexArray(m.emptyVao.id());
+    setUniform(p, "uExposureScale", postDone ? 1.0f : std::exp2(exposureEv));
+    glBindTextureUnit(0, postDone ? gpuPost->resultTexture() : resolveTex.id());
+    glBindVertexArray(emptyVao.id());
     glDrawArrays(GL_TRIANGLES, 0, 3);
+}
+
+std::vector<unsigned char> Renderer::readDisplay(float exposureEv) {
+    Impl& m = *mImpl;
+    m.encodeDisplay(exposureEv);
     std::vector<unsigned char> raw(static_cast<std::size_t>(m.width) * m.height * 4), out(raw.size());
     glGetTextureImage(m.displayTex.id(), 0, GL_RGBA, GL_UNSIGNED_BYTE, static_cast<GLsizei>(raw.size()), raw.data());
     const std::size_t row = static_cast<std::size_t>(m.width) * 4;
     for (int y = 0; y < m.height; ++y) std::memcpy(&out[static_cast<std::size_t>(y) * row], &raw[static_cast<std::size_t>(m.height - 1 - y) * row], row);
     gpu::checkGlError("Renderer::readDisplay");
     return out;
+}
+
+void Renderer::presentTo(unsigned framebuffer, int x, int y, int width, int height, float exposureEv) {
+    Impl& m = *mImpl;
+    m.encodeDisplay(exposureEv);
+    const GLenum filter = width == m.width && height == m.height ? GL_NEAREST : GL_LINEAR;
+    glBlitNamedFramebuffer(m.displayFbo.id(), framebuffer, 0, 0, m.width, m.height, x, y, x + width, y + height, GL_COLOR_BUFFER_BIT, filter);
+    gpu::checkGlError("Renderer::presentTo");
 }
 
 void Renderer::readShCoefficients(sh::ShCoeffs& radiance, sh::ShCoeffs& irradiance) const {
@@ -1153,7 +1179,14 @@ void Renderer::readShCoefficients(sh::ShCoeffs& radiance, sh::ShCoeffs& irradian
     }
 }
 
-void Renderer::setTiming(bool on) { mImpl->timing = on; }
+void Renderer::setTiming(bool on) {
+    Impl& m = *mImpl;
+    m.timing = on;
+    if (on && !m.timers[0])
+        for (auto& t : m.timers) t = std::make_unique<gpu::GpuTimer>();
+}
+
+PassTimings Renderer::lastGpuTimings() const { return mImpl->gpuTimings; }
 
 PassTimings Renderer::lastTimings() const { return mImpl->timings; }
 

@@ -170,10 +170,12 @@ void applyScene(Renderer& r, const Scene& s) {
     r.setPost(s.post, s.brighten, s.darken);
 }
 
-void applyFrame(Renderer& r, const Scene& s, int frame) {
+void applyFrame(Renderer& r, const Scene& s, int frame) { applyTime(r, s, static_cast<float>(frame) / s.fps); }
+
+void applyTime(Renderer& r, const Scene& s, float seconds) {
     if (s.deformation.kind == DeformKind::None) return;
     std::vector<glm::vec3> positions, normals;
-    deform(s.mesh, s.deformation, static_cast<float>(frame) / s.fps, positions, normals);
+    deform(s.mesh, s.deformation, seconds, positions, normals);
     r.updateMeshVertices(positions, normals);
 }
 

@@ -3,11 +3,16 @@
 
     frames.py order GOT_PATTERN WANT_PATTERN COUNT WIDTH HEIGHT
     frames.py pixeldiff A.png B.png X Y
+    frames.py meandiff A.png B.png
+    frames.py compare A.png B.png
+    frames.py stats A.png
 
 GOT_PATTERN and WANT_PATTERN are printf patterns with one %d field (frame_%04d.png). Passes when both
 sequences have COUNT frames of WIDTH x HEIGHT, and every frame k of GOT is closer (mean absolute
 difference of its 8-bit RGB) to frame k of WANT than to any other: the same frames in the same order.
-pixeldiff prints the largest 8-bit channel difference of two same-size PNGs at pixel (X, Y).
+pixeldiff prints the largest 8-bit channel difference of two same-size PNGs at pixel (X, Y); meandiff
+their mean absolute difference over every channel; compare the fractions of pixels where A is brighter
+than B, and darker, by more than 2 codes (sum of RGB); stats the mean and the standard deviation.
 """
 import struct
 import sys
@@ -90,9 +95,41 @@ def pixeldiff(a_path, b_path, x, y):
     print(max(abs(a[i + c] - b[i + c]) for c in range(3)))
 
 
+def same_size(a_path, b_path):
+    wa, ha, a = read_png(a_path)
+    wb, hb, b = read_png(b_path)
+    if (wa, ha) != (wb, hb):
+        raise SystemExit(f"{a_path} is {wa}x{ha} but {b_path} is {wb}x{hb}")
+    return a, b
+
+
+def compare(a_path, b_path):
+    a, b = same_size(a_path, b_path)
+    brighter = darker = 0
+    for i in range(0, len(a), 3):
+        d = (a[i] + a[i + 1] + a[i + 2]) - (b[i] + b[i + 1] + b[i + 2])
+        brighter += d > 2
+        darker += d < -2
+    n = len(a) // 3
+    print(f"{brighter / n:.5f} {darker / n:.5f}")
+
+
+def stats(path):
+    _, _, a = read_png(path)
+    mean = sum(a) / len(a)
+    print(f"{mean:.3f} {(sum((x - mean) ** 2 for x in a) / len(a)) ** 0.5:.3f}")
+
+
 if __name__ == "__main__":
     if len(sys.argv) == 7 and sys.argv[1] == "order":
         order(sys.argv[2], sys.argv[3], int(sys.argv[4]), int(sys.argv[5]), int(sys.argv[6]))
+    elif len(sys.argv) == 4 and sys.argv[1] == "meandiff":
+        a, b = same_size(sys.argv[2], sys.argv[3])
+        print(f"{difference(a, b):.4f}")
+    elif len(sys.argv) == 4 and sys.argv[1] == "compare":
+        compare(sys.argv[2], sys.argv[3])
+    elif len(sys.argv) == 3 and sys.argv[1] == "stats":
+        stats(sys.argv[2])
     elif len(sys.argv) == 6 and sys.argv[1] == "pixeldiff":
         pixeldiff(sys.argv[2], sys.argv[3], int(sys.argv[4]), int(sys.argv[5]))
     else:

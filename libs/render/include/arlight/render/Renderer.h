@@ -136,6 +136,9 @@ public:
     /// Changes only the environment's radiance scale (EnvironmentSettings::intensity; > 0, finite): a
     /// uniform, nothing rebuilt. Throws Error on a bad value.
     void setEnvironmentIntensity(float intensity);
+    /// Changes only the environment's rotation about +Y (EnvironmentSettings::rotation, radians): the
+    /// shading turns the probe by a uniform, and the lights' shadow maps are redrawn at the next frame.
+    void setEnvironmentRotation(float radians);
     /// The prefiltered cube the shading reads, read back from the GPU (arlight's face layout).
     envmap::PrefilteredCube readPrefiltered() const;
     /// Temporal smoothing of the SH coefficients across projectSh(dt) calls: each projection moves the
@@ -196,6 +199,9 @@ public:
     /// The display frame as 8-bit sRGB RGBA bytes: the post chain's result when post is set (exposureEv
     /// unused: the post settings hold the exposure), else HDR * 2^exposureEv, clamped.
     std::vector<unsigned char> readDisplay(float exposureEv);
+    /// Draws the display image (as readDisplay encodes it) into `framebuffer` (0: the window), scaled to
+    /// the rectangle (x, y, width, height) in GL's window coordinates (origin at the bottom left).
+    void presentTo(unsigned framebuffer, int x, int y, int width, int height, float exposureEv);
     /// The post chain's display-linear result (RGBA, row 0 at the top); throws Error without post.
     ImageRGBA readPostLinear() const;
     /// The SH radiance and irradiance coefficients the GPU computed last (for tests and tools).
@@ -204,8 +210,10 @@ public:
     /// Turns per-pass timing on or off (off by default): each pass is fenced by glFinish and timed on the
     /// wall clock, which serialises CPU and GPU.
     void setTiming(bool on);
-    /// Per-pass times of the last projectSh() / drawFrame() with timing on.
+    /// Per-pass times of the last projectSh() / drawFrame() with timing on (wall clock, fenced).
     PassTimings lastTimings() const;
+    /// The same passes' GL timer queries (GPU time on a GPU; next to nothing on llvmpipe).
+    PassTimings lastGpuTimings() const;
 
     /// The lat-long environment as uploaded (what the background shows).
     const envmap::EnvMap& environment() const;

@@ -50,5 +50,7 @@ void applyScene(Renderer& renderer, const Scene& scene);
 
 /// Moves the mesh to frame `frame` of the scene's animation (time frame / fps); nothing when static.
 void applyFrame(Renderer& renderer, const Scene& scene, int frame);
+/// Moves the mesh to `seconds` into the scene's animation (the viewer's clock); nothing when static.
+void applyTime(Renderer& renderer, const Scene& scene, float seconds);
 
 }  // namespace arlight::render
