@@ -43,8 +43,10 @@ Action addBenchCommand(CLI::App& app) {
                                                 "(each shipped probe, 512x256 and 2048x1024) and the frame with 0, 1, 2 and 4 shadowed lights.\n"
                                                 "'probe' times the per-frame relight of a changing environment: SH projection and specular\n"
                                                 "prefilter, CPU and GPU, for 256x128 to 2048x1024 probes.\n"
-                                                "'ar' times the full AR frame of the AR demo and its steps at 1280x720 and 1920x1080.");
-    cmd->add_option("what", o->what, "Benchmark to run: ibl, ao, post, lights, probe or ar")->check(CLI::IsMember({"ibl", "ao", "post", "lights", "probe", "ar"}))->capture_default_str();
+                                                "'ar' times the full AR frame of the AR demo and its steps at 1280x720 and 1920x1080.\n"
+                                                "'frame' reproduces Figure 13: every technique together on Suzanne, and each alone (Figures 9-12),\n"
+                                                "at 1280x720 and 1920x1080, beside the paper's figures.");
+    cmd->add_option("what", o->what, "Benchmark to run: ibl, ao, post, lights, probe, ar or frame")->check(CLI::IsMember({"ibl", "ao", "post", "lights", "probe", "ar", "frame"}))->capture_default_str();
     cmd->add_option("--max-vertices", o->ao.maxVertices, "ao: largest mesh (vertices)")->check(CLI::Range(64, 1 << 22))->capture_default_str();
     cmd->add_option("--budget", o->ao.budgetSeconds, "ao: skip a measurement estimated to take longer than this (seconds)")
         ->check(CLI::Range(0.1, 1e5))->capture_default_str();
@@ -59,6 +61,7 @@ Action addBenchCommand(CLI::App& app) {
         if (o->what == "post") return runPostBench(o->frames, o->json);
         if (o->what == "probe") return runProbeBench(o->frames, o->json);
         if (o->what == "ar") return runArBench(o->frames, o->json);
+        if (o->what == "frame") return runFrameBench(o->frames, o->json);
         if (o->what == "lights") return runLightsBench(o->frames, o->width, o->height, o->json);
         if (o->what == "ao") {
             o->ao.json = o->json;

@@ -46,6 +46,8 @@ int runLightsBench(int frames, int width, int height, bool json);
 /// Runs `arlight bench probe`: SH projection and specular prefilter per frame, CPU and GPU, per probe size.
 int runProbeBench(int frames, bool json);
 /// Runs `arlight bench ar`: the full AR frame and each step's share at 1280x720 and 1920x1080.
+/// Runs `arlight bench frame` (Figure 13: every technique together, and each alone); returns the exit code.
+int runFrameBench(int frames, bool json);
 int runArBench(int frames, bool json);
 
 }  // namespace arlight::tool
