@@ -13,7 +13,7 @@ namespace arlight::tool {
 
 namespace {
 struct PoseOptions {
-    std::string image, intrinsics, chessboard, aruco;
+    std::string image, intrinsics, chessboard, aruco, charuco;
     double square = 0.0, markerLength = 0.0;
     bool json = false;
 };
@@ -21,19 +21,21 @@ struct PoseOptions {
 
 Action addPoseCommand(CLI::App& app) {
     auto o = std::make_shared<PoseOptions>();
-    CLI::App* cmd = app.add_subcommand("pose", "Find the camera's pose in a picture from a chessboard or an ArUco marker (OpenCV solvePnP) and\n"
+    CLI::App* cmd = app.add_subcommand("pose", "Find the camera's pose in a picture from a chessboard, an ArUco marker or a ChArUco board (OpenCV\n"
+                                               "solvePnP) and "
                                                "print it: rotation and translation (OpenCV's camera frame), the reprojection error, and the\n"
                                                "camera in arlight's world (the board on the ground, +Y up) for a scene's \"camera\" key");
     cmd->add_option("image", o->image, "The picture (PNG, JPEG, EXR, HDR)")->required();
     cmd->add_option("--intrinsics", o->intrinsics, "OpenCV calibration of the camera (YAML or XML)")->required();
     auto* board = cmd->add_option("--chessboard", o->chessboard, "Inner corners COLSxROWS of a chessboard");
     cmd->add_option("--square", o->square, "Chessboard square side, metres")->check(CLI::PositiveNumber);
-    auto* marker = cmd->add_option("--aruco", o->aruco, "ArUco dictionary of the marker (DICT_4X4_50, DICT_5X5_100, DICT_6X6_250, ...)");
+    cmd->add_option("--aruco", o->aruco, "ArUco dictionary of the marker, or of the ChArUco board's markers (DICT_4X4_50, DICT_5X5_100, ...)");
     cmd->add_option("--marker-length", o->markerLength, "Marker side, metres")->check(CLI::PositiveNumber);
-    board->excludes(marker);
+    cmd->add_option("--charuco", o->charuco, "A ChArUco board of COLSxROWS squares (with --square, --marker-length; --aruco: its dictionary,\n"
+                                             "default DICT_4X4_50)")->excludes(board);
     cmd->add_flag("--json", o->json, "Print JSON (the default output is JSON too)");
     return [o]() {
-        const capture::BoardTarget target = capture::parseBoardTarget(o->chessboard, o->square, o->aruco, o->markerLength);
+        const capture::BoardTarget target = capture::parseBoardTarget(o->chessboard, o->square, o->aruco, o->markerLength, o->charuco);
         const capture::Calibration cal = capture::readCalibration(o->intrinsics);
         const ImageRGBA rgba = io::readImage(o->image);
         ImageRGB photo(rgba.width(), rgba.height());

@@ -32,7 +32,7 @@ struct RenderOptions {
     bool exposureSet = false;
     std::string lights, ao, aoMethod, aoShadow, aoDevice, aoSide, aoBlend;
     int aoPasses = 0, frames = 0, shadows = -1;
-    std::string ground, envSequence, envVideo, ball, background, intrinsics, demo, passes, match, chessboard, aruco;
+    std::string ground, envSequence, envVideo, ball, background, intrinsics, demo, passes, match, chessboard, aruco, charuco;
     double square = 0.0, markerLength = 0.0;
     float intensity = 0.0f;
     float smoothing = -1.0f;
@@ -75,9 +75,10 @@ Action addRenderCommand(CLI::App& app) {
     auto* board = cmd->add_option("--chessboard", o->chessboard, "AR: the camera's pose from a chessboard in the plate (every frame of a video):\n"
                                                                   "COLSxROWS inner corners; the board is the ground, the model stands on it at model.position");
     cmd->add_option("--square", o->square, "AR: the chessboard's square side, metres")->check(CLI::PositiveNumber);
-    auto* marker = cmd->add_option("--aruco", o->aruco, "AR: the camera's pose from an ArUco marker in the plate: its dictionary (DICT_4X4_50, ...)");
+    cmd->add_option("--aruco", o->aruco, "AR: the camera's pose from an ArUco marker in the plate: its dictionary (DICT_4X4_50, ...);\n"
+                                         "with --charuco, the board's dictionary");
     cmd->add_option("--marker-length", o->markerLength, "AR: the marker's side, metres")->check(CLI::PositiveNumber);
-    board->excludes(marker);
+    cmd->add_option("--charuco", o->charuco, "AR: the camera's pose from a ChArUco board of COLSxROWS squares (--square, --marker-length)")->excludes(board);
     cmd->add_option("--passes", o->passes, "AR: also write a compositor's layers: to a folder, object.exr (premultiplied RGBA), shadow.exr\n"
                                            "(the catcher's ratio), depth.exr (metres along the view axis); to FILE.exr, one multi-layer EXR\n"
                                            "(RGBA the composite, object.RGBA, shadow.RGB, depth.Z); frames get _0000, ...");
@@ -128,15 +129,15 @@ Action addRenderCommand(CLI::App& app) {
         if (!o->intrinsics.empty()) desc.background.intrinsics = o->intrinsics;
         if (!o->match.empty()) desc.background.match = o->match;
         if (o->intensity > 0.0f) desc.environment.intensity = o->intensity;
-        if (!o->chessboard.empty() || !o->aruco.empty()) {
+        if (!o->chessboard.empty() || !o->aruco.empty() || !o->charuco.empty()) {
             desc.background.board = {};
-            desc.background.board.chessboard = o->chessboard, desc.background.board.aruco = o->aruco;
+            desc.background.board.chessboard = o->chessboard, desc.background.board.aruco = o->aruco, desc.background.board.charuco = o->charuco;
             desc.background.board.square = static_cast<float>(o->square), desc.background.board.markerLength = static_cast<float>(o->markerLength);
         }
         std::optional<capture::BoardTarget> target;
         if (desc.background.board.present()) {
             const auto& b = desc.background.board;
-            target = capture::parseBoardTarget(b.chessboard, b.square, b.aruco, b.markerLength);
+            target = capture::parseBoardTarget(b.chessboard, b.square, b.aruco, b.markerLength, b.charuco);
             if (desc.background.file.empty()) throw Error("finding the pose in the plate needs a background plate (--background)");
         }
         if (desc.background.match == "auto" && desc.background.file.empty()) throw Error("--match auto needs a background plate (--background)");

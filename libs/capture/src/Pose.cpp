@@ -8,6 +8,7 @@
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
 #include <opencv2/aruco.hpp>
+#include <opencv2/aruco/charuco.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -96,21 +97,32 @@ Pose chessboardPose(const ImageRGB& photo, const Calibration& c, int cols, int r
     return p;
 }
 
-Pose arucoPose(const ImageRGB& photo, const Calibration& c, const std::string& dictionary, double markerLength) {
-    checkSize(photo, c);
-    if (!(markerLength > 0.0)) throw Error("an ArUco marker needs a positive side length");
+namespace {
+cv::Ptr<cv::aruco::Dictionary> dictionaryNamed(const std::string& dictionary) {
     static const std::map<std::string, int> names{
         {"DICT_4X4_50", cv::aruco::DICT_4X4_50}, {"DICT_4X4_100", cv::aruco::DICT_4X4_100}, {"DICT_4X4_250", cv::aruco::DICT_4X4_250},
         {"DICT_5X5_50", cv::aruco::DICT_5X5_50}, {"DICT_5X5_100", cv::aruco::DICT_5X5_100}, {"DICT_6X6_50", cv::aruco::DICT_6X6_50},
         {"DICT_6X6_250", cv::aruco::DICT_6X6_250}, {"DICT_7X7_50", cv::aruco::DICT_7X7_50}, {"DICT_ARUCO_ORIGINAL", cv::aruco::DICT_ARUCO_ORIGINAL}};
     const auto it = names.find(dictionary);
     if (it == names.end()) throw Error("unknown ArUco dictionary '" + dictionary + "' (for example DICT_4X4_50, DICT_5X5_100, DICT_6X6_250)");
-    const cv::Ptr<cv::aruco::Dictionary> dict = cv::aruco::getPredefinedDictionary(it->second);
-    std::vector<std::vector<cv::Point2f>> corners;
-    std::vector<int> ids;
+    return cv::aruco::getPredefinedDictionary(it->second);
+}
+
+// The markers of `dict` in the picture, corners refined to sub-pixel.
+void detect(const cv::Mat& grey, const cv::Ptr<cv::aruco::Dictionary>& dict, std::vector<std::vector<cv::Point2f>>& corners, std::vector<int>& ids) {
     const cv::Ptr<cv::aruco::DetectorParameters> params = cv::aruco::DetectorParameters::create();
     params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
-    cv::aruco::detectMarkers(greyOf(photo), dict, corners, ids, params);
+    cv::aruco::detectMarkers(grey, dict, corners, ids, params);
+}
+}  // namespace
+
+Pose arucoPose(const ImageRGB& photo, const Calibration& c, const std::string& dictionary, double markerLength) {
+    checkSize(photo, c);
+    if (!(markerLength > 0.0)) throw Error("an ArUco marker needs a positive side length");
+    const cv::Ptr<cv::aruco::Dictionary> dict = dictionaryNamed(dictionary);
+    std::vector<std::vector<cv::Point2f>> corners;
+    std::vector<int> ids;
+    detect(greyOf(photo), dict, corners, ids);
     if (ids.empty()) throw Error("no ArUco marker of " + dictionary + " found");
     const std::size_t k = static_cast<std::size_t>(std::min_element(ids.begin(), ids.end()) - ids.begin());
     // The marker's corners (top-left first, clockwise) around its centre, z out of the marker.
@@ -122,9 +134,50 @@ Pose arucoPose(const ImageRGB& photo, const Calibration& c, const std::string& d
     return p;
 }
 
-BoardTarget parseBoardTarget(const std::string& chessboard, double square, const std::string& aruco, double markerLength) {
-    if (chessboard.empty() == aruco.empty()) throw Error("give --chessboard COLSxROWS --square M or --aruco DICT --marker-length M");
+Pose charucoPose(const ImageRGB& photo, const Calibration& c, int squaresX, int squaresY, double square, double markerLength, const std::string& dictionary) {
+    checkSize(photo, c);
+    if (squaresX < 3 || squaresY < 3 || !(square > 0.0) || !(markerLength > 0.0) || !(markerLength < square))
+        throw Error("a ChArUco board needs at least 3 x 3 squares and a marker side smaller than the square's");
+    const cv::Ptr<cv::aruco::Dictionary> dict = dictionaryNamed(dictionary);
+    const cv::Ptr<cv::aruco::CharucoBoard> board =
+        cv::aruco::CharucoBoard::create(squaresX, squaresY, static_cast<float>(square), static_cast<float>(markerLength), dict);
+    const cv::Mat grey = greyOf(photo);
+    std::vector<std::vector<cv::Point2f>> markers;
+    std::vector<int> markerIds;
+    detect(grey, dict, markers, markerIds);
+    const std::string name = std::to_string(squaresX) + "x" + std::to_string(squaresY);
+    if (markerIds.empty()) throw Error("no " + name + " ChArUco board of " + dictionary + " found (no marker)");
+    // The chessboard corners between the markers found, refined against the picture.
+    std::vector<cv::Point2f> corners;
+    std::vector<int> ids;
+    cv::aruco::interpolateCornersCharuco(markers, markerIds, grey, board, corners, ids, cameraMatrix(c), distortionOf(c));
+    if (ids.size() < 4) throw Error("no " + name + " ChArUco board of " + dictionary + " found (" + std::to_string(ids.size()) + " corners, 4 needed)");
+    std::vector<cv::Point3f> object;
+    for (int id : ids) object.push_back(board->chessboardCorners[static_cast<std::size_t>(id)]);
+    Pose p = solve(object, corners, c, cv::SOLVEPNP_ITERATIVE);
+    p.target = "charuco " + name;
+    // OpenCV 4.6's board frame: the origin at the board's top-left corner, x along a row, y down the
+    // columns, z into the board, as a chessboard's.
+    p.boardToWorld = glm::mat3(glm::vec3(1, 0, 0), glm::vec3(0, 0, 1), glm::vec3(0, -1, 0));
+    return p;
+}
+
+BoardTarget parseBoardTarget(const std::string& chessboard, double square, const std::string& aruco, double markerLength, const std::string& charuco) {
     BoardTarget t;
+    if (!charuco.empty()) {
+        if (!chessboard.empty()) throw Error("give --charuco or --chessboard, not both");
+        char x = 0, extra = 0;
+        if (std::sscanf(charuco.c_str(), "%d%c%d%c", &t.cols, &x, &t.rows, &extra) != 3 || (x != 'x' && x != 'X') || t.cols < 3 || t.rows < 3)
+            throw Error("--charuco: expected COLSxROWS (squares, at least 3x3), got '" + charuco + "'");
+        if (!(square > 0.0) || !std::isfinite(square)) throw Error("--square: the ChArUco board's square side (metres) is needed");
+        if (!(markerLength > 0.0) || !(markerLength < square)) throw Error("--marker-length: the ChArUco markers' side (metres, smaller than the square's) is needed");
+        t.kind = BoardTarget::Kind::Charuco;
+        t.square = square, t.markerLength = markerLength;
+        t.dictionary = aruco.empty() ? std::string("DICT_4X4_50") : aruco;
+        return t;
+    }
+    if (chessboard.empty() == aruco.empty())
+        throw Error("give --chessboard COLSxROWS --square M, --aruco DICT --marker-length M, or --charuco COLSxROWS --square M --marker-length M");
     if (!chessboard.empty()) {
         char x = 0, extra = 0;
         if (std::sscanf(chessboard.c_str(), "%d%c%d%c", &t.cols, &x, &t.rows, &extra) != 3 || (x != 'x' && x != 'X') || t.cols < 2 || t.rows < 2)
@@ -142,8 +195,15 @@ BoardTarget parseBoardTarget(const std::string& chessboard, double square, const
 }
 
 Pose findPose(const ImageRGB& photo, const Calibration& calibration, const BoardTarget& t) {
-    return t.kind == BoardTarget::Kind::Chessboard ? chessboardPose(photo, calibration, t.cols, t.rows, t.square)
-                                                   : arucoPose(photo, calibration, t.dictionary, t.markerLength);
+    switch (t.kind) {
+        case BoardTarget::Kind::Chessboard:
+            return chessboardPose(photo, calibration, t.cols, t.rows, t.square);
+        case BoardTarget::Kind::Aruco:
+            return arucoPose(photo, calibration, t.dictionary, t.markerLength);
+        case BoardTarget::Kind::Charuco:
+            break;
+    }
+    return charucoPose(photo, calibration, t.cols, t.rows, t.square, t.markerLength, t.dictionary);
 }
 
 }  // namespace arlight::capture

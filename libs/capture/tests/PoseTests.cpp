@@ -7,6 +7,7 @@
 #include <glm/mat3x3.hpp>
 #include <gtest/gtest.h>
 #include <opencv2/aruco.hpp>
+#include <opencv2/aruco/charuco.hpp>
 
 #include "arlight/capture/Plate.h"
 #include "arlight/capture/Pose.h"
@@ -163,4 +164,43 @@ TEST(Pose, AVideoPlateTracksTheBoardFrameByFrame) {
         EXPECT_LT(glm::length(frame.pose->translation - translations[k]) / glm::length(translations[k]), 0.01);
     }
     EXPECT_FALSE(plates.next(frame));
+}
+
+// A ChArUco board (OpenCV's own drawing of it, photographed at a known pose): recovered within the same
+// bounds, and still found with a third of the board hidden.
+TEST(Pose, CharucoBoardAtAKnownPose) {
+    const int squaresX = 7, squaresY = 5;
+    const double square = 0.04, marker = 0.03;
+    const cv::Ptr<cv::aruco::CharucoBoard> board =
+        cv::aruco::CharucoBoard::create(squaresX, squaresY, static_cast<float>(square), static_cast<float>(marker), cv::aruco::getPredefinedDictionary(cv::aruco::DICT_4X4_50));
+    const int texel = 120;  // pixels of the drawing per square
+    cv::Mat drawing;
+    board->draw(cv::Size(squaresX * texel, squaresY * texel), drawing, 0, 1);
+    const auto texture = [&](double x, double y, bool hideLeft) {
+        // The board's frame: origin at the drawing's top-left, x right, y down, in metres.
+        const double u = x / square * texel, v = y / square * texel;
+        if (u < 0 || v < 0 || u >= drawing.cols || v >= drawing.rows) return glm::vec3(0.9f);
+        if (hideLeft && x < 0.35 * squaresX * square) return glm::vec3(0.4f);
+        return glm::vec3(drawing.at<unsigned char>(static_cast<int>(v), static_cast<int>(u)) > 127 ? 0.9f : 0.02f);
+    };
+    const glm::dvec3 centre(0.5 * squaresX * square, 0.5 * squaresY * square, 0.0);
+    const glm::dvec3 c = centre + 0.55 * glm::dvec3(std::cos(0.5) * std::cos(0.95), std::sin(0.5) * std::cos(0.95), -std::sin(0.95));
+    const glm::dmat3 R = lookRotation(c, centre, glm::dvec3(0, 0, -1));
+    const glm::dvec3 t = -(R * c);
+    for (const bool hide : {false, true}) {
+        SCOPED_TRACE(hide ? "a third hidden" : "whole");
+        const ImageRGB photo = photograph(R, t, [&](double x, double y) { return texture(x, y, hide); });
+        const capture::Pose p = capture::charucoPose(photo, kCamera, squaresX, squaresY, square, marker, "DICT_4X4_50");
+        const double angle = angleBetween(p.rotation, R) * 180.0 / PI, dt = glm::length(p.translation - t) / glm::length(t);
+        std::printf("charuco%s: rotation off by %.4f deg, translation by %.3f%%, reprojection %.3f px over %d corners\n", hide ? " (a third hidden)" : "",
+                    angle, 100.0 * dt, p.reprojectionError, p.points);
+        EXPECT_LT(angle, 0.5);
+        EXPECT_LT(dt, 0.01);
+        EXPECT_GE(p.points, hide ? 8 : (squaresX - 1) * (squaresY - 1));
+        EXPECT_NEAR(p.cameraPosition().y, static_cast<float>(-c.z), 0.01f) << "the camera above the board";
+    }
+    const ImageRGB blank(kCamera.width, kCamera.height, glm::vec3(0.5f));
+    EXPECT_THROW(capture::charucoPose(blank, kCamera, squaresX, squaresY, square, marker, "DICT_4X4_50"), Error);
+    EXPECT_EQ(capture::parseBoardTarget("", 0.04, "", 0.03, "7x5").kind, capture::BoardTarget::Kind::Charuco);
+    EXPECT_THROW(capture::parseBoardTarget("", 0.04, "", 0.05, "7x5"), Error) << "markers larger than the squares";
 }

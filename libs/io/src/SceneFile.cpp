@@ -112,14 +112,19 @@ SceneDesc parseScene(const std::string& textIn, const std::string& origin, const
         if (b.contains("board")) {
             const json& o = b["board"];
             SceneDesc::Background::Board& board = s.background.board;
-            r.allowOnly(o, "background.board", {"chessboard", "square", "aruco", "markerLength"});
+            r.allowOnly(o, "background.board", {"chessboard", "square", "aruco", "markerLength", "charuco"});
             r.text(o, "background.board", "chessboard", board.chessboard);
             r.text(o, "background.board", "aruco", board.aruco);
+            r.text(o, "background.board", "charuco", board.charuco);
             r.number(o, "background.board", "square", board.square, 1e-6f, 1e3f);
             r.number(o, "background.board", "markerLength", board.markerLength, 1e-6f, 1e3f);
-            if (board.chessboard.empty() == board.aruco.empty()) r.error("background.board", "needs either 'chessboard' (with 'square') or 'aruco' (with 'markerLength')");
+            if (!board.charuco.empty() && !board.chessboard.empty()) r.error("background.board", "has both 'chessboard' and 'charuco'");
+            if (!board.charuco.empty() && !(board.square > 0.0f && board.markerLength > 0.0f))
+                r.error("background.board", "needs 'square' and 'markerLength' with a ChArUco board");
+            if (board.charuco.empty() && board.chessboard.empty() == board.aruco.empty())
+                r.error("background.board", "needs either 'chessboard' (with 'square'), 'aruco' (with 'markerLength') or 'charuco' (with both)");
             if (!board.chessboard.empty() && !(board.square > 0.0f)) r.error("background.board.square", "is needed with a chessboard");
-            if (!board.aruco.empty() && !(board.markerLength > 0.0f)) r.error("background.board.markerLength", "is needed with an ArUco marker");
+            if (board.charuco.empty() && !board.aruco.empty() && !(board.markerLength > 0.0f)) r.error("background.board.markerLength", "is needed with an ArUco marker");
         }
     }
     if (j.contains("environment")) {

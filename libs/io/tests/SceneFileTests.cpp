@@ -1,3 +1,5 @@
+#include <filesystem>
+
 #include <gtest/gtest.h>
 
 #include "arlight/core/Error.h"
@@ -109,4 +111,22 @@ TEST(SceneFile, ShadowAndGroundKeys) {
     EXPECT_EQ(errorOf(R"({"ground": {"height": "low"}})"), "scene.json: key 'ground.height' must be a number or \"auto\"");
     EXPECT_EQ(errorOf(R"({"ground": {"size": -1}})"), "scene.json: key 'ground.size' must be between 0 and 1e+06");
     EXPECT_EQ(errorOf(R"({"ground": {"colour": [1, 1, 1]}})"), "scene.json: unknown key 'ground.colour'");
+}
+
+TEST(SceneFile, BackgroundKeys) {
+    const io::SceneDesc s = io::parseScene(R"({"background": {"file": "clip.mp4", "intrinsics": "k.yml", "match": "auto", "matchHalfLife": 2,
+        "board": {"charuco": "7x5", "square": 0.04, "markerLength": 0.03, "aruco": "DICT_5X5_100"}}})", "scene.json", "/base");
+    EXPECT_EQ(s.background.file, std::filesystem::path("/base/clip.mp4"));
+    EXPECT_EQ(s.background.match, "auto");
+    EXPECT_FLOAT_EQ(s.background.matchHalfLife, 2.0f);
+    EXPECT_EQ(s.background.board.charuco, "7x5");
+    EXPECT_EQ(s.background.board.aruco, "DICT_5X5_100");
+    EXPECT_TRUE(s.background.board.present());
+    EXPECT_FALSE(io::parseScene("{}", "scene.json", "/base").background.board.present());
+    EXPECT_EQ(errorOf(R"({"background": {"match": "yes"}})"), "scene.json: key 'background.match' must be one of off, auto (got 'yes')");
+    EXPECT_EQ(errorOf(R"({"background": {"board": {"chessboard": "9x6"}}})"), "scene.json: key 'background.board.square' is needed with a chessboard");
+    EXPECT_EQ(errorOf(R"({"background": {"board": {"charuco": "7x5", "square": 0.04}}})"),
+              "scene.json: key 'background.board' needs 'square' and 'markerLength' with a ChArUco board");
+    EXPECT_EQ(errorOf(R"({"background": {"board": {}}})"),
+              "scene.json: key 'background.board' needs either 'chessboard' (with 'square'), 'aruco' (with 'markerLength') or 'charuco' (with both)");
 }

@@ -43,19 +43,30 @@ Pose chessboardPose(const ImageRGB& photo, const Calibration& calibration, int c
 /// is unknown.
 Pose arucoPose(const ImageRGB& photo, const Calibration& calibration, const std::string& dictionary, double markerLength);
 
-/// What to look for in a picture: a chessboard or an ArUco marker, and its size.
+/// Pose from a ChArUco board (cv::aruco::CharucoBoard: squaresX x squaresY squares of side `square`, markers
+/// of side `markerLength` of `dictionary` in the white ones): the markers found, the chessboard corners
+/// between them interpolated (cv::aruco::interpolateCornersCharuco), at least 4, then solvePnP. The
+/// board's frame is OpenCV 4.6's: the origin at its top-left corner, x along the rows, y down, z into it;
+/// the world takes it as a chessboard's. Throws Error when too few corners are found. A board partly
+/// hidden or outside the picture still gives a pose, which is why it is the robust choice for video.
+Pose charucoPose(const ImageRGB& photo, const Calibration& calibration, int squaresX, int squaresY, double square, double markerLength,
+                 const std::string& dictionary);
+
+/// What to look for in a picture: a chessboard, an ArUco marker or a ChArUco board, and its size.
 struct BoardTarget {
-    enum class Kind { Chessboard, Aruco } kind = Kind::Chessboard;
-    int cols = 0, rows = 0;       ///< chessboard inner corners
-    double square = 0.0;          ///< chessboard square side, metres
+    enum class Kind { Chessboard, Aruco, Charuco } kind = Kind::Chessboard;
+    int cols = 0, rows = 0;       ///< chessboard inner corners; ChArUco squares
+    double square = 0.0;          ///< chessboard / ChArUco square side, metres
     std::string dictionary;       ///< ArUco dictionary (DICT_4X4_50, ...)
     double markerLength = 0.0;    ///< marker side, metres
 };
 
-/// A target from its user-facing spelling: `chessboard` "COLSxROWS" with `square`, or `aruco` a dictionary
-/// with `markerLength` (exactly one of the two names); throws Error naming the option (`--chessboard`,
-/// `--square`, `--marker-length`, or "give ..." when neither or both are given).
-BoardTarget parseBoardTarget(const std::string& chessboard, double square, const std::string& aruco, double markerLength);
+/// A target from its user-facing spelling: `chessboard` "COLSxROWS" with `square`; `aruco` a dictionary
+/// with `markerLength`; or `charuco` "COLSxROWS" (squares) with `square`, `markerLength` and `aruco` as its
+/// dictionary (default DICT_4X4_50). Throws Error naming the option (`--chessboard`, `--charuco`,
+/// `--square`, `--marker-length`, or "give ..." when no target or two are given).
+BoardTarget parseBoardTarget(const std::string& chessboard, double square, const std::string& aruco, double markerLength,
+                             const std::string& charuco = {});
 
 /// The pose from the target (chessboardPose or arucoPose).
 Pose findPose(const ImageRGB& photo, const Calibration& calibration, const BoardTarget& target);

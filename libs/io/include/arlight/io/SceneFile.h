@@ -98,11 +98,12 @@ struct SceneDesc {
         std::string match = "off";         ///< off | auto: the probe's intensity matched to the plate (render/PlateMatch.h)
         float matchHalfLife = 0.5f;        ///< seconds: how fast the automatic match follows a video
         /// The camera's pose found in the plate (capture::BoardTarget): a chessboard "COLSxROWS" with its
-        /// square side, or an ArUco dictionary with its marker side. The board is the world's ground.
+        /// square side; an ArUco dictionary with its marker side; or a ChArUco board "COLSxROWS" with both
+        /// sides (and `aruco` its dictionary). The board is the world's ground.
         struct Board {
-            std::string chessboard, aruco;
+            std::string chessboard, aruco, charuco;
             float square = 0.0f, markerLength = 0.0f;
-            bool present() const { return !chessboard.empty() || !aruco.empty(); }
+            bool present() const { return !chessboard.empty() || !aruco.empty() || !charuco.empty(); }
         } board;
     } background;
     /// A ground receiver under the model (render::GroundPlane); present in the file: on.
