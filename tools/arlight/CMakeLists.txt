@@ -1,4 +1,4 @@
-add_executable(arlight main.cpp RenderCommand.cpp ShCommand.cpp ProbeCommand.cpp BenchCommand.cpp BenchAo.cpp BenchPost.cpp BenchLights.cpp BenchProbe.cpp BenchAr.cpp BenchFrame.cpp PoseCommand.cpp AoCommand.cpp TonemapCommand.cpp ViewCommand.cpp)
+add_executable(arlight main.cpp RenderCommand.cpp ShCommand.cpp ProbeCommand.cpp BenchCommand.cpp BenchAo.cpp BenchPost.cpp BenchLights.cpp BenchProbe.cpp BenchAr.cpp BenchFrame.cpp PoseCommand.cpp AoCommand.cpp TonemapCommand.cpp ViewCommand.cpp SceneSources.cpp)
 target_link_libraries(arlight PRIVATE arlight::capture arlight::render arlight::post arlight::ao arlight::ao_gpu arlight::gpu arlight::sh arlight::envmap arlight::io CLI11::CLI11
                                       nlohmann_json::nlohmann_json PkgConfig::EPOXY PkgConfig::GLFW PkgConfig::IMGUI)
 target_compile_definitions(arlight PRIVATE ARLIGHT_ASSET_DIR="${ARLIGHT_ASSET_DIR}")

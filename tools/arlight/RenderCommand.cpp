@@ -7,9 +7,8 @@
 
 #include "Commands.h"
 #include "Progress.h"
+#include "SceneSources.h"
 #include "arlight/capture/Calibration.h"
-#include "arlight/capture/Plate.h"
-#include "arlight/capture/Sequence.h"
 #include "arlight/capture/Video.h"
 #include "arlight/sh/Lights.h"
 #include "arlight/core/Error.h"
@@ -17,8 +16,6 @@
 #include "arlight/gpu/Context.h"
 #include "arlight/io/ImageIO.h"
 #include "arlight/io/SceneFile.h"
-#include "arlight/post/Adaptation.h"
-#include "arlight/render/PlateMatch.h"
 #include "arlight/render/Scene.h"
 
 namespace arlight::tool {
@@ -134,16 +131,8 @@ Action addRenderCommand(CLI::App& app) {
             desc.background.board.chessboard = o->chessboard, desc.background.board.aruco = o->aruco, desc.background.board.charuco = o->charuco;
             desc.background.board.square = static_cast<float>(o->square), desc.background.board.markerLength = static_cast<float>(o->markerLength);
         }
-        std::optional<capture::BoardTarget> target;
-        if (desc.background.board.present()) {
-            const auto& b = desc.background.board;
-            target = capture::parseBoardTarget(b.chessboard, b.square, b.aruco, b.markerLength, b.charuco);
-            if (desc.background.file.empty()) throw Error("finding the pose in the plate needs a background plate (--background)");
-        }
-        if (desc.background.match == "auto" && desc.background.file.empty()) throw Error("--match auto needs a background plate (--background)");
         // The plate is display-referred: no tone curve or metering over it unless asked for.
         if (!desc.background.file.empty() && o->post.empty() && !desc.post.present) desc.post.enabled = false;
-        if (!desc.background.intrinsics.empty() && desc.background.file.empty()) fail(desc.background.intrinsics.string(), "intrinsics need a background plate (--background)");
         if (!o->envSequence.empty()) desc.environment.sequence = o->envSequence;
         if (!o->envVideo.empty()) desc.environment.video = o->envVideo;
         if (!o->ball.empty()) desc.environment.ball = o->ball;
@@ -181,48 +170,8 @@ Action addRenderCommand(CLI::App& app) {
         const fs::path outDir = out.has_parent_path() ? out.parent_path() : fs::path(".");
         if (!fs::is_directory(outDir)) fail(out.string(), "cannot write: folder '" + outDir.string() + "' does not exist");
 
-        // A changing environment: its first frame replaces the environment file.
-        if (!desc.environment.sequence.empty() && !desc.environment.video.empty()) throw Error("give a probe sequence or a ball video, not both");
-        std::unique_ptr<capture::EnvironmentSource> source;
-        if (!desc.environment.sequence.empty()) source = capture::openProbeSequence(desc.environment.sequence);
-        if (!desc.environment.video.empty()) {
-            std::optional<capture::Circle> circle;
-            if (desc.environment.ball != "detect") circle = capture::parseCircle(desc.environment.ball, "--ball");
-            source = capture::openBallVideo(desc.environment.video, circle);
-        }
-        // Every frame of a changing source unless --frames or the scene asks for fewer; the shortest
-        // source ends the sequence.
-        std::optional<int> available;
-        std::optional<envmap::EnvMap> first;
-        if (source) {
-            available = std::max(1, source->frameCount());
-            first.emplace();
-            if (!source->next(*first)) throw Error("the environment sequence has no frame");
-        }
-        // The plate: a picture or a video, undistorted, with the pose found in it.
-        std::unique_ptr<capture::PlateSource> plates;
-        capture::PlateFrame plate;
-        if (!desc.background.file.empty()) {
-            plates = std::make_unique<capture::PlateSource>(desc.background.file, desc.background.intrinsics, target);
-            plates->next(plate);
-            if (plates->isVideo()) {
-                const int count = std::max(1, plates->framesLeft() + 1);
-                available = available ? std::min(*available, count) : count;
-                if (!(o->fps > 0) && plates->fps() > 0) desc.animation.fps = static_cast<float>(plates->fps());
-            }
-        }
-        if (available) desc.animation.frames = o->frames ? std::min(o->frames, *available) : *available;
-        render::Scene scene = render::loadScene(desc, std::move(first), plates ? std::optional<ImageRGBA>(plate.image) : std::nullopt);
-        if (plates && plates->calibration()) {
-            const capture::Calibration& cal = *plates->calibration();
-            scene.camera.intrinsics = render::Intrinsics{cal.fx, cal.fy, cal.cx, cal.cy, cal.width, cal.height};
-        }
-        const auto placeCamera = [&](const capture::Pose& pose) {
-            scene.camera.position = pose.cameraPosition();
-            scene.camera.target = pose.lookAt();
-            scene.camera.up = pose.up();
-        };
-        if (plate.pose) placeCamera(*plate.pose);
+        SceneSources sources(desc, o->frames, o->fps > 0);
+        render::Scene scene = sources.load(desc);
 
         auto context = gpu::HeadlessContext::create(false);
         log::info("rendering " + std::to_string(scene.width) + "x" + std::to_string(scene.height) + " on " + context->renderer() +
@@ -231,40 +180,12 @@ Action addRenderCommand(CLI::App& app) {
         render::applyScene(renderer, scene);
         std::unique_ptr<capture::VideoWriter> writer;
         if (video) writer = std::make_unique<capture::VideoWriter>(out, scene.width, scene.height, scene.fps);
-        // The automatic intensity match follows a video at the same speed up and down.
-        const bool autoMatch = desc.background.match == "auto";
-        post::EyeAdaptation match(desc.background.matchHalfLife, desc.background.matchHalfLife);
-        envmap::EnvMap latest;
-        const envmap::EnvMap* probe = &scene.environment;
         Progress progress(scene.frames, "frames");
         const float dt = 1.0f / scene.fps;
         for (int k = 0; k < scene.frames; ++k) {
             render::applyFrame(renderer, scene, k);
-            if (source && k > 0) {
-                if (!source->next(latest)) break;
-                renderer.updateEnvironment(latest);
-                probe = &latest;
-            }
-            if (plates && k > 0) {
-                if (!plates->next(plate)) break;
-                renderer.setPlate(plate.image);
-                if (plate.pose) {
-                    placeCamera(*plate.pose);
-                } else if (target) {
-                    log::warn(desc.background.file.string() + ": frame " + std::to_string(k) + ": no board found, the last pose is kept");
-                }
-            }
-            if (autoMatch) {
-                const render::PlateMatch m = render::matchPlate(plate.image, scene.camera, *probe, scene.environmentSettings.rotation);
-                if (m.samples == 0) log::warn(desc.background.file.string() + ": frame " + std::to_string(k) + ": no pixel to match the probe to (all clipped or black)");
-                const float factor = m.samples > 0 ? match.update(m.factor, k == 0 ? -1.0f : dt) : match.scale();
-                renderer.setEnvironmentIntensity(scene.environmentSettings.intensity * factor);
-                if (k == 0) {
-                    char line[200];
-                    std::snprintf(line, sizeof line, "the probe matched to the plate: intensity x %.4g (%d pixels, spread %.2f stops)", m.factor, m.samples, m.spread);
-                    log::info(line);
-                }
-            }
+            if (k > 0 && !sources.advance(renderer, scene, k)) break;
+            sources.match(renderer, scene, k, k == 0 ? -1.0f : dt);
             // Eye adaptation runs over a sequence; a single frame uses its own exposure.
             renderer.render(scene.camera, k == 0 ? -1.0f : dt);
             if (writer) {

@@ -27,6 +27,7 @@
 #include <backends/imgui_impl_opengl3.h>
 
 #include "Commands.h"
+#include "SceneSources.h"
 #include "arlight/core/Error.h"
 #include "arlight/core/Log.h"
 #include "arlight/core/Math.h"
@@ -133,6 +134,8 @@ private:
     GLFWwindow* mWindow = nullptr;
     bool mImGui = false;
     io::SceneDesc mDesc;
+    std::unique_ptr<SceneSources> mSources;
+    bool mSourcesEnded = false;
     render::Scene mScene;
     std::unique_ptr<render::Renderer> mRenderer;
     Controls mControls;
@@ -184,15 +187,21 @@ void Viewer::setStatus(const std::string& text, bool error) {
 // Loads a description into a new scene; on failure the current scene stays and the panel says why.
 void Viewer::load(const io::SceneDesc& desc, bool keepControls, const std::string& what) {
     render::Scene scene;
+    std::unique_ptr<SceneSources> sources;
+    io::SceneDesc d = desc;
     try {
-        scene = render::loadScene(desc);
+        // The same sources and loading as `arlight render`: video plates, calibrations, poses, matches.
+        sources = std::make_unique<SceneSources>(d, 0, false);
+        scene = sources->load(d);
     } catch (const Error& e) {
         if (!mRenderer) throw;  // nothing to keep yet
         setStatus(e.what(), true);
         return;
     }
     const bool first = !mRenderer;
-    mDesc = desc;
+    mDesc = d;
+    mSources = std::move(sources);
+    mSourcesEnded = false;
     mScene = std::move(scene);
     if (first) mRenderer = std::make_unique<render::Renderer>();
     int w = 0, h = 0;
@@ -249,8 +258,10 @@ void Viewer::applyControls() {
     r.setShadows(c.shadows);
     r.setMaterialOverride(c.materialOn ? std::optional<render::MaterialOverride>(c.material) : mScene.material);
     r.setPost(c.postOn ? std::optional<post::PostSettings>(c.post) : std::nullopt, c.brighten, c.darken);
-    r.setEnvironmentRotation(static_cast<float>(c.rotationDeg * PI / 180.0));
-    r.setEnvironmentIntensity(std::max(1e-6f, c.intensity));
+    mScene.environmentSettings.rotation = static_cast<float>(c.rotationDeg * PI / 180.0);
+    mScene.environmentSettings.intensity = std::max(1e-6f, c.intensity);  // (the automatic match scales it)
+    r.setEnvironmentRotation(mScene.environmentSettings.rotation);
+    r.setEnvironmentIntensity(mScene.environmentSettings.intensity);
 }
 
 // NAME=VALUE for one control (the names are the panel's, docs/viewer.md lists them).
@@ -621,6 +632,13 @@ int Viewer::run() {
             mDirty = true;
         }
         applyControls();
+        // Video plates, probe sequences: the next frame (the last one stays once a source ends); a pose
+        // found in the plate moves the camera.
+        if (frame > 0 && mSources->changing() && !mSourcesEnded) {
+            mSourcesEnded = !mSources->advance(*mRenderer, mScene, frame);
+            if (mDesc.background.board.present()) mCamera = mScene.camera;
+        }
+        mSources->match(*mRenderer, mScene, frame, frame == 0 ? -1.0f : dt);
         if (mControls.animate) render::applyTime(*mRenderer, mScene, mOptions.frames > 0 ? static_cast<float>(frame) / mScene.fps : static_cast<float>(clock));
         mRenderer->setTiming(mControls.panel);
         mRenderer->render(mCamera, frame == 0 ? -1.0f : dt);

@@ -31,6 +31,15 @@ if view "$ASSETS/scenes/twist.json" --width 320 --height 180 --frames 8 --screen
     && over 1.0 "$(python3 "$FRAMES" meandiff "$OUT/twist-view.png" "$OUT/twist_0007.png")"; then
     pass "view: the deforming demo's frame 7 = render's"; else fail "view: the deforming demo's frame 7 = render's"; fi
 
+# A video plate plays in the viewer frame by frame as in `arlight render` (the composite of frame 9).
+echo "{\"environment\": {\"file\": \"$ASSETS/hdri/park.exr\"}, \"model\": {\"file\": \"$ASSETS/models/bunny.obj\", \"scale\": 0.3}}" >"$OUT/onplate.json"
+if "$ARLIGHT" render --demo twist --frames 10 --width 320 --height 180 -o "$OUT/plate.avi" >/dev/null 2>&1 \
+    && view "$OUT/onplate.json" --background "$OUT/plate.avi" --frames 10 --screenshot "$OUT/plate-view.png" >/dev/null 2>&1 \
+    && "$ARLIGHT" render "$OUT/onplate.json" --background "$OUT/plate.avi" -o "$OUT/plate-render.png" >/dev/null 2>&1 \
+    && over 1.0 "$(python3 "$FRAMES" meandiff "$OUT/plate-view.png" "$OUT/plate-render_0009.png")" \
+    && over "$(python3 "$FRAMES" meandiff "$OUT/plate-view.png" "$OUT/plate-render_0000.png")" 0.4; then
+    pass "view: a video plate plays as render composites it"; else fail "view: a video plate plays as render composites it"; fi
+
 # Panel controls: AO off brightens the creases and darkens nothing (with the post chain off, so that the
 # auto exposure does not answer); bloom off removes the glow.
 if view "$ASSETS/scenes/twist.json" --width 320 --height 180 --frames 2 --set animate=off --set post=off --screenshot "$OUT/ao-on.png" >/dev/null 2>&1 \

@@ -1,0 +1,102 @@
+#include "SceneSources.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+
+#include "arlight/core/Error.h"
+#include "arlight/core/Log.h"
+#include "arlight/render/PlateMatch.h"
+
+namespace arlight::tool {
+
+SceneSources::SceneSources(io::SceneDesc& desc, int maxFrames, bool keepFps)
+    : mMatch(desc.background.matchHalfLife, desc.background.matchHalfLife) {
+    const io::SceneDesc::Background& bg = desc.background;
+    if (bg.board.present()) {
+        mTarget = capture::parseBoardTarget(bg.board.chessboard, bg.board.square, bg.board.aruco, bg.board.markerLength, bg.board.charuco);
+        if (bg.file.empty()) throw Error("finding the pose in the plate needs a background plate (--background)");
+    }
+    if (bg.match == "auto" && bg.file.empty()) throw Error("--match auto needs a background plate (--background)");
+    if (!bg.intrinsics.empty() && bg.file.empty()) fail(bg.intrinsics.string(), "intrinsics need a background plate (--background)");
+
+    // A changing environment: its first frame replaces the environment file.
+    const io::SceneDesc::Environment& env = desc.environment;
+    if (!env.sequence.empty() && !env.video.empty()) throw Error("give a probe sequence or a ball video, not both");
+    if (!env.sequence.empty()) mEnvironment = capture::openProbeSequence(env.sequence);
+    if (!env.video.empty()) {
+        std::optional<capture::Circle> circle;
+        if (env.ball != "detect") circle = capture::parseCircle(env.ball, "--ball");
+        mEnvironment = capture::openBallVideo(env.video, circle);
+    }
+    // Every frame of a changing source unless asked for fewer; the shortest source ends the sequence.
+    std::optional<int> available;
+    if (mEnvironment) {
+        available = std::max(1, mEnvironment->frameCount());
+        mFirst.emplace();
+        if (!mEnvironment->next(*mFirst)) throw Error("the environment sequence has no frame");
+    }
+    // The plate: a picture or a video, undistorted, with the pose found in it.
+    if (!bg.file.empty()) {
+        mPlates = std::make_unique<capture::PlateSource>(bg.file, bg.intrinsics, mTarget);
+        mPlates->next(mPlate);
+        if (mPlates->isVideo()) {
+            const int count = std::max(1, mPlates->framesLeft() + 1);
+            available = available ? std::min(*available, count) : count;
+            if (!keepFps && mPlates->fps() > 0) desc.animation.fps = static_cast<float>(mPlates->fps());
+        }
+    }
+    if (available) desc.animation.frames = maxFrames > 0 ? std::min(maxFrames, *available) : *available;
+    mDesc = desc;
+}
+
+void SceneSources::placeCamera(render::Scene& scene) const {
+    if (!mPlate.pose) return;
+    scene.camera.position = mPlate.pose->cameraPosition();
+    scene.camera.target = mPlate.pose->lookAt();
+    scene.camera.up = mPlate.pose->up();
+}
+
+render::Scene SceneSources::load(const io::SceneDesc& desc) {
+    render::Scene scene = render::loadScene(desc, mFirst, mPlates ? std::optional<ImageRGBA>(mPlate.image) : std::nullopt);
+    if (mPlates && mPlates->calibration()) {
+        const capture::Calibration& cal = *mPlates->calibration();
+        scene.camera.intrinsics = render::Intrinsics{cal.fx, cal.fy, cal.cx, cal.cy, cal.width, cal.height};
+    }
+    placeCamera(scene);
+    return scene;
+}
+
+bool SceneSources::advance(render::Renderer& renderer, render::Scene& scene, int k) {
+    if (mEnvironment) {
+        if (!mEnvironment->next(mLatest)) return false;
+        mHasLatest = true;
+        renderer.updateEnvironment(mLatest);
+    }
+    if (mPlates && mPlates->isVideo()) {
+        if (!mPlates->next(mPlate)) return false;
+        renderer.setPlate(mPlate.image);
+        if (mPlate.pose) {
+            placeCamera(scene);
+        } else if (mTarget) {
+            log::warn(mDesc.background.file.string() + ": frame " + std::to_string(k) + ": no board found, the last pose is kept");
+        }
+    }
+    return true;
+}
+
+void SceneSources::match(render::Renderer& renderer, const render::Scene& scene, int k, float dt) {
+    if (mDesc.background.match != "auto" || !mPlates) return;
+    const envmap::EnvMap& probe = mHasLatest ? mLatest : scene.environment;
+    const render::PlateMatch m = render::matchPlate(mPlate.image, scene.camera, probe, scene.environmentSettings.rotation);
+    if (m.samples == 0) log::warn(mDesc.background.file.string() + ": frame " + std::to_string(k) + ": no pixel to match the probe to (all clipped or black)");
+    const float factor = m.samples > 0 ? mMatch.update(m.factor, dt) : mMatch.scale();
+    renderer.setEnvironmentIntensity(scene.environmentSettings.intensity * factor);
+    if (k == 0) {
+        char line[200];
+        std::snprintf(line, sizeof line, "the probe matched to the plate: intensity x %.4g (%d pixels, spread %.2f stops)", m.factor, m.samples, m.spread);
+        log::info(line);
+    }
+}
+
+}  // namespace arlight::tool

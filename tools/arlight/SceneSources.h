@@ -1,0 +1,54 @@
+#pragma once
+// What changes from frame to frame in a scene, shared by `arlight render` and `arlight view` so that both
+// draw the same frames: the environment (a probe sequence or a mirror-ball video), the background plate
+// (a picture or a video, undistorted with its calibration, the camera's pose found in it), and the
+// automatic intensity match of the probe to the plate.
+
+#include <memory>
+#include <optional>
+
+#include "arlight/capture/Plate.h"
+#include "arlight/capture/Sequence.h"
+#include "arlight/io/SceneFile.h"
+#include "arlight/post/Adaptation.h"
+#include "arlight/render/Scene.h"
+
+namespace arlight::tool {
+
+class SceneSources {
+public:
+    /// Opens the description's sources and reads their first frames. The sequence then has the shortest
+    /// source's frames (at most `maxFrames` when > 0), and a video plate's frame rate unless `keepFps`.
+    /// Throws Error naming the file or key.
+    SceneSources(io::SceneDesc& desc, int maxFrames, bool keepFps);
+
+    /// The scene with the first frames: the plate undistorted, the camera given the plate's intrinsics
+    /// and the pose found in it.
+    render::Scene load(const io::SceneDesc& desc);
+
+    /// Moves to frame k (> 0): the next environment and plate into the renderer, the camera to the pose
+    /// found in the plate (the last one where the board is not found). False when a source has ended.
+    bool advance(render::Renderer& renderer, render::Scene& scene, int k);
+
+    /// The automatic intensity match for the current frame when the scene asks for it (dt: seconds since
+    /// the last frame, negative for the first).
+    void match(render::Renderer& renderer, const render::Scene& scene, int k, float dt);
+
+    /// Whether anything changes from frame to frame.
+    bool changing() const { return mEnvironment != nullptr || (mPlates && mPlates->isVideo()); }
+
+private:
+    void placeCamera(render::Scene& scene) const;
+
+    io::SceneDesc mDesc;
+    std::unique_ptr<capture::EnvironmentSource> mEnvironment;
+    std::optional<envmap::EnvMap> mFirst;
+    envmap::EnvMap mLatest;
+    bool mHasLatest = false;
+    std::optional<capture::BoardTarget> mTarget;
+    std::unique_ptr<capture::PlateSource> mPlates;
+    capture::PlateFrame mPlate;
+    post::EyeAdaptation mMatch;
+};
+
+}  // namespace arlight::tool
