@@ -42,7 +42,7 @@ namespace fs = std::filesystem;
 namespace {
 
 struct ViewOptions {
-    std::string input, env, background, screenshot, windowShot;
+    std::string input, env, background, intrinsics, screenshot, windowShot;
     int width = 0, height = 0, frames = 0;
     std::vector<std::string> sets, at;
 };
@@ -556,6 +556,7 @@ int Viewer::run() {
         desc.background.file = fs::absolute(mOptions.background);
         if (!desc.post.present) desc.post.enabled = false;
     }
+    if (!mOptions.intrinsics.empty()) desc.background.intrinsics = fs::absolute(mOptions.intrinsics);
     const int width = mOptions.width ? mOptions.width : (mOptions.input.empty() || isModelFile(mOptions.input) ? 1280 : desc.output.width);
     const int height = mOptions.height ? mOptions.height : (mOptions.input.empty() || isModelFile(mOptions.input) ? 720 : desc.output.height);
 
@@ -689,7 +690,8 @@ Action addViewCommand(CLI::App& app) {
                                                "an orbit/pan/zoom camera and a panel of every technique (docs/viewer.md)");
     cmd->add_option("input", o->input, "A scene (.json) or a model (.obj, .gltf, .glb, shown in the demo's scene); default: the demo scene");
     cmd->add_option("--env", o->env, "Environment file (overrides the scene)");
-    cmd->add_option("--background", o->background, "A photograph behind the object (AR; the frame takes its size)");
+    cmd->add_option("--background", o->background, "A photograph or a video behind the object (AR; the frame takes its size)");
+    cmd->add_option("--intrinsics", o->intrinsics, "The plate's OpenCV calibration (YAML or XML); a distorted plate is undistorted");
     cmd->add_option("--width", o->width, "Window width (default 1280, or the scene's size for a scene file)")->check(CLI::Range(16, 16384));
     cmd->add_option("--height", o->height, "Window height (default 720, or the scene's)")->check(CLI::Range(16, 16384));
     cmd->add_option("--frames", o->frames, "Render N frames on the scene's clock and exit (with --screenshot: save the last)")->check(CLI::Range(1, 1000000));
