@@ -243,7 +243,8 @@ SceneDesc parseScene(const std::string& textIn, const std::string& origin, const
     }
     if (j.contains("ground")) {
         const json& g = j["ground"];
-        r.allowOnly(g, "ground", {"enabled", "height", "size", "baseColor", "metallic", "roughness", "reflectance", "catcher"});
+        r.allowOnly(g, "ground", {"enabled", "height", "size", "baseColor", "metallic", "roughness", "reflectance", "catcher", "proxy"});
+        r.path(g, "ground", "proxy", s.ground.proxy);
         if (g.contains("catcher")) {
             bool c = false;
             r.boolean(g, "ground", "catcher", c);

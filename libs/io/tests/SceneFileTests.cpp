@@ -111,6 +111,7 @@ TEST(SceneFile, ShadowAndGroundKeys) {
     EXPECT_EQ(errorOf(R"({"ground": {"height": "low"}})"), "scene.json: key 'ground.height' must be a number or \"auto\"");
     EXPECT_EQ(errorOf(R"({"ground": {"size": -1}})"), "scene.json: key 'ground.size' must be between 0 and 1e+06");
     EXPECT_EQ(errorOf(R"({"ground": {"colour": [1, 1, 1]}})"), "scene.json: unknown key 'ground.colour'");
+    EXPECT_EQ(io::parseScene(R"({"ground": {"proxy": "room.obj"}})", "scene.json", "/base").ground.proxy, std::filesystem::path("/base/room.obj"));
 }
 
 TEST(SceneFile, BackgroundKeys) {

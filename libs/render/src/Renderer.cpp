@@ -209,10 +209,11 @@ struct Renderer::Impl {
     gpu::VertexArray groundVao;
     gpu::Buffer groundVertices, groundIndices, groundAoBuffer;
     GLsizei groundIndexCount = 0;
-    std::vector<glm::vec3> groundLocal;  // grid vertices, ground space
+    std::vector<glm::vec3> groundLocal, groundNormals;  // grid (or proxy) vertices and normals, ground space
     std::vector<float> groundAo;
     bool groundAoDirty = true;
     glm::mat4 groundModel() const {
+        if (ground && ground->proxy) return glm::mat4(1.0f);  // a proxy is in world coordinates
         return glm::translate(glm::mat4(1.0f), glm::vec3(boundsCentre.x, ground ? ground->height : 0.0f, boundsCentre.z));
     }
     void computeGroundAo();
@@ -731,8 +732,9 @@ void Renderer::Impl::computeGroundAo() {
         }
         ao::RayTraceSettings st;
         st.rays = 256;
-        const std::vector<float> near =
-            ao::rayTracedAccessibilityAt(*surfels, points, std::vector<glm::vec3>(points.size(), glm::vec3(0.0f, 1.0f, 0.0f)), st).accessibility;
+        std::vector<glm::vec3> normals;
+        for (std::size_t i : which) normals.push_back(groundNormals[i]);
+        const std::vector<float> near = ao::rayTracedAccessibilityAt(*surfels, points, normals, st).accessibility;
         groundAo.assign(groundLocal.size(), 1.0f);
         for (std::size_t k = 0; k < which.size(); ++k) groundAo[which[k]] = near[k];
     }
@@ -777,19 +779,24 @@ void Renderer::setEnvironmentIntensity(float intensity) {
 
 void Renderer::setGround(std::optional<GroundPlane> ground) {
     Impl& m = *mImpl;
-    if (ground && !(ground->size > 0.0f && std::isfinite(ground->size) && std::isfinite(ground->height)))
+    if (ground && !ground->proxy && !(ground->size > 0.0f && std::isfinite(ground->size) && std::isfinite(ground->height)))
         throw Error("the ground needs a finite size > 0 and a finite height");
+    if (ground && ground->proxy && (ground->proxy->indices.empty() || ground->proxy->normals.size() != ground->proxy->positions.size()))
+        throw Error("the ground's proxy mesh needs triangles and a normal per vertex");
     m.ground = ground;
     m.shadowsDirty = true;
     if (!ground) return;
-    const io::Mesh plane = io::planeGrid(ground->size, kGroundGrid);
+    const io::Mesh plane = ground->proxy ? *ground->proxy : io::planeGrid(ground->size, kGroundGrid);
     m.groundLocal = plane.positions;
+    m.groundNormals.clear();
+    for (const glm::vec3& n : plane.normals) m.groundNormals.push_back(glm::length(n) > 0.0f ? glm::normalize(n) : glm::vec3(0.0f, 1.0f, 0.0f));
     m.groundAo.assign(plane.positions.size(), 1.0f);
     m.groundAoDirty = true;
     std::vector<float> interleaved;
     for (std::size_t i = 0; i < plane.positions.size(); ++i) {
         const glm::vec3 p = plane.positions[i], n = plane.normals[i];
-        interleaved.insert(interleaved.end(), {p.x, p.y, p.z, n.x, n.y, n.z, plane.uvs[i].x, plane.uvs[i].y});
+        const glm::vec2 uv = i < plane.uvs.size() ? plane.uvs[i] : glm::vec2(0.0f);
+        interleaved.insert(interleaved.end(), {p.x, p.y, p.z, n.x, n.y, n.z, uv.x, uv.y});
     }
     m.groundVertices = gpu::createBuffer(interleaved.size() * sizeof(float), interleaved.data());
     m.groundIndices = gpu::createBuffer(plane.indices.size() * sizeof(std::uint32_t), plane.indices.data());
@@ -833,7 +840,11 @@ void Renderer::Impl::renderShadowMaps(const glm::mat3& toEnv) {
     glm::mat4 groundMatrix(1.0f);
     if (ground) {
         groundMatrix = groundModel();
-        sceneRadius = std::max(sceneRadius, std::hypot(boundsCentre.y - ground->height, ground->size * 0.70710678f));
+        if (ground->proxy) {
+            for (const glm::vec3& q : groundLocal) sceneRadius = std::max(sceneRadius, glm::length(q - boundsCentre));
+        } else {
+            sceneRadius = std::max(sceneRadius, std::hypot(boundsCentre.y - ground->height, ground->size * 0.70710678f));
+        }
     }
     const glm::mat3 toWorld = glm::transpose(toEnv);
     const GLuint p = shadowDepth.id();

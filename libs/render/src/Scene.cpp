@@ -77,6 +77,7 @@ Scene loadScene(const io::SceneDesc& d, std::optional<envmap::EnvMap> environmen
         g.size = groundDesc.size > 0.0f ? groundDesc.size : 8.0f * std::max(radius, 1e-3f);
         g.material = MaterialOverride{groundDesc.baseColor, groundDesc.metallic, groundDesc.roughness, groundDesc.reflectance};
         g.catcher = groundDesc.catcher.value_or(s.plate.has_value());
+        if (!groundDesc.proxy.empty()) g.proxy = io::readMesh(groundDesc.proxy);
         s.ground = g;
     }
 

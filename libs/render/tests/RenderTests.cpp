@@ -394,7 +394,7 @@ ShadowScene renderSphereOnPlane(double sunHalfAngle, int shadowedLights) {
     io::Mesh sphere = io::uvSphere(kSphereRadius, 96, 192);
     r.setMesh(sphere, glm::translate(glm::mat4(1.0f), kSphereCentre));
     r.setMaterialOverride(MaterialOverride{glm::vec3(kSphereAlbedo), 0.0f, 1.0f, 0.0f});
-    r.setGround(GroundPlane{0.0f, 6.0f, MaterialOverride{glm::vec3(kGroundAlbedo), 0.0f, 1.0f, 0.0f}});
+    r.setGround(GroundPlane{0.0f, 6.0f, MaterialOverride{glm::vec3(kGroundAlbedo), 0.0f, 1.0f, 0.0f}, false, std::nullopt});
     AoOptions ao;
     ao.enabled = false;  // the sphere is convex, and the test is about the lights
     r.setAmbientOcclusion(ao);
@@ -560,7 +560,7 @@ TEST_F(RenderTest, ObjectShadowsItselfAndTheGroundWithoutAcne) {
     r.setEnvironment(envmap::sunAndSky({512, {{glm::vec3(0.0f, 1.0f, 0.0f), halfAngle, glm::vec3(sunPower / omega)}}, glm::vec3(sky), glm::vec3(0.0f), 8}),
                      EnvironmentSettings{0.0f, 1.0f, 16, 2, 8, {}});
     r.setMesh(mesh, glm::mat4(1.0f));
-    r.setGround(GroundPlane{-0.01f, 8.0f, MaterialOverride{glm::vec3(1.0f), 0.0f, 1.0f, 0.0f}});
+    r.setGround(GroundPlane{-0.01f, 8.0f, MaterialOverride{glm::vec3(1.0f), 0.0f, 1.0f, 0.0f}, false, std::nullopt});
     r.setMaterialOverride(MaterialOverride{glm::vec3(1.0f), 0.0f, 1.0f, 0.0f});
     AoOptions ao;
     ao.enabled = false;
@@ -721,7 +721,7 @@ ArScene arScene() {
 
 // Renders the AR frame: the plate, a ball of radius 0.3 on the ground (none when `ball` is false), the
 // ground as a shadow catcher; `probe` lights it.
-std::vector<unsigned char> renderAr(const ArScene& s, const envmap::EnvMap& probe, float rotation, bool ball) {
+std::vector<unsigned char> renderAr(const ArScene& s, const envmap::EnvMap& probe, float rotation, bool ball, std::optional<io::Mesh> proxy = std::nullopt) {
     Renderer r;
     r.resize(s.width, s.height, 4);
     EnvironmentSettings settings{rotation, 1.0f, 16, 2, 8, {}};
@@ -732,6 +732,7 @@ std::vector<unsigned char> renderAr(const ArScene& s, const envmap::EnvMap& prob
     GroundPlane g;
     g.size = 6.0f;
     g.catcher = true;
+    g.proxy = std::move(proxy);
     r.setGround(g);
     r.setShProjection(ShMethod::Exact, 1);
     r.render(s.camera);
@@ -895,6 +896,45 @@ TEST_F(RenderTest, ArPassesRebuildTheComposite) {
     const float want = -(s.camera.view() * glm::vec4(hit, 1.0f)).z;
     EXPECT_NEAR(passes.depth.at(cx, cy), want, 0.01f * want);
     EXPECT_GT(passes.depth.at(2, 2), 1e9f) << "nothing in the corner";
+}
+
+// A proxy of the real surroundings instead of the plane: the same plane as a proxy gives the same
+// composite, and a wall added behind the ball catches the shadow of a low sun beside it.
+TEST_F(RenderTest, ArProxyMeshCatchesShadows) {
+    const ArScene s = arScene();
+    const envmap::EnvMap probe = envmap::sunAndSky({256, {{glm::normalize(glm::vec3(1.0f, 0.3f, 1.0f)), 0.05, glm::vec3(800.0f)}}, glm::vec3(0.5f), glm::vec3(0.2f), 8});
+    const std::vector<unsigned char> plane = renderAr(s, probe, 0.0f, true), asProxy = renderAr(s, probe, 0.0f, true, io::planeGrid(6.0f, kGroundGrid));
+    ASSERT_EQ(plane.size(), asProxy.size());
+    int differing = 0;
+    for (std::size_t i = 0; i < plane.size(); ++i) differing += plane[i] != asProxy[i];
+    EXPECT_EQ(differing, 0);
+    // The floor and a wall at z = -0.6 facing the camera (+z), each a fine grid.
+    io::Mesh room = io::planeGrid(6.0f, kGroundGrid);
+    const io::Mesh wall = io::planeGrid(3.0f, 97);
+    const std::uint32_t base = static_cast<std::uint32_t>(room.positions.size());
+    for (std::size_t i = 0; i < wall.positions.size(); ++i) {
+        const glm::vec3 p = wall.positions[i];  // (x, 0, z) -> (x, 1.5 - z, -0.6): upright, facing +z
+        room.positions.push_back({p.x, 1.5f - p.z, -0.6f});
+        room.normals.push_back({0.0f, 0.0f, 1.0f});
+        room.uvs.push_back(wall.uvs[i]);
+    }
+    for (std::size_t k = 0; k < wall.indices.size(); k += 3)  // the winding turns with the wall
+        room.indices.insert(room.indices.end(), {base + wall.indices[k], base + wall.indices[k + 2], base + wall.indices[k + 1]});
+    room.primitives = {{0u, static_cast<std::uint32_t>(room.indices.size()), 0}};
+    const std::vector<unsigned char> got = renderAr(s, probe, 0.0f, true, room);
+    fs::create_directories(fs::path(ARLIGHT_TEST_OUTPUT_DIR) / "render");
+    io::writePngRgba8(fs::path(ARLIGHT_TEST_OUTPUT_DIR) / "render" / "ar-proxy-wall.png", s.width, s.height, got);
+    // The ball's centre (0, 0.3, 0) seen from the sun falls on the wall at (-0.6, 0.12, -0.6).
+    const auto pixelOfPoint = [&](const glm::vec3& p) {
+        const glm::vec4 c = s.camera.projection(1.0f) * s.camera.view() * glm::vec4(p, 1.0f);
+        const glm::vec2 ndc = glm::vec2(c) / c.w;
+        return glm::ivec2(static_cast<int>((ndc.x * 0.5f + 0.5f) * s.width), static_cast<int>((0.5f - ndc.y * 0.5f) * s.height));
+    };
+    const auto greenAt = [&](const std::vector<unsigned char>& img, glm::ivec2 q) { return int(img[(static_cast<std::size_t>(q.y) * s.width + q.x) * 4 + 1]); };
+    const glm::ivec2 shadow = pixelOfPoint({-0.6f, 0.18f, -0.6f}), lit = pixelOfPoint({0.9f, 0.9f, -0.6f});
+    std::printf("wall: in the shadow %d (plate %d), lit %d (plate %d)\n", greenAt(got, shadow), greenAt(s.plateBytes, shadow), greenAt(got, lit), greenAt(s.plateBytes, lit));
+    EXPECT_LT(greenAt(got, shadow), 0.8 * greenAt(s.plateBytes, shadow));
+    EXPECT_NEAR(greenAt(got, lit), greenAt(s.plateBytes, lit), 2);
 }
 
 // The automatic intensity match recovers the exposure a plate was taken at: the plate is the probe itself

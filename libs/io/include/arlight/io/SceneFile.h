@@ -114,6 +114,7 @@ struct SceneDesc {
         float size = 0.0f;                  ///< side in metres; 0: eight times the model's bounding radius
         glm::vec3 baseColor{0.5f};
         float metallic = 0.0f, roughness = 1.0f, reflectance = 0.0f;
+        std::filesystem::path proxy;        ///< a mesh of the real surroundings, world metres, instead of the plane
     } ground;
     struct Animation {
         std::string deform = "none";        ///< none | twist | bend

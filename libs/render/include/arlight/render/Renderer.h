@@ -96,6 +96,10 @@ struct GroundPlane {
     float size = 4.0f;    ///< side, metres
     MaterialOverride material{glm::vec3(0.5f), 0.0f, 1.0f, 0.0f};  ///< Lambertian grey by default
     bool catcher = false;  ///< a shadow catcher: darken what is behind instead of being drawn
+    /// A proxy of the real surroundings (a table, a wall, steps), world coordinates, instead of the
+    /// plane (height and size unused). Its ambient occlusion is computed at its vertices, so tessellate
+    /// it where the object is near.
+    std::optional<io::Mesh> proxy;
 };
 
 /// Vertices per side of the ground's grid (its ambient occlusion is computed at them).
@@ -176,7 +180,8 @@ public:
     void setPlate(std::optional<ImageRGBA> plate);
     /// setPlate by reference: a plate of the same size as the last one reuses its texture (video frames).
     void setPlate(const ImageRGBA& plate);
-    /// The ground's per-vertex accessibility (kGroundGrid^2, row-major; empty without a ground).
+    /// The ground's per-vertex accessibility (kGroundGrid^2, row-major, or the proxy's vertices; empty
+    /// without a ground).
     std::vector<float> readGroundAo() const;
     /// Replaces every material (or restores the mesh's own with nullopt).
     void setMaterialOverride(std::optional<MaterialOverride> m);
