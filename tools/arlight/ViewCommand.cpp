@@ -28,6 +28,7 @@
 
 #include "Commands.h"
 #include "SceneSources.h"
+#include "arlight/capture/Video.h"
 #include "arlight/core/Error.h"
 #include "arlight/core/Log.h"
 #include "arlight/core/Math.h"
@@ -235,13 +236,21 @@ void Viewer::drop(const std::vector<std::string>& paths) {
             d.model.file = fs::absolute(p);
             load(d, true, p.filename().string());
             if (!mStatusError && std::find(mModelChoices.begin(), mModelChoices.end(), d.model.file) == mModelChoices.end()) mModelChoices.push_back(d.model.file);
+        } else if (capture::isVideoFile(p) || (isImageFile(p) && mWindow &&
+                                                 (glfwGetKey(mWindow, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS || glfwGetKey(mWindow, GLFW_KEY_RIGHT_SHIFT) == GLFW_PRESS))) {
+            // A video, or a picture dropped with Shift held: the background plate (AR).
+            d.background.file = fs::absolute(p);
+            d.background.intrinsics.clear();  // a calibration belongs to its own plate
+            d.background.board = {};
+            if (!d.post.present) d.post.enabled = false;
+            load(d, true, p.filename().string());
         } else if (isImageFile(p)) {
             d.environment.file = fs::absolute(p);
             d.environment.projection = "auto";
             load(d, true, p.filename().string());
             if (!mStatusError && std::find(mEnvChoices.begin(), mEnvChoices.end(), d.environment.file) == mEnvChoices.end()) mEnvChoices.push_back(d.environment.file);
         } else {
-            setStatus(p.string() + ": not a scene (.json), a model (.obj, .gltf, .glb) or an environment (.exr, .hdr, .png, .jpg)", true);
+            setStatus(p.string() + ": not a scene (.json), a model (.obj, .gltf, .glb), an environment (.exr, .hdr, .png, .jpg) or a video", true);
         }
     }
 }
@@ -477,7 +486,7 @@ void Viewer::drawPanel() {
         };
         picker("environment", mEnvChoices, mDesc.environment.file, [&](const fs::path& p) { drop({p.string()}); });
         picker("model", mModelChoices, mDesc.model.file, [&](const fs::path& p) { drop({p.string()}); });
-        ImGui::TextDisabled("drop a scene, model or probe on the window");
+        ImGui::TextDisabled("drop a scene, model or probe on the window\n(a video, or a picture with Shift: the background)");
         if (ImGui::Button("reset camera (R)")) resetCamera();
         ImGui::SameLine();
         if (ImGui::Button("screenshot (S)")) onKey(GLFW_KEY_S, GLFW_PRESS);

@@ -74,6 +74,12 @@ if view --width 320 --height 180 --frames 6 --at 2:drop="$ASSETS/models/bunny.ob
     && over "$(python3 "$FRAMES" meandiff "$OUT/dropped-bunny.png" "$OUT/undropped.png")" 1.0; then
     pass "view: a dropped model replaces the model"; else fail "view: a dropped model replaces the model"; fi
 
+# A video dropped on the window becomes the background plate: the last frame is the plate's size.
+if view --width 320 --height 180 --frames 4 --at 1:drop="$OUT/plate.avi" --screenshot "$OUT/dropped-video.png" >/dev/null 2>&1 \
+    && python3 -c "import struct; d = open('$OUT/dropped-video.png', 'rb').read(24); assert struct.unpack('>II', d[16:24]) == (320, 180)" \
+    && over "$(python3 "$FRAMES" meandiff "$OUT/dropped-video.png" "$OUT/undropped.png")" 1.0; then
+    pass "view: a dropped video becomes the plate"; else fail "view: a dropped video becomes the plate"; fi
+
 # Bad input: one line naming the problem, a non-zero exit.
 expect_error() {
     local name=$1 fragment=$2
