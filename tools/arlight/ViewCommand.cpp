@@ -706,8 +706,9 @@ Action addViewCommand(CLI::App& app) {
     cmd->add_option("--frames", o->frames, "Render N frames on the scene's clock and exit (with --screenshot: save the last)")->check(CLI::Range(1, 1000000));
     cmd->add_option("--screenshot", o->screenshot, "PNG the screenshot key (S) writes, and the last frame with --frames");
     cmd->add_option("--window-shot", o->windowShot, "With --frames: also save the whole window, panel included, as this PNG");
-    cmd->add_option("--set", o->sets, "NAME=VALUE: set a panel control at start (repeatable; docs/viewer.md lists them)");
-    cmd->add_option("--at", o->at, "FRAME:ACTION=ARG: at that frame, resize=WxH, drop=PATH (as if dropped), set=NAME=VALUE or key=S|R|H|ESC");
+    cmd->add_option("--set", o->sets, "NAME=VALUE: set a panel control at start (repeatable; docs/viewer.md lists them)")->allow_extra_args(false);
+    cmd->add_option("--at", o->at, "FRAME:ACTION=ARG: at that frame, resize=WxH, drop=PATH (as if dropped), set=NAME=VALUE or key=S|R|H|ESC")
+        ->allow_extra_args(false);
     return [o]() {
         if (!o->screenshot.empty()) {
             const fs::path p = o->screenshot;

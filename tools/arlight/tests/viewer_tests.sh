@@ -42,7 +42,8 @@ if "$ARLIGHT" render --demo twist --frames 10 --width 320 --height 180 -o "$OUT/
 
 # Panel controls: AO off brightens the creases and darkens nothing (with the post chain off, so that the
 # auto exposure does not answer); bloom off removes the glow.
-if view "$ASSETS/scenes/twist.json" --width 320 --height 180 --frames 2 --set animate=off --set post=off --screenshot "$OUT/ao-on.png" >/dev/null 2>&1 \
+# (--set before the scene: each --set takes one value.)
+if view --set animate=off --set post=off "$ASSETS/scenes/twist.json" --width 320 --height 180 --frames 2 --screenshot "$OUT/ao-on.png" >/dev/null 2>&1 \
     && view "$ASSETS/scenes/twist.json" --width 320 --height 180 --frames 2 --set animate=off --set post=off --set ao=off --screenshot "$OUT/ao-off.png" >/dev/null 2>&1; then
     read -r brighter darker < <(python3 "$FRAMES" compare "$OUT/ao-off.png" "$OUT/ao-on.png")
     if over "$brighter" 0.02 && over 0.001 "$darker"; then pass "view: --set ao=off brightens $brighter of the picture, darkens $darker"
