@@ -150,6 +150,7 @@ private:
     std::vector<ScriptEvent> mScript;
     int mScreenshots = 0;
     double mFrameMs = 0.0;
+    bool mPassesShown = false;
     render::PassTimings mWall, mGpu;
     std::string mGlRenderer;
 };
@@ -467,7 +468,8 @@ void Viewer::drawPanel() {
             ImGui::TextWrapped("%s", mStatus.c_str());
         }
     }
-    if (ImGui::CollapsingHeader("Passes (ms: fenced wall clock / GL timer query)")) {
+    mPassesShown = ImGui::CollapsingHeader("Passes (ms: fenced wall clock / GL timer query)");
+    if (mPassesShown) {
         const std::pair<const char*, double render::PassTimings::*> rows[] = {
             {"SH projection", &render::PassTimings::projectionMs}, {"ambient occlusion", &render::PassTimings::aoMs},
             {"shadow maps", &render::PassTimings::shadowMs},        {"background", &render::PassTimings::backgroundMs},
@@ -650,9 +652,10 @@ int Viewer::run() {
         }
         mSources->match(*mRenderer, mScene, frame, frame == 0 ? -1.0f : dt);
         if (mControls.animate) render::applyTime(*mRenderer, mScene, mOptions.frames > 0 ? static_cast<float>(frame) / mScene.fps : static_cast<float>(clock));
-        mRenderer->setTiming(mControls.panel);
+        // The fences serialise CPU and GPU: only while the pass table is open.
+        mRenderer->setTiming(mControls.panel && mPassesShown);
         mRenderer->render(mCamera, frame == 0 ? -1.0f : dt);
-        if (mControls.panel) mWall = mRenderer->lastTimings(), mGpu = mRenderer->lastGpuTimings();
+        if (mControls.panel && mPassesShown) mWall = mRenderer->lastTimings(), mGpu = mRenderer->lastGpuTimings();
 
         // The frame, letterboxed into the window, then the panel over it.
         int fw = 0, fh = 0;
