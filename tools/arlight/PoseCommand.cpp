@@ -37,9 +37,7 @@ Action addPoseCommand(CLI::App& app) {
     return [o]() {
         const capture::BoardTarget target = capture::parseBoardTarget(o->chessboard, o->square, o->aruco, o->markerLength, o->charuco);
         const capture::Calibration cal = capture::readCalibration(o->intrinsics);
-        const ImageRGBA rgba = io::readImage(o->image);
-        ImageRGB photo(rgba.width(), rgba.height());
-        for (std::size_t i = 0; i < photo.size(); ++i) photo.data()[i] = glm::vec3(rgba.data()[i]);
+        const ImageRGB photo = toRgb(io::readImage(o->image));
         capture::Pose p;
         try {
             p = capture::findPose(photo, cal, target);

@@ -6,7 +6,6 @@
 
 #include "arlight/core/Error.h"
 #include "arlight/core/Log.h"
-#include "arlight/render/PlateMatch.h"
 
 namespace arlight::tool {
 
@@ -88,8 +87,17 @@ bool SceneSources::advance(render::Renderer& renderer, render::Scene& scene, int
 void SceneSources::match(render::Renderer& renderer, const render::Scene& scene, int k, float dt) {
     if (mDesc.background.match != "auto" || !mPlates) return;
     const envmap::EnvMap& probe = mHasLatest ? mLatest : scene.environment;
-    const render::PlateMatch m = render::matchPlate(mPlate.image, scene.camera, probe, scene.environmentSettings.rotation);
-    if (m.samples == 0) log::warn(mDesc.background.file.string() + ": frame " + std::to_string(k) + ": no pixel to match the probe to (all clipped or black)");
+    // The match depends on the plate, the probe and the directions the camera sees: measured again only
+    // when one of them changed (a still plate under a still camera in the viewer: once).
+    const render::Camera& c = scene.camera;
+    const bool same = mMeasured && mMeasuredPlate == mPlate.index && !mEnvironment && mMeasuredRotation == scene.environmentSettings.rotation &&
+                      mMeasuredCamera.position == c.position && mMeasuredCamera.target == c.target && mMeasuredCamera.up == c.up;
+    if (!same) {
+        mLastMatch = render::matchPlate(mPlate.image, c, probe, scene.environmentSettings.rotation);
+        mMeasured = true, mMeasuredPlate = mPlate.index, mMeasuredRotation = scene.environmentSettings.rotation, mMeasuredCamera = c;
+    }
+    const render::PlateMatch& m = mLastMatch;
+    if (m.samples == 0 && !same) log::warn(mDesc.background.file.string() + ": frame " + std::to_string(k) + ": no pixel to match the probe to (all clipped or black)");
     const float factor = m.samples > 0 ? mMatch.update(m.factor, dt) : mMatch.scale();
     renderer.setEnvironmentIntensity(scene.environmentSettings.intensity * factor);
     if (k == 0) {

@@ -11,6 +11,7 @@
 #include "arlight/capture/Sequence.h"
 #include "arlight/io/SceneFile.h"
 #include "arlight/post/Adaptation.h"
+#include "arlight/render/PlateMatch.h"
 #include "arlight/render/Scene.h"
 
 namespace arlight::tool {
@@ -49,6 +50,12 @@ private:
     std::unique_ptr<capture::PlateSource> mPlates;
     capture::PlateFrame mPlate;
     post::EyeAdaptation mMatch;
+    // The last measurement, and what it was measured for.
+    render::PlateMatch mLastMatch;
+    bool mMeasured = false;
+    int mMeasuredPlate = -1;
+    float mMeasuredRotation = 0.0f;
+    render::Camera mMeasuredCamera;
 };
 
 }  // namespace arlight::tool

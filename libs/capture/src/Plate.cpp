@@ -42,10 +42,8 @@ bool PlateSource::next(PlateFrame& frame) {
         fail(mFile.string(), "is " + std::to_string(frame.image.width()) + "x" + std::to_string(frame.image.height()) + where +
                                  " but the intrinsics " + mIntrinsics.string() + " are for " + std::to_string(cal.width) + "x" + std::to_string(cal.height));
     if (mTarget) {
-        ImageRGB photo(frame.image.width(), frame.image.height());
-        for (std::size_t i = 0; i < photo.size(); ++i) photo.data()[i] = glm::vec3(frame.image.data()[i]);
         try {
-            frame.pose = findPose(photo, cal, *mTarget);
+            frame.pose = findPose(toRgb(frame.image), cal, *mTarget);
         } catch (const Error& e) {
             if (frame.index == 0) fail(mFile.string(), std::string(e.what()) + where);
         }

@@ -33,8 +33,7 @@ public:
     BallVideo(const fs::path& path, std::optional<Circle> circle, int width) : mVideo(path), mCircle(circle), mWidth(width) {}
     bool next(envmap::EnvMap& out) override {
         if (!mVideo.next(mFrame)) return false;
-        ImageRGB photo(mFrame.width(), mFrame.height());
-        for (std::size_t i = 0; i < photo.size(); ++i) photo.data()[i] = glm::vec3(mFrame.data()[i]);
+        const ImageRGB photo = toRgb(mFrame);
         const std::string name = mVideo.path().string();
         if (!mCircle) {
             try {

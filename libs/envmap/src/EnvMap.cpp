@@ -244,12 +244,6 @@ std::optional<Projection> guessProjection(int w, int h) {
 
 namespace {
 
-ImageRGB toRgb(const ImageRGBA& rgba) {
-    ImageRGB img(rgba.width(), rgba.height());
-    for (std::size_t i = 0; i < rgba.size(); ++i) img.data()[i] = glm::vec3(rgba.data()[i]);
-    return img;
-}
-
 fs::path facePath(const fs::path& pattern, CubeFace face) {
     std::string s = pattern.string();
     const auto pos = s.find("{face}");

@@ -58,4 +58,11 @@ using ImageRGB = Image<glm::vec3>;
 /// Linear RGBA image, float per channel; alpha is coverage (not premultiplied unless stated).
 using ImageRGBA = Image<glm::vec4>;
 
+/// The colour of an RGBA image without its alpha.
+inline ImageRGB toRgb(const ImageRGBA& rgba) {
+    ImageRGB img(rgba.width(), rgba.height());
+    for (std::size_t i = 0; i < rgba.size(); ++i) img.data()[i] = glm::vec3(rgba.data()[i]);
+    return img;
+}
+
 }  // namespace arlight
