@@ -1,4 +1,4 @@
 arlight_add_module(core
-  SOURCES src/Error.cpp src/Log.cpp src/Parallel.cpp src/Color.cpp src/AtomicFile.cpp src/Math.cpp
+  SOURCES src/Error.cpp src/Log.cpp src/Parallel.cpp src/Color.cpp src/AtomicFile.cpp src/Math.cpp src/ImageCompare.cpp
   PUBLIC_DEPS glm::glm Threads::Threads)
 arlight_add_test(core_tests SOURCES tests/CoreTests.cpp DEPS arlight::core LABELS cpu)

@@ -1,4 +1,4 @@
-add_executable(arlight main.cpp RenderCommand.cpp ShCommand.cpp ProbeCommand.cpp BenchCommand.cpp BenchAo.cpp BenchPost.cpp BenchLights.cpp BenchProbe.cpp BenchAr.cpp BenchFrame.cpp PoseCommand.cpp AoCommand.cpp TonemapCommand.cpp ViewCommand.cpp SceneSources.cpp)
+add_executable(arlight main.cpp RenderCommand.cpp ShCommand.cpp ProbeCommand.cpp BenchCommand.cpp BenchAo.cpp BenchPost.cpp BenchLights.cpp BenchProbe.cpp BenchAr.cpp BenchFrame.cpp PoseCommand.cpp AoCommand.cpp TonemapCommand.cpp ViewCommand.cpp SceneSources.cpp DiffCommand.cpp)
 target_link_libraries(arlight PRIVATE arlight::capture arlight::render arlight::post arlight::ao arlight::ao_gpu arlight::gpu arlight::sh arlight::envmap arlight::io CLI11::CLI11
                                       nlohmann_json::nlohmann_json PkgConfig::EPOXY PkgConfig::GLFW PkgConfig::IMGUI)
 target_compile_definitions(arlight PRIVATE ARLIGHT_ASSET_DIR="${ARLIGHT_ASSET_DIR}")
@@ -9,6 +9,11 @@ if(ARLIGHT_BUILD_TESTS)
   add_test(NAME cli_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_tests.sh $<TARGET_FILE:arlight>
                                   ${ARLIGHT_ASSET_DIR} ${CMAKE_BINARY_DIR}/test-output/cli)
   set_tests_properties(cli_tests PROPERTIES LABELS "gpu;cli" TIMEOUT 1800)
+  # Golden images of the demo scenes and the features (ARLIGHT_UPDATE_GOLDEN=1 rewrites them).
+  add_test(NAME golden_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/golden_tests.sh $<TARGET_FILE:arlight>
+                                     ${ARLIGHT_ASSET_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/tests/golden
+                                     ${CMAKE_BINARY_DIR}/test-output/golden)
+  set_tests_properties(golden_tests PROPERTIES LABELS "gpu;cli" TIMEOUT 1800)
   # The viewer in a window on a virtual X display (xvfb-run, from scripts/install-deps.sh).
   add_test(NAME viewer_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/viewer_tests.sh $<TARGET_FILE:arlight>
                                      ${ARLIGHT_ASSET_DIR} ${CMAKE_BINARY_DIR}/test-output/viewer)

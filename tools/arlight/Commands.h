@@ -25,6 +25,8 @@ Action addPoseCommand(CLI::App& app);
 Action addViewCommand(CLI::App& app);
 /// `arlight tonemap`: the post chain on an HDR image.
 Action addTonemapCommand(CLI::App& app);
+/// `arlight diff`: PSNR and a difference picture of two pictures.
+Action addDiffCommand(CLI::App& app);
 
 /// `arlight bench ibl|ao|post|lights|probe|ar`: the paper's Figures 9 and 10 on this machine, the post chain, the lights.
 Action addBenchCommand(CLI::App& app);

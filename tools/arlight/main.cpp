@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
     bool verbose = false;
     app.add_flag("-v,--verbose", verbose, "Print debug messages (GL renderer, timings)");
     const tool::Action actions[] = {tool::addRenderCommand(app), tool::addShCommand(app), tool::addProbeCommand(app), tool::addBenchCommand(app),
-                                    tool::addAoCommand(app), tool::addTonemapCommand(app), tool::addPoseCommand(app), tool::addViewCommand(app)};
+                                    tool::addAoCommand(app), tool::addTonemapCommand(app), tool::addPoseCommand(app), tool::addViewCommand(app), tool::addDiffCommand(app)};
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
     if (verbose) log::setLevel(log::Level::Debug);
     try {
         const CLI::App* sub = app.get_subcommands().front();
-        const char* names[] = {"render", "sh", "probe", "bench", "ao", "tonemap", "pose", "view"};
+        const char* names[] = {"render", "sh", "probe", "bench", "ao", "tonemap", "pose", "view", "diff"};
         static_assert(std::size(names) == std::size(actions), "one name per subcommand");
         for (std::size_t i = 0; i < std::size(names); ++i)
             if (sub->get_name() == names[i]) return actions[i]();

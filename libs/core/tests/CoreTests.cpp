@@ -10,6 +10,7 @@
 #include "arlight/core/Color.h"
 #include "arlight/core/Error.h"
 #include "arlight/core/Image.h"
+#include "arlight/core/ImageCompare.h"
 #include "arlight/core/Math.h"
 #include "arlight/core/Parallel.h"
 
@@ -65,4 +66,42 @@ TEST(AtomicFile, FailedWriterLeavesNothing) {
     writeFileAtomically(target, bytes);
     EXPECT_EQ(fs::file_size(target), 3u);
     EXPECT_THROW(writeFileAtomically(dir / "no-such-dir" / "x.bin", bytes), Error);
+}
+
+TEST(ImageCompare, EqualImagesHaveInfinitePsnr) {
+    const ImageRGBA a(8, 4, glm::vec4(0.3f, 0.5f, 0.7f, 1.0f));
+    const ImageDifference d = compareImages(a, a);
+    EXPECT_TRUE(std::isinf(d.psnr));
+    EXPECT_EQ(d.maxAbs, 0.0);
+    EXPECT_EQ(d.differingPixels, 0);
+}
+
+TEST(ImageCompare, PsnrOfOneChannelOffsetMatchesTheFormula) {
+    // Alpha is compared as stored: offsetting it by e in every pixel gives MSE = e^2 / 4 over RGBA.
+    ImageRGBA a(16, 16, glm::vec4(0.2f, 0.2f, 0.2f, 0.5f)), b = a;
+    for (glm::vec4& p : b.pixels()) p.a = 0.6f;
+    const ImageDifference d = compareImages(a, b);
+    EXPECT_NEAR(d.psnr, 10.0 * std::log10(4.0 / (0.1 * 0.1)), 1e-4);
+    EXPECT_NEAR(d.maxAbs, 0.1, 1e-6);
+    EXPECT_EQ(d.differingPixels, 256);
+    EXPECT_NEAR(d.meanAbs, 0.025, 1e-6);
+}
+
+TEST(ImageCompare, ComparesDisplayEncodedValuesAndMarksTheDifference) {
+    // Linear 0.0031308 and 0 differ by 12.92 * 0.0031308 = 0.04045 once encoded; one pixel of 4 differs.
+    ImageRGBA a(2, 2, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f)), b = a;
+    b.at(1, 0) = glm::vec4(0.0031308f, 0.0f, 0.0f, 1.0f);
+    const ImageDifference d = compareImages(a, b);
+    EXPECT_NEAR(d.maxAbs, 0.04045, 1e-4);
+    EXPECT_EQ(d.differingPixels, 1);
+    EXPECT_NEAR(d.picture.at(1, 0).r, 0.4045f, 1e-3f);
+    EXPECT_EQ(d.picture.at(0, 0).r, 0.0f);
+    // Values above 1 clamp, as a display would.
+    ImageRGBA c(1, 1, glm::vec4(1.0f)), e(1, 1, glm::vec4(5.0f, 5.0f, 5.0f, 1.0f));
+    EXPECT_TRUE(std::isinf(compareImages(c, e).psnr));
+}
+
+TEST(ImageCompare, DifferentSizesAreAnError) {
+    EXPECT_THROW(compareImages(ImageRGBA(2, 2), ImageRGBA(2, 3)), Error);
+    EXPECT_THROW(compareImages(ImageRGBA(), ImageRGBA()), Error);
 }

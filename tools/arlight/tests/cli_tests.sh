@@ -279,5 +279,15 @@ expect_error "render: a missing plate video" "$OUT/vid/o41.png" "gone.mp4: canno
 expect_error "render: video to a missing folder" "" "cannot write: folder" -- "$ARLIGHT" render --demo twist --frames 2 -o "$OUT/vid/nowhere/x.mp4"
 expect_error "render: bad --lights" "$OUT/badlights.png" "--lights" -- "$ARLIGHT" render --lights many -o "$OUT/badlights.png"
 
+# arlight diff: equal pictures, a threshold missed, and malformed input.
+"$ARLIGHT" render --width 64 --height 48 -o "$OUT/diff-a.png" >/dev/null 2>&1
+"$ARLIGHT" render --width 64 --height 48 --ao off -o "$OUT/diff-b.png" >/dev/null 2>&1
+if "$ARLIGHT" diff "$OUT/diff-a.png" "$OUT/diff-a.png" --min-psnr 99 2>/dev/null | grep -q '"psnr_db": "inf"'; then pass "diff: equal pictures"; else fail "diff: equal pictures"; fi
+expect_error "diff: below the threshold" "" "is below 99" -- "$ARLIGHT" diff "$OUT/diff-a.png" "$OUT/diff-b.png" --min-psnr 99 -o "$OUT/diff-ab.png"
+if [ -s "$OUT/diff-ab.png" ]; then pass "diff: difference picture written"; else fail "diff: difference picture written"; fi
+head -c 100 "$OUT/diff-a.png" >"$OUT/diff-cut.png"
+expect_error "diff: a truncated PNG" "" "diff-cut.png" -- "$ARLIGHT" diff "$OUT/diff-a.png" "$OUT/diff-cut.png"
+expect_error "diff: sizes differ" "" "differ in size" -- "$ARLIGHT" diff "$OUT/diff-a.png" "$OUT/demo.png"
+
 if [ $failures -ne 0 ]; then echo "$failures CLI test(s) failed"; exit 1; fi
 echo "all CLI tests passed"

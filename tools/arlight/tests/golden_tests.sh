@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# Golden images: every shipped demo scene and a few feature scenes rendered small through the command
+
+# values, printed for each). A failure writes the new picture and a difference picture (10x) beside it.
+#   ARLIGHT_UPDATE_GOLDEN=1 ctest -R golden_tests    rewrites the golden pictures instead of comparing.
+set -u
+ARLIGHT=$1
+ASSETS=$2
+GOLDEN=$3
+OUT=$4
+MIN_PSNR=${ARLIGHT_GOLDEN_MIN_PSNR:-50}
+rm -rf "$OUT" && mkdir -p "$OUT"
+failures=0
+small=(--width 320 --height 180)
+
+# check NAME FILE: compares OUT/FILE with GOLDEN/FILE (or copies it there in update mode).
+check() {
+    local name=$1 file=$2
+    if [ "${ARLIGHT_UPDATE_GOLDEN:-0}" = 1 ]; then
+        cp "$OUT/$file" "$GOLDEN/$file" && echo "updated $name ($file)"
+        return
+    fi
+    if [ ! -f "$GOLDEN/$file" ]; then
+        echo "FAIL $name: no golden picture $GOLDEN/$file (run with ARLIGHT_UPDATE_GOLDEN=1)"
+        failures=$((failures + 1))
+        return
+    fi
+    local report
+    if report=$("$ARLIGHT" diff "$GOLDEN/$file" "$OUT/$file" --min-psnr "$MIN_PSNR" -o "$OUT/${file%.*}-diff.png" 2>&1); then
+        echo "ok   $name: $(head -1 <<<"$report")"
+        rm -f "$OUT/${file%.*}-diff.png"
+    else
+        echo "FAIL $name: $report (new picture $OUT/$file, difference $OUT/${file%.*}-diff.png)"
+        failures=$((failures + 1))
+    fi
+}
+
+# render NAME ARGS...: renders OUT/NAME.png and checks it.
+render() {
+    local name=$1
+    shift
+    local err
+    if ! err=$("$ARLIGHT" render "$@" -o "$OUT/$name.png" 2>&1 >/dev/null); then
+        echo "FAIL $name: render failed: $err"
+        failures=$((failures + 1))
+        return
+    fi
+    check "$name" "$name.png"
+}
+
+# The shipped demo scenes.
+render demo "${small[@]}"
+render shadows --demo shadows "${small[@]}"
+render dazzle --demo dazzle "${small[@]}"
+render twist --demo twist --frames 1 "${small[@]}"
+render ar-table "$ASSETS/scenes/ar-table.json" "${small[@]}"
+# The AR demo at its plate's size, with the compositor's passes.
+render ar --demo ar --passes "$OUT"
+for layer in object shadow; do
+    [ -f "$OUT/$layer.exr" ] && mv "$OUT/$layer.exr" "$OUT/ar-$layer.exr"
+    if [ -f "$OUT/ar-$layer.exr" ]; then check "ar pass $layer" "ar-$layer.exr"; else
+        echo "FAIL ar pass $layer: not written"; failures=$((failures + 1)); fi
+done
+# Features, one at a time, on the default scene.
+render ao-off --ao off "${small[@]}"
+render ao-cpu-pairs --ao-device cpu --ao-method pairs --ao-passes 3 "${small[@]}"
+render post-off --post off "${small[@]}"
+render bloom-paper --post on --bloom paper "${small[@]}"
+render bloom-modern --post on --bloom modern --operator aces "${small[@]}"
+render glare-snow --post on --glare snow --key auto --white auto "${small[@]}"
+render glare-sunny --post on --glare sunny --operator neutral "${small[@]}"
+render lights-studio --env "$ASSETS/hdri/studio.exr" --lights auto --shadows 4 --ground on "${small[@]}"
+render lights-off --demo shadows --lights off "${small[@]}"
+
+if [ $failures -ne 0 ]; then
+    echo "$failures golden image(s) differ (ARLIGHT_UPDATE_GOLDEN=1 rewrites them after a deliberate change)"
+    exit 1
+fi
+echo "all golden images match (PSNR >= $MIN_PSNR dB)"
