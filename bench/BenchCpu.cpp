@@ -1,8 +1,8 @@
 // CPU benchmarks of the per-frame numeric paths (Google Benchmark). The GPU frame is `arlight bench ibl`,
 // the AO scaling table `arlight bench ao`.
-#include <filesystem>
-
 #include <benchmark/benchmark.h>
+
+#include <filesystem>
 
 #include "arlight/ao/Occlusion.h"
 #include "arlight/ao/Surfels.h"
@@ -14,7 +14,8 @@ using namespace arlight;
 
 namespace {
 const envmap::EnvMap& probe(int width) {
-    static const envmap::EnvMap base = envmap::loadEnvMap(std::filesystem::path(ARLIGHT_ASSET_DIR) / "hdri" / "park.exr");
+    static const envmap::EnvMap base =
+        envmap::loadEnvMap(std::filesystem::path(ARLIGHT_ASSET_DIR) / "hdri" / "park.exr");
     static const envmap::EnvMap big = base.convert(envmap::Projection::LatLong, 2048);
     return width == 512 ? base : big;
 }
@@ -51,8 +52,12 @@ static void aoUpdate(benchmark::State& state, ao::Method method) {
     }
     state.counters["vertices"] = side * side;
 }
-static void BM_AoPairs(benchmark::State& state) { aoUpdate(state, ao::Method::Pairs); }
-static void BM_AoTree(benchmark::State& state) { aoUpdate(state, ao::Method::Tree); }
+static void BM_AoPairs(benchmark::State& state) {
+    aoUpdate(state, ao::Method::Pairs);
+}
+static void BM_AoTree(benchmark::State& state) {
+    aoUpdate(state, ao::Method::Tree);
+}
 BENCHMARK(BM_AoPairs)->Arg(32)->Arg(64)->Arg(128)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AoTree)->Arg(32)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond);
 

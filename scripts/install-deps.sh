@@ -8,6 +8,7 @@ packages=(
   libembree-dev pfstools pfstmo libopencv-dev libexif-dev
   libglfw3-dev libimgui-dev xvfb xauth
   libgtest-dev libgmock-dev libbenchmark-dev
+  clang-format glslang-tools git
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# Installs the dependencies, builds everything, and runs every test: the release build (CPU, GPU on a
-# headless EGL context - Mesa llvmpipe without a GPU - and the command line), then an ASan + UBSan build
-# of the CPU modules and their tests.
+# Installs the dependencies, checks the formatting (clang-format), builds everything, and runs every test:
+# the release build (CPU, GPU on a headless EGL context - Mesa llvmpipe without a GPU - the command line,
+# golden images, the install test), then an ASan + UBSan build of the CPU modules and their tests.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
+scripts/check-format.sh
 jobs=$(nproc)
 cmake --preset release
 cmake --build --preset release -j "$jobs"

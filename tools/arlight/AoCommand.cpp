@@ -4,9 +4,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "Commands.h"
 #include "arlight/ao/GpuOcclusion.h"
@@ -27,14 +26,17 @@ namespace {
 const ao::Settings DEFAULTS;
 
 struct AoOptions {
-    std::string mesh, method = ao::toString(DEFAULTS.method), output, compare, shadow = ao::toString(DEFAULTS.shadow),
-                      blend = ao::toString(DEFAULTS.blend), side = ao::toString(DEFAULTS.emitterSide);
+    std::string mesh, method = ao::toString(DEFAULTS.method), output, compare,
+                      shadow = ao::toString(DEFAULTS.shadow), blend = ao::toString(DEFAULTS.blend),
+                      side = ao::toString(DEFAULTS.emitterSide);
     int passes = DEFAULTS.passes, rays = 0;
     float opening = DEFAULTS.opening, nearDistance = DEFAULTS.nearDistance, maxDistance = 0.0f;
     bool gpu = false, json = false;
 };
 
-double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+double msSince(Clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
 
 struct Errors {
     double mean = 0, p95 = 0, max = 0;
@@ -48,7 +50,8 @@ Errors errorsAgainst(const std::vector<float>& a, const std::vector<float>& trut
     for (double v : e) r.mean += v;
     r.mean /= static_cast<double>(e.size());
     std::sort(e.begin(), e.end());
-    r.p95 = e[std::min(e.size() - 1, static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(e.size()))) - 1)];
+    r.p95 = e[std::min(e.size() - 1,
+                       static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(e.size()))) - 1)];
     r.max = e.back();
     return r;
 }
@@ -58,32 +61,54 @@ Errors errorsAgainst(const std::vector<float>& a, const std::vector<float>& trut
 Action addAoCommand(CLI::App& app) {
     auto o = std::make_shared<AoOptions>();
     CLI::App* cmd = app.add_subcommand(
-        "ao", "Per-vertex ambient accessibility of a mesh (1 = open, 0 = fully occluded): Bunnell's surfels,\n"
-              "all pairs or the disc tree, on the CPU or the GPU, or ray traced with Embree. Prints a JSON\n"
-              "array in vertex order; -o writes the mesh with it as vertex colour.");
+        "ao",
+        "Per-vertex ambient accessibility of a mesh (1 = open, 0 = fully occluded): Bunnell's surfels,\n"
+        "all pairs or the disc tree, on the CPU or the GPU, or ray traced with Embree. Prints a JSON\n"
+        "array in vertex order; -o writes the mesh with it as vertex colour.");
     cmd->add_option("mesh", o->mesh, "Mesh file: OBJ, glTF, GLB")->required();
-    cmd->add_option("--method", o->method, "pairs, tree or raytrace")->check(CLI::IsMember({"pairs", "tree", "raytrace"}))->capture_default_str();
-    cmd->add_option("--passes", o->passes, "Surfel passes: 1, 2 or 3")->check(CLI::Range(1, 3))->capture_default_str();
+    cmd->add_option("--method", o->method, "pairs, tree or raytrace")
+        ->check(CLI::IsMember({"pairs", "tree", "raytrace"}))
+        ->capture_default_str();
+    cmd->add_option("--passes", o->passes, "Surfel passes: 1, 2 or 3")
+        ->check(CLI::Range(1, 3))
+        ->capture_default_str();
     cmd->add_option("--shadow", o->shadow, "Shadow term: bunnell, disc or triangle (exact near the receiver)")
-        ->check(CLI::IsMember({"bunnell", "disc", "triangle"}))->capture_default_str();
+        ->check(CLI::IsMember({"bunnell", "disc", "triangle"}))
+        ->capture_default_str();
     cmd->add_option("--blend", o->blend, "Blend of the last two passes: last, average, weighted, minmax")
-        ->check(CLI::IsMember({"last", "average", "weighted", "minmax"}))->capture_default_str();
-    cmd->add_option("--side", o->side, "Face of a surfel that blocks light: back (closed meshes) or front (open surfaces)")
-        ->check(CLI::IsMember({"back", "front"}))->capture_default_str();
-    cmd->add_option("--opening", o->opening, "Tree: use a node whole beyond this many of its radii")->check(CLI::Range(1.01f, 1e6f))->capture_default_str();
-    cmd->add_option("--near", o->nearDistance, "Triangle term: exact within this many disc radii")->check(CLI::Range(0.0f, 1e3f))->capture_default_str();
+        ->check(CLI::IsMember({"last", "average", "weighted", "minmax"}))
+        ->capture_default_str();
+    cmd->add_option("--side", o->side,
+                    "Face of a surfel that blocks light: back (closed meshes) or front (open surfaces)")
+        ->check(CLI::IsMember({"back", "front"}))
+        ->capture_default_str();
+    cmd->add_option("--opening", o->opening, "Tree: use a node whole beyond this many of its radii")
+        ->check(CLI::Range(1.01f, 1e6f))
+        ->capture_default_str();
+    cmd->add_option("--near", o->nearDistance, "Triangle term: exact within this many disc radii")
+        ->check(CLI::Range(0.0f, 1e3f))
+        ->capture_default_str();
     cmd->add_flag("--gpu", o->gpu, "Run the surfel method on the GPU (OpenGL compute)");
-    cmd->add_option("--rays", o->rays, "Ray tracing: rays per vertex (default: adaptive, standard error below 0.005)")->check(CLI::Range(1, 1 << 24));
-    cmd->add_option("--max-distance", o->maxDistance, "Ray tracing: occluders farther than this (mesh units) do not count")->check(CLI::Range(0.0f, 1e30f));
-    cmd->add_option("--compare", o->compare, "Also ray trace and report the error of the chosen method against it")->check(CLI::IsMember({"raytrace"}));
+    cmd->add_option("--rays", o->rays,
+                    "Ray tracing: rays per vertex (default: adaptive, standard error below 0.005)")
+        ->check(CLI::Range(1, 1 << 24));
+    cmd->add_option("--max-distance", o->maxDistance,
+                    "Ray tracing: occluders farther than this (mesh units) do not count")
+        ->check(CLI::Range(0.0f, 1e30f));
+    cmd->add_option("--compare", o->compare,
+                    "Also ray trace and report the error of the chosen method against it")
+        ->check(CLI::IsMember({"raytrace"}));
     cmd->add_flag("--json", o->json, "Print a JSON object with the settings, timings, errors and the values");
-    cmd->add_option("-o,--output", o->output, "Write the mesh with accessibility as vertex colour: .ply or .obj");
+    cmd->add_option("-o,--output", o->output,
+                    "Write the mesh with accessibility as vertex colour: .ply or .obj");
     return [o]() {
         if (!o->output.empty()) {
             const fs::path out = o->output;
-            if (out.extension() != ".ply" && out.extension() != ".obj") fail(o->output, "output must be .ply or .obj");
+            if (out.extension() != ".ply" && out.extension() != ".obj")
+                fail(o->output, "output must be .ply or .obj");
             const fs::path dir = out.has_parent_path() ? out.parent_path() : fs::path(".");
-            if (!fs::is_directory(dir)) fail(o->output, "cannot write: folder '" + dir.string() + "' does not exist");
+            if (!fs::is_directory(dir))
+                fail(o->output, "cannot write: folder '" + dir.string() + "' does not exist");
         }
         const io::Mesh mesh = io::readMesh(o->mesh);
         const auto tBuild = Clock::now();
@@ -159,12 +184,16 @@ Action addAoCommand(CLI::App& app) {
             ao::RayTraceResult truth;
             rayTrace(rtMs, truth);
             const Errors e = errorsAgainst(perSurfel, truth.accessibility);
-            j["compare"] = {{"reference", "raytrace"},      {"meanAbsError", e.mean},
-                            {"p95AbsError", e.p95},          {"maxAbsError", e.max},
-                            {"referenceMs", rtMs},           {"referenceRays", truth.totalRays},
+            j["compare"] = {{"reference", "raytrace"},
+                            {"meanAbsError", e.mean},
+                            {"p95AbsError", e.p95},
+                            {"maxAbsError", e.max},
+                            {"referenceMs", rtMs},
+                            {"referenceRays", truth.totalRays},
                             {"referenceMaxStandardError", truth.maxStandardError}};
             std::fprintf(stderr,
-                         "arlight: %s against Embree (%zu surfels): mean abs error %.4f, 95th percentile %.4f, max %.4f; "
+                         "arlight: %s against Embree (%zu surfels): mean abs error %.4f, 95th percentile "
+                         "%.4f, max %.4f; "
                          "%.1f ms (ray tracing %.0f ms)\n",
                          o->method.c_str(), surfels.size(), e.mean, e.p95, e.max, ms, rtMs);
         }

@@ -3,13 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <glm/geometric.hpp>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <glm/geometric.hpp>
-#include <nlohmann/json.hpp>
 
 #include "BenchUtil.h"
 #include "Commands.h"
@@ -112,8 +111,10 @@ int runAoBench(const AoBenchOptions& o) {
             // One full update of a deforming mesh: new positions -> surfels -> refit -> every pass.
             auto update = [&] {
                 surfels.update(frames.frame[frame++ % 2]);
-                if (v.gpu) gpuAo.compute(surfels);
-                else (void)cpu.compute(surfels);
+                if (v.gpu)
+                    gpuAo.compute(surfels);
+                else
+                    (void)cpu.compute(surfels);
             };
             // Runs: enough for half a second, at least one after a warm-up (which builds the tree).
             const auto t0 = Clock::now();
@@ -126,12 +127,15 @@ int runAoBench(const AoBenchOptions& o) {
             last[v.name] = {static_cast<double>(n), ms};
             points[v.name].push_back({static_cast<double>(n), ms});
             if (!v.gpu) results[v.name] = cpu.compute(surfels);
-            log::info("bench ao: " + std::to_string(n) + " vertices, " + v.name + ": " + std::to_string(ms) + " ms");
+            log::info("bench ao: " + std::to_string(n) + " vertices, " + v.name + ": " + std::to_string(ms) +
+                      " ms");
         }
         if (row.contains("pairs cpu") && row["pairs cpu"].contains("ms") && row["tree cpu"].contains("ms"))
-            row["tree_speedup_cpu"] = row["pairs cpu"]["ms"].get<double>() / row["tree cpu"]["ms"].get<double>();
+            row["tree_speedup_cpu"] =
+                row["pairs cpu"]["ms"].get<double>() / row["tree cpu"]["ms"].get<double>();
         if (row.contains("pairs gpu") && row["pairs gpu"].contains("ms") && row["tree gpu"].contains("ms"))
-            row["tree_speedup_gpu"] = row["pairs gpu"]["ms"].get<double>() / row["tree gpu"]["ms"].get<double>();
+            row["tree_speedup_gpu"] =
+                row["pairs gpu"]["ms"].get<double>() / row["tree gpu"]["ms"].get<double>();
         // Error against Embree where it is affordable (on the last frame's shape).
         if (n <= o.raytraceMaxVertices) {
             const ao::RayTraceResult truth = ao::rayTracedAccessibility(surfels);
@@ -146,9 +150,12 @@ int runAoBench(const AoBenchOptions& o) {
     j["renderer"] = context->renderer();
     j["cpu_threads"] = threadCount();
     j["mesh"] = "torus (ring 1, tube 0.4), side x side vertices, twisted every frame";
-    j["settings"] = {{"passes", defaults.passes},     {"shadow", ao::toString(defaults.shadow)},
-                     {"blend", ao::toString(defaults.blend)}, {"opening", defaults.opening},
-                     {"blend_band", defaults.blendBand}, {"near_distance", defaults.nearDistance},
+    j["settings"] = {{"passes", defaults.passes},
+                     {"shadow", ao::toString(defaults.shadow)},
+                     {"blend", ao::toString(defaults.blend)},
+                     {"opening", defaults.opening},
+                     {"blend_band", defaults.blendBand},
+                     {"near_distance", defaults.nearDistance},
                      {"leaf_size", defaults.leafSize}};
     j["paper_figure10_fps"] = {{"64", 320}, {"256", 312}, {"1024", 172}};
     j["rows"] = rows;
@@ -164,27 +171,36 @@ int runAoBench(const AoBenchOptions& o) {
         std::printf("%s\n", j.dump(2).c_str());
         return 0;
     }
-    std::printf("arlight bench ao: time per full AO update of a deforming mesh (surfels, refit, %d passes, %s)\n",
-                defaults.passes, ao::toString(defaults.shadow));
-    std::printf("GL renderer: %s, CPU threads: %d; paper (GeForce 7900 GTX, 1 pass): 64 v 320 FPS, 256 v 312, 1024 v 172\n\n",
-                context->renderer().c_str(), threadCount());
-    std::printf("  vertices   pairs cpu ms   tree cpu ms   pairs gpu ms   tree gpu ms   tree/pairs cpu  gpu   err pairs  err tree\n");
+    std::printf(
+        "arlight bench ao: time per full AO update of a deforming mesh (surfels, refit, %d passes, %s)\n",
+        defaults.passes, ao::toString(defaults.shadow));
+    std::printf(
+        "GL renderer: %s, CPU threads: %d; paper (GeForce 7900 GTX, 1 pass): 64 v 320 FPS, 256 v 312, 1024 v "
+        "172\n\n",
+        context->renderer().c_str(), threadCount());
+    std::printf(
+        "  vertices   pairs cpu ms   tree cpu ms   pairs gpu ms   tree gpu ms   tree/pairs cpu  gpu   err "
+        "pairs  err tree\n");
     for (const auto& r : rows) {
         auto cell = [&](const char* k) {
             char buf[32];
             if (!r.contains(k)) return std::string("-");
-            if (r[k].contains("skipped")) std::snprintf(buf, sizeof buf, "(~%.0fs)", r[k]["estimated_ms"].get<double>() / 1000.0);
-            else std::snprintf(buf, sizeof buf, "%.2f", r[k]["ms"].get<double>());
+            if (r[k].contains("skipped"))
+                std::snprintf(buf, sizeof buf, "(~%.0fs)", r[k]["estimated_ms"].get<double>() / 1000.0);
+            else
+                std::snprintf(buf, sizeof buf, "%.2f", r[k]["ms"].get<double>());
             return std::string(buf);
         };
         auto num = [&](const char* k, const char* sub = nullptr) {
             char buf[32] = "-";
-            if (sub && r.contains(k) && r[k].contains(sub)) std::snprintf(buf, sizeof buf, "%.4f", r[k][sub].get<double>());
+            if (sub && r.contains(k) && r[k].contains(sub))
+                std::snprintf(buf, sizeof buf, "%.4f", r[k][sub].get<double>());
             if (!sub && r.contains(k)) std::snprintf(buf, sizeof buf, "%.1fx", r[k].get<double>());
             return std::string(buf);
         };
-        std::printf("  %8d %14s %13s %14s %13s %16s %6s %10s %9s\n", r["vertices"].get<int>(), cell("pairs cpu").c_str(),
-                    cell("tree cpu").c_str(), cell("pairs gpu").c_str(), cell("tree gpu").c_str(), num("tree_speedup_cpu").c_str(),
+        std::printf("  %8d %14s %13s %14s %13s %16s %6s %10s %9s\n", r["vertices"].get<int>(),
+                    cell("pairs cpu").c_str(), cell("tree cpu").c_str(), cell("pairs gpu").c_str(),
+                    cell("tree gpu").c_str(), num("tree_speedup_cpu").c_str(),
                     num("tree_speedup_gpu").c_str(), num("mean_abs_error_vs_embree", "pairs cpu").c_str(),
                     num("mean_abs_error_vs_embree", "tree cpu").c_str());
     }

@@ -5,9 +5,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "BenchUtil.h"
 #include "Commands.h"
@@ -27,9 +26,11 @@ ImageRGBA resized(const ImageRGBA& src, int w, int h) {
         for (int x = 0; x < w; ++x) {
             const float fx = std::clamp((x + 0.5f) * src.width() / w - 0.5f, 0.0f, src.width() - 1.0f);
             const float fy = std::clamp((y + 0.5f) * src.height() / h - 0.5f, 0.0f, src.height() - 1.0f);
-            const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy), x1 = std::min(x0 + 1, src.width() - 1), y1 = std::min(y0 + 1, src.height() - 1);
+            const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy),
+                      x1 = std::min(x0 + 1, src.width() - 1), y1 = std::min(y0 + 1, src.height() - 1);
             const float ax = fx - x0, ay = fy - y0;
-            out.at(x, y) = (1 - ay) * ((1 - ax) * src.at(x0, y0) + ax * src.at(x1, y0)) + ay * ((1 - ax) * src.at(x0, y1) + ax * src.at(x1, y1));
+            out.at(x, y) = (1 - ay) * ((1 - ax) * src.at(x0, y0) + ax * src.at(x1, y0)) +
+                           ay * ((1 - ax) * src.at(x0, y1) + ax * src.at(x1, y1));
         }
     return out;
 }
@@ -54,7 +55,8 @@ int runArBench(int frames, bool json) {
         const double dt = 1.0 / 30.0;
         const double projection = timeMs(frames, [&] { r.projectSh(static_cast<float>(dt)); });
         const double ao = timeMs(frames, [&] {
-            r.updateMeshVertices(scene.mesh.positions, scene.mesh.normals);  // a moving mesh: AO and ground AO redone
+            r.updateMeshVertices(scene.mesh.positions,
+                                 scene.mesh.normals);  // a moving mesh: AO and ground AO redone
             r.computeAo();
         });
         const double shadowMaps = timeMs(frames, [&] {
@@ -81,8 +83,16 @@ int runArBench(int frames, bool json) {
                          {"still_fps", 1000.0 / still},
                          {"moving_frame_ms", moving},
                          {"moving_fps", 1000.0 / moving},
-                         {"steps_ms", {{"sh_projection", projection}, {"ao_object_and_ground", ao}, {"shadow_maps", maps}, {"draw", draw}, {"post", post}}},
-                         {"draw_passes_ms", {{"background", passes.backgroundMs}, {"object_and_ground", passes.objectMs}, {"resolve", passes.resolveMs}}}});
+                         {"steps_ms",
+                          {{"sh_projection", projection},
+                           {"ao_object_and_ground", ao},
+                           {"shadow_maps", maps},
+                           {"draw", draw},
+                           {"post", post}}},
+                         {"draw_passes_ms",
+                          {{"background", passes.backgroundMs},
+                           {"object_and_ground", passes.objectMs},
+                           {"resolve", passes.resolveMs}}}});
     }
     nlohmann::ordered_json j;
     j["renderer"] = context->renderer();
@@ -92,21 +102,30 @@ int runArBench(int frames, bool json) {
         std::printf("%s\n", j.dump(2).c_str());
         return 0;
     }
-    std::printf("arlight bench ar: the AR demo frame (plate, bunny with IBL and AO, ground shadows and contact AO, exposure + bloom + glare)\n");
-    std::printf("GL renderer %s, CPU threads %d; target on llvmpipe: 30 FPS at 1280x720 with everything on\n\n", context->renderer().c_str(), threadCount());
-    std::printf("  size         still ms   FPS   moving ms   FPS  | SH ms  AO ms  maps ms  draw ms  post ms (moving: all of them)\n");
+    std::printf(
+        "arlight bench ar: the AR demo frame (plate, bunny with IBL and AO, ground shadows and contact AO, "
+        "exposure + bloom + glare)\n");
+    std::printf(
+        "GL renderer %s, CPU threads %d; target on llvmpipe: 30 FPS at 1280x720 with everything on\n\n",
+        context->renderer().c_str(), threadCount());
+    std::printf(
+        "  size         still ms   FPS   moving ms   FPS  | SH ms  AO ms  maps ms  draw ms  post ms (moving: "
+        "all of them)\n");
     for (const auto& s : sizes) {
         const auto& st = s["steps_ms"];
-        std::printf("  %4dx%-5d %9.1f %6.1f %10.1f %6.1f | %5.2f %6.1f %8.1f %8.1f %8.1f\n", s["width"].get<int>(), s["height"].get<int>(),
-                    s["still_frame_ms"].get<double>(), s["still_fps"].get<double>(), s["moving_frame_ms"].get<double>(), s["moving_fps"].get<double>(),
-                    st["sh_projection"].get<double>(), st["ao_object_and_ground"].get<double>(), st["shadow_maps"].get<double>(), st["draw"].get<double>(),
-                    st["post"].get<double>());
+        std::printf("  %4dx%-5d %9.1f %6.1f %10.1f %6.1f | %5.2f %6.1f %8.1f %8.1f %8.1f\n",
+                    s["width"].get<int>(), s["height"].get<int>(), s["still_frame_ms"].get<double>(),
+                    s["still_fps"].get<double>(), s["moving_frame_ms"].get<double>(),
+                    s["moving_fps"].get<double>(), st["sh_projection"].get<double>(),
+                    st["ao_object_and_ground"].get<double>(), st["shadow_maps"].get<double>(),
+                    st["draw"].get<double>(), st["post"].get<double>());
     }
     std::printf("\n  the draw's passes (each fenced by glFinish):\n");
     for (const auto& s : sizes) {
         const auto& d = s["draw_passes_ms"];
-        std::printf("  %4dx%-5d background %.1f ms, object and ground %.1f ms, MSAA resolve %.1f ms\n", s["width"].get<int>(), s["height"].get<int>(),
-                    d["background"].get<double>(), d["object_and_ground"].get<double>(), d["resolve"].get<double>());
+        std::printf("  %4dx%-5d background %.1f ms, object and ground %.1f ms, MSAA resolve %.1f ms\n",
+                    s["width"].get<int>(), s["height"].get<int>(), d["background"].get<double>(),
+                    d["object_and_ground"].get<double>(), d["resolve"].get<double>());
     }
     return 0;
 }

@@ -2,11 +2,10 @@
 // the frame without effects, in the same run.
 #include <cstdio>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "BenchUtil.h"
 #include "Commands.h"
@@ -67,7 +66,9 @@ int runPostBench(int frames, bool json) {
             });
             const double postOnly = timeMs(frames, [&] { renderer.applyPost(1.0f / 30.0f); });
             if (!v.settings) base = frame;
-            rows.push_back({{"variant", v.name}, {"frame_ms", frame}, {"post_ms", v.settings ? postOnly : 0.0},
+            rows.push_back({{"variant", v.name},
+                            {"frame_ms", frame},
+                            {"post_ms", v.settings ? postOnly : 0.0},
                             {"over_no_post", frame / base}});
         }
         sizes.push_back({{"width", w}, {"height", h}, {"rows", rows}});
@@ -79,13 +80,16 @@ int runPostBench(int frames, bool json) {
     }
     std::printf("arlight bench post: the demo frame with each effect, GL renderer %s, CPU threads %d\n",
                 context->renderer().c_str(), threadCount());
-    std::printf("paper: 130 FPS with bloom on a GeForce 7900 GTX; target here: the whole chain under 8 ms at 1280x720\n");
+    std::printf(
+        "paper: 130 FPS with bloom on a GeForce 7900 GTX; target here: the whole chain under 8 ms at "
+        "1280x720\n");
     for (const auto& sz : sizes) {
-        std::printf("\n  %dx%d                                   frame ms   post ms   frame / no post\n", sz["width"].get<int>(),
-                    sz["height"].get<int>());
+        std::printf("\n  %dx%d                                   frame ms   post ms   frame / no post\n",
+                    sz["width"].get<int>(), sz["height"].get<int>());
         for (const auto& r : sz["rows"])
-            std::printf("  %-42s %9.2f %9.2f %10.2fx\n", r["variant"].get<std::string>().c_str(), r["frame_ms"].get<double>(),
-                        r["post_ms"].get<double>(), r["over_no_post"].get<double>());
+            std::printf("  %-42s %9.2f %9.2f %10.2fx\n", r["variant"].get<std::string>().c_str(),
+                        r["frame_ms"].get<double>(), r["post_ms"].get<double>(),
+                        r["over_no_post"].get<double>());
     }
     return 0;
 }

@@ -1,11 +1,11 @@
 #pragma once
 // Timing helpers shared by the `arlight bench` benchmarks.
 
+#include <epoxy/gl.h>
+
 #include <algorithm>
 #include <chrono>
 #include <vector>
-
-#include <epoxy/gl.h>
 
 namespace arlight::tool {
 
@@ -29,7 +29,8 @@ double timeMs(int runs, F&& f, int warmup = 2) {
         glFinish();
         times.push_back(msSince(t0));
     }
-    std::nth_element(times.begin(), times.begin() + static_cast<std::ptrdiff_t>(times.size() / 2), times.end());
+    std::nth_element(times.begin(), times.begin() + static_cast<std::ptrdiff_t>(times.size() / 2),
+                     times.end());
     return times[times.size() / 2];
 }
 

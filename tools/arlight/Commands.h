@@ -2,10 +2,9 @@
 // The arlight command line: one function per subcommand, each registering its options on the app and
 // returning the action to run once parsing succeeded.
 
+#include <CLI/CLI.hpp>
 #include <functional>
 #include <string>
-
-#include <CLI/CLI.hpp>
 
 namespace arlight::tool {
 
@@ -28,7 +27,8 @@ Action addTonemapCommand(CLI::App& app);
 /// `arlight diff`: PSNR and a difference picture of two pictures.
 Action addDiffCommand(CLI::App& app);
 
-/// `arlight bench ibl|ao|post|lights|probe|ar`: the paper's Figures 9 and 10 on this machine, the post chain, the lights.
+/// `arlight bench ibl|ao|post|lights|probe|ar`: the paper's Figures 9 and 10 on this machine, the post chain,
+/// the lights.
 Action addBenchCommand(CLI::App& app);
 
 /// Options of `arlight bench ao`.

@@ -26,13 +26,15 @@ struct DiffOptions {
 Action addDiffCommand(CLI::App& app) {
     auto o = std::make_shared<DiffOptions>();
     CLI::App* cmd = app.add_subcommand(
-        "diff", "Compare two pictures of the same size: PSNR of the sRGB-encoded, clamped values (alpha as stored),\n"
-                "the largest and mean difference, and the pixels apart by more than one 8-bit code.");
+        "diff",
+        "Compare two pictures of the same size: PSNR of the sRGB-encoded, clamped values (alpha as stored),\n"
+        "the largest and mean difference, and the pixels apart by more than one 8-bit code.");
     cmd->add_option("reference", o->reference, "The expected picture (PNG, JPEG, EXR, HDR)")->required();
     cmd->add_option("test", o->test, "The picture to check")->required();
     cmd->add_option("--min-psnr", o->minPsnr, "Fail (exit 1) when the PSNR is below this many dB")
         ->check(CLI::Range(0.0, 1000.0));
-    cmd->add_option("-o,--output", o->output, "Write the difference picture (10x the difference, PNG or EXR)");
+    cmd->add_option("-o,--output", o->output,
+                    "Write the difference picture (10x the difference, PNG or EXR)");
     return [o]() {
         const ImageRGBA a = io::readImage(o->reference), b = io::readImage(o->test);
         ImageDifference d;

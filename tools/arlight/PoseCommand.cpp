@@ -1,8 +1,7 @@
 #include <cstdio>
 #include <memory>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "Commands.h"
 #include "arlight/capture/Pose.h"
@@ -21,21 +20,30 @@ struct PoseOptions {
 
 Action addPoseCommand(CLI::App& app) {
     auto o = std::make_shared<PoseOptions>();
-    CLI::App* cmd = app.add_subcommand("pose", "Find the camera's pose in a picture from a chessboard, an ArUco marker or a ChArUco board (OpenCV\n"
-                                               "solvePnP) and "
-                                               "print it: rotation and translation (OpenCV's camera frame), the reprojection error, and the\n"
-                                               "camera in arlight's world (the board on the ground, +Y up) for a scene's \"camera\" key");
+    CLI::App* cmd = app.add_subcommand(
+        "pose",
+        "Find the camera's pose in a picture from a chessboard, an ArUco marker or a ChArUco board (OpenCV\n"
+        "solvePnP) and "
+        "print it: rotation and translation (OpenCV's camera frame), the reprojection error, and the\n"
+        "camera in arlight's world (the board on the ground, +Y up) for a scene's \"camera\" key");
     cmd->add_option("image", o->image, "The picture (PNG, JPEG, EXR, HDR)")->required();
-    cmd->add_option("--intrinsics", o->intrinsics, "OpenCV calibration of the camera (YAML or XML)")->required();
+    cmd->add_option("--intrinsics", o->intrinsics, "OpenCV calibration of the camera (YAML or XML)")
+        ->required();
     auto* board = cmd->add_option("--chessboard", o->chessboard, "Inner corners COLSxROWS of a chessboard");
     cmd->add_option("--square", o->square, "Chessboard square side, metres")->check(CLI::PositiveNumber);
-    cmd->add_option("--aruco", o->aruco, "ArUco dictionary of the marker, or of the ChArUco board's markers (DICT_4X4_50, DICT_5X5_100, ...)");
+    cmd->add_option(
+        "--aruco", o->aruco,
+        "ArUco dictionary of the marker, or of the ChArUco board's markers (DICT_4X4_50, DICT_5X5_100, ...)");
     cmd->add_option("--marker-length", o->markerLength, "Marker side, metres")->check(CLI::PositiveNumber);
-    cmd->add_option("--charuco", o->charuco, "A ChArUco board of COLSxROWS squares (with --square, --marker-length; --aruco: its dictionary,\n"
-                                             "default DICT_4X4_50)")->excludes(board);
+    cmd->add_option(
+           "--charuco", o->charuco,
+           "A ChArUco board of COLSxROWS squares (with --square, --marker-length; --aruco: its dictionary,\n"
+           "default DICT_4X4_50)")
+        ->excludes(board);
     cmd->add_flag("--json", o->json, "Print JSON (the default output is JSON too)");
     return [o]() {
-        const capture::BoardTarget target = capture::parseBoardTarget(o->chessboard, o->square, o->aruco, o->markerLength, o->charuco);
+        const capture::BoardTarget target =
+            capture::parseBoardTarget(o->chessboard, o->square, o->aruco, o->markerLength, o->charuco);
         const capture::Calibration cal = capture::readCalibration(o->intrinsics);
         const ImageRGB photo = toRgb(io::readImage(o->image));
         capture::Pose p;
@@ -54,7 +62,8 @@ Action addPoseCommand(CLI::App& app) {
         j["reprojection_error_px"] = p.reprojectionError;
         j["points"] = p.points;
         const glm::vec3 pos = p.cameraPosition(), at = p.lookAt(), up = p.up();
-        j["camera"] = {{"position", {pos.x, pos.y, pos.z}}, {"target", {at.x, at.y, at.z}}, {"up", {up.x, up.y, up.z}}};
+        j["camera"] = {
+            {"position", {pos.x, pos.y, pos.z}}, {"target", {at.x, at.y, at.z}}, {"up", {up.x, up.y, up.z}}};
         std::printf("%s\n", j.dump(2).c_str());
         return 0;
     };

@@ -2,18 +2,19 @@
 // A progress bar with the frame rate and the time left, redrawn in place on the terminal (stderr) while a
 // sequence renders; silent when stderr is not a terminal (pipes, logs, tests).
 
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <string>
 
-#include <unistd.h>
-
 namespace arlight::tool {
 
 class Progress {
-public:
+  public:
     /// `total` steps (0: unknown, no bar or ETA), labelled `what` ("frames").
-    Progress(int total, std::string what) : mTotal(total), mWhat(std::move(what)), mShow(total != 1 && ::isatty(2)), mStart(Clock::now()) {}
+    Progress(int total, std::string what)
+        : mTotal(total), mWhat(std::move(what)), mShow(total != 1 && ::isatty(2)), mStart(Clock::now()) {}
     ~Progress() { finish(); }
 
     /// One more step done.
@@ -30,12 +31,14 @@ public:
         if (mTotal > 0) {
             constexpr int width = 30;
             const int filled = mDone * width / mTotal;
-            line = "[" + std::string(static_cast<std::size_t>(filled), '#') + std::string(static_cast<std::size_t>(width - filled), '.') + "] ";
+            line = "[" + std::string(static_cast<std::size_t>(filled), '#') +
+                   std::string(static_cast<std::size_t>(width - filled), '.') + "] ";
         }
         char buf[160];
         if (mTotal > 0) {
             const int left = rate > 0.0 ? static_cast<int>((mTotal - mDone) / rate + 0.5) : 0;
-            std::snprintf(buf, sizeof buf, "%d/%d %s  %3d%%  %.2f/s  ETA %d:%02d", mDone, mTotal, mWhat.c_str(), 100 * mDone / mTotal, rate, left / 60, left % 60);
+            std::snprintf(buf, sizeof buf, "%d/%d %s  %3d%%  %.2f/s  ETA %d:%02d", mDone, mTotal,
+                          mWhat.c_str(), 100 * mDone / mTotal, rate, left / 60, left % 60);
         } else {
             std::snprintf(buf, sizeof buf, "%d %s  %.2f/s", mDone, mWhat.c_str(), rate);
         }
@@ -59,7 +62,7 @@ public:
         mDrawn = false;
     }
 
-private:
+  private:
     using Clock = std::chrono::steady_clock;
     int mTotal, mDone = 0;
     std::string mWhat;

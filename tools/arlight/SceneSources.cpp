@@ -13,15 +13,20 @@ SceneSources::SceneSources(io::SceneDesc& desc, int maxFrames, bool keepFps)
     : mMatch(desc.background.matchHalfLife, desc.background.matchHalfLife) {
     const io::SceneDesc::Background& bg = desc.background;
     if (bg.board.present()) {
-        mTarget = capture::parseBoardTarget(bg.board.chessboard, bg.board.square, bg.board.aruco, bg.board.markerLength, bg.board.charuco);
-        if (bg.file.empty()) throw Error("finding the pose in the plate needs a background plate (--background)");
+        mTarget = capture::parseBoardTarget(bg.board.chessboard, bg.board.square, bg.board.aruco,
+                                            bg.board.markerLength, bg.board.charuco);
+        if (bg.file.empty())
+            throw Error("finding the pose in the plate needs a background plate (--background)");
     }
-    if (bg.match == "auto" && bg.file.empty()) throw Error("--match auto needs a background plate (--background)");
-    if (!bg.intrinsics.empty() && bg.file.empty()) fail(bg.intrinsics.string(), "intrinsics need a background plate (--background)");
+    if (bg.match == "auto" && bg.file.empty())
+        throw Error("--match auto needs a background plate (--background)");
+    if (!bg.intrinsics.empty() && bg.file.empty())
+        fail(bg.intrinsics.string(), "intrinsics need a background plate (--background)");
 
     // A changing environment: its first frame replaces the environment file.
     const io::SceneDesc::Environment& env = desc.environment;
-    if (!env.sequence.empty() && !env.video.empty()) throw Error("give a probe sequence or a ball video, not both");
+    if (!env.sequence.empty() && !env.video.empty())
+        throw Error("give a probe sequence or a ball video, not both");
     if (!env.sequence.empty()) mEnvironment = capture::openProbeSequence(env.sequence);
     if (!env.video.empty()) {
         std::optional<capture::Circle> circle;
@@ -57,7 +62,8 @@ void SceneSources::placeCamera(render::Scene& scene) const {
 }
 
 render::Scene SceneSources::load(const io::SceneDesc& desc) {
-    render::Scene scene = render::loadScene(desc, mFirst, mPlates ? std::optional<ImageRGBA>(mPlate.image) : std::nullopt);
+    render::Scene scene =
+        render::loadScene(desc, mFirst, mPlates ? std::optional<ImageRGBA>(mPlate.image) : std::nullopt);
     if (mPlates && mPlates->calibration()) {
         const capture::Calibration& cal = *mPlates->calibration();
         scene.camera.intrinsics = render::Intrinsics{cal.fx, cal.fy, cal.cx, cal.cy, cal.width, cal.height};
@@ -78,7 +84,8 @@ bool SceneSources::advance(render::Renderer& renderer, render::Scene& scene, int
         if (mPlate.pose) {
             placeCamera(scene);
         } else if (mTarget) {
-            log::warn(mDesc.background.file.string() + ": frame " + std::to_string(k) + ": no board found, the last pose is kept");
+            log::warn(mDesc.background.file.string() + ": frame " + std::to_string(k) +
+                      ": no board found, the last pose is kept");
         }
     }
     return true;
@@ -90,19 +97,26 @@ void SceneSources::match(render::Renderer& renderer, const render::Scene& scene,
     // The match depends on the plate, the probe and the directions the camera sees: measured again only
     // when one of them changed (a still plate under a still camera in the viewer: once).
     const render::Camera& c = scene.camera;
-    const bool same = mMeasured && mMeasuredPlate == mPlate.index && !mEnvironment && mMeasuredRotation == scene.environmentSettings.rotation &&
-                      mMeasuredCamera.position == c.position && mMeasuredCamera.target == c.target && mMeasuredCamera.up == c.up;
+    const bool same = mMeasured && mMeasuredPlate == mPlate.index && !mEnvironment &&
+                      mMeasuredRotation == scene.environmentSettings.rotation &&
+                      mMeasuredCamera.position == c.position && mMeasuredCamera.target == c.target &&
+                      mMeasuredCamera.up == c.up;
     if (!same) {
         mLastMatch = render::matchPlate(mPlate.image, c, probe, scene.environmentSettings.rotation);
-        mMeasured = true, mMeasuredPlate = mPlate.index, mMeasuredRotation = scene.environmentSettings.rotation, mMeasuredCamera = c;
+        mMeasured = true, mMeasuredPlate = mPlate.index,
+        mMeasuredRotation = scene.environmentSettings.rotation, mMeasuredCamera = c;
     }
     const render::PlateMatch& m = mLastMatch;
-    if (m.samples == 0 && !same) log::warn(mDesc.background.file.string() + ": frame " + std::to_string(k) + ": no pixel to match the probe to (all clipped or black)");
+    if (m.samples == 0 && !same)
+        log::warn(mDesc.background.file.string() + ": frame " + std::to_string(k) +
+                  ": no pixel to match the probe to (all clipped or black)");
     const float factor = m.samples > 0 ? mMatch.update(m.factor, dt) : mMatch.scale();
     renderer.setEnvironmentIntensity(scene.environmentSettings.intensity * factor);
     if (k == 0) {
         char line[200];
-        std::snprintf(line, sizeof line, "the probe matched to the plate: intensity x %.4g (%d pixels, spread %.2f stops)", m.factor, m.samples, m.spread);
+        std::snprintf(line, sizeof line,
+                      "the probe matched to the plate: intensity x %.4g (%d pixels, spread %.2f stops)",
+                      m.factor, m.samples, m.spread);
         log::info(line);
     }
 }

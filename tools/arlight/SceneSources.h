@@ -17,7 +17,7 @@
 namespace arlight::tool {
 
 class SceneSources {
-public:
+  public:
     /// Opens the description's sources and reads their first frames. The sequence then has the shortest
     /// source's frames (at most `maxFrames` when > 0), and a video plate's frame rate unless `keepFps`.
     /// Throws Error naming the file or key.
@@ -38,7 +38,7 @@ public:
     /// Whether anything changes from frame to frame.
     bool changing() const { return mEnvironment != nullptr || (mPlates && mPlates->isVideo()); }
 
-private:
+  private:
     void placeCamera(render::Scene& scene) const;
 
     io::SceneDesc mDesc;

@@ -5,6 +5,8 @@
 // Every panel control has a name (`--set NAME=VALUE` sets it at start, `--at FRAME:set=NAME=VALUE` later),
 // so scripts and tests drive the same state the widgets do. `--frames N --screenshot OUT.png` renders N
 // frames on the scene's clock (frame k at time k / fps, as `arlight render` does) and saves the last.
+#include <epoxy/gl.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -15,16 +17,15 @@
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <epoxy/gl.h>
 // GLFW after epoxy (which provides the GL declarations).
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
-#include <glm/geometric.hpp>
-#include <glm/gtc/matrix_transform.hpp>
-#include <imgui.h>
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "Commands.h"
 #include "SceneSources.h"
@@ -49,7 +50,8 @@ struct ViewOptions {
 };
 
 std::string lower(std::string s) {
-    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    std::transform(s.begin(), s.end(), s.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     return s;
 }
 
@@ -73,7 +75,7 @@ struct Controls {
     bool postOn = false;
     post::PostSettings post;
     float brighten = 0.6f, darken = 0.25f;
-    float exposureEv = 0.0f;   // without the post chain: the display's exposure
+    float exposureEv = 0.0f;  // without the post chain: the display's exposure
     float rotationDeg = 0.0f, spinDegPerSecond = 0.0f, intensity = 1.0f;
     bool animate = true;
     bool panel = true;
@@ -105,12 +107,12 @@ struct ScriptEvent {
 };
 
 class Viewer {
-public:
+  public:
     explicit Viewer(ViewOptions o) : mOptions(std::move(o)) {}
     ~Viewer();
     int run();
 
-private:
+  private:
     // Loading.
     io::SceneDesc describe(const std::string& input) const;
     void load(const io::SceneDesc& desc, bool keepControls, const std::string& what);
@@ -236,9 +238,12 @@ void Viewer::drop(const std::vector<std::string>& paths) {
         } else if (isModelFile(p)) {
             d.model.file = fs::absolute(p);
             load(d, true, p.filename().string());
-            if (!mStatusError && std::find(mModelChoices.begin(), mModelChoices.end(), d.model.file) == mModelChoices.end()) mModelChoices.push_back(d.model.file);
+            if (!mStatusError &&
+                std::find(mModelChoices.begin(), mModelChoices.end(), d.model.file) == mModelChoices.end())
+                mModelChoices.push_back(d.model.file);
         } else if (capture::isVideoFile(p) || (isImageFile(p) && mWindow &&
-                                                 (glfwGetKey(mWindow, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS || glfwGetKey(mWindow, GLFW_KEY_RIGHT_SHIFT) == GLFW_PRESS))) {
+                                               (glfwGetKey(mWindow, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS ||
+                                                glfwGetKey(mWindow, GLFW_KEY_RIGHT_SHIFT) == GLFW_PRESS))) {
             // A video, or a picture dropped with Shift held: the background plate (AR).
             d.background.file = fs::absolute(p);
             d.background.intrinsics.clear();  // a calibration belongs to its own plate
@@ -249,9 +254,14 @@ void Viewer::drop(const std::vector<std::string>& paths) {
             d.environment.file = fs::absolute(p);
             d.environment.projection = "auto";
             load(d, true, p.filename().string());
-            if (!mStatusError && std::find(mEnvChoices.begin(), mEnvChoices.end(), d.environment.file) == mEnvChoices.end()) mEnvChoices.push_back(d.environment.file);
+            if (!mStatusError &&
+                std::find(mEnvChoices.begin(), mEnvChoices.end(), d.environment.file) == mEnvChoices.end())
+                mEnvChoices.push_back(d.environment.file);
         } else {
-            setStatus(p.string() + ": not a scene (.json), a model (.obj, .gltf, .glb), an environment (.exr, .hdr, .png, .jpg) or a video", true);
+            setStatus(p.string() +
+                          ": not a scene (.json), a model (.obj, .gltf, .glb), an environment (.exr, .hdr, "
+                          ".png, .jpg) or a video",
+                      true);
         }
     }
 }
@@ -263,10 +273,12 @@ void Viewer::applyControls() {
     mDirty = false;
     render::Renderer& r = *mRenderer;
     const Controls& c = mControls;
-    r.setShProjection(c.shSamples == 0 ? render::ShMethod::Exact : render::ShMethod::Uniform, std::max(1, c.shSamples), mScene.shWindow);
+    r.setShProjection(c.shSamples == 0 ? render::ShMethod::Exact : render::ShMethod::Uniform,
+                      std::max(1, c.shSamples), mScene.shWindow);
     r.setAmbientOcclusion(c.ao);
     r.setShadows(c.shadows);
-    r.setMaterialOverride(c.materialOn ? std::optional<render::MaterialOverride>(c.material) : mScene.material);
+    r.setMaterialOverride(c.materialOn ? std::optional<render::MaterialOverride>(c.material)
+                                       : mScene.material);
     r.setPost(c.postOn ? std::optional<post::PostSettings>(c.post) : std::nullopt, c.brighten, c.darken);
     mScene.environmentSettings.rotation = static_cast<float>(c.rotationDeg * PI / 180.0);
     mScene.environmentSettings.intensity = std::max(1e-6f, c.intensity);  // (the automatic match scales it)
@@ -281,14 +293,16 @@ void Viewer::applySetting(const std::string& assignment) {
     const std::string key = assignment.substr(0, eq), value = assignment.substr(eq + 1);
     Controls& c = mControls;
     const auto onOff = [&]() {
-        if (value != "on" && value != "off") throw Error("--set " + key + ": expected on or off, got '" + value + "'");
+        if (value != "on" && value != "off")
+            throw Error("--set " + key + ": expected on or off, got '" + value + "'");
         return value == "on";
     };
     const auto number = [&](float lo, float hi) {
         char* end = nullptr;
         const float f = std::strtof(value.c_str(), &end);
         if (end == value.c_str() || *end != '\0' || !(f >= lo && f <= hi))
-            throw Error("--set " + key + ": expected a number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got '" + value + "'");
+            throw Error("--set " + key + ": expected a number from " + std::to_string(lo) + " to " +
+                        std::to_string(hi) + ", got '" + value + "'");
         return f;
     };
     if (key == "sh") {
@@ -304,7 +318,8 @@ void Viewer::applySetting(const std::string& assignment) {
     } else if (key == "post") {
         c.postOn = onOff();
     } else if (key == "exposure") {
-        if (value != "auto" && value != "manual") throw Error("--set exposure: expected auto or manual, got '" + value + "'");
+        if (value != "auto" && value != "manual")
+            throw Error("--set exposure: expected auto or manual, got '" + value + "'");
         c.post.exposure.manual = value == "manual";
     } else if (key == "key") {
         c.post.exposure.key = number(0.001f, 10.0f);
@@ -329,7 +344,8 @@ void Viewer::applySetting(const std::string& assignment) {
         c.materialOn = onOff();
     } else if (key == "material.albedo") {
         glm::vec3 a;
-        if (std::sscanf(value.c_str(), "%f,%f,%f", &a.x, &a.y, &a.z) != 3) throw Error("--set material.albedo: expected R,G,B, got '" + value + "'");
+        if (std::sscanf(value.c_str(), "%f,%f,%f", &a.x, &a.y, &a.z) != 3)
+            throw Error("--set material.albedo: expected R,G,B, got '" + value + "'");
         c.material.baseColor = glm::clamp(a, 0.0f, 1.0f);
         c.materialOn = true;
     } else if (key == "material.roughness") {
@@ -392,12 +408,14 @@ void Viewer::onCursor(double x, double y) {
         // Orbit: yaw about the up axis, pitch about the camera's right axis, never over the pole.
         const glm::vec3 right = glm::normalize(glm::cross(-offset, up));
         offset = glm::vec3(glm::rotate(glm::mat4(1.0f), -0.008f * dx, up) * glm::vec4(offset, 0.0f));
-        const glm::vec3 pitched = glm::vec3(glm::rotate(glm::mat4(1.0f), -0.008f * dy, right) * glm::vec4(offset, 0.0f));
+        const glm::vec3 pitched =
+            glm::vec3(glm::rotate(glm::mat4(1.0f), -0.008f * dy, right) * glm::vec4(offset, 0.0f));
         if (std::abs(glm::dot(glm::normalize(pitched), up)) < 0.995f) offset = pitched;
         c.position = c.target + offset;
     } else {
         // Pan: target and camera move together in the view plane, as far as the cursor moved at the target.
-        const glm::vec3 forward = glm::normalize(-offset), right = glm::normalize(glm::cross(forward, up)), camUp = glm::cross(right, forward);
+        const glm::vec3 forward = glm::normalize(-offset), right = glm::normalize(glm::cross(forward, up)),
+                        camUp = glm::cross(right, forward);
         int h = 1;
         glfwGetWindowSize(mWindow, nullptr, &h);
         const float perPixel = 2.0f * distance * std::tan(0.5f * c.fovY) / static_cast<float>(std::max(1, h));
@@ -436,14 +454,16 @@ void Viewer::runScript(int frame) {
         if (e.action == "resize") {
             int w = 0, h = 0;
             char x = 0;
-            if (std::sscanf(e.argument.c_str(), "%d%c%d", &w, &x, &h) != 3 || w < 1 || h < 1) throw Error("--at resize: expected WxH, got '" + e.argument + "'");
+            if (std::sscanf(e.argument.c_str(), "%d%c%d", &w, &x, &h) != 3 || w < 1 || h < 1)
+                throw Error("--at resize: expected WxH, got '" + e.argument + "'");
             glfwSetWindowSize(mWindow, w, h);
         } else if (e.action == "drop") {
             drop({e.argument});
         } else if (e.action == "set") {
             applySetting(e.argument);
         } else if (e.action == "key") {
-            const std::map<std::string, int> keys = {{"S", GLFW_KEY_S}, {"R", GLFW_KEY_R}, {"H", GLFW_KEY_H}, {"ESC", GLFW_KEY_ESCAPE}};
+            const std::map<std::string, int> keys = {
+                {"S", GLFW_KEY_S}, {"R", GLFW_KEY_R}, {"H", GLFW_KEY_H}, {"ESC", GLFW_KEY_ESCAPE}};
             const auto it = keys.find(e.argument);
             if (it == keys.end()) throw Error("--at key: one of S, R, H, ESC, got '" + e.argument + "'");
             onKey(it->second, GLFW_PRESS);
@@ -457,7 +477,8 @@ void Viewer::drawPanel() {
     ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
     ImGui::SetNextWindowSize(ImVec2(340, 0), ImGuiCond_FirstUseEver);
     ImGui::Begin("arlight");
-    ImGui::Text("%.1f ms  %.1f FPS  %dx%d", mFrameMs, mFrameMs > 0 ? 1000.0 / mFrameMs : 0.0, mScene.width, mScene.height);
+    ImGui::Text("%.1f ms  %.1f FPS  %dx%d", mFrameMs, mFrameMs > 0 ? 1000.0 / mFrameMs : 0.0, mScene.width,
+                mScene.height);
     ImGui::TextDisabled("%s", mGlRenderer.c_str());
     if (!mStatus.empty()) {
         if (mStatusError) {
@@ -471,14 +492,19 @@ void Viewer::drawPanel() {
     mPassesShown = ImGui::CollapsingHeader("Passes (ms: fenced wall clock / GL timer query)");
     if (mPassesShown) {
         const std::pair<const char*, double render::PassTimings::*> rows[] = {
-            {"SH projection", &render::PassTimings::projectionMs}, {"ambient occlusion", &render::PassTimings::aoMs},
-            {"shadow maps", &render::PassTimings::shadowMs},        {"background", &render::PassTimings::backgroundMs},
-            {"object and ground", &render::PassTimings::objectMs}, {"MSAA resolve", &render::PassTimings::resolveMs},
+            {"SH projection", &render::PassTimings::projectionMs},
+            {"ambient occlusion", &render::PassTimings::aoMs},
+            {"shadow maps", &render::PassTimings::shadowMs},
+            {"background", &render::PassTimings::backgroundMs},
+            {"object and ground", &render::PassTimings::objectMs},
+            {"MSAA resolve", &render::PassTimings::resolveMs},
             {"post chain", &render::PassTimings::postMs}};
-        for (const auto& [name, slot] : rows) ImGui::Text("%-18s %7.2f / %7.2f", name, mWall.*slot, mGpu.*slot);
+        for (const auto& [name, slot] : rows)
+            ImGui::Text("%-18s %7.2f / %7.2f", name, mWall.*slot, mGpu.*slot);
     }
     if (ImGui::CollapsingHeader("Scene", ImGuiTreeNodeFlags_DefaultOpen)) {
-        const auto picker = [&](const char* label, std::vector<fs::path>& choices, const fs::path& current, auto&& pick) {
+        const auto picker = [&](const char* label, std::vector<fs::path>& choices, const fs::path& current,
+                                auto&& pick) {
             const std::string shown = current.empty() ? std::string("(none)") : current.filename().string();
             if (ImGui::BeginCombo(label, shown.c_str())) {
                 for (const fs::path& p : choices)
@@ -486,9 +512,11 @@ void Viewer::drawPanel() {
                 ImGui::EndCombo();
             }
         };
-        picker("environment", mEnvChoices, mDesc.environment.file, [&](const fs::path& p) { drop({p.string()}); });
+        picker("environment", mEnvChoices, mDesc.environment.file,
+               [&](const fs::path& p) { drop({p.string()}); });
         picker("model", mModelChoices, mDesc.model.file, [&](const fs::path& p) { drop({p.string()}); });
-        ImGui::TextDisabled("drop a scene, model or probe on the window\n(a video, or a picture with Shift: the background)");
+        ImGui::TextDisabled(
+            "drop a scene, model or probe on the window\n(a video, or a picture with Shift: the background)");
         if (ImGui::Button("reset camera (R)")) resetCamera();
         ImGui::SameLine();
         if (ImGui::Button("screenshot (S)")) onKey(GLFW_KEY_S, GLFW_PRESS);
@@ -496,7 +524,8 @@ void Viewer::drawPanel() {
     if (ImGui::CollapsingHeader("Environment", ImGuiTreeNodeFlags_DefaultOpen)) {
         changed |= ImGui::SliderFloat("rotation (deg)", &c.rotationDeg, -180.0f, 180.0f);
         ImGui::SliderFloat("spin (deg/s)", &c.spinDegPerSecond, -90.0f, 90.0f);
-        changed |= ImGui::SliderFloat("intensity", &c.intensity, 0.05f, 8.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
+        changed |=
+            ImGui::SliderFloat("intensity", &c.intensity, 0.05f, 8.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
         const char* shItems[] = {"exact", "2x2", "8x8", "16x16", "32x32"};
         const int shValues[] = {0, 2, 8, 16, 32};
         int sh = 0;
@@ -509,9 +538,11 @@ void Viewer::drawPanel() {
         changed |= ImGui::Checkbox("AO", &c.ao.enabled);
         int method = c.ao.settings.method == ao::Method::Tree ? 1 : 0;
         const char* methods[] = {"pairs O(n^2)", "tree O(n log n)"};
-        if (ImGui::Combo("method", &method, methods, 2)) c.ao.settings.method = method ? ao::Method::Tree : ao::Method::Pairs, changed = true;
+        if (ImGui::Combo("method", &method, methods, 2))
+            c.ao.settings.method = method ? ao::Method::Tree : ao::Method::Pairs, changed = true;
         changed |= ImGui::SliderInt("passes", &c.ao.settings.passes, 1, 3);
-        if (mScene.deformation.kind != render::DeformKind::None) ImGui::Checkbox("animate the mesh", &c.animate);
+        if (mScene.deformation.kind != render::DeformKind::None)
+            ImGui::Checkbox("animate the mesh", &c.animate);
     }
     if (ImGui::CollapsingHeader("Material", ImGuiTreeNodeFlags_DefaultOpen)) {
         changed |= ImGui::Checkbox("override the model's", &c.materialOn);
@@ -526,12 +557,14 @@ void Viewer::drawPanel() {
         if (ImGui::Combo("exposure", &mode, modes, 2)) c.post.exposure.manual = mode == 1, changed = true;
         float key = c.post.exposure.key.value_or(0.18f);
         if (ImGui::SliderFloat("key", &key, 0.02f, 1.0f)) c.post.exposure.key = key, changed = true;
-        if (ImGui::SliderFloat("EV", &c.post.exposure.ev, -8.0f, 8.0f)) c.exposureEv = c.post.exposure.ev, changed = true;
+        if (ImGui::SliderFloat("EV", &c.post.exposure.ev, -8.0f, 8.0f))
+            c.exposureEv = c.post.exposure.ev, changed = true;
         changed |= ImGui::SliderFloat("adapt up (s)", &c.brighten, 0.01f, 5.0f);
         changed |= ImGui::SliderFloat("adapt down (s)", &c.darken, 0.01f, 5.0f);
         int bloom = static_cast<int>(c.post.bloom.mode);
         const char* blooms[] = {"off", "paper", "modern"};
-        if (ImGui::Combo("bloom", &bloom, blooms, 3)) c.post.bloom.mode = static_cast<post::BloomMode>(bloom), changed = true;
+        if (ImGui::Combo("bloom", &bloom, blooms, 3))
+            c.post.bloom.mode = static_cast<post::BloomMode>(bloom), changed = true;
         changed |= ImGui::SliderFloat("bloom strength", &c.post.bloom.strength, 0.0f, 2.0f);
         int glare = 0;
         const char* glares[] = {"off", "cross", "snow", "sunny"};
@@ -544,7 +577,8 @@ void Viewer::drawPanel() {
         }
         changed |= ImGui::SliderFloat("glare strength", &c.post.glare.strength, 0.0f, 1.0f);
     }
-    ImGui::TextDisabled("drag: orbit  right/middle: pan  wheel: zoom\nS: screenshot  R: reset  H: panel  Esc: quit");
+    ImGui::TextDisabled(
+        "drag: orbit  right/middle: pan  wheel: zoom\nS: screenshot  R: reset  H: panel  Esc: quit");
     ImGui::End();
     if (changed) mDirty = true;
 }
@@ -553,7 +587,8 @@ int Viewer::run() {
     for (const std::string& a : mOptions.at) {
         ScriptEvent e;
         const std::size_t colon = a.find(':'), eq = a.find('=', colon == std::string::npos ? 0 : colon);
-        if (colon == std::string::npos || eq == std::string::npos) throw Error("--at: expected FRAME:ACTION=ARGUMENT, got '" + a + "'");
+        if (colon == std::string::npos || eq == std::string::npos)
+            throw Error("--at: expected FRAME:ACTION=ARGUMENT, got '" + a + "'");
         e.frame = std::atoi(a.substr(0, colon).c_str());
         e.action = a.substr(colon + 1, eq - colon - 1);
         e.argument = a.substr(eq + 1);
@@ -562,17 +597,23 @@ int Viewer::run() {
         mScript.push_back(e);
     }
     io::SceneDesc desc = describe(mOptions.input);
-    if (!mOptions.env.empty()) desc.environment.file = fs::absolute(mOptions.env), desc.environment.projection = "auto";
+    if (!mOptions.env.empty())
+        desc.environment.file = fs::absolute(mOptions.env), desc.environment.projection = "auto";
     if (!mOptions.background.empty()) {
         desc.background.file = fs::absolute(mOptions.background);
         if (!desc.post.present) desc.post.enabled = false;
     }
     if (!mOptions.intrinsics.empty()) desc.background.intrinsics = fs::absolute(mOptions.intrinsics);
-    const int width = mOptions.width ? mOptions.width : (mOptions.input.empty() || isModelFile(mOptions.input) ? 1280 : desc.output.width);
-    const int height = mOptions.height ? mOptions.height : (mOptions.input.empty() || isModelFile(mOptions.input) ? 720 : desc.output.height);
+    const int width =
+        mOptions.width ? mOptions.width
+                       : (mOptions.input.empty() || isModelFile(mOptions.input) ? 1280 : desc.output.width);
+    const int height =
+        mOptions.height ? mOptions.height
+                        : (mOptions.input.empty() || isModelFile(mOptions.input) ? 720 : desc.output.height);
 
     glfwSetErrorCallback([](int, const char* message) { log::debug(std::string("GLFW: ") + message); });
-    if (!glfwInit()) throw Error("view: cannot open a window: no display (set DISPLAY, or run under xvfb-run)");
+    if (!glfwInit())
+        throw Error("view: cannot open a window: no display (set DISPLAY, or run under xvfb-run)");
     glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
     glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
     glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
@@ -590,10 +631,18 @@ int Viewer::run() {
     log::info("viewer " + std::to_string(width) + "x" + std::to_string(height) + " on " + mGlRenderer);
 
     glfwSetWindowUserPointer(mWindow, this);
-    glfwSetMouseButtonCallback(mWindow, [](GLFWwindow* w, int b, int a, int) { static_cast<Viewer*>(glfwGetWindowUserPointer(w))->onMouseButton(b, a); });
-    glfwSetCursorPosCallback(mWindow, [](GLFWwindow* w, double x, double y) { static_cast<Viewer*>(glfwGetWindowUserPointer(w))->onCursor(x, y); });
-    glfwSetScrollCallback(mWindow, [](GLFWwindow* w, double, double dy) { static_cast<Viewer*>(glfwGetWindowUserPointer(w))->onScroll(dy); });
-    glfwSetKeyCallback(mWindow, [](GLFWwindow* w, int k, int, int a, int) { static_cast<Viewer*>(glfwGetWindowUserPointer(w))->onKey(k, a); });
+    glfwSetMouseButtonCallback(mWindow, [](GLFWwindow* w, int b, int a, int) {
+        static_cast<Viewer*>(glfwGetWindowUserPointer(w))->onMouseButton(b, a);
+    });
+    glfwSetCursorPosCallback(mWindow, [](GLFWwindow* w, double x, double y) {
+        static_cast<Viewer*>(glfwGetWindowUserPointer(w))->onCursor(x, y);
+    });
+    glfwSetScrollCallback(mWindow, [](GLFWwindow* w, double, double dy) {
+        static_cast<Viewer*>(glfwGetWindowUserPointer(w))->onScroll(dy);
+    });
+    glfwSetKeyCallback(mWindow, [](GLFWwindow* w, int k, int, int a, int) {
+        static_cast<Viewer*>(glfwGetWindowUserPointer(w))->onKey(k, a);
+    });
     glfwSetDropCallback(mWindow, [](GLFWwindow* w, int n, const char** paths) {
         static_cast<Viewer*>(glfwGetWindowUserPointer(w))->drop(std::vector<std::string>(paths, paths + n));
     });
@@ -608,7 +657,8 @@ int Viewer::run() {
 
     load(desc, false, "");
     for (const std::string& s : mOptions.sets) applySetting(s);
-    for (const fs::path& dir : {fs::path(ARLIGHT_ASSET_DIR) / "hdri", fs::path(ARLIGHT_ASSET_DIR) / "models"}) {
+    for (const fs::path& dir :
+         {fs::path(ARLIGHT_ASSET_DIR) / "hdri", fs::path(ARLIGHT_ASSET_DIR) / "models"}) {
         std::vector<fs::path> found;
         for (const auto& e : fs::directory_iterator(dir))
             if (isImageFile(e.path()) || isModelFile(e.path())) found.push_back(fs::absolute(e.path()));
@@ -618,7 +668,8 @@ int Viewer::run() {
     for (const fs::path& p : {mDesc.environment.file, mDesc.model.file})
         if (!p.empty()) {
             auto& list = isModelFile(p) ? mModelChoices : mEnvChoices;
-            if (std::find(list.begin(), list.end(), fs::absolute(p)) == list.end()) list.push_back(fs::absolute(p));
+            if (std::find(list.begin(), list.end(), fs::absolute(p)) == list.end())
+                list.push_back(fs::absolute(p));
         }
 
     using Clock = std::chrono::steady_clock;
@@ -640,7 +691,8 @@ int Viewer::run() {
             mRenderer->resize(w, h, mScene.samples);
         }
         if (mControls.spinDegPerSecond != 0.0f && frame > 0) {
-            mControls.rotationDeg = std::fmod(mControls.rotationDeg + mControls.spinDegPerSecond * dt + 540.0f, 360.0f) - 180.0f;
+            mControls.rotationDeg =
+                std::fmod(mControls.rotationDeg + mControls.spinDegPerSecond * dt + 540.0f, 360.0f) - 180.0f;
             mDirty = true;
         }
         applyControls();
@@ -651,11 +703,15 @@ int Viewer::run() {
             if (mDesc.background.board.present()) mCamera = mScene.camera;
         }
         mSources->match(*mRenderer, mScene, frame, frame == 0 ? -1.0f : dt);
-        if (mControls.animate) render::applyTime(*mRenderer, mScene, mOptions.frames > 0 ? static_cast<float>(frame) / mScene.fps : static_cast<float>(clock));
+        if (mControls.animate)
+            render::applyTime(
+                *mRenderer, mScene,
+                mOptions.frames > 0 ? static_cast<float>(frame) / mScene.fps : static_cast<float>(clock));
         // The fences serialise CPU and GPU: only while the pass table is open.
         mRenderer->setTiming(mControls.panel && mPassesShown);
         mRenderer->render(mCamera, frame == 0 ? -1.0f : dt);
-        if (mControls.panel && mPassesShown) mWall = mRenderer->lastTimings(), mGpu = mRenderer->lastGpuTimings();
+        if (mControls.panel && mPassesShown)
+            mWall = mRenderer->lastTimings(), mGpu = mRenderer->lastGpuTimings();
 
         // The frame, letterboxed into the window, then the panel over it.
         int fw = 0, fh = 0;
@@ -664,8 +720,10 @@ int Viewer::run() {
         glViewport(0, 0, fw, fh);
         glClearColor(0.08f, 0.08f, 0.09f, 1.0f);
         glClear(GL_COLOR_BUFFER_BIT);
-        const float scale = std::min(static_cast<float>(fw) / static_cast<float>(w), static_cast<float>(fh) / static_cast<float>(h));
-        const int dw = std::max(1, static_cast<int>(std::lround(w * scale))), dh = std::max(1, static_cast<int>(std::lround(h * scale)));
+        const float scale = std::min(static_cast<float>(fw) / static_cast<float>(w),
+                                     static_cast<float>(fh) / static_cast<float>(h));
+        const int dw = std::max(1, static_cast<int>(std::lround(w * scale))),
+                  dh = std::max(1, static_cast<int>(std::lround(h * scale)));
         mRenderer->presentTo(0, (fw - dw) / 2, (fh - dh) / 2, dw, dh, mControls.exposureEv);
         if (mControls.panel) {
             ImGui_ImplOpenGL3_NewFrame();
@@ -681,7 +739,9 @@ int Viewer::run() {
             std::vector<unsigned char> rgba(static_cast<std::size_t>(fw) * fh * 4), flipped(rgba.size());
             glReadPixels(0, 0, fw, fh, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
             const std::size_t row = static_cast<std::size_t>(fw) * 4;
-            for (int y = 0; y < fh; ++y) std::copy_n(&rgba[static_cast<std::size_t>(fh - 1 - y) * row], row, &flipped[static_cast<std::size_t>(y) * row]);
+            for (int y = 0; y < fh; ++y)
+                std::copy_n(&rgba[static_cast<std::size_t>(fh - 1 - y) * row], row,
+                            &flipped[static_cast<std::size_t>(y) * row]);
             io::writePngRgba8(mOptions.windowShot, fw, fh, flipped);
         }
         glfwSwapBuffers(mWindow);
@@ -698,26 +758,44 @@ int Viewer::run() {
 
 Action addViewCommand(CLI::App& app) {
     auto o = std::make_shared<ViewOptions>();
-    CLI::App* cmd = app.add_subcommand("view", "Open the interactive viewer: the scene in a window (GLFW; under xvfb-run where there is no display),\n"
-                                               "an orbit/pan/zoom camera and a panel of every technique (docs/viewer.md)");
-    cmd->add_option("input", o->input, "A scene (.json) or a model (.obj, .gltf, .glb, shown in the demo's scene); default: the demo scene");
+    CLI::App* cmd =
+        app.add_subcommand("view",
+                           "Open the interactive viewer: the scene in a window (GLFW; under xvfb-run where "
+                           "there is no display),\n"
+                           "an orbit/pan/zoom camera and a panel of every technique (docs/viewer.md)");
+    cmd->add_option(
+        "input", o->input,
+        "A scene (.json) or a model (.obj, .gltf, .glb, shown in the demo's scene); default: the demo scene");
     cmd->add_option("--env", o->env, "Environment file (overrides the scene)");
-    cmd->add_option("--background", o->background, "A photograph or a video behind the object (AR; the frame takes its size)");
-    cmd->add_option("--intrinsics", o->intrinsics, "The plate's OpenCV calibration (YAML or XML); a distorted plate is undistorted");
-    cmd->add_option("--width", o->width, "Window width (default 1280, or the scene's size for a scene file)")->check(CLI::Range(16, 16384));
-    cmd->add_option("--height", o->height, "Window height (default 720, or the scene's)")->check(CLI::Range(16, 16384));
-    cmd->add_option("--frames", o->frames, "Render N frames on the scene's clock and exit (with --screenshot: save the last)")->check(CLI::Range(1, 1000000));
-    cmd->add_option("--screenshot", o->screenshot, "PNG the screenshot key (S) writes, and the last frame with --frames");
-    cmd->add_option("--window-shot", o->windowShot, "With --frames: also save the whole window, panel included, as this PNG");
-    cmd->add_option("--set", o->sets, "NAME=VALUE: set a panel control at start (repeatable; docs/viewer.md lists them)")->allow_extra_args(false);
-    cmd->add_option("--at", o->at, "FRAME:ACTION=ARG: at that frame, resize=WxH, drop=PATH (as if dropped), set=NAME=VALUE or key=S|R|H|ESC")
+    cmd->add_option("--background", o->background,
+                    "A photograph or a video behind the object (AR; the frame takes its size)");
+    cmd->add_option("--intrinsics", o->intrinsics,
+                    "The plate's OpenCV calibration (YAML or XML); a distorted plate is undistorted");
+    cmd->add_option("--width", o->width, "Window width (default 1280, or the scene's size for a scene file)")
+        ->check(CLI::Range(16, 16384));
+    cmd->add_option("--height", o->height, "Window height (default 720, or the scene's)")
+        ->check(CLI::Range(16, 16384));
+    cmd->add_option("--frames", o->frames,
+                    "Render N frames on the scene's clock and exit (with --screenshot: save the last)")
+        ->check(CLI::Range(1, 1000000));
+    cmd->add_option("--screenshot", o->screenshot,
+                    "PNG the screenshot key (S) writes, and the last frame with --frames");
+    cmd->add_option("--window-shot", o->windowShot,
+                    "With --frames: also save the whole window, panel included, as this PNG");
+    cmd->add_option("--set", o->sets,
+                    "NAME=VALUE: set a panel control at start (repeatable; docs/viewer.md lists them)")
+        ->allow_extra_args(false);
+    cmd->add_option("--at", o->at,
+                    "FRAME:ACTION=ARG: at that frame, resize=WxH, drop=PATH (as if dropped), set=NAME=VALUE "
+                    "or key=S|R|H|ESC")
         ->allow_extra_args(false);
     return [o]() {
         if (!o->screenshot.empty()) {
             const fs::path p = o->screenshot;
             if (p.extension() != ".png") fail(p.string(), "the screenshot must be a .png");
             const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
-            if (!fs::is_directory(dir)) fail(p.string(), "cannot write: folder '" + dir.string() + "' does not exist");
+            if (!fs::is_directory(dir))
+                fail(p.string(), "cannot write: folder '" + dir.string() + "' does not exist");
         }
         Viewer viewer(*o);
         return viewer.run();

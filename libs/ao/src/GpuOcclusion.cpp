@@ -22,8 +22,18 @@ namespace {
 
 // Binding points shared with shaders/ao_common.glsl, ao_tree.comp and ao_refit.comp.
 enum Binding : GLuint {
-    POS_AREA = 0, NORMALS = 1, PREVIOUS = 2, RESULT = 3, ADJ_OFFSETS = 4, ADJ_TRIANGLES = 5, TRIANGLES = 6,
-    NODES = 7, NODE_ACC = 8, NODE_LIST = 9, VERTEX_SLOTS = 10, VERTEX_ACC = 11
+    POS_AREA = 0,
+    NORMALS = 1,
+    PREVIOUS = 2,
+    RESULT = 3,
+    ADJ_OFFSETS = 4,
+    ADJ_TRIANGLES = 5,
+    TRIANGLES = 6,
+    NODES = 7,
+    NODE_ACC = 8,
+    NODE_LIST = 9,
+    VERTEX_SLOTS = 10,
+    VERTEX_ACC = 11
 };
 
 // A buffer that grows (reallocating) to at least `bytes` (16 at least: GL has no empty buffers), then
@@ -56,9 +66,11 @@ struct GpuOcclusion::Impl {
     std::size_t count = 0, vertexCount = 0;
     int layoutLeafSize = 0;
     std::vector<std::uint32_t> slotToSurfel, surfelToSlot;
-    std::vector<std::uint32_t> refitOffsets, refitCounts;  // per dispatch: leaves, then inner levels deepest first
+    std::vector<std::uint32_t> refitOffsets,
+        refitCounts;  // per dispatch: leaves, then inner levels deepest first
     // GPU buffers.
-    SizedBuffer posArea, normals, acc[2], result, vertexSlots, vertexAcc, adjOffsets, adjTriangles, triangles, nodes, nodeAcc, nodeList, ones;
+    SizedBuffer posArea, normals, acc[2], result, vertexSlots, vertexAcc, adjOffsets, adjTriangles, triangles,
+        nodes, nodeAcc, nodeList, ones;
     bool timing = false;
     gpu::GpuTimer timer;
     GpuOcclusionTimings timings;
@@ -85,9 +97,13 @@ void GpuOcclusion::setSettings(const Settings& settings) {
     mImpl->settings = settings;
 }
 
-const Settings& GpuOcclusion::settings() const { return mImpl->settings; }
+const Settings& GpuOcclusion::settings() const {
+    return mImpl->settings;
+}
 
-void GpuOcclusion::invalidateTopology() { mImpl->layoutValid = false; }
+void GpuOcclusion::invalidateTopology() {
+    mImpl->layoutValid = false;
+}
 
 void GpuOcclusion::Impl::buildLayout(const Surfels& s) {
     count = s.size();
@@ -147,7 +163,8 @@ void GpuOcclusion::compute(const Surfels& s) {
     Impl& m = *mImpl;
     const Settings& st = m.settings;
     const auto t0 = std::chrono::steady_clock::now();
-    if (!m.layoutValid || m.count != s.size() || m.vertexCount != s.vertexCount() || m.layoutLeafSize != st.leafSize)
+    if (!m.layoutValid || m.count != s.size() || m.vertexCount != s.vertexCount() ||
+        m.layoutLeafSize != st.leafSize)
         m.buildLayout(s);
     else
         m.surfelTree.refit(s);
@@ -167,7 +184,8 @@ void GpuOcclusion::compute(const Surfels& s) {
     const auto& nodes = m.surfelTree.nodes();
     m.nodes.set(nodes.data(), nodes.size() * sizeof(TreeNode));
     m.nodeAcc.set(nullptr, nodes.size() * 4);
-    m.timings.uploadMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    m.timings.uploadMs =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (n == 0) return;
 
     if (m.timing) m.timer.begin();
@@ -218,7 +236,8 @@ void GpuOcclusion::compute(const Surfels& s) {
     setUniform(m.gather.id(), "uVertexCount", static_cast<unsigned>(m.vertexCount));
     glUseProgram(m.gather.id());
     glDispatchCompute(static_cast<GLuint>((m.vertexCount + 127) / 128), 1, 1);
-    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_VERTEX_ATTRIB_ARRAY_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_VERTEX_ATTRIB_ARRAY_BARRIER_BIT |
+                    GL_BUFFER_UPDATE_BARRIER_BIT);
     glUseProgram(0);
     if (m.timing) {
         m.timer.end();
@@ -235,10 +254,20 @@ std::vector<float> GpuOcclusion::read() const {
     return out;
 }
 
-unsigned GpuOcclusion::resultBuffer() const { return mImpl->result.id(); }
-unsigned GpuOcclusion::vertexBuffer() const { return mImpl->vertexAcc.id(); }
-const std::vector<std::uint32_t>& GpuOcclusion::surfelToSlot() const { return mImpl->surfelToSlot; }
-void GpuOcclusion::setTiming(bool on) { mImpl->timing = on; }
-GpuOcclusionTimings GpuOcclusion::lastTimings() const { return mImpl->timings; }
+unsigned GpuOcclusion::resultBuffer() const {
+    return mImpl->result.id();
+}
+unsigned GpuOcclusion::vertexBuffer() const {
+    return mImpl->vertexAcc.id();
+}
+const std::vector<std::uint32_t>& GpuOcclusion::surfelToSlot() const {
+    return mImpl->surfelToSlot;
+}
+void GpuOcclusion::setTiming(bool on) {
+    mImpl->timing = on;
+}
+GpuOcclusionTimings GpuOcclusion::lastTimings() const {
+    return mImpl->timings;
+}
 
 }  // namespace arlight::ao

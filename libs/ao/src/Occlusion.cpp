@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <glm/geometric.hpp>
 
 #include "arlight/ao/ShadowTerm.h"
@@ -63,7 +62,8 @@ float nearCorrection(const Surfels& s, const Receiver& r, const Settings& st, co
     for (std::uint32_t j : near) {
         const float w = nearWeight(s, j, r, st.nearDistance);
         if (!(w > 0.0f)) continue;
-        if (j != r.index) sum -= w * discFormFactor(s.position(j) - r.p, r.side * s.normal(j), s.area()[j], r.n) * acc[j];
+        if (j != r.index)
+            sum -= w * discFormFactor(s.position(j) - r.p, r.side * s.normal(j), s.area()[j], r.n) * acc[j];
         for (std::uint32_t k = off[j]; k < off[j + 1]; ++k) {
             const std::uint32_t t = s.adjacentTriangles()[k] * 3;
             const std::uint32_t c[3] = {tris[t], tris[t + 1], tris[t + 2]};
@@ -87,7 +87,9 @@ float nearCorrection(const Surfels& s, const Receiver& r, const Settings& st, co
 
 // max(x, 0) without a branch: GCC does not if-convert std::clamp in this loop, and a branch stops it
 // from vectorising.
-inline float positivePart(float x) { return 0.5f * (x + std::fabs(x)); }
+inline float positivePart(float x) {
+    return 0.5f * (x + std::fabs(x));
+}
 
 // Sum over all emitters of the disc term times the emitter's accessibility, branch-free so that it
 // vectorises: structure of arrays, an OpenMP SIMD reduction (-fopenmp-simd: no OpenMP runtime), sqrt
@@ -95,9 +97,10 @@ inline float positivePart(float x) { return 0.5f * (x + std::fabs(x)); }
 // products of unit vectors, so only their lower clamp is needed; Bunnell's min(4 cos_R, 1) is written
 // as 1 - max(1 - max(4 cos_R, 0), 0).
 __attribute__((target_clones("avx2", "default"))) float pairsSum(
-    bool bunnell, std::size_t n, const float* __restrict px, const float* __restrict py, const float* __restrict pz,
-    const float* __restrict nx, const float* __restrict ny, const float* __restrict nz, const float* __restrict ar,
-    const float* __restrict acc, float rx, float ry, float rz, float rnx, float rny, float rnz, float side) {
+    bool bunnell, std::size_t n, const float* __restrict px, const float* __restrict py,
+    const float* __restrict pz, const float* __restrict nx, const float* __restrict ny,
+    const float* __restrict nz, const float* __restrict ar, const float* __restrict acc, float rx, float ry,
+    float rz, float rnx, float rny, float rnz, float side) {
     float sum = 0.0f;
     if (bunnell) {
 #pragma omp simd reduction(+ : sum)
@@ -127,10 +130,12 @@ __attribute__((target_clones("avx2", "default"))) float pairsSum(
 }  // namespace
 
 void validate(const Settings& s) {
-    if (s.passes < 1 || s.passes > 3) throw Error("ao: passes must be 1, 2 or 3 (got " + std::to_string(s.passes) + ")");
+    if (s.passes < 1 || s.passes > 3)
+        throw Error("ao: passes must be 1, 2 or 3 (got " + std::to_string(s.passes) + ")");
     if (!(s.opening > 1.0f) || !std::isfinite(s.opening))
         throw Error("ao: tree opening distance must be a finite number above 1 (in node radii)");
-    if (!(s.blendBand >= 0.0f) || !std::isfinite(s.blendBand)) throw Error("ao: tree blend band must be >= 0");
+    if (!(s.blendBand >= 0.0f) || !std::isfinite(s.blendBand))
+        throw Error("ao: tree blend band must be >= 0");
     if (!(s.nearDistance >= 0.0f) || !std::isfinite(s.nearDistance))
         throw Error("ao: near distance must be >= 0 (in disc radii)");
     if (s.leafSize < 1 || s.leafSize > 64) throw Error("ao: leaf size must be between 1 and 64");
@@ -138,10 +143,14 @@ void validate(const Settings& s) {
 
 float blendPasses(float previous, float last, PassBlend mode) {
     switch (mode) {
-        case PassBlend::Last: return last;
-        case PassBlend::Average: return 0.5f * (previous + last);
-        case PassBlend::Weighted: return 0.4f * previous + 0.6f * last;
-        case PassBlend::MinMax: return 0.7f * std::min(previous, last) + 0.3f * std::max(previous, last);
+        case PassBlend::Last:
+            return last;
+        case PassBlend::Average:
+            return 0.5f * (previous + last);
+        case PassBlend::Weighted:
+            return 0.4f * previous + 0.6f * last;
+        case PassBlend::MinMax:
+            return 0.7f * std::min(previous, last) + 0.3f * std::max(previous, last);
     }
     return last;
 }
@@ -164,16 +173,22 @@ PassBlend parsePassBlend(const std::string& t) {
     if (t == "minmax") return PassBlend::MinMax;
     throw Error("ao: unknown pass blend '" + t + "' (expected last, average, weighted or minmax)");
 }
-const char* toString(Method m) { return m == Method::Pairs ? "pairs" : "tree"; }
+const char* toString(Method m) {
+    return m == Method::Pairs ? "pairs" : "tree";
+}
 const char* toString(ShadowModel m) {
     return m == ShadowModel::Bunnell ? "bunnell" : (m == ShadowModel::Disc ? "disc" : "triangle");
 }
 const char* toString(PassBlend m) {
     switch (m) {
-        case PassBlend::Last: return "last";
-        case PassBlend::Average: return "average";
-        case PassBlend::Weighted: return "weighted";
-        case PassBlend::MinMax: return "minmax";
+        case PassBlend::Last:
+            return "last";
+        case PassBlend::Average:
+            return "average";
+        case PassBlend::Weighted:
+            return "weighted";
+        case PassBlend::MinMax:
+            return "minmax";
     }
     return "last";
 }
@@ -183,9 +198,13 @@ EmitterSide parseEmitterSide(const std::string& t) {
     if (t == "front") return EmitterSide::Front;
     throw Error("ao: unknown emitter side '" + t + "' (expected back or front)");
 }
-const char* toString(EmitterSide m) { return m == EmitterSide::Back ? "back" : "front"; }
+const char* toString(EmitterSide m) {
+    return m == EmitterSide::Back ? "back" : "front";
+}
 
-Occlusion::Occlusion(const Settings& settings) { setSettings(settings); }
+Occlusion::Occlusion(const Settings& settings) {
+    setSettings(settings);
+}
 
 void Occlusion::setSettings(const Settings& settings) {
     validate(settings);
@@ -208,8 +227,10 @@ const std::vector<float>& Occlusion::compute(const Surfels& s) {
     mPasses.assign(mSettings.passes, std::vector<float>(n));
     for (int k = 0; k < mSettings.passes; ++k) {
         if (mSettings.method == Method::Tree) {
-            if (k == 0) mTree.resetAccessibility();
-            else mTree.refitAccessibility(s, mPasses[k - 1]);
+            if (k == 0)
+                mTree.resetAccessibility();
+            else
+                mTree.refitAccessibility(s, mPasses[k - 1]);
         }
         pass(s, k > 0 ? &mPasses[k - 1] : nullptr, mPasses[k]);
     }
@@ -266,8 +287,8 @@ void Occlusion::pass(const Surfels& s, const std::vector<float>* previous, std::
                 std::vector<std::uint32_t> near;
                 for (std::int64_t i = b; i < e; ++i) {
                     // The vectorised all-pairs loop (the receiver's own surfel gives 0: its cos_R is 0).
-                    float sum = pairsSum(st.shadow == ShadowModel::Bunnell, n, px, py, pz, nx, ny, nz, ar, acc,
-                                         px[i], py[i], pz[i], nx[i], ny[i], nz[i], side);
+                    float sum = pairsSum(st.shadow == ShadowModel::Bunnell, n, px, py, pz, nx, ny, nz, ar,
+                                         acc, px[i], py[i], pz[i], nx[i], ny[i], nz[i], side);
                     if (st.shadow == ShadowModel::Triangle) {
                         const Receiver r = makeReceiver(s, static_cast<std::uint32_t>(i), st.emitterSide);
                         findNear(r, near);
@@ -306,7 +327,8 @@ void Occlusion::pass(const Surfels& s, const std::vector<float>* previous, std::
                     float childWeight = it.weight;
                     if (dist > open) {
                         const float sw = smoothstep(open, open * (1.0f + st.blendBand), dist);
-                        const float whole = discTerm(st.shadow, d, r.side * glm::vec3(nd.nx, nd.ny, nd.nz), nd.area, r.n);
+                        const float whole =
+                            discTerm(st.shadow, d, r.side * glm::vec3(nd.nx, nd.ny, nd.nz), nd.area, r.n);
                         sum += it.weight * sw * whole * nd.accessibility;
                         childWeight = it.weight * (1.0f - sw);
                         if (!(childWeight > 0.0f)) continue;
@@ -316,7 +338,9 @@ void Occlusion::pass(const Surfels& s, const std::vector<float>* previous, std::
                         for (std::uint32_t k = nd.first; k < nd.first + nd.count; ++k) {
                             const std::uint32_t j = order[k];
                             if (j != i)
-                                leaf += discTerm(st.shadow, s.position(j) - r.p, r.side * s.normal(j), s.area()[j], r.n) * acc[j];
+                                leaf += discTerm(st.shadow, s.position(j) - r.p, r.side * s.normal(j),
+                                                 s.area()[j], r.n) *
+                                        acc[j];
                         }
                         sum += childWeight * leaf;
                     } else {
@@ -334,8 +358,8 @@ void Occlusion::pass(const Surfels& s, const std::vector<float>* previous, std::
         16);
 }
 
-std::vector<float> vertexAccessibility(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices,
-                                       const Settings& settings) {
+std::vector<float> vertexAccessibility(std::span<const glm::vec3> positions,
+                                       std::span<const std::uint32_t> indices, const Settings& settings) {
     const Surfels surfels(positions, indices);
     Occlusion occlusion(settings);
     return surfels.toVertices(occlusion.compute(surfels));

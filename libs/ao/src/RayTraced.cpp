@@ -1,13 +1,13 @@
 #include "arlight/ao/RayTraced.h"
 
+#include <embree3/rtcore.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <glm/geometric.hpp>
 #include <memory>
 #include <string>
-
-#include <embree3/rtcore.h>
-#include <glm/geometric.hpp>
 
 #include "arlight/core/Error.h"
 #include "arlight/core/Parallel.h"
@@ -27,7 +27,8 @@ struct SceneDeleter {
 
 void check(RTCDevice device, const char* what) {
     const RTCError e = rtcGetDeviceError(device);
-    if (e != RTC_ERROR_NONE) throw Error(std::string("ao: Embree failed to ") + what + " (error " + std::to_string(e) + ")");
+    if (e != RTC_ERROR_NONE)
+        throw Error(std::string("ao: Embree failed to ") + what + " (error " + std::to_string(e) + ")");
 }
 
 // Orthonormal basis around n (Duff et al. 2017).
@@ -54,7 +55,8 @@ float hashUnit(std::uint32_t x) {
 namespace {
 
 void checkSettings(const RayTraceSettings& st) {
-    if (st.rays < 0 || (st.rays == 0 && !(st.targetError > 0.0f)) || st.minRays < 1 || st.maxRays < st.minRays)
+    if (st.rays < 0 || (st.rays == 0 && !(st.targetError > 0.0f)) || st.minRays < 1 ||
+        st.maxRays < st.minRays)
         throw Error("ao: ray count must be positive (or 0 with a positive target error)");
 }
 
@@ -75,10 +77,11 @@ EmbreeScene buildScene(const Surfels& s) {
     RTCGeometry geom = rtcNewGeometry(e.device.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
     auto* vb = static_cast<float*>(
         rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), n));
-    auto* ib = static_cast<unsigned*>(
-        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), triCount));
+    auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+        geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), triCount));
     check(e.device.get(), "allocate geometry");
-    for (std::size_t i = 0; i < n; ++i) vb[3 * i] = s.px()[i], vb[3 * i + 1] = s.py()[i], vb[3 * i + 2] = s.pz()[i];
+    for (std::size_t i = 0; i < n; ++i)
+        vb[3 * i] = s.px()[i], vb[3 * i + 1] = s.py()[i], vb[3 * i + 2] = s.pz()[i];
     std::copy(s.triangles().begin(), s.triangles().end(), ib);
     rtcCommitGeometry(geom);
     rtcAttachGeometry(e.scene.get(), geom);
@@ -91,7 +94,8 @@ EmbreeScene buildScene(const Surfels& s) {
 // Cosine-weighted rays from `count` receivers; receiver(i, origin, normal) gives each one's ray origin
 // (already lifted off its surface) and unit normal.
 template <class Receiver>
-RayTraceResult trace(const EmbreeScene& e, std::size_t count, Receiver&& receiver, const RayTraceSettings& st) {
+RayTraceResult trace(const EmbreeScene& e, std::size_t count, Receiver&& receiver,
+                     const RayTraceSettings& st) {
     RayTraceResult result;
     result.accessibility.assign(count, 1.0f);
     result.rays.assign(count, 0);
@@ -159,22 +163,28 @@ RayTraceResult trace(const EmbreeScene& e, std::size_t count, Receiver&& receive
 RayTraceResult rayTracedAccessibility(const Surfels& s, const RayTraceSettings& st) {
     checkSettings(st);
     const EmbreeScene scene = buildScene(s);
-    return trace(scene, scene.scene ? s.size() : 0, [&](std::size_t i, glm::vec3& origin, glm::vec3& nrm) {
-        nrm = s.normal(i);
-        const float lift = 1e-3f * std::sqrt(std::max(s.area()[i], 1e-12f) / static_cast<float>(PI_D));
-        origin = s.position(i) + lift * nrm;
-    }, st);
+    return trace(
+        scene, scene.scene ? s.size() : 0,
+        [&](std::size_t i, glm::vec3& origin, glm::vec3& nrm) {
+            nrm = s.normal(i);
+            const float lift = 1e-3f * std::sqrt(std::max(s.area()[i], 1e-12f) / static_cast<float>(PI_D));
+            origin = s.position(i) + lift * nrm;
+        },
+        st);
 }
 
-RayTraceResult rayTracedAccessibilityAt(const Surfels& occluders, std::span<const glm::vec3> points, std::span<const glm::vec3> normals,
-                                        const RayTraceSettings& st) {
+RayTraceResult rayTracedAccessibilityAt(const Surfels& occluders, std::span<const glm::vec3> points,
+                                        std::span<const glm::vec3> normals, const RayTraceSettings& st) {
     checkSettings(st);
     if (points.size() != normals.size()) throw Error("ao: one normal per receiver point");
     const EmbreeScene scene = buildScene(occluders);
-    RayTraceResult r = trace(scene, points.size(), [&](std::size_t i, glm::vec3& origin, glm::vec3& nrm) {
-        nrm = glm::normalize(normals[i]);
-        origin = points[i] + 1e-5f * nrm;
-    }, st);
+    RayTraceResult r = trace(
+        scene, points.size(),
+        [&](std::size_t i, glm::vec3& origin, glm::vec3& nrm) {
+            nrm = glm::normalize(normals[i]);
+            origin = points[i] + 1e-5f * nrm;
+        },
+        st);
     if (!scene.scene) {
         r.accessibility.assign(points.size(), 1.0f);
         r.rays.assign(points.size(), 0);

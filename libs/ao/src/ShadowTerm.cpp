@@ -1,7 +1,6 @@
 #include "arlight/ao/ShadowTerm.h"
 
 #include <cmath>
-
 #include <glm/geometric.hpp>
 
 namespace arlight::ao {

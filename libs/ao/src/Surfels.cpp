@@ -2,12 +2,11 @@
 
 #include <algorithm>
 #include <climits>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
+#include <glm/geometric.hpp>
 #include <string>
 #include <unordered_map>
-
-#include <glm/geometric.hpp>
 
 #include "arlight/core/Error.h"
 
@@ -55,7 +54,8 @@ Surfels::Surfels(std::span<const glm::vec3> positions, std::span<const std::uint
     for (std::size_t v = 0; v < positions.size(); ++v) {
         const glm::vec3 p = positions[v];
         const glm::vec3 q = (p - lo) / eps;
-        const CellKey key{static_cast<std::int64_t>(std::floor(q.x)), static_cast<std::int64_t>(std::floor(q.y)),
+        const CellKey key{static_cast<std::int64_t>(std::floor(q.x)),
+                          static_cast<std::int64_t>(std::floor(q.y)),
                           static_cast<std::int64_t>(std::floor(q.z))};
         std::uint32_t found = UINT32_MAX;
         for (int dx = -1; dx <= 1 && found == UINT32_MAX; ++dx)

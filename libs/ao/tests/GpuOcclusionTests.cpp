@@ -5,13 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-
 #include <glm/geometric.hpp>
 
 #include "arlight/ao/GpuOcclusion.h"
 #include "arlight/ao/Occlusion.h"
-#include "arlight/gpu/GlTest.h"
 #include "arlight/gpu/Gl.h"
+#include "arlight/gpu/GlTest.h"
 #include "arlight/io/MeshIO.h"
 #include "arlight/io/Shapes.h"
 
@@ -90,11 +89,13 @@ TEST_F(GpuOcclusionTest, FrontFacesAndDeformation) {
             for (std::size_t i = 0; i < rest.size(); ++i) {
                 const glm::vec3 p = rest[i];
                 const float a = twist * p.x;
-                torus.positions[i] = {p.x, std::cos(a) * p.y - std::sin(a) * p.z, std::sin(a) * p.y + std::cos(a) * p.z};
+                torus.positions[i] = {p.x, std::cos(a) * p.y - std::sin(a) * p.z,
+                                      std::sin(a) * p.y + std::cos(a) * p.z};
             }
             s.update(torus.positions);
             gpuAo.compute(s);
-            compare(gpuAo.read(), cpu.compute(s), std::string("torus ") + toString(side) + " frame " + std::to_string(frame));
+            compare(gpuAo.read(), cpu.compute(s),
+                    std::string("torus ") + toString(side) + " frame " + std::to_string(frame));
         }
     }
 }

@@ -6,9 +6,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <numeric>
-
 #include <glm/geometric.hpp>
+#include <numeric>
 
 #include "arlight/ao/Occlusion.h"
 #include "arlight/ao/RayTraced.h"
@@ -74,18 +73,21 @@ io::Mesh extrude(const std::vector<glm::vec2>& profile, bool closed, float h) {
 // A solid bar (4 wide, 2 high, 4 long along Z) with a groove 0.6 wide and 1.2 deep along its top, closed
 // with end caps.
 io::Mesh groovedBar(float h = 0.05f) {
-    io::Mesh m = extrude({{-2, -1}, {2, -1}, {2, 1}, {0.3f, 1}, {0.3f, -0.2f}, {-0.3f, -0.2f}, {-0.3f, 1}, {-2, 1}},
-                         true, h);
+    io::Mesh m = extrude(
+        {{-2, -1}, {2, -1}, {2, 1}, {0.3f, 1}, {0.3f, -0.2f}, {-0.3f, -0.2f}, {-0.3f, 1}, {-2, 1}}, true, h);
     auto quad = [&](glm::vec3 p0, glm::vec3 p1, glm::vec3 p2, glm::vec3 p3) {
         const auto base = static_cast<std::uint32_t>(m.positions.size());
         m.positions.insert(m.positions.end(), {p0, p1, p2, p3});
         m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
     };
     for (float z : {-2.0f, 2.0f})
-        for (glm::vec4 r : {glm::vec4(-2, -1, -0.3f, 1), glm::vec4(-0.3f, -1, 0.3f, -0.2f), glm::vec4(0.3f, -1, 2, 1)}) {
+        for (glm::vec4 r :
+             {glm::vec4(-2, -1, -0.3f, 1), glm::vec4(-0.3f, -1, 0.3f, -0.2f), glm::vec4(0.3f, -1, 2, 1)}) {
             const glm::vec3 p0(r.x, r.y, z), p1(r.z, r.y, z), p2(r.z, r.w, z), p3(r.x, r.w, z);
-            if (z > 0) quad(p0, p1, p2, p3);  // counter-clockwise seen from +Z
-            else quad(p0, p3, p2, p1);
+            if (z > 0)
+                quad(p0, p1, p2, p3);  // counter-clockwise seen from +Z
+            else
+                quad(p0, p3, p2, p1);
         }
     m.normals.resize(m.positions.size(), glm::vec3(0, 1, 0));
     m.uvs.resize(m.positions.size(), glm::vec2(0));
@@ -132,7 +134,8 @@ TEST(ShadowTerm, TriangleFanMatchesTheDiscFormFactor) {
         for (int i = 0; i < k; ++i) {
             const float a0 = 2 * PI_F * i / k, a1 = 2 * PI_F * (i + 1) / k;
             // Normal +Y: the receiver at the origin sees the back face.
-            f += triangleFormFactor({0, 0, 0}, {0, 1, 0}, c, c + rho * glm::vec3(std::cos(a1), 0, std::sin(a1)),
+            f += triangleFormFactor({0, 0, 0}, {0, 1, 0}, c,
+                                    c + rho * glm::vec3(std::cos(a1), 0, std::sin(a1)),
                                     c + rho * glm::vec3(std::cos(a0), 0, std::sin(a0)));
         }
         const double polygonArea = 0.5 * k * std::sin(2 * PI_F / k);  // inscribed polygon, rho = 1
@@ -381,8 +384,9 @@ TEST(RayTraced, SurfelMethodsAgainstEmbreeOnShippedModels) {
             Occlusion occ(settingsFor(Method::Pairs, sm, 3));
             occ.compute(s);
             const auto& p = occ.passes();
-            std::printf("  %-8s pass1 %.4f pass2 %.4f pass3 %.4f", toString(sm), meanAbs(p[0], truth.accessibility),
-                        meanAbs(p[1], truth.accessibility), meanAbs(p[2], truth.accessibility));
+            std::printf("  %-8s pass1 %.4f pass2 %.4f pass3 %.4f", toString(sm),
+                        meanAbs(p[0], truth.accessibility), meanAbs(p[1], truth.accessibility),
+                        meanAbs(p[2], truth.accessibility));
             for (PassBlend b : {PassBlend::Average, PassBlend::Weighted, PassBlend::MinMax}) {
                 std::vector<float> b12(s.size()), b23(s.size());
                 for (std::size_t i = 0; i < s.size(); ++i) {
@@ -433,8 +437,10 @@ TEST(Occlusion, TreeBlendDoesNotPopUnderMotion) {
         }
         return jump;
     };
-    const double pairs = maxJump(Method::Pairs, 0.5f), smooth = maxJump(Method::Tree, 0.5f), hard = maxJump(Method::Tree, 0.0f);
-    std::printf("largest step change: pairs %.4f, tree with blend band %.4f, tree without %.4f\n", pairs, smooth, hard);
+    const double pairs = maxJump(Method::Pairs, 0.5f), smooth = maxJump(Method::Tree, 0.5f),
+                 hard = maxJump(Method::Tree, 0.0f);
+    std::printf("largest step change: pairs %.4f, tree with blend band %.4f, tree without %.4f\n", pairs,
+                smooth, hard);
     EXPECT_LT(smooth, 1.5 * pairs + 2e-3);
     EXPECT_GT(hard, smooth);
 }
@@ -465,13 +471,16 @@ TEST(RayTraced, OtherReceiversSeeTheMeshAsACap) {
     std::vector<glm::vec3> moved;
     for (const glm::vec3& p : ball.positions) moved.push_back(p + glm::vec3(0.0f, 2.0f, 0.0f));
     const ao::Surfels s(moved, ball.indices);
-    const std::vector<glm::vec3> points{glm::vec3(0.0f), glm::vec3(10.0f, 0.0f, 0.0f)}, normals(2, glm::vec3(0.0f, 1.0f, 0.0f));
+    const std::vector<glm::vec3> points{glm::vec3(0.0f), glm::vec3(10.0f, 0.0f, 0.0f)},
+        normals(2, glm::vec3(0.0f, 1.0f, 0.0f));
     ao::RayTraceSettings st;
     st.targetError = 0.002f;
     const ao::RayTraceResult r = ao::rayTracedAccessibilityAt(s, points, normals, st);
     EXPECT_NEAR(r.accessibility[0], 1.0 - 0.25 * 0.25, 0.006);
-    EXPECT_NEAR(r.accessibility[1], 1.0 - 0.5 * 0.5 / (100.0 + 4.0) * (2.0 / std::sqrt(104.0)), 0.006) << "far away: a small cap near the horizon";
+    EXPECT_NEAR(r.accessibility[1], 1.0 - 0.5 * 0.5 / (100.0 + 4.0) * (2.0 / std::sqrt(104.0)), 0.006)
+        << "far away: a small cap near the horizon";
     EXPECT_THROW(ao::rayTracedAccessibilityAt(s, points, std::vector<glm::vec3>(1), st), Error);
     const ao::Surfels none;
-    EXPECT_EQ(ao::rayTracedAccessibilityAt(none, points, normals, st).accessibility, std::vector<float>(2, 1.0f));
+    EXPECT_EQ(ao::rayTracedAccessibilityAt(none, points, normals, st).accessibility,
+              std::vector<float>(2, 1.0f));
 }

@@ -1,13 +1,13 @@
 #include "arlight/capture/Brackets.h"
 
-#include <cmath>
-#include <string>
-
 #include <libexif/exif-data.h>
+
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/photo.hpp>
+#include <string>
 
 #include "arlight/core/AtomicFile.h"
 #include "arlight/core/Error.h"
@@ -56,11 +56,14 @@ std::string nameOf(const LdrImage& img, std::size_t i) {
 }
 
 // Throws unless the brackets and times can be merged; returns them as OpenCV matrices.
-std::vector<cv::Mat> checked(const std::vector<LdrImage>& brackets, const std::vector<double>& times, std::vector<float>& t) {
-    if (brackets.size() < 2) throw Error("merging exposures needs at least two images (got " + std::to_string(brackets.size()) + ")");
+std::vector<cv::Mat> checked(const std::vector<LdrImage>& brackets, const std::vector<double>& times,
+                             std::vector<float>& t) {
+    if (brackets.size() < 2)
+        throw Error("merging exposures needs at least two images (got " + std::to_string(brackets.size()) +
+                    ")");
     if (times.size() != brackets.size())
-        throw Error("merging exposures needs one exposure time per image (" + std::to_string(brackets.size()) + " images, " +
-                    std::to_string(times.size()) + " times)");
+        throw Error("merging exposures needs one exposure time per image (" +
+                    std::to_string(brackets.size()) + " images, " + std::to_string(times.size()) + " times)");
     std::vector<cv::Mat> mats;
     t.clear();
     for (std::size_t i = 0; i < brackets.size(); ++i) {
@@ -68,9 +71,11 @@ std::vector<cv::Mat> checked(const std::vector<LdrImage>& brackets, const std::v
         if (b.width < 1 || b.height < 1 || b.rgb.size() != static_cast<std::size_t>(b.width) * b.height * 3)
             fail(nameOf(b, i), "is empty or malformed");
         if (b.width != brackets[0].width || b.height != brackets[0].height)
-            fail(nameOf(b, i), "is " + std::to_string(b.width) + "x" + std::to_string(b.height) + ", the first image is " +
-                                   std::to_string(brackets[0].width) + "x" + std::to_string(brackets[0].height));
-        if (!(times[i] > 0.0) || !std::isfinite(times[i])) fail(nameOf(b, i), "needs a positive exposure time (got " + std::to_string(times[i]) + ")");
+            fail(nameOf(b, i), "is " + std::to_string(b.width) + "x" + std::to_string(b.height) +
+                                   ", the first image is " + std::to_string(brackets[0].width) + "x" +
+                                   std::to_string(brackets[0].height));
+        if (!(times[i] > 0.0) || !std::isfinite(times[i]))
+            fail(nameOf(b, i), "needs a positive exposure time (got " + std::to_string(times[i]) + ")");
         mats.push_back(toMat(b));
         t.push_back(static_cast<float>(times[i]));
     }
@@ -79,7 +84,8 @@ std::vector<cv::Mat> checked(const std::vector<LdrImage>& brackets, const std::v
 
 cv::Mat toCvResponse(const ResponseCurve& r) {
     cv::Mat m(256, 1, CV_32FC3);
-    for (int i = 0; i < 256; ++i) m.at<cv::Vec3f>(i, 0) = cv::Vec3f(r.exposure[i].b, r.exposure[i].g, r.exposure[i].r);
+    for (int i = 0; i < 256; ++i)
+        m.at<cv::Vec3f>(i, 0) = cv::Vec3f(r.exposure[i].b, r.exposure[i].g, r.exposure[i].r);
     return m;
 }
 
@@ -102,7 +108,8 @@ std::optional<double> exifExposureTime(const fs::path& path) {
     ExifData* data = exif_data_new_from_file(path.string().c_str());
     if (!data) return std::nullopt;
     std::optional<double> out;
-    if (ExifEntry* e = exif_data_get_entry(data, EXIF_TAG_EXPOSURE_TIME); e && e->format == EXIF_FORMAT_RATIONAL && e->components >= 1) {
+    if (ExifEntry* e = exif_data_get_entry(data, EXIF_TAG_EXPOSURE_TIME);
+        e && e->format == EXIF_FORMAT_RATIONAL && e->components >= 1) {
         const ExifRational r = exif_get_rational(e->data, exif_data_get_byte_order(data));
         if (r.denominator != 0 && r.numerator != 0) out = static_cast<double>(r.numerator) / r.denominator;
     }
@@ -110,10 +117,12 @@ std::optional<double> exifExposureTime(const fs::path& path) {
     return out;
 }
 
-ResponseCurve calibrateResponse(const std::vector<LdrImage>& brackets, const std::vector<double>& times, int samples, float lambda) {
+ResponseCurve calibrateResponse(const std::vector<LdrImage>& brackets, const std::vector<double>& times,
+                                int samples, float lambda) {
     std::vector<float> t;
     const std::vector<cv::Mat> mats = checked(brackets, times, t);
-    if (samples < 2 || !(lambda > 0.0f)) throw Error("response calibration needs at least 2 samples and a positive smoothness");
+    if (samples < 2 || !(lambda > 0.0f))
+        throw Error("response calibration needs at least 2 samples and a positive smoothness");
     cv::Mat response;
     cv::createCalibrateDebevec(samples, lambda, false)->process(mats, response, t);
     ResponseCurve r;
@@ -124,7 +133,8 @@ ResponseCurve calibrateResponse(const std::vector<LdrImage>& brackets, const std
     return r;
 }
 
-ImageRGB mergeBrackets(const std::vector<LdrImage>& brackets, const std::vector<double>& times, const ResponseCurve& response) {
+ImageRGB mergeBrackets(const std::vector<LdrImage>& brackets, const std::vector<double>& times,
+                       const ResponseCurve& response) {
     std::vector<float> t;
     const std::vector<cv::Mat> mats = checked(brackets, times, t);
     cv::Mat hdr;
@@ -167,14 +177,17 @@ void saveResponse(const fs::path& path, const ResponseCurve& r) {
     for (const glm::vec3& v : r.exposure) e.push_back({v.r, v.g, v.b});
     j["exposure"] = e;
     const std::string text = j.dump(1) + "\n";
-    writeFileAtomically(path, std::span<const unsigned char>(reinterpret_cast<const unsigned char*>(text.data()), text.size()));
+    writeFileAtomically(path, std::span<const unsigned char>(
+                                  reinterpret_cast<const unsigned char*>(text.data()), text.size()));
 }
 
 ResponseCurve loadResponse(const fs::path& path) {
     const nlohmann::json j = io::readJsonFile(path);
-    if (!j.is_object() || j.value("format", "") != "arlight-response") fail(path.string(), "is not an arlight response curve (no \"format\": \"arlight-response\")");
+    if (!j.is_object() || j.value("format", "") != "arlight-response")
+        fail(path.string(), "is not an arlight response curve (no \"format\": \"arlight-response\")");
     const auto it = j.find("exposure");
-    if (it == j.end() || !it->is_array() || it->size() != 256) fail(path.string(), "needs 'exposure': 256 entries of [r, g, b]");
+    if (it == j.end() || !it->is_array() || it->size() != 256)
+        fail(path.string(), "needs 'exposure': 256 entries of [r, g, b]");
     ResponseCurve r;
     for (std::size_t i = 0; i < 256; ++i) {
         const nlohmann::json& v = (*it)[i];

@@ -12,7 +12,8 @@ namespace fs = std::filesystem;
 PlateSource::PlateSource(const fs::path& file, const fs::path& intrinsics, std::optional<BoardTarget> target)
     : mFile(file), mIntrinsics(intrinsics), mTarget(std::move(target)) {
     if (!intrinsics.empty()) mCalibration = readCalibration(intrinsics);
-    if (mTarget && !mCalibration) fail(file.string(), "finding the camera's pose in the plate needs its intrinsics (--intrinsics)");
+    if (mTarget && !mCalibration)
+        fail(file.string(), "finding the camera's pose in the plate needs its intrinsics (--intrinsics)");
     if (isVideoFile(file)) {
         mVideo = std::make_unique<VideoReader>(file);
     } else if (!fs::exists(file)) {
@@ -22,9 +23,13 @@ PlateSource::PlateSource(const fs::path& file, const fs::path& intrinsics, std::
 
 PlateSource::~PlateSource() = default;
 
-int PlateSource::framesLeft() const { return mVideo ? mVideo->framesLeft() : (mIndex == 0 ? 1 : 0); }
+int PlateSource::framesLeft() const {
+    return mVideo ? mVideo->framesLeft() : (mIndex == 0 ? 1 : 0);
+}
 
-double PlateSource::fps() const { return mVideo ? mVideo->fps() : 0.0; }
+double PlateSource::fps() const {
+    return mVideo ? mVideo->fps() : 0.0;
+}
 
 bool PlateSource::next(PlateFrame& frame) {
     if (mVideo) {
@@ -39,8 +44,10 @@ bool PlateSource::next(PlateFrame& frame) {
     const Calibration& cal = *mCalibration;
     const std::string where = mVideo ? " (frame " + std::to_string(frame.index) + ")" : std::string();
     if (frame.image.width() != cal.width || frame.image.height() != cal.height)
-        fail(mFile.string(), "is " + std::to_string(frame.image.width()) + "x" + std::to_string(frame.image.height()) + where +
-                                 " but the intrinsics " + mIntrinsics.string() + " are for " + std::to_string(cal.width) + "x" + std::to_string(cal.height));
+        fail(mFile.string(), "is " + std::to_string(frame.image.width()) + "x" +
+                                 std::to_string(frame.image.height()) + where + " but the intrinsics " +
+                                 mIntrinsics.string() + " are for " + std::to_string(cal.width) + "x" +
+                                 std::to_string(cal.height));
     if (mTarget) {
         try {
             frame.pose = findPose(toRgb(frame.image), cal, *mTarget);

@@ -14,8 +14,9 @@ namespace fs = std::filesystem;
 namespace {
 
 class ProbeSequence : public EnvironmentSource {
-public:
-    ProbeSequence(std::string pattern, int first, int count) : mPattern(std::move(pattern)), mNext(first), mEnd(first + count) {}
+  public:
+    ProbeSequence(std::string pattern, int first, int count)
+        : mPattern(std::move(pattern)), mNext(first), mEnd(first + count) {}
     bool next(envmap::EnvMap& out) override {
         if (mNext >= mEnd) return false;
         out = envmap::loadEnvMap(sequenceFileName(mPattern, mNext++));
@@ -23,14 +24,15 @@ public:
     }
     int frameCount() const override { return mEnd - mNext; }
 
-private:
+  private:
     std::string mPattern;
     int mNext, mEnd;
 };
 
 class BallVideo : public EnvironmentSource {
-public:
-    BallVideo(const fs::path& path, std::optional<Circle> circle, int width) : mVideo(path), mCircle(circle), mWidth(width) {}
+  public:
+    BallVideo(const fs::path& path, std::optional<Circle> circle, int width)
+        : mVideo(path), mCircle(circle), mWidth(width) {}
     bool next(envmap::EnvMap& out) override {
         if (!mVideo.next(mFrame)) return false;
         const ImageRGB photo = toRgb(mFrame);
@@ -42,7 +44,8 @@ public:
                 fail(name, e.what());
             }
         }
-        const int width = mWidth > 0 ? mWidth : std::max(64, 2 * static_cast<int>(std::ceil(mCircle->radius)));
+        const int width =
+            mWidth > 0 ? mWidth : std::max(64, 2 * static_cast<int>(std::ceil(mCircle->radius)));
         try {
             out = unwrapBalls({{cropBall(photo, *mCircle), 0.0f}}, width + width % 2).env;
         } catch (const Error& e) {
@@ -52,7 +55,7 @@ public:
     }
     int frameCount() const override { return mVideo.framesLeft(); }
 
-private:
+  private:
     VideoReader mVideo;
     std::optional<Circle> mCircle;
     int mWidth;
@@ -72,15 +75,20 @@ std::string sequenceFileName(const std::string& pattern, int index) {
         const bool z = j < pattern.size() && pattern[j] == '0';
         if (z) ++j;
         int w = 0;
-        while (j < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[j]))) w = 10 * w + (pattern[j++] - '0');
+        while (j < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[j])))
+            w = 10 * w + (pattern[j++] - '0');
         if (j < pattern.size() && pattern[j] == 'd') {
             ++fields;
             fieldStart = i, fieldEnd = j + 1, zeros = z, digits = w;
         }
     }
-    if (fields != 1) throw Error("probe sequence '" + pattern + "': the name needs exactly one frame-number field such as %04d");
+    if (fields != 1)
+        throw Error("probe sequence '" + pattern +
+                    "': the name needs exactly one frame-number field such as %04d");
     std::string number = std::to_string(index);
-    if (static_cast<int>(number.size()) < digits) number.insert(0, static_cast<std::size_t>(digits - static_cast<int>(number.size())), zeros ? '0' : ' ');
+    if (static_cast<int>(number.size()) < digits)
+        number.insert(0, static_cast<std::size_t>(digits - static_cast<int>(number.size())),
+                      zeros ? '0' : ' ');
     return pattern.substr(0, fieldStart) + number + pattern.substr(fieldEnd);
 }
 
@@ -88,13 +96,15 @@ std::unique_ptr<EnvironmentSource> openProbeSequence(const std::string& pattern)
     int first = 0;
     if (!fs::exists(sequenceFileName(pattern, 0))) first = 1;
     if (!fs::exists(sequenceFileName(pattern, first)))
-        throw Error("probe sequence '" + pattern + "': no first frame (" + sequenceFileName(pattern, 0) + " or " + sequenceFileName(pattern, 1) + ")");
+        throw Error("probe sequence '" + pattern + "': no first frame (" + sequenceFileName(pattern, 0) +
+                    " or " + sequenceFileName(pattern, 1) + ")");
     int count = 0;
     while (fs::exists(sequenceFileName(pattern, first + count))) ++count;
     return std::make_unique<ProbeSequence>(pattern, first, count);
 }
 
-std::unique_ptr<EnvironmentSource> openBallVideo(const fs::path& video, std::optional<Circle> circle, int width) {
+std::unique_ptr<EnvironmentSource> openBallVideo(const fs::path& video, std::optional<Circle> circle,
+                                                 int width) {
     return std::make_unique<BallVideo>(video, circle, width);
 }
 

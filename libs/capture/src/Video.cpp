@@ -1,13 +1,12 @@
 #include "arlight/capture/Video.h"
 
-#include <algorithm>
-#include <cctype>
-#include <string>
-#include <system_error>
-
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <opencv2/videoio.hpp>
+#include <string>
+#include <system_error>
 
 #include "arlight/core/Color.h"
 #include "arlight/core/Error.h"
@@ -18,7 +17,8 @@ namespace fs = std::filesystem;
 namespace {
 std::string lowerExtension(const fs::path& path) {
     std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     return ext;
 }
 }  // namespace
@@ -40,7 +40,8 @@ VideoReader::VideoReader(const fs::path& path) : mImpl(std::make_unique<Impl>())
     m.path = path;
     if (!fs::exists(path)) fail(path.string(), "cannot open: no such file");
     // FFmpeg reads video files; naming it skips probing the camera backends (libdc1394 and others).
-    if (!m.capture.open(path.string(), cv::CAP_FFMPEG) || !m.capture.isOpened()) fail(path.string(), "cannot be opened as a video");
+    if (!m.capture.open(path.string(), cv::CAP_FFMPEG) || !m.capture.isOpened())
+        fail(path.string(), "cannot be opened as a video");
     m.count = std::max(0, static_cast<int>(m.capture.get(cv::CAP_PROP_FRAME_COUNT)));
     m.fps = std::max(0.0, m.capture.get(cv::CAP_PROP_FPS));
     m.width = static_cast<int>(m.capture.get(cv::CAP_PROP_FRAME_WIDTH));
@@ -58,23 +59,35 @@ bool VideoReader::next(ImageRGBA& out) {
         if (m.decoded == 0) fail(m.path.string(), "has no frame that can be decoded");
         return false;
     }
-    if (frame.type() != CV_8UC3) fail(m.path.string(), "frame " + std::to_string(m.decoded) + " is not 8-bit colour");
+    if (frame.type() != CV_8UC3)
+        fail(m.path.string(), "frame " + std::to_string(m.decoded) + " is not 8-bit colour");
     ++m.decoded;
     m.width = frame.cols, m.height = frame.rows;
     if (out.width() != frame.cols || out.height() != frame.rows) out = ImageRGBA(frame.cols, frame.rows);
     for (int y = 0; y < frame.rows; ++y) {
         const unsigned char* p = frame.ptr<unsigned char>(y);
         glm::vec4* row = &out.at(0, y);
-        for (int x = 0; x < frame.cols; ++x, p += 3) row[x] = glm::vec4(srgb8ToLinear(p[2]), srgb8ToLinear(p[1]), srgb8ToLinear(p[0]), 1.0f);
+        for (int x = 0; x < frame.cols; ++x, p += 3)
+            row[x] = glm::vec4(srgb8ToLinear(p[2]), srgb8ToLinear(p[1]), srgb8ToLinear(p[0]), 1.0f);
     }
     return true;
 }
 
-int VideoReader::framesLeft() const { return std::max(0, mImpl->count - mImpl->decoded); }
-double VideoReader::fps() const { return mImpl->fps; }
-int VideoReader::width() const { return mImpl->width; }
-int VideoReader::height() const { return mImpl->height; }
-const fs::path& VideoReader::path() const { return mImpl->path; }
+int VideoReader::framesLeft() const {
+    return std::max(0, mImpl->count - mImpl->decoded);
+}
+double VideoReader::fps() const {
+    return mImpl->fps;
+}
+int VideoReader::width() const {
+    return mImpl->width;
+}
+int VideoReader::height() const {
+    return mImpl->height;
+}
+const fs::path& VideoReader::path() const {
+    return mImpl->path;
+}
 
 struct VideoWriter::Impl {
     fs::path path, temp;
@@ -83,20 +96,25 @@ struct VideoWriter::Impl {
     cv::Mat bgr;
 };
 
-VideoWriter::VideoWriter(const fs::path& path, int width, int height, double fps) : mImpl(std::make_unique<Impl>()) {
+VideoWriter::VideoWriter(const fs::path& path, int width, int height, double fps)
+    : mImpl(std::make_unique<Impl>()) {
     Impl& m = *mImpl;
     m.path = path, m.width = width, m.height = height;
     if (!isVideoFile(path)) fail(path.string(), "not a video file name (.mp4, .m4v, .mov, .avi, .mkv)");
     const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
-    if (!fs::is_directory(dir)) fail(path.string(), "cannot write: folder '" + dir.string() + "' does not exist");
-    if (width < 1 || height < 1 || !(fps > 0.0)) fail(path.string(), "a video needs a size and a frame rate > 0");
+    if (!fs::is_directory(dir))
+        fail(path.string(), "cannot write: folder '" + dir.string() + "' does not exist");
+    if (width < 1 || height < 1 || !(fps > 0.0))
+        fail(path.string(), "a video needs a size and a frame rate > 0");
     // The container follows the extension, so the temporary name keeps it.
     std::string name = path.stem().string();
     name.insert(name.begin(), '.');  // (not "." + name: GCC 12 warns falsely about that concatenation)
     name += ".partial-" + std::to_string(::getpid()) + path.extension().string();
     m.temp = dir / name;
-    const int fourcc = lowerExtension(path) == ".avi" ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G') : cv::VideoWriter::fourcc('m', 'p', '4', 'v');
-    if (!m.writer.open(m.temp.string(), cv::CAP_FFMPEG, fourcc, fps, cv::Size(width, height)) || !m.writer.isOpened()) {
+    const int fourcc = lowerExtension(path) == ".avi" ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G')
+                                                      : cv::VideoWriter::fourcc('m', 'p', '4', 'v');
+    if (!m.writer.open(m.temp.string(), cv::CAP_FFMPEG, fourcc, fps, cv::Size(width, height)) ||
+        !m.writer.isOpened()) {
         std::error_code ec;
         fs::remove(m.temp, ec);
         fail(path.string(), "the video encoder (FFmpeg) cannot start");
@@ -116,9 +134,11 @@ void VideoWriter::write(const std::vector<unsigned char>& rgba) {
     Impl& m = *mImpl;
     if (m.temp.empty()) throw Error(m.path.string() + ": write after close");
     if (rgba.size() != static_cast<std::size_t>(m.width) * static_cast<std::size_t>(m.height) * 4u)
-        fail(m.path.string(), "frame " + std::to_string(mFrames) + " is not " + std::to_string(m.width) + "x" + std::to_string(m.height));
+        fail(m.path.string(), "frame " + std::to_string(mFrames) + " is not " + std::to_string(m.width) +
+                                  "x" + std::to_string(m.height));
     for (int y = 0; y < m.height; ++y) {
-        const unsigned char* s = rgba.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(m.width) * 4u;
+        const unsigned char* s =
+            rgba.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(m.width) * 4u;
         unsigned char* d = m.bgr.ptr<unsigned char>(y);
         for (int x = 0; x < m.width; ++x, s += 4, d += 3) d[0] = s[2], d[1] = s[1], d[2] = s[0];
     }

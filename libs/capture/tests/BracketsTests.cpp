@@ -1,12 +1,12 @@
 // Brackets: LDR exposures synthesised from a shipped HDRI through a known camera curve, merged back.
+#include <gtest/gtest.h>
+#include <libexif/exif-data.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-
-#include <gtest/gtest.h>
-#include <libexif/exif-data.h>
 #include <opencv2/imgcodecs.hpp>
 
 #include "arlight/capture/Brackets.h"
@@ -19,7 +19,9 @@ using namespace arlight;
 namespace {
 
 // A camera: code = round(255 f(exposure)), f(x) = x^(1 / 2.2) with a soft shoulder, clipped.
-float cameraCurve(float x) { return std::pow(std::clamp(x / (1.0f + 0.1f * x), 0.0f, 1.0f), 1.0f / 2.2f); }
+float cameraCurve(float x) {
+    return std::pow(std::clamp(x / (1.0f + 0.1f * x), 0.0f, 1.0f), 1.0f / 2.2f);
+}
 // Its inverse (exposure of a code), for the curve comparison.
 double inverseCurve(double v) {
     const double y = std::pow(v, 2.2);  // y = x / (1 + 0.1 x)
@@ -34,8 +36,8 @@ capture::LdrImage expose(const ImageRGB& radiance, double time) {
     for (int y = 0; y < img.height; ++y)
         for (int x = 0; x < img.width; ++x)
             for (int c = 0; c < 3; ++c)
-                img.rgb[(static_cast<std::size_t>(y) * img.width + x) * 3 + c] =
-                    static_cast<unsigned char>(std::lround(255.0f * cameraCurve(radiance.at(x, y)[c] * static_cast<float>(time))));
+                img.rgb[(static_cast<std::size_t>(y) * img.width + x) * 3 + c] = static_cast<unsigned char>(
+                    std::lround(255.0f * cameraCurve(radiance.at(x, y)[c] * static_cast<float>(time))));
     return img;
 }
 
@@ -69,7 +71,9 @@ TEST(Brackets, MergedProbeMatchesTheOriginalAndTheCurveIsRecovered) {
     double worstCurve = 0.0;
     for (int code = 32; code <= 240; ++code) {
         const double want = inverseCurve(code / 255.0) / inverseCurve(128 / 255.0);
-        for (int c = 0; c < 3; ++c) worstCurve = std::max(worstCurve, std::abs(response.exposure[static_cast<std::size_t>(code)][c] / want - 1.0));
+        for (int c = 0; c < 3; ++c)
+            worstCurve = std::max(
+                worstCurve, std::abs(response.exposure[static_cast<std::size_t>(code)][c] / want - 1.0));
     }
     std::printf("recovered response: worst relative error %.2f%% over codes 32..240\n", 100.0 * worstCurve);
     EXPECT_LT(worstCurve, 0.05);
@@ -90,7 +94,8 @@ TEST(Brackets, MergedProbeMatchesTheOriginalAndTheCurveIsRecovered) {
         }
     ASSERT_GT(seen.size(), radiance.size() * 2);
     std::vector<double> sorted = ratios;
-    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2),
+                     sorted.end());
     const double scale = sorted[sorted.size() / 2];
     double sum = 0.0, worst = 0.0;
     std::vector<double> errors;
@@ -102,8 +107,11 @@ TEST(Brackets, MergedProbeMatchesTheOriginalAndTheCurveIsRecovered) {
     }
     std::sort(errors.begin(), errors.end());
     const double p95 = errors[errors.size() * 95 / 100], p99 = errors[errors.size() * 99 / 100];
-    std::printf("merged radiance: %zu channel texels well exposed, mean relative error %.2f%%, 95th percentile %.2f%%, 99th %.2f%%, max %.2f%%\n",
-                seen.size(), 100.0 * sum / static_cast<double>(ratios.size()), 100.0 * p95, 100.0 * p99, 100.0 * worst);
+    std::printf(
+        "merged radiance: %zu channel texels well exposed, mean relative error %.2f%%, 95th percentile "
+        "%.2f%%, 99th %.2f%%, max %.2f%%\n",
+        seen.size(), 100.0 * sum / static_cast<double>(ratios.size()), 100.0 * p95, 100.0 * p99,
+        100.0 * worst);
     EXPECT_LT(sum / static_cast<double>(ratios.size()), 0.05);
     EXPECT_LT(p95, 0.05);
 
@@ -113,7 +121,8 @@ TEST(Brackets, MergedProbeMatchesTheOriginalAndTheCurveIsRecovered) {
     const capture::ResponseCurve again = capture::loadResponse(file);
     for (int code = 0; code < 256; ++code)
         for (int c = 0; c < 3; ++c)
-            EXPECT_FLOAT_EQ(again.exposure[static_cast<std::size_t>(code)][c], response.exposure[static_cast<std::size_t>(code)][c]);
+            EXPECT_FLOAT_EQ(again.exposure[static_cast<std::size_t>(code)][c],
+                            response.exposure[static_cast<std::size_t>(code)][c]);
 }
 
 TEST(Brackets, AlignmentUndoesAShift) {
@@ -125,7 +134,9 @@ TEST(Brackets, AlignmentUndoesAShift) {
     for (int y = 0; y < b.height; ++y)
         for (int x = 0; x < b.width; ++x) {
             const int sx = std::clamp(x - 5, 0, b.width - 1), sy = std::clamp(y + 3, 0, b.height - 1);
-            for (int c = 0; c < 3; ++c) shifted.rgb[(static_cast<std::size_t>(y) * b.width + x) * 3 + c] = b.rgb[(static_cast<std::size_t>(sy) * b.width + sx) * 3 + c];
+            for (int c = 0; c < 3; ++c)
+                shifted.rgb[(static_cast<std::size_t>(y) * b.width + x) * 3 + c] =
+                    b.rgb[(static_cast<std::size_t>(sy) * b.width + sx) * 3 + c];
         }
     std::vector<capture::LdrImage> brackets{a, shifted};
     capture::alignBrackets(brackets);
@@ -133,7 +144,8 @@ TEST(Brackets, AlignmentUndoesAShift) {
     int differ = 0, n = 0;
     for (int y = 10; y < b.height - 10; ++y)
         for (int x = 10; x < b.width - 10; ++x, ++n)
-            differ += brackets[1].rgb[(static_cast<std::size_t>(y) * b.width + x) * 3 + 1] != b.rgb[(static_cast<std::size_t>(y) * b.width + x) * 3 + 1];
+            differ += brackets[1].rgb[(static_cast<std::size_t>(y) * b.width + x) * 3 + 1] !=
+                      b.rgb[(static_cast<std::size_t>(y) * b.width + x) * 3 + 1];
     EXPECT_LT(differ, n / 100) << "aligned image differs at " << differ << " of " << n << " texels";
 }
 
@@ -153,18 +165,34 @@ TEST(Brackets, BadInputGetsClearErrors) {
     capture::LdrImage b = a;
     b.width = 2, b.height = 2, b.rgb.assign(12, 100);
     b.source = "b.jpg";
-    EXPECT_EQ(message([&] { capture::mergeBrackets({a}, {1.0}, {}); }), "merging exposures needs at least two images (got 1)");
-    EXPECT_EQ(message([&] { capture::calibrateResponse({a, b}, {1.0, 2.0}); }), "b.jpg: is 2x2, the first image is 4x2");
-    EXPECT_EQ(message([&] { capture::calibrateResponse({a, a}, {1.0}); }), "merging exposures needs one exposure time per image (2 images, 1 times)");
-    EXPECT_NE(message([&] { capture::calibrateResponse({a, a}, {1.0, -2.0}); }).find("a.jpg: needs a positive exposure time"), std::string::npos);
+    EXPECT_EQ(message([&] { capture::mergeBrackets({a}, {1.0}, {}); }),
+              "merging exposures needs at least two images (got 1)");
+    EXPECT_EQ(message([&] {
+                  capture::calibrateResponse({a, b}, {1.0, 2.0});
+              }),
+              "b.jpg: is 2x2, the first image is 4x2");
+    EXPECT_EQ(message([&] {
+                  capture::calibrateResponse({a, a}, {1.0});
+              }),
+              "merging exposures needs one exposure time per image (2 images, 1 times)");
+    EXPECT_NE(message([&] {
+                  capture::calibrateResponse({a, a}, {1.0, -2.0});
+              }).find("a.jpg: needs a positive exposure time"),
+              std::string::npos);
     // Files: missing, not an image, a truncated JPEG; a response file that is not one.
-    EXPECT_EQ(message([&] { capture::readLdr(dir / "none.jpg"); }), (dir / "none.jpg").string() + ": cannot open: no such file");
+    EXPECT_EQ(message([&] { capture::readLdr(dir / "none.jpg"); }),
+              (dir / "none.jpg").string() + ": cannot open: no such file");
     std::ofstream(dir / "text.jpg") << "not a picture";
-    EXPECT_NE(message([&] { capture::readLdr(dir / "text.jpg"); }).find("text.jpg: cannot be read as an image"), std::string::npos);
+    EXPECT_NE(
+        message([&] { capture::readLdr(dir / "text.jpg"); }).find("text.jpg: cannot be read as an image"),
+        std::string::npos);
     std::ofstream(dir / "curve.json") << R"({"format": "arlight-response", "exposure": [[1, 1, 1]]})";
-    EXPECT_EQ(message([&] { capture::loadResponse(dir / "curve.json"); }), (dir / "curve.json").string() + ": needs 'exposure': 256 entries of [r, g, b]");
+    EXPECT_EQ(message([&] { capture::loadResponse(dir / "curve.json"); }),
+              (dir / "curve.json").string() + ": needs 'exposure': 256 entries of [r, g, b]");
     std::ofstream(dir / "other.json") << R"({"a": 1})";
-    EXPECT_NE(message([&] { capture::loadResponse(dir / "other.json"); }).find("is not an arlight response curve"), std::string::npos);
+    EXPECT_NE(
+        message([&] { capture::loadResponse(dir / "other.json"); }).find("is not an arlight response curve"),
+        std::string::npos);
     EXPECT_FALSE(capture::exifExposureTime(dir / "text.jpg").has_value());
 }
 
@@ -188,12 +216,14 @@ TEST(Brackets, ExposureTimeComesFromExif) {
     cv::imencode(".jpg", cv::Mat(16, 16, CV_8UC3, cv::Scalar(40, 80, 120)), jpeg);
     // SOI, then APP1 (length includes its own two bytes), then the rest of the JPEG.
     std::vector<unsigned char> file(jpeg.begin(), jpeg.begin() + 2);
-    file.insert(file.end(), {0xFF, 0xE1, static_cast<unsigned char>((blockSize + 2) >> 8), static_cast<unsigned char>((blockSize + 2) & 0xFF)});
+    file.insert(file.end(), {0xFF, 0xE1, static_cast<unsigned char>((blockSize + 2) >> 8),
+                             static_cast<unsigned char>((blockSize + 2) & 0xFF)});
     file.insert(file.end(), block, block + blockSize);
     file.insert(file.end(), jpeg.begin() + 2, jpeg.end());
     free(block);
     const fs::path path = outDir() / "exif.jpg";
-    std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(file.data()), static_cast<std::streamsize>(file.size()));
+    std::ofstream(path, std::ios::binary)
+        .write(reinterpret_cast<const char*>(file.data()), static_cast<std::streamsize>(file.size()));
     const std::optional<double> t = capture::exifExposureTime(path);
     ASSERT_TRUE(t.has_value());
     EXPECT_DOUBLE_EQ(*t, 1.0 / 125.0);

@@ -1,8 +1,8 @@
 // OpenCV calibration files and plate undistortion.
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
-
-#include <gtest/gtest.h>
 
 #include "arlight/capture/Calibration.h"
 #include "arlight/core/Error.h"
@@ -42,7 +42,8 @@ TEST(Calibration, UndistortionKeepsTheCentreAndChecksTheSize) {
     capture::Calibration c{200.0, 200.0, 99.5, 74.5, 200, 150, {}};
     ImageRGBA plate(200, 150, glm::vec4(0.2f));
     plate.at(100, 75) = glm::vec4(1.0f);
-    EXPECT_EQ(capture::undistortPlate(plate, c).at(100, 75), glm::vec4(1.0f)) << "no distortion: the plate as it is";
+    EXPECT_EQ(capture::undistortPlate(plate, c).at(100, 75), glm::vec4(1.0f))
+        << "no distortion: the plate as it is";
     c.distortion = {-0.3, 0.1, 0.0, 0.0, 0.0};
     const ImageRGBA u = capture::undistortPlate(plate, c);
     EXPECT_GT(u.at(100, 75).r, 0.9f) << "the principal point does not move";

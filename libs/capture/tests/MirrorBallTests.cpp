@@ -1,12 +1,12 @@
 // Mirror balls rendered by arlight's own renderer (an ideal mirror sphere in a known environment), cropped,
 // detected and unwrapped back to that environment; two balls merged without their cameras.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-
 #include <glm/geometric.hpp>
-#include <gtest/gtest.h>
 
 #include "arlight/capture/MirrorBall.h"
 #include "arlight/core/Color.h"
@@ -94,19 +94,22 @@ TEST_F(MirrorBallTest, RenderedBallUnwrapsToItsEnvironment) {
             backdrop.at(x, y) = inside * photo.at(x, y) + (1.0f - inside) * glm::vec3(0.03f);
         }
     const capture::Circle found = capture::detectBall(backdrop);
-    std::printf("ball: true centre (%.2f, %.2f) radius %.2f; detected (%.2f, %.2f) radius %.2f\n", truth.cx, truth.cy, truth.radius, found.cx, found.cy,
-                found.radius);
+    std::printf("ball: true centre (%.2f, %.2f) radius %.2f; detected (%.2f, %.2f) radius %.2f\n", truth.cx,
+                truth.cy, truth.radius, found.cx, found.cy, found.radius);
     EXPECT_NEAR(found.cx, truth.cx, 1.0);
     EXPECT_NEAR(found.cy, truth.cy, 1.0);
     EXPECT_NEAR(found.radius, truth.radius, 1.0);
 
     // Unwrapped at the probe's width, both compared at a quarter of it (the same box filter on each).
     const capture::Unwrapped u = capture::unwrapBalls({{capture::cropBall(photo, truth), 0.0f}}, 512);
-    const envmap::EnvMap got = u.env.convert(envmap::Projection::LatLong, 128), want = env.convert(envmap::Projection::LatLong, 128);
+    const envmap::EnvMap got = u.env.convert(envmap::Projection::LatLong, 128),
+                         want = env.convert(envmap::Projection::LatLong, 128);
     // Away from the rim (within 130 degrees of the camera's direction +Z).
     int count = 0;
-    const double err = meanError(got, want, [](const glm::vec3& d) { return d.z > std::cos(130.0 * PI / 180.0); }, count);
-    std::printf("one ball: mean relative error %.2f%% over %d texels within 130 degrees of the camera\n", 100.0 * err, count);
+    const double err = meanError(
+        got, want, [](const glm::vec3& d) { return d.z > std::cos(130.0 * PI / 180.0); }, count);
+    std::printf("one ball: mean relative error %.2f%% over %d texels within 130 degrees of the camera\n",
+                100.0 * err, count);
     EXPECT_LT(err, 0.05);
     // The weight marks the camera's cap and the rim.
     const envmap::EnvMap grid(ImageRGB(512, 256), envmap::Projection::LatLong);
@@ -136,23 +139,31 @@ TEST_F(MirrorBallTest, TwoBallsNinetyDegreesApartMergeWithoutTheCamera) {
         double radius = 0.0;
         ImageRGB photo = photographBall(env, yaw, radius);
         clean.push_back({capture::cropBall(photo, {kSize / 2.0, kSize / 2.0, radius}), yaw});
-        // The camera's own reflection: a dark blob at the ball's centre (14 degrees: inside the 15-degree cap).
+        // The camera's own reflection: a dark blob at the ball's centre (14 degrees: inside the 15-degree
+        // cap).
         for (int y = 0; y < kSize; ++y)
             for (int x = 0; x < kSize; ++x)
-                if (std::hypot(x + 0.5 - kSize / 2.0, y + 0.5 - kSize / 2.0) < 0.12 * radius) photo.at(x, y) = glm::vec3(0.002f);
+                if (std::hypot(x + 0.5 - kSize / 2.0, y + 0.5 - kSize / 2.0) < 0.12 * radius)
+                    photo.at(x, y) = glm::vec3(0.002f);
         withCamera.push_back({capture::cropBall(photo, {kSize / 2.0, kSize / 2.0, radius}), yaw});
     }
-    const envmap::EnvMap merged = capture::unwrapBalls(withCamera, 512).env.convert(envmap::Projection::LatLong, 128);
-    const envmap::EnvMap mergedClean = capture::unwrapBalls(clean, 512).env.convert(envmap::Projection::LatLong, 128);
+    const envmap::EnvMap merged =
+        capture::unwrapBalls(withCamera, 512).env.convert(envmap::Projection::LatLong, 128);
+    const envmap::EnvMap mergedClean =
+        capture::unwrapBalls(clean, 512).env.convert(envmap::Projection::LatLong, 128);
     const envmap::EnvMap want = env.convert(envmap::Projection::LatLong, 128);
     int count = 0;
     // Everywhere except where both balls are near their rims, against the environment.
-    const double all = meanError(merged, want, [](const glm::vec3& d) { return !(d.z < -0.77f && d.x < -0.77f); }, count);
+    const double all = meanError(
+        merged, want, [](const glm::vec3& d) { return !(d.z < -0.77f && d.x < -0.77f); }, count);
     // Where the cameras were (+Z for the first, +X for the second): no trace of them.
     int camCount = 0;
-    const double cams = meanError(merged, mergedClean, [](const glm::vec3& d) { return d.z > 0.9f || d.x > 0.9f; }, camCount);
-    std::printf("two balls: mean relative error %.2f%% over %d texels; the cameras' reflections change %.3f%% of the %d texels where they were\n",
-                100.0 * all, count, 100.0 * cams, camCount);
+    const double cams = meanError(
+        merged, mergedClean, [](const glm::vec3& d) { return d.z > 0.9f || d.x > 0.9f; }, camCount);
+    std::printf(
+        "two balls: mean relative error %.2f%% over %d texels; the cameras' reflections change %.3f%% of the "
+        "%d texels where they were\n",
+        100.0 * all, count, 100.0 * cams, camCount);
     EXPECT_LT(all, 0.05);
     EXPECT_LT(cams, 0.002);
 }
@@ -163,5 +174,7 @@ TEST(MirrorBall, BadCirclesAndImagesAreErrors) {
     EXPECT_THROW(capture::cropBall(photo, {30, 20, 1}), Error);
     EXPECT_THROW(capture::detectBall(photo), Error);  // a flat grey image has no ball
     EXPECT_THROW(capture::unwrapBalls({}, 64), Error);
-    EXPECT_THROW(capture::unwrapBalls({{envmap::EnvMap(ImageRGB(8, 4), envmap::Projection::LatLong), 0.0f}}, 64), Error);
+    EXPECT_THROW(
+        capture::unwrapBalls({{envmap::EnvMap(ImageRGB(8, 4), envmap::Projection::LatLong), 0.0f}}, 64),
+        Error);
 }

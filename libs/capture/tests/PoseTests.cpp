@@ -1,11 +1,11 @@
 // Poses recovered from synthesised pictures of a chessboard and an ArUco marker at known poses.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
-#include <gtest/gtest.h>
 #include <opencv2/aruco.hpp>
 #include <opencv2/aruco/charuco.hpp>
 
@@ -44,7 +44,8 @@ ImageRGB photograph(const glm::dmat3& R, const glm::dvec3& t, F&& colour) {
             for (int j = 0; j < 4; ++j)
                 for (int i = 0; i < 4; ++i) {
                     // OpenCV pixel coordinates: the pixel's centre at (u, v).
-                    const glm::dvec3 d((u - 0.5 + (i + 0.5) / 4.0 - kCamera.cx) / kCamera.fx, (v - 0.5 + (j + 0.5) / 4.0 - kCamera.cy) / kCamera.fy, 1.0);
+                    const glm::dvec3 d((u - 0.5 + (i + 0.5) / 4.0 - kCamera.cx) / kCamera.fx,
+                                       (v - 0.5 + (j + 0.5) / 4.0 - kCamera.cy) / kCamera.fy, 1.0);
                     const glm::dvec3 rd = Rt * d;
                     const double s = rt.z / rd.z;
                     const glm::dvec3 p = s * rd - rt;
@@ -67,7 +68,8 @@ TEST(Pose, ChessboardAtAKnownPose) {
     const double square = 0.04;
     // Camera 60 cm from the board's middle, 50 degrees above it, turned; board z points into the table.
     const glm::dvec3 centre(4 * square, 2.5 * square, 0.0);
-    const glm::dvec3 c = centre + 0.6 * glm::dvec3(std::cos(0.4) * std::cos(0.87), std::sin(0.4) * std::cos(0.87), -std::sin(0.87));
+    const glm::dvec3 c = centre + 0.6 * glm::dvec3(std::cos(0.4) * std::cos(0.87),
+                                                   std::sin(0.4) * std::cos(0.87), -std::sin(0.87));
     const glm::dmat3 R = lookRotation(c, centre, glm::dvec3(0, 0, -1));
     const glm::dvec3 t = -(R * c);
     const ImageRGB photo = photograph(R, t, [&](double x, double y) {
@@ -76,9 +78,11 @@ TEST(Pose, ChessboardAtAKnownPose) {
         return (k & 1) ? glm::vec3(0.9f) : glm::vec3(0.02f);
     });
     const capture::Pose p = capture::chessboardPose(photo, kCamera, cols, rows, square);
-    const double angle = angleBetween(p.rotation, R) * 180.0 / PI, dt = glm::length(p.translation - t) / glm::length(t);
-    std::printf("chessboard: rotation off by %.4f deg, translation by %.3f%%, reprojection %.3f px over %d corners\n", angle, 100.0 * dt, p.reprojectionError,
-                p.points);
+    const double angle = angleBetween(p.rotation, R) * 180.0 / PI,
+                 dt = glm::length(p.translation - t) / glm::length(t);
+    std::printf(
+        "chessboard: rotation off by %.4f deg, translation by %.3f%%, reprojection %.3f px over %d corners\n",
+        angle, 100.0 * dt, p.reprojectionError, p.points);
     EXPECT_LT(angle, 0.5);
     EXPECT_LT(dt, 0.01);
     EXPECT_EQ(p.points, cols * rows);
@@ -94,25 +98,30 @@ TEST(Pose, ArucoMarkerAtAKnownPose) {
     cv::Mat marker;
     cv::aruco::drawMarker(cv::aruco::getPredefinedDictionary(cv::aruco::DICT_4X4_50), 7, 120, marker, 1);
     // Camera 50 cm from the marker, 55 degrees above it; the marker's z is up from the table.
-    const glm::dvec3 c = 0.5 * glm::dvec3(std::cos(0.96) * std::sin(0.5), -std::cos(0.96) * std::cos(0.5), std::sin(0.96));
+    const glm::dvec3 c =
+        0.5 * glm::dvec3(std::cos(0.96) * std::sin(0.5), -std::cos(0.96) * std::cos(0.5), std::sin(0.96));
     const glm::dmat3 R = lookRotation(c, glm::dvec3(0.0), glm::dvec3(0, 0, 1));
     const glm::dvec3 t = -(R * c);
     const ImageRGB photo = photograph(R, t, [&](double x, double y) {
         const double h = side / 2.0;
         if (std::abs(x) > 1.5 * h || std::abs(y) > 1.5 * h) return glm::vec3(0.5f);
         if (std::abs(x) > h || std::abs(y) > h) return glm::vec3(0.95f);  // the white margin
-        const int px = std::clamp(static_cast<int>((x + h) / side * 120.0), 0, 119), py = std::clamp(static_cast<int>((h - y) / side * 120.0), 0, 119);
+        const int px = std::clamp(static_cast<int>((x + h) / side * 120.0), 0, 119),
+                  py = std::clamp(static_cast<int>((h - y) / side * 120.0), 0, 119);
         return marker.at<unsigned char>(py, px) > 127 ? glm::vec3(0.95f) : glm::vec3(0.02f);
     });
     const capture::Pose p = capture::arucoPose(photo, kCamera, "DICT_4X4_50", side);
-    const double angle = angleBetween(p.rotation, R) * 180.0 / PI, dt = glm::length(p.translation - t) / glm::length(t);
-    std::printf("aruco: %s, rotation off by %.4f deg, translation by %.3f%%, reprojection %.3f px\n", p.target.c_str(), angle, 100.0 * dt, p.reprojectionError);
+    const double angle = angleBetween(p.rotation, R) * 180.0 / PI,
+                 dt = glm::length(p.translation - t) / glm::length(t);
+    std::printf("aruco: %s, rotation off by %.4f deg, translation by %.3f%%, reprojection %.3f px\n",
+                p.target.c_str(), angle, 100.0 * dt, p.reprojectionError);
     EXPECT_EQ(p.target, "aruco id 7");
     EXPECT_LT(angle, 0.5);
     EXPECT_LT(dt, 0.01);
     EXPECT_NEAR(p.cameraPosition().y, static_cast<float>(c.z), 0.01f);
     EXPECT_THROW(capture::arucoPose(photo, kCamera, "DICT_9X9", side), Error);
-    EXPECT_THROW(capture::arucoPose(ImageRGB(1280, 720, glm::vec3(0.5f)), kCamera, "DICT_4X4_50", side), Error);
+    EXPECT_THROW(capture::arucoPose(ImageRGB(1280, 720, glm::vec3(0.5f)), kCamera, "DICT_4X4_50", side),
+                 Error);
     EXPECT_THROW(capture::arucoPose(ImageRGB(640, 480), kCamera, "DICT_4X4_50", side), Error);
 }
 
@@ -136,14 +145,17 @@ TEST(Pose, AVideoPlateTracksTheBoardFrameByFrame) {
         capture::VideoWriter writer(video, kCamera.width, kCamera.height, 30.0);
         for (int k = 0; k < 4; ++k) {
             const double yaw = 0.3 + 0.15 * k;
-            const glm::dvec3 c = centre + 0.6 * glm::dvec3(std::cos(yaw) * std::cos(0.9), std::sin(yaw) * std::cos(0.9), -std::sin(0.9));
+            const glm::dvec3 c = centre + 0.6 * glm::dvec3(std::cos(yaw) * std::cos(0.9),
+                                                           std::sin(yaw) * std::cos(0.9), -std::sin(0.9));
             const glm::dmat3 R = lookRotation(c, centre, glm::dvec3(0, 0, -1));
             rotations.push_back(R);
             translations.push_back(-(R * c));
             // Frame 2: the board is covered.
-            const ImageRGB photo = k == 2 ? ImageRGB(kCamera.width, kCamera.height, glm::vec3(0.5f)) : photograph(R, translations.back(), chessboard);
+            const ImageRGB photo = k == 2 ? ImageRGB(kCamera.width, kCamera.height, glm::vec3(0.5f))
+                                          : photograph(R, translations.back(), chessboard);
             std::vector<unsigned char> rgba;
-            for (const glm::vec3& p : photo.pixels()) rgba.insert(rgba.end(), {linearToSrgb8(p.r), linearToSrgb8(p.g), linearToSrgb8(p.b), 255});
+            for (const glm::vec3& p : photo.pixels())
+                rgba.insert(rgba.end(), {linearToSrgb8(p.r), linearToSrgb8(p.g), linearToSrgb8(p.b), 255});
             writer.write(rgba);
         }
         writer.close();
@@ -161,7 +173,8 @@ TEST(Pose, AVideoPlateTracksTheBoardFrameByFrame) {
         }
         ASSERT_TRUE(frame.pose.has_value());
         EXPECT_LT(angleBetween(frame.pose->rotation, rotations[k]) * 180.0 / PI, 0.5);
-        EXPECT_LT(glm::length(frame.pose->translation - translations[k]) / glm::length(translations[k]), 0.01);
+        EXPECT_LT(glm::length(frame.pose->translation - translations[k]) / glm::length(translations[k]),
+                  0.01);
     }
     EXPECT_FALSE(plates.next(frame));
 }
@@ -171,8 +184,9 @@ TEST(Pose, AVideoPlateTracksTheBoardFrameByFrame) {
 TEST(Pose, CharucoBoardAtAKnownPose) {
     const int squaresX = 7, squaresY = 5;
     const double square = 0.04, marker = 0.03;
-    const cv::Ptr<cv::aruco::CharucoBoard> board =
-        cv::aruco::CharucoBoard::create(squaresX, squaresY, static_cast<float>(square), static_cast<float>(marker), cv::aruco::getPredefinedDictionary(cv::aruco::DICT_4X4_50));
+    const cv::Ptr<cv::aruco::CharucoBoard> board = cv::aruco::CharucoBoard::create(
+        squaresX, squaresY, static_cast<float>(square), static_cast<float>(marker),
+        cv::aruco::getPredefinedDictionary(cv::aruco::DICT_4X4_50));
     const int texel = 120;  // pixels of the drawing per square
     cv::Mat drawing;
     board->draw(cv::Size(squaresX * texel, squaresY * texel), drawing, 0, 1);
@@ -181,26 +195,34 @@ TEST(Pose, CharucoBoardAtAKnownPose) {
         const double u = x / square * texel, v = y / square * texel;
         if (u < 0 || v < 0 || u >= drawing.cols || v >= drawing.rows) return glm::vec3(0.9f);
         if (hideLeft && x < 0.35 * squaresX * square) return glm::vec3(0.4f);
-        return glm::vec3(drawing.at<unsigned char>(static_cast<int>(v), static_cast<int>(u)) > 127 ? 0.9f : 0.02f);
+        return glm::vec3(drawing.at<unsigned char>(static_cast<int>(v), static_cast<int>(u)) > 127 ? 0.9f
+                                                                                                   : 0.02f);
     };
     const glm::dvec3 centre(0.5 * squaresX * square, 0.5 * squaresY * square, 0.0);
-    const glm::dvec3 c = centre + 0.55 * glm::dvec3(std::cos(0.5) * std::cos(0.95), std::sin(0.5) * std::cos(0.95), -std::sin(0.95));
+    const glm::dvec3 c = centre + 0.55 * glm::dvec3(std::cos(0.5) * std::cos(0.95),
+                                                    std::sin(0.5) * std::cos(0.95), -std::sin(0.95));
     const glm::dmat3 R = lookRotation(c, centre, glm::dvec3(0, 0, -1));
     const glm::dvec3 t = -(R * c);
     for (const bool hide : {false, true}) {
         SCOPED_TRACE(hide ? "a third hidden" : "whole");
         const ImageRGB photo = photograph(R, t, [&](double x, double y) { return texture(x, y, hide); });
-        const capture::Pose p = capture::charucoPose(photo, kCamera, squaresX, squaresY, square, marker, "DICT_4X4_50");
-        const double angle = angleBetween(p.rotation, R) * 180.0 / PI, dt = glm::length(p.translation - t) / glm::length(t);
-        std::printf("charuco%s: rotation off by %.4f deg, translation by %.3f%%, reprojection %.3f px over %d corners\n", hide ? " (a third hidden)" : "",
-                    angle, 100.0 * dt, p.reprojectionError, p.points);
+        const capture::Pose p =
+            capture::charucoPose(photo, kCamera, squaresX, squaresY, square, marker, "DICT_4X4_50");
+        const double angle = angleBetween(p.rotation, R) * 180.0 / PI,
+                     dt = glm::length(p.translation - t) / glm::length(t);
+        std::printf(
+            "charuco%s: rotation off by %.4f deg, translation by %.3f%%, reprojection %.3f px over %d "
+            "corners\n",
+            hide ? " (a third hidden)" : "", angle, 100.0 * dt, p.reprojectionError, p.points);
         EXPECT_LT(angle, 0.5);
         EXPECT_LT(dt, 0.01);
         EXPECT_GE(p.points, hide ? 8 : (squaresX - 1) * (squaresY - 1));
         EXPECT_NEAR(p.cameraPosition().y, static_cast<float>(-c.z), 0.01f) << "the camera above the board";
     }
     const ImageRGB blank(kCamera.width, kCamera.height, glm::vec3(0.5f));
-    EXPECT_THROW(capture::charucoPose(blank, kCamera, squaresX, squaresY, square, marker, "DICT_4X4_50"), Error);
+    EXPECT_THROW(capture::charucoPose(blank, kCamera, squaresX, squaresY, square, marker, "DICT_4X4_50"),
+                 Error);
     EXPECT_EQ(capture::parseBoardTarget("", 0.04, "", 0.03, "7x5").kind, capture::BoardTarget::Kind::Charuco);
-    EXPECT_THROW(capture::parseBoardTarget("", 0.04, "", 0.05, "7x5"), Error) << "markers larger than the squares";
+    EXPECT_THROW(capture::parseBoardTarget("", 0.04, "", 0.05, "7x5"), Error)
+        << "markers larger than the squares";
 }

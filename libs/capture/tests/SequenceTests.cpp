@@ -1,12 +1,12 @@
 // Per-frame environment sources: numbered probe files, and a video of a mirror ball.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
-#include <gtest/gtest.h>
 #include <opencv2/videoio.hpp>
 
 #include "arlight/capture/Sequence.h"
@@ -26,10 +26,12 @@ fs::path outDir() {
 
 // Mean absolute difference of two lat-long maps (resampled to 64 x 32) in [0, 1]-clamped linear units.
 double meanDifference(const envmap::EnvMap& a, const envmap::EnvMap& b) {
-    const envmap::EnvMap x = a.convert(envmap::Projection::LatLong, 64), y = b.convert(envmap::Projection::LatLong, 64);
+    const envmap::EnvMap x = a.convert(envmap::Projection::LatLong, 64),
+                         y = b.convert(envmap::Projection::LatLong, 64);
     double sum = 0.0;
     for (std::size_t i = 0; i < x.image().size(); ++i)
-        sum += glm::length(glm::clamp(x.image().data()[i], 0.0f, 1.0f) - glm::clamp(y.image().data()[i], 0.0f, 1.0f));
+        sum += glm::length(glm::clamp(x.image().data()[i], 0.0f, 1.0f) -
+                           glm::clamp(y.image().data()[i], 0.0f, 1.0f));
     return sum / static_cast<double>(x.image().size());
 }
 }  // namespace
@@ -47,7 +49,9 @@ TEST(Sequence, NumberedProbesAreReadInOrder) {
     fs::remove_all(dir);
     fs::create_directories(dir);
     for (int k = 1; k <= 3; ++k)
-        envmap::saveEnvMap(dir / capture::sequenceFileName("frame_%03d.exr", k), envmap::EnvMap(ImageRGB(16, 8, glm::vec3(static_cast<float>(k))), envmap::Projection::LatLong));
+        envmap::saveEnvMap(
+            dir / capture::sequenceFileName("frame_%03d.exr", k),
+            envmap::EnvMap(ImageRGB(16, 8, glm::vec3(static_cast<float>(k))), envmap::Projection::LatLong));
     const auto source = capture::openProbeSequence((dir / "frame_%03d.exr").string());
     EXPECT_EQ(source->frameCount(), 3);
     envmap::EnvMap env;
@@ -66,7 +70,8 @@ TEST(Sequence, MirrorBallVideoUnwrapsFrameByFrame) {
     const int side = 128, frames = 6;
     std::vector<envmap::EnvMap> truth;
     {
-        cv::VideoWriter writer(video.string(), cv::CAP_FFMPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10.0, cv::Size(side + 32, side + 16));
+        cv::VideoWriter writer(video.string(), cv::CAP_FFMPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'),
+                               10.0, cv::Size(side + 32, side + 16));
         ASSERT_TRUE(writer.isOpened());
         for (int k = 0; k < frames; ++k) {
             truth.push_back(probe.rotatedY(static_cast<float>(k) * 0.5f));
@@ -77,21 +82,27 @@ TEST(Sequence, MirrorBallVideoUnwrapsFrameByFrame) {
                     const glm::vec3 c = ball.image().at(x, y);
                     const double u = 2.0 * (x + 0.5) / side - 1.0, v = 2.0 * (y + 0.5) / side - 1.0;
                     if (u * u + v * v > 1.0) continue;
-                    auto code = [](float l) { return static_cast<unsigned char>(std::lround(255.0f * linearToSrgb(std::clamp(l, 0.0f, 1.0f)))); };
+                    auto code = [](float l) {
+                        return static_cast<unsigned char>(
+                            std::lround(255.0f * linearToSrgb(std::clamp(l, 0.0f, 1.0f))));
+                    };
                     frame.at<cv::Vec3b>(y + 8, x + 16) = cv::Vec3b(code(c.b), code(c.g), code(c.r));
                 }
             writer.write(frame);
         }
     }
-    const auto source = capture::openBallVideo(video, capture::Circle{16.0 + side / 2.0, 8.0 + side / 2.0, side / 2.0}, 128);
+    const auto source =
+        capture::openBallVideo(video, capture::Circle{16.0 + side / 2.0, 8.0 + side / 2.0, side / 2.0}, 128);
     EXPECT_EQ(source->frameCount(), frames);
     envmap::EnvMap env;
     std::vector<envmap::EnvMap> got;
     while (source->next(env)) got.push_back(env);
     ASSERT_EQ(static_cast<int>(got.size()), frames);
     for (int k = 0; k < frames; ++k) {
-        const double own = meanDifference(got[static_cast<std::size_t>(k)], truth[static_cast<std::size_t>(k)]);
-        const double other = meanDifference(got[static_cast<std::size_t>(k)], truth[static_cast<std::size_t>((k + 3) % frames)]);
+        const double own =
+            meanDifference(got[static_cast<std::size_t>(k)], truth[static_cast<std::size_t>(k)]);
+        const double other = meanDifference(got[static_cast<std::size_t>(k)],
+                                            truth[static_cast<std::size_t>((k + 3) % frames)]);
         EXPECT_LT(own, 0.05) << "frame " << k;
         EXPECT_LT(own, 0.5 * other) << "frame " << k << " is the frame it should be";
     }

@@ -1,10 +1,10 @@
 // Video files in and out (OpenCV's FFmpeg backend), and the plate source that reads pictures or videos.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-
-#include <gtest/gtest.h>
 
 #include "arlight/capture/Calibration.h"
 #include "arlight/capture/Plate.h"
@@ -38,7 +38,9 @@ std::vector<unsigned char> numberedFrame(int k) {
 }
 
 // The sRGB code of a decoded frame's pixel (green channel).
-int codeAt(const ImageRGBA& frame, int x, int y) { return static_cast<int>(linearToSrgb8(frame.at(x, y).g)); }
+int codeAt(const ImageRGBA& frame, int x, int y) {
+    return static_cast<int>(linearToSrgb8(frame.at(x, y).g));
+}
 
 std::string errorOf(const std::function<void()>& f) {
     try {
@@ -110,11 +112,17 @@ TEST(Video, AnUnclosedVideoLeavesNothing) {
     EXPECT_FALSE(leftovers(outDir(), ".unclosed"));
     // A frame of the wrong size is an error naming the file.
     capture::VideoWriter writer(path, kWidth, kHeight, 30.0);
-    EXPECT_NE(errorOf([&] { writer.write(std::vector<unsigned char>(16)); }).find("unclosed.mp4: frame 0 is not 160x96"), std::string::npos);
+    EXPECT_NE(errorOf([&] {
+                  writer.write(std::vector<unsigned char>(16));
+              }).find("unclosed.mp4: frame 0 is not 160x96"),
+              std::string::npos);
 }
 
 TEST(Video, BadFilesGiveErrorsNamingThem) {
-    EXPECT_NE(errorOf([] { capture::VideoReader r(outDir() / "missing.mp4"); }).find("missing.mp4: cannot open: no such file"), std::string::npos);
+    EXPECT_NE(errorOf([] {
+                  capture::VideoReader r(outDir() / "missing.mp4");
+              }).find("missing.mp4: cannot open: no such file"),
+              std::string::npos);
     const fs::path junk = outDir() / "junk.mp4";
     std::ofstream(junk) << "this is not a video\n";
     const std::string e = errorOf([&] {
@@ -123,8 +131,14 @@ TEST(Video, BadFilesGiveErrorsNamingThem) {
         r.next(f);
     });
     EXPECT_NE(e.find("junk.mp4: "), std::string::npos) << e;
-    EXPECT_NE(errorOf([] { capture::VideoWriter w(outDir() / "nofolder" / "x.mp4", 16, 16, 30.0); }).find("does not exist"), std::string::npos);
-    EXPECT_NE(errorOf([] { capture::VideoWriter w(outDir() / "x.png", 16, 16, 30.0); }).find("not a video file name"), std::string::npos);
+    EXPECT_NE(errorOf([] {
+                  capture::VideoWriter w(outDir() / "nofolder" / "x.mp4", 16, 16, 30.0);
+              }).find("does not exist"),
+              std::string::npos);
+    EXPECT_NE(errorOf([] {
+                  capture::VideoWriter w(outDir() / "x.png", 16, 16, 30.0);
+              }).find("not a video file name"),
+              std::string::npos);
 }
 
 TEST(Plate, AVideoPlateGivesItsFramesAndChecksTheCalibration) {
@@ -155,7 +169,8 @@ TEST(Plate, AVideoPlateGivesItsFramesAndChecksTheCalibration) {
     EXPECT_NE(e.find("cam320.yml are for 320x240"), std::string::npos) << e;
     // A pose needs intrinsics.
     capture::BoardTarget t = capture::parseBoardTarget("9x6", 0.04, "", 0.0);
-    EXPECT_NE(errorOf([&] { capture::PlateSource p(path, {}, t); }).find("needs its intrinsics"), std::string::npos);
+    EXPECT_NE(errorOf([&] { capture::PlateSource p(path, {}, t); }).find("needs its intrinsics"),
+              std::string::npos);
 }
 
 TEST(Plate, BoardTargetsAreParsedWithClearErrors) {
@@ -165,8 +180,14 @@ TEST(Plate, BoardTargetsAreParsedWithClearErrors) {
     EXPECT_EQ(c.rows, 6);
     const capture::BoardTarget a = capture::parseBoardTarget("", 0.0, "DICT_4X4_50", 0.1);
     EXPECT_EQ(a.kind, capture::BoardTarget::Kind::Aruco);
-    EXPECT_NE(errorOf([] { capture::parseBoardTarget("9by6", 0.02, "", 0); }).find("--chessboard: expected COLSxROWS"), std::string::npos);
-    EXPECT_NE(errorOf([] { capture::parseBoardTarget("9x6", 0.0, "", 0); }).find("--square"), std::string::npos);
-    EXPECT_NE(errorOf([] { capture::parseBoardTarget("", 0.0, "DICT_4X4_50", 0); }).find("--marker-length"), std::string::npos);
-    EXPECT_NE(errorOf([] { capture::parseBoardTarget("", 0.0, "", 0); }).find("give --chessboard"), std::string::npos);
+    EXPECT_NE(errorOf([] {
+                  capture::parseBoardTarget("9by6", 0.02, "", 0);
+              }).find("--chessboard: expected COLSxROWS"),
+              std::string::npos);
+    EXPECT_NE(errorOf([] { capture::parseBoardTarget("9x6", 0.0, "", 0); }).find("--square"),
+              std::string::npos);
+    EXPECT_NE(errorOf([] { capture::parseBoardTarget("", 0.0, "DICT_4X4_50", 0); }).find("--marker-length"),
+              std::string::npos);
+    EXPECT_NE(errorOf([] { capture::parseBoardTarget("", 0.0, "", 0); }).find("give --chessboard"),
+              std::string::npos);
 }

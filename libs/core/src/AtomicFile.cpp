@@ -1,11 +1,11 @@
 #include "arlight/core/AtomicFile.h"
 
+#include <unistd.h>
+
 #include <atomic>
 #include <fstream>
 #include <string>
 #include <system_error>
-
-#include <unistd.h>
 
 #include "arlight/core/Error.h"
 
@@ -29,7 +29,8 @@ fs::path temporaryBeside(const fs::path& path) {
 void writeFileAtomically(const fs::path& path, const std::function<void(const fs::path&)>& writer) {
     const fs::path parent = path.has_parent_path() ? path.parent_path() : fs::path(".");
     std::error_code ec;
-    if (!fs::is_directory(parent, ec)) fail(path.string(), "cannot write: folder '" + parent.string() + "' does not exist");
+    if (!fs::is_directory(parent, ec))
+        fail(path.string(), "cannot write: folder '" + parent.string() + "' does not exist");
     const fs::path tmp = temporaryBeside(path);
     try {
         writer(tmp);

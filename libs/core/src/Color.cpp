@@ -19,7 +19,8 @@ float linearToSrgb(float l) {
 float srgb8ToLinear(std::uint8_t code) {
     static const std::array<float, 256> table = [] {
         std::array<float, 256> t{};
-        for (int i = 0; i < 256; ++i) t[static_cast<std::size_t>(i)] = srgbToLinear(static_cast<float>(i) / 255.0f);
+        for (int i = 0; i < 256; ++i)
+            t[static_cast<std::size_t>(i)] = srgbToLinear(static_cast<float>(i) / 255.0f);
         return t;
     }();
     return table[code];

@@ -12,8 +12,9 @@ namespace arlight {
 ImageDifference compareImages(const ImageRGBA& a, const ImageRGBA& b) {
     if (a.empty() || b.empty()) throw Error("cannot compare an empty image");
     if (a.width() != b.width() || a.height() != b.height())
-        throw Error("the images differ in size (" + std::to_string(a.width()) + "x" + std::to_string(a.height()) +
-                    " and " + std::to_string(b.width()) + "x" + std::to_string(b.height()) + ")");
+        throw Error("the images differ in size (" + std::to_string(a.width()) + "x" +
+                    std::to_string(a.height()) + " and " + std::to_string(b.width()) + "x" +
+                    std::to_string(b.height()) + ")");
     ImageDifference d;
     d.picture = ImageRGBA(a.width(), a.height(), glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
     double squared = 0.0, absolute = 0.0;

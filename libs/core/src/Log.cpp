@@ -35,9 +35,17 @@ std::function<void(Level, std::string_view)> setSink(std::function<void(Level, s
     return previous;
 }
 
-void debug(std::string_view message) { emit(Level::Debug, message); }
-void info(std::string_view message) { emit(Level::Info, message); }
-void warn(std::string_view message) { emit(Level::Warning, message); }
-void error(std::string_view message) { emit(Level::Error, message); }
+void debug(std::string_view message) {
+    emit(Level::Debug, message);
+}
+void info(std::string_view message) {
+    emit(Level::Info, message);
+}
+void warn(std::string_view message) {
+    emit(Level::Warning, message);
+}
+void error(std::string_view message) {
+    emit(Level::Error, message);
+}
 
 }  // namespace arlight::log

@@ -23,8 +23,8 @@ int threadCount() {
 void parallelForChunks(std::int64_t count, const std::function<void(std::int64_t, std::int64_t)>& body,
                        std::int64_t minChunk) {
     if (count <= 0) return;
-    const std::int64_t workers =
-        std::min<std::int64_t>(threadCount(), std::max<std::int64_t>(1, count / std::max<std::int64_t>(1, minChunk)));
+    const std::int64_t workers = std::min<std::int64_t>(
+        threadCount(), std::max<std::int64_t>(1, count / std::max<std::int64_t>(1, minChunk)));
     if (workers <= 1) {
         body(0, count);
         return;

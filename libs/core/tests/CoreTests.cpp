@@ -1,10 +1,10 @@
+#include <gtest/gtest.h>
+
 #include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "arlight/core/AtomicFile.h"
 #include "arlight/core/Color.h"
@@ -19,12 +19,17 @@ using namespace arlight;
 
 TEST(Parallel, VisitsEveryIndexOnce) {
     std::vector<std::atomic<int>> hits(10007);
-    parallelFor(static_cast<std::int64_t>(hits.size()), [&](std::int64_t i) { hits[static_cast<std::size_t>(i)]++; });
+    parallelFor(static_cast<std::int64_t>(hits.size()),
+                [&](std::int64_t i) { hits[static_cast<std::size_t>(i)]++; });
     for (auto& h : hits) EXPECT_EQ(h.load(), 1);
 }
 
 TEST(Parallel, RethrowsWorkerExceptions) {
-    EXPECT_THROW(parallelFor(100, [](std::int64_t i) { if (i == 77) throw Error("boom"); }), Error);
+    EXPECT_THROW(parallelFor(100,
+                             [](std::int64_t i) {
+                                 if (i == 77) throw Error("boom");
+                             }),
+                 Error);
 }
 
 TEST(Color, SrgbRoundTripsEvery8BitCode) {
@@ -34,7 +39,9 @@ TEST(Color, SrgbRoundTripsEvery8BitCode) {
     EXPECT_EQ(linearToSrgb(7.0f), 1.0f);
 }
 
-TEST(Color, LuminanceOfWhiteIsOne) { EXPECT_NEAR(luminance(glm::vec3(1.0f)), 1.0f, 1e-6f); }
+TEST(Color, LuminanceOfWhiteIsOne) {
+    EXPECT_NEAR(luminance(glm::vec3(1.0f)), 1.0f, 1e-6f);
+}
 
 TEST(Math, RotateYQuarterTurn) {
     const glm::vec3 r = rotateY({1, 0, 0}, static_cast<float>(PI / 2));

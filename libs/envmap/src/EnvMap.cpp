@@ -2,9 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <string>
-
 #include <glm/geometric.hpp>
+#include <string>
 
 #include "arlight/core/Error.h"
 #include "arlight/core/Math.h"
@@ -20,7 +19,9 @@ namespace {
 double quadrantDiscArea(double x, double y) {
     x = std::min(x, 1.0);
     y = std::min(y, 1.0);
-    auto S = [](double t) { return 0.5 * (t * std::sqrt(std::max(0.0, 1.0 - t * t)) + std::asin(t)); };  // int_0^t sqrt(1-X^2)
+    auto S = [](double t) {
+        return 0.5 * (t * std::sqrt(std::max(0.0, 1.0 - t * t)) + std::asin(t));
+    };                                                        // int_0^t sqrt(1-X^2)
     const double xc = std::sqrt(std::max(0.0, 1.0 - y * y));  // where the circle's height equals y
     const double m = std::min(x, xc);
     return y * m + S(x) - S(m);
@@ -38,7 +39,9 @@ double rectDiscArea(double x0, double y0, double x1, double y1) {
 }
 
 // Solid angle subtended by the part of a cube face [0, a] x [0, b] (face at distance 1).
-double cubeCornerSolidAngle(double a, double b) { return std::atan2(a * b, std::sqrt(a * a + b * b + 1.0)); }
+double cubeCornerSolidAngle(double a, double b) {
+    return std::atan2(a * b, std::sqrt(a * a + b * b + 1.0));
+}
 
 // Solid angle of the rectangle [x0, x1] x [y0, y1] clipped to the unit disc, in the angular map. There
 // dOmega = pi sin(pi r) dr dphi = dG dphi with G(r) = 1 - cos(pi r), so by Green's theorem the solid
@@ -46,18 +49,23 @@ double cubeCornerSolidAngle(double a, double b) { return std::atan2(a * b, std::
 // region's winding angle minus the straight edges' angle, so only the (smooth) straight edges inside
 // the disc need a quadrature.
 double angularTexelSolidAngle(double x0, double y0, double x1, double y1, int depth = 0) {
-    const bool allInside = x0 * x0 + y0 * y0 <= 1.0 && x1 * x1 + y0 * y0 <= 1.0 && x0 * x0 + y1 * y1 <= 1.0 && x1 * x1 + y1 * y1 <= 1.0;
+    const bool allInside = x0 * x0 + y0 * y0 <= 1.0 && x1 * x1 + y0 * y0 <= 1.0 && x0 * x0 + y1 * y1 <= 1.0 &&
+                           x1 * x1 + y1 * y1 <= 1.0;
     const bool touchesOrigin = x0 <= 0.0 && 0.0 <= x1 && y0 <= 0.0 && 0.0 <= y1;
     if (!allInside && touchesOrigin && depth < 8) {
         // A texel that reaches both the centre and the rim (images of a few texels): split it.
         const double mx = 0.5 * (x0 + x1), my = 0.5 * (y0 + y1);
-        return angularTexelSolidAngle(x0, y0, mx, my, depth + 1) + angularTexelSolidAngle(mx, y0, x1, my, depth + 1) +
-               angularTexelSolidAngle(x0, my, mx, y1, depth + 1) + angularTexelSolidAngle(mx, my, x1, y1, depth + 1);
+        return angularTexelSolidAngle(x0, y0, mx, my, depth + 1) +
+               angularTexelSolidAngle(mx, y0, x1, my, depth + 1) +
+               angularTexelSolidAngle(x0, my, mx, y1, depth + 1) +
+               angularTexelSolidAngle(mx, my, x1, y1, depth + 1);
     }
-    static const double gx[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290, -0.1834346424956498,
-                                 0.1834346424956498,  0.5255324099163290,  0.7966664774136267,  0.9602898564975363};
-    static const double gw[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873, 0.3626837833783620,
-                                 0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
+    static const double gx[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290,
+                                 -0.1834346424956498, 0.1834346424956498,  0.5255324099163290,
+                                 0.7966664774136267,  0.9602898564975363};
+    static const double gw[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873,
+                                 0.3626837833783620, 0.3626837833783620, 0.3137066458778873,
+                                 0.2223810344533745, 0.1012285362903763};
     const double px[5] = {x0, x1, x1, x0, x0}, py[5] = {y0, y0, y1, y1, y0};  // counter-clockwise
     double edgeG = 0.0, edgeAngle = 0.0;
     bool anyInside = false;
@@ -84,7 +92,7 @@ double angularTexelSolidAngle(double x0, double y0, double x1, double y1, int de
         }
         edgeG += 0.5 * (t1 - t0) * sum;
     }
-    if (allInside) return edgeG;  // no rim arc
+    if (allInside) return edgeG;                           // no rim arc
     if (!anyInside) return touchesOrigin ? FOUR_PI : 0.0;  // a texel larger than the disc, or outside it
     const double winding = touchesOrigin ? TWO_PI : 0.0;
     return edgeG + 2.0 * (winding - edgeAngle);
@@ -135,7 +143,8 @@ double EnvMap::texelSolidAngle(int x, int y) const {
             const int fx = x % face, fy = y % face;
             const double s0 = 2.0 * fx / face - 1.0, s1 = 2.0 * (fx + 1) / face - 1.0;
             const double t0 = 2.0 * fy / face - 1.0, t1 = 2.0 * (fy + 1) / face - 1.0;
-            return cubeCornerSolidAngle(s1, t1) - cubeCornerSolidAngle(s0, t1) - cubeCornerSolidAngle(s1, t0) + cubeCornerSolidAngle(s0, t0);
+            return cubeCornerSolidAngle(s1, t1) - cubeCornerSolidAngle(s0, t1) -
+                   cubeCornerSolidAngle(s1, t0) + cubeCornerSolidAngle(s0, t0);
         }
     }
     return 0.0;
@@ -149,14 +158,18 @@ glm::vec3 EnvMap::sample(const glm::vec3& dir) const {
         const glm::vec2 uv = directionToUv(mProjection, d);
         const glm::ivec2 a = projectionAspect(mProjection);
         const int side = W / a.x;
-        const int col = std::min(static_cast<int>(uv.x * a.x), a.x - 1), row = std::min(static_cast<int>(uv.y * a.y), a.y - 1);
-        const float fx = uv.x * W - 0.5f - static_cast<float>(col * side), fy = uv.y * H - 0.5f - static_cast<float>(row * side);
-        const float cx = std::clamp(fx, 0.0f, static_cast<float>(side - 1)), cy = std::clamp(fy, 0.0f, static_cast<float>(side - 1));
+        const int col = std::min(static_cast<int>(uv.x * a.x), a.x - 1),
+                  row = std::min(static_cast<int>(uv.y * a.y), a.y - 1);
+        const float fx = uv.x * W - 0.5f - static_cast<float>(col * side),
+                    fy = uv.y * H - 0.5f - static_cast<float>(row * side);
+        const float cx = std::clamp(fx, 0.0f, static_cast<float>(side - 1)),
+                    cy = std::clamp(fy, 0.0f, static_cast<float>(side - 1));
         const int x0 = static_cast<int>(cx), y0 = static_cast<int>(cy);
         const int x1 = std::min(x0 + 1, side - 1), y1 = std::min(y0 + 1, side - 1);
         const float tx = cx - static_cast<float>(x0), ty = cy - static_cast<float>(y0);
         auto at = [&](int x, int y) { return mImage.at(col * side + x, row * side + y); };
-        return (1 - ty) * ((1 - tx) * at(x0, y0) + tx * at(x1, y0)) + ty * ((1 - tx) * at(x0, y1) + tx * at(x1, y1));
+        return (1 - ty) * ((1 - tx) * at(x0, y0) + tx * at(x1, y0)) +
+               ty * ((1 - tx) * at(x0, y1) + tx * at(x1, y1));
     }
     const glm::vec2 uv = directionToUv(mProjection, dir);
     const float fx = uv.x * static_cast<float>(W) - 0.5f, fy = uv.y * static_cast<float>(H) - 0.5f;
@@ -168,28 +181,37 @@ glm::vec3 EnvMap::sample(const glm::vec3& dir) const {
         y = std::clamp(y, 0, H - 1);
         return mImage.at(x, y);
     };
-    return (1 - ty) * ((1 - tx) * at(x0, y0) + tx * at(x0 + 1, y0)) + ty * ((1 - tx) * at(x0, y0 + 1) + tx * at(x0 + 1, y0 + 1));
+    return (1 - ty) * ((1 - tx) * at(x0, y0) + tx * at(x0 + 1, y0)) +
+           ty * ((1 - tx) * at(x0, y0 + 1) + tx * at(x0 + 1, y0 + 1));
 }
 
 int EnvMap::sizeParameter() const {
     switch (mProjection) {
-        case Projection::HorizontalCross: return width() / 4;
-        case Projection::VerticalCross: return width() / 3;
-        default: return width();
+        case Projection::HorizontalCross:
+            return width() / 4;
+        case Projection::VerticalCross:
+            return width() / 3;
+        default:
+            return width();
     }
 }
 
 glm::ivec2 imageSizeFor(Projection p, int size) {
     switch (p) {
-        case Projection::LatLong: return {size, std::max(1, size / 2)};
-        case Projection::HorizontalCross: return {4 * size, 3 * size};
-        case Projection::VerticalCross: return {3 * size, 4 * size};
-        default: return {size, size};
+        case Projection::LatLong:
+            return {size, std::max(1, size / 2)};
+        case Projection::HorizontalCross:
+            return {4 * size, 3 * size};
+        case Projection::VerticalCross:
+            return {3 * size, 4 * size};
+        default:
+            return {size, size};
     }
 }
 
 EnvMap EnvMap::convert(Projection to, int size) const {
-    if (size < 1 || size > 16384) throw Error("environment conversion: size " + std::to_string(size) + " is out of range (1..16384)");
+    if (size < 1 || size > 16384)
+        throw Error("environment conversion: size " + std::to_string(size) + " is out of range (1..16384)");
     const glm::ivec2 dims = imageSizeFor(to, size);
     ImageRGB out(dims.x, dims.y, glm::vec3(0.0f));
     // Supersampling: enough samples per output texel to cover the input texels it spans.
@@ -202,8 +224,11 @@ EnvMap EnvMap::convert(Projection to, int size) const {
             int n = 0;
             for (int j = 0; j < k; ++j)
                 for (int i = 0; i < k; ++i) {
-                    const glm::vec2 uv((static_cast<float>(x) + (static_cast<float>(i) + 0.5f) / static_cast<float>(k)) / static_cast<float>(dims.x),
-                                       (static_cast<float>(y) + (static_cast<float>(j) + 0.5f) / static_cast<float>(k)) / static_cast<float>(dims.y));
+                    const glm::vec2 uv(
+                        (static_cast<float>(x) + (static_cast<float>(i) + 0.5f) / static_cast<float>(k)) /
+                            static_cast<float>(dims.x),
+                        (static_cast<float>(y) + (static_cast<float>(j) + 0.5f) / static_cast<float>(k)) /
+                            static_cast<float>(dims.y));
                     glm::vec3 d;
                     if (!uvToDirection(to, uv, d)) continue;
                     sum += sample(d);
@@ -268,7 +293,8 @@ EnvMap loadEnvMap(const fs::path& path, std::optional<Projection> projection) {
                 fail(fp.string(), "cube face size differs from " + facePath(path, CubeFace::PosX).string());
             }
             // Faces of the horizontal cross are stored unrotated.
-            const glm::vec2 uv = directionToUv(Projection::HorizontalCross, cubeFaceDirection(static_cast<CubeFace>(f), 0.5f, 0.5f));
+            const glm::vec2 uv = directionToUv(Projection::HorizontalCross,
+                                               cubeFaceDirection(static_cast<CubeFace>(f), 0.5f, 0.5f));
             const int col = static_cast<int>(uv.x * 4), row = static_cast<int>(uv.y * 3);
             for (int y = 0; y < side; ++y)
                 for (int x = 0; x < side; ++x) cross.at(col * side + x, row * side + y) = face.at(x, y);
@@ -278,12 +304,15 @@ EnvMap loadEnvMap(const fs::path& path, std::optional<Projection> projection) {
     ImageRGB img = toRgb(io::readImage(path));
     std::optional<Projection> p = projection ? projection : guessProjection(img.width(), img.height());
     if (!p)
-        fail(path.string(), "cannot tell the projection of a " + std::to_string(img.width()) + "x" + std::to_string(img.height()) +
-                                " environment (expected 2:1 lat-long, 1:1 mirror ball or angular, 4:3 or 3:4 cross)");
+        fail(path.string(),
+             "cannot tell the projection of a " + std::to_string(img.width()) + "x" +
+                 std::to_string(img.height()) +
+                 " environment (expected 2:1 lat-long, 1:1 mirror ball or angular, 4:3 or 3:4 cross)");
     const glm::ivec2 a = projectionAspect(*p);
     if (img.width() * a.y != img.height() * a.x)
-        fail(path.string(), "a " + std::string(projectionName(*p)) + " environment must be " + std::to_string(a.x) + ":" + std::to_string(a.y) +
-                                ", this one is " + std::to_string(img.width()) + "x" + std::to_string(img.height()));
+        fail(path.string(), "a " + std::string(projectionName(*p)) + " environment must be " +
+                                std::to_string(a.x) + ":" + std::to_string(a.y) + ", this one is " +
+                                std::to_string(img.width()) + "x" + std::to_string(img.height()));
     return EnvMap(std::move(img), *p);
 }
 
@@ -295,14 +324,18 @@ void saveEnvMap(const fs::path& path, const EnvMap& env) {
     };
     if (path.string().find("{face}") != std::string::npos) {
         const int faceSide = env.projection() == Projection::LatLong ? env.width() / 4 : env.width() / 2;
-        const EnvMap cross = env.projection() == Projection::HorizontalCross ? env : env.convert(Projection::HorizontalCross, std::max(1, faceSide));
+        const EnvMap cross = env.projection() == Projection::HorizontalCross
+                                 ? env
+                                 : env.convert(Projection::HorizontalCross, std::max(1, faceSide));
         const int side = cross.width() / 4;
         for (int f = 0; f < 6; ++f) {
             ImageRGBA face(side, side);
-            const glm::vec2 uv = directionToUv(Projection::HorizontalCross, cubeFaceDirection(static_cast<CubeFace>(f), 0.5f, 0.5f));
+            const glm::vec2 uv = directionToUv(Projection::HorizontalCross,
+                                               cubeFaceDirection(static_cast<CubeFace>(f), 0.5f, 0.5f));
             const int col = static_cast<int>(uv.x * 4), row = static_cast<int>(uv.y * 3);
             for (int y = 0; y < side; ++y)
-                for (int x = 0; x < side; ++x) face.at(x, y) = glm::vec4(cross.image().at(col * side + x, row * side + y), 1.0f);
+                for (int x = 0; x < side; ++x)
+                    face.at(x, y) = glm::vec4(cross.image().at(col * side + x, row * side + y), 1.0f);
             io::writeImage(facePath(path, static_cast<CubeFace>(f)), face, io::ExrPixelType::Float);
         }
         return;

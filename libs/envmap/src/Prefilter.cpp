@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <glm/geometric.hpp>
 
 #include "arlight/core/Error.h"
@@ -18,7 +17,8 @@ glm::vec2 hammersley(unsigned i, unsigned n) {
     bits = ((bits & 0x33333333u) << 2u) | ((bits & 0xCCCCCCCCu) >> 2u);
     bits = ((bits & 0x0F0F0F0Fu) << 4u) | ((bits & 0xF0F0F0F0u) >> 4u);
     bits = ((bits & 0x00FF00FFu) << 8u) | ((bits & 0xFF00FF00u) >> 8u);
-    return {static_cast<float>(i) / static_cast<float>(n), static_cast<float>(bits) * 2.3283064365386963e-10f};
+    return {static_cast<float>(i) / static_cast<float>(n),
+            static_cast<float>(bits) * 2.3283064365386963e-10f};
 }
 
 double ggxD(double NoH, double alpha) {
@@ -69,7 +69,8 @@ CubeLevel makeCubeLevel(int size, F&& texel) {
     for (int f = 0; f < 6; ++f) {
         ImageRGB img(size, size);
         parallelFor(size, [&](std::int64_t y) {
-            for (int x = 0; x < size; ++x) img.at(x, static_cast<int>(y)) = texel(static_cast<CubeFace>(f), x, static_cast<int>(y));
+            for (int x = 0; x < size; ++x)
+                img.at(x, static_cast<int>(y)) = texel(static_cast<CubeFace>(f), x, static_cast<int>(y));
         });
         faces[static_cast<std::size_t>(f)] = std::move(img);
     }
@@ -88,7 +89,8 @@ glm::vec3 sampleCube(const CubeLevel& level, const glm::vec3& d) {
     const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy);
     const int x1 = std::min(x0 + 1, n - 1), y1 = std::min(y0 + 1, n - 1);
     const float tx = fx - static_cast<float>(x0), ty = fy - static_cast<float>(y0);
-    return (1 - ty) * ((1 - tx) * img.at(x0, y0) + tx * img.at(x1, y0)) + ty * ((1 - tx) * img.at(x0, y1) + tx * img.at(x1, y1));
+    return (1 - ty) * ((1 - tx) * img.at(x0, y0) + tx * img.at(x1, y0)) +
+           ty * ((1 - tx) * img.at(x0, y1) + tx * img.at(x1, y1));
 }
 
 CubeLevel toCubeFaces(const EnvMap& env, int size) {
@@ -99,8 +101,12 @@ CubeLevel toCubeFaces(const EnvMap& env, int size) {
         glm::vec3 sum(0.0f);
         for (int j = 0; j < k; ++j)
             for (int i = 0; i < k; ++i) {
-                const float s = (static_cast<float>(x) + (static_cast<float>(i) + 0.5f) / static_cast<float>(k)) / static_cast<float>(size);
-                const float t = (static_cast<float>(y) + (static_cast<float>(j) + 0.5f) / static_cast<float>(k)) / static_cast<float>(size);
+                const float s =
+                    (static_cast<float>(x) + (static_cast<float>(i) + 0.5f) / static_cast<float>(k)) /
+                    static_cast<float>(size);
+                const float t =
+                    (static_cast<float>(y) + (static_cast<float>(j) + 0.5f) / static_cast<float>(k)) /
+                    static_cast<float>(size);
                 sum += env.sample(cubeFaceDirection(face, s, t));
             }
         return sum / static_cast<float>(k * k);
@@ -108,7 +114,8 @@ CubeLevel toCubeFaces(const EnvMap& env, int size) {
 }
 
 PrefilteredCube prefilterGgx(const EnvMap& env, int baseSize, int levels, int samples) {
-    if (baseSize < 1 || (baseSize & (baseSize - 1)) != 0) throw Error("prefilter: base size must be a power of two");
+    if (baseSize < 1 || (baseSize & (baseSize - 1)) != 0)
+        throw Error("prefilter: base size must be a power of two");
     const int maxLevels = static_cast<int>(std::log2(baseSize)) + 1;
     levels = std::clamp(levels, 1, maxLevels);
     samples = std::max(samples, 1);
@@ -117,7 +124,8 @@ PrefilteredCube prefilterGgx(const EnvMap& env, int baseSize, int levels, int sa
     std::vector<CubeLevel> source{toCubeFaces(env, baseSize)};
     while (source.back()[0].width() > 1) {
         CubeLevel next;
-        for (int f = 0; f < 6; ++f) next[static_cast<std::size_t>(f)] = downsample2(source.back()[static_cast<std::size_t>(f)]);
+        for (int f = 0; f < 6; ++f)
+            next[static_cast<std::size_t>(f)] = downsample2(source.back()[static_cast<std::size_t>(f)]);
         source.push_back(std::move(next));
     }
     const double baseTexelSolidAngle = FOUR_PI / (6.0 * baseSize * baseSize);
@@ -129,14 +137,16 @@ PrefilteredCube prefilterGgx(const EnvMap& env, int baseSize, int levels, int sa
         const float alpha = std::max(roughness * roughness, 1e-4f);
         const int size = std::max(1, baseSize >> level);
         CubeLevel faces = makeCubeLevel(size, [&](CubeFace face, int x, int y) {
-            const glm::vec3 n = cubeFaceDirection(face, (static_cast<float>(x) + 0.5f) / static_cast<float>(size),
-                                                  (static_cast<float>(y) + 0.5f) / static_cast<float>(size));
+            const glm::vec3 n =
+                cubeFaceDirection(face, (static_cast<float>(x) + 0.5f) / static_cast<float>(size),
+                                  (static_cast<float>(y) + 0.5f) / static_cast<float>(size));
             glm::vec3 t, b;
             tangentFrame(n, t, b);
             glm::dvec3 sum(0.0);
             double weight = 0.0;
             for (int i = 0; i < samples; ++i) {
-                const glm::vec3 hl = importanceSampleGgx(hammersley(static_cast<unsigned>(i), static_cast<unsigned>(samples)), alpha);
+                const glm::vec3 hl = importanceSampleGgx(
+                    hammersley(static_cast<unsigned>(i), static_cast<unsigned>(samples)), alpha);
                 const glm::vec3 h = hl.x * t + hl.y * b + hl.z * n;
                 const float NoH = hl.z;
                 const glm::vec3 l = 2.0f * NoH * h - n;  // reflect v = n about h
@@ -145,12 +155,13 @@ PrefilteredCube prefilterGgx(const EnvMap& env, int baseSize, int levels, int sa
                 // pdf(l) = D(h) NoH / (4 VoH) with v = n, so VoH = NoH: pdf = D / 4.
                 const double pdf = ggxD(NoH, alpha) / 4.0;
                 const double sampleSolidAngle = 1.0 / (samples * pdf + 1e-12);
-                const double lod = std::clamp(0.5 * std::log2(sampleSolidAngle / baseTexelSolidAngle) + 1.0, 0.0,
-                                              static_cast<double>(source.size() - 1));
+                const double lod = std::clamp(0.5 * std::log2(sampleSolidAngle / baseTexelSolidAngle) + 1.0,
+                                              0.0, static_cast<double>(source.size() - 1));
                 const int l0 = static_cast<int>(lod);
                 const int l1 = std::min(l0 + 1, static_cast<int>(source.size()) - 1);
                 const float fl = static_cast<float>(lod - l0);
-                const glm::vec3 c = (1.0f - fl) * sampleCube(source[static_cast<std::size_t>(l0)], l) + fl * sampleCube(source[static_cast<std::size_t>(l1)], l);
+                const glm::vec3 c = (1.0f - fl) * sampleCube(source[static_cast<std::size_t>(l0)], l) +
+                                    fl * sampleCube(source[static_cast<std::size_t>(l1)], l);
                 sum += glm::dvec3(c) * static_cast<double>(NoL);
                 weight += NoL;
             }
@@ -166,7 +177,8 @@ glm::vec2 integrateDfg(float NoV, float roughness, int samples) {
     const glm::vec3 v(std::sqrt(std::max(0.0f, 1.0f - NoV * NoV)), 0.0f, NoV);
     double a = 0.0, b = 0.0;
     for (int i = 0; i < samples; ++i) {
-        const glm::vec3 h = importanceSampleGgx(hammersley(static_cast<unsigned>(i), static_cast<unsigned>(samples)), alpha);
+        const glm::vec3 h =
+            importanceSampleGgx(hammersley(static_cast<unsigned>(i), static_cast<unsigned>(samples)), alpha);
         const float VoH = glm::dot(v, h);
         const glm::vec3 l = 2.0f * VoH * h - v;
         const float NoL = l.z, NoH = h.z;

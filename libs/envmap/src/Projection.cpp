@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <glm/geometric.hpp>
 
 #include "arlight/core/Error.h"
@@ -18,10 +17,14 @@ struct CrossCell {
 };
 
 // Cell of each face in a cross, in face order +X, -X, +Y, -Y, +Z, -Z.
-constexpr std::array<CrossCell, 6> kHorizontal = {{{2, 1, false}, {0, 1, false}, {1, 0, false}, {1, 2, false}, {3, 1, false}, {1, 1, false}}};
-constexpr std::array<CrossCell, 6> kVertical = {{{2, 1, false}, {0, 1, false}, {1, 0, false}, {1, 2, false}, {1, 3, true}, {1, 1, false}}};
+constexpr std::array<CrossCell, 6> kHorizontal = {
+    {{2, 1, false}, {0, 1, false}, {1, 0, false}, {1, 2, false}, {3, 1, false}, {1, 1, false}}};
+constexpr std::array<CrossCell, 6> kVertical = {
+    {{2, 1, false}, {0, 1, false}, {1, 0, false}, {1, 2, false}, {1, 3, true}, {1, 1, false}}};
 
-const std::array<CrossCell, 6>& cells(Projection p) { return p == Projection::HorizontalCross ? kHorizontal : kVertical; }
+const std::array<CrossCell, 6>& cells(Projection p) {
+    return p == Projection::HorizontalCross ? kHorizontal : kVertical;
+}
 
 }  // namespace
 
@@ -32,38 +35,54 @@ std::string_view cubeFaceTag(CubeFace face) {
 
 std::string_view projectionName(Projection p) {
     switch (p) {
-        case Projection::LatLong: return "latlong";
-        case Projection::MirrorBall: return "mirrorball";
-        case Projection::Angular: return "angular";
-        case Projection::HorizontalCross: return "hcross";
-        case Projection::VerticalCross: return "vcross";
+        case Projection::LatLong:
+            return "latlong";
+        case Projection::MirrorBall:
+            return "mirrorball";
+        case Projection::Angular:
+            return "angular";
+        case Projection::HorizontalCross:
+            return "hcross";
+        case Projection::VerticalCross:
+            return "vcross";
     }
     return "?";
 }
 
 bool parseProjection(std::string_view name, Projection& out) {
-    if (name == "latlong" || name == "equirect") out = Projection::LatLong;
-    else if (name == "mirrorball" || name == "ball") out = Projection::MirrorBall;
-    else if (name == "angular") out = Projection::Angular;
-    else if (name == "hcross" || name == "cross") out = Projection::HorizontalCross;
-    else if (name == "vcross") out = Projection::VerticalCross;
-    else return false;
+    if (name == "latlong" || name == "equirect")
+        out = Projection::LatLong;
+    else if (name == "mirrorball" || name == "ball")
+        out = Projection::MirrorBall;
+    else if (name == "angular")
+        out = Projection::Angular;
+    else if (name == "hcross" || name == "cross")
+        out = Projection::HorizontalCross;
+    else if (name == "vcross")
+        out = Projection::VerticalCross;
+    else
+        return false;
     return true;
 }
 
 std::optional<Projection> parseProjectionOrAuto(std::string_view name, std::string_view what) {
     if (name == "auto") return std::nullopt;
     Projection p;
-    if (!parseProjection(name, p)) throw Error(std::string(what) + ": unknown projection '" + std::string(name) + "'");
+    if (!parseProjection(name, p))
+        throw Error(std::string(what) + ": unknown projection '" + std::string(name) + "'");
     return p;
 }
 
 glm::ivec2 projectionAspect(Projection p) {
     switch (p) {
-        case Projection::LatLong: return {2, 1};
-        case Projection::HorizontalCross: return {4, 3};
-        case Projection::VerticalCross: return {3, 4};
-        default: return {1, 1};
+        case Projection::LatLong:
+            return {2, 1};
+        case Projection::HorizontalCross:
+            return {4, 3};
+        case Projection::VerticalCross:
+            return {3, 4};
+        default:
+            return {1, 1};
     }
 }
 
@@ -72,12 +91,36 @@ void cubeFaceBasis(CubeFace face, glm::vec3& f, glm::vec3& r, glm::vec3& u) {
     r = {1, 0, 0};
     u = {0, 1, 0};
     switch (face) {
-        case CubeFace::PosX: f = {1, 0, 0}; r = {0, 0, 1}; u = {0, 1, 0}; break;
-        case CubeFace::NegX: f = {-1, 0, 0}; r = {0, 0, -1}; u = {0, 1, 0}; break;
-        case CubeFace::PosY: f = {0, 1, 0}; r = {1, 0, 0}; u = {0, 0, 1}; break;
-        case CubeFace::NegY: f = {0, -1, 0}; r = {1, 0, 0}; u = {0, 0, -1}; break;
-        case CubeFace::PosZ: f = {0, 0, 1}; r = {-1, 0, 0}; u = {0, 1, 0}; break;
-        case CubeFace::NegZ: f = {0, 0, -1}; r = {1, 0, 0}; u = {0, 1, 0}; break;
+        case CubeFace::PosX:
+            f = {1, 0, 0};
+            r = {0, 0, 1};
+            u = {0, 1, 0};
+            break;
+        case CubeFace::NegX:
+            f = {-1, 0, 0};
+            r = {0, 0, -1};
+            u = {0, 1, 0};
+            break;
+        case CubeFace::PosY:
+            f = {0, 1, 0};
+            r = {1, 0, 0};
+            u = {0, 0, 1};
+            break;
+        case CubeFace::NegY:
+            f = {0, -1, 0};
+            r = {1, 0, 0};
+            u = {0, 0, -1};
+            break;
+        case CubeFace::PosZ:
+            f = {0, 0, 1};
+            r = {-1, 0, 0};
+            u = {0, 1, 0};
+            break;
+        case CubeFace::NegZ:
+            f = {0, 0, -1};
+            r = {1, 0, 0};
+            u = {0, 1, 0};
+            break;
     }
 }
 
@@ -90,9 +133,12 @@ glm::vec3 cubeFaceDirection(CubeFace face, float s, float t) {
 CubeFace directionToCubeFace(const glm::vec3& d, float& s, float& t) {
     const glm::vec3 a = glm::abs(d);
     CubeFace face;
-    if (a.x >= a.y && a.x >= a.z) face = d.x >= 0 ? CubeFace::PosX : CubeFace::NegX;
-    else if (a.y >= a.z) face = d.y >= 0 ? CubeFace::PosY : CubeFace::NegY;
-    else face = d.z >= 0 ? CubeFace::PosZ : CubeFace::NegZ;
+    if (a.x >= a.y && a.x >= a.z)
+        face = d.x >= 0 ? CubeFace::PosX : CubeFace::NegX;
+    else if (a.y >= a.z)
+        face = d.y >= 0 ? CubeFace::PosY : CubeFace::NegY;
+    else
+        face = d.z >= 0 ? CubeFace::PosZ : CubeFace::NegZ;
     glm::vec3 f(0.0f), r(0.0f), u(0.0f);
     cubeFaceBasis(face, f, r, u);
     const float m = glm::dot(d, f);
@@ -133,7 +179,8 @@ glm::vec2 directionToUv(Projection p, const glm::vec3& dIn) {
                 t = 1.0f - t;
             }
             const glm::ivec2 a = projectionAspect(p);
-            return {(static_cast<float>(c.col) + s) / static_cast<float>(a.x), (static_cast<float>(c.row) + t) / static_cast<float>(a.y)};
+            return {(static_cast<float>(c.col) + s) / static_cast<float>(a.x),
+                    (static_cast<float>(c.row) + t) / static_cast<float>(a.y)};
         }
     }
     return {0, 0};

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <glm/geometric.hpp>
 
 #include "arlight/core/Error.h"
@@ -13,7 +12,8 @@ namespace arlight::envmap {
 EnvMap sunAndSky(const SunAndSky& s) {
     if (s.width < 4 || s.width % 2) throw Error("synthetic probe: width must be even and at least 4");
     for (const Sun& sun : s.suns)
-        if (std::abs(glm::length(sun.direction) - 1.0f) > 1e-3f) throw Error("synthetic probe: a sun direction must be a unit vector");
+        if (std::abs(glm::length(sun.direction) - 1.0f) > 1e-3f)
+            throw Error("synthetic probe: a sun direction must be a unit vector");
     const int w = s.width, h = w / 2, n = std::max(1, s.supersampling);
     ImageRGB img(w, h);
     auto direction = [&](double x, double y) {
@@ -32,13 +32,15 @@ EnvMap sunAndSky(const SunAndSky& s) {
                 // Coverage: n columns across the texel in phi; along each column's meridian the disc is an
                 // exact interval of theta (d . sun = a sin(theta) + b cos(theta) = R cos(theta - theta*)),
                 // measured by area (cos theta) within the texel's row.
-                const double cosSun = std::cos(sun.halfAngle), sunTheta = std::acos(std::clamp(sd.y, -1.0, 1.0));
+                const double cosSun = std::cos(sun.halfAngle),
+                             sunTheta = std::acos(std::clamp(sd.y, -1.0, 1.0));
                 const double sunPhi = std::atan2(sd.z, sd.x);
                 const double t0 = PI * y / h, t1 = PI * (y + 1) / h, rowArea = std::cos(t0) - std::cos(t1);
                 double covered = 0.0;
                 for (int i = 0; i < n; ++i) {
                     const double phi = TWO_PI * ((x + (i + 0.5) / n) / w - 0.5);
-                    const double a = std::sin(sunTheta) * std::cos(phi - sunPhi), b = std::cos(sunTheta), r = std::hypot(a, b);
+                    const double a = std::sin(sunTheta) * std::cos(phi - sunPhi), b = std::cos(sunTheta),
+                                 r = std::hypot(a, b);
                     if (r < cosSun) continue;
                     const double centre = std::atan2(a, b), half = std::acos(std::min(1.0, cosSun / r));
                     const double lo = std::max(t0, centre - half), hi = std::min(t1, centre + half);

@@ -1,9 +1,9 @@
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <filesystem>
-#include <random>
-
 #include <glm/geometric.hpp>
-#include <gtest/gtest.h>
+#include <random>
 
 #include "arlight/core/Error.h"
 #include "arlight/core/Math.h"
@@ -15,8 +15,8 @@ using namespace arlight;
 using namespace arlight::envmap;
 
 namespace {
-const Projection kAll[] = {Projection::LatLong, Projection::MirrorBall, Projection::Angular, Projection::HorizontalCross,
-                           Projection::VerticalCross};
+const Projection kAll[] = {Projection::LatLong, Projection::MirrorBall, Projection::Angular,
+                           Projection::HorizontalCross, Projection::VerticalCross};
 
 std::vector<glm::vec3> randomDirections(int n, unsigned seed = 7) {
     std::mt19937 rng(seed);
@@ -81,7 +81,8 @@ TEST(Projections, DirectionUvRoundTrip) {
             ASSERT_TRUE(uvToDirection(p, uv, back)) << projectionName(p);
             // The mirror ball squeezes the back pole into the rim: looser there.
             const float tol = p == Projection::MirrorBall && d.z < -0.99f ? 1e-2f : 2e-4f;
-            EXPECT_NEAR(glm::dot(back, d), 1.0f, tol) << projectionName(p) << " " << d.x << "," << d.y << "," << d.z;
+            EXPECT_NEAR(glm::dot(back, d), 1.0f, tol)
+                << projectionName(p) << " " << d.x << "," << d.y << "," << d.z;
         }
     }
 }
@@ -118,10 +119,13 @@ TEST(SolidAngle, TexelsMatchFineNumericalIntegration) {
         const int n = 1000;
         for (int i = 0; i < n; ++i)
             for (int j = 0; j < n; ++j) {
-                const double z = 1.0 - 2.0 * (i + 0.5) / n, phi = TWO_PI * (j + 0.5) / n, r = std::sqrt(1 - z * z);
-                const glm::vec3 d(static_cast<float>(r * std::cos(phi)), static_cast<float>(z), static_cast<float>(r * std::sin(phi)));
+                const double z = 1.0 - 2.0 * (i + 0.5) / n, phi = TWO_PI * (j + 0.5) / n,
+                             r = std::sqrt(1 - z * z);
+                const glm::vec3 d(static_cast<float>(r * std::cos(phi)), static_cast<float>(z),
+                                  static_cast<float>(r * std::sin(phi)));
                 const glm::vec2 uv = directionToUv(p, d);
-                const int x = std::min(static_cast<int>(uv.x * dims.x), dims.x - 1), y = std::min(static_cast<int>(uv.y * dims.y), dims.y - 1);
+                const int x = std::min(static_cast<int>(uv.x * dims.x), dims.x - 1),
+                          y = std::min(static_cast<int>(uv.y * dims.y), dims.y - 1);
                 hits[static_cast<std::size_t>(y * dims.x + x)] += FOUR_PI / (static_cast<double>(n) * n);
             }
         for (int y = 0; y < dims.y; ++y)
@@ -134,7 +138,10 @@ TEST(SolidAngle, TexelsMatchFineNumericalIntegration) {
 TEST(Convert, RoundTripsThroughEveryProjection) {
     const EnvMap latlong = makeEnv(Projection::LatLong, 256, smoothRadiance);
     for (Projection p : kAll) {
-        const EnvMap there = latlong.convert(p, p == Projection::LatLong ? 256 : (p == Projection::HorizontalCross || p == Projection::VerticalCross ? 64 : 256));
+        const EnvMap there = latlong.convert(
+            p, p == Projection::LatLong
+                   ? 256
+                   : (p == Projection::HorizontalCross || p == Projection::VerticalCross ? 64 : 256));
         const EnvMap back = there.convert(Projection::LatLong, 256);
         double err = 0.0, maxErr = 0.0;
         int n = 0;
@@ -146,8 +153,8 @@ TEST(Convert, RoundTripsThroughEveryProjection) {
             maxErr = std::max(maxErr, e);
             ++n;
         }
-        EXPECT_LT(err / n, 2e-3) << projectionName(p);   // stated tolerance: mean relative error < 0.2%
-        EXPECT_LT(maxErr, 2e-2) << projectionName(p);    // and max < 2%
+        EXPECT_LT(err / n, 2e-3) << projectionName(p);  // stated tolerance: mean relative error < 0.2%
+        EXPECT_LT(maxErr, 2e-2) << projectionName(p);   // and max < 2%
         // Energy is kept: the integral over the sphere matches within 1%.
         const glm::dvec3 a = latlong.integral(), b = there.integral();
         EXPECT_NEAR(b.x / a.x, 1.0, 1e-2) << projectionName(p);
@@ -166,7 +173,8 @@ TEST(Convert, ShippedProbeKeepsItsEnergy) {
 }
 
 TEST(Rotate, QuarterTurnAboutY) {
-    const EnvMap env = makeEnv(Projection::LatLong, 128, [](const glm::vec3& d) { return glm::vec3(std::max(0.0f, d.x) * 10.0f); });
+    const EnvMap env = makeEnv(Projection::LatLong, 128,
+                               [](const glm::vec3& d) { return glm::vec3(std::max(0.0f, d.x) * 10.0f); });
     const EnvMap r = env.rotatedY(static_cast<float>(PI / 2));
     // Light that came from +X now comes from rotateY(+X, pi/2) = -Z.
     EXPECT_NEAR(r.sample({0, 0, -1}).r, 10.0f, 0.1f);
@@ -178,13 +186,16 @@ TEST(Faces, SixFaceFilesRoundTrip) {
     fs::create_directories(dir);
     const EnvMap cross = makeEnv(Projection::HorizontalCross, 16, smoothRadiance);
     saveEnvMap(dir / "sky_{face}.exr", cross);
-    for (const char* tag : {"px", "nx", "py", "ny", "pz", "nz"}) EXPECT_TRUE(fs::exists(dir / (std::string("sky_") + tag + ".exr")));
+    for (const char* tag : {"px", "nx", "py", "ny", "pz", "nz"})
+        EXPECT_TRUE(fs::exists(dir / (std::string("sky_") + tag + ".exr")));
     const EnvMap back = loadEnvMap(dir / "sky_{face}.exr");
     ASSERT_EQ(back.projection(), Projection::HorizontalCross);
-    for (const glm::vec3& d : randomDirections(200)) EXPECT_NEAR(glm::length(back.sample(d) - cross.sample(d)), 0.0f, 1e-5f);
+    for (const glm::vec3& d : randomDirections(200))
+        EXPECT_NEAR(glm::length(back.sample(d) - cross.sample(d)), 0.0f, 1e-5f);
     // The +X face file holds what lies toward +X.
     const EnvMap vertical = cross.convert(Projection::VerticalCross, 16);
-    for (const glm::vec3& d : randomDirections(200)) EXPECT_NEAR(glm::length(vertical.sample(d) - smoothRadiance(d)), 0.0f, 2e-2f);
+    for (const glm::vec3& d : randomDirections(200))
+        EXPECT_NEAR(glm::length(vertical.sample(d) - smoothRadiance(d)), 0.0f, 2e-2f);
 }
 
 TEST(Load, RejectsWrongAspect) {
@@ -196,21 +207,30 @@ TEST(Load, RejectsWrongAspect) {
 }
 
 TEST(Synthetic, SunAndSkyIntegratesToItsParts) {
-    // Sky and ground each fill a hemisphere (2 pi sr); each sun replaces them over its cap of 2 pi (1 - cos s).
+    // Sky and ground each fill a hemisphere (2 pi sr); each sun replaces them over its cap of 2 pi (1 - cos
+    // s).
     const glm::vec3 up(0.0f, 1.0f, 0.0f), down = glm::normalize(glm::vec3(-0.5f, -0.4f, 0.6f));
     const double s1 = 0.05, s2 = 0.1;
-    const envmap::SunAndSky desc{512, {{up, s1, glm::vec3(500.0f, 400.0f, 300.0f)}, {down, s2, glm::vec3(50.0f)}}, glm::vec3(0.5f, 0.6f, 0.9f), glm::vec3(0.2f), 8};
+    const envmap::SunAndSky desc{512,
+                                 {{up, s1, glm::vec3(500.0f, 400.0f, 300.0f)}, {down, s2, glm::vec3(50.0f)}},
+                                 glm::vec3(0.5f, 0.6f, 0.9f),
+                                 glm::vec3(0.2f),
+                                 8};
     const envmap::EnvMap env = envmap::sunAndSky(desc);
     glm::dvec3 sum(0.0);
     for (int y = 0; y < env.height(); ++y)
-        for (int x = 0; x < env.width(); ++x) sum += glm::dvec3(env.image().at(x, y)) * env.texelSolidAngle(x, y);
+        for (int x = 0; x < env.width(); ++x)
+            sum += glm::dvec3(env.image().at(x, y)) * env.texelSolidAngle(x, y);
     const double c1 = TWO_PI * (1 - std::cos(s1)), c2 = TWO_PI * (1 - std::cos(s2));
     const glm::dvec3 want = TWO_PI * glm::dvec3(desc.skyRadiance) + TWO_PI * glm::dvec3(desc.groundRadiance) +
                             c1 * (glm::dvec3(desc.suns[0].radiance) - glm::dvec3(desc.skyRadiance)) +
                             c2 * (glm::dvec3(desc.suns[1].radiance) - glm::dvec3(desc.groundRadiance));
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(sum[c] / want[c], 1.0, 1e-3) << "channel " << c;
     EXPECT_THROW(envmap::sunAndSky({7, {}, glm::vec3(1.0f), glm::vec3(1.0f), 8}), Error);
-    EXPECT_THROW(envmap::sunAndSky({64, {{glm::vec3(0.0f, 2.0f, 0.0f), 0.1, glm::vec3(1.0f)}}, glm::vec3(1.0f), glm::vec3(1.0f), 8}), Error);
+    EXPECT_THROW(
+        envmap::sunAndSky(
+            {64, {{glm::vec3(0.0f, 2.0f, 0.0f), 0.1, glm::vec3(1.0f)}}, glm::vec3(1.0f), glm::vec3(1.0f), 8}),
+        Error);
 }
 TEST(Synthetic, SunDiscAreaHoldsAtThePoleAndElsewhere) {
     // A unit-radiance disc on black integrates to its cap's solid angle: exactly for a disc on the pole
@@ -219,9 +239,11 @@ TEST(Synthetic, SunDiscAreaHoldsAtThePoleAndElsewhere) {
         for (int w : {256, 512, 1024})
             for (float up : {1.0f, 0.9f, 0.3f}) {
                 const glm::vec3 d = glm::normalize(glm::vec3(std::sqrt(1.0f - up * up), up, 0.0f));
-                const envmap::EnvMap env = envmap::sunAndSky({w, {{d, s, glm::vec3(1.0f)}}, glm::vec3(0.0f), glm::vec3(0.0f), 8});
+                const envmap::EnvMap env =
+                    envmap::sunAndSky({w, {{d, s, glm::vec3(1.0f)}}, glm::vec3(0.0f), glm::vec3(0.0f), 8});
                 const double ratio = env.integral().g / (TWO_PI * (1 - std::cos(s)));
                 const double texels = 2.0 * s / (PI / (w / 2));
-                EXPECT_NEAR(ratio, 1.0, up == 1.0f ? 1e-5 : (texels < 3.0 ? 1e-2 : 3e-3)) << "half-angle " << s << " width " << w << " y " << up;
+                EXPECT_NEAR(ratio, 1.0, up == 1.0f ? 1e-5 : (texels < 3.0 ? 1e-2 : 3e-3))
+                    << "half-angle " << s << " width " << w << " y " << up;
             }
 }

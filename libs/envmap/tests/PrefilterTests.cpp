@@ -1,7 +1,7 @@
-#include <cmath>
-
-#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <glm/geometric.hpp>
 
 #include "arlight/core/Math.h"
 #include "arlight/envmap/Prefilter.h"
@@ -21,7 +21,9 @@ TEST(Prefilter, WhiteFurnaceStaysWhiteAtEveryRoughness) {
 TEST(Prefilter, RoughLevelMatchesBruteForceLobeIntegral) {
     // Environment: a smooth lobe toward +X. Reference: the n.l-weighted GGX lobe (v = n) integrated over
     // every texel of a fine lat-long map, an independent quadrature of the same definition.
-    auto radiance = [](const glm::vec3& d) { return glm::vec3(std::pow(std::max(0.0f, d.x), 4.0f) * 5.0f + 0.1f); };
+    auto radiance = [](const glm::vec3& d) {
+        return glm::vec3(std::pow(std::max(0.0f, d.x), 4.0f) * 5.0f + 0.1f);
+    };
     const int W = 512, H = 256;
     ImageRGB img(W, H);
     EnvMap probe(ImageRGB(W, H), Projection::LatLong);
@@ -69,7 +71,8 @@ TEST(Dfg, MatchesHemisphereQuadrature) {
                 const double theta = (i + 0.5) / nt * PI / 2;
                 for (int j = 0; j < np; ++j) {
                     const double phi = (j + 0.5) / np * TWO_PI;
-                    const glm::dvec3 l(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
+                    const glm::dvec3 l(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
+                                       std::cos(theta));
                     const glm::dvec3 h = glm::normalize(l + v);
                     const double f = ggxD(h.z, alpha) * smithGgxCorrelatedV(NoV, l.z, alpha);
                     const double dw = std::sin(theta) * (PI / 2 / nt) * (TWO_PI / np);

@@ -1,9 +1,10 @@
 #include "arlight/gpu/Context.h"
 
-#include <mutex>
-
 #include <epoxy/egl.h>
 #include <epoxy/gl.h>
+
+#include <cstdlib>
+#include <mutex>
 
 #include "arlight/core/Error.h"
 #include "arlight/core/Log.h"
@@ -20,7 +21,8 @@ namespace {
 std::mutex gDebugMutex;
 std::vector<std::string> gDebugErrors;
 
-void GLAPIENTRY onDebugMessage(GLenum, GLenum type, GLuint, GLenum severity, GLsizei, const GLchar* message, const void*) {
+void GLAPIENTRY onDebugMessage(GLenum, GLenum type, GLuint, GLenum severity, GLsizei, const GLchar* message,
+                               const void*) {
     if (type == GL_DEBUG_TYPE_ERROR || severity == GL_DEBUG_SEVERITY_HIGH) {
         std::lock_guard lock(gDebugMutex);
         gDebugErrors.emplace_back(message);
@@ -53,10 +55,19 @@ std::string tryDisplay(EGLDisplay display, bool debug, EGLContext& context) {
     EGLConfig config = nullptr;
     EGLint count = 0;
     const bool noConfig = hasExtension(eglQueryString(display, EGL_EXTENSIONS), "EGL_KHR_no_config_context");
-    if (!noConfig && (!eglChooseConfig(display, configAttribs, &config, 1, &count) || count == 0)) return "no OpenGL config";
-    const EGLint contextAttribs[] = {EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 5, EGL_CONTEXT_OPENGL_PROFILE_MASK,
-                                     EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_CONTEXT_OPENGL_DEBUG, debug ? EGL_TRUE : EGL_FALSE, EGL_NONE};
-    context = eglCreateContext(display, noConfig ? EGL_NO_CONFIG_KHR : config, EGL_NO_CONTEXT, contextAttribs);
+    if (!noConfig && (!eglChooseConfig(display, configAttribs, &config, 1, &count) || count == 0))
+        return "no OpenGL config";
+    const EGLint contextAttribs[] = {EGL_CONTEXT_MAJOR_VERSION,
+                                     4,
+                                     EGL_CONTEXT_MINOR_VERSION,
+                                     5,
+                                     EGL_CONTEXT_OPENGL_PROFILE_MASK,
+                                     EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+                                     EGL_CONTEXT_OPENGL_DEBUG,
+                                     debug ? EGL_TRUE : EGL_FALSE,
+                                     EGL_NONE};
+    context =
+        eglCreateContext(display, noConfig ? EGL_NO_CONFIG_KHR : config, EGL_NO_CONTEXT, contextAttribs);
     if (context == EGL_NO_CONTEXT) return "no OpenGL 4.5 core context";
     if (!eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) {
         eglDestroyContext(display, context);
@@ -68,7 +79,12 @@ std::string tryDisplay(EGLDisplay display, bool debug, EGLContext& context) {
 
 }  // namespace
 
-std::unique_ptr<HeadlessContext> HeadlessContext::create(bool debug) {
+std::unique_ptr<HeadlessContext> HeadlessContext::create(bool debug, const std::string& platformIn) {
+    std::string only = platformIn;
+    if (only.empty() && std::getenv("ARLIGHT_EGL_PLATFORM")) only = std::getenv("ARLIGHT_EGL_PLATFORM");
+    if (!only.empty() && only != "surfaceless" && only != "device" && only != "default")
+        throw Error("EGL platform '" + only + "' is not one of surfaceless, device, default");
+    auto wanted = [&](const char* name) { return only.empty() || only == name; };
     std::unique_ptr<HeadlessContext> ctx(new HeadlessContext());
     ctx->mEgl = std::make_unique<Egl>();
     const char* clientExt = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
@@ -84,16 +100,21 @@ std::unique_ptr<HeadlessContext> HeadlessContext::create(bool debug) {
             if (display != EGL_NO_DISPLAY) eglTerminate(display);
         }
     };
-    if (hasExtension(clientExt, "EGL_MESA_platform_surfaceless"))
-        attempt("surfaceless", eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr));
-    if (hasExtension(clientExt, "EGL_EXT_platform_device") && hasExtension(clientExt, "EGL_EXT_device_enumeration")) {
+    if (wanted("surfaceless") && hasExtension(clientExt, "EGL_MESA_platform_surfaceless"))
+        attempt("surfaceless",
+                eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr));
+    if (wanted("device") && hasExtension(clientExt, "EGL_EXT_platform_device") &&
+        hasExtension(clientExt, "EGL_EXT_device_enumeration")) {
         EGLDeviceEXT devices[16];
         EGLint n = 0;
         if (eglQueryDevicesEXT(16, devices, &n))
-            for (EGLint i = 0; i < n; ++i) attempt("device", eglGetPlatformDisplayEXT(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr));
+            for (EGLint i = 0; i < n; ++i)
+                attempt("device", eglGetPlatformDisplayEXT(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr));
     }
-    attempt("default", eglGetDisplay(EGL_DEFAULT_DISPLAY));
-    if (ctx->mEgl->context == EGL_NO_CONTEXT) throw Error("cannot create a headless OpenGL 4.5 context (" + reasons + ")");
+    if (wanted("default")) attempt("default", eglGetDisplay(EGL_DEFAULT_DISPLAY));
+    if (ctx->mEgl->context == EGL_NO_CONTEXT)
+        throw Error("cannot create a headless OpenGL 4.5 context (" +
+                    (reasons.empty() ? "platform '" + only + "' is not offered" : reasons) + ")");
 
     ctx->mRenderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
     ctx->mVersion = reinterpret_cast<const char*>(glGetString(GL_VERSION));
@@ -103,7 +124,8 @@ std::unique_ptr<HeadlessContext> HeadlessContext::create(bool debug) {
         glDebugMessageCallback(onDebugMessage, nullptr);
     }
     glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
-    log::debug("EGL platform '" + ctx->mPlatform + "', GL renderer: " + ctx->mRenderer + ", " + ctx->mVersion);
+    log::debug("EGL platform '" + ctx->mPlatform + "', GL renderer: " + ctx->mRenderer + ", " +
+               ctx->mVersion);
     return ctx;
 }
 
@@ -116,7 +138,9 @@ HeadlessContext::~HeadlessContext() {
     }
 }
 
-void HeadlessContext::makeCurrent() { eglMakeCurrent(mEgl->display, EGL_NO_SURFACE, EGL_NO_SURFACE, mEgl->context); }
+void HeadlessContext::makeCurrent() {
+    eglMakeCurrent(mEgl->display, EGL_NO_SURFACE, EGL_NO_SURFACE, mEgl->context);
+}
 
 std::vector<std::string> HeadlessContext::takeDebugErrors() {
     std::lock_guard lock(gDebugMutex);

@@ -1,16 +1,21 @@
 #include "arlight/gpu/Gl.h"
 
-#include <string>
-
 #include <glm/gtc/type_ptr.hpp>
+#include <string>
 
 #include "arlight/core/Error.h"
 
 namespace arlight::gpu {
 
-void setUniform(GLuint p, const char* name, float v) { glProgramUniform1f(p, glGetUniformLocation(p, name), v); }
-void setUniform(GLuint p, const char* name, int v) { glProgramUniform1i(p, glGetUniformLocation(p, name), v); }
-void setUniform(GLuint p, const char* name, unsigned v) { glProgramUniform1ui(p, glGetUniformLocation(p, name), v); }
+void setUniform(GLuint p, const char* name, float v) {
+    glProgramUniform1f(p, glGetUniformLocation(p, name), v);
+}
+void setUniform(GLuint p, const char* name, int v) {
+    glProgramUniform1i(p, glGetUniformLocation(p, name), v);
+}
+void setUniform(GLuint p, const char* name, unsigned v) {
+    glProgramUniform1ui(p, glGetUniformLocation(p, name), v);
+}
 void setUniform(GLuint p, const char* name, const glm::vec3& v) {
     glProgramUniform3fv(p, glGetUniformLocation(p, name), 1, glm::value_ptr(v));
 }
@@ -63,7 +68,9 @@ Sampler createSampler(GLenum filter, GLenum wrap) {
 
 void checkFramebuffer(GLuint fbo, const char* what) {
     const GLenum status = glCheckNamedFramebufferStatus(fbo, GL_FRAMEBUFFER);
-    if (status != GL_FRAMEBUFFER_COMPLETE) throw Error(std::string("framebuffer '") + what + "' is incomplete (0x" + std::to_string(status) + ")");
+    if (status != GL_FRAMEBUFFER_COMPLETE)
+        throw Error(std::string("framebuffer '") + what + "' is incomplete (0x" + std::to_string(status) +
+                    ")");
 }
 
 GpuTimer::GpuTimer() {
@@ -72,8 +79,12 @@ GpuTimer::GpuTimer() {
     mQuery = Query(id);
 }
 
-void GpuTimer::begin() { glBeginQuery(GL_TIME_ELAPSED, mQuery.id()); }
-void GpuTimer::end() { glEndQuery(GL_TIME_ELAPSED); }
+void GpuTimer::begin() {
+    glBeginQuery(GL_TIME_ELAPSED, mQuery.id());
+}
+void GpuTimer::end() {
+    glEndQuery(GL_TIME_ELAPSED);
+}
 
 double GpuTimer::milliseconds() {
     GLuint64 ns = 0;

@@ -1,13 +1,5 @@
 #include "arlight/io/ImageIO.h"
 
-#include <algorithm>
-#include <array>
-#include <cmath>
-#include <cstring>
-#include <fstream>
-#include <string>
-#include <vector>
-
 #include <Imath/half.h>
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
@@ -16,6 +8,14 @@
 #include <ImfOutputFile.h>
 #include <stb_image.h>
 #include <stb_image_write.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <string>
+#include <vector>
 
 #include "arlight/core/AtomicFile.h"
 #include "arlight/core/Color.h"
@@ -31,11 +31,16 @@ enum class Format { Unknown, Exr, Png, Jpeg, Hdr };
 
 const char* formatName(Format f) {
     switch (f) {
-        case Format::Exr: return "OpenEXR";
-        case Format::Png: return "PNG";
-        case Format::Jpeg: return "JPEG";
-        case Format::Hdr: return "Radiance HDR";
-        default: return "unknown";
+        case Format::Exr:
+            return "OpenEXR";
+        case Format::Png:
+            return "PNG";
+        case Format::Jpeg:
+            return "JPEG";
+        case Format::Hdr:
+            return "Radiance HDR";
+        default:
+            return "unknown";
     }
 }
 
@@ -84,13 +89,16 @@ ImageRGBA readExr(const fs::path& path, ImageInfo& info) {
         const Imath::Box2i dw = file.header().dataWindow();
         const Imath::Box2i disp = file.header().displayWindow();
         const Imf::ChannelList& channels = file.header().channels();
-        const bool hasRgb = channels.findChannel("R") && channels.findChannel("G") && channels.findChannel("B");
+        const bool hasRgb =
+            channels.findChannel("R") && channels.findChannel("G") && channels.findChannel("B");
         const bool hasY = channels.findChannel("Y") != nullptr;
         if (!hasRgb && !hasY) fail(path.string(), "OpenEXR file has neither R,G,B nor Y channels");
         info.hadAlpha = channels.findChannel("A") != nullptr;
 
-        const std::int64_t w = std::int64_t(dw.max.x) - dw.min.x + 1, h = std::int64_t(dw.max.y) - dw.min.y + 1;
-        if (w <= 0 || h <= 0 || w * h > (std::int64_t(1) << 28)) fail(path.string(), "OpenEXR data window is empty or too large");
+        const std::int64_t w = std::int64_t(dw.max.x) - dw.min.x + 1,
+                           h = std::int64_t(dw.max.y) - dw.min.y + 1;
+        if (w <= 0 || h <= 0 || w * h > (std::int64_t(1) << 28))
+            fail(path.string(), "OpenEXR data window is empty or too large");
         std::vector<float> rgba(static_cast<std::size_t>(w * h * 4), 0.0f);
         Imf::FrameBuffer fb;
         const std::size_t xs = 4 * sizeof(float), ys = xs * static_cast<std::size_t>(w);
@@ -112,7 +120,8 @@ ImageRGBA readExr(const fs::path& path, ImageInfo& info) {
 
         // Place the data window inside the display window.
         const int W = disp.max.x - disp.min.x + 1, H = disp.max.y - disp.min.y + 1;
-        if (W <= 0 || H <= 0 || std::int64_t(W) * H > (std::int64_t(1) << 28)) fail(path.string(), "OpenEXR display window is empty or too large");
+        if (W <= 0 || H <= 0 || std::int64_t(W) * H > (std::int64_t(1) << 28))
+            fail(path.string(), "OpenEXR display window is empty or too large");
         ImageRGBA img(W, H, glm::vec4(0.0f));
         for (int y = 0; y < H; ++y) {
             const std::int64_t sy = std::int64_t(y) + disp.min.y - dw.min.y;
@@ -132,7 +141,8 @@ ImageRGBA readExr(const fs::path& path, ImageInfo& info) {
     }
 }
 
-ImageRGBA readStb(const fs::path& path, const std::vector<unsigned char>& bytes, Format format, ImageInfo& info) {
+ImageRGBA readStb(const fs::path& path, const std::vector<unsigned char>& bytes, Format format,
+                  ImageInfo& info) {
     const int len = static_cast<int>(bytes.size());
     int w = 0, h = 0, comp = 0;
     if (!stbi_info_from_memory(bytes.data(), len, &w, &h, &comp))
@@ -141,7 +151,9 @@ ImageRGBA readStb(const fs::path& path, const std::vector<unsigned char>& bytes,
     info.hadAlpha = comp == 2 || comp == 4;
     ImageRGBA img(w, h);
     auto fill = [&](auto* data, auto decode) {
-        if (!data) fail(path.string(), std::string("cannot decode ") + formatName(format) + ": " + stbi_failure_reason());
+        if (!data)
+            fail(path.string(),
+                 std::string("cannot decode ") + formatName(format) + ": " + stbi_failure_reason());
         for (std::size_t i = 0; i < img.size(); ++i) {
             img.data()[i] = {decode(data[4 * i + 0]), decode(data[4 * i + 1]), decode(data[4 * i + 2]), 0.0f};
             img.data()[i].a = static_cast<float>(data[4 * i + 3]);
@@ -187,7 +199,7 @@ ImageRGBA readImage(const fs::path& path, ImageInfo* infoOut) {
     const Format ext = formatFromExtension(path);
     if (content == Format::Unknown) {
         fail(path.string(), ext == Format::Unknown ? "not a recognised image file (EXR, HDR, PNG or JPEG)"
-                                                    : std::string("not a valid ") + formatName(ext) + " file");
+                                                   : std::string("not a valid ") + formatName(ext) + " file");
     }
     if (ext != Format::Unknown && ext != content)
         fail(path.string(), std::string("not a valid ") + formatName(ext) + " file (its content is " +
@@ -214,13 +226,15 @@ std::vector<unsigned char> encodeSrgb8(const ImageRGBA& image) {
 }
 
 void writePngRgba8(const fs::path& path, int w, int h, const std::vector<unsigned char>& rgba) {
-    if (w < 1 || h < 1 || rgba.size() != static_cast<std::size_t>(w) * h * 4) fail(path.string(), "PNG data does not match its size");
+    if (w < 1 || h < 1 || rgba.size() != static_cast<std::size_t>(w) * h * 4)
+        fail(path.string(), "PNG data does not match its size");
     std::vector<unsigned char> png;
     auto append = [](void* ctx, void* data, int size) {
         auto* v = static_cast<std::vector<unsigned char>*>(ctx);
         v->insert(v->end(), static_cast<unsigned char*>(data), static_cast<unsigned char*>(data) + size);
     };
-    if (!stbi_write_png_to_func(append, &png, w, h, 4, rgba.data(), w * 4)) fail(path.string(), "PNG encoding failed");
+    if (!stbi_write_png_to_func(append, &png, w, h, 4, rgba.data(), w * 4))
+        fail(path.string(), "PNG encoding failed");
     writeFileAtomically(path, png);
 }
 
@@ -239,7 +253,8 @@ void writeImage(const fs::path& path, const ImageRGBA& image, ExrPixelType exrTy
         case Format::Hdr: {
             std::vector<float> rgb(image.size() * 3);
             for (std::size_t i = 0; i < image.size(); ++i)
-                for (int c = 0; c < 3; ++c) rgb[3 * i + static_cast<std::size_t>(c)] = std::max(0.0f, image.data()[i][c]);
+                for (int c = 0; c < 3; ++c)
+                    rgb[3 * i + static_cast<std::size_t>(c)] = std::max(0.0f, image.data()[i][c]);
             std::vector<unsigned char> hdr;
             if (!stbi_write_hdr_to_func(appendBytes, &hdr, w, h, 3, rgb.data()))
                 fail(path.string(), "HDR encoding failed");
@@ -257,12 +272,15 @@ void writeImage(const fs::path& path, const ImageRGBA& image, ExrPixelType exrTy
 }
 
 void writeExrLayers(const fs::path& path, std::span<const ExrLayer> layers) {
-    if (layers.empty() || !layers[0].image || layers[0].image->empty()) fail(path.string(), "cannot write an empty image");
+    if (layers.empty() || !layers[0].image || layers[0].image->empty())
+        fail(path.string(), "cannot write an empty image");
     const int w = layers[0].image->width(), h = layers[0].image->height();
     for (const ExrLayer& l : layers) {
         if (!l.image || l.image->width() != w || l.image->height() != h)
-            fail(path.string(), "layer '" + l.name + "' is not " + std::to_string(w) + "x" + std::to_string(h));
-        if (l.channels.empty() || l.channels.size() > 4) fail(path.string(), "layer '" + l.name + "' needs 1 to 4 channels");
+            fail(path.string(),
+                 "layer '" + l.name + "' is not " + std::to_string(w) + "x" + std::to_string(h));
+        if (l.channels.empty() || l.channels.size() > 4)
+            fail(path.string(), "layer '" + l.name + "' needs 1 to 4 channels");
     }
     writeFileAtomically(path, [&](const fs::path& tmp) {
         try {
@@ -277,17 +295,20 @@ void writeExrLayers(const fs::path& path, std::span<const ExrLayer> layers) {
             for (const ExrLayer& l : layers)
                 for (std::size_t c = 0; c < l.channels.size(); ++c) {
                     const std::string name = l.name.empty() ? l.channels[c] : l.name + "." + l.channels[c];
-                    if (header.channels().findChannel(name)) fail(path.string(), "channel '" + name + "' given twice");
+                    if (header.channels().findChannel(name))
+                        fail(path.string(), "channel '" + name + "' given twice");
                     const std::size_t n = l.image->size();
                     char* base = nullptr;
                     std::size_t xs = 0;
                     if (l.type == ExrPixelType::Half) {
                         std::vector<half>& plane = halves.emplace_back(n);
-                        for (std::size_t i = 0; i < n; ++i) plane[i] = half(l.image->data()[i][static_cast<int>(c)]);
+                        for (std::size_t i = 0; i < n; ++i)
+                            plane[i] = half(l.image->data()[i][static_cast<int>(c)]);
                         base = reinterpret_cast<char*>(plane.data()), xs = sizeof(half);
                     } else {
                         std::vector<float>& plane = floats.emplace_back(n);
-                        for (std::size_t i = 0; i < n; ++i) plane[i] = l.image->data()[i][static_cast<int>(c)];
+                        for (std::size_t i = 0; i < n; ++i)
+                            plane[i] = l.image->data()[i][static_cast<int>(c)];
                         base = reinterpret_cast<char*>(plane.data()), xs = sizeof(float);
                     }
                     const Imf::PixelType type = l.type == ExrPixelType::Half ? Imf::HALF : Imf::FLOAT;

@@ -1,9 +1,8 @@
 #include "arlight/io/Mesh.h"
 
+#include <glm/geometric.hpp>
 #include <limits>
 #include <unordered_map>
-
-#include <glm/geometric.hpp>
 
 namespace arlight::io {
 

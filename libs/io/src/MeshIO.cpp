@@ -1,23 +1,23 @@
 #include "arlight/io/MeshIO.h"
 
+#include <tiny_gltf.h>
+#include <tiny_obj_loader.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <functional>
-#include <map>
-#include <sstream>
-#include <tuple>
-
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
-#include <tiny_gltf.h>
-#include <tiny_obj_loader.h>
+#include <map>
+#include <sstream>
+#include <tuple>
 
 #include "arlight/core/AtomicFile.h"
 #include "arlight/core/Color.h"
@@ -52,7 +52,8 @@ void validate(const fs::path& path, Mesh& mesh) {
             fail(path.string(), "vertex " + std::to_string(i) + " has a non-finite position (NaN or Inf)");
     }
     for (std::uint32_t idx : mesh.indices)
-        if (idx >= mesh.positions.size()) fail(path.string(), "a triangle refers to a vertex that does not exist");
+        if (idx >= mesh.positions.size())
+            fail(path.string(), "a triangle refers to a vertex that does not exist");
     if (mesh.materials.empty()) mesh.materials.push_back(Material{});
     if (mesh.uvs.size() != mesh.positions.size()) mesh.uvs.assign(mesh.positions.size(), glm::vec2(0.0f));
     bool normalsOk = mesh.normals.size() == mesh.positions.size();
@@ -83,9 +84,11 @@ Mesh readObj(const fs::path& path) {
             ++lineNo;
             if (line.rfind("v ", 0) != 0) continue;
             std::string lowered = line;
-            std::transform(lowered.begin(), lowered.end(), lowered.begin(), [](unsigned char c) { return std::tolower(c); });
+            std::transform(lowered.begin(), lowered.end(), lowered.begin(),
+                           [](unsigned char c) { return std::tolower(c); });
             if (lowered.find("nan") != std::string::npos || lowered.find("inf") != std::string::npos)
-                fail(path.string(), "line " + std::to_string(lineNo) + ": vertex position is not finite (NaN or Inf)");
+                fail(path.string(),
+                     "line " + std::to_string(lineNo) + ": vertex position is not finite (NaN or Inf)");
         }
     }
     tinyobj::ObjReader reader;
@@ -125,7 +128,8 @@ Mesh readObj(const fs::path& path) {
                     fail(path.string(), "a face refers to a vertex that does not exist");
                 const int ni = hasNormals ? ix.normal_index : -1;
                 auto key = std::make_tuple(ix.vertex_index, ni, ix.texcoord_index);
-                auto [it, inserted] = vertexOf.emplace(key, static_cast<std::uint32_t>(mesh.positions.size()));
+                auto [it, inserted] =
+                    vertexOf.emplace(key, static_cast<std::uint32_t>(mesh.positions.size()));
                 if (inserted) {
                     const float* v = &attrib.vertices[3 * static_cast<std::size_t>(ix.vertex_index)];
                     mesh.positions.emplace_back(v[0], v[1], v[2]);
@@ -135,7 +139,8 @@ Mesh readObj(const fs::path& path) {
                     } else {
                         mesh.normals.emplace_back(0.0f);
                     }
-                    if (ix.texcoord_index >= 0 && std::size_t(2 * ix.texcoord_index + 1) < attrib.texcoords.size()) {
+                    if (ix.texcoord_index >= 0 &&
+                        std::size_t(2 * ix.texcoord_index + 1) < attrib.texcoords.size()) {
                         const float* t = &attrib.texcoords[2 * static_cast<std::size_t>(ix.texcoord_index)];
                         mesh.uvs.emplace_back(t[0], 1.0f - t[1]);  // OBJ v goes up; images go down
                     } else {
@@ -147,7 +152,8 @@ Mesh readObj(const fs::path& path) {
         }
     }
     for (auto& [mat, tris] : byMaterial) {
-        Primitive prim{static_cast<std::uint32_t>(mesh.indices.size()), static_cast<std::uint32_t>(tris.size()), mat};
+        Primitive prim{static_cast<std::uint32_t>(mesh.indices.size()),
+                       static_cast<std::uint32_t>(tris.size()), mat};
         mesh.indices.insert(mesh.indices.end(), tris.begin(), tris.end());
         mesh.primitives.push_back(prim);
     }
@@ -187,7 +193,8 @@ AccessorView viewOf(const fs::path& path, const tinygltf::Model& model, int acce
     const std::size_t begin = bv.byteOffset + acc.byteOffset;
     const std::size_t end = v.count == 0 ? begin : begin + (v.count - 1) * v.stride + elemSize;
     if (end > buf.data.size() || end > bv.byteOffset + bv.byteLength)
-        fail(path.string(), "glTF accessor " + std::to_string(accessorIndex) + " reads past the end of its buffer");
+        fail(path.string(),
+             "glTF accessor " + std::to_string(accessorIndex) + " reads past the end of its buffer");
     v.data = buf.data.data() + begin;
     return v;
 }
@@ -200,7 +207,8 @@ float componentAsFloat(const AccessorView& v, std::size_t i, int c) {
             std::memcpy(&f, p + 4 * c, 4);
             return f;
         }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return p[c] / (v.normalized ? 255.0f : 1.0f);
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+            return p[c] / (v.normalized ? 255.0f : 1.0f);
         case TINYGLTF_COMPONENT_TYPE_BYTE: {
             const float f = static_cast<float>(static_cast<signed char>(p[c]));
             return v.normalized ? std::max(f / 127.0f, -1.0f) : f;
@@ -215,14 +223,16 @@ float componentAsFloat(const AccessorView& v, std::size_t i, int c) {
             std::memcpy(&s, p + 2 * c, 2);
             return v.normalized ? std::max(s / 32767.0f, -1.0f) : static_cast<float>(s);
         }
-        default: return 0.0f;
+        default:
+            return 0.0f;
     }
 }
 
 std::uint32_t indexAt(const AccessorView& v, std::size_t i) {
     const unsigned char* p = v.data + i * v.stride;
     switch (v.componentType) {
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return p[0];
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+            return p[0];
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
             std::uint16_t s;
             std::memcpy(&s, p, 2);
@@ -233,7 +243,8 @@ std::uint32_t indexAt(const AccessorView& v, std::size_t i) {
             std::memcpy(&s, p, 4);
             return s;
         }
-        default: return 0;
+        default:
+            return 0;
     }
 }
 
@@ -244,20 +255,25 @@ glm::mat4 nodeMatrix(const tinygltf::Node& node) {
         return glm::mat4(m);
     }
     glm::dmat4 t(1.0), r(1.0), s(1.0);
-    if (node.translation.size() == 3) t[3] = glm::dvec4(node.translation[0], node.translation[1], node.translation[2], 1.0);
+    if (node.translation.size() == 3)
+        t[3] = glm::dvec4(node.translation[0], node.translation[1], node.translation[2], 1.0);
     if (node.rotation.size() == 4)
-        r = glm::mat4_cast(glm::dquat(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]));
-    if (node.scale.size() == 3) s = glm::scale(glm::dmat4(1.0), glm::dvec3(node.scale[0], node.scale[1], node.scale[2]));
+        r = glm::mat4_cast(
+            glm::dquat(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]));
+    if (node.scale.size() == 3)
+        s = glm::scale(glm::dmat4(1.0), glm::dvec3(node.scale[0], node.scale[1], node.scale[2]));
     return glm::mat4(t * r * s);
 }
 
 // Decodes a glTF image (already loaded by tinygltf) to linear RGBA; sRGB for colour, linear for data.
-std::shared_ptr<const ImageRGBA> gltfTexture(const fs::path& path, const tinygltf::Model& model, int textureIndex,
-                                             bool srgb) {
+std::shared_ptr<const ImageRGBA> gltfTexture(const fs::path& path, const tinygltf::Model& model,
+                                             int textureIndex, bool srgb) {
     if (textureIndex < 0) return nullptr;
-    if (textureIndex >= static_cast<int>(model.textures.size())) fail(path.string(), "glTF texture index out of range");
+    if (textureIndex >= static_cast<int>(model.textures.size()))
+        fail(path.string(), "glTF texture index out of range");
     const int source = model.textures[static_cast<std::size_t>(textureIndex)].source;
-    if (source < 0 || source >= static_cast<int>(model.images.size())) fail(path.string(), "glTF texture has no image");
+    if (source < 0 || source >= static_cast<int>(model.images.size()))
+        fail(path.string(), "glTF texture has no image");
     const tinygltf::Image& im = model.images[static_cast<std::size_t>(source)];
     if (im.width <= 0 || im.height <= 0 || im.image.empty())
         fail(path.string(), "glTF image '" + im.uri + "' could not be loaded");
@@ -270,7 +286,9 @@ std::shared_ptr<const ImageRGBA> gltfTexture(const fs::path& path, const tinyglt
             float v;
             if (sixteen) {
                 std::uint16_t s;
-                std::memcpy(&s, &im.image[2 * (i * static_cast<std::size_t>(comps) + static_cast<std::size_t>(c))], 2);
+                std::memcpy(
+                    &s, &im.image[2 * (i * static_cast<std::size_t>(comps) + static_cast<std::size_t>(c))],
+                    2);
                 v = s / 65535.0f;
             } else {
                 v = im.image[i * static_cast<std::size_t>(comps) + static_cast<std::size_t>(c)] / 255.0f;
@@ -289,7 +307,9 @@ Mesh readGltf(const fs::path& path, bool binary) {
     std::string err, warn;
     const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path.string())
                            : loader.LoadASCIIFromFile(&model, &err, &warn, path.string());
-    if (!ok) fail(path.string(), "cannot read glTF: " + firstLine(err.empty() ? std::string("unknown error") : err));
+    if (!ok)
+        fail(path.string(),
+             "cannot read glTF: " + firstLine(err.empty() ? std::string("unknown error") : err));
     if (!warn.empty()) log::debug(path.string() + ": " + firstLine(warn));
 
     Mesh mesh;
@@ -298,7 +318,8 @@ Mesh readGltf(const fs::path& path, bool binary) {
         mat.name = m.name;
         const auto& pbr = m.pbrMetallicRoughness;
         if (pbr.baseColorFactor.size() == 4)
-            mat.baseColor = glm::vec4(pbr.baseColorFactor[0], pbr.baseColorFactor[1], pbr.baseColorFactor[2], pbr.baseColorFactor[3]);
+            mat.baseColor = glm::vec4(pbr.baseColorFactor[0], pbr.baseColorFactor[1], pbr.baseColorFactor[2],
+                                      pbr.baseColorFactor[3]);
         mat.metallic = static_cast<float>(pbr.metallicFactor);
         mat.roughness = static_cast<float>(pbr.roughnessFactor);
         mat.baseColorTexture = gltfTexture(path, model, pbr.baseColorTexture.index, true);
@@ -310,15 +331,18 @@ Mesh readGltf(const fs::path& path, bool binary) {
     bool allHaveNormals = true;
 
     // Walk the node tree of the default scene (or every root of scene 0 / all nodes if there is none).
-    std::function<void(int, const glm::mat4&, int)> visit = [&](int nodeIndex, const glm::mat4& parent, int depth) {
+    std::function<void(int, const glm::mat4&, int)> visit = [&](int nodeIndex, const glm::mat4& parent,
+                                                                int depth) {
         if (nodeIndex < 0 || nodeIndex >= static_cast<int>(model.nodes.size()) || depth > 64)
             fail(path.string(), "glTF node tree is invalid (bad index or a cycle)");
         const tinygltf::Node& node = model.nodes[static_cast<std::size_t>(nodeIndex)];
         const glm::mat4 world = parent * nodeMatrix(node);
         const glm::mat3 normalMatrix = glm::inverseTranspose(glm::mat3(world));
         if (node.mesh >= 0) {
-            if (node.mesh >= static_cast<int>(model.meshes.size())) fail(path.string(), "glTF node refers to a missing mesh");
-            for (const tinygltf::Primitive& prim : model.meshes[static_cast<std::size_t>(node.mesh)].primitives) {
+            if (node.mesh >= static_cast<int>(model.meshes.size()))
+                fail(path.string(), "glTF node refers to a missing mesh");
+            for (const tinygltf::Primitive& prim :
+                 model.meshes[static_cast<std::size_t>(node.mesh)].primitives) {
                 if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) {
                     log::warn(path.string() + ": skipping a primitive that is not made of triangles");
                     continue;
@@ -329,14 +353,17 @@ Mesh readGltf(const fs::path& path, bool binary) {
                 if (pos.components != 3) fail(path.string(), "glTF POSITION must be VEC3");
                 const std::uint32_t base = static_cast<std::uint32_t>(mesh.positions.size());
                 for (std::size_t i = 0; i < pos.count; ++i)
-                    mesh.positions.push_back(glm::vec3(world * glm::vec4(componentAsFloat(pos, i, 0), componentAsFloat(pos, i, 1),
-                                                                         componentAsFloat(pos, i, 2), 1.0f)));
+                    mesh.positions.push_back(
+                        glm::vec3(world * glm::vec4(componentAsFloat(pos, i, 0), componentAsFloat(pos, i, 1),
+                                                    componentAsFloat(pos, i, 2), 1.0f)));
                 auto nIt = prim.attributes.find("NORMAL");
                 if (nIt != prim.attributes.end()) {
                     const AccessorView nv = viewOf(path, model, nIt->second);
-                    if (nv.count != pos.count) fail(path.string(), "glTF NORMAL count differs from POSITION count");
+                    if (nv.count != pos.count)
+                        fail(path.string(), "glTF NORMAL count differs from POSITION count");
                     for (std::size_t i = 0; i < nv.count; ++i)
-                        mesh.normals.push_back(normalMatrix * glm::vec3(componentAsFloat(nv, i, 0), componentAsFloat(nv, i, 1),
+                        mesh.normals.push_back(normalMatrix * glm::vec3(componentAsFloat(nv, i, 0),
+                                                                        componentAsFloat(nv, i, 1),
                                                                         componentAsFloat(nv, i, 2)));
                 } else {
                     allHaveNormals = false;
@@ -345,7 +372,8 @@ Mesh readGltf(const fs::path& path, bool binary) {
                 auto tIt = prim.attributes.find("TEXCOORD_0");
                 if (tIt != prim.attributes.end()) {
                     const AccessorView tv = viewOf(path, model, tIt->second);
-                    if (tv.count != pos.count) fail(path.string(), "glTF TEXCOORD_0 count differs from POSITION count");
+                    if (tv.count != pos.count)
+                        fail(path.string(), "glTF TEXCOORD_0 count differs from POSITION count");
                     for (std::size_t i = 0; i < tv.count; ++i)
                         mesh.uvs.emplace_back(componentAsFloat(tv, i, 0), componentAsFloat(tv, i, 1));
                 } else {
@@ -353,7 +381,8 @@ Mesh readGltf(const fs::path& path, bool binary) {
                 }
                 Primitive out;
                 out.firstIndex = static_cast<std::uint32_t>(mesh.indices.size());
-                out.material = prim.material >= 0 && prim.material < defaultMaterial ? prim.material : defaultMaterial;
+                out.material =
+                    prim.material >= 0 && prim.material < defaultMaterial ? prim.material : defaultMaterial;
                 if (prim.indices >= 0) {
                     const AccessorView iv = viewOf(path, model, prim.indices);
                     for (std::size_t i = 0; i < iv.count; ++i) {
@@ -368,7 +397,8 @@ Mesh readGltf(const fs::path& path, bool binary) {
                 const std::size_t added = mesh.indices.size() - out.firstIndex;
                 mesh.indices.resize(out.firstIndex + added / 3 * 3);
                 if (glm::determinant(glm::mat3(world)) < 0.0f)
-                    for (std::size_t t = out.firstIndex; t < mesh.indices.size(); t += 3) std::swap(mesh.indices[t + 1], mesh.indices[t + 2]);
+                    for (std::size_t t = out.firstIndex; t < mesh.indices.size(); t += 3)
+                        std::swap(mesh.indices[t + 1], mesh.indices[t + 2]);
                 out.indexCount = static_cast<std::uint32_t>(mesh.indices.size() - out.firstIndex);
                 if (out.indexCount > 0) mesh.primitives.push_back(out);
             }
@@ -459,7 +489,8 @@ void writeMeshWithValues(const fs::path& path, const Mesh& mesh, const std::vect
             put(&mesh.indices[t], 12);
         }
     }
-    writeFileAtomically(path, std::span<const unsigned char>(reinterpret_cast<const unsigned char*>(out.data()), out.size()));
+    writeFileAtomically(
+        path, std::span<const unsigned char>(reinterpret_cast<const unsigned char*>(out.data()), out.size()));
 }
 
 }  // namespace arlight::io

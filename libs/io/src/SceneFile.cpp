@@ -1,10 +1,9 @@
 #include "arlight/io/SceneFile.h"
 
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
-
-#include <nlohmann/json.hpp>
 
 #include "arlight/core/Error.h"
 
@@ -15,19 +14,24 @@ using nlohmann::json;
 namespace {
 
 class Reader {
-public:
+  public:
     Reader(std::string origin, fs::path base) : mOrigin(std::move(origin)), mBase(std::move(base)) {}
 
-    [[noreturn]] void error(const std::string& key, const std::string& what) const { fail(mOrigin, "key '" + key + "' " + what); }
+    [[noreturn]] void error(const std::string& key, const std::string& what) const {
+        fail(mOrigin, "key '" + key + "' " + what);
+    }
 
     // Checks that `obj` has only the listed keys.
-    void allowOnly(const json& obj, const std::string& prefix, std::initializer_list<const char*> keys) const {
+    void allowOnly(const json& obj, const std::string& prefix,
+                   std::initializer_list<const char*> keys) const {
         if (!obj.is_object()) error(prefix.empty() ? "(top level)" : prefix, "must be an object");
         std::set<std::string> allowed(keys.begin(), keys.end());
         for (auto it = obj.begin(); it != obj.end(); ++it)
             if (!allowed.count(it.key())) fail(mOrigin, "unknown key '" + join(prefix, it.key()) + "'");
     }
-    static std::string join(const std::string& p, const std::string& k) { return p.empty() ? k : p + "." + k; }
+    static std::string join(const std::string& p, const std::string& k) {
+        return p.empty() ? k : p + "." + k;
+    }
 
     void number(const json& o, const std::string& p, const char* k, float& out, float lo, float hi) const {
         if (!o.contains(k)) return;
@@ -42,7 +46,8 @@ public:
         const json& v = o.at(k);
         if (!v.is_number_integer()) error(join(p, k), "must be an integer");
         const auto d = v.get<long long>();
-        if (d < lo || d > hi) error(join(p, k), "must be between " + std::to_string(lo) + " and " + std::to_string(hi));
+        if (d < lo || d > hi)
+            error(join(p, k), "must be between " + std::to_string(lo) + " and " + std::to_string(hi));
         out = static_cast<int>(d);
     }
     void boolean(const json& o, const std::string& p, const char* k, bool& out) const {
@@ -50,7 +55,8 @@ public:
         if (!o.at(k).is_boolean()) error(join(p, k), "must be true or false");
         out = o.at(k).get<bool>();
     }
-    void text(const json& o, const std::string& p, const char* k, std::string& out, std::initializer_list<const char*> choices = {}) const {
+    void text(const json& o, const std::string& p, const char* k, std::string& out,
+              std::initializer_list<const char*> choices = {}) const {
         if (!o.contains(k)) return;
         if (!o.at(k).is_string()) error(join(p, k), "must be a string");
         out = o.at(k).get<std::string>();
@@ -72,14 +78,16 @@ public:
     void vector(const json& o, const std::string& p, const char* k, V& out) const {
         if (!o.contains(k)) return;
         const json& v = o.at(k);
-        if (!v.is_array() || v.size() != N) error(join(p, k), "must be an array of " + std::to_string(N) + " numbers");
+        if (!v.is_array() || v.size() != N)
+            error(join(p, k), "must be an array of " + std::to_string(N) + " numbers");
         for (int i = 0; i < N; ++i) {
-            if (!v[static_cast<std::size_t>(i)].is_number()) error(join(p, k), "must be an array of " + std::to_string(N) + " numbers");
+            if (!v[static_cast<std::size_t>(i)].is_number())
+                error(join(p, k), "must be an array of " + std::to_string(N) + " numbers");
             out[i] = v[static_cast<std::size_t>(i)].get<float>();
         }
     }
 
-private:
+  private:
     static std::string fmt(float f) {
         std::ostringstream s;
         s << f;
@@ -101,7 +109,9 @@ SceneDesc parseScene(const std::string& textIn, const std::string& origin, const
     }
     const Reader r(origin, base);
     SceneDesc s;
-    r.allowOnly(j, "", {"environment", "model", "material", "camera", "output", "sh", "specular", "ao", "animation", "post", "shadows", "ground", "background"});
+    r.allowOnly(j, "",
+                {"environment", "model", "material", "camera", "output", "sh", "specular", "ao", "animation",
+                 "post", "shadows", "ground", "background"});
     if (j.contains("background")) {
         const json& b = j["background"];
         r.allowOnly(b, "background", {"file", "intrinsics", "match", "matchHalfLife", "board"});
@@ -118,18 +128,25 @@ SceneDesc parseScene(const std::string& textIn, const std::string& origin, const
             r.text(o, "background.board", "charuco", board.charuco);
             r.number(o, "background.board", "square", board.square, 1e-6f, 1e3f);
             r.number(o, "background.board", "markerLength", board.markerLength, 1e-6f, 1e3f);
-            if (!board.charuco.empty() && !board.chessboard.empty()) r.error("background.board", "has both 'chessboard' and 'charuco'");
+            if (!board.charuco.empty() && !board.chessboard.empty())
+                r.error("background.board", "has both 'chessboard' and 'charuco'");
             if (!board.charuco.empty() && !(board.square > 0.0f && board.markerLength > 0.0f))
                 r.error("background.board", "needs 'square' and 'markerLength' with a ChArUco board");
             if (board.charuco.empty() && board.chessboard.empty() == board.aruco.empty())
-                r.error("background.board", "needs either 'chessboard' (with 'square'), 'aruco' (with 'markerLength') or 'charuco' (with both)");
-            if (!board.chessboard.empty() && !(board.square > 0.0f)) r.error("background.board.square", "is needed with a chessboard");
-            if (board.charuco.empty() && !board.aruco.empty() && !(board.markerLength > 0.0f)) r.error("background.board.markerLength", "is needed with an ArUco marker");
+                r.error("background.board",
+                        "needs either 'chessboard' (with 'square'), 'aruco' (with 'markerLength') or "
+                        "'charuco' (with both)");
+            if (!board.chessboard.empty() && !(board.square > 0.0f))
+                r.error("background.board.square", "is needed with a chessboard");
+            if (board.charuco.empty() && !board.aruco.empty() && !(board.markerLength > 0.0f))
+                r.error("background.board.markerLength", "is needed with an ArUco marker");
         }
     }
     if (j.contains("environment")) {
         const json& e = j["environment"];
-        r.allowOnly(e, "environment", {"file", "projection", "rotation", "intensity", "lights", "sequence", "video", "ball", "smoothing"});
+        r.allowOnly(e, "environment",
+                    {"file", "projection", "rotation", "intensity", "lights", "sequence", "video", "ball",
+                     "smoothing"});
         r.text(e, "environment", "sequence", s.environment.sequence);
         if (!s.environment.sequence.empty() && !std::filesystem::path(s.environment.sequence).is_absolute())
             s.environment.sequence = (base / s.environment.sequence).string();
@@ -139,14 +156,16 @@ SceneDesc parseScene(const std::string& textIn, const std::string& origin, const
             if (b.is_array()) {
                 glm::vec3 c(0.0f);
                 r.vector<3>(e, "environment", "ball", c);
-                s.environment.ball = std::to_string(c.x) + "," + std::to_string(c.y) + "," + std::to_string(c.z);
+                s.environment.ball =
+                    std::to_string(c.x) + "," + std::to_string(c.y) + "," + std::to_string(c.z);
             } else {
                 r.text(e, "environment", "ball", s.environment.ball, {"detect"});
             }
         }
         r.number(e, "environment", "smoothing", s.environment.smoothing, 0.0f, 1e4f);
         r.path(e, "environment", "file", s.environment.file);
-        r.text(e, "environment", "projection", s.environment.projection, {"auto", "latlong", "mirrorball", "angular", "hcross", "vcross", "cross"});
+        r.text(e, "environment", "projection", s.environment.projection,
+               {"auto", "latlong", "mirrorball", "angular", "hcross", "vcross", "cross"});
         r.number(e, "environment", "rotation", s.environment.rotationDegrees, -3600.0f, 3600.0f);
         r.number(e, "environment", "intensity", s.environment.intensity, 0.0f, 1e6f);
         if (e.contains("lights")) {
@@ -159,7 +178,8 @@ SceneDesc parseScene(const std::string& textIn, const std::string& origin, const
             } else {
                 r.text(e, "environment", "lights", s.environment.lights);
                 const std::string& t = s.environment.lights;
-                if (t != "off" && t != "auto" && (t.empty() || t.find_first_not_of("0123456789") != std::string::npos || t.size() > 2))
+                if (t != "off" && t != "auto" &&
+                    (t.empty() || t.find_first_not_of("0123456789") != std::string::npos || t.size() > 2))
                     r.error("environment.lights", "must be off, auto or a light count (got '" + t + "')");
             }
         }
@@ -180,8 +200,12 @@ SceneDesc parseScene(const std::string& textIn, const std::string& origin, const
         r.text(m, "material", "preset", s.material.preset, {"diffuse", "glossy", "mirror", "metal"});
         if (s.material.preset == "diffuse") s.material.reflectance = 0.0f, s.material.roughness = 1.0f;
         if (s.material.preset == "glossy") s.material.roughness = 0.25f;
-        if (s.material.preset == "mirror") s.material.metallic = 1.0f, s.material.roughness = 0.0f, s.material.baseColor = glm::vec4(0.95f, 0.95f, 0.95f, 1.0f);
-        if (s.material.preset == "metal") s.material.metallic = 1.0f, s.material.roughness = 0.3f, s.material.baseColor = glm::vec4(0.95f, 0.64f, 0.54f, 1.0f);
+        if (s.material.preset == "mirror")
+            s.material.metallic = 1.0f, s.material.roughness = 0.0f,
+            s.material.baseColor = glm::vec4(0.95f, 0.95f, 0.95f, 1.0f);
+        if (s.material.preset == "metal")
+            s.material.metallic = 1.0f, s.material.roughness = 0.3f,
+            s.material.baseColor = glm::vec4(0.95f, 0.64f, 0.54f, 1.0f);
         glm::vec3 rgb(s.material.baseColor);
         r.vector<3>(m, "material", "baseColor", rgb);
         s.material.baseColor = glm::vec4(rgb, 1.0f);
@@ -220,9 +244,12 @@ SceneDesc parseScene(const std::string& textIn, const std::string& origin, const
         r.integer(h, "sh", "samples", s.sh.samples, 1, 4096);
         if (h.contains("window")) {
             const json& w = h["window"];
-            if (w.is_number() && w.get<double>() > 0) s.sh.window = std::to_string(w.get<double>());
-            else if (w.is_string() && (w == "off" || w == "auto")) s.sh.window = w.get<std::string>();
-            else r.error("sh.window", "must be \"off\", \"auto\" or a positive number");
+            if (w.is_number() && w.get<double>() > 0)
+                s.sh.window = std::to_string(w.get<double>());
+            else if (w.is_string() && (w == "off" || w == "auto"))
+                s.sh.window = w.get<std::string>();
+            else
+                r.error("sh.window", "must be \"off\", \"auto\" or a positive number");
         }
     }
     if (j.contains("specular")) {
@@ -243,7 +270,9 @@ SceneDesc parseScene(const std::string& textIn, const std::string& origin, const
     }
     if (j.contains("ground")) {
         const json& g = j["ground"];
-        r.allowOnly(g, "ground", {"enabled", "height", "size", "baseColor", "metallic", "roughness", "reflectance", "catcher", "proxy"});
+        r.allowOnly(g, "ground",
+                    {"enabled", "height", "size", "baseColor", "metallic", "roughness", "reflectance",
+                     "catcher", "proxy"});
         r.path(g, "ground", "proxy", s.ground.proxy);
         if (g.contains("catcher")) {
             bool c = false;
@@ -252,7 +281,8 @@ SceneDesc parseScene(const std::string& textIn, const std::string& origin, const
         }
         s.ground.enabled = true;
         r.boolean(g, "ground", "enabled", s.ground.enabled);
-        if (g.contains("height") && !(g.at("height").is_string() && g.at("height").get<std::string>() == "auto")) {
+        if (g.contains("height") &&
+            !(g.at("height").is_string() && g.at("height").get<std::string>() == "auto")) {
             float h = 0.0f;
             if (!g.at("height").is_number()) r.error("ground.height", "must be a number or \"auto\"");
             r.number(g, "ground", "height", h, -1e6f, 1e6f);
@@ -266,9 +296,12 @@ SceneDesc parseScene(const std::string& textIn, const std::string& origin, const
     }
     if (j.contains("ao")) {
         const json& a = j["ao"];
-        r.allowOnly(a, "ao", {"enabled", "method", "passes", "shadow", "blend", "side", "opening", "blendBand", "nearDistance", "device"});
+        r.allowOnly(a, "ao",
+                    {"enabled", "method", "passes", "shadow", "blend", "side", "opening", "blendBand",
+                     "nearDistance", "device"});
         r.boolean(a, "ao", "enabled", s.ao.enabled);
-        auto optText = [&](const char* k, std::optional<std::string>& out, std::initializer_list<const char*> choices) {
+        auto optText = [&](const char* k, std::optional<std::string>& out,
+                           std::initializer_list<const char*> choices) {
             if (!a.contains(k)) return;
             std::string v;
             r.text(a, "ao", k, v, choices);
@@ -297,16 +330,21 @@ SceneDesc parseScene(const std::string& textIn, const std::string& origin, const
     if (j.contains("post")) {
         const json& q = j["post"];
         s.post.present = true;
-        r.allowOnly(q, "post", {"enabled", "operator", "key", "white", "exposure", "samples", "bloom", "glare", "adaptation"});
+        r.allowOnly(
+            q, "post",
+            {"enabled", "operator", "key", "white", "exposure", "samples", "bloom", "glare", "adaptation"});
         r.boolean(q, "post", "enabled", s.post.enabled);
         r.text(q, "post", "operator", s.post.op, {"reinhard", "aces", "neutral", "linear"});
         for (const char* k : {"key", "white"}) {
             if (!q.contains(k)) continue;
             const json& v = q[k];
             std::string& out = std::string(k) == "key" ? s.post.key : s.post.white;
-            if (v.is_number() && v.get<double>() > 0) out = std::to_string(v.get<double>());
-            else if (v.is_string() && v == "auto") out = "auto";
-            else r.error(std::string("post.") + k, "must be \"auto\" or a positive number");
+            if (v.is_number() && v.get<double>() > 0)
+                out = std::to_string(v.get<double>());
+            else if (v.is_string() && v == "auto")
+                out = "auto";
+            else
+                r.error(std::string("post.") + k, "must be \"auto\" or a positive number");
         }
         r.text(q, "post", "exposure", s.post.exposure, {"auto", "manual"});
         r.integer(q, "post", "samples", s.post.samples, 0, 4096);

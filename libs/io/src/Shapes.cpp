@@ -2,10 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <glm/geometric.hpp>
 #include <map>
 #include <utility>
-
-#include <glm/geometric.hpp>
 
 namespace arlight::io {
 
@@ -25,7 +24,8 @@ Mesh uvSphere(float r, int rings, int segments) {
         const float theta = 0.5f * TWO_PI * static_cast<float>(i) / static_cast<float>(rings);
         for (int j = 0; j <= segments; ++j) {
             const float phi = TWO_PI * static_cast<float>(j) / static_cast<float>(segments);
-            const glm::vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
+            const glm::vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta),
+                              std::sin(theta) * std::sin(phi));
             m.positions.push_back(r * n);
             m.normals.push_back(n);
             m.uvs.emplace_back(static_cast<float>(j) / static_cast<float>(segments),
@@ -46,7 +46,8 @@ Mesh planeGrid(float size, int n) {
     Mesh m;
     for (int i = 0; i < n; ++i)
         for (int j = 0; j < n; ++j) {
-            const float u = static_cast<float>(j) / static_cast<float>(n - 1), v = static_cast<float>(i) / static_cast<float>(n - 1);
+            const float u = static_cast<float>(j) / static_cast<float>(n - 1),
+                        v = static_cast<float>(i) / static_cast<float>(n - 1);
             m.positions.emplace_back((u - 0.5f) * size, 0.0f, (v - 0.5f) * size);
             m.normals.emplace_back(0.0f, 1.0f, 0.0f);
             m.uvs.emplace_back(u, v);
@@ -71,7 +72,8 @@ Mesh torus(float R, float r, int u, int v) {
             const glm::vec3 n = std::cos(b) * ring + glm::vec3(0.0f, std::sin(b), 0.0f);
             m.positions.push_back(R * ring + r * n);
             m.normals.push_back(n);
-            m.uvs.emplace_back(static_cast<float>(i) / static_cast<float>(u), static_cast<float>(j) / static_cast<float>(v));
+            m.uvs.emplace_back(static_cast<float>(i) / static_cast<float>(u),
+                               static_cast<float>(j) / static_cast<float>(v));
         }
     }
     for (int i = 0; i < u; ++i)

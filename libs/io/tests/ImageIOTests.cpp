@@ -1,7 +1,3 @@
-#include <cmath>
-#include <filesystem>
-#include <fstream>
-
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
@@ -9,6 +5,10 @@
 #include <ImfTiledOutputFile.h>
 #include <gtest/gtest.h>
 #include <stb_image_write.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
 
 #include "arlight/core/Error.h"
 #include "arlight/core/Log.h"
@@ -27,7 +27,8 @@ fs::path outDir() {
 ImageRGBA ramp(int w, int h) {
     ImageRGBA img(w, h);
     for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) img.at(x, y) = {0.01f + x * 0.37f, 0.5f + y * 0.11f, 3.0f * (x + y), 1.0f};
+        for (int x = 0; x < w; ++x)
+            img.at(x, y) = {0.01f + x * 0.37f, 0.5f + y * 0.11f, 3.0f * (x + y), 1.0f};
     return img;
 }
 
@@ -47,7 +48,8 @@ void expectThrowsMentioning(const fs::path& file, const std::string& fragment) {
 TEST(ImageIO, ReadsShippedDwaHdris) {
     for (const char* name : {"studio", "sunset", "apartment", "park"}) {
         io::ImageInfo info;
-        const ImageRGBA img = io::readImage(fs::path(ARLIGHT_ASSET_DIR) / "hdri" / (std::string(name) + ".exr"), &info);
+        const ImageRGBA img =
+            io::readImage(fs::path(ARLIGHT_ASSET_DIR) / "hdri" / (std::string(name) + ".exr"), &info);
         EXPECT_EQ(img.width(), 512);
         EXPECT_EQ(img.height(), 256);
         float peak = 0;
@@ -78,7 +80,8 @@ TEST(ImageIO, ExrHalfAndFloatRoundTrip) {
 TEST(ImageIO, MultiLayerExrHasNamedChannels) {
     const ImageRGBA beauty = ramp(6, 4);
     ImageRGBA depth(6, 4);
-    for (std::size_t i = 0; i < depth.size(); ++i) depth.data()[i] = glm::vec4(1.0f + 0.25f * static_cast<float>(i), 0.0f, 0.0f, 1.0f);
+    for (std::size_t i = 0; i < depth.size(); ++i)
+        depth.data()[i] = glm::vec4(1.0f + 0.25f * static_cast<float>(i), 0.0f, 0.0f, 1.0f);
     const io::ExrLayer layers[] = {{"", &beauty, {"R", "G", "B", "A"}, io::ExrPixelType::Half},
                                    {"shadow", &beauty, {"R", "G", "B"}, io::ExrPixelType::Half},
                                    {"depth", &depth, {"Z"}, io::ExrPixelType::Float}};
@@ -86,13 +89,17 @@ TEST(ImageIO, MultiLayerExrHasNamedChannels) {
     io::writeExrLayers(p, layers);
     Imf::InputFile file(p.c_str());
     std::vector<std::string> names;
-    for (auto it = file.header().channels().begin(); it != file.header().channels().end(); ++it) names.push_back(it.name());
-    EXPECT_EQ(names, (std::vector<std::string>{"A", "B", "G", "R", "depth.Z", "shadow.B", "shadow.G", "shadow.R"}));
+    for (auto it = file.header().channels().begin(); it != file.header().channels().end(); ++it)
+        names.push_back(it.name());
+    EXPECT_EQ(names,
+              (std::vector<std::string>{"A", "B", "G", "R", "depth.Z", "shadow.B", "shadow.G", "shadow.R"}));
     EXPECT_EQ(file.header().channels().findChannel("depth.Z")->type, Imf::FLOAT);
     std::vector<float> z(depth.size()), g(depth.size());
     Imf::FrameBuffer fb;
-    fb.insert("depth.Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(z.data()), sizeof(float), 6 * sizeof(float)));
-    fb.insert("shadow.G", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(g.data()), sizeof(float), 6 * sizeof(float)));
+    fb.insert("depth.Z",
+              Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(z.data()), sizeof(float), 6 * sizeof(float)));
+    fb.insert("shadow.G",
+              Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(g.data()), sizeof(float), 6 * sizeof(float)));
     file.setFrameBuffer(fb);
     file.readPixels(0, 3);
     for (std::size_t i = 0; i < depth.size(); ++i) {
@@ -100,10 +107,12 @@ TEST(ImageIO, MultiLayerExrHasNamedChannels) {
         EXPECT_NEAR(g[i], beauty.data()[i].g, 1e-3f * std::max(1.0f, beauty.data()[i].g));
     }
     const ImageRGBA back = io::readImage(p);
-    for (std::size_t i = 0; i < beauty.size(); ++i) EXPECT_NEAR(back.data()[i].b, beauty.data()[i].b, 1e-3f * std::max(1.0f, beauty.data()[i].b));
+    for (std::size_t i = 0; i < beauty.size(); ++i)
+        EXPECT_NEAR(back.data()[i].b, beauty.data()[i].b, 1e-3f * std::max(1.0f, beauty.data()[i].b));
     // Layers of different sizes are an error, and nothing is written.
     const ImageRGBA small(3, 3);
-    const io::ExrLayer bad[] = {{"", &beauty, {"R", "G", "B", "A"}, io::ExrPixelType::Half}, {"x", &small, {"R"}, io::ExrPixelType::Half}};
+    const io::ExrLayer bad[] = {{"", &beauty, {"R", "G", "B", "A"}, io::ExrPixelType::Half},
+                                {"x", &small, {"R"}, io::ExrPixelType::Half}};
     EXPECT_THROW(io::writeExrLayers(outDir() / "bad-layers.exr", bad), Error);
     EXPECT_FALSE(fs::exists(outDir() / "bad-layers.exr"));
 }
@@ -136,11 +145,11 @@ TEST(ImageIO, TiledExrWithOffsetDataWindowAndDwa) {
     const ImageRGBA img = io::readImage(p);
     ASSERT_EQ(img.width(), 16);
     ASSERT_EQ(img.height(), 12);
-    EXPECT_EQ(img.at(0, 0), glm::vec4(0.0f));      // outside the data window
-    EXPECT_NEAR(img.at(3, 2).r, 2.0f, 0.02f);      // first data texel
-    EXPECT_NEAR(img.at(12, 9).b, 100.0f, 1.0f);    // last data texel
+    EXPECT_EQ(img.at(0, 0), glm::vec4(0.0f));    // outside the data window
+    EXPECT_NEAR(img.at(3, 2).r, 2.0f, 0.02f);    // first data texel
+    EXPECT_NEAR(img.at(12, 9).b, 100.0f, 1.0f);  // last data texel
     EXPECT_EQ(img.at(13, 9), glm::vec4(0.0f));
-    EXPECT_NEAR(img.at(5, 5).a, 1.0f, 0.0f);       // no alpha channel reads as opaque
+    EXPECT_NEAR(img.at(5, 5).a, 1.0f, 0.0f);  // no alpha channel reads as opaque
 }
 
 TEST(ImageIO, NonFiniteAndNegativeTexelsAreClampedAndCounted) {
@@ -213,7 +222,8 @@ TEST(ImageIO, BadFilesGiveOneLineErrorsNamingTheFile) {
     {
         std::ifstream in(fs::path(ARLIGHT_ASSET_DIR) / "hdri" / "studio.exr", std::ios::binary);
         std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-        std::ofstream(dir / "truncated.exr", std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 2));
+        std::ofstream(dir / "truncated.exr", std::ios::binary)
+            .write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 2));
     }
     expectThrowsMentioning(dir / "truncated.exr", "cannot read OpenEXR");
     std::ofstream(dir / "garbage.png") << "this is not a picture";

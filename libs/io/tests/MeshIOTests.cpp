@@ -1,10 +1,10 @@
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-
 #include <glm/geometric.hpp>
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "arlight/core/Error.h"
@@ -39,21 +39,33 @@ json makeGltf(const std::string& bufferUri) {
     j["asset"] = {{"version", "2.0"}};
     j["scene"] = 0;
     j["scenes"] = json::array({{{"nodes", {0}}}});
-    j["nodes"] = json::array({{{"translation", {10.0, 0.0, 0.0}}, {"children", {1}}},
-                              {{"scale", {2.0, 2.0, 2.0}}, {"mesh", 0}}});
-    j["meshes"] = json::array({{{"primitives", json::array({{{"attributes", {{"POSITION", 0}, {"TEXCOORD_0", 1}}}, {"indices", 2}, {"material", 0}},
-                                                             {{"attributes", {{"POSITION", 0}}}, {"indices", 3}, {"material", 1}}})}}});
-    j["materials"] = json::array({{{"pbrMetallicRoughness", {{"baseColorFactor", {0.8, 0.1, 0.1, 1.0}}, {"metallicFactor", 0.0}, {"roughnessFactor", 0.3}}}},
-                                  {{"pbrMetallicRoughness", {{"baseColorFactor", {0.9, 0.9, 0.9, 1.0}}, {"metallicFactor", 1.0}, {"roughnessFactor", 0.1}}}}});
+    j["nodes"] = json::array(
+        {{{"translation", {10.0, 0.0, 0.0}}, {"children", {1}}}, {{"scale", {2.0, 2.0, 2.0}}, {"mesh", 0}}});
+    j["meshes"] = json::array(
+        {{{"primitives",
+           json::array(
+               {{{"attributes", {{"POSITION", 0}, {"TEXCOORD_0", 1}}}, {"indices", 2}, {"material", 0}},
+                {{"attributes", {{"POSITION", 0}}}, {"indices", 3}, {"material", 1}}})}}});
+    j["materials"] = json::array(
+        {{{"pbrMetallicRoughness",
+           {{"baseColorFactor", {0.8, 0.1, 0.1, 1.0}}, {"metallicFactor", 0.0}, {"roughnessFactor", 0.3}}}},
+         {{"pbrMetallicRoughness",
+           {{"baseColorFactor", {0.9, 0.9, 0.9, 1.0}}, {"metallicFactor", 1.0}, {"roughnessFactor", 0.1}}}}});
     j["buffers"] = json::array({{{"uri", bufferUri}, {"byteLength", 4 * 12 + 4 * 8 + 6 * 2}}});
     j["bufferViews"] = json::array({{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 48}},
                                     {{"buffer", 0}, {"byteOffset", 48}, {"byteLength", 32}},
                                     {{"buffer", 0}, {"byteOffset", 80}, {"byteLength", 6}},
                                     {{"buffer", 0}, {"byteOffset", 86}, {"byteLength", 6}}});
-    j["accessors"] = json::array({{{"bufferView", 0}, {"componentType", 5126}, {"count", 4}, {"type", "VEC3"}, {"min", {0, 0, 0}}, {"max", {1, 1, 0}}},
-                                  {{"bufferView", 1}, {"componentType", 5126}, {"count", 4}, {"type", "VEC2"}},
-                                  {{"bufferView", 2}, {"componentType", 5123}, {"count", 3}, {"type", "SCALAR"}},
-                                  {{"bufferView", 3}, {"componentType", 5123}, {"count", 3}, {"type", "SCALAR"}}});
+    j["accessors"] =
+        json::array({{{"bufferView", 0},
+                      {"componentType", 5126},
+                      {"count", 4},
+                      {"type", "VEC3"},
+                      {"min", {0, 0, 0}},
+                      {"max", {1, 1, 0}}},
+                     {{"bufferView", 1}, {"componentType", 5126}, {"count", 4}, {"type", "VEC2"}},
+                     {{"bufferView", 2}, {"componentType", 5123}, {"count", 3}, {"type", "SCALAR"}},
+                     {{"bufferView", 3}, {"componentType", 5123}, {"count", 3}, {"type", "SCALAR"}}});
     return j;
 }
 
@@ -92,7 +104,8 @@ TEST(MeshIO, ObjWithoutNormalsGetsAreaWeightedNormals) {
 TEST(MeshIO, GltfNodesTransformsPrimitivesAndMaterials) {
     const fs::path dir = outDir();
     const auto buffer = quadBuffer();
-    std::ofstream(dir / "quad.bin", std::ios::binary).write(reinterpret_cast<const char*>(buffer.data()), static_cast<std::streamsize>(buffer.size()));
+    std::ofstream(dir / "quad.bin", std::ios::binary)
+        .write(reinterpret_cast<const char*>(buffer.data()), static_cast<std::streamsize>(buffer.size()));
     std::ofstream(dir / "quad.gltf") << makeGltf("quad.bin").dump(1);
     const io::Mesh m = io::readMesh(dir / "quad.gltf");
     ASSERT_EQ(m.primitives.size(), 2u);
@@ -116,7 +129,8 @@ TEST(MeshIO, GlbBinaryContainer) {
     while (text.size() % 4) text += ' ';
     std::vector<unsigned char> bin = buffer;
     while (bin.size() % 4) bin.push_back(0);
-    const std::uint32_t total = 12 + 8 + static_cast<std::uint32_t>(text.size()) + 8 + static_cast<std::uint32_t>(bin.size());
+    const std::uint32_t total =
+        12 + 8 + static_cast<std::uint32_t>(text.size()) + 8 + static_cast<std::uint32_t>(bin.size());
     std::ofstream out(outDir() / "quad.glb", std::ios::binary);
     auto u32 = [&](std::uint32_t v) { out.write(reinterpret_cast<const char*>(&v), 4); };
     u32(0x46546C67);

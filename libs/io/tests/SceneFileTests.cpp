@@ -1,6 +1,6 @@
-#include <filesystem>
-
 #include <gtest/gtest.h>
+
+#include <filesystem>
 
 #include "arlight/core/Error.h"
 #include "arlight/io/SceneFile.h"
@@ -27,7 +27,7 @@ TEST(SceneFile, ParsesEveryKey) {
         "output": {"width": 320, "height": 200, "samples": 8, "exposure": -1},
         "sh": {"method": "uniform", "samples": 64, "window": "auto"},
         "specular": {"size": 64, "levels": 5, "samples": 32}})",
-                                            "scene.json", "/base");
+                                           "scene.json", "/base");
     EXPECT_EQ(s.environment.file, "/base/hdri/park.exr");
     EXPECT_EQ(s.model.file, "/abs/suzanne.obj");
     EXPECT_TRUE(s.material.enabled);
@@ -42,9 +42,12 @@ TEST(SceneFile, ParsesEveryKey) {
 TEST(SceneFile, ErrorsNameTheFileAndKey) {
     EXPECT_EQ(errorOf(R"({"camera": {"fovv": 3}})"), "scene.json: unknown key 'camera.fovv'");
     EXPECT_EQ(errorOf(R"({"camera": {"fov": "wide"}})"), "scene.json: key 'camera.fov' must be a number");
-    EXPECT_EQ(errorOf(R"({"output": {"width": 0}})"), "scene.json: key 'output.width' must be between 1 and 16384");
-    EXPECT_EQ(errorOf(R"({"sh": {"method": "magic"}})"), "scene.json: key 'sh.method' must be one of exact, uniform (got 'magic')");
-    EXPECT_EQ(errorOf(R"({"model": {"position": [1, 2]}})"), "scene.json: key 'model.position' must be an array of 3 numbers");
+    EXPECT_EQ(errorOf(R"({"output": {"width": 0}})"),
+              "scene.json: key 'output.width' must be between 1 and 16384");
+    EXPECT_EQ(errorOf(R"({"sh": {"method": "magic"}})"),
+              "scene.json: key 'sh.method' must be one of exact, uniform (got 'magic')");
+    EXPECT_EQ(errorOf(R"({"model": {"position": [1, 2]}})"),
+              "scene.json: key 'model.position' must be an array of 3 numbers");
     EXPECT_NE(errorOf("{ broken").find("scene.json: not valid JSON"), std::string::npos);
     EXPECT_EQ(errorOf(R"({"lights": 1})"), "scene.json: unknown key 'lights'");
 }
@@ -81,10 +84,14 @@ TEST(SceneFile, AoPostAndAnimationKeys) {
     // Absent AO keys stay unset (ao::Settings' defaults apply).
     EXPECT_FALSE(io::parseScene("{}", "scene.json", "/base").ao.method.has_value());
     EXPECT_EQ(errorOf(R"({"ao": {"passes": 4}})"), "scene.json: key 'ao.passes' must be between 1 and 3");
-    EXPECT_EQ(errorOf(R"({"ao": {"opening": 0.5}})"), "scene.json: key 'ao.opening' must be between 1.01 and 1e+06");
-    EXPECT_EQ(errorOf(R"({"post": {"key": -1}})"), "scene.json: key 'post.key' must be \"auto\" or a positive number");
-    EXPECT_EQ(errorOf(R"({"post": {"glare": "star"}})"), "scene.json: key 'post.glare' must be one of off, cross, snow, sunny (got 'star')");
-    EXPECT_EQ(errorOf(R"({"animation": {"deform": "melt"}})"), "scene.json: key 'animation.deform' must be one of none, twist, bend (got 'melt')");
+    EXPECT_EQ(errorOf(R"({"ao": {"opening": 0.5}})"),
+              "scene.json: key 'ao.opening' must be between 1.01 and 1e+06");
+    EXPECT_EQ(errorOf(R"({"post": {"key": -1}})"),
+              "scene.json: key 'post.key' must be \"auto\" or a positive number");
+    EXPECT_EQ(errorOf(R"({"post": {"glare": "star"}})"),
+              "scene.json: key 'post.glare' must be one of off, cross, snow, sunny (got 'star')");
+    EXPECT_EQ(errorOf(R"({"animation": {"deform": "melt"}})"),
+              "scene.json: key 'animation.deform' must be one of none, twist, bend (got 'melt')");
 }
 
 TEST(SceneFile, ShadowAndGroundKeys) {
@@ -104,19 +111,27 @@ TEST(SceneFile, ShadowAndGroundKeys) {
     EXPECT_FLOAT_EQ(s.ground.reflectance, 0.5f);
     // Absent: no ground; "auto" height: the model's lowest point (none here); enabled false turns it off.
     EXPECT_FALSE(io::parseScene("{}", "scene.json", "/base").ground.enabled);
-    EXPECT_FALSE(io::parseScene(R"({"ground": {"height": "auto"}})", "scene.json", "/base").ground.height.has_value());
+    EXPECT_FALSE(
+        io::parseScene(R"({"ground": {"height": "auto"}})", "scene.json", "/base").ground.height.has_value());
     EXPECT_FALSE(io::parseScene(R"({"ground": {"enabled": false}})", "scene.json", "/base").ground.enabled);
-    EXPECT_EQ(errorOf(R"({"shadows": {"lights": 5}})"), "scene.json: key 'shadows.lights' must be between 0 and 4");
-    EXPECT_EQ(errorOf(R"({"shadows": {"mapSize": 100}})"), "scene.json: key 'shadows.mapSize' must be between 256 and 8192");
-    EXPECT_EQ(errorOf(R"({"ground": {"height": "low"}})"), "scene.json: key 'ground.height' must be a number or \"auto\"");
-    EXPECT_EQ(errorOf(R"({"ground": {"size": -1}})"), "scene.json: key 'ground.size' must be between 0 and 1e+06");
+    EXPECT_EQ(errorOf(R"({"shadows": {"lights": 5}})"),
+              "scene.json: key 'shadows.lights' must be between 0 and 4");
+    EXPECT_EQ(errorOf(R"({"shadows": {"mapSize": 100}})"),
+              "scene.json: key 'shadows.mapSize' must be between 256 and 8192");
+    EXPECT_EQ(errorOf(R"({"ground": {"height": "low"}})"),
+              "scene.json: key 'ground.height' must be a number or \"auto\"");
+    EXPECT_EQ(errorOf(R"({"ground": {"size": -1}})"),
+              "scene.json: key 'ground.size' must be between 0 and 1e+06");
     EXPECT_EQ(errorOf(R"({"ground": {"colour": [1, 1, 1]}})"), "scene.json: unknown key 'ground.colour'");
-    EXPECT_EQ(io::parseScene(R"({"ground": {"proxy": "room.obj"}})", "scene.json", "/base").ground.proxy, std::filesystem::path("/base/room.obj"));
+    EXPECT_EQ(io::parseScene(R"({"ground": {"proxy": "room.obj"}})", "scene.json", "/base").ground.proxy,
+              std::filesystem::path("/base/room.obj"));
 }
 
 TEST(SceneFile, BackgroundKeys) {
-    const io::SceneDesc s = io::parseScene(R"({"background": {"file": "clip.mp4", "intrinsics": "k.yml", "match": "auto", "matchHalfLife": 2,
-        "board": {"charuco": "7x5", "square": 0.04, "markerLength": 0.03, "aruco": "DICT_5X5_100"}}})", "scene.json", "/base");
+    const io::SceneDesc s = io::parseScene(
+        R"({"background": {"file": "clip.mp4", "intrinsics": "k.yml", "match": "auto", "matchHalfLife": 2,
+        "board": {"charuco": "7x5", "square": 0.04, "markerLength": 0.03, "aruco": "DICT_5X5_100"}}})",
+        "scene.json", "/base");
     EXPECT_EQ(s.background.file, std::filesystem::path("/base/clip.mp4"));
     EXPECT_EQ(s.background.match, "auto");
     EXPECT_FLOAT_EQ(s.background.matchHalfLife, 2.0f);
@@ -124,10 +139,13 @@ TEST(SceneFile, BackgroundKeys) {
     EXPECT_EQ(s.background.board.aruco, "DICT_5X5_100");
     EXPECT_TRUE(s.background.board.present());
     EXPECT_FALSE(io::parseScene("{}", "scene.json", "/base").background.board.present());
-    EXPECT_EQ(errorOf(R"({"background": {"match": "yes"}})"), "scene.json: key 'background.match' must be one of off, auto (got 'yes')");
-    EXPECT_EQ(errorOf(R"({"background": {"board": {"chessboard": "9x6"}}})"), "scene.json: key 'background.board.square' is needed with a chessboard");
+    EXPECT_EQ(errorOf(R"({"background": {"match": "yes"}})"),
+              "scene.json: key 'background.match' must be one of off, auto (got 'yes')");
+    EXPECT_EQ(errorOf(R"({"background": {"board": {"chessboard": "9x6"}}})"),
+              "scene.json: key 'background.board.square' is needed with a chessboard");
     EXPECT_EQ(errorOf(R"({"background": {"board": {"charuco": "7x5", "square": 0.04}}})"),
               "scene.json: key 'background.board' needs 'square' and 'markerLength' with a ChArUco board");
     EXPECT_EQ(errorOf(R"({"background": {"board": {}}})"),
-              "scene.json: key 'background.board' needs either 'chessboard' (with 'square'), 'aruco' (with 'markerLength') or 'charuco' (with both)");
+              "scene.json: key 'background.board' needs either 'chessboard' (with 'square'), 'aruco' (with "
+              "'markerLength') or 'charuco' (with both)");
 }

@@ -23,6 +23,8 @@ float EyeAdaptation::update(float targetScale, float dt) {
     return scale();
 }
 
-float EyeAdaptation::scale() const { return std::exp2(mEv); }
+float EyeAdaptation::scale() const {
+    return std::exp2(mEv);
+}
 
 }  // namespace arlight::post

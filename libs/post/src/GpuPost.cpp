@@ -44,7 +44,9 @@ Target makeTarget(int w, int h) {
     return t;
 }
 
-int half(int v) { return (v + 1) / 2; }
+int half(int v) {
+    return (v + 1) / 2;
+}
 
 constexpr int METER_GROUPS_MAX = 64;
 constexpr int MAX_STREAKS = 8;
@@ -194,8 +196,11 @@ void GpuPost::process(unsigned source, int w, int h, const PostSettings& s, floa
         if (r > 32) throw Error("post: bloom sigma too large (at most 10.6 pixels)");
         std::vector<float> wts(static_cast<std::size_t>(r + 1));
         float wsum = 0.0f;
-        for (int k = -r; k <= r; ++k) wsum += std::exp(-0.5f * static_cast<float>(k * k) / (b.sigma * b.sigma));
-        for (int k = 0; k <= r; ++k) wts[static_cast<std::size_t>(k)] = std::exp(-0.5f * static_cast<float>(k * k) / (b.sigma * b.sigma)) / wsum;
+        for (int k = -r; k <= r; ++k)
+            wsum += std::exp(-0.5f * static_cast<float>(k * k) / (b.sigma * b.sigma));
+        for (int k = 0; k <= r; ++k)
+            wts[static_cast<std::size_t>(k)] =
+                std::exp(-0.5f * static_cast<float>(k * k) / (b.sigma * b.sigma)) / wsum;
         const GLuint bl = m.blur.id();
         setUniform(bl, "uRadius", r);
         glProgramUniform1fv(bl, glGetUniformLocation(bl, "uWeights"), r + 1, wts.data());
@@ -224,7 +229,8 @@ void GpuPost::process(unsigned source, int w, int h, const PostSettings& s, floa
             m.draw(m.bright.id(), *level0);
         }
         for (int l = 1; l < b.firstLevel; ++l) {
-            Target* next = &m.target("paperdown" + std::to_string(l), half(level0->width), half(level0->height));
+            Target* next =
+                &m.target("paperdown" + std::to_string(l), half(level0->width), half(level0->height));
             glBindTextureUnit(0, level0->texture.id());
             m.draw(m.down2.id(), *next);
             level0 = next;
@@ -289,16 +295,20 @@ void GpuPost::process(unsigned source, int w, int h, const PostSettings& s, floa
         m.draw(m.down2.id(), q);
         // The streaks' ping-pong targets (one per direction, drawn together) and the sum.
         const int n = g.streaks;
-        if (n < 1 || n > MAX_STREAKS || g.passes < 1) throw Error("post: glare needs 1 to 8 streaks and at least one pass");
+        if (n < 1 || n > MAX_STREAKS || g.passes < 1)
+            throw Error("post: glare needs 1 to 8 streaks and at least one pass");
         Impl::GlarePrograms& prog = m.glarePrograms(n);
         std::array<Target*, 2 * MAX_STREAKS> ping{};
-        for (int i = 0; i < 2 * n; ++i) ping[static_cast<std::size_t>(i)] = &m.target("gstreak" + std::to_string(i), qw, qh);
+        for (int i = 0; i < 2 * n; ++i)
+            ping[static_cast<std::size_t>(i)] = &m.target("gstreak" + std::to_string(i), qw, qh);
         Target& acc = m.target("gacc", qw, qh);
         const std::array<glm::vec3, 4> tints = glareTints(g.chromatic), white = glareTints(false);
         std::vector<glm::vec2> dirs(static_cast<std::size_t>(n));
         for (int st = 0; st < n; ++st) {
-            const float angle = g.rotation + 2.0f * 3.14159265358979f * static_cast<float>(st) / static_cast<float>(n);
-            dirs[static_cast<std::size_t>(st)] = glm::vec2(std::cos(angle), flipY ? std::sin(angle) : -std::sin(angle));
+            const float angle =
+                g.rotation + 2.0f * 3.14159265358979f * static_cast<float>(st) / static_cast<float>(n);
+            dirs[static_cast<std::size_t>(st)] =
+                glm::vec2(std::cos(angle), flipY ? std::sin(angle) : -std::sin(angle));
         }
         for (int st = 0; st < n; ++st) {
             glBindSampler(static_cast<GLuint>(st), m.linearZero.id());
@@ -323,7 +333,8 @@ void GpuPost::process(unsigned source, int w, int h, const PostSettings& s, floa
             const int set = p % 2;
             std::array<GLenum, MAX_STREAKS> buffers{};
             for (int st = 0; st < n; ++st) {
-                glNamedFramebufferTexture(m.streakFbo[set].id(), GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(st),
+                glNamedFramebufferTexture(m.streakFbo[set].id(),
+                                          GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(st),
                                           ping[static_cast<std::size_t>(set * n + st)]->texture.id(), 0);
                 buffers[static_cast<std::size_t>(st)] = GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(st);
             }
@@ -333,9 +344,12 @@ void GpuPost::process(unsigned source, int w, int h, const PostSettings& s, floa
             glViewport(0, 0, qw, qh);
             glUseProgram(id);
             glDrawArrays(GL_TRIANGLES, 0, 3);
-            for (int st = 0; st < n; ++st) glBindTextureUnit(static_cast<GLuint>(st), ping[static_cast<std::size_t>(set * n + st)]->texture.id());
+            for (int st = 0; st < n; ++st)
+                glBindTextureUnit(static_cast<GLuint>(st),
+                                  ping[static_cast<std::size_t>(set * n + st)]->texture.id());
         }
-        for (int st = 0; st < MAX_STREAKS; ++st) glBindSampler(static_cast<GLuint>(st), st < 4 ? m.linearClamp.id() : 0);
+        for (int st = 0; st < MAX_STREAKS; ++st)
+            glBindSampler(static_cast<GLuint>(st), st < 4 ? m.linearClamp.id() : 0);
         glareTex = acc.texture.id();
     }
 
@@ -363,12 +377,15 @@ void GpuPost::process(unsigned source, int w, int h, const PostSettings& s, floa
     gpu::checkGlError("GpuPost::process");
 }
 
-unsigned GpuPost::resultTexture() const { return mImpl->result.texture.id(); }
+unsigned GpuPost::resultTexture() const {
+    return mImpl->result.texture.id();
+}
 
 ImageRGBA GpuPost::readResult() const {
     const Target& r = mImpl->result;
     ImageRGBA img(r.width, r.height);
-    glGetTextureImage(r.texture.id(), 0, GL_RGBA, GL_FLOAT, static_cast<GLsizei>(img.size() * sizeof(glm::vec4)), img.data());
+    glGetTextureImage(r.texture.id(), 0, GL_RGBA, GL_FLOAT,
+                      static_cast<GLsizei>(img.size() * sizeof(glm::vec4)), img.data());
     return img;
 }
 
@@ -378,7 +395,11 @@ Exposure GpuPost::readExposure() const {
     return Exposure{v[0], v[1]};
 }
 
-void GpuPost::setTiming(bool on) { mImpl->timing = on; }
-double GpuPost::lastMs() const { return mImpl->ms; }
+void GpuPost::setTiming(bool on) {
+    mImpl->timing = on;
+}
+double GpuPost::lastMs() const {
+    return mImpl->ms;
+}
 
 }  // namespace arlight::post

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
@@ -37,8 +36,12 @@ glm::vec4 bilinear(const ImageRGBA& img, float fx, float fy) {
            ay * ((1 - ax) * At(img, x0, y0 + 1) + ax * At(img, x0 + 1, y0 + 1));
 }
 
-glm::vec4 bilinearClamped(const ImageRGBA& img, float fx, float fy) { return bilinear<clampedAt>(img, fx, fy); }
-glm::vec4 bilinearZero(const ImageRGBA& img, float fx, float fy) { return bilinear<zeroOutsideAt>(img, fx, fy); }
+glm::vec4 bilinearClamped(const ImageRGBA& img, float fx, float fy) {
+    return bilinear<clampedAt>(img, fx, fy);
+}
+glm::vec4 bilinearZero(const ImageRGBA& img, float fx, float fy) {
+    return bilinear<zeroOutsideAt>(img, fx, fy);
+}
 
 // Average of the 2 x 2 texels whose shared corner is at integer coordinates (cx, cy).
 glm::vec4 box4(const ImageRGBA& img, int cx, int cy) {
@@ -61,8 +64,8 @@ std::array<glm::vec3, 4> glareTints(bool chromatic) {
     if (!chromatic) return {glm::vec3(1.0f), glm::vec3(1.0f), glm::vec3(1.0f), glm::vec3(1.0f)};
     // White at the source, then bluish, greenish and reddish along the streak (diffraction spreads longer
     // wavelengths farther), each of luminance 1.
-    std::array<glm::vec3, 4> t = {glm::vec3(1.0f), glm::vec3(0.88f, 0.94f, 1.0f), glm::vec3(0.94f, 1.0f, 0.9f),
-                                  glm::vec3(1.0f, 0.9f, 0.8f)};
+    std::array<glm::vec3, 4> t = {glm::vec3(1.0f), glm::vec3(0.88f, 0.94f, 1.0f),
+                                  glm::vec3(0.94f, 1.0f, 0.9f), glm::vec3(1.0f, 0.9f, 0.8f)};
     for (glm::vec3& c : t) c /= luminance(c);
     return t;
 }
@@ -71,10 +74,17 @@ GlareSettings glarePreset(GlarePreset preset) {
     GlareSettings g;
     g.preset = preset;
     switch (preset) {
-        case GlarePreset::Cross: g.streaks = 4, g.rotation = PI_F / 4, g.chromatic = false; break;
-        case GlarePreset::Snow: g.streaks = 6, g.rotation = 0.0f, g.chromatic = true; break;
-        case GlarePreset::Sunny: g.streaks = 8, g.rotation = PI_F / 8, g.chromatic = true; break;
-        case GlarePreset::Off: break;
+        case GlarePreset::Cross:
+            g.streaks = 4, g.rotation = PI_F / 4, g.chromatic = false;
+            break;
+        case GlarePreset::Snow:
+            g.streaks = 6, g.rotation = 0.0f, g.chromatic = true;
+            break;
+        case GlarePreset::Sunny:
+            g.streaks = 8, g.rotation = PI_F / 8, g.chromatic = true;
+            break;
+        case GlarePreset::Off:
+            break;
     }
     return g;
 }
@@ -100,7 +110,9 @@ GlarePreset parseGlarePreset(const std::string& t) {
     throw Error("unknown glare '" + t + "' (expected off, cross, snow or sunny)");
 }
 
-float luminance(glm::vec3 c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; }
+float luminance(glm::vec3 c) {
+    return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b;
+}
 
 LuminanceStats measureLuminance(const ImageRGBA& hdr, int grid) {
     LuminanceStats s;
@@ -115,7 +127,8 @@ LuminanceStats measureLuminance(const ImageRGBA& hdr, int grid) {
         ++s.count;
         if (!(l > 0.0f)) return;
         const float t = (lg - LOG2_MIN) / (LOG2_MAX - LOG2_MIN);
-        ++hist[static_cast<std::size_t>(std::clamp(static_cast<int>(t * HISTOGRAM_BINS), 0, HISTOGRAM_BINS - 1))];
+        ++hist[static_cast<std::size_t>(
+            std::clamp(static_cast<int>(t * HISTOGRAM_BINS), 0, HISTOGRAM_BINS - 1))];
         ++nonzero;
     };
     if (hdr.width() == 0 || hdr.height() == 0) return s;
@@ -149,7 +162,8 @@ LuminanceStats measureLuminance(const ImageRGBA& hdr, int grid) {
 
 float autoKey(const LuminanceStats& s) {
     if (!(s.low > 0.0f) || !(s.high > s.low)) return 0.18f;
-    const double l1 = std::log2(s.low), l99 = std::log2(s.high), la = std::log2(std::max(s.logAverage, 1e-30));
+    const double l1 = std::log2(s.low), l99 = std::log2(s.high),
+                 la = std::log2(std::max(s.logAverage, 1e-30));
     return static_cast<float>(0.18 * std::pow(4.0, (2.0 * la - l1 - l99) / (l99 - l1)));
 }
 
@@ -173,7 +187,9 @@ Exposure computeExposure(const LuminanceStats& s, const ExposureSettings& e) {
     return x;
 }
 
-float reinhardCurve(float l, float white) { return l * (1.0f + l / (white * white)) / (1.0f + l); }
+float reinhardCurve(float l, float white) {
+    return l * (1.0f + l / (white * white)) / (1.0f + l);
+}
 
 glm::vec3 toneMap(glm::vec3 c, ToneOperator op, float white) {
     c = glm::max(c, glm::vec3(0.0f));
@@ -185,10 +201,11 @@ glm::vec3 toneMap(glm::vec3 c, ToneOperator op, float white) {
         }
         case ToneOperator::Aces: {
             // Stephen Hill's fit: sRGB -> ACES AP1 (with the RRT's saturation), RRT + ODT curve, back.
-            const glm::mat3 in = glm::transpose(glm::mat3(0.59719f, 0.35458f, 0.04823f, 0.07600f, 0.90834f, 0.01566f,
-                                                          0.02840f, 0.13383f, 0.83777f));
-            const glm::mat3 out = glm::transpose(glm::mat3(1.60475f, -0.53108f, -0.07367f, -0.10208f, 1.10813f,
-                                                           -0.00605f, -0.00327f, -0.07276f, 1.07602f));
+            const glm::mat3 in = glm::transpose(glm::mat3(0.59719f, 0.35458f, 0.04823f, 0.07600f, 0.90834f,
+                                                          0.01566f, 0.02840f, 0.13383f, 0.83777f));
+            const glm::mat3 out =
+                glm::transpose(glm::mat3(1.60475f, -0.53108f, -0.07367f, -0.10208f, 1.10813f, -0.00605f,
+                                         -0.00327f, -0.07276f, 1.07602f));
             const glm::vec3 v = in * c;
             const glm::vec3 a = v * (v + 0.0245786f) - 0.000090537f;
             const glm::vec3 b = v * (0.983729f * v + 0.4329510f) + 0.238081f;
@@ -208,7 +225,8 @@ glm::vec3 toneMap(glm::vec3 c, ToneOperator op, float white) {
             const float g = 1.0f - 1.0f / (desaturation * (peak - newPeak) + 1.0f);
             return glm::clamp(glm::mix(c, glm::vec3(newPeak), g), 0.0f, 1.0f);
         }
-        case ToneOperator::Linear: return glm::clamp(c, 0.0f, 1.0f);
+        case ToneOperator::Linear:
+            return glm::clamp(c, 0.0f, 1.0f);
     }
     return c;
 }
@@ -230,7 +248,8 @@ ImageRGBA gaussianBlur(const ImageRGBA& in, float sigma) {
     const int r = std::max(1, static_cast<int>(std::ceil(3.0f * sigma)));
     std::vector<float> wts(static_cast<std::size_t>(2 * r + 1));
     float sum = 0.0f;
-    for (int k = -r; k <= r; ++k) sum += wts[static_cast<std::size_t>(k + r)] = std::exp(-0.5f * k * k / (sigma * sigma));
+    for (int k = -r; k <= r; ++k)
+        sum += wts[static_cast<std::size_t>(k + r)] = std::exp(-0.5f * k * k / (sigma * sigma));
     for (float& v : wts) v /= sum;
     const ImageRGBA h = mapPixels(in.width(), in.height(), [&](int x, int y) {
         glm::vec4 s(0.0f);
@@ -247,7 +266,8 @@ ImageRGBA gaussianBlur(const ImageRGBA& in, float sigma) {
 ImageRGBA upsample(const ImageRGBA& in, int w, int h) {
     const float sx = static_cast<float>(in.width()) / static_cast<float>(w);
     const float sy = static_cast<float>(in.height()) / static_cast<float>(h);
-    return mapPixels(w, h, [&](int x, int y) { return bilinearClamped(in, (x + 0.5f) * sx, (y + 0.5f) * sy); });
+    return mapPixels(w, h,
+                     [&](int x, int y) { return bilinearClamped(in, (x + 0.5f) * sx, (y + 0.5f) * sy); });
 }
 
 ImageRGBA downsample13(const ImageRGBA& in, bool karis) {
@@ -261,8 +281,9 @@ ImageRGBA downsample13(const ImageRGBA& in, bool karis) {
         const glm::vec4 f = box4(in, cx - 2, cy), g = box4(in, cx, cy), hh = box4(in, cx + 2, cy);
         const glm::vec4 i = box4(in, cx - 1, cy + 1), j = box4(in, cx + 1, cy + 1);
         const glm::vec4 k = box4(in, cx - 2, cy + 2), l = box4(in, cx, cy + 2), m = box4(in, cx + 2, cy + 2);
-        const glm::vec4 boxes[5] = {0.25f * (d + e + i + j), 0.25f * (a + b + f + g), 0.25f * (b + c + g + hh),
-                                    0.25f * (f + g + k + l), 0.25f * (g + hh + l + m)};
+        const glm::vec4 boxes[5] = {0.25f * (d + e + i + j), 0.25f * (a + b + f + g),
+                                    0.25f * (b + c + g + hh), 0.25f * (f + g + k + l),
+                                    0.25f * (g + hh + l + m)};
         const float base[5] = {0.5f, 0.125f, 0.125f, 0.125f, 0.125f};
         glm::vec4 s(0.0f);
         float wsum = 0.0f;
@@ -310,7 +331,8 @@ ImageRGBA glareStreaks(const ImageRGBA& bright, const GlareSettings& g) {
                 for (int k = 0; k < 4; ++k) {
                     const float wk = std::pow(g.attenuation, step * static_cast<float>(k)) / wsum;
                     const glm::vec3 tint = last ? tints[static_cast<std::size_t>(k)] : glm::vec3(1.0f);
-                    acc += wk * tint * glm::vec3(bilinearZero(cur, x + 0.5f + dx * step * k, y + 0.5f + dy * step * k));
+                    acc += wk * tint *
+                           glm::vec3(bilinearZero(cur, x + 0.5f + dx * step * k, y + 0.5f + dy * step * k));
                 }
                 return glm::vec4(acc, 1.0f);
             });
@@ -347,7 +369,8 @@ ImageRGBA bloom(const ImageRGBA& frame, const BloomSettings& b) {
         for (int l = 1; l < b.levels && (mips.back().width() > 1 || mips.back().height() > 1); ++l)
             mips.push_back(downsample13(mips.back(), false));
         ImageRGBA up = mips.back();
-        for (int l = static_cast<int>(mips.size()) - 2; l >= 0; --l) up = tentUpsampleAdd(up, mips[static_cast<std::size_t>(l)]);
+        for (int l = static_cast<int>(mips.size()) - 2; l >= 0; --l)
+            up = tentUpsampleAdd(up, mips[static_cast<std::size_t>(l)]);
         const float inv = 1.0f / static_cast<float>(mips.size());
         const ImageRGBA full = upsample(up, w, h);
         return mapPixels(w, h, [&](int x, int y) { return full.at(x, y) * inv; });
@@ -364,7 +387,8 @@ ImageRGBA applyPost(const ImageRGBA& hdr, const PostSettings& s, const Exposure&
     ImageRGBA frame = exposed;
     if (s.bloom.mode == BloomMode::Paper) {
         const ImageRGBA add = bloom(exposed, s.bloom);
-        for (std::size_t i = 0; i < frame.size(); ++i) frame.data()[i] += glm::vec4(glm::vec3(add.data()[i]), 0.0f);
+        for (std::size_t i = 0; i < frame.size(); ++i)
+            frame.data()[i] += glm::vec4(glm::vec3(add.data()[i]), 0.0f);
     } else if (s.bloom.mode == BloomMode::Modern) {
         const ImageRGBA b = bloom(exposed, s.bloom);
         for (std::size_t i = 0; i < frame.size(); ++i) {

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "arlight/gpu/GlTest.h"
 #include "arlight/gpu/Gl.h"
+#include "arlight/gpu/GlTest.h"
 #include "arlight/post/Adaptation.h"
 #include "arlight/post/GpuPost.h"
 #include "arlight/post/Post.h"
@@ -24,7 +24,8 @@ ImageRGBA testFrame(int w = 203, int h = 117) {
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             const float t = static_cast<float>(y) / static_cast<float>(h);
-            img.at(x, y) = glm::vec4(0.3f + 0.5f * t, 0.4f + 0.3f * t, 0.9f - 0.6f * t, 1.0f) * (0.2f + 0.01f * (x % 17));
+            img.at(x, y) = glm::vec4(0.3f + 0.5f * t, 0.4f + 0.3f * t, 0.9f - 0.6f * t, 1.0f) *
+                           (0.2f + 0.01f * (x % 17));
         }
     // A sun and two lamps, placed relative to the size (the frame may be small).
     const int sx = w * 3 / 4, sy = h / 4;
@@ -42,7 +43,8 @@ gpu::Texture upload(const ImageRGBA& img) {
     return t;
 }
 
-void compare(const ImageRGBA& gpu, const ImageRGBA& cpu, const std::string& what, double maxTol, double meanTol) {
+void compare(const ImageRGBA& gpu, const ImageRGBA& cpu, const std::string& what, double maxTol,
+             double meanTol) {
     ASSERT_EQ(gpu.width(), cpu.width());
     double maxErr = 0, sum = 0;
     for (std::size_t i = 0; i < gpu.size(); ++i) {
@@ -69,7 +71,8 @@ TEST_F(GpuPostTest, ChainMatchesTheCpuReference) {
         PostSettings s;
     };
     std::vector<Case> cases;
-    for (ToneOperator op : {ToneOperator::Reinhard, ToneOperator::Aces, ToneOperator::Neutral, ToneOperator::Linear}) {
+    for (ToneOperator op :
+         {ToneOperator::Reinhard, ToneOperator::Aces, ToneOperator::Neutral, ToneOperator::Linear}) {
         PostSettings s;
         s.exposure.op = op;
         cases.push_back({"tone curve", s});

@@ -2,13 +2,12 @@
 // bloom, the bright pass's threshold, Reinhard's key, adaptation half-lives, glare directions.
 #include <gtest/gtest.h>
 
-#include <glm/common.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <glm/common.hpp>
 #include <numeric>
 #include <string>
 #include <tuple>
@@ -91,10 +90,12 @@ TEST(Bloom, ModernChainConservesEnergy) {
     // A gradient with a patch at display white, near the middle and near a corner, on a frame whose mip
     // sizes stay even and on a 1280 x 720 one (where the 45- and 23-pixel levels clamp an edge texel
     // twice: the bias is at most 1 / size per odd level).
-    for (auto [x, y, w, h] : {std::tuple{100, 60, 256, 128}, std::tuple{7, 5, 256, 128}, std::tuple{600, 300, 1280, 720}}) {
+    for (auto [x, y, w, h] :
+         {std::tuple{100, 60, 256, 128}, std::tuple{7, 5, 256, 128}, std::tuple{600, 300, 1280, 720}}) {
         ImageRGBA frame(w, h);
         for (int j = 0; j < h; ++j)
-            for (int i = 0; i < w; ++i) frame.at(i, j) = glm::vec4(glm::vec3(0.02f + 0.3f * i / static_cast<float>(w)), 1);
+            for (int i = 0; i < w; ++i)
+                frame.at(i, j) = glm::vec4(glm::vec3(0.02f + 0.3f * i / static_cast<float>(w)), 1);
         for (int dy = -4; dy <= 4; ++dy)
             for (int dx = -4; dx <= 4; ++dx) frame.at(x + dx, y + dy) = glm::vec4(1.0f, 1.0f, 1.0f, 1);
         BloomSettings b;
@@ -149,7 +150,8 @@ TEST(Exposure, ToneCurves) {
     EXPECT_NEAR(toneMap(glm::vec3(4.0f), ToneOperator::Reinhard, 4.0f).g, 1.0f, 1e-6f);
     const glm::vec3 c = toneMap(glm::vec3(0.2f, 0.1f, 0.05f), ToneOperator::Reinhard, 1e30f);
     EXPECT_NEAR(c.r / c.g, 2.0f, 1e-5f);
-    for (ToneOperator op : {ToneOperator::Reinhard, ToneOperator::Aces, ToneOperator::Neutral, ToneOperator::Linear}) {
+    for (ToneOperator op :
+         {ToneOperator::Reinhard, ToneOperator::Aces, ToneOperator::Neutral, ToneOperator::Linear}) {
         float previous = -1.0f;
         for (float v = 0.0f; v < 100.0f; v = v * 1.5f + 0.01f) {
             const float o = toneMap(glm::vec3(v), op, 10.0f).g;
@@ -201,7 +203,8 @@ TEST(Glare, StreaksGoInExactlyTheConfiguredDirections) {
         for (int k = 0; k < g.streaks; ++k) {
             const float on = g.rotation + 2.0f * 3.14159265f * k / g.streaks;
             const float off = on + 3.14159265f / g.streaks;
-            EXPECT_GT(along(on), 50.0 * along(off) + 1e-12) << "streak " << k << " of preset " << static_cast<int>(preset);
+            EXPECT_GT(along(on), 50.0 * along(off) + 1e-12)
+                << "streak " << k << " of preset " << static_cast<int>(preset);
             EXPECT_GT(along(on), 0.0);
         }
     }
@@ -223,19 +226,23 @@ TEST(Post, NoNanFromBlackNanOrEmptyFrames) {
 TEST(Exposure, ReinhardMatchesPfstmoOnShippedProbes) {
     // Debian's pfstmo (pfstmo_reinhard02, global operator, key 0.18; its white point is the largest
     // scaled luminance): the luminance of our curve with the same key and white, PSNR >= 40 dB.
-    if (std::system("command -v pfsinexr >/dev/null && command -v pfstmo_reinhard02 >/dev/null && command -v pfsoutexr >/dev/null") != 0)
+    if (std::system("command -v pfsinexr >/dev/null && command -v pfstmo_reinhard02 >/dev/null && command -v "
+                    "pfsoutexr >/dev/null") != 0)
         GTEST_FAIL() << "pfstools and pfstmo are not installed (scripts/install-deps.sh installs them)";
     const std::filesystem::path dir = std::filesystem::path(ARLIGHT_TEST_OUTPUT_DIR) / "post";
     std::filesystem::create_directories(dir);
     for (const char* name : {"apartment", "park", "studio", "sunset"}) {
         // The probe as we read it (NaN and negative texels already 0) with a floor of 1e-4, since pfstmo
         // takes the log of zero pixels; both operators see the same input.
-        ImageRGBA hdr = io::readImage(std::filesystem::path(ARLIGHT_ASSET_DIR) / "hdri" / (std::string(name) + ".exr"));
+        ImageRGBA hdr =
+            io::readImage(std::filesystem::path(ARLIGHT_ASSET_DIR) / "hdri" / (std::string(name) + ".exr"));
         for (glm::vec4& p : hdr.pixels()) p = glm::vec4(glm::max(glm::vec3(p), glm::vec3(1e-4f)), 1.0f);
-        const std::filesystem::path in = dir / (std::string(name) + "-in.exr"), out = dir / (std::string(name) + "-pfstmo.exr");
+        const std::filesystem::path in = dir / (std::string(name) + "-in.exr"),
+                                    out = dir / (std::string(name) + "-pfstmo.exr");
         io::writeImage(in, hdr, io::ExrPixelType::Float);
         hdr = io::readImage(in);
-        const std::string cmd = "pfsinexr '" + in.string() + "' | pfstmo_reinhard02 --key 0.18 | pfsoutexr '" + out.string() + "'";
+        const std::string cmd = "pfsinexr '" + in.string() +
+                                "' | pfstmo_reinhard02 --key 0.18 | pfsoutexr '" + out.string() + "'";
         ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
         const ImageRGBA ref = io::readImage(out);
         ASSERT_EQ(ref.width(), hdr.width());

@@ -2,14 +2,14 @@
 #include "common.glsl"
 noperspective in vec4 vRay;  // world point on the far plane, homogeneous (see background.vert)
 layout(location = 0) out vec4 oColor;
-layout(binding = 0) uniform sampler2D uEnv;
+layout(binding = UNIT_ENV) uniform sampler2D uEnv;
 uniform vec3 uCameraPos;
 uniform mat3 uToEnv;  // world direction -> direction in the environment map (the probe's rotation)
 uniform float uIntensity;
 #ifdef PLATE
 // A background plate (a photograph, the frame's size, row 0 at the top) replaces the environment, pixel
 // for pixel: the composite shows it exactly where nothing covers it.
-layout(binding = 1) uniform sampler2D uPlate;
+layout(binding = UNIT_PLATE) uniform sampler2D uPlate;
 #endif
 
 void main() {

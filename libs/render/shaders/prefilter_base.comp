@@ -4,7 +4,7 @@
 #include "common.glsl"
 #include "cube.glsl"
 layout(local_size_x = 8, local_size_y = 8) in;
-layout(binding = 0) uniform sampler2D uEnv;  // lat-long radiance
+layout(binding = UNIT_ENV) uniform sampler2D uEnv;  // lat-long radiance
 layout(rgba16f, binding = 0) writeonly uniform imageCube uOut;
 uniform int uSize;  // face side
 uniform int uK;     // samples per axis

@@ -3,8 +3,8 @@
 // lat-long map with its exact solid angle (King, GPU Gems 2 ch. 10).
 #include "common.glsl"
 layout(local_size_x = 128) in;
-layout(binding = 0) uniform sampler2D uEnv;  // lat-long radiance
-layout(std430, binding = 0) writeonly buffer Partials { vec4 partials[]; };  // 9 per group
+layout(binding = UNIT_ENV) uniform sampler2D uEnv;  // lat-long radiance
+layout(std430, binding = SSBO_PARTIALS) writeonly buffer Partials { vec4 partials[]; };  // 9 per group
 uniform int uCount;  // samples (N^2) or texels (W * H)
 uniform int uN;      // UNIFORM: N; else: the map's width
 shared vec3 sSum[128][9];

@@ -5,7 +5,7 @@
 // diffuse part, and the specular part through Lagarde's specular occlusion (Shading.h). The lights
 // extracted from the probe add their cap irradiance and GGX highlights (Shading.h: lightSpecular), times
 // their visibility (shadow.glsl; 1 for lights that cast no shadow).
-layout(std430, binding = 1) readonly buffer Coeffs { vec4 shRadiance[9]; vec4 shIrradiance[9]; };
+layout(std430, binding = SSBO_COEFFS) readonly buffer Coeffs { vec4 shRadiance[9]; vec4 shIrradiance[9]; };
 
 vec3 shIrradianceAt(vec3 n) {
     float b[9];
@@ -22,7 +22,6 @@ float specularOcclusion(float NoV, float ao, float roughness) {
 
 // Lights extracted from the probe (render/Shading.h, sh/Lights.h), environment axes: direction and solid
 // angle (w), and power (radiance times solid angle).
-const int MAX_LIGHTS = 8;
 uniform int uLightCount;
 uniform vec4 uLightDir[MAX_LIGHTS];
 uniform vec3 uLightPower[MAX_LIGHTS];

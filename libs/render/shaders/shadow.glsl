@@ -10,7 +10,6 @@
 // Each tap compares against the receiver's plane at that tap (receiver-plane depth, Isidoro 2006), so wide
 // kernels on surfaces oblique to the light do not shadow themselves. Taps lie on a Vogel disc turned per
 // pixel by interleaved gradient noise (Jimenez 2014). Depths are in world units from the map's near plane.
-const int MAX_SHADOWS = 4;
 uniform int uShadowCount;
 uniform mat4 uShadowMatrix[MAX_SHADOWS];  // world -> (map u, map v, depth 0..1)
 uniform mat3 uShadowRotation[MAX_SHADOWS];  // world -> light view axes (z toward the light)
@@ -21,8 +20,8 @@ uniform int uFilterSamples;
 // angle k times the golden angle; turned per pixel.
 uniform vec2 uBlockerDisc[64];
 uniform vec2 uFilterDisc[64];
-layout(binding = 5) uniform sampler2DArray uShadowDepth;       // nearest, no comparison
-layout(binding = 6) uniform sampler2DArrayShadow uShadowCompare;  // bilinear comparison
+layout(binding = UNIT_SHADOW_DEPTH) uniform sampler2DArray uShadowDepth; // nearest, no comparison
+layout(binding = UNIT_SHADOW_COMPARE) uniform sampler2DArrayShadow uShadowCompare;  // bilinear comparison
 
 float interleavedGradientNoise(vec2 pixel) {
     return fract(52.9829189 * fract(dot(pixel, vec2(0.06711056, 0.00583715))));

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <glm/geometric.hpp>
 #include <glm/mat4x4.hpp>
 
@@ -11,12 +10,15 @@
 
 namespace arlight::render {
 
-PlateMatch matchPlate(const ImageRGBA& plate, const Camera& camera, const envmap::EnvMap& env, float rotation, int maxSamples) {
+PlateMatch matchPlate(const ImageRGBA& plate, const Camera& camera, const envmap::EnvMap& env, float rotation,
+                      int maxSamples) {
     PlateMatch result;
     const int w = plate.width(), h = plate.height();
     if (w < 1 || h < 1) return result;
-    const glm::mat4 inv = glm::inverse(camera.projection(static_cast<float>(w) / static_cast<float>(h)) * camera.view());
-    const int step = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(w) * h / std::max(1, maxSamples)))));
+    const glm::mat4 inv =
+        glm::inverse(camera.projection(static_cast<float>(w) / static_cast<float>(h)) * camera.view());
+    const int step = std::max(
+        1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(w) * h / std::max(1, maxSamples)))));
     const float clipped = srgb8ToLinear(250), black = srgb8ToLinear(2);
     double sum = 0.0, sumSq = 0.0;
     for (int y = step / 2; y < h; y += step)

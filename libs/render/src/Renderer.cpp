@@ -4,15 +4,15 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <glm/gtc/matrix_inverse.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
 #include <limits>
 #include <memory>
 #include <span>
 #include <string>
 
-#include <glm/gtc/matrix_inverse.hpp>
-#include <glm/gtc/matrix_transform.hpp>
-#include <glm/gtc/type_ptr.hpp>
-
+#include "ShaderInterface.h"
 #include "arlight/ao/GpuOcclusion.h"
 #include "arlight/ao/RayTraced.h"
 #include "arlight/ao/Surfels.h"
@@ -35,19 +35,25 @@ using gpu::setUniform;
 namespace {
 
 constexpr int kMaxProjectionGroups = 128;
-constexpr std::size_t MAX_SHADER_LIGHTS = 8;  // shading.glsl MAX_LIGHTS
+constexpr std::size_t MAX_SHADER_LIGHTS = shader::MAX_LIGHTS;
 
 // Direction of GL cube face texel (s, t) (t = 0 is the first row uploaded), per the GL specification's
 // face table; filling each GL face this way makes texture(cube, d) return the radiance from d.
 glm::vec3 glCubeDirection(int face, float s, float t) {
     const float sc = 2.0f * s - 1.0f, tc = 2.0f * t - 1.0f;
     switch (face) {
-        case 0: return {1.0f, -tc, -sc};
-        case 1: return {-1.0f, -tc, sc};
-        case 2: return {sc, 1.0f, tc};
-        case 3: return {sc, -1.0f, -tc};
-        case 4: return {sc, -tc, 1.0f};
-        default: return {-sc, -tc, -1.0f};
+        case 0:
+            return {1.0f, -tc, -sc};
+        case 1:
+            return {-1.0f, -tc, sc};
+        case 2:
+            return {sc, 1.0f, tc};
+        case 3:
+            return {sc, -1.0f, -tc};
+        case 4:
+            return {sc, -tc, 1.0f};
+        default:
+            return {-sc, -tc, -1.0f};
     }
 }
 
@@ -71,7 +77,8 @@ int glCubeFace(const glm::vec3& d, float& s, float& t) {
 // A lat-long copy of any environment at a resolution that keeps its detail (the GPU reads lat-long).
 envmap::EnvMap toLatLong(const envmap::EnvMap& e) {
     if (e.projection() == envmap::Projection::LatLong) return e;
-    const int width = std::clamp(e.projection() == envmap::Projection::HorizontalCross ? e.width() : 2 * e.width(), 64, 8192);
+    const int width = std::clamp(
+        e.projection() == envmap::Projection::HorizontalCross ? e.width() : 2 * e.width(), 64, 8192);
     return e.convert(envmap::Projection::LatLong, width);
 }
 
@@ -97,7 +104,8 @@ void uploadEnvironment(const envmap::EnvMap& e, gpu::Texture& tex) {
 
 gpu::Texture uploadTexture2D(const ImageRGBA& img, bool mipmaps) {
     gpu::Texture tex = gpu::createTexture(GL_TEXTURE_2D);
-    const int levels = mipmaps ? 1 + static_cast<int>(std::floor(std::log2(std::max(img.width(), img.height())))) : 1;
+    const int levels =
+        mipmaps ? 1 + static_cast<int>(std::floor(std::log2(std::max(img.width(), img.height())))) : 1;
     glTextureStorage2D(tex.id(), levels, GL_RGBA16F, img.width(), img.height());
     glTextureSubImage2D(tex.id(), 0, 0, 0, img.width(), img.height(), GL_RGBA, GL_FLOAT, img.data());
     if (mipmaps) glGenerateTextureMipmap(tex.id());
@@ -141,9 +149,11 @@ struct ShadowView {
     float extent = 1.0f, range = 1.0f, tanHalfAngle = 0.0f, texel = 0.0f;
 };
 
-ShadowView fitShadowView(const glm::vec3& towardLight, double halfAngle, const glm::vec3& centre, float radius, float sceneRadius, int mapSize) {
+ShadowView fitShadowView(const glm::vec3& towardLight, double halfAngle, const glm::vec3& centre,
+                         float radius, float sceneRadius, int mapSize) {
     ShadowView s;
-    const glm::vec3 up = std::abs(towardLight.y) > 0.99f ? glm::vec3(1.0f, 0.0f, 0.0f) : glm::vec3(0.0f, 1.0f, 0.0f);
+    const glm::vec3 up =
+        std::abs(towardLight.y) > 0.99f ? glm::vec3(1.0f, 0.0f, 0.0f) : glm::vec3(0.0f, 1.0f, 0.0f);
     const glm::mat4 view = glm::lookAt(centre + towardLight * radius, centre, up);
     s.tanHalfAngle = static_cast<float>(std::tan(std::min(halfAngle, 1.2)));
     // Penumbrae reach at most the receivers' distance times tan(s) past the casters' footprint.
@@ -151,7 +161,8 @@ ShadowView fitShadowView(const glm::vec3& towardLight, double halfAngle, const g
     s.range = radius + sceneRadius + radius;
     const glm::mat4 proj = glm::ortho(-half, half, -half, half, 0.0f, s.range);
     s.viewProj = proj * view;
-    const glm::mat4 bias = glm::translate(glm::mat4(1.0f), glm::vec3(0.5f)) * glm::scale(glm::mat4(1.0f), glm::vec3(0.5f));
+    const glm::mat4 bias =
+        glm::translate(glm::mat4(1.0f), glm::vec3(0.5f)) * glm::scale(glm::mat4(1.0f), glm::vec3(0.5f));
     s.toMap = bias * s.viewProj;
     s.rotation = glm::mat3(view);
     s.extent = 2.0f * half;
@@ -163,7 +174,8 @@ ShadowView fitShadowView(const glm::vec3& towardLight, double halfAngle, const g
 
 struct Renderer::Impl {
     gpu::ShaderLibrary shaders;
-    gpu::Program shUniform, shExact, shReduce, background, mesh, meshCatcher, display, shadowDepth, prefilterBase, prefilterMip, prefilterGgx;
+    gpu::Program shUniform, shExact, shReduce, background, mesh, meshCatcher, display, shadowDepth,
+        prefilterBase, prefilterMip, prefilterGgx;
     gpu::VertexArray emptyVao;
     gpu::Texture envTex, residualTex, cubeTex, dfgTex, whiteTex;
     gpu::Texture sourceCube;  // per-frame prefilter: the residual as a cube with its mip chain
@@ -214,7 +226,8 @@ struct Renderer::Impl {
     bool groundAoDirty = true;
     glm::mat4 groundModel() const {
         if (ground && ground->proxy) return glm::mat4(1.0f);  // a proxy is in world coordinates
-        return glm::translate(glm::mat4(1.0f), glm::vec3(boundsCentre.x, ground ? ground->height : 0.0f, boundsCentre.z));
+        return glm::translate(glm::mat4(1.0f),
+                              glm::vec3(boundsCentre.x, ground ? ground->height : 0.0f, boundsCentre.z));
     }
     void computeGroundAo();
 
@@ -267,7 +280,8 @@ struct Renderer::Impl {
         if (!timing) return;
         timers[i]->end();
         glFinish();
-        timings.*slot = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - passStart).count();
+        timings.*slot =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - passStart).count();
         gpuTimings.*slot = timers[i]->milliseconds();
     }
 };
@@ -275,6 +289,7 @@ struct Renderer::Impl {
 Renderer::Renderer() : mImpl(std::make_unique<Impl>()) {
     Impl& m = *mImpl;
     m.shaders.add(gpu::embedded::arlight_render());
+    shader::defineConstants(m.shaders);
     m.shUniform = m.shaders.build({"sh_project.comp"}, {"UNIFORM"});
     m.shExact = m.shaders.build({"sh_project.comp"});
     m.shReduce = m.shaders.build({"sh_reduce.comp"});
@@ -317,10 +332,13 @@ void Renderer::resize(int width, int height, int samples) {
     GLint maxSize = 0, maxSamples = 0;
     glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &maxSize);
     glGetIntegerv(GL_MAX_SAMPLES, &maxSamples);
-    if (width < 1 || height < 1) throw Error("frame size " + std::to_string(width) + "x" + std::to_string(height) + " is empty");
+    if (width < 1 || height < 1)
+        throw Error("frame size " + std::to_string(width) + "x" + std::to_string(height) + " is empty");
     if (width > maxSize || height > maxSize)
-        throw Error("frame size " + std::to_string(width) + "x" + std::to_string(height) + " exceeds the GPU's limit of " + std::to_string(maxSize));
-    if (static_cast<double>(width) * height > 268435456.0) throw Error("frame size " + std::to_string(width) + "x" + std::to_string(height) + " is too large");
+        throw Error("frame size " + std::to_string(width) + "x" + std::to_string(height) +
+                    " exceeds the GPU's limit of " + std::to_string(maxSize));
+    if (static_cast<double>(width) * height > 268435456.0)
+        throw Error("frame size " + std::to_string(width) + "x" + std::to_string(height) + " is too large");
     samples = std::clamp(samples, 1, std::max(1, maxSamples));
     if (width == m.width && height == m.height && samples == m.samples && m.msaaFbo.id()) return;
     m.width = width;
@@ -354,7 +372,8 @@ void Renderer::resize(int width, int height, int samples) {
     glNamedRenderbufferStorage(depthId, GL_DEPTH_COMPONENT24, width, height);
     m.depthResolved = gpu::Renderbuffer(depthId);
     m.depthFbo = gpu::createFramebuffer();
-    glNamedFramebufferRenderbuffer(m.depthFbo.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, m.depthResolved.id());
+    glNamedFramebufferRenderbuffer(m.depthFbo.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
+                                   m.depthResolved.id());
     glNamedFramebufferDrawBuffer(m.depthFbo.id(), GL_NONE);
     glNamedFramebufferReadBuffer(m.depthFbo.id(), GL_NONE);
     gpu::checkFramebuffer(m.depthFbo.id(), "resolved depth");
@@ -372,11 +391,14 @@ void Renderer::setEnvironment(const envmap::EnvMap& envIn, const EnvironmentSett
     m.residual = m.lights.empty() ? m.env : std::move(extraction.residual);
     uploadEnvironment(m.env, m.envTex);
     m.shadowsDirty = true;
-    if (m.lights.empty()) m.residualTex.reset();
-    else uploadEnvironment(m.residual, m.residualTex);
+    if (m.lights.empty())
+        m.residualTex.reset();
+    else
+        uploadEnvironment(m.residual, m.residualTex);
 
     // Prefiltered specular cube, remapped texel for texel from arlight's faces to GL's.
-    m.cube = envmap::prefilterGgx(m.residual, settings.specularSize, settings.specularLevels, settings.specularSamples);
+    m.cube = envmap::prefilterGgx(m.residual, settings.specularSize, settings.specularLevels,
+                                  settings.specularSamples);
     const int levels = static_cast<int>(m.cube.levels.size());
     m.cubeTex = gpu::createTexture(GL_TEXTURE_CUBE_MAP);
     glTextureStorage2D(m.cubeTex.id(), levels, GL_RGBA16F, settings.specularSize, settings.specularSize);
@@ -387,11 +409,15 @@ void Renderer::setEnvironment(const envmap::EnvMap& envIn, const EnvironmentSett
         for (int face = 0; face < 6; ++face) {
             for (int y = 0; y < n; ++y)
                 for (int x = 0; x < n; ++x) {
-                    const glm::vec3 d = glCubeDirection(face, (static_cast<float>(x) + 0.5f) / static_cast<float>(n), (static_cast<float>(y) + 0.5f) / static_cast<float>(n));
+                    const glm::vec3 d =
+                        glCubeDirection(face, (static_cast<float>(x) + 0.5f) / static_cast<float>(n),
+                                        (static_cast<float>(y) + 0.5f) / static_cast<float>(n));
                     float s, t;
                     const envmap::CubeFace f = envmap::directionToCubeFace(glm::normalize(d), s, t);
-                    const int sx = std::min(static_cast<int>(s * static_cast<float>(n)), n - 1), sy = std::min(static_cast<int>(t * static_cast<float>(n)), n - 1);
-                    texels[static_cast<std::size_t>(y * n + x)] = glm::vec4(faces[static_cast<std::size_t>(f)].at(sx, sy), 1.0f);
+                    const int sx = std::min(static_cast<int>(s * static_cast<float>(n)), n - 1),
+                              sy = std::min(static_cast<int>(t * static_cast<float>(n)), n - 1);
+                    texels[static_cast<std::size_t>(y * n + x)] =
+                        glm::vec4(faces[static_cast<std::size_t>(f)].at(sx, sy), 1.0f);
                 }
             glTextureSubImage3D(m.cubeTex.id(), level, 0, 0, face, n, n, 1, GL_RGBA, GL_FLOAT, texels.data());
         }
@@ -406,7 +432,8 @@ void Renderer::setEnvironment(const envmap::EnvMap& envIn, const EnvironmentSett
 
 void Renderer::updateEnvironment(const envmap::EnvMap& envIn) {
     Impl& m = *mImpl;
-    if (!m.envTex.id()) throw Error("Renderer: updateEnvironment needs a setEnvironment first (it sets the settings)");
+    if (!m.envTex.id())
+        throw Error("Renderer: updateEnvironment needs a setEnvironment first (it sets the settings)");
     m.env = toLatLong(envIn);
     if (m.envSettings.lights.maxLights > 0) {
         sh::LightExtraction extraction = sh::extractLights(m.env, m.envSettings.lights);
@@ -417,8 +444,10 @@ void Renderer::updateEnvironment(const envmap::EnvMap& envIn) {
         m.residual = m.env;
     }
     uploadEnvironment(m.env, m.envTex);
-    if (m.lights.empty()) m.residualTex.reset();
-    else uploadEnvironment(m.residual, m.residualTex);
+    if (m.lights.empty())
+        m.residualTex.reset();
+    else
+        uploadEnvironment(m.residual, m.residualTex);
     m.prefilterOnGpu();
     m.cube.levels.clear();  // the CPU copy no longer describes the GPU cube
     m.shadowsDirty = true;
@@ -447,17 +476,19 @@ void Renderer::Impl::prefilterOnGpu() {
     }
     // Level 0: the residual resampled into the faces (k x k samples per texel, as envmap::toCubeFaces),
     // then its mip chain.
-    const double texelsPerFaceTexel = static_cast<double>(residual.width()) * residual.height() / (6.0 * size * size);
+    const double texelsPerFaceTexel =
+        static_cast<double>(residual.width()) * residual.height() / (6.0 * size * size);
     const int k = std::clamp(static_cast<int>(std::ceil(std::sqrt(texelsPerFaceTexel) * 1.5)), 1, 8);
     const GLuint base = prefilterBase.id();
     glUseProgram(base);
     setUniform(base, "uSize", size);
     setUniform(base, "uK", k);
-    glBindTextureUnit(0, residualTex.id() ? residualTex.id() : envTex.id());
+    glBindTextureUnit(shader::UNIT_ENV, residualTex.id() ? residualTex.id() : envTex.id());
     glBindImageTexture(0, sourceCube.id(), 0, GL_TRUE, 0, GL_WRITE_ONLY, GL_RGBA16F);
     const GLuint groups = static_cast<GLuint>((size + 7) / 8);
     glDispatchCompute(groups, groups, 6);
-    glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT | GL_TEXTURE_UPDATE_BARRIER_BIT);
+    glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT |
+                    GL_TEXTURE_UPDATE_BARRIER_BIT);
     const GLuint mip = prefilterMip.id();
     glUseProgram(mip);
     for (int level = 1; level < maxLevels; ++level) {
@@ -469,13 +500,15 @@ void Renderer::Impl::prefilterOnGpu() {
         glDispatchCompute(g, g, 6);
         glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT);
     }
-    glCopyImageSubData(sourceCube.id(), GL_TEXTURE_CUBE_MAP, 0, 0, 0, 0, cubeTex.id(), GL_TEXTURE_CUBE_MAP, 0, 0, 0, 0, size, size, 6);
+    glCopyImageSubData(sourceCube.id(), GL_TEXTURE_CUBE_MAP, 0, 0, 0, 0, cubeTex.id(), GL_TEXTURE_CUBE_MAP, 0,
+                       0, 0, 0, size, size, 6);
     // Levels 1 ..: GGX lobes read from the source's mip chain.
     const GLuint ggx = prefilterGgx.id();
     glUseProgram(ggx);
     glBindTextureUnit(0, sourceCube.id());
     setUniform(ggx, "uSamples", std::max(1, envSettings.specularSamples));
-    setUniform(ggx, "uBaseTexelSolidAngle", static_cast<float>(4.0 * 3.14159265358979323846 / (6.0 * size * size)));
+    setUniform(ggx, "uBaseTexelSolidAngle",
+               static_cast<float>(4.0 * 3.14159265358979323846 / (6.0 * size * size)));
     setUniform(ggx, "uMaxLod", static_cast<float>(maxLevels - 1));
     for (int level = 1; level < levels; ++level) {
         const float roughness = static_cast<float>(level) / static_cast<float>(levels - 1);
@@ -495,18 +528,22 @@ envmap::PrefilteredCube Renderer::readPrefiltered() const {
     for (int level = 0; level < m.cubeLevels; ++level) {
         const int n = std::max(1, m.cubeSize >> level);
         std::vector<glm::vec4> gl(static_cast<std::size_t>(n) * n * 6);
-        glGetTextureImage(m.cubeTex.id(), level, GL_RGBA, GL_FLOAT, static_cast<GLsizei>(gl.size() * sizeof(glm::vec4)), gl.data());
+        glGetTextureImage(m.cubeTex.id(), level, GL_RGBA, GL_FLOAT,
+                          static_cast<GLsizei>(gl.size() * sizeof(glm::vec4)), gl.data());
         envmap::CubeLevel faces;
         for (int f = 0; f < 6; ++f) {
             ImageRGB img(n, n);
             for (int y = 0; y < n; ++y)
                 for (int x = 0; x < n; ++x) {
                     // The same texel of GL's face layout: the uploads' remapping, inverted.
-                    const glm::vec3 d = envmap::cubeFaceDirection(static_cast<envmap::CubeFace>(f), (static_cast<float>(x) + 0.5f) / static_cast<float>(n),
-                                                                  (static_cast<float>(y) + 0.5f) / static_cast<float>(n));
+                    const glm::vec3 d =
+                        envmap::cubeFaceDirection(static_cast<envmap::CubeFace>(f),
+                                                  (static_cast<float>(x) + 0.5f) / static_cast<float>(n),
+                                                  (static_cast<float>(y) + 0.5f) / static_cast<float>(n));
                     float s = 0, t = 0;
                     const int g = glCubeFace(glm::normalize(d), s, t);
-                    const int gx = std::min(static_cast<int>(s * static_cast<float>(n)), n - 1), gy = std::min(static_cast<int>(t * static_cast<float>(n)), n - 1);
+                    const int gx = std::min(static_cast<int>(s * static_cast<float>(n)), n - 1),
+                              gy = std::min(static_cast<int>(t * static_cast<float>(n)), n - 1);
                     img.at(x, y) = glm::vec3(gl[(static_cast<std::size_t>(g) * n + gy) * n + gx]);
                 }
             faces[static_cast<std::size_t>(f)] = std::move(img);
@@ -516,7 +553,8 @@ envmap::PrefilteredCube Renderer::readPrefiltered() const {
     return out;
 }
 
-void Renderer::Impl::uploadVertices(std::span<const glm::vec3> positions, std::span<const glm::vec3> normals) {
+void Renderer::Impl::uploadVertices(std::span<const glm::vec3> positions,
+                                    std::span<const glm::vec3> normals) {
     std::vector<float> interleaved;
     interleaved.reserve(positions.size() * 8);
     for (std::size_t i = 0; i < positions.size(); ++i) {
@@ -553,10 +591,12 @@ void Renderer::setMesh(const io::Mesh& mesh, const glm::mat4& model) {
     m.meshIndices = mesh.indices;
     m.vertices.reset();
     m.uploadVertices(mesh.positions, mesh.normals);
-    m.indices = gpu::createBuffer(std::max<std::size_t>(mesh.indices.size(), 1) * sizeof(std::uint32_t), mesh.indices.empty() ? nullptr : mesh.indices.data());
+    m.indices = gpu::createBuffer(std::max<std::size_t>(mesh.indices.size(), 1) * sizeof(std::uint32_t),
+                                  mesh.indices.empty() ? nullptr : mesh.indices.data());
     m.meshVao = meshVertexArray(m.vertices.id(), m.indices.id());  // accessibility bound by computeAo
     std::vector<glm::vec3> world(mesh.positions.size());
-    for (std::size_t i = 0; i < world.size(); ++i) world[i] = glm::vec3(model * glm::vec4(mesh.positions[i], 1.0f));
+    for (std::size_t i = 0; i < world.size(); ++i)
+        world[i] = glm::vec3(model * glm::vec4(mesh.positions[i], 1.0f));
     m.updateBounds(world);
     m.shadowsDirty = true;
     m.surfels.emplace(world, mesh.indices);
@@ -571,7 +611,8 @@ void Renderer::setMesh(const io::Mesh& mesh, const glm::mat4& model) {
         g.metallic = src.metallic;
         g.roughness = src.roughness;
         if (src.baseColorTexture) g.baseColorTex = uploadTexture2D(*src.baseColorTexture, true);
-        if (src.metallicRoughnessTexture) g.metalRoughTex = uploadTexture2D(*src.metallicRoughnessTexture, true);
+        if (src.metallicRoughnessTexture)
+            g.metalRoughTex = uploadTexture2D(*src.metallicRoughnessTexture, true);
         m.materials.push_back(std::move(g));
     }
     gpu::checkGlError("Renderer::setMesh");
@@ -584,7 +625,8 @@ void Renderer::updateMeshVertices(std::span<const glm::vec3> positions, std::spa
                     std::to_string(m.uvs.size()) + "), got " + std::to_string(positions.size()));
     m.uploadVertices(positions, normals);
     std::vector<glm::vec3> world(positions.size());
-    for (std::size_t i = 0; i < world.size(); ++i) world[i] = glm::vec3(m.model * glm::vec4(positions[i], 1.0f));
+    for (std::size_t i = 0; i < world.size(); ++i)
+        world[i] = glm::vec3(m.model * glm::vec4(positions[i], 1.0f));
     m.updateBounds(world);
     m.shadowsDirty = true;
     m.surfels->update(world);
@@ -654,7 +696,9 @@ std::vector<float> Renderer::readAo() const {
     if (!m.aoOptions.enabled || !m.surfels) return std::vector<float>(n, 1.0f);
     if (!aoOnGpu()) return m.cpuAoValues;
     std::vector<float> out(n);
-    if (n) glGetNamedBufferSubData(m.gpuAo->vertexBuffer(), 0, static_cast<GLsizeiptr>(n * sizeof(float)), out.data());
+    if (n)
+        glGetNamedBufferSubData(m.gpuAo->vertexBuffer(), 0, static_cast<GLsizeiptr>(n * sizeof(float)),
+                                out.data());
     return out;
 }
 
@@ -693,12 +737,15 @@ ImageRGBA Renderer::readPostLinear() const {
     return img;
 }
 
-void Renderer::setMaterialOverride(std::optional<MaterialOverride> o) { mImpl->override_ = o; }
+void Renderer::setMaterialOverride(std::optional<MaterialOverride> o) {
+    mImpl->override_ = o;
+}
 
 void validate(const ShadowSettings& s) {
     auto check = [](int value, int lo, int hi, const char* name) {
         if (value < lo || value > hi)
-            throw Error(std::string("shadow setting '") + name + "' must be between " + std::to_string(lo) + " and " + std::to_string(hi) + " (got " + std::to_string(value) + ")");
+            throw Error(std::string("shadow setting '") + name + "' must be between " + std::to_string(lo) +
+                        " and " + std::to_string(hi) + " (got " + std::to_string(value) + ")");
     };
     check(s.lights, 0, kMaxShadowedLights, "lights");
     check(s.mapSize, 256, 8192, "mapSize");
@@ -734,14 +781,18 @@ void Renderer::Impl::computeGroundAo() {
         st.rays = 256;
         std::vector<glm::vec3> normals;
         for (std::size_t i : which) normals.push_back(groundNormals[i]);
-        const std::vector<float> near = ao::rayTracedAccessibilityAt(*surfels, points, normals, st).accessibility;
+        const std::vector<float> near =
+            ao::rayTracedAccessibilityAt(*surfels, points, normals, st).accessibility;
         groundAo.assign(groundLocal.size(), 1.0f);
         for (std::size_t k = 0; k < which.size(); ++k) groundAo[which[k]] = near[k];
     }
-    glNamedBufferSubData(groundAoBuffer.id(), 0, static_cast<GLsizeiptr>(groundAo.size() * sizeof(float)), groundAo.data());
+    glNamedBufferSubData(groundAoBuffer.id(), 0, static_cast<GLsizeiptr>(groundAo.size() * sizeof(float)),
+                         groundAo.data());
 }
 
-std::vector<float> Renderer::readGroundAo() const { return mImpl->ground ? mImpl->groundAo : std::vector<float>{}; }
+std::vector<float> Renderer::readGroundAo() const {
+    return mImpl->ground ? mImpl->groundAo : std::vector<float>{};
+}
 
 void Renderer::setPlate(std::optional<ImageRGBA> plate) {
     Impl& m = *mImpl;
@@ -760,7 +811,8 @@ void Renderer::setPlate(const ImageRGBA& plate) {
         m.plateTex = gpu::createTexture(GL_TEXTURE_2D);
         glTextureStorage2D(m.plateTex.id(), 1, GL_RGBA32F, plate.width(), plate.height());
     }
-    glTextureSubImage2D(m.plateTex.id(), 0, 0, 0, plate.width(), plate.height(), GL_RGBA, GL_FLOAT, plate.data());
+    glTextureSubImage2D(m.plateTex.id(), 0, 0, 0, plate.width(), plate.height(), GL_RGBA, GL_FLOAT,
+                        plate.data());
     m.plateWidth = plate.width();
     m.plateHeight = plate.height();
     gpu::checkGlError("Renderer::setPlate");
@@ -773,15 +825,18 @@ void Renderer::setEnvironmentRotation(float radians) {
 }
 
 void Renderer::setEnvironmentIntensity(float intensity) {
-    if (!(intensity > 0.0f) || !std::isfinite(intensity)) throw Error("the environment's intensity must be a finite number > 0");
+    if (!(intensity > 0.0f) || !std::isfinite(intensity))
+        throw Error("the environment's intensity must be a finite number > 0");
     mImpl->envSettings.intensity = intensity;
 }
 
 void Renderer::setGround(std::optional<GroundPlane> ground) {
     Impl& m = *mImpl;
-    if (ground && !ground->proxy && !(ground->size > 0.0f && std::isfinite(ground->size) && std::isfinite(ground->height)))
+    if (ground && !ground->proxy &&
+        !(ground->size > 0.0f && std::isfinite(ground->size) && std::isfinite(ground->height)))
         throw Error("the ground needs a finite size > 0 and a finite height");
-    if (ground && ground->proxy && (ground->proxy->indices.empty() || ground->proxy->normals.size() != ground->proxy->positions.size()))
+    if (ground && ground->proxy &&
+        (ground->proxy->indices.empty() || ground->proxy->normals.size() != ground->proxy->positions.size()))
         throw Error("the ground's proxy mesh needs triangles and a normal per vertex");
     m.ground = ground;
     m.shadowsDirty = true;
@@ -789,7 +844,8 @@ void Renderer::setGround(std::optional<GroundPlane> ground) {
     const io::Mesh plane = ground->proxy ? *ground->proxy : io::planeGrid(ground->size, kGroundGrid);
     m.groundLocal = plane.positions;
     m.groundNormals.clear();
-    for (const glm::vec3& n : plane.normals) m.groundNormals.push_back(glm::length(n) > 0.0f ? glm::normalize(n) : glm::vec3(0.0f, 1.0f, 0.0f));
+    for (const glm::vec3& n : plane.normals)
+        m.groundNormals.push_back(glm::length(n) > 0.0f ? glm::normalize(n) : glm::vec3(0.0f, 1.0f, 0.0f));
     m.groundAo.assign(plane.positions.size(), 1.0f);
     m.groundAoDirty = true;
     std::vector<float> interleaved;
@@ -803,7 +859,8 @@ void Renderer::setGround(std::optional<GroundPlane> ground) {
     m.groundIndexCount = static_cast<GLsizei>(plane.indices.size());
     m.groundVao = meshVertexArray(m.groundVertices.id(), m.groundIndices.id());
     // Attribute 3: the ground's accessibility (computeAo).
-    m.groundAoBuffer = gpu::createBuffer(m.groundAo.size() * sizeof(float), m.groundAo.data(), GL_DYNAMIC_STORAGE_BIT);
+    m.groundAoBuffer =
+        gpu::createBuffer(m.groundAo.size() * sizeof(float), m.groundAo.data(), GL_DYNAMIC_STORAGE_BIT);
     glVertexArrayVertexBuffer(m.groundVao.id(), 1, m.groundAoBuffer.id(), 0, sizeof(float));
     glEnableVertexArrayAttrib(m.groundVao.id(), 3);
     gpu::checkGlError("Renderer::setGround");
@@ -812,14 +869,16 @@ void Renderer::setGround(std::optional<GroundPlane> ground) {
 int Renderer::shadowedLightCount() const {
     const Impl& m = *mImpl;
     if (!m.meshVao.id() || m.boundsRadius <= 0.0f) return 0;
-    return static_cast<int>(std::min({m.lights.size(), MAX_SHADER_LIGHTS, static_cast<std::size_t>(m.shadowSettings.lights)}));
+    return static_cast<int>(
+        std::min({m.lights.size(), MAX_SHADER_LIGHTS, static_cast<std::size_t>(m.shadowSettings.lights)}));
 }
 
 void Renderer::Impl::renderShadowMaps(const glm::mat3& toEnv) {
     if (!shadowsDirty) return;
     shadowsDirty = false;
     shadowViews.clear();
-    const int count = static_cast<int>(std::min({lights.size(), MAX_SHADER_LIGHTS, static_cast<std::size_t>(shadowSettings.lights)}));
+    const int count = static_cast<int>(
+        std::min({lights.size(), MAX_SHADER_LIGHTS, static_cast<std::size_t>(shadowSettings.lights)}));
     if (count == 0 || !meshVao.id() || boundsRadius <= 0.0f) return;
     const int size = shadowSettings.mapSize;
     if (!shadowTex.id() || shadowTexSize != size) {
@@ -841,9 +900,11 @@ void Renderer::Impl::renderShadowMaps(const glm::mat3& toEnv) {
     if (ground) {
         groundMatrix = groundModel();
         if (ground->proxy) {
-            for (const glm::vec3& q : groundLocal) sceneRadius = std::max(sceneRadius, glm::length(q - boundsCentre));
+            for (const glm::vec3& q : groundLocal)
+                sceneRadius = std::max(sceneRadius, glm::length(q - boundsCentre));
         } else {
-            sceneRadius = std::max(sceneRadius, std::hypot(boundsCentre.y - ground->height, ground->size * 0.70710678f));
+            sceneRadius = std::max(sceneRadius,
+                                   std::hypot(boundsCentre.y - ground->height, ground->size * 0.70710678f));
         }
     }
     const glm::mat3 toWorld = glm::transpose(toEnv);
@@ -858,7 +919,8 @@ void Renderer::Impl::renderShadowMaps(const glm::mat3& toEnv) {
     glPolygonOffset(1.5f, 2.0f);
     for (int i = 0; i < count; ++i) {
         const sh::Light& light = lights[static_cast<std::size_t>(i)];
-        shadowViews.push_back(fitShadowView(glm::normalize(toWorld * light.direction), light.halfAngle(), boundsCentre, boundsRadius, sceneRadius, size));
+        shadowViews.push_back(fitShadowView(glm::normalize(toWorld * light.direction), light.halfAngle(),
+                                            boundsCentre, boundsRadius, sceneRadius, size));
         glBindFramebuffer(GL_FRAMEBUFFER, shadowFbos[static_cast<std::size_t>(i)].id());
         glClearDepth(1.0);
         glClear(GL_DEPTH_BUFFER_BIT);
@@ -867,7 +929,8 @@ void Renderer::Impl::renderShadowMaps(const glm::mat3& toEnv) {
         glBindVertexArray(meshVao.id());
         for (const io::Primitive& prim : primitives)
             glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(prim.indexCount), GL_UNSIGNED_INT,
-                           reinterpret_cast<const void*>(static_cast<std::uintptr_t>(prim.firstIndex) * sizeof(std::uint32_t)));
+                           reinterpret_cast<const void*>(static_cast<std::uintptr_t>(prim.firstIndex) *
+                                                         sizeof(std::uint32_t)));
         if (ground) {
             setUniform(p, "uModel", groundMatrix);
             glBindVertexArray(groundVao.id());
@@ -888,7 +951,8 @@ void Renderer::setShProjection(ShMethod method, int uniformN, glm::vec3 windowFa
 }
 
 void Renderer::setShSmoothing(float timeConstant) {
-    if (!(timeConstant >= 0.0f) || !std::isfinite(timeConstant)) throw Error("SH smoothing: the time constant must be a finite number of seconds >= 0");
+    if (!(timeConstant >= 0.0f) || !std::isfinite(timeConstant))
+        throw Error("SH smoothing: the time constant must be a finite number of seconds >= 0");
     mImpl->shTimeConstant = timeConstant;
 }
 
@@ -904,8 +968,8 @@ void Renderer::projectSh(float dt) {
     glUseProgram(p);
     setUniform(p, "uCount", count);
     setUniform(p, "uN", uniform ? m.uniformN : m.residual.width());
-    glBindTextureUnit(0, m.residualTex.id() ? m.residualTex.id() : m.envTex.id());
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, m.partials.id());
+    glBindTextureUnit(shader::UNIT_ENV, m.residualTex.id() ? m.residualTex.id() : m.envTex.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, shader::SSBO_PARTIALS, m.partials.id());
     glDispatchCompute(static_cast<GLuint>(m.projectionGroups), 1, 1);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
     const GLuint r = m.shReduce.id();
@@ -917,7 +981,7 @@ void Renderer::projectSh(float dt) {
     const bool smooth = m.shTimeConstant > 0.0f && dt >= 0.0f && m.shProjected;
     setUniform(r, "uBlend", smooth ? 1.0f - std::exp(-dt / m.shTimeConstant) : 1.0f);
     m.shProjected = true;
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, m.coeffs.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, shader::SSBO_COEFFS, m.coeffs.id());
     glDispatchCompute(1, 1, 1);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
     m.end(0, &PassTimings::projectionMs);
@@ -952,16 +1016,17 @@ void Renderer::drawFrame(const Camera& camera) {
     glDisable(GL_DEPTH_TEST);
     glDepthMask(GL_FALSE);
     if (m.plateTex.id() && (m.plateWidth != m.width || m.plateHeight != m.height))
-        throw Error("Renderer: the frame is " + std::to_string(m.width) + "x" + std::to_string(m.height) + " but the background plate is " +
-                    std::to_string(m.plateWidth) + "x" + std::to_string(m.plateHeight));
+        throw Error("Renderer: the frame is " + std::to_string(m.width) + "x" + std::to_string(m.height) +
+                    " but the background plate is " + std::to_string(m.plateWidth) + "x" +
+                    std::to_string(m.plateHeight));
     const GLuint bg = m.plateTex.id() ? m.backgroundPlate.id() : m.background.id();
     glUseProgram(bg);
     setUniform(bg, "uInvViewProj", glm::inverse(viewProj));
     setUniform(bg, "uToEnv", toEnv);
     setUniform(bg, "uCameraPos", camera.position);
     setUniform(bg, "uIntensity", m.envSettings.intensity);
-    glBindTextureUnit(0, m.envTex.id());
-    glBindTextureUnit(1, m.plateTex.id());
+    glBindTextureUnit(shader::UNIT_ENV, m.envTex.id());
+    glBindTextureUnit(shader::UNIT_PLATE, m.plateTex.id());
     glBindVertexArray(m.emptyVao.id());
     if (m.pass == Impl::Pass::Composite) glDrawArrays(GL_TRIANGLES, 0, 3);
     m.end(1, &PassTimings::backgroundMs);
@@ -979,7 +1044,8 @@ void Renderer::drawFrame(const Camera& camera) {
             setUniform(p, "uMaxLod", static_cast<float>(m.cube.levels.size() - 1));
             setUniform(p, "uToEnv", toEnv);
             setUniform(p, "uIntensity", m.envSettings.intensity);
-            const int lightCount = static_cast<int>(std::min<std::size_t>(m.lights.size(), MAX_SHADER_LIGHTS));
+            const int lightCount =
+                static_cast<int>(std::min<std::size_t>(m.lights.size(), MAX_SHADER_LIGHTS));
             setUniform(p, "uLightCount", lightCount);
             if (lightCount > 0) {
                 std::vector<glm::vec4> dirs;
@@ -989,8 +1055,10 @@ void Renderer::drawFrame(const Camera& camera) {
                     dirs.emplace_back(l.direction, static_cast<float>(l.solidAngle));
                     powers.emplace_back(l.power);
                 }
-                glProgramUniform4fv(p, glGetUniformLocation(p, "uLightDir"), lightCount, glm::value_ptr(dirs[0]));
-                glProgramUniform3fv(p, glGetUniformLocation(p, "uLightPower"), lightCount, glm::value_ptr(powers[0]));
+                glProgramUniform4fv(p, glGetUniformLocation(p, "uLightDir"), lightCount,
+                                    glm::value_ptr(dirs[0]));
+                glProgramUniform3fv(p, glGetUniformLocation(p, "uLightPower"), lightCount,
+                                    glm::value_ptr(powers[0]));
             }
             const int shadowCount = static_cast<int>(m.shadowViews.size());
             setUniform(p, "uShadowCount", shadowCount);
@@ -1003,35 +1071,41 @@ void Renderer::drawFrame(const Camera& camera) {
                     rotation.push_back(v.rotation);
                     params.emplace_back(v.extent, v.range, v.tanHalfAngle, v.texel);
                 }
-                glProgramUniformMatrix4fv(p, glGetUniformLocation(p, "uShadowMatrix"), shadowCount, GL_FALSE, glm::value_ptr(toMap[0]));
-                glProgramUniformMatrix3fv(p, glGetUniformLocation(p, "uShadowRotation"), shadowCount, GL_FALSE, glm::value_ptr(rotation[0]));
-                glProgramUniform4fv(p, glGetUniformLocation(p, "uShadowParams"), shadowCount, glm::value_ptr(params[0]));
+                glProgramUniformMatrix4fv(p, glGetUniformLocation(p, "uShadowMatrix"), shadowCount, GL_FALSE,
+                                          glm::value_ptr(toMap[0]));
+                glProgramUniformMatrix3fv(p, glGetUniformLocation(p, "uShadowRotation"), shadowCount,
+                                          GL_FALSE, glm::value_ptr(rotation[0]));
+                glProgramUniform4fv(p, glGetUniformLocation(p, "uShadowParams"), shadowCount,
+                                    glm::value_ptr(params[0]));
                 setUniform(p, "uBlockerSamples", m.shadowSettings.blockerSamples);
                 setUniform(p, "uFilterSamples", m.shadowSettings.filterSamples);
                 auto vogel = [](int n) {
                     std::vector<glm::vec2> disc;
                     for (int k = 0; k < n; ++k) {
-                        const float r = std::sqrt((static_cast<float>(k) + 0.5f) / static_cast<float>(n)), a = static_cast<float>(k) * 2.39996323f;
+                        const float r = std::sqrt((static_cast<float>(k) + 0.5f) / static_cast<float>(n)),
+                                    a = static_cast<float>(k) * 2.39996323f;
                         disc.emplace_back(r * std::cos(a), r * std::sin(a));
                     }
                     return disc;
                 };
-                const std::vector<glm::vec2> blockerDisc = vogel(m.shadowSettings.blockerSamples), filterDisc = vogel(m.shadowSettings.filterSamples);
-                glProgramUniform2fv(p, glGetUniformLocation(p, "uBlockerDisc"), static_cast<GLsizei>(blockerDisc.size()), glm::value_ptr(blockerDisc[0]));
-                glProgramUniform2fv(p, glGetUniformLocation(p, "uFilterDisc"), static_cast<GLsizei>(filterDisc.size()), glm::value_ptr(filterDisc[0]));
-                glBindTextureUnit(5, m.shadowTex.id());
-                glBindTextureUnit(6, m.shadowTex.id());
-                glBindSampler(5, m.shadowDepthSampler.id());
-                glBindSampler(6, m.shadowCompareSampler.id());
-
+                const std::vector<glm::vec2> blockerDisc = vogel(m.shadowSettings.blockerSamples),
+                                             filterDisc = vogel(m.shadowSettings.filterSamples);
+                glProgramUniform2fv(p, glGetUniformLocation(p, "uBlockerDisc"),
+                                    static_cast<GLsizei>(blockerDisc.size()), glm::value_ptr(blockerDisc[0]));
+                glProgramUniform2fv(p, glGetUniformLocation(p, "uFilterDisc"),
+                                    static_cast<GLsizei>(filterDisc.size()), glm::value_ptr(filterDisc[0]));
+                glBindTextureUnit(shader::UNIT_SHADOW_DEPTH, m.shadowTex.id());
+                glBindTextureUnit(shader::UNIT_SHADOW_COMPARE, m.shadowTex.id());
+                glBindSampler(shader::UNIT_SHADOW_DEPTH, m.shadowDepthSampler.id());
+                glBindSampler(shader::UNIT_SHADOW_COMPARE, m.shadowCompareSampler.id());
             }
         };
         const GLuint p = m.mesh.id();
         glUseProgram(p);
         setFrameUniforms(p);
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, m.coeffs.id());
-        glBindTextureUnit(1, m.cubeTex.id());
-        glBindTextureUnit(2, m.dfgTex.id());
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, shader::SSBO_COEFFS, m.coeffs.id());
+        glBindTextureUnit(shader::UNIT_PREFILTERED, m.cubeTex.id());
+        glBindTextureUnit(shader::UNIT_DFG, m.dfgTex.id());
         auto setMaterial = [&](const MaterialOverride& mat) {
             setUniform(p, "uBaseColor", glm::vec4(mat.baseColor, 1.0f));
             setUniform(p, "uMetallic", mat.metallic);
@@ -1042,22 +1116,29 @@ void Renderer::drawFrame(const Camera& camera) {
         setUniform(p, "uNormalMatrix", glm::mat3(glm::inverseTranspose(glm::mat3(m.model))));
         glBindVertexArray(m.meshVao.id());
         glVertexAttrib1f(3, 1.0f);  // the accessibility when AO is off (attribute 3 disabled)
-        if (m.pass == Impl::Pass::Shadow) glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);  // the object only hides the ground
+        if (m.pass == Impl::Pass::Shadow)
+            glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);  // the object only hides the ground
         for (const io::Primitive& prim : m.primitives) {
             const GpuMaterial& mat = m.materials[static_cast<std::size_t>(prim.material)];
-            setMaterial(m.override_ ? *m.override_ : MaterialOverride{glm::vec3(mat.baseColor), mat.metallic, mat.roughness, 0.5f});
+            setMaterial(m.override_
+                            ? *m.override_
+                            : MaterialOverride{glm::vec3(mat.baseColor), mat.metallic, mat.roughness, 0.5f});
             if (!m.override_) setUniform(p, "uBaseColor", mat.baseColor);
             const bool useTex = !m.override_;
             setUniform(p, "uHasBaseColorTex", static_cast<int>(useTex && mat.baseColorTex.id() != 0));
             setUniform(p, "uHasMetalRoughTex", static_cast<int>(useTex && mat.metalRoughTex.id() != 0));
-            glBindTextureUnit(3, mat.baseColorTex.id() ? mat.baseColorTex.id() : m.whiteTex.id());
-            glBindTextureUnit(4, mat.metalRoughTex.id() ? mat.metalRoughTex.id() : m.whiteTex.id());
+            glBindTextureUnit(shader::UNIT_BASE_COLOR,
+                              mat.baseColorTex.id() ? mat.baseColorTex.id() : m.whiteTex.id());
+            glBindTextureUnit(shader::UNIT_METAL_ROUGH,
+                              mat.metalRoughTex.id() ? mat.metalRoughTex.id() : m.whiteTex.id());
             glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(prim.indexCount), GL_UNSIGNED_INT,
-                           reinterpret_cast<const void*>(static_cast<std::uintptr_t>(prim.firstIndex) * sizeof(std::uint32_t)));
+                           reinterpret_cast<const void*>(static_cast<std::uintptr_t>(prim.firstIndex) *
+                                                         sizeof(std::uint32_t)));
         }
         glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
         // The catcher belongs to the shadow pass and the composite; a drawn ground to the object pass too.
-        const bool drawGround = m.ground && (m.ground->catcher ? m.pass != Impl::Pass::Object : m.pass != Impl::Pass::Shadow);
+        const bool drawGround =
+            m.ground && (m.ground->catcher ? m.pass != Impl::Pass::Object : m.pass != Impl::Pass::Shadow);
         if (drawGround) {
             // The catcher has its own program (CATCHER: the shadow ratio only, no shading to pay for).
             const GLuint g = m.ground->catcher ? m.meshCatcher.id() : p;
@@ -1087,12 +1168,13 @@ void Renderer::drawFrame(const Camera& camera) {
                 glDepthMask(GL_TRUE);
             }
         }
-        glBindSampler(5, 0);
-        glBindSampler(6, 0);
+        glBindSampler(shader::UNIT_SHADOW_DEPTH, 0);
+        glBindSampler(shader::UNIT_SHADOW_COMPARE, 0);
     }
     m.end(2, &PassTimings::objectMs);
     m.begin(3);
-    glBlitNamedFramebuffer(m.msaaFbo.id(), m.resolveFbo.id(), 0, 0, m.width, m.height, 0, 0, m.width, m.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBlitNamedFramebuffer(m.msaaFbo.id(), m.resolveFbo.id(), 0, 0, m.width, m.height, 0, 0, m.width,
+                           m.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     m.end(3, &PassTimings::resolveMs);
     gpu::checkGlError("Renderer::drawFrame");
 }
@@ -1113,7 +1195,8 @@ ArPasses Renderer::renderPasses(const Camera& camera) {
     draw(Impl::Pass::Object);
     out.object = readHdr();
     // Depth: the object pass's depth buffer, one sample, as distance along the view axis.
-    glBlitNamedFramebuffer(m.msaaFbo.id(), m.depthFbo.id(), 0, 0, m.width, m.height, 0, 0, m.width, m.height, GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+    glBlitNamedFramebuffer(m.msaaFbo.id(), m.depthFbo.id(), 0, 0, m.width, m.height, 0, 0, m.width, m.height,
+                           GL_DEPTH_BUFFER_BIT, GL_NEAREST);
     std::vector<float> d(static_cast<std::size_t>(m.width) * m.height);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, m.depthFbo.id());
     glPixelStorei(GL_PACK_ALIGNMENT, 4);
@@ -1124,7 +1207,8 @@ ArPasses Renderer::renderPasses(const Camera& camera) {
     for (int y = 0; y < m.height; ++y)
         for (int x = 0; x < m.width; ++x) {
             const double z = d[static_cast<std::size_t>(m.height - 1 - y) * m.width + x];
-            out.depth.at(x, y) = z >= 1.0 ? 1e10f : static_cast<float>(2.0 * n * f / ((f + n) - (2.0 * z - 1.0) * (f - n)));
+            out.depth.at(x, y) =
+                z >= 1.0 ? 1e10f : static_cast<float>(2.0 * n * f / ((f + n) - (2.0 * z - 1.0) * (f - n)));
         }
     draw(Impl::Pass::Shadow);
     out.shadow = readHdr();
@@ -1144,8 +1228,11 @@ ImageRGBA Renderer::readHdr() const {
     const Impl& m = *mImpl;
     ImageRGBA img(m.width, m.height);
     std::vector<glm::vec4> raw(img.size());
-    glGetTextureImage(m.resolveTex.id(), 0, GL_RGBA, GL_FLOAT, static_cast<GLsizei>(raw.size() * sizeof(glm::vec4)), raw.data());
-    for (int y = 0; y < m.height; ++y) std::memcpy(&img.at(0, y), &raw[static_cast<std::size_t>((m.height - 1 - y) * m.width)], sizeof(glm::vec4) * static_cast<std::size_t>(m.width));
+    glGetTextureImage(m.resolveTex.id(), 0, GL_RGBA, GL_FLOAT,
+                      static_cast<GLsizei>(raw.size() * sizeof(glm::vec4)), raw.data());
+    for (int y = 0; y < m.height; ++y)
+        std::memcpy(&img.at(0, y), &raw[static_cast<std::size_t>((m.height - 1 - y) * m.width)],
+                    sizeof(glm::vec4) * static_cast<std::size_t>(m.width));
     return img;
 }
 
@@ -1166,9 +1253,12 @@ std::vector<unsigned char> Renderer::readDisplay(float exposureEv) {
     Impl& m = *mImpl;
     m.encodeDisplay(exposureEv);
     std::vector<unsigned char> raw(static_cast<std::size_t>(m.width) * m.height * 4), out(raw.size());
-    glGetTextureImage(m.displayTex.id(), 0, GL_RGBA, GL_UNSIGNED_BYTE, static_cast<GLsizei>(raw.size()), raw.data());
+    glGetTextureImage(m.displayTex.id(), 0, GL_RGBA, GL_UNSIGNED_BYTE, static_cast<GLsizei>(raw.size()),
+                      raw.data());
     const std::size_t row = static_cast<std::size_t>(m.width) * 4;
-    for (int y = 0; y < m.height; ++y) std::memcpy(&out[static_cast<std::size_t>(y) * row], &raw[static_cast<std::size_t>(m.height - 1 - y) * row], row);
+    for (int y = 0; y < m.height; ++y)
+        std::memcpy(&out[static_cast<std::size_t>(y) * row],
+                    &raw[static_cast<std::size_t>(m.height - 1 - y) * row], row);
     gpu::checkGlError("Renderer::readDisplay");
     return out;
 }
@@ -1177,7 +1267,8 @@ void Renderer::presentTo(unsigned framebuffer, int x, int y, int width, int heig
     Impl& m = *mImpl;
     m.encodeDisplay(exposureEv);
     const GLenum filter = width == m.width && height == m.height ? GL_NEAREST : GL_LINEAR;
-    glBlitNamedFramebuffer(m.displayFbo.id(), framebuffer, 0, 0, m.width, m.height, x, y, x + width, y + height, GL_COLOR_BUFFER_BIT, filter);
+    glBlitNamedFramebuffer(m.displayFbo.id(), framebuffer, 0, 0, m.width, m.height, x, y, x + width,
+                           y + height, GL_COLOR_BUFFER_BIT, filter);
     gpu::checkGlError("Renderer::presentTo");
 }
 
@@ -1186,7 +1277,8 @@ void Renderer::readShCoefficients(sh::ShCoeffs& radiance, sh::ShCoeffs& irradian
     glGetNamedBufferSubData(mImpl->coeffs.id(), 0, sizeof raw, raw);
     for (int i = 0; i < 9; ++i) {
         radiance[static_cast<std::size_t>(i)] = glm::vec3(raw[4 * i], raw[4 * i + 1], raw[4 * i + 2]);
-        irradiance[static_cast<std::size_t>(i)] = glm::vec3(raw[36 + 4 * i], raw[36 + 4 * i + 1], raw[36 + 4 * i + 2]);
+        irradiance[static_cast<std::size_t>(i)] =
+            glm::vec3(raw[36 + 4 * i], raw[36 + 4 * i + 1], raw[36 + 4 * i + 2]);
     }
 }
 
@@ -1197,16 +1289,34 @@ void Renderer::setTiming(bool on) {
         for (auto& t : m.timers) t = std::make_unique<gpu::GpuTimer>();
 }
 
-PassTimings Renderer::lastGpuTimings() const { return mImpl->gpuTimings; }
+PassTimings Renderer::lastGpuTimings() const {
+    return mImpl->gpuTimings;
+}
 
-PassTimings Renderer::lastTimings() const { return mImpl->timings; }
+PassTimings Renderer::lastTimings() const {
+    return mImpl->timings;
+}
 
-const envmap::EnvMap& Renderer::environment() const { return mImpl->env; }
-const envmap::EnvMap& Renderer::residual() const { return mImpl->residual; }
-const std::vector<sh::Light>& Renderer::lights() const { return mImpl->lights; }
-const envmap::PrefilteredCube& Renderer::prefiltered() const { return mImpl->cube; }
-const Image<glm::vec2>& Renderer::dfg() const { return mImpl->dfgTable; }
-int Renderer::width() const { return mImpl->width; }
-int Renderer::height() const { return mImpl->height; }
+const envmap::EnvMap& Renderer::environment() const {
+    return mImpl->env;
+}
+const envmap::EnvMap& Renderer::residual() const {
+    return mImpl->residual;
+}
+const std::vector<sh::Light>& Renderer::lights() const {
+    return mImpl->lights;
+}
+const envmap::PrefilteredCube& Renderer::prefiltered() const {
+    return mImpl->cube;
+}
+const Image<glm::vec2>& Renderer::dfg() const {
+    return mImpl->dfgTable;
+}
+int Renderer::width() const {
+    return mImpl->width;
+}
+int Renderer::height() const {
+    return mImpl->height;
+}
 
 }  // namespace arlight::render

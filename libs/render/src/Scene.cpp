@@ -2,9 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
-
 #include <glm/gtc/matrix_transform.hpp>
+#include <limits>
 
 #include "arlight/core/Error.h"
 #include "arlight/core/Math.h"
@@ -15,12 +14,16 @@
 
 namespace arlight::render {
 
-Scene loadScene(const io::SceneDesc& d, std::optional<envmap::EnvMap> environment, std::optional<ImageRGBA> plate) {
+Scene loadScene(const io::SceneDesc& d, std::optional<envmap::EnvMap> environment,
+                std::optional<ImageRGBA> plate) {
     Scene s;
-    if (d.environment.file.empty() && !environment) throw Error("the scene names no environment (key 'environment.file' or --env)");
+    if (d.environment.file.empty() && !environment)
+        throw Error("the scene names no environment (key 'environment.file' or --env)");
     // No model: an empty mesh (a plate of the ground alone, for instance).
-    const std::optional<envmap::Projection> projection = envmap::parseProjectionOrAuto(d.environment.projection, "environment.projection");
-    s.environment = environment ? std::move(*environment) : envmap::loadEnvMap(d.environment.file, projection);
+    const std::optional<envmap::Projection> projection =
+        envmap::parseProjectionOrAuto(d.environment.projection, "environment.projection");
+    s.environment =
+        environment ? std::move(*environment) : envmap::loadEnvMap(d.environment.file, projection);
     s.shSmoothing = d.environment.smoothing;
     s.environmentSettings.rotation = static_cast<float>(d.environment.rotationDegrees * PI / 180.0);
     s.environmentSettings.intensity = d.environment.intensity;
@@ -41,18 +44,23 @@ Scene loadScene(const io::SceneDesc& d, std::optional<envmap::EnvMap> environmen
     float radius = 0.5f * glm::length(hi - lo) * d.model.scale;
     if (d.model.fit) {
         const float side = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, 1e-9f});
-        fit = glm::scale(glm::mat4(1.0f), glm::vec3(d.model.scale / side)) * glm::translate(glm::mat4(1.0f), -0.5f * (lo + hi));
+        fit = glm::scale(glm::mat4(1.0f), glm::vec3(d.model.scale / side)) *
+              glm::translate(glm::mat4(1.0f), -0.5f * (lo + hi));
         radius = 0.5f * glm::length(hi - lo) * d.model.scale / side;
     } else {
         fit = glm::scale(glm::mat4(1.0f), glm::vec3(d.model.scale));
     }
     s.model = glm::translate(glm::mat4(1.0f), d.model.position) *
-              glm::rotate(glm::mat4(1.0f), static_cast<float>(d.model.rotationDegrees * PI / 180.0), glm::vec3(0, 1, 0)) * fit;
+              glm::rotate(glm::mat4(1.0f), static_cast<float>(d.model.rotationDegrees * PI / 180.0),
+                          glm::vec3(0, 1, 0)) *
+              fit;
     if (d.background.board.present() && !s.mesh.positions.empty()) {
         // On the board: the lowest point at the offset's height.
         float lowest = std::numeric_limits<float>::max();
-        for (const glm::vec3& p : s.mesh.positions) lowest = std::min(lowest, (s.model * glm::vec4(p, 1.0f)).y);
-        s.model = glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, d.model.position.y - lowest, 0.0f)) * s.model;
+        for (const glm::vec3& p : s.mesh.positions)
+            lowest = std::min(lowest, (s.model * glm::vec4(p, 1.0f)).y);
+        s.model =
+            glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, d.model.position.y - lowest, 0.0f)) * s.model;
     }
 
     s.shadows.lights = d.shadows.lights;
@@ -68,14 +76,17 @@ Scene loadScene(const io::SceneDesc& d, std::optional<envmap::EnvMap> environmen
         s.plate = io::readImage(d.background.file);
     }
     // (Without an object there is nothing to catch.)
-    if (s.plate && !s.mesh.positions.empty() && !groundDesc.enabled && !groundDesc.catcher) groundDesc.enabled = true;
+    if (s.plate && !s.mesh.positions.empty() && !groundDesc.enabled && !groundDesc.catcher)
+        groundDesc.enabled = true;
     if (groundDesc.enabled) {
         GroundPlane g;
         float lowest = std::numeric_limits<float>::max();
-        for (const glm::vec3& p : s.mesh.positions) lowest = std::min(lowest, (s.model * glm::vec4(p, 1.0f)).y);
+        for (const glm::vec3& p : s.mesh.positions)
+            lowest = std::min(lowest, (s.model * glm::vec4(p, 1.0f)).y);
         g.height = groundDesc.height ? *groundDesc.height : (s.mesh.positions.empty() ? 0.0f : lowest);
         g.size = groundDesc.size > 0.0f ? groundDesc.size : 8.0f * std::max(radius, 1e-3f);
-        g.material = MaterialOverride{groundDesc.baseColor, groundDesc.metallic, groundDesc.roughness, groundDesc.reflectance};
+        g.material = MaterialOverride{groundDesc.baseColor, groundDesc.metallic, groundDesc.roughness,
+                                      groundDesc.reflectance};
         g.catcher = groundDesc.catcher.value_or(s.plate.has_value());
         if (!groundDesc.proxy.empty()) g.proxy = io::readMesh(groundDesc.proxy);
         s.ground = g;
@@ -100,8 +111,9 @@ Scene loadScene(const io::SceneDesc& d, std::optional<envmap::EnvMap> environmen
         s.camera.fovY = fov;
     } else {
         const glm::vec3 target = d.model.fit ? d.model.position + d.camera.target : d.camera.target;
-        const float aspect = s.plate ? static_cast<float>(s.plate->width()) / static_cast<float>(s.plate->height())
-                                     : static_cast<float>(d.output.width) / static_cast<float>(d.output.height);
+        const float aspect =
+            s.plate ? static_cast<float>(s.plate->width()) / static_cast<float>(s.plate->height())
+                    : static_cast<float>(d.output.width) / static_cast<float>(d.output.height);
         const float halfFov = 0.5f * std::min(fov, 2.0f * std::atan(std::tan(0.5f * fov) * aspect));
         const float distance = d.camera.distance > 0 ? d.camera.distance : 1.05f * radius / std::sin(halfFov);
         s.camera = Camera::orbit(target, static_cast<float>(d.camera.yawDegrees * PI / 180.0),
@@ -139,7 +151,8 @@ Scene loadScene(const io::SceneDesc& d, std::optional<envmap::EnvMap> environmen
         post::PostSettings p;
         p.exposure.op = post::parseToneOperator(d.post.op);
         p.exposure.key = d.post.key == "auto" ? std::nullopt : std::optional<float>(std::stof(d.post.key));
-        p.exposure.white = d.post.white == "auto" ? std::nullopt : std::optional<float>(std::stof(d.post.white));
+        p.exposure.white =
+            d.post.white == "auto" ? std::nullopt : std::optional<float>(std::stof(d.post.white));
         p.exposure.manual = d.post.exposure == "manual";
         p.exposure.ev = d.output.exposure;
         p.exposure.sampleGrid = d.post.samples;
@@ -171,7 +184,9 @@ void applyScene(Renderer& r, const Scene& s) {
     r.setPost(s.post, s.brighten, s.darken);
 }
 
-void applyFrame(Renderer& r, const Scene& s, int frame) { applyTime(r, s, static_cast<float>(frame) / s.fps); }
+void applyFrame(Renderer& r, const Scene& s, int frame) {
+    applyTime(r, s, static_cast<float>(frame) / s.fps);
+}
 
 void applyTime(Renderer& r, const Scene& s, float seconds) {
     if (s.deformation.kind == DeformKind::None) return;

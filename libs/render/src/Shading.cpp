@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
@@ -12,12 +11,15 @@ namespace arlight::render {
 
 namespace {
 glm::vec2 sampleDfg(const Image<glm::vec2>& t, float NoV, float roughness) {
-    const float fx = std::clamp(NoV * static_cast<float>(t.width()) - 0.5f, 0.0f, static_cast<float>(t.width() - 1));
-    const float fy = std::clamp(roughness * static_cast<float>(t.height()) - 0.5f, 0.0f, static_cast<float>(t.height() - 1));
+    const float fx =
+        std::clamp(NoV * static_cast<float>(t.width()) - 0.5f, 0.0f, static_cast<float>(t.width() - 1));
+    const float fy = std::clamp(roughness * static_cast<float>(t.height()) - 0.5f, 0.0f,
+                                static_cast<float>(t.height() - 1));
     const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy);
     const int x1 = std::min(x0 + 1, t.width() - 1), y1 = std::min(y0 + 1, t.height() - 1);
     const float ax = fx - static_cast<float>(x0), ay = fy - static_cast<float>(y0);
-    return (1 - ay) * ((1 - ax) * t.at(x0, y0) + ax * t.at(x1, y0)) + ay * ((1 - ax) * t.at(x0, y1) + ax * t.at(x1, y1));
+    return (1 - ay) * ((1 - ax) * t.at(x0, y0) + ax * t.at(x1, y0)) +
+           ay * ((1 - ax) * t.at(x0, y1) + ax * t.at(x1, y1));
 }
 }  // namespace
 
@@ -26,7 +28,8 @@ float specularOcclusion(float NoV, float ao, float roughness) {
     return std::clamp(std::pow(NoV + ao, std::exp2(-16.0f * alpha - 1.0f)) - 1.0f + ao, 0.0f, 1.0f);
 }
 
-glm::vec3 lightSpecular(const sh::Light& light, const glm::vec3& n, const glm::vec3& v, const glm::vec3& f0, float f90, float roughness) {
+glm::vec3 lightSpecular(const sh::Light& light, const glm::vec3& n, const glm::vec3& v, const glm::vec3& f0,
+                        float f90, float roughness) {
     const float NoV = std::clamp(glm::dot(n, v), 1e-4f, 1.0f);
     const glm::vec3 r = glm::reflect(-v, n);
     // The representative direction: the point of the cap nearest the mirror direction.
@@ -46,7 +49,8 @@ glm::vec3 lightSpecular(const sh::Light& light, const glm::vec3& n, const glm::v
     const float a = std::max(roughness * roughness, 1e-3f), a2 = a * a;
     const float dd = NoH * NoH * (a2 - 1.0f) + 1.0f;
     const float D = a2 / (PI_F * dd * dd);
-    const float Vis = 0.5f / (NoL * std::sqrt(NoV * NoV * (1.0f - a2) + a2) + NoV * std::sqrt(NoL * NoL * (1.0f - a2) + a2));
+    const float Vis = 0.5f / (NoL * std::sqrt(NoV * NoV * (1.0f - a2) + a2) +
+                              NoV * std::sqrt(NoL * NoL * (1.0f - a2) + a2));
     const glm::vec3 F = f0 + (f90 - f0) * std::pow(1.0f - VoH, 5.0f);
     // Karis' normalisation: the lobe widened by the source, alpha' = alpha + sin(half-angle) / 2.
     const float ap = std::min(1.0f, a + 0.5f * sinS);
@@ -55,8 +59,8 @@ glm::vec3 lightSpecular(const sh::Light& light, const glm::vec3& n, const glm::v
 }
 
 glm::vec3 shadeCpu(const SurfacePoint& s, const glm::vec3& n, const glm::vec3& v, const sh::ShCoeffs& E,
-                   const envmap::PrefilteredCube* prefiltered, const Image<glm::vec2>* dfg, const std::vector<sh::Light>& lights,
-                   std::span<const float> visibility) {
+                   const envmap::PrefilteredCube* prefiltered, const Image<glm::vec2>* dfg,
+                   const std::vector<sh::Light>& lights, std::span<const float> visibility) {
     const float NoV = std::clamp(glm::dot(n, v), 1e-4f, 1.0f);
     const glm::vec3 f0 = glm::mix(glm::vec3(0.16f * s.reflectance * s.reflectance), s.baseColor, s.metallic);
     const float f90 = std::clamp((f0.r + f0.g + f0.b) * 50.0f * 0.33f, 0.0f, 1.0f);
@@ -67,7 +71,8 @@ glm::vec3 shadeCpu(const SurfacePoint& s, const glm::vec3& n, const glm::vec3& v
         // Trilinear between the two levels around roughness * (levels - 1), as textureLod does.
         const glm::vec3 r = glm::reflect(-v, n);
         const float lod = s.roughness * static_cast<float>(prefiltered->levels.size() - 1);
-        const int l0 = static_cast<int>(lod), l1 = std::min(l0 + 1, static_cast<int>(prefiltered->levels.size()) - 1);
+        const int l0 = static_cast<int>(lod),
+                  l1 = std::min(l0 + 1, static_cast<int>(prefiltered->levels.size()) - 1);
         const float t = lod - static_cast<float>(l0);
         spec = (1 - t) * envmap::sampleCube(prefiltered->levels[static_cast<std::size_t>(l0)], r) +
                t * envmap::sampleCube(prefiltered->levels[static_cast<std::size_t>(l1)], r);

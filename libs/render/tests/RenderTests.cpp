@@ -1,13 +1,13 @@
 // GPU passes against their CPU references, on a headless context (llvmpipe without a GPU).
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
-
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
-#include <gtest/gtest.h>
 
 #include "arlight/ao/Occlusion.h"
 #include "arlight/core/Color.h"
@@ -33,7 +33,9 @@ namespace {
 
 using RenderTest = gpu::testing::GlTest;
 
-envmap::EnvMap park() { return envmap::loadEnvMap(fs::path(ARLIGHT_ASSET_DIR) / "hdri" / "park.exr"); }
+envmap::EnvMap park() {
+    return envmap::loadEnvMap(fs::path(ARLIGHT_ASSET_DIR) / "hdri" / "park.exr");
+}
 
 // Camera on +Z looking at the origin; the unit sphere fills the middle of the frame.
 Camera frontCamera() {
@@ -45,8 +47,10 @@ Camera frontCamera() {
 
 // Ray through pixel (x, y) (row 0 at the top) hits the unit sphere? Gives the normal there.
 bool sphereNormalAt(const Camera& cam, int w, int h, int x, int y, glm::vec3& n) {
-    const glm::mat4 inv = glm::inverse(cam.projection(static_cast<float>(w) / static_cast<float>(h)) * cam.view());
-    const glm::vec2 ndc(2.0f * (static_cast<float>(x) + 0.5f) / static_cast<float>(w) - 1.0f, 1.0f - 2.0f * (static_cast<float>(y) + 0.5f) / static_cast<float>(h));
+    const glm::mat4 inv =
+        glm::inverse(cam.projection(static_cast<float>(w) / static_cast<float>(h)) * cam.view());
+    const glm::vec2 ndc(2.0f * (static_cast<float>(x) + 0.5f) / static_cast<float>(w) - 1.0f,
+                        1.0f - 2.0f * (static_cast<float>(y) + 0.5f) / static_cast<float>(h));
     const glm::vec4 a = inv * glm::vec4(ndc, -1, 1), b = inv * glm::vec4(ndc, 1, 1);
     const glm::vec3 o = glm::vec3(a) / a.w, d = glm::normalize(glm::vec3(b) / b.w - o);
     const float bq = glm::dot(o, d), c = glm::dot(o, o) - 1.0f, disc = bq * bq - c;
@@ -59,7 +63,8 @@ void writeDiff(const std::string& name, const ImageRGBA& got, const ImageRGBA& w
     const fs::path dir = fs::path(ARLIGHT_TEST_OUTPUT_DIR) / "render";
     fs::create_directories(dir);
     ImageRGBA diff(got.width(), got.height());
-    for (std::size_t i = 0; i < got.size(); ++i) diff.data()[i] = glm::vec4(glm::abs(glm::vec3(got.data()[i] - want.data()[i])) * 10.0f, 1.0f);
+    for (std::size_t i = 0; i < got.size(); ++i)
+        diff.data()[i] = glm::vec4(glm::abs(glm::vec3(got.data()[i] - want.data()[i])) * 10.0f, 1.0f);
     io::writeImage(dir / (name + "-got.exr"), got);
     io::writeImage(dir / (name + "-diff.png"), diff);
 }
@@ -70,12 +75,14 @@ TEST_F(RenderTest, GpuShProjectionMatchesCpu) {
     Renderer r;
     r.resize(8, 8, 1);
     r.setEnvironment(park(), EnvironmentSettings{0.0f, 1.0f, 16, 2, 8, {}});
-    for (const auto& [method, n] : {std::pair{ShMethod::Exact, 0}, std::pair{ShMethod::Uniform, 32}, std::pair{ShMethod::Uniform, 7}}) {
+    for (const auto& [method, n] :
+         {std::pair{ShMethod::Exact, 0}, std::pair{ShMethod::Uniform, 32}, std::pair{ShMethod::Uniform, 7}}) {
         r.setShProjection(method, std::max(n, 1));
         r.projectSh();
         sh::ShCoeffs gpuL, gpuE;
         r.readShCoefficients(gpuL, gpuE);
-        const sh::ShCoeffs cpuL = method == ShMethod::Exact ? sh::projectExact(r.residual()) : sh::projectUniform(r.residual(), n);
+        const sh::ShCoeffs cpuL =
+            method == ShMethod::Exact ? sh::projectExact(r.residual()) : sh::projectUniform(r.residual(), n);
         const sh::ShCoeffs cpuE = sh::convolveCosine(cpuL);
         // Exact: float against double sums. Uniform: GPU bilinear filtering has coarse fixed-point weights
         // (8 bits on llvmpipe), which matters when a few samples land next to the sun.
@@ -90,14 +97,16 @@ TEST_F(RenderTest, GpuShProjectionMatchesCpu) {
 TEST_F(RenderTest, WhiteFurnaceLambertianRendersAtRadianceOne) {
     Renderer r;
     r.resize(96, 96, 4);
-    r.setEnvironment(envmap::EnvMap(ImageRGB(64, 32, glm::vec3(1.0f)), envmap::Projection::LatLong), EnvironmentSettings{0.0f, 1.0f, 16, 3, 16, {}});
+    r.setEnvironment(envmap::EnvMap(ImageRGB(64, 32, glm::vec3(1.0f)), envmap::Projection::LatLong),
+                     EnvironmentSettings{0.0f, 1.0f, 16, 3, 16, {}});
     r.setMesh(io::uvSphere(1.0f), glm::mat4(1.0f));
     r.setMaterialOverride(MaterialOverride{glm::vec3(1.0f), 0.0f, 1.0f, 0.0f});
     r.setShProjection(ShMethod::Exact, 1);
     r.render(frontCamera());
     const ImageRGBA hdr = r.readHdr();
     double maxErr = 0;
-    for (const glm::vec4& p : hdr.pixels()) maxErr = std::max(maxErr, static_cast<double>(std::abs(p.g - 1.0f)));
+    for (const glm::vec4& p : hdr.pixels())
+        maxErr = std::max(maxErr, static_cast<double>(std::abs(p.g - 1.0f)));
     EXPECT_LT(maxErr, 0.01) << "every pixel, object and background, is radiance 1";
 }
 
@@ -108,10 +117,12 @@ TEST_F(RenderTest, DiffuseAndGlossySphereMatchCpuShading) {
     r.setEnvironment(park(), EnvironmentSettings{0.0f, 1.0f, 64, 6, 64, {}});
     r.setMesh(io::uvSphere(1.0f), glm::mat4(1.0f));
     r.setShProjection(ShMethod::Exact, 1);
-    ASSERT_FALSE(r.lights().empty()) << "park.exr's sun is extracted, and its light is held against the CPU shading too";
+    ASSERT_FALSE(r.lights().empty())
+        << "park.exr's sun is extracted, and its light is held against the CPU shading too";
     const sh::ShCoeffs E = sh::convolveCosine(sh::projectExact(r.residual()));
     const Camera cam = frontCamera();
-    for (const MaterialOverride& m : {MaterialOverride{glm::vec3(0.8f, 0.5f, 0.3f), 0.0f, 1.0f, 0.0f}, MaterialOverride{glm::vec3(0.6f), 0.0f, 0.4f, 0.5f},
+    for (const MaterialOverride& m : {MaterialOverride{glm::vec3(0.8f, 0.5f, 0.3f), 0.0f, 1.0f, 0.0f},
+                                      MaterialOverride{glm::vec3(0.6f), 0.0f, 0.4f, 0.5f},
                                       MaterialOverride{glm::vec3(0.9f), 1.0f, 0.2f, 0.5f}}) {
         r.setMaterialOverride(m);
         r.render(cam);
@@ -122,9 +133,11 @@ TEST_F(RenderTest, DiffuseAndGlossySphereMatchCpuShading) {
         for (int y = 0; y < H; y += 3)
             for (int x = 0; x < W; x += 3) {
                 glm::vec3 normal;
-                if (!sphereNormalAt(cam, W, H, x, y, normal) || normal.z < 0.3f) continue;  // away from the silhouette
+                if (!sphereNormalAt(cam, W, H, x, y, normal) || normal.z < 0.3f)
+                    continue;  // away from the silhouette
                 const glm::vec3 v = glm::normalize(cam.position - normal);
-                const glm::vec3 ref = shadeCpu({m.baseColor, m.metallic, m.roughness, m.reflectance}, normal, v, E, &r.prefiltered(), &r.dfg(), r.lights());
+                const glm::vec3 ref = shadeCpu({m.baseColor, m.metallic, m.roughness, m.reflectance}, normal,
+                                               v, E, &r.prefiltered(), &r.dfg(), r.lights());
                 const glm::vec3 got(hdr.at(x, y));
                 want.at(x, y) = glm::vec4(ref, 1.0f);
                 const double e = glm::length(got - ref) / std::max(0.05f, glm::length(ref));
@@ -153,7 +166,8 @@ TEST_F(RenderTest, DisplayEncodingMatchesCpu) {
     const std::vector<unsigned char> cpu = io::encodeSrgb8(hdr);
     ASSERT_EQ(gpu.size(), cpu.size());
     int maxDiff = 0;
-    for (std::size_t i = 0; i < gpu.size(); ++i) maxDiff = std::max(maxDiff, std::abs(int(gpu[i]) - int(cpu[i])));
+    for (std::size_t i = 0; i < gpu.size(); ++i)
+        maxDiff = std::max(maxDiff, std::abs(int(gpu[i]) - int(cpu[i])));
     EXPECT_LE(maxDiff, 1);
 }
 
@@ -163,7 +177,8 @@ TEST_F(RenderTest, BackgroundFollowsTheLatLongConvention) {
     img.at(32, 16) = img.at(31, 16) = img.at(32, 15) = img.at(31, 15) = glm::vec3(10.0f);
     Renderer r;
     r.resize(33, 33, 1);
-    r.setEnvironment(envmap::EnvMap(img, envmap::Projection::LatLong), EnvironmentSettings{0.0f, 1.0f, 16, 2, 8, {}});
+    r.setEnvironment(envmap::EnvMap(img, envmap::Projection::LatLong),
+                     EnvironmentSettings{0.0f, 1.0f, 16, 2, 8, {}});
     Camera c;
     c.position = glm::vec3(0.0f);
     c.target = glm::vec3(1, 0, 0);
@@ -172,7 +187,8 @@ TEST_F(RenderTest, BackgroundFollowsTheLatLongConvention) {
     r.render(c);
     EXPECT_GT(r.readHdr().at(16, 16).r, 5.0f);
     // Turned a quarter about +Y, the light that came from +X comes from rotateY(+X, pi/2) = -Z.
-    r.setEnvironment(envmap::EnvMap(img, envmap::Projection::LatLong), EnvironmentSettings{static_cast<float>(PI / 2), 1.0f, 16, 2, 8, {}});
+    r.setEnvironment(envmap::EnvMap(img, envmap::Projection::LatLong),
+                     EnvironmentSettings{static_cast<float>(PI / 2), 1.0f, 16, 2, 8, {}});
     c.target = glm::vec3(0, 0, -1);
     r.render(c);
     EXPECT_GT(r.readHdr().at(16, 16).r, 5.0f);
@@ -189,11 +205,14 @@ TEST_F(RenderTest, RejectsBadFrameSizes) {
 
 namespace {
 
-io::Mesh suzanne() { return io::readMesh(fs::path(ARLIGHT_ASSET_DIR) / "models" / "suzanne.obj"); }
+io::Mesh suzanne() {
+    return io::readMesh(fs::path(ARLIGHT_ASSET_DIR) / "models" / "suzanne.obj");
+}
 
 std::vector<float> cpuAo(const io::Mesh& mesh, const glm::mat4& model, const ao::Settings& st) {
     std::vector<glm::vec3> world(mesh.positions.size());
-    for (std::size_t i = 0; i < world.size(); ++i) world[i] = glm::vec3(model * glm::vec4(mesh.positions[i], 1.0f));
+    for (std::size_t i = 0; i < world.size(); ++i)
+        world[i] = glm::vec3(model * glm::vec4(mesh.positions[i], 1.0f));
     return ao::vertexAccessibility(world, mesh.indices, st);
 }
 
@@ -217,11 +236,13 @@ TEST_F(RenderTest, AmbientOcclusionGpuAndCpuPathsAgree) {
         const std::vector<float> got = r.readAo(), want = cpuAo(mesh, model, o.settings);
         ASSERT_EQ(got.size(), want.size());
         double maxErr = 0;
-        for (std::size_t i = 0; i < got.size(); ++i) maxErr = std::max(maxErr, static_cast<double>(std::abs(got[i] - want[i])));
+        for (std::size_t i = 0; i < got.size(); ++i)
+            maxErr = std::max(maxErr, static_cast<double>(std::abs(got[i] - want[i])));
         EXPECT_LT(maxErr, gpu ? 1e-4 : 1e-7) << (gpu ? "gpu" : "cpu");
     }
     double diff = 0;
-    for (std::size_t i = 0; i < images[0].size(); ++i) diff += glm::length(glm::vec3(images[0].data()[i] - images[1].data()[i]));
+    for (std::size_t i = 0; i < images[0].size(); ++i)
+        diff += glm::length(glm::vec3(images[0].data()[i] - images[1].data()[i]));
     EXPECT_LT(diff / static_cast<double>(images[0].size()), 1e-3);
     if (HasFailure()) {
         writeDiff("ao-gpu-vs-cpu", images[0], images[1]);
@@ -324,9 +345,10 @@ TEST_F(RenderTest, PostChainOnTheFrameMatchesTheCpuReference) {
 // Shadows: a sphere on a plane under a synthetic sun, against a ray-traced CPU reference.
 namespace {
 
-constexpr float kSphereRadius = 0.5f, kSky = 0.3f, kSunPower = 5.0f, kSphereAlbedo = 0.8f, kGroundAlbedo = 0.5f;
+constexpr float kSphereRadius = 0.5f, kSky = 0.3f, kSunPower = 5.0f, kSphereAlbedo = 0.8f,
+                kGroundAlbedo = 0.5f;
 const glm::vec3 kSunDir = glm::normalize(glm::vec3(1.0f, 1.0f, 0.0f));  // 45 degrees up, from +X
-const glm::vec3 kSphereCentre(0.0f, kSphereRadius, 0.0f);                  // resting on y = 0
+const glm::vec3 kSphereCentre(0.0f, kSphereRadius, 0.0f);               // resting on y = 0
 
 // Distance along a unit ray to the sphere, or a negative number.
 float hitSphere(const glm::vec3& o, const glm::vec3& d) {
@@ -340,7 +362,8 @@ float hitSphere(const glm::vec3& o, const glm::vec3& d) {
 // Ray-traced irradiance from the sun (a uniform cap, stratified over its area) at p with normal n, and
 // the visible fraction of the cap.
 float tracedSun(const glm::vec3& p, const glm::vec3& n, double halfAngle, float& visible) {
-    const glm::vec3 t = glm::normalize(glm::cross(kSunDir, glm::vec3(0.0f, 0.0f, 1.0f))), b = glm::cross(kSunDir, t);
+    const glm::vec3 t = glm::normalize(glm::cross(kSunDir, glm::vec3(0.0f, 0.0f, 1.0f))),
+                    b = glm::cross(kSunDir, t);
     const double omega = TWO_PI * (1.0 - std::cos(halfAngle)), radiance = kSunPower / omega;
     const int N = 24;
     double e = 0.0;
@@ -348,8 +371,11 @@ float tracedSun(const glm::vec3& p, const glm::vec3& n, double halfAngle, float&
     for (int j = 0; j < N; ++j)
         for (int i = 0; i < N; ++i) {
             // Equal solid angle cells: cos(theta) uniform in [cos s, 1], phi uniform.
-            const double ct = 1.0 - (j + 0.5) / N * (1.0 - std::cos(halfAngle)), st = std::sqrt(1.0 - ct * ct), ph = TWO_PI * (i + 0.5) / N;
-            const glm::vec3 d = glm::normalize(static_cast<float>(ct) * kSunDir + static_cast<float>(st * std::cos(ph)) * t + static_cast<float>(st * std::sin(ph)) * b);
+            const double ct = 1.0 - (j + 0.5) / N * (1.0 - std::cos(halfAngle)),
+                         st = std::sqrt(1.0 - ct * ct), ph = TWO_PI * (i + 0.5) / N;
+            const glm::vec3 d =
+                glm::normalize(static_cast<float>(ct) * kSunDir + static_cast<float>(st * std::cos(ph)) * t +
+                               static_cast<float>(st * std::sin(ph)) * b);
             if (hitSphere(p + n * 1e-4f, d) > 0.0f) continue;
             ++seen;
             e += radiance * std::max(0.0f, glm::dot(n, d)) * omega / (N * N);
@@ -366,8 +392,10 @@ float tracedSky(const glm::vec3& p, const glm::vec3& n, bool onSphere) {
     int open = 0;
     for (int j = 0; j < N; ++j)
         for (int i = 0; i < 2 * N; ++i) {
-            const float r2 = (static_cast<float>(j) + 0.5f) / N, ph = 2.0f * PI_F * (static_cast<float>(i) + 0.5f) / (2 * N);
-            const glm::vec3 d(std::sqrt(r2) * std::cos(ph), std::sqrt(1.0f - r2), std::sqrt(r2) * std::sin(ph));
+            const float r2 = (static_cast<float>(j) + 0.5f) / N,
+                        ph = 2.0f * PI_F * (static_cast<float>(i) + 0.5f) / (2 * N);
+            const glm::vec3 d(std::sqrt(r2) * std::cos(ph), std::sqrt(1.0f - r2),
+                              std::sqrt(r2) * std::sin(ph));
             open += hitSphere(p + glm::vec3(0.0f, 1e-4f, 0.0f), d) < 0.0f;
         }
     return PI_F * kSky * static_cast<float>(open) / (2 * N * N);
@@ -389,12 +417,17 @@ ShadowScene renderSphereOnPlane(double sunHalfAngle, int shadowedLights) {
     Renderer r;
     r.resize(s.size, s.size, 1);
     const float omega = static_cast<float>(TWO_PI * (1.0 - std::cos(sunHalfAngle)));
-    r.setEnvironment(envmap::sunAndSky({1024, {{kSunDir, sunHalfAngle, glm::vec3(kSunPower / omega)}}, glm::vec3(kSky), glm::vec3(0.0f), 8}),
+    r.setEnvironment(envmap::sunAndSky({1024,
+                                        {{kSunDir, sunHalfAngle, glm::vec3(kSunPower / omega)}},
+                                        glm::vec3(kSky),
+                                        glm::vec3(0.0f),
+                                        8}),
                      EnvironmentSettings{0.0f, 1.0f, 16, 2, 8, {}});
     io::Mesh sphere = io::uvSphere(kSphereRadius, 96, 192);
     r.setMesh(sphere, glm::translate(glm::mat4(1.0f), kSphereCentre));
     r.setMaterialOverride(MaterialOverride{glm::vec3(kSphereAlbedo), 0.0f, 1.0f, 0.0f});
-    r.setGround(GroundPlane{0.0f, 6.0f, MaterialOverride{glm::vec3(kGroundAlbedo), 0.0f, 1.0f, 0.0f}, false, std::nullopt});
+    r.setGround(GroundPlane{0.0f, 6.0f, MaterialOverride{glm::vec3(kGroundAlbedo), 0.0f, 1.0f, 0.0f}, false,
+                            std::nullopt});
     AoOptions ao;
     ao.enabled = false;  // the sphere is convex, and the test is about the lights
     r.setAmbientOcclusion(ao);
@@ -410,7 +443,8 @@ ShadowScene renderSphereOnPlane(double sunHalfAngle, int shadowedLights) {
 // The surface seen through pixel (x, y): the sphere, else the ground (within its square).
 bool surfaceAt(const ShadowScene& s, int x, int y, glm::vec3& p, glm::vec3& n, bool& onSphere) {
     const glm::mat4 inv = glm::inverse(s.camera.projection(1.0f) * s.camera.view());
-    const glm::vec2 ndc(2.0f * (static_cast<float>(x) + 0.5f) / static_cast<float>(s.size) - 1.0f, 1.0f - 2.0f * (static_cast<float>(y) + 0.5f) / static_cast<float>(s.size));
+    const glm::vec2 ndc(2.0f * (static_cast<float>(x) + 0.5f) / static_cast<float>(s.size) - 1.0f,
+                        1.0f - 2.0f * (static_cast<float>(y) + 0.5f) / static_cast<float>(s.size));
     const glm::vec4 a = inv * glm::vec4(ndc, -1, 1), b = inv * glm::vec4(ndc, 1, 1);
     const glm::vec3 o = glm::vec3(a) / a.w, d = glm::normalize(glm::vec3(b) / b.w - o);
     const float t = hitSphere(o, d);
@@ -486,7 +520,8 @@ TEST_F(RenderTest, SphereOnPlaneShadowFollowsTheSunAndMatchesRayTracing) {
             ++count;
         }
     ASSERT_GT(count, 500);
-    std::printf("lit side against ray tracing: %d points, mean relative error %.2f%%, max %.2f%%\n", count, 100.0 * sumErr / count, 100.0 * maxErr);
+    std::printf("lit side against ray tracing: %d points, mean relative error %.2f%%, max %.2f%%\n", count,
+                100.0 * sumErr / count, 100.0 * maxErr);
     EXPECT_LT(sumErr / count, 0.02);
     EXPECT_LT(maxErr, 0.05);
     if (HasFailure()) writeDiff("shadow-lit", a.hdr, want);
@@ -522,7 +557,9 @@ TEST_F(RenderTest, SphereOnPlaneShadowFollowsTheSunAndMatchesRayTracing) {
     const float wa = penumbraWidth([&](float x) { return renderedVisibility(a, x); });
     const float wb = penumbraWidth([&](float x) { return renderedVisibility(b, x); });
     const float ra = penumbraWidth(traced(small)), rb = penumbraWidth(traced(large));
-    std::printf("penumbra 10-90%% width: 3 deg sun %.3f m (ray traced %.3f), 6 deg sun %.3f m (ray traced %.3f)\n", wa, ra, wb, rb);
+    std::printf(
+        "penumbra 10-90%% width: 3 deg sun %.3f m (ray traced %.3f), 6 deg sun %.3f m (ray traced %.3f)\n",
+        wa, ra, wb, rb);
     ASSERT_GT(wa, 0.0f);
     ASSERT_GT(wb, 0.0f);
     EXPECT_GT(wb, 1.5f * wa);
@@ -532,7 +569,8 @@ TEST_F(RenderTest, SphereOnPlaneShadowFollowsTheSunAndMatchesRayTracing) {
     for (const auto& [scene, angle] : {std::pair{&a, small}, std::pair{&b, large}}) {
         double diff = 0.0;
         int k = 0;
-        for (float x = -2.0f; x < -0.8f; x += 0.01f, ++k) diff += std::abs(renderedVisibility(*scene, x) - traced(angle)(x));
+        for (float x = -2.0f; x < -0.8f; x += 0.01f, ++k)
+            diff += std::abs(renderedVisibility(*scene, x) - traced(angle)(x));
         std::printf("mean visibility error along the edge (%.0f deg): %.3f\n", angle * 180.0 / PI, diff / k);
         EXPECT_LT(diff / k, 0.05);
     }
@@ -557,10 +595,16 @@ TEST_F(RenderTest, ObjectShadowsItselfAndTheGroundWithoutAcne) {
     Renderer r;
     const int size = 256;
     r.resize(size, size, 1);
-    r.setEnvironment(envmap::sunAndSky({512, {{glm::vec3(0.0f, 1.0f, 0.0f), halfAngle, glm::vec3(sunPower / omega)}}, glm::vec3(sky), glm::vec3(0.0f), 8}),
-                     EnvironmentSettings{0.0f, 1.0f, 16, 2, 8, {}});
+    r.setEnvironment(
+        envmap::sunAndSky({512,
+                           {{glm::vec3(0.0f, 1.0f, 0.0f), halfAngle, glm::vec3(sunPower / omega)}},
+                           glm::vec3(sky),
+                           glm::vec3(0.0f),
+                           8}),
+        EnvironmentSettings{0.0f, 1.0f, 16, 2, 8, {}});
     r.setMesh(mesh, glm::mat4(1.0f));
-    r.setGround(GroundPlane{-0.01f, 8.0f, MaterialOverride{glm::vec3(1.0f), 0.0f, 1.0f, 0.0f}, false, std::nullopt});
+    r.setGround(
+        GroundPlane{-0.01f, 8.0f, MaterialOverride{glm::vec3(1.0f), 0.0f, 1.0f, 0.0f}, false, std::nullopt});
     r.setMaterialOverride(MaterialOverride{glm::vec3(1.0f), 0.0f, 1.0f, 0.0f});
     AoOptions ao;
     ao.enabled = false;
@@ -574,14 +618,16 @@ TEST_F(RenderTest, ObjectShadowsItselfAndTheGroundWithoutAcne) {
     const ImageRGBA hdr = r.readHdr();
     auto at = [&](const glm::vec3& p) {
         const glm::vec4 c = cam.projection(1.0f) * cam.view() * glm::vec4(p, 1.0f);
-        const int x = static_cast<int>((c.x / c.w * 0.5f + 0.5f) * size), y = static_cast<int>((0.5f - c.y / c.w * 0.5f) * size);
+        const int x = static_cast<int>((c.x / c.w * 0.5f + 0.5f) * size),
+                  y = static_cast<int>((0.5f - c.y / c.w * 0.5f) * size);
         return hdr.at(x, y).g;
     };
     const float lit = (sunPower + PI_F * sky) / PI_F, umbra = sky;  // white Lambertian: E / pi
     // Under the ball: the umbra reaches 0.3 - 0.8 tan(2 deg) = 0.27 from the centre.
     for (const glm::vec3& p : {glm::vec3(0.0f), glm::vec3(0.15f, 0.0f, 0.1f), glm::vec3(-0.1f, 0.0f, -0.15f)})
         EXPECT_NEAR(at(p), umbra, 0.02f * lit) << "in the umbra at (" << p.x << ", " << p.z << ")";
-    for (const glm::vec3& p : {glm::vec3(0.8f, 0.0f, 0.8f), glm::vec3(-0.8f, 0.0f, 0.7f), glm::vec3(2.0f, -0.01f, 1.5f), glm::vec3(-2.5f, -0.01f, -2.0f)})
+    for (const glm::vec3& p : {glm::vec3(0.8f, 0.0f, 0.8f), glm::vec3(-0.8f, 0.0f, 0.7f),
+                               glm::vec3(2.0f, -0.01f, 1.5f), glm::vec3(-2.5f, -0.01f, -2.0f)})
         EXPECT_NEAR(at(p), lit, 0.01f * lit) << "fully lit at (" << p.x << ", " << p.z << ")";
     // Self-shadowing acne: the whole lit part of the tile is within 1% of the lit value.
     int acne = 0, n = 0;
@@ -589,7 +635,8 @@ TEST_F(RenderTest, ObjectShadowsItselfAndTheGroundWithoutAcne) {
         for (float z = -0.95f; z <= 0.95f; z += 0.05f) {
             if (std::hypot(x, z) < 0.45f) continue;  // the ball's shadow and penumbra
             // Points the ball hides from the camera.
-            const glm::vec3 d = glm::normalize(glm::vec3(x, 0.0f, z) - cam.position), oc = cam.position - glm::vec3(0.0f, 0.8f, 0.0f);
+            const glm::vec3 d = glm::normalize(glm::vec3(x, 0.0f, z) - cam.position),
+                            oc = cam.position - glm::vec3(0.0f, 0.8f, 0.0f);
             const float b = glm::dot(oc, d);
             if (b * b - (glm::dot(oc, oc) - 0.35f * 0.35f) > 0.0f) continue;
             ++n;
@@ -626,8 +673,10 @@ TEST_F(RenderTest, GpuPrefilterMatchesTheCpuReference) {
                 worst = std::max(worst, e / std::max(0.05, static_cast<double>(glm::length(b.data()[i]))));
             }
         }
-        std::printf("prefilter level %zu (%dx%d): GPU against CPU, mean error %.3f%% of the mean, worst texel %.1f%%\n", l, gpu.levels[l][0].width(),
-                    gpu.levels[l][0].width(), 100.0 * sum / ref, 100.0 * worst);
+        std::printf(
+            "prefilter level %zu (%dx%d): GPU against CPU, mean error %.3f%% of the mean, worst texel "
+            "%.1f%%\n",
+            l, gpu.levels[l][0].width(), gpu.levels[l][0].width(), 100.0 * sum / ref, 100.0 * worst);
         // Half-float storage and seamless cube filtering on the GPU against clamped faces on the CPU.
         EXPECT_LT(sum / ref, 0.02) << "level " << l;
     }
@@ -652,12 +701,16 @@ TEST_F(RenderTest, RotatingEnvironmentGivesRotatingCoefficients) {
         r.readShCoefficients(gpuL, gpuE);
         const sh::ShCoeffs cpuL = sh::projectExact(turned), rotated = sh::rotateY(L0, angle);
         for (std::size_t k = 0; k < 9; ++k) {
-            worstCpu = std::max(worstCpu, static_cast<double>(glm::length(gpuL[k] - cpuL[k]) / glm::length(L0[0])));
-            worstRotation = std::max(worstRotation, static_cast<double>(glm::length(gpuL[k] - rotated[k]) / glm::length(L0[0])));
+            worstCpu =
+                std::max(worstCpu, static_cast<double>(glm::length(gpuL[k] - cpuL[k]) / glm::length(L0[0])));
+            worstRotation = std::max(
+                worstRotation, static_cast<double>(glm::length(gpuL[k] - rotated[k]) / glm::length(L0[0])));
         }
     }
-    std::printf("60 frames of a turning probe: GPU coefficients within %.2e of each frame's CPU projection, %.2e of the rotated first frame's (x |L00|)\n",
-                worstCpu, worstRotation);
+    std::printf(
+        "60 frames of a turning probe: GPU coefficients within %.2e of each frame's CPU projection, %.2e of "
+        "the rotated first frame's (x |L00|)\n",
+        worstCpu, worstRotation);
     EXPECT_LT(worstCpu, 2e-4);
     // The resampling of a rotated lat-long map blurs it a little; the rotation of the coefficients is exact.
     EXPECT_LT(worstRotation, 1e-3);
@@ -686,7 +739,8 @@ TEST_F(RenderTest, SmoothedCoefficientsFollowAStepWithTheirTimeConstant) {
         const float t = static_cast<float>(frame) * dt, want = b - (b - a) * std::exp(-t / tau);
         EXPECT_NEAR(L[0].g, want, 1e-4f * b) << "frame " << frame;
         if (frame == 15) {
-            EXPECT_NEAR((L[0].g - a) / (b - a), 1.0f - std::exp(-1.0f), 1e-4f) << "63% of the step after one time constant";
+            EXPECT_NEAR((L[0].g - a) / (b - a), 1.0f - std::exp(-1.0f), 1e-4f)
+                << "63% of the step after one time constant";
         }
     }
     EXPECT_THROW(r.setShSmoothing(-1.0f), Error);
@@ -712,8 +766,11 @@ ArScene arScene() {
     s.plate = ImageRGBA(s.width, s.height);
     for (int y = 0; y < s.height; ++y)
         for (int x = 0; x < s.width; ++x) {
-            const int r = (x * 255) / (s.width - 1), g = (y * 255) / (s.height - 1), b = ((x / 8 + y / 8) % 2) ? 200 : 60;
-            s.plate.at(x, y) = glm::vec4(srgb8ToLinear(static_cast<std::uint8_t>(r)), srgb8ToLinear(static_cast<std::uint8_t>(g)), srgb8ToLinear(static_cast<std::uint8_t>(b)), 1.0f);
+            const int r = (x * 255) / (s.width - 1), g = (y * 255) / (s.height - 1),
+                      b = ((x / 8 + y / 8) % 2) ? 200 : 60;
+            s.plate.at(x, y) = glm::vec4(srgb8ToLinear(static_cast<std::uint8_t>(r)),
+                                         srgb8ToLinear(static_cast<std::uint8_t>(g)),
+                                         srgb8ToLinear(static_cast<std::uint8_t>(b)), 1.0f);
             for (int c : {r, g, b, 255}) s.plateBytes.push_back(static_cast<unsigned char>(c));
         }
     return s;
@@ -721,13 +778,15 @@ ArScene arScene() {
 
 // Renders the AR frame: the plate, a ball of radius 0.3 on the ground (none when `ball` is false), the
 // ground as a shadow catcher; `probe` lights it.
-std::vector<unsigned char> renderAr(const ArScene& s, const envmap::EnvMap& probe, float rotation, bool ball, std::optional<io::Mesh> proxy = std::nullopt) {
+std::vector<unsigned char> renderAr(const ArScene& s, const envmap::EnvMap& probe, float rotation, bool ball,
+                                    std::optional<io::Mesh> proxy = std::nullopt) {
     Renderer r;
     r.resize(s.width, s.height, 4);
     EnvironmentSettings settings{rotation, 1.0f, 16, 2, 8, {}};
     r.setEnvironment(probe, settings);
     r.setPlate(s.plate);
-    if (ball) r.setMesh(io::uvSphere(0.3f, 48, 96), glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 0.3f, 0.0f)));
+    if (ball)
+        r.setMesh(io::uvSphere(0.3f, 48, 96), glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 0.3f, 0.0f)));
     r.setMaterialOverride(MaterialOverride{glm::vec3(0.7f), 0.0f, 0.6f, 0.5f});
     GroundPlane g;
     g.size = 6.0f;
@@ -743,7 +802,8 @@ std::vector<unsigned char> renderAr(const ArScene& s, const envmap::EnvMap& prob
 // on the ground at the origin) or its antialiased edge is in the way.
 bool groundAt(const ArScene& s, int x, int y, glm::vec3& p) {
     const glm::mat4 inv = glm::inverse(s.camera.projection(1.0f) * s.camera.view());
-    const glm::vec2 ndc(2.0f * (static_cast<float>(x) + 0.5f) / static_cast<float>(s.width) - 1.0f, 1.0f - 2.0f * (static_cast<float>(y) + 0.5f) / static_cast<float>(s.height));
+    const glm::vec2 ndc(2.0f * (static_cast<float>(x) + 0.5f) / static_cast<float>(s.width) - 1.0f,
+                        1.0f - 2.0f * (static_cast<float>(y) + 0.5f) / static_cast<float>(s.height));
     const glm::vec4 a = inv * glm::vec4(ndc, -1, 1), b = inv * glm::vec4(ndc, 1, 1);
     const glm::vec3 o = glm::vec3(a) / a.w, d = glm::normalize(glm::vec3(b) / b.w - o);
     if (d.y >= 0.0f) return false;
@@ -774,7 +834,12 @@ glm::dvec2 lossCentroid(const ArScene& s, const std::vector<unsigned char>& got,
 
 TEST_F(RenderTest, ArCompositeWithoutTheObjectIsThePlate) {
     const ArScene s = arScene();
-    const envmap::EnvMap probe = envmap::sunAndSky({256, {{glm::normalize(glm::vec3(1.0f, 1.0f, 0.3f)), 0.05, glm::vec3(800.0f)}}, glm::vec3(0.5f), glm::vec3(0.2f), 8});
+    const envmap::EnvMap probe =
+        envmap::sunAndSky({256,
+                           {{glm::normalize(glm::vec3(1.0f, 1.0f, 0.3f)), 0.05, glm::vec3(800.0f)}},
+                           glm::vec3(0.5f),
+                           glm::vec3(0.2f),
+                           8});
     const std::vector<unsigned char> got = renderAr(s, probe, 0.0f, false);
     ASSERT_EQ(got.size(), s.plateBytes.size());
     EXPECT_TRUE(got == s.plateBytes) << "every byte of an 8-bit plate passes through";
@@ -783,32 +848,39 @@ TEST_F(RenderTest, ArCompositeWithoutTheObjectIsThePlate) {
 TEST_F(RenderTest, ArShadowFallsAwayFromTheLightAndTurnsWithTheProbe) {
     const ArScene s = arScene();
     const glm::vec3 sun = glm::normalize(glm::vec3(1.0f, 1.0f, 0.0f));
-    const envmap::EnvMap probe = envmap::sunAndSky({256, {{sun, 0.05, glm::vec3(800.0f)}}, glm::vec3(0.4f), glm::vec3(0.2f), 8});
+    const envmap::EnvMap probe =
+        envmap::sunAndSky({256, {{sun, 0.05, glm::vec3(800.0f)}}, glm::vec3(0.4f), glm::vec3(0.2f), 8});
     for (float rotation : {0.0f, static_cast<float>(PI / 2)}) {
         const std::vector<unsigned char> got = renderAr(s, probe, rotation, true);
         // The sun in world axes: rotateY(probe direction, rotation).
-        const glm::vec3 w(std::cos(rotation) * sun.x + std::sin(rotation) * sun.z, sun.y, -std::sin(rotation) * sun.x + std::cos(rotation) * sun.z);
+        const glm::vec3 w(std::cos(rotation) * sun.x + std::sin(rotation) * sun.z, sun.y,
+                          -std::sin(rotation) * sun.x + std::cos(rotation) * sun.z);
         double total = 0.0;
         const glm::dvec2 c = lossCentroid(s, got, total);
         ASSERT_GT(total, 0.0) << "the ball darkens the ground";
         const glm::dvec2 away = -glm::normalize(glm::dvec2(w.x, w.z)), dir = glm::normalize(c);
-        std::printf("rotation %.0f deg: shadow centroid (%.3f, %.3f), away from the sun (%.3f, %.3f)\n", rotation * 180.0 / PI, c.x, c.y, away.x, away.y);
+        std::printf("rotation %.0f deg: shadow centroid (%.3f, %.3f), away from the sun (%.3f, %.3f)\n",
+                    rotation * 180.0 / PI, c.x, c.y, away.x, away.y);
         EXPECT_GT(glm::dot(dir, away), 0.9) << "rotation " << rotation;
         // On the sun's side, two ball sizes from the ball, the plate is within 1%.
         int checked = 0, changed = 0;
         for (int y = 0; y < s.height; ++y)
             for (int x = 0; x < s.width; ++x) {
                 glm::vec3 p;
-                if (!groundAt(s, x, y, p) || std::hypot(p.x, p.z) < 1.5f || glm::dot(glm::dvec2(p.x, p.z), away) > 0.0) continue;
+                if (!groundAt(s, x, y, p) || std::hypot(p.x, p.z) < 1.5f ||
+                    glm::dot(glm::dvec2(p.x, p.z), away) > 0.0)
+                    continue;
                 const std::size_t i = (static_cast<std::size_t>(y) * s.width + x) * 4;
                 ++checked;
                 for (int ch = 0; ch < 3; ++ch) {
-                    const double plate = srgb8ToLinear(s.plateBytes[i + ch]), value = srgb8ToLinear(got[i + ch]);
+                    const double plate = srgb8ToLinear(s.plateBytes[i + ch]),
+                                 value = srgb8ToLinear(got[i + ch]);
                     changed += std::abs(value - plate) > 0.01 * plate + 1e-3;
                 }
             }
         EXPECT_GT(checked, 1000);
-        EXPECT_EQ(changed, 0) << "channels more than 1% off, of " << checked << " far ground pixels on the sun's side";
+        EXPECT_EQ(changed, 0) << "channels more than 1% off, of " << checked
+                              << " far ground pixels on the sun's side";
     }
 }
 
@@ -833,15 +905,18 @@ TEST_F(RenderTest, ArContactShadowDarkensUnderTheObjectOnly) {
             } else if (r > 1.5f) {  // two ball sizes from the ball
                 // Less one 8-bit step of the output (3% of a dark code by itself).
                 const int code = s.plateBytes[i + 1];
-                const double step = srgb8ToLinear(static_cast<std::uint8_t>(std::min(code + 1, 255))) - srgb8ToLinear(static_cast<std::uint8_t>(code));
+                const double step = srgb8ToLinear(static_cast<std::uint8_t>(std::min(code + 1, 255))) -
+                                    srgb8ToLinear(static_cast<std::uint8_t>(code));
                 farWorst = std::max(farWorst, std::max(0.0, std::abs(value - plate) - step) / plate);
                 ++farCount;
             }
         }
     ASSERT_GT(nearCount, 20);
     ASSERT_GT(farCount, 1000);
-    std::printf("contact shadow: %.1f%% darker right around the ball; at most %.2f%% off the plate (beyond one 8-bit step) two ball sizes away\n", 100.0 * nearLoss / nearCount,
-                100.0 * farWorst);
+    std::printf(
+        "contact shadow: %.1f%% darker right around the ball; at most %.2f%% off the plate (beyond one 8-bit "
+        "step) two ball sizes away\n",
+        100.0 * nearLoss / nearCount, 100.0 * farWorst);
     EXPECT_GT(nearLoss / nearCount, 0.2);
     EXPECT_LT(farWorst, 0.01);
 }
@@ -849,7 +924,8 @@ TEST_F(RenderTest, ArContactShadowDarkensUnderTheObjectOnly) {
 TEST_F(RenderTest, ArPassesRebuildTheComposite) {
     const ArScene s = arScene();
     const glm::vec3 sun = glm::normalize(glm::vec3(1.0f, 1.0f, 0.0f));
-    const envmap::EnvMap probe = envmap::sunAndSky({256, {{sun, 0.05, glm::vec3(800.0f)}}, glm::vec3(0.4f), glm::vec3(0.2f), 8});
+    const envmap::EnvMap probe =
+        envmap::sunAndSky({256, {{sun, 0.05, glm::vec3(800.0f)}}, glm::vec3(0.4f), glm::vec3(0.2f), 8});
     Renderer r;
     r.resize(s.width, s.height, 4);
     r.setEnvironment(probe, EnvironmentSettings{0.0f, 1.0f, 16, 2, 8, {}});
@@ -879,18 +955,23 @@ TEST_F(RenderTest, ArPassesRebuildTheComposite) {
             EXPECT_EQ(again.at(x, y), composite.at(x, y)) << "the composite again after the passes";
             if (HasFailure()) return;
         }
-    std::printf("passes: object covers %d pixels, shadow under 0.8 on %d; rebuilt composite off by %.2e on average, %.3f at worst\n", ball, shadowed,
-                sum / (s.width * s.height), worst);
+    std::printf(
+        "passes: object covers %d pixels, shadow under 0.8 on %d; rebuilt composite off by %.2e on average, "
+        "%.3f at worst\n",
+        ball, shadowed, sum / (s.width * s.height), worst);
     EXPECT_GT(ball, 1000);
     EXPECT_GT(shadowed, 200);
     EXPECT_LT(sum / (s.width * s.height), 2e-3);
     // Depth at the ball's centre pixel: the view-axis distance of the sphere's near side.
     const glm::vec4 clip = s.camera.projection(1.0f) * s.camera.view() * glm::vec4(0.0f, 0.3f, 0.0f, 1.0f);
-    const int cx = static_cast<int>((clip.x / clip.w * 0.5f + 0.5f) * s.width), cy = static_cast<int>((0.5f - clip.y / clip.w * 0.5f) * s.height);
+    const int cx = static_cast<int>((clip.x / clip.w * 0.5f + 0.5f) * s.width),
+              cy = static_cast<int>((0.5f - clip.y / clip.w * 0.5f) * s.height);
     const glm::mat4 inv = glm::inverse(s.camera.projection(1.0f) * s.camera.view());
-    const glm::vec2 ndc(2.0f * (static_cast<float>(cx) + 0.5f) / static_cast<float>(s.width) - 1.0f, 1.0f - 2.0f * (static_cast<float>(cy) + 0.5f) / static_cast<float>(s.height));
+    const glm::vec2 ndc(2.0f * (static_cast<float>(cx) + 0.5f) / static_cast<float>(s.width) - 1.0f,
+                        1.0f - 2.0f * (static_cast<float>(cy) + 0.5f) / static_cast<float>(s.height));
     const glm::vec4 a = inv * glm::vec4(ndc, -1, 1), b = inv * glm::vec4(ndc, 1, 1);
-    const glm::vec3 o = glm::vec3(a) / a.w, d = glm::normalize(glm::vec3(b) / b.w - o), oc = o - glm::vec3(0.0f, 0.3f, 0.0f);
+    const glm::vec3 o = glm::vec3(a) / a.w, d = glm::normalize(glm::vec3(b) / b.w - o),
+                    oc = o - glm::vec3(0.0f, 0.3f, 0.0f);
     const float bq = glm::dot(oc, d), t = -bq - std::sqrt(bq * bq - (glm::dot(oc, oc) - 0.09f));
     const glm::vec3 hit = o + t * d;
     const float want = -(s.camera.view() * glm::vec4(hit, 1.0f)).z;
@@ -902,8 +983,15 @@ TEST_F(RenderTest, ArPassesRebuildTheComposite) {
 // composite, and a wall added behind the ball catches the shadow of a low sun beside it.
 TEST_F(RenderTest, ArProxyMeshCatchesShadows) {
     const ArScene s = arScene();
-    const envmap::EnvMap probe = envmap::sunAndSky({256, {{glm::normalize(glm::vec3(1.0f, 0.3f, 1.0f)), 0.05, glm::vec3(800.0f)}}, glm::vec3(0.5f), glm::vec3(0.2f), 8});
-    const std::vector<unsigned char> plane = renderAr(s, probe, 0.0f, true), asProxy = renderAr(s, probe, 0.0f, true, io::planeGrid(6.0f, kGroundGrid));
+    const envmap::EnvMap probe =
+        envmap::sunAndSky({256,
+                           {{glm::normalize(glm::vec3(1.0f, 0.3f, 1.0f)), 0.05, glm::vec3(800.0f)}},
+                           glm::vec3(0.5f),
+                           glm::vec3(0.2f),
+                           8});
+    const std::vector<unsigned char> plane = renderAr(s, probe, 0.0f, true),
+                                     asProxy =
+                                         renderAr(s, probe, 0.0f, true, io::planeGrid(6.0f, kGroundGrid));
     ASSERT_EQ(plane.size(), asProxy.size());
     int differing = 0;
     for (std::size_t i = 0; i < plane.size(); ++i) differing += plane[i] != asProxy[i];
@@ -919,20 +1007,26 @@ TEST_F(RenderTest, ArProxyMeshCatchesShadows) {
         room.uvs.push_back(wall.uvs[i]);
     }
     for (std::size_t k = 0; k < wall.indices.size(); k += 3)  // the winding turns with the wall
-        room.indices.insert(room.indices.end(), {base + wall.indices[k], base + wall.indices[k + 2], base + wall.indices[k + 1]});
+        room.indices.insert(room.indices.end(),
+                            {base + wall.indices[k], base + wall.indices[k + 2], base + wall.indices[k + 1]});
     room.primitives = {{0u, static_cast<std::uint32_t>(room.indices.size()), 0}};
     const std::vector<unsigned char> got = renderAr(s, probe, 0.0f, true, room);
     fs::create_directories(fs::path(ARLIGHT_TEST_OUTPUT_DIR) / "render");
-    io::writePngRgba8(fs::path(ARLIGHT_TEST_OUTPUT_DIR) / "render" / "ar-proxy-wall.png", s.width, s.height, got);
+    io::writePngRgba8(fs::path(ARLIGHT_TEST_OUTPUT_DIR) / "render" / "ar-proxy-wall.png", s.width, s.height,
+                      got);
     // The ball's centre (0, 0.3, 0) seen from the sun falls on the wall at (-0.6, 0.12, -0.6).
     const auto pixelOfPoint = [&](const glm::vec3& p) {
         const glm::vec4 c = s.camera.projection(1.0f) * s.camera.view() * glm::vec4(p, 1.0f);
         const glm::vec2 ndc = glm::vec2(c) / c.w;
-        return glm::ivec2(static_cast<int>((ndc.x * 0.5f + 0.5f) * s.width), static_cast<int>((0.5f - ndc.y * 0.5f) * s.height));
+        return glm::ivec2(static_cast<int>((ndc.x * 0.5f + 0.5f) * s.width),
+                          static_cast<int>((0.5f - ndc.y * 0.5f) * s.height));
     };
-    const auto greenAt = [&](const std::vector<unsigned char>& img, glm::ivec2 q) { return int(img[(static_cast<std::size_t>(q.y) * s.width + q.x) * 4 + 1]); };
+    const auto greenAt = [&](const std::vector<unsigned char>& img, glm::ivec2 q) {
+        return int(img[(static_cast<std::size_t>(q.y) * s.width + q.x) * 4 + 1]);
+    };
     const glm::ivec2 shadow = pixelOfPoint({-0.6f, 0.18f, -0.6f}), lit = pixelOfPoint({0.9f, 0.9f, -0.6f});
-    std::printf("wall: in the shadow %d (plate %d), lit %d (plate %d)\n", greenAt(got, shadow), greenAt(s.plateBytes, shadow), greenAt(got, lit), greenAt(s.plateBytes, lit));
+    std::printf("wall: in the shadow %d (plate %d), lit %d (plate %d)\n", greenAt(got, shadow),
+                greenAt(s.plateBytes, shadow), greenAt(got, lit), greenAt(s.plateBytes, lit));
     EXPECT_LT(greenAt(got, shadow), 0.8 * greenAt(s.plateBytes, shadow));
     EXPECT_NEAR(greenAt(got, lit), greenAt(s.plateBytes, lit), 2);
 }
@@ -957,7 +1051,8 @@ TEST_F(RenderTest, PlateMatchRecoversThePlatesExposure) {
         const std::vector<unsigned char> bytes = r.readDisplay(0.0f);
         ImageRGBA plate(320, 180);
         for (std::size_t i = 0; i < plate.size(); ++i)
-            plate.data()[i] = glm::vec4(srgb8ToLinear(bytes[4 * i]), srgb8ToLinear(bytes[4 * i + 1]), srgb8ToLinear(bytes[4 * i + 2]), 1.0f);
+            plate.data()[i] = glm::vec4(srgb8ToLinear(bytes[4 * i]), srgb8ToLinear(bytes[4 * i + 1]),
+                                        srgb8ToLinear(bytes[4 * i + 2]), 1.0f);
         const PlateMatch m = matchPlate(plate, cam, probe, rotation);
         EXPECT_GT(m.samples, 320 * 180 / 2);
         EXPECT_NEAR(m.factor / k, 1.0f, 0.005f);

@@ -1,6 +1,6 @@
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "arlight/core/Math.h"
 #include "arlight/envmap/Prefilter.h"
@@ -19,14 +19,17 @@ TEST(Shading, FurnaceLambertianIsOneAndSpecularCreatesNoEnergy) {
     const glm::vec3 n(0, 0, 1);
     for (float cosv : {1.0f, 0.7f, 0.3f}) {
         const glm::vec3 v(std::sqrt(1 - cosv * cosv), 0, cosv);
-        EXPECT_NEAR(render::shadeCpu({glm::vec3(1.0f), 0.0f, 1.0f, 0.0f}, n, v, E, &cube, &dfg).r, 1.0f, 2e-3f);
+        EXPECT_NEAR(render::shadeCpu({glm::vec3(1.0f), 0.0f, 1.0f, 0.0f}, n, v, E, &cube, &dfg).r, 1.0f,
+                    2e-3f);
         for (float rough : {0.0f, 0.5f, 1.0f}) {
-            const float dielectric = render::shadeCpu({glm::vec3(1.0f), 0.0f, rough, 0.5f}, n, v, E, &cube, &dfg).r;
+            const float dielectric =
+                render::shadeCpu({glm::vec3(1.0f), 0.0f, rough, 0.5f}, n, v, E, &cube, &dfg).r;
             EXPECT_LE(dielectric, 1.0f + 1e-3f);
             EXPECT_GT(dielectric, 0.9f);
             // A white metal reflects its directional albedo A + B (single-scattering GGX loses energy as
             // roughness grows, about 60% at roughness 1 and grazing view).
-            const float metal = render::shadeCpu({glm::vec3(1.0f), 1.0f, rough, 0.5f}, n, v, E, &cube, &dfg).r;
+            const float metal =
+                render::shadeCpu({glm::vec3(1.0f), 1.0f, rough, 0.5f}, n, v, E, &cube, &dfg).r;
             const glm::vec2 ab = envmap::integrateDfg(cosv, rough, 1024);
             EXPECT_NEAR(metal, ab.x + ab.y, 0.03f) << "roughness " << rough << " NoV " << cosv;
             EXPECT_LE(metal, 1.0f + 1e-3f);
@@ -67,7 +70,8 @@ TEST(Camera, IntrinsicsProjectLikeOpenCv) {
     cam.target = {0.1f, 0.2f, -0.3f};
     cam.intrinsics = render::Intrinsics{812.5, 790.0, 655.3, 338.9, 1280, 720};
     const glm::mat4 view = cam.view(), proj = cam.projection(1.0f);
-    for (const glm::vec3& p : {glm::vec3(0.0f), glm::vec3(0.5f, 0.1f, -0.2f), glm::vec3(-0.3f, 0.6f, 0.4f), glm::vec3(0.2f, -0.4f, -1.0f)}) {
+    for (const glm::vec3& p : {glm::vec3(0.0f), glm::vec3(0.5f, 0.1f, -0.2f), glm::vec3(-0.3f, 0.6f, 0.4f),
+                               glm::vec3(0.2f, -0.4f, -1.0f)}) {
         const glm::vec3 c = glm::vec3(view * glm::vec4(p, 1.0f));  // GL camera frame
         const double X = c.x, Y = -c.y, Z = -c.z;
         const double u = 812.5 * X / Z + 655.3, v = 790.0 * Y / Z + 338.9;

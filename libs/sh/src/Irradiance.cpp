@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <glm/common.hpp>
 
 #include "arlight/core/Error.h"
@@ -14,7 +13,8 @@ namespace arlight::sh {
 ShCoeffs convolveCosine(const ShCoeffs& L) {
     ShCoeffs E;
     for (int i = 0; i < 9; ++i)
-        E[static_cast<std::size_t>(i)] = L[static_cast<std::size_t>(i)] * static_cast<float>(COSINE_LOBE[static_cast<std::size_t>(bandOf(i))]);
+        E[static_cast<std::size_t>(i)] = L[static_cast<std::size_t>(i)] *
+                                         static_cast<float>(COSINE_LOBE[static_cast<std::size_t>(bandOf(i))]);
     return E;
 }
 
@@ -24,7 +24,8 @@ glm::vec3 irradianceClosedForm(const ShCoeffs& L, const glm::vec3& n) {
     const float c1 = 0.429043f, c2 = 0.511664f, c3 = 0.743125f, c4 = 0.886227f, c5 = 0.247708f;
     const float x = n.x, y = n.y, z = n.z;
     return c1 * L[8] * (x * x - y * y) + c3 * L[6] * z * z + c4 * L[0] - c5 * L[6] +
-           2.0f * c1 * (L[4] * x * y + L[7] * x * z + L[5] * y * z) + 2.0f * c2 * (L[3] * x + L[1] * y + L[2] * z);
+           2.0f * c1 * (L[4] * x * y + L[7] * x * z + L[5] * y * z) +
+           2.0f * c2 * (L[3] * x + L[1] * y + L[2] * z);
 }
 
 std::array<double, 3> lanczosFactors(double w) {
@@ -40,7 +41,8 @@ std::array<double, 3> lanczosFactors(double w) {
 ShCoeffs windowed(const ShCoeffs& c, double w) {
     const auto f = lanczosFactors(w);
     ShCoeffs out = c;
-    for (int i = 0; i < 9; ++i) out[static_cast<std::size_t>(i)] *= static_cast<float>(f[static_cast<std::size_t>(bandOf(i))]);
+    for (int i = 0; i < 9; ++i)
+        out[static_cast<std::size_t>(i)] *= static_cast<float>(f[static_cast<std::size_t>(bandOf(i))]);
     return out;
 }
 
@@ -60,8 +62,10 @@ double autoWindow(const ShCoeffs& L) {
     double lo = 1.0, hi = 64.0;  // w = 1 keeps band 0 alone: never negative for a non-negative probe
     for (int it = 0; it < 40; ++it) {
         const double mid = 0.5 * (lo + hi);
-        if (minimumIrradiance(convolveCosine(windowed(L, mid))) >= 0.0f) lo = mid;
-        else hi = mid;
+        if (minimumIrradiance(convolveCosine(windowed(L, mid))) >= 0.0f)
+            lo = mid;
+        else
+            hi = mid;
     }
     return lo;
 }

@@ -3,9 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <numeric>
-
 #include <glm/geometric.hpp>
+#include <numeric>
 
 #include "arlight/core/Color.h"
 #include "arlight/core/Error.h"
@@ -17,7 +16,9 @@ namespace arlight::sh {
 
 namespace {
 
-float lum(const glm::vec3& c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; }
+float lum(const glm::vec3& c) {
+    return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b;
+}
 
 // Union-find over texel indices.
 struct DisjointSets {
@@ -25,7 +26,8 @@ struct DisjointSets {
     explicit DisjointSets(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
     int find(int i) {
         while (parent[static_cast<std::size_t>(i)] != i) {
-            parent[static_cast<std::size_t>(i)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
+            parent[static_cast<std::size_t>(i)] =
+                parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
             i = parent[static_cast<std::size_t>(i)];
         }
         return i;
@@ -52,19 +54,23 @@ LightOptions parseLights(const std::string& text, const std::string& what) {
     } catch (const std::exception&) {
         used = 0;
     }
-    if (used != text.size() || n < 0 || n > 64) throw Error(what + ": expected off, auto or a light count 0 to 64, got '" + text + "'");
+    if (used != text.size() || n < 0 || n > 64)
+        throw Error(what + ": expected off, auto or a light count 0 to 64, got '" + text + "'");
     o.maxLights = n;
     return o;
 }
 
-double Light::halfAngle() const { return std::acos(std::clamp(1.0 - solidAngle / TWO_PI, -1.0, 1.0)); }
+double Light::halfAngle() const {
+    return std::acos(std::clamp(1.0 - solidAngle / TWO_PI, -1.0, 1.0));
+}
 
 namespace {
 
 // Extraction at one threshold factor (times the mean luminance), steps 1-5.
 // `removed` (optional): the SH projection of original - residual, so that the residual's coefficients are
 // the original's minus it (projection is linear) without projecting the whole residual again.
-LightExtraction extractAt(const envmap::EnvMap& env, float factor, const LightOptions& o, ShCoeffs* removed = nullptr) {
+LightExtraction extractAt(const envmap::EnvMap& env, float factor, const LightOptions& o,
+                          ShCoeffs* removed = nullptr) {
     LightExtraction out;
     const int w = env.width(), h = env.height();
     const ImageRGB& img = env.image();
@@ -87,7 +93,8 @@ LightExtraction extractAt(const envmap::EnvMap& env, float factor, const LightOp
     auto index = [w](int x, int y) { return y * w + x; };
     std::vector<char> bright(static_cast<std::size_t>(w * h), 0);
     for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) bright[static_cast<std::size_t>(index(x, y))] = lum(img.at(x, y)) > out.threshold;
+        for (int x = 0; x < w; ++x)
+            bright[static_cast<std::size_t>(index(x, y))] = lum(img.at(x, y)) > out.threshold;
     DisjointSets sets(static_cast<std::size_t>(w * h));
     auto isBright = [&](int x, int y) { return bright[static_cast<std::size_t>(index(x, y))] != 0; };
     for (int y = 0; y < h; ++y)
@@ -157,7 +164,8 @@ LightExtraction extractAt(const envmap::EnvMap& env, float factor, const LightOp
     std::vector<Candidate> candidates;
     for (std::size_t r = 0; r < regions.size(); ++r) {
         const Region& region = regions[r];
-        const glm::vec3 fill = region.ringWeight > 0.0 ? glm::vec3(region.ring / region.ringWeight) : glm::vec3(out.threshold);
+        const glm::vec3 fill =
+            region.ringWeight > 0.0 ? glm::vec3(region.ring / region.ringWeight) : glm::vec3(out.threshold);
         Light l;
         glm::dvec3 dirSum(0.0);
         double lumSum = 0.0, lumSq = 0.0, area = 0.0;
@@ -185,18 +193,22 @@ LightExtraction extractAt(const envmap::EnvMap& env, float factor, const LightOp
     }
 
     // 5. Brightest first; the kept regions leave the residual.
-    std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.luminancePower > b.luminancePower; });
-    if (candidates.size() > static_cast<std::size_t>(o.maxLights)) candidates.resize(static_cast<std::size_t>(o.maxLights));
+    std::sort(candidates.begin(), candidates.end(),
+              [](const Candidate& a, const Candidate& b) { return a.luminancePower > b.luminancePower; });
+    if (candidates.size() > static_cast<std::size_t>(o.maxLights))
+        candidates.resize(static_cast<std::size_t>(o.maxLights));
     for (const Candidate& c : candidates) {
         const Region& region = regions[static_cast<std::size_t>(c.region)];
-        const glm::vec3 fill = region.ringWeight > 0.0 ? glm::vec3(region.ring / region.ringWeight) : glm::vec3(out.threshold);
+        const glm::vec3 fill =
+            region.ringWeight > 0.0 ? glm::vec3(region.ring / region.ringWeight) : glm::vec3(out.threshold);
         for (int t : region.texels) residual.data()[t] = glm::min(img.data()[t], fill);
         if (removed)
             for (int t : region.texels) {
                 glm::vec3 d;
                 env.texelDirection(t % w, t / w, d);
                 const std::array<float, 9> b = basis(d);
-                const glm::vec3 delta = (img.data()[t] - residual.data()[t]) * static_cast<float>(solid[static_cast<std::size_t>(t / w)]);
+                const glm::vec3 delta = (img.data()[t] - residual.data()[t]) *
+                                        static_cast<float>(solid[static_cast<std::size_t>(t / w)]);
                 for (std::size_t k = 0; k < 9; ++k) (*removed)[k] += delta * b[k];
             }
         out.lights.push_back(c.light);
@@ -209,10 +221,14 @@ LightExtraction extractAt(const envmap::EnvMap& env, float factor, const LightOp
 
 LightExtraction extractLights(const envmap::EnvMap& input, const LightOptions& o) {
     if (o.maxLights < 0) throw Error("lights: the light count must be 0 or more");
-    if (!(o.minShare >= 0.0f) || !(o.maxSolidAngle > 0.0f)) throw Error("lights: bad share or solid-angle limit");
+    if (!(o.minShare >= 0.0f) || !(o.maxSolidAngle > 0.0f))
+        throw Error("lights: bad share or solid-angle limit");
     const envmap::EnvMap env =
-        input.projection() == envmap::Projection::LatLong ? input : input.convert(envmap::Projection::LatLong, std::max(64, 2 * input.sizeParameter()));
-    if (o.threshold > 0.0f || o.maxLights == 0) return extractAt(env, o.threshold > 0.0f ? o.threshold : 8.0f, o);
+        input.projection() == envmap::Projection::LatLong
+            ? input
+            : input.convert(envmap::Projection::LatLong, std::max(64, 2 * input.sizeParameter()));
+    if (o.threshold > 0.0f || o.maxLights == 0)
+        return extractAt(env, o.threshold > 0.0f ? o.threshold : 8.0f, o);
 
     // Automatic threshold: the candidate whose SH9(residual) + lights irradiance is closest to the cosine
     // integral of the probe, at 144 normals. The search runs on a copy at most 512 texels wide, the
@@ -220,7 +236,8 @@ LightExtraction extractLights(const envmap::EnvMap& input, const LightOptions& o
     // than the errors compared); each candidate's residual coefficients are the copy's minus what its
     // lights took. Then the chosen factor is applied to the probe itself.
     const envmap::EnvMap search = env.width() > 512 ? env.convert(envmap::Projection::LatLong, 512) : env;
-    const envmap::EnvMap small = search.width() > 256 ? search.convert(envmap::Projection::LatLong, 256) : search;
+    const envmap::EnvMap small =
+        search.width() > 256 ? search.convert(envmap::Projection::LatLong, 256) : search;
     std::vector<glm::vec3> normals;
     for (int i = 0; i < 144; ++i) normals.push_back(uniformSampleDirection(i, 12));
     std::vector<glm::dvec3> reference(normals.size(), glm::dvec3(0.0));
@@ -229,7 +246,8 @@ LightExtraction extractLights(const envmap::EnvMap& input, const LightOptions& o
             glm::vec3 d;
             small.texelDirection(x, y, d);
             const glm::dvec3 v = glm::dvec3(small.image().at(x, y)) * small.texelSolidAngle(x, y);
-            for (std::size_t i = 0; i < normals.size(); ++i) reference[i] += v * std::max(0.0, static_cast<double>(glm::dot(normals[i], d)));
+            for (std::size_t i = 0; i < normals.size(); ++i)
+                reference[i] += v * std::max(0.0, static_cast<double>(glm::dot(normals[i], d)));
         }
     const ShCoeffs whole = projectExact(search);
     float bestFactor = 8.0f;
@@ -243,7 +261,8 @@ LightExtraction extractLights(const envmap::EnvMap& input, const LightOptions& o
         const ShCoeffs e = convolveCosine(residual);
         double err = 0.0;
         for (std::size_t i = 0; i < normals.size(); ++i)
-            err += glm::length(glm::dvec3(irradianceWithLights(e, x.lights, normals[i])) - reference[i]) / std::max(glm::length(reference[i]), 1e-30);
+            err += glm::length(glm::dvec3(irradianceWithLights(e, x.lights, normals[i])) - reference[i]) /
+                   std::max(glm::length(reference[i]), 1e-30);
         if (err < bestError) {
             bestError = err;
             bestFactor = factor;
@@ -273,7 +292,8 @@ glm::vec3 capIrradiance(const Light& light, const glm::vec3& n) {
     return light.radiance * static_cast<float>(f);
 }
 
-glm::vec3 irradianceWithLights(const ShCoeffs& residualIrradiance, const std::vector<Light>& lights, const glm::vec3& n) {
+glm::vec3 irradianceWithLights(const ShCoeffs& residualIrradiance, const std::vector<Light>& lights,
+                               const glm::vec3& n) {
     glm::vec3 e = glm::max(irradiance(residualIrradiance, n), glm::vec3(0.0f));
     for (const Light& l : lights) e += capIrradiance(l, n);
     return e;

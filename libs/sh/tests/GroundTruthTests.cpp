@@ -1,11 +1,11 @@
 // Irradiance on the shipped HDRIs against independent references, and the error figures the issue
 // asks to report (printed; run `sh_tests --gtest_filter='GroundTruth*'` to see them).
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-
 #include <glm/geometric.hpp>
-#include <gtest/gtest.h>
 
 #include "arlight/core/Math.h"
 #include "arlight/core/Parallel.h"
@@ -19,7 +19,9 @@ using namespace arlight::sh;
 namespace {
 const char* kProbes[] = {"apartment", "park", "sunset", "studio"};
 
-envmap::EnvMap load(const char* name) { return envmap::loadEnvMap(fs::path(ARLIGHT_ASSET_DIR) / "hdri" / (std::string(name) + ".exr")); }
+envmap::EnvMap load(const char* name) {
+    return envmap::loadEnvMap(fs::path(ARLIGHT_ASSET_DIR) / "hdri" / (std::string(name) + ".exr"));
+}
 
 struct Texel {
     glm::dvec3 dir, radianceTimesSolidAngle;
@@ -59,7 +61,8 @@ TEST(GroundTruth, ExactCoefficientsMatchIndependentBandLimitedIrradiance) {
         const auto ns = normals(12);
         for (const glm::vec3& n : ns) {
             glm::dvec3 ref(0.0);
-            for (const Texel& t : ts) ref += t.radianceTimesSolidAngle * bandLimitedKernel(glm::dot(glm::dvec3(n), t.dir));
+            for (const Texel& t : ts)
+                ref += t.radianceTimesSolidAngle * bandLimitedKernel(glm::dot(glm::dvec3(n), t.dir));
             const glm::dvec3 got(irradiance(E, n));
             // Relative to the mean irradiance (the band-limited E can cross 0 under a sun).
             const double scale = glm::length(glm::dvec3(E[0]) * 0.282095);
@@ -98,7 +101,10 @@ TEST(GroundTruth, ReportNineTermErrorAgainstBruteForceCosineIntegral) {
 }
 
 TEST(GroundTruth, UniformSamplingConvergesToExactProjection) {
-    std::printf("\n  Paper's uniform N x N projection vs exact: mean relative irradiance error, 1024 normals:\n  %-10s", "probe");
+    std::printf(
+        "\n  Paper's uniform N x N projection vs exact: mean relative irradiance error, 1024 normals:\n  "
+        "%-10s",
+        "probe");
     const int ns[] = {2, 8, 16, 32, 64, 128, 256};
     for (int n : ns) std::printf(" %7d", n);
     std::printf("\n");

@@ -1,9 +1,9 @@
 // ARCore's SH convention against ours.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-
-#include <gtest/gtest.h>
 
 #include "arlight/core/Error.h"
 #include "arlight/core/Math.h"
@@ -18,10 +18,13 @@ namespace {
 // ARCore's HelloAR evaluation, written as the sample does: each coefficient times its factor, summed
 // against the polynomial terms; the diffuse radiance of a white Lambertian surface.
 glm::vec3 arcoreDiffuse(const std::array<float, 27>& a, const glm::vec3& n) {
-    const float factors[9] = {0.282095f, -0.325735f, 0.325735f, -0.325735f, 0.273137f, -0.273137f, 0.078848f, -0.273137f, 0.136569f};
-    const float terms[9] = {1.0f, n.y, n.z, n.x, n.y * n.x, n.y * n.z, 3.0f * n.z * n.z - 1.0f, n.z * n.x, n.x * n.x - n.y * n.y};
+    const float factors[9] = {0.282095f,  -0.325735f, 0.325735f,  -0.325735f, 0.273137f,
+                              -0.273137f, 0.078848f,  -0.273137f, 0.136569f};
+    const float terms[9] = {
+        1.0f, n.y, n.z, n.x, n.y * n.x, n.y * n.z, 3.0f * n.z * n.z - 1.0f, n.z * n.x, n.x * n.x - n.y * n.y};
     glm::vec3 out(0.0f);
-    for (int k = 0; k < 9; ++k) out += glm::vec3(a[3 * k], a[3 * k + 1], a[3 * k + 2]) * factors[k] * terms[k];
+    for (int k = 0; k < 9; ++k)
+        out += glm::vec3(a[3 * k], a[3 * k + 1], a[3 * k + 2]) * factors[k] * terms[k];
     return out;
 }
 }  // namespace
@@ -33,7 +36,8 @@ TEST(Arcore, SampleShaderGivesOurIrradianceOverPi) {
     for (int i = 0; i < 200; ++i) {
         const glm::vec3 n = sh::uniformSampleDirection(i, 15);
         const glm::vec3 ours = sh::irradiance(E, n) / PI_F, theirs = arcoreDiffuse(a, n);
-        for (int c = 0; c < 3; ++c) EXPECT_NEAR(theirs[c], ours[c], 1e-4f * (1.0f + std::abs(ours[c]))) << "normal " << i;
+        for (int c = 0; c < 3; ++c)
+            EXPECT_NEAR(theirs[c], ours[c], 1e-4f * (1.0f + std::abs(ours[c]))) << "normal " << i;
     }
 }
 
@@ -67,7 +71,10 @@ TEST(Arcore, RoundTripAndFiles) {
         }
         return std::string();
     };
-    EXPECT_EQ(message(dir / "short.json"), (dir / "short.json").string() + ": ARCore spherical harmonics need 27 numbers (9 RGB coefficients), got 3");
-    EXPECT_EQ(message(dir / "words.json"), (dir / "words.json").string() + ": has no \"arcore\" key (27 numbers in ARCore's convention)");
+    EXPECT_EQ(message(dir / "short.json"),
+              (dir / "short.json").string() +
+                  ": ARCore spherical harmonics need 27 numbers (9 RGB coefficients), got 3");
+    EXPECT_EQ(message(dir / "words.json"),
+              (dir / "words.json").string() + ": has no \"arcore\" key (27 numbers in ARCore's convention)");
     EXPECT_THROW(sh::fromArcore(std::vector<float>(27, NAN)), Error);
 }

@@ -1,12 +1,12 @@
 // Lights extracted from probes: cap irradiance against quadrature, a synthetic sun recovered, energy kept,
 // and the irradiance of SH9(residual) + lights against the brute-force cosine integral on every shipped
 // probe (the table is printed; run `sh_tests --gtest_filter='Lights*'`).
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-
 #include <glm/geometric.hpp>
-#include <gtest/gtest.h>
 
 #include "arlight/core/Error.h"
 #include "arlight/core/Math.h"
@@ -23,7 +23,9 @@ using namespace arlight::sh;
 namespace {
 const char* kProbes[] = {"apartment", "park", "sunset", "studio"};
 
-envmap::EnvMap load(const char* name) { return envmap::loadEnvMap(fs::path(ARLIGHT_ASSET_DIR) / "hdri" / (std::string(name) + ".exr")); }
+envmap::EnvMap load(const char* name) {
+    return envmap::loadEnvMap(fs::path(ARLIGHT_ASSET_DIR) / "hdri" / (std::string(name) + ".exr"));
+}
 
 // Brute-force cosine integral over every texel, at each normal.
 std::vector<glm::dvec3> bruteForce(const envmap::EnvMap& env, const std::vector<glm::vec3>& normals) {
@@ -34,7 +36,8 @@ std::vector<glm::dvec3> bruteForce(const envmap::EnvMap& env, const std::vector<
     for (int y = 0; y < env.height(); ++y)
         for (int x = 0; x < env.width(); ++x) {
             glm::vec3 d;
-            if (env.texelDirection(x, y, d)) ts.push_back({glm::dvec3(d), glm::dvec3(env.image().at(x, y)) * env.texelSolidAngle(x, y)});
+            if (env.texelDirection(x, y, d))
+                ts.push_back({glm::dvec3(d), glm::dvec3(env.image().at(x, y)) * env.texelSolidAngle(x, y)});
         }
     std::vector<glm::dvec3> out(normals.size());
     parallelFor(static_cast<std::int64_t>(normals.size()), [&](std::int64_t i) {
@@ -59,13 +62,15 @@ envmap::EnvMap sunProbe(int width, glm::vec3 dir, double radius, float sky, floa
 
 double meanRelative(const std::vector<glm::dvec3>& ref, const std::vector<glm::vec3>& got) {
     double e = 0.0;
-    for (std::size_t i = 0; i < ref.size(); ++i) e += glm::length(glm::dvec3(got[i]) - ref[i]) / glm::length(ref[i]);
+    for (std::size_t i = 0; i < ref.size(); ++i)
+        e += glm::length(glm::dvec3(got[i]) - ref[i]) / glm::length(ref[i]);
     return e / static_cast<double>(ref.size());
 }
 }  // namespace
 
 TEST(Lights, ReportIrradianceAccuracyOnShippedProbes) {
-    std::printf("\n  diffuse irradiance vs brute-force cosine integral, 1024 normals (mean relative error):\n");
+    std::printf(
+        "\n  diffuse irradiance vs brute-force cosine integral, 1024 normals (mean relative error):\n");
     std::printf("  %-10s %10s %14s %8s\n", "probe", "SH9 only", "SH9 + lights", "lights");
     const auto normals = sphereNormals(32);
     for (const char* name : kProbes) {
@@ -108,7 +113,8 @@ TEST(Lights, CapIrradianceMatchesQuadrature) {
                 }
             }
             const glm::vec3 got = capIrradiance(l, glm::vec3(n));
-            const double scale = PI * std::sin(s) * std::sin(s);  // the cap's irradiance facing it, per unit radiance
+            const double scale =
+                PI * std::sin(s) * std::sin(s);  // the cap's irradiance facing it, per unit radiance
             EXPECT_NEAR(got.g / 2.0, e, 2e-4 * scale + 1e-7) << "half-angle " << halfAngleDeg << " at " << t;
             EXPECT_NEAR(got.r * 2.0f, got.g, 1e-6f * got.g + 1e-12f);
         }
@@ -149,11 +155,14 @@ TEST(Lights, ResidualPlusLightsKeepsTheProbesEnergy) {
         glm::dvec3 sum = x.residual.integral();
         for (const Light& l : x.lights) sum += l.power;
         const glm::dvec3 orig = probes[p].integral();
-        for (int c = 0; c < 3; ++c) EXPECT_NEAR(sum[c] / orig[c], 1.0, 0.005) << "probe " << p << " channel " << c;
+        for (int c = 0; c < 3; ++c)
+            EXPECT_NEAR(sum[c] / orig[c], 1.0, 0.005) << "probe " << p << " channel " << c;
         if (p >= 5) {
             ASSERT_EQ(x.lights.size(), 1u) << "probe " << p;
-            EXPECT_NEAR(x.lights[0].solidAngle / (TWO_PI * (1.0 - std::cos(0.08))), 1.0, 0.05) << "probe " << p;
-            EXPECT_GT(glm::dot(x.lights[0].direction, p == 5 ? seam : pole), std::cos(0.5 * PI / 512.0)) << "probe " << p;
+            EXPECT_NEAR(x.lights[0].solidAngle / (TWO_PI * (1.0 - std::cos(0.08))), 1.0, 0.05)
+                << "probe " << p;
+            EXPECT_GT(glm::dot(x.lights[0].direction, p == 5 ? seam : pole), std::cos(0.5 * PI / 512.0))
+                << "probe " << p;
         }
     }
 }

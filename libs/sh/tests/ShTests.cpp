@@ -1,8 +1,8 @@
-#include <cmath>
-#include <random>
-
-#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <random>
 
 #include "arlight/core/Math.h"
 #include "arlight/sh/Irradiance.h"
@@ -22,13 +22,17 @@ std::vector<glm::vec3> directions(int n) {
 }  // namespace
 
 TEST(Sh, WhiteFurnace) {
-    for (Projection p : {Projection::LatLong, Projection::HorizontalCross, Projection::MirrorBall, Projection::Angular}) {
+    for (Projection p :
+         {Projection::LatLong, Projection::HorizontalCross, Projection::MirrorBall, Projection::Angular}) {
         const glm::ivec2 dims = envmap::imageSizeFor(p, p == Projection::HorizontalCross ? 32 : 128);
         const EnvMap white(ImageRGB(dims.x, dims.y, glm::vec3(1.0f)), p);
-        // Exact: the texel-centre rule leaves ~1e-3 at 128 texels. Uniform 32 x 32: stratified sampling leaves ~1e-3 in the higher bands.
-        for (const auto& [L, tol] : {std::pair{projectExact(white), 2e-3}, std::pair{projectUniform(white, 32), 1e-2}}) {
+        // Exact: the texel-centre rule leaves ~1e-3 at 128 texels. Uniform 32 x 32: stratified sampling
+        // leaves ~1e-3 in the higher bands.
+        for (const auto& [L, tol] :
+             {std::pair{projectExact(white), 2e-3}, std::pair{projectUniform(white, 32), 1e-2}}) {
             EXPECT_NEAR(L[0].r, 2.0 * std::sqrt(PI), 1e-4) << envmap::projectionName(p);
-            for (int i = 1; i < 9; ++i) EXPECT_NEAR(L[static_cast<std::size_t>(i)].g, 0.0f, tol) << "coefficient " << i;
+            for (int i = 1; i < 9; ++i)
+                EXPECT_NEAR(L[static_cast<std::size_t>(i)].g, 0.0f, tol) << "coefficient " << i;
             const ShCoeffs E = convolveCosine(L);
             for (const glm::vec3& n : directions(8)) EXPECT_NEAR(irradiance(E, n).b, PI, tol * PI);
         }
@@ -52,18 +56,23 @@ TEST(Sh, OneBrightTexelGivesBasisTimesSolidAngle) {
 
 TEST(Sh, BasisIsOrthonormal) {
     // Gauss-Legendre in cos(theta) x uniform phi integrates products of band-2 functions exactly.
-    static const double gx[6] = {-0.9324695142031521, -0.6612093864662645, -0.2386191860831969, 0.2386191860831969, 0.6612093864662645, 0.9324695142031521};
-    static const double gw[6] = {0.1713244923791704, 0.3607615730481386, 0.4679139345726910, 0.4679139345726910, 0.3607615730481386, 0.1713244923791704};
+    static const double gx[6] = {-0.9324695142031521, -0.6612093864662645, -0.2386191860831969,
+                                 0.2386191860831969,  0.6612093864662645,  0.9324695142031521};
+    static const double gw[6] = {0.1713244923791704, 0.3607615730481386, 0.4679139345726910,
+                                 0.4679139345726910, 0.3607615730481386, 0.1713244923791704};
     double g[9][9] = {};
     for (int i = 0; i < 6; ++i)
         for (int j = 0; j < 16; ++j) {
             const double ct = gx[i], st = std::sqrt(1 - ct * ct), phi = TWO_PI * j / 16;
             const auto b = basisD(st * std::cos(phi), ct, st * std::sin(phi));
             for (int a = 0; a < 9; ++a)
-                for (int c = 0; c < 9; ++c) g[a][c] += b[static_cast<std::size_t>(a)] * b[static_cast<std::size_t>(c)] * gw[i] * TWO_PI / 16;
+                for (int c = 0; c < 9; ++c)
+                    g[a][c] +=
+                        b[static_cast<std::size_t>(a)] * b[static_cast<std::size_t>(c)] * gw[i] * TWO_PI / 16;
         }
     for (int a = 0; a < 9; ++a)
-        for (int c = 0; c < 9; ++c) EXPECT_NEAR(g[a][c], a == c ? 1.0 : 0.0, 1e-5);  // constants carry 6 digits 
+        for (int c = 0; c < 9; ++c)
+            EXPECT_NEAR(g[a][c], a == c ? 1.0 : 0.0, 1e-5);  // constants carry 6 digits
 }
 
 TEST(Sh, IrradianceMatchesRamamoorthiClosedForm) {

@@ -11,6 +11,8 @@ OUT=$4
 MIN_PSNR=${ARLIGHT_GOLDEN_MIN_PSNR:-50}
 rm -rf "$OUT" && mkdir -p "$OUT"
 failures=0
+# Every shader stage the renders build is written here as compiled, for glslangValidator at the end.
+export ARLIGHT_SHADER_DUMP="$OUT/shaders"
 small=(--width 320 --height 180)
 
 # check NAME FILE: compares OUT/FILE with GOLDEN/FILE (or copies it there in update mode).
@@ -63,6 +65,7 @@ for layer in object shadow; do
 done
 # Features, one at a time, on the default scene.
 render ao-off --ao off "${small[@]}"
+render ao-gpu-tree --ao-device gpu --ao-method tree --ao-passes 2 "${small[@]}"
 render ao-cpu-pairs --ao-device cpu --ao-method pairs --ao-passes 3 "${small[@]}"
 render post-off --post off "${small[@]}"
 render bloom-paper --post on --bloom paper "${small[@]}"
@@ -72,8 +75,30 @@ render glare-sunny --post on --glare sunny --operator neutral "${small[@]}"
 render lights-studio --env "$ASSETS/hdri/studio.exr" --lights auto --shadows 4 --ground on "${small[@]}"
 render lights-off --demo shadows --lights off "${small[@]}"
 
+# The EGL device platform (an NVIDIA machine's path; Mesa offers a software device) draws the same demo.
+if ARLIGHT_EGL_PLATFORM=device "$ARLIGHT" render "${small[@]}" -o "$OUT/demo-device.png" >/dev/null 2>&1 \
+    && report=$("$ARLIGHT" diff "$GOLDEN/demo.png" "$OUT/demo-device.png" --min-psnr "$MIN_PSNR" 2>&1); then
+    echo "ok   demo on the EGL device platform: $report"
+elif [ "${ARLIGHT_UPDATE_GOLDEN:-0}" != 1 ]; then
+    echo "FAIL demo on the EGL device platform: ${report:-render failed}"
+    failures=$((failures + 1))
+fi
+
+# Portability: every stage the renders compiled (each variant, as the GL driver saw it) also compiles
+# under glslangValidator, which is stricter than Mesa's compiler.
+stages=0
+for f in "$ARLIGHT_SHADER_DUMP"/*; do
+    stages=$((stages + 1))
+    if ! report=$(glslangValidator "$f" 2>&1); then
+        echo "FAIL glslangValidator $(basename "$f"): $(grep -m3 'ERROR' <<<"$report" | tr '\n' ' ')"
+        failures=$((failures + 1))
+    fi
+done
+if [ $stages -lt 20 ]; then echo "FAIL only $stages shader stages were dumped"; failures=$((failures + 1)); fi
+echo "glslangValidator: $stages shader stages checked"
+
 if [ $failures -ne 0 ]; then
-    echo "$failures golden image(s) differ (ARLIGHT_UPDATE_GOLDEN=1 rewrites them after a deliberate change)"
+    echo "$failures golden check(s) failed (ARLIGHT_UPDATE_GOLDEN=1 rewrites the pictures after a deliberate change)"
     exit 1
 fi
 echo "all golden images match (PSNR >= $MIN_PSNR dB)"

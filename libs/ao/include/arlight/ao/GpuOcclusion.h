@@ -24,7 +24,7 @@ struct GpuOcclusionTimings {
 };
 
 class GpuOcclusion {
-public:
+  public:
     /// Compiles the programs; a GL 4.5 context must be current.
     GpuOcclusion();
     ~GpuOcclusion();
@@ -56,7 +56,7 @@ public:
     void setTiming(bool on);
     GpuOcclusionTimings lastTimings() const;
 
-private:
+  private:
     struct Impl;
     std::unique_ptr<Impl> mImpl;
 };

@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "arlight/ao/Surfels.h"
 #include "arlight/ao/SurfelTree.h"
+#include "arlight/ao/Surfels.h"
 
 namespace arlight::ao {
 
@@ -31,7 +31,7 @@ enum class EmitterSide { Back, Front };
 
 struct Settings {
     Method method = Method::Tree;
-    int passes = 2;                          ///< 1, 2 or 3
+    int passes = 2;                              ///< 1, 2 or 3
     ShadowModel shadow = ShadowModel::Triangle;  ///< Triangle: exact form factors near the receiver
     float nearDistance = 2.0f;  ///< Triangle: exact within this many emitter disc radii (blended to 1.5x)
     float opening = 2.0f;       ///< Tree: use a node whole beyond this many of its radii (> 1)
@@ -61,7 +61,7 @@ const char* toString(EmitterSide m);
 /// CPU ambient occlusion that keeps its tree between frames: construct once per mesh topology, call
 /// compute() every frame with the updated surfels.
 class Occlusion {
-public:
+  public:
     explicit Occlusion(const Settings& settings = {});
     /// Changes the settings (validated); the tree is rebuilt on the next compute if the leaf size changed.
     void setSettings(const Settings& settings);
@@ -78,7 +78,7 @@ public:
     /// The tree as last refitted (empty for Method::Pairs).
     const SurfelTree& tree() const { return mTree; }
 
-private:
+  private:
     void pass(const Surfels& s, const std::vector<float>* previous, std::vector<float>& out);
     Settings mSettings;
     SurfelTree mTree;

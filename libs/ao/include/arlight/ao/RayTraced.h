@@ -19,8 +19,8 @@
 namespace arlight::ao {
 
 struct RayTraceSettings {
-    int rays = 0;                 ///< fixed rays per surfel; 0 = adaptive (targetError)
-    float targetError = 0.005f;   ///< adaptive: stop when the binomial standard error is below this
+    int rays = 0;                ///< fixed rays per surfel; 0 = adaptive (targetError)
+    float targetError = 0.005f;  ///< adaptive: stop when the binomial standard error is below this
     int minRays = 1024, maxRays = 16384;
     float maxDistance = std::numeric_limits<float>::infinity();  ///< occluders beyond this do not count
     std::uint32_t seed = 1;
@@ -39,7 +39,8 @@ RayTraceResult rayTracedAccessibility(const Surfels& surfels, const RayTraceSett
 /// Ray-traced accessibility of other receivers (points with normals, such as a ground under the mesh,
 /// lifted 1e-5 along the normal) against the surfels' triangles: how much of each point's sky the mesh
 /// hides. All 1 when the mesh has no triangles; throws Error on a count mismatch or bad settings.
-RayTraceResult rayTracedAccessibilityAt(const Surfels& occluders, std::span<const glm::vec3> points, std::span<const glm::vec3> normals,
+RayTraceResult rayTracedAccessibilityAt(const Surfels& occluders, std::span<const glm::vec3> points,
+                                        std::span<const glm::vec3> normals,
                                         const RayTraceSettings& settings = {});
 
 }  // namespace arlight::ao

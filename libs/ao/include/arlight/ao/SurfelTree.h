@@ -18,15 +18,15 @@ namespace arlight::ao {
 
 /// One node, laid out as the GPU reads it (std430: three vec4 and a uvec4).
 struct TreeNode {
-    float px, py, pz, area;        ///< area-weighted centre; summed area
-    float nx, ny, nz, radius;      ///< area-weighted mean normal; bounding radius of the children's discs
+    float px, py, pz, area;    ///< area-weighted centre; summed area
+    float nx, ny, nz, radius;  ///< area-weighted mean normal; bounding radius of the children's discs
     float accessibility, pad0, pad1, pad2;  ///< area-weighted mean accessibility of the last pass
-    std::uint32_t first, count;    ///< leaf: surfel range [first, first + count) in order(); inner: count 0
-    std::uint32_t right, skip;     ///< inner: right child; both: next node after this subtree
+    std::uint32_t first, count;  ///< leaf: surfel range [first, first + count) in order(); inner: count 0
+    std::uint32_t right, skip;   ///< inner: right child; both: next node after this subtree
 };
 
 class SurfelTree {
-public:
+  public:
     /// Builds the hierarchy over the surfels with at most `leafSize` surfels per leaf (>= 1).
     void build(const Surfels& surfels, int leafSize = 8);
     /// Recomputes every node's disc and radius from the surfels' current positions, normals and areas.
@@ -45,8 +45,9 @@ public:
     /// Number of surfels the tree was built for.
     std::size_t surfelCount() const { return mOrder.size(); }
 
-private:
-    std::uint32_t buildRange(const Surfels& s, std::uint32_t begin, std::uint32_t end, int leafSize, int depth);
+  private:
+    std::uint32_t buildRange(const Surfels& s, std::uint32_t begin, std::uint32_t end, int leafSize,
+                             int depth);
     std::vector<TreeNode> mNodes;
     std::vector<std::uint32_t> mOrder;
     std::vector<std::vector<std::uint32_t>> mInnerLevels;

@@ -14,10 +14,9 @@
 //    areas from new vertex positions of the same mesh (a deforming mesh), in O(n).
 
 #include <cstdint>
+#include <glm/vec3.hpp>
 #include <span>
 #include <vector>
-
-#include <glm/vec3.hpp>
 
 namespace arlight::ao {
 
@@ -25,7 +24,7 @@ namespace arlight::ao {
 inline constexpr float WELD_TOLERANCE = 1e-6f;
 
 class Surfels {
-public:
+  public:
     Surfels() = default;
     /// Welds the mesh's vertices by position and computes the surfels. `indices` are triangles (a
     /// multiple of 3, each < positions.size()) and positions finite; throws Error otherwise.
@@ -66,7 +65,7 @@ public:
     /// Per-surfel values scattered back to mesh vertex order.
     std::vector<float> toVertices(std::span<const float> perSurfel) const;
 
-private:
+  private:
     std::vector<float> mPx, mPy, mPz, mNx, mNy, mNz, mArea;
     std::vector<std::uint32_t> mVertexToSurfel, mSurfelToVertex, mTriangles, mAdjOffsets, mAdjTriangles;
 };

@@ -10,10 +10,9 @@
 
 #include <array>
 #include <filesystem>
+#include <glm/vec3.hpp>
 #include <optional>
 #include <vector>
-
-#include <glm/vec3.hpp>
 
 #include "arlight/core/Image.h"
 
@@ -40,11 +39,13 @@ std::optional<double> exifExposureTime(const std::filesystem::path& path);
 
 /// Recovers the response from brackets of one static scene (Debevec & Malik, `samples` pixel locations,
 /// smoothness `lambda`); throws Error on fewer than two images, sizes that differ or bad times.
-ResponseCurve calibrateResponse(const std::vector<LdrImage>& brackets, const std::vector<double>& times, int samples = 70, float lambda = 10.0f);
+ResponseCurve calibrateResponse(const std::vector<LdrImage>& brackets, const std::vector<double>& times,
+                                int samples = 70, float lambda = 10.0f);
 
 /// Merges brackets into relative linear radiance with a response (hat-weighted average of
 /// response(code) / time); throws Error like calibrateResponse.
-ImageRGB mergeBrackets(const std::vector<LdrImage>& brackets, const std::vector<double>& times, const ResponseCurve& response);
+ImageRGB mergeBrackets(const std::vector<LdrImage>& brackets, const std::vector<double>& times,
+                       const ResponseCurve& response);
 
 /// Aligns the brackets to the first by integer translations (median threshold bitmaps), in place.
 void alignBrackets(std::vector<LdrImage>& brackets);

@@ -40,7 +40,8 @@ envmap::EnvMap cropBall(const ImageRGB& photo, const Circle& circle, int side = 
 /// How a ball's directions are trusted.
 struct BallWeights {
     double cameraCap = 15.0 * 3.14159265358979323846 / 180.0;  ///< radians around +Z: the camera's reflection
-    double rimLimit = 170.0 * 3.14159265358979323846 / 180.0;  ///< radians from +Z past which the rim is unusable
+    double rimLimit =
+        170.0 * 3.14159265358979323846 / 180.0;  ///< radians from +Z past which the rim is unusable
 };
 
 /// Confidence of direction d (unit, the ball's camera frame) in [0, 1] (header comment).

@@ -18,13 +18,13 @@ class VideoReader;
 
 /// One frame of the plate.
 struct PlateFrame {
-    ImageRGBA image;          ///< linear RGBA, undistorted when there is a calibration
+    ImageRGBA image;           ///< linear RGBA, undistorted when there is a calibration
     std::optional<Pose> pose;  ///< with a target: the pose in this frame; none when it was not found
     int index = 0;
 };
 
 class PlateSource {
-public:
+  public:
     /// Opens `file` (a video by its extension, see isVideoFile, else an image); reads the calibration
     /// when given. A target needs a calibration. Throws Error naming the file.
     PlateSource(const std::filesystem::path& file, const std::filesystem::path& intrinsics = {},
@@ -44,7 +44,7 @@ public:
     const std::optional<Calibration>& calibration() const { return mCalibration; }
     const std::filesystem::path& file() const { return mFile; }
 
-private:
+  private:
     std::filesystem::path mFile, mIntrinsics;
     std::optional<Calibration> mCalibration;
     std::optional<BoardTarget> mTarget;

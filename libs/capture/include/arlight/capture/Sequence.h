@@ -14,7 +14,7 @@ namespace arlight::capture {
 
 /// A source of one environment per frame.
 class EnvironmentSource {
-public:
+  public:
     virtual ~EnvironmentSource() = default;
     /// The next frame's environment; false after the last.
     virtual bool next(envmap::EnvMap& out) = 0;
@@ -35,6 +35,7 @@ std::unique_ptr<EnvironmentSource> openProbeSequence(const std::string& pattern)
 /// A video of a mirror ball: each frame decoded (8-bit sRGB, linearised), the ball cropped at `circle` (or
 /// detected in the first frame) and unwrapped to a lat-long environment `width` texels wide (0: twice the
 /// ball's radius). Throws Error naming the file when it cannot be opened or has no frame.
-std::unique_ptr<EnvironmentSource> openBallVideo(const std::filesystem::path& video, std::optional<Circle> circle, int width = 0);
+std::unique_ptr<EnvironmentSource> openBallVideo(const std::filesystem::path& video,
+                                                 std::optional<Circle> circle, int width = 0);
 
 }  // namespace arlight::capture

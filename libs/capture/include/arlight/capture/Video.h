@@ -17,7 +17,7 @@ bool isVideoFile(const std::filesystem::path& path);
 
 /// Reads a video's frames in order.
 class VideoReader {
-public:
+  public:
     /// Opens the file; throws Error naming it when it does not exist or cannot be opened as a video.
     explicit VideoReader(const std::filesystem::path& path);
     ~VideoReader();
@@ -35,14 +35,14 @@ public:
     int height() const;
     const std::filesystem::path& path() const;
 
-private:
+  private:
     struct Impl;
     std::unique_ptr<Impl> mImpl;
 };
 
 /// Writes a video: MPEG-4 part 2 in .mp4, .m4v, .mov and .mkv, Motion JPEG in .avi.
 class VideoWriter {
-public:
+  public:
     /// Starts a video of width x height frames at `fps`; throws Error naming the path when the folder
     /// does not exist, the extension is not a video's, or the encoder cannot start.
     VideoWriter(const std::filesystem::path& path, int width, int height, double fps);
@@ -57,7 +57,7 @@ public:
     void close();
     int framesWritten() const { return mFrames; }
 
-private:
+  private:
     struct Impl;
     std::unique_ptr<Impl> mImpl;
     int mFrames = 0;

@@ -2,7 +2,6 @@
 // Colour helpers: the sRGB transfer function (IEC 61966-2-1) and Rec.709 luminance.
 
 #include <cstdint>
-
 #include <glm/vec3.hpp>
 
 namespace arlight {
@@ -16,6 +15,8 @@ float srgb8ToLinear(std::uint8_t code);
 /// Linear value to the nearest 8-bit sRGB code (clamped).
 std::uint8_t linearToSrgb8(float linear);
 /// Rec.709 / sRGB-primaries luminance of a linear colour.
-inline float luminance(const glm::vec3& c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; }
+inline float luminance(const glm::vec3& c) {
+    return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b;
+}
 
 }  // namespace arlight

@@ -9,7 +9,7 @@
 namespace arlight {
 
 class Error : public std::runtime_error {
-public:
+  public:
     /// An error with a complete one-line message.
     explicit Error(const std::string& message) : std::runtime_error(message) {}
 };

@@ -3,17 +3,16 @@
 // Pixel values are linear Rec.709 (never sRGB-encoded) unless a function says otherwise.
 
 #include <cstddef>
-#include <stdexcept>
-#include <vector>
-
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
+#include <stdexcept>
+#include <vector>
 
 namespace arlight {
 
 template <class T>
 class Image {
-public:
+  public:
     Image() = default;
     /// An image of width x height pixels, each set to `fill`.
     Image(int width, int height, const T& fill = T{}) : mWidth(width), mHeight(height) {
@@ -44,7 +43,7 @@ public:
     /// Pixel storage as a vector.
     const std::vector<T>& pixels() const { return mPixels; }
 
-private:
+  private:
     std::size_t index(int x, int y) const {
         return static_cast<std::size_t>(y) * static_cast<std::size_t>(mWidth) + static_cast<std::size_t>(x);
     }

@@ -12,9 +12,9 @@ namespace arlight {
 /// How far two pictures of the same size are apart, in display-encoded units (0 .. 1).
 struct ImageDifference {
     double psnr = std::numeric_limits<double>::infinity();  ///< dB, 10 log10(1 / MSE); infinite when equal
-    double maxAbs = 0.0;                                     ///< the largest channel difference
-    double meanAbs = 0.0;                                    ///< mean channel difference over RGBA
-    int differingPixels = 0;                                 ///< pixels with any channel apart by > 1/255
+    double maxAbs = 0.0;                                    ///< the largest channel difference
+    double meanAbs = 0.0;                                   ///< mean channel difference over RGBA
+    int differingPixels = 0;                                ///< pixels with any channel apart by > 1/255
     ImageRGBA picture;  ///< per pixel min(1, 10 |a - b|) per channel (RGB), opaque: where they differ
 };
 

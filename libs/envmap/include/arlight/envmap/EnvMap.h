@@ -11,7 +11,7 @@
 namespace arlight::envmap {
 
 class EnvMap {
-public:
+  public:
     EnvMap() = default;
     /// Wraps an image in a projection; throws Error if the image is empty.
     EnvMap(ImageRGB image, Projection projection);
@@ -46,7 +46,7 @@ public:
     /// Integral of radiance over the sphere (per channel), sum of texel radiance x solid angle.
     glm::dvec3 integral() const;
 
-private:
+  private:
     ImageRGB mImage;
     Projection mProjection = Projection::LatLong;
 };

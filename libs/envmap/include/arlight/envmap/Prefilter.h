@@ -9,9 +9,8 @@
 // Faces follow Projection.h (order +X, -X, +Y, -Y, +Z, -Z, each as seen from inside).
 
 #include <array>
-#include <vector>
-
 #include <glm/vec2.hpp>
+#include <vector>
 
 #include "arlight/envmap/EnvMap.h"
 

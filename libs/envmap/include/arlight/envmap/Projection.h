@@ -26,12 +26,11 @@
 // Cross cells that hold no face are outside the map (solid angle 0).
 
 #include <array>
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
-
-#include <glm/vec2.hpp>
-#include <glm/vec3.hpp>
 
 namespace arlight::envmap {
 

@@ -2,9 +2,8 @@
 // Synthetic light probes with known content, for tests, benchmarks and ground truth: a sky, a ground and
 // disc suns of given sizes and radiances, antialiased by each texel's covered area.
 
-#include <vector>
-
 #include <glm/vec3.hpp>
+#include <vector>
 
 #include "arlight/envmap/EnvMap.h"
 
@@ -23,7 +22,8 @@ struct SunAndSky {
     std::vector<Sun> suns;
     glm::vec3 skyRadiance{1.0f};
     glm::vec3 groundRadiance{1.0f};
-    int supersampling = 8;  ///< n columns per texel near a sun's edge, each covered exactly along its meridian
+    int supersampling =
+        8;  ///< n columns per texel near a sun's edge, each covered exactly along its meridian
 };
 
 /// The probe, lat-long; throws Error on an odd width or one below 4, or a non-unit sun direction.

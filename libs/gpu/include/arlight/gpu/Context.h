@@ -11,9 +11,11 @@
 namespace arlight::gpu {
 
 class HeadlessContext {
-public:
+  public:
     /// Creates and makes current a 4.5 core context; throws Error with every platform's failure reason.
-    static std::unique_ptr<HeadlessContext> create(bool debug = true);
+    /// `platform` ("surfaceless", "device" or "default") tries that EGL platform alone; empty: the one
+    /// the environment variable ARLIGHT_EGL_PLATFORM names, or every platform in the order above.
+    static std::unique_ptr<HeadlessContext> create(bool debug = true, const std::string& platform = {});
     ~HeadlessContext();
     HeadlessContext(const HeadlessContext&) = delete;
     HeadlessContext& operator=(const HeadlessContext&) = delete;
@@ -30,7 +32,7 @@ public:
     /// GL debug messages of type error (and high severity) seen since the last call; clears them.
     std::vector<std::string> takeDebugErrors();
 
-private:
+  private:
     HeadlessContext() = default;
     struct Egl;
     std::unique_ptr<Egl> mEgl;

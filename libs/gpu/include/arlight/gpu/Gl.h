@@ -2,20 +2,20 @@
 // RAII owners for OpenGL objects (move-only), created with the GL 4.5 direct-state-access entry points.
 // This header includes the GL loader; only gpu/render sources include it, never public lighting headers.
 
-#include <cstdint>
-#include <utility>
-
 #include <epoxy/gl.h>
+
+#include <cstdint>
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
+#include <utility>
 
 namespace arlight::gpu {
 
 template <void (*Delete)(GLuint)>
 class GlHandle {
-public:
+  public:
     GlHandle() = default;
     explicit GlHandle(GLuint id) : mId(id) {}
     ~GlHandle() { reset(); }
@@ -37,19 +37,35 @@ public:
         mId = 0;
     }
 
-private:
+  private:
     GLuint mId = 0;
 };
 
 namespace detail {
-inline void deleteBuffer(GLuint id) { glDeleteBuffers(1, &id); }
-inline void deleteTexture(GLuint id) { glDeleteTextures(1, &id); }
-inline void deleteFramebuffer(GLuint id) { glDeleteFramebuffers(1, &id); }
-inline void deleteRenderbuffer(GLuint id) { glDeleteRenderbuffers(1, &id); }
-inline void deleteVertexArray(GLuint id) { glDeleteVertexArrays(1, &id); }
-inline void deleteQuery(GLuint id) { glDeleteQueries(1, &id); }
-inline void deleteProgram(GLuint id) { glDeleteProgram(id); }
-inline void deleteSampler(GLuint id) { glDeleteSamplers(1, &id); }
+inline void deleteBuffer(GLuint id) {
+    glDeleteBuffers(1, &id);
+}
+inline void deleteTexture(GLuint id) {
+    glDeleteTextures(1, &id);
+}
+inline void deleteFramebuffer(GLuint id) {
+    glDeleteFramebuffers(1, &id);
+}
+inline void deleteRenderbuffer(GLuint id) {
+    glDeleteRenderbuffers(1, &id);
+}
+inline void deleteVertexArray(GLuint id) {
+    glDeleteVertexArrays(1, &id);
+}
+inline void deleteQuery(GLuint id) {
+    glDeleteQueries(1, &id);
+}
+inline void deleteProgram(GLuint id) {
+    glDeleteProgram(id);
+}
+inline void deleteSampler(GLuint id) {
+    glDeleteSamplers(1, &id);
+}
 }  // namespace detail
 
 using Buffer = GlHandle<detail::deleteBuffer>;
@@ -86,7 +102,7 @@ void checkFramebuffer(GLuint fbo, const char* what);
 
 /// GPU time of the commands between begin() and end(), by GL_TIME_ELAPSED queries.
 class GpuTimer {
-public:
+  public:
     GpuTimer();
     /// Starts timing.
     void begin();
@@ -95,7 +111,7 @@ public:
     /// Elapsed GPU milliseconds of the last begin/end pair (waits for the result).
     double milliseconds();
 
-private:
+  private:
     Query mQuery;
 };
 

@@ -50,7 +50,8 @@ struct ExrLayer {
 void writeExrLayers(const std::filesystem::path& path, std::span<const ExrLayer> layers);
 
 /// Writes already-encoded 8-bit sRGB RGBA bytes (row 0 at the top) as a PNG, atomically.
-void writePngRgba8(const std::filesystem::path& path, int width, int height, const std::vector<unsigned char>& rgba);
+void writePngRgba8(const std::filesystem::path& path, int width, int height,
+                   const std::vector<unsigned char>& rgba);
 
 /// Clamps NaN/Inf/negative values to 0 in place and returns how many texels had one.
 std::size_t sanitizeTexels(ImageRGBA& image);

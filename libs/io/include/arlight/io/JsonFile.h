@@ -3,7 +3,6 @@
 // "<path>: not valid JSON ...").
 
 #include <filesystem>
-
 #include <nlohmann/json.hpp>
 
 namespace arlight::io {

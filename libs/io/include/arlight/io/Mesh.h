@@ -3,13 +3,12 @@
 // space (node transforms applied). Units: metres; +Y up; counter-clockwise front faces.
 
 #include <cstdint>
-#include <memory>
-#include <string>
-#include <vector>
-
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "arlight/core/Image.h"
 

@@ -19,7 +19,7 @@ Mesh readMesh(const std::filesystem::path& path);
 /// Writes the mesh's positions, normals and triangles with one value in [0, 1] per vertex as a grey vertex
 /// colour: .ply (binary little-endian; 8-bit sRGB-encoded colour plus the exact value as a float property
 /// named `name`) or .obj (the common "v x y z r g b" extension, linear). Atomic; throws Error.
-void writeMeshWithValues(const std::filesystem::path& path, const Mesh& mesh, const std::vector<float>& values,
-                         const std::string& name);
+void writeMeshWithValues(const std::filesystem::path& path, const Mesh& mesh,
+                         const std::vector<float>& values, const std::string& name);
 
 }  // namespace arlight::io

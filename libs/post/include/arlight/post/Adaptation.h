@@ -8,7 +8,7 @@
 namespace arlight::post {
 
 class EyeAdaptation {
-public:
+  public:
     /// Half-lives in seconds (> 0): `brighten` when the exposure must rise, `darken` when it must fall.
     EyeAdaptation(float brightenHalfLife = 0.6f, float darkenHalfLife = 0.25f);
     /// Advances by dt seconds toward the target exposure scale; returns the adapted scale.
@@ -18,7 +18,7 @@ public:
     /// Forgets the history: the next update jumps to its target.
     void reset() { mStarted = false; }
 
-private:
+  private:
     float mBrighten, mDarken, mEv = 0.0f;
     bool mStarted = false;
 };

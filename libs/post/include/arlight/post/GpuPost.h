@@ -13,7 +13,7 @@
 namespace arlight::post {
 
 class GpuPost {
-public:
+  public:
     /// Compiles the programs; a GL 4.5 context must be current.
     GpuPost();
     ~GpuPost();
@@ -42,7 +42,7 @@ public:
     void setTiming(bool on);
     double lastMs() const;
 
-private:
+  private:
     struct Impl;
     std::unique_ptr<Impl> mImpl;
 };

@@ -20,11 +20,10 @@
 // at the image edges, except glare sampling, which reads zero outside.
 
 #include <array>
+#include <glm/vec3.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <glm/vec3.hpp>
 
 #include "arlight/core/Image.h"
 
@@ -35,9 +34,9 @@ enum class BloomMode { Off, Paper, Modern };
 enum class GlarePreset { Off, Cross, Snow, Sunny };
 
 struct ExposureSettings {
-    bool manual = false;              ///< manual: scale 2^ev; else a / Lavg (+ ev as a compensation)
-    float ev = 0.0f;                  ///< EV100-style exposure compensation (stops)
-    std::optional<float> key = 0.18f; ///< Reinhard's key a; nullopt = automatic (JGT eq. 4)
+    bool manual = false;               ///< manual: scale 2^ev; else a / Lavg (+ ev as a compensation)
+    float ev = 0.0f;                   ///< EV100-style exposure compensation (stops)
+    std::optional<float> key = 0.18f;  ///< Reinhard's key a; nullopt = automatic (JGT eq. 4)
     std::optional<float> white = {};  ///< Reinhard's Lwhite in exposed units; nullopt = automatic (JGT eq. 5)
     int sampleGrid = 0;               ///< 0: every pixel; N: the paper's N x N samples (64)
     ToneOperator op = ToneOperator::Reinhard;
@@ -50,20 +49,21 @@ struct BloomSettings {
     float strength = 0.3f;   ///< paper: added blur times this
     float sigma = 2.0f;      ///< paper: Gaussian sigma in pixels of each reduced image
     int iterations = 2;      ///< paper: blur repetitions ("repeated to spread")
-    int firstLevel = 2;      ///< paper: blurred images at 1/2^firstLevel and 1/2^(firstLevel+1) of the frame (>= 1)
-    int levels = 6;          ///< modern: mip levels below the frame
-    float weight = 0.04f;    ///< modern: mix weight of the bloom
+    int firstLevel =
+        2;           ///< paper: blurred images at 1/2^firstLevel and 1/2^(firstLevel+1) of the frame (>= 1)
+    int levels = 6;  ///< modern: mip levels below the frame
+    float weight = 0.04f;  ///< modern: mix weight of the bloom
 };
 
 struct GlareSettings {
     GlarePreset preset = GlarePreset::Off;
-    int streaks = 4;            ///< directions: 4, 6 or 8 (from the preset unless set)
+    int streaks = 4;              ///< directions: 4, 6 or 8 (from the preset unless set)
     float rotation = 0.7853982f;  ///< radians of the first streak from +x
-    int passes = 3;             ///< per direction; sample step 4^pass
-    float attenuation = 0.92f;  ///< per-sample falloff, weight = attenuation^(step * sample)
-    float strength = 0.1f;      ///< added streaks times this (each streak carries its source's energy)
-    float threshold = 6.0f;     ///< exposed luminance where the streak source starts (soft knee 0.5)
-    bool chromatic = false;     ///< tint the last pass's samples (blue, green, red outward) like diffraction
+    int passes = 3;               ///< per direction; sample step 4^pass
+    float attenuation = 0.92f;    ///< per-sample falloff, weight = attenuation^(step * sample)
+    float strength = 0.1f;        ///< added streaks times this (each streak carries its source's energy)
+    float threshold = 6.0f;       ///< exposed luminance where the streak source starts (soft knee 0.5)
+    bool chromatic = false;  ///< tint the last pass's samples (blue, green, red outward) like diffraction
 };
 
 struct PostSettings {
@@ -87,10 +87,10 @@ GlarePreset parseGlarePreset(const std::string& text);
 /// Rec. 709 luminance of linear RGB.
 float luminance(glm::vec3 c);
 
-/// Luminance statistics of a frame: log-average (luminance floored at 1e-6), and the 1st and 99th percentiles from a
-/// histogram of log2 luminance (HISTOGRAM_BINS bins over [LOG2_MIN, LOG2_MAX]; zero pixels excluded).
+/// Luminance statistics of a frame: log-average (luminance floored at 1e-6), and the 1st and 99th percentiles
+/// from a histogram of log2 luminance (HISTOGRAM_BINS bins over [LOG2_MIN, LOG2_MAX]; zero pixels excluded).
 struct LuminanceStats {
-    double logAverage = 0.0;      ///< exp(mean(log(max(L, 1e-6))))
+    double logAverage = 0.0;        ///< exp(mean(log(max(L, 1e-6))))
     float low = 0.0f, high = 0.0f;  ///< 1st and 99th percentile luminance (bin centres)
     std::size_t count = 0;
 };
@@ -100,7 +100,8 @@ inline constexpr float LOG2_MIN = -20.0f, LOG2_MAX = 20.0f;
 /// Statistics over every pixel (sampleGrid 0) or an N x N grid of pixel centres.
 LuminanceStats measureLuminance(const ImageRGBA& hdr, int sampleGrid);
 
-/// Reinhard's automatic key (JGT 2002 eq. 4): 0.18 * 4^((2 log2 Lavg - log2 L1 - log2 L99) / (log2 L99 - log2 L1)).
+/// Reinhard's automatic key (JGT 2002 eq. 4): 0.18 * 4^((2 log2 Lavg - log2 L1 - log2 L99) / (log2 L99 - log2
+/// L1)).
 float autoKey(const LuminanceStats& s);
 /// Reinhard's automatic white (JGT eq. 5): 1.5 * 2^(log2 L99 - log2 L1 - 5), in exposed units.
 float autoWhite(const LuminanceStats& s, float scale);

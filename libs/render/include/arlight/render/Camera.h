@@ -1,10 +1,9 @@
 #pragma once
 // Perspective camera: right-handed, looks down -Z in its own space, +Y up; OpenGL clip conventions.
 
-#include <optional>
-
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
+#include <optional>
 
 namespace arlight::render {
 
@@ -20,7 +19,7 @@ struct Camera {
     glm::vec3 position{0.0f, 0.0f, 3.0f};  ///< metres, world
     glm::vec3 target{0.0f};                ///< look-at point, world
     glm::vec3 up{0.0f, 1.0f, 0.0f};
-    float fovY = 0.6981317f;               ///< vertical field of view, radians (40 degrees)
+    float fovY = 0.6981317f;  ///< vertical field of view, radians (40 degrees)
     float nearPlane = 0.01f, farPlane = 1000.0f;
     std::optional<Intrinsics> intrinsics;  ///< when set, projection() reproduces them (fovY is unused)
 

@@ -6,10 +6,9 @@
 //          `amount` relative to its bottom (a circular arc; straight at amount 0).
 // Both are scaled by sin(2 pi t / period), so the motion loops. Normals are recomputed (area-weighted).
 
+#include <glm/vec3.hpp>
 #include <string>
 #include <vector>
-
-#include <glm/vec3.hpp>
 
 #include "arlight/io/Mesh.h"
 

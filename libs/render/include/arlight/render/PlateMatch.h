@@ -30,6 +30,7 @@ struct PlateMatch {
 /// k for a plate (linear RGBA, the camera's frame) seen by `camera`, the probe `env` rotated by
 /// `rotation` radians about +Y (EnvironmentSettings::rotation). Samples at most `maxSamples` pixels on a
 /// regular grid.
-PlateMatch matchPlate(const ImageRGBA& plate, const Camera& camera, const envmap::EnvMap& env, float rotation, int maxSamples = 65536);
+PlateMatch matchPlate(const ImageRGBA& plate, const Camera& camera, const envmap::EnvMap& env, float rotation,
+                      int maxSamples = 65536);
 
 }  // namespace arlight::render

@@ -18,13 +18,12 @@
 //   Into an RGBA16F multisampled target, resolved; then exposure and sRGB encoding for display.
 // Requires a current GL 4.5 context (gpu::HeadlessContext).
 
+#include <glm/mat4x4.hpp>
 #include <memory>
 #include <optional>
 #include <span>
 #include <string>
 #include <vector>
-
-#include <glm/mat4x4.hpp>
 
 #include "arlight/ao/Occlusion.h"
 #include "arlight/core/Image.h"
@@ -75,7 +74,8 @@ inline constexpr int kMaxShadowedLights = 4;
 
 /// Shadows of the lights extracted from the probe.
 struct ShadowSettings {
-    int lights = kMaxShadowedLights;  ///< the brightest this many lights cast shadows (0 .. kMaxShadowedLights; 0: none)
+    int lights = kMaxShadowedLights;  ///< the brightest this many lights cast shadows (0 ..
+                                      ///< kMaxShadowedLights; 0: none)
     int mapSize = 1024;               ///< shadow map side in texels (256 .. 8192)
     int blockerSamples = 16;          ///< PCSS blocker-search taps (1 .. 64)
     int filterSamples = 32;           ///< PCSS filter taps, each a bilinear depth comparison (1 .. 64)
@@ -86,14 +86,14 @@ void validate(const ShadowSettings& settings);
 
 /// A receiver under the object: a horizontal square (normal +Y) at `height`, centred below the object,
 /// receiving (and casting) the lights' shadows and the object's ambient occlusion (ray traced against the
-/// object, 256 rays per vertex of a kGroundGrid^2 grid within 10 bounding radii of it, when AO is on). Either drawn, shaded like the object with
-/// its own material, or, as a shadow catcher (AR), not drawn at all: what is behind it (the plate) is
-/// multiplied by the share of diffuse light the object leaves it (differential rendering, Debevec 1998:
-/// (E - taken) / E, per channel, with the ambient part times (1 - AO) and each light's cap times
-/// (1 - visibility) taken), so that without the object the plate stays exactly as it was.
+/// object, 256 rays per vertex of a kGroundGrid^2 grid within 10 bounding radii of it, when AO is on). Either
+/// drawn, shaded like the object with its own material, or, as a shadow catcher (AR), not drawn at all: what
+/// is behind it (the plate) is multiplied by the share of diffuse light the object leaves it (differential
+/// rendering, Debevec 1998: (E - taken) / E, per channel, with the ambient part times (1 - AO) and each
+/// light's cap times (1 - visibility) taken), so that without the object the plate stays exactly as it was.
 struct GroundPlane {
-    float height = 0.0f;  ///< world Y, metres
-    float size = 4.0f;    ///< side, metres
+    float height = 0.0f;                                           ///< world Y, metres
+    float size = 4.0f;                                             ///< side, metres
     MaterialOverride material{glm::vec3(0.5f), 0.0f, 1.0f, 0.0f};  ///< Lambertian grey by default
     bool catcher = false;  ///< a shadow catcher: darken what is behind instead of being drawn
     /// A proxy of the real surroundings (a table, a wall, steps), world coordinates, instead of the
@@ -107,18 +107,20 @@ inline constexpr int kGroundGrid = 97;
 
 /// The layers a compositor needs to redo the AR composite (Renderer::renderPasses), row 0 at the top.
 struct ArPasses {
-    ImageRGBA object;   ///< the object (and a drawn ground) over nothing: linear, premultiplied alpha (coverage)
-    ImageRGBA shadow;   ///< the shadow catcher's ratio (1 where nothing is taken; multiply the plate by it)
-    Image<float> depth; ///< camera distance along the view axis, metres, of the object (1e10 where none)
+    ImageRGBA
+        object;  ///< the object (and a drawn ground) over nothing: linear, premultiplied alpha (coverage)
+    ImageRGBA shadow;    ///< the shadow catcher's ratio (1 where nothing is taken; multiply the plate by it)
+    Image<float> depth;  ///< camera distance along the view axis, metres, of the object (1e10 where none)
 };
 
 /// Time of each pass of the last frame (fenced by glFinish), when timing is on.
 struct PassTimings {
-    double projectionMs = 0, aoMs = 0, backgroundMs = 0, objectMs = 0, resolveMs = 0, postMs = 0, shadowMs = 0;
+    double projectionMs = 0, aoMs = 0, backgroundMs = 0, objectMs = 0, resolveMs = 0, postMs = 0,
+           shadowMs = 0;
 };
 
 class Renderer {
-public:
+  public:
     /// Compiles the programs and builds the DFG table; a GL 4.5 context must be current.
     Renderer();
     ~Renderer();
@@ -164,7 +166,8 @@ public:
     bool aoOnGpu() const;
     /// Sets the post chain (post::GpuPost: exposure, bloom, glare, tone curve) run by applyPost(), or
     /// none (nullopt, the default): the display is then the HDR frame times 2^exposure, clamped.
-    void setPost(std::optional<post::PostSettings> settings, float brightenHalfLife = 0.6f, float darkenHalfLife = 0.25f);
+    void setPost(std::optional<post::PostSettings> settings, float brightenHalfLife = 0.6f,
+                 float darkenHalfLife = 0.25f);
     /// Runs the post chain on the resolved frame (step 4); dt = seconds since the previous frame for eye
     /// adaptation (negative: none, the frame's own exposure). Nothing without post settings.
     void applyPost(float dt = -1.0f);
@@ -238,7 +241,7 @@ public:
     /// Frame height in pixels.
     int height() const;
 
-private:
+  private:
     struct Impl;
     std::unique_ptr<Impl> mImpl;
 };

@@ -28,7 +28,7 @@ struct Scene {
     AoOptions ao;
     ShadowSettings shadows;
     std::optional<GroundPlane> ground;
-    std::optional<ImageRGBA> plate;  ///< background plate (AR); the frame is its size
+    std::optional<ImageRGBA> plate;          ///< background plate (AR); the frame is its size
     std::optional<post::PostSettings> post;  ///< none: HDR times 2^exposure, clamped
     float brighten = 0.6f, darken = 0.25f;
     Deformation deformation;

@@ -16,10 +16,9 @@
 // normalisation (alpha / alpha')^2, alpha' = alpha + sin(half-angle) / 2); the environment terms then use
 // the residual probe, so no light is counted twice.
 
+#include <glm/vec3.hpp>
 #include <span>
 #include <vector>
-
-#include <glm/vec3.hpp>
 
 #include "arlight/envmap/Prefilter.h"
 #include "arlight/sh/Basis.h"
@@ -39,15 +38,17 @@ float specularOcclusion(float NoV, float ao, float roughness);
 
 /// GGX highlight (radiance toward v) of one extracted light, Karis' representative point and energy
 /// normalisation (the highlight grows with the light's size).
-glm::vec3 lightSpecular(const sh::Light& light, const glm::vec3& n, const glm::vec3& v, const glm::vec3& f0, float f90, float roughness);
+glm::vec3 lightSpecular(const sh::Light& light, const glm::vec3& n, const glm::vec3& v, const glm::vec3& f0,
+                        float f90, float roughness);
 
 /// Outgoing radiance toward v (unit, pointing to the viewer) at unit normal n, in probe units.
 /// `prefiltered` and `dfg` may be null when the surface has no specular part (reflectance 0, metallic 0).
 /// With lights, E and prefiltered are the residual probe's, and each light adds its cap irradiance and
 /// highlight times its visibility (the fraction of the cap not in shadow; `visibility` empty or shorter
 /// than `lights`: 1 for the rest).
-glm::vec3 shadeCpu(const SurfacePoint& s, const glm::vec3& n, const glm::vec3& v, const sh::ShCoeffs& irradianceCoeffs,
-                   const envmap::PrefilteredCube* prefiltered, const Image<glm::vec2>* dfg, const std::vector<sh::Light>& lights = {},
+glm::vec3 shadeCpu(const SurfacePoint& s, const glm::vec3& n, const glm::vec3& v,
+                   const sh::ShCoeffs& irradianceCoeffs, const envmap::PrefilteredCube* prefiltered,
+                   const Image<glm::vec2>* dfg, const std::vector<sh::Light>& lights = {},
                    std::span<const float> visibility = {});
 
 }  // namespace arlight::render

@@ -9,7 +9,6 @@
 // Coefficients are stored as ShCoeffs = std::array<glm::vec3, 9> (one RGB triple per function).
 
 #include <array>
-
 #include <glm/vec3.hpp>
 
 namespace arlight::sh {
@@ -18,7 +17,9 @@ namespace arlight::sh {
 using ShCoeffs = std::array<glm::vec3, 9>;
 
 /// Band l of coefficient index i (0, 1, 1, 1, 2, 2, 2, 2, 2).
-constexpr int bandOf(int i) { return i == 0 ? 0 : (i < 4 ? 1 : 2); }
+constexpr int bandOf(int i) {
+    return i == 0 ? 0 : (i < 4 ? 1 : 2);
+}
 
 /// The nine basis functions at unit direction d.
 std::array<float, 9> basis(const glm::vec3& d);

@@ -14,7 +14,9 @@ namespace arlight::sh {
 ShCoeffs convolveCosine(const ShCoeffs& radiance);
 
 /// Irradiance (W/m^2 in probe units) at unit normal n from irradiance coefficients.
-inline glm::vec3 irradiance(const ShCoeffs& irradianceCoeffs, const glm::vec3& n) { return evaluate(irradianceCoeffs, n); }
+inline glm::vec3 irradiance(const ShCoeffs& irradianceCoeffs, const glm::vec3& n) {
+    return evaluate(irradianceCoeffs, n);
+}
 
 /// Ramamoorthi & Hanrahan's closed form (their c1..c5) from *radiance* coefficients; the same value as
 /// irradiance(convolveCosine(L), n), written independently (used to cross-check).

@@ -22,10 +22,9 @@
 // Lagarde & de Rousiers, "Moving Frostbite to PBR", 2014, eq. 38): pi sin^2 s cos t * L while the cap is
 // above the horizon (t <= pi/2 - s), 0 below (t >= pi/2 + s), and the horizon-clipped closed form between.
 
+#include <glm/vec3.hpp>
 #include <string>
 #include <vector>
-
-#include <glm/vec3.hpp>
 
 #include "arlight/envmap/EnvMap.h"
 #include "arlight/sh/Basis.h"
@@ -45,10 +44,10 @@ struct Light {
 
 /// Extraction parameters; the defaults are automatic.
 struct LightOptions {
-    int maxLights = 8;             ///< at most this many lights (0: none)
-    float threshold = 0.0f;        ///< times the mean luminance; <= 0: automatic (the best of 2 .. 32)
-    float minShare = 0.01f;        ///< a light holds at least this share of the total luminance power
-    float maxSolidAngle = 0.5f;    ///< steradians; larger bright regions stay in the residual
+    int maxLights = 8;           ///< at most this many lights (0: none)
+    float threshold = 0.0f;      ///< times the mean luminance; <= 0: automatic (the best of 2 .. 32)
+    float minShare = 0.01f;      ///< a light holds at least this share of the total luminance power
+    float maxSolidAngle = 0.5f;  ///< steradians; larger bright regions stay in the residual
 };
 
 /// Parses the --lights / scene "lights" setting: "off" (none), "auto" (the defaults) or a count N >= 0;
@@ -70,6 +69,7 @@ glm::vec3 capIrradiance(const Light& light, const glm::vec3& n);
 
 /// The diffuse irradiance the renderer uses: the residual's nine irradiance coefficients (clamped at 0)
 /// plus each light's cap irradiance.
-glm::vec3 irradianceWithLights(const ShCoeffs& residualIrradiance, const std::vector<Light>& lights, const glm::vec3& n);
+glm::vec3 irradianceWithLights(const ShCoeffs& residualIrradiance, const std::vector<Light>& lights,
+                               const glm::vec3& n);
 
 }  // namespace arlight::sh

@@ -1,0 +1,37 @@
+#pragma once
+// The constants that the renderer's C++ and its GLSL share, in one list: array sizes, texture units and
+// buffer binding points. Renderer injects each as `#define NAME VALUE` into every program it builds
+// (gpu::ShaderLibrary::define), and binds by the same names here, so neither side can drift.
+
+#include "arlight/gpu/ShaderLibrary.h"
+#include "arlight/render/Renderer.h"
+
+// X(NAME, VALUE): the shared constants.
+#define ARLIGHT_RENDER_SHADER_CONSTANTS(X)                                                 \
+    X(MAX_LIGHTS, 8)                   /* lights shaded per pixel (the brightest first) */ \
+    X(MAX_SHADOWS, kMaxShadowedLights) /* shadow-map layers */                             \
+    X(UNIT_ENV, 0)                     /* lat-long radiance; compute passes' source */     \
+    X(UNIT_PLATE, 1)                   /* background plate */                              \
+    X(UNIT_PREFILTERED, 1)             /* prefiltered specular cube */                     \
+    X(UNIT_DFG, 2)                     /* split-sum DFG table */                           \
+    X(UNIT_BASE_COLOR, 3)              /* material base-colour texture */                  \
+    X(UNIT_METAL_ROUGH, 4)             /* material metallic-roughness texture */           \
+    X(UNIT_SHADOW_DEPTH, 5)            /* shadow maps, nearest depth */                    \
+    X(UNIT_SHADOW_COMPARE, 6)          /* shadow maps, bilinear comparison */              \
+    X(SSBO_PARTIALS, 0)                /* SH projection: per-group partial sums */         \
+    X(SSBO_COEFFS, 1)                  /* SH radiance and irradiance coefficients */
+
+namespace arlight::render::shader {
+
+#define ARLIGHT_X(name, value) inline constexpr int name = value;
+ARLIGHT_RENDER_SHADER_CONSTANTS(ARLIGHT_X)
+#undef ARLIGHT_X
+
+/// Injects every shared constant into `library`'s programs.
+inline void defineConstants(gpu::ShaderLibrary& library) {
+#define ARLIGHT_X(name, value) library.define(#name, name);
+    ARLIGHT_RENDER_SHADER_CONSTANTS(ARLIGHT_X)
+#undef ARLIGHT_X
+}
+
+}  // namespace arlight::render::shader
