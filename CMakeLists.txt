@@ -58,3 +58,29 @@ endif()
 if(ARLIGHT_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# The package: cmake --install puts the libraries, headers, the arlight binary and the shipped assets
+# under the prefix, with arlightConfig.cmake (find_package(arlight COMPONENTS ...)) and arlight.pc.
+include(CMakePackageConfigHelpers)
+get_property(ARLIGHT_MODULES GLOBAL PROPERTY ARLIGHT_MODULES)
+string(REPLACE ";" " " ARLIGHT_MODULE_LIST "${ARLIGHT_MODULES}")
+configure_file(cmake/package/arlightConfig.cmake.in ${PROJECT_BINARY_DIR}/package/arlightConfig.cmake @ONLY)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/package/arlightConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/package/arlightConfig.cmake
+              ${PROJECT_BINARY_DIR}/package/arlightConfigVersion.cmake DESTINATION ${ARLIGHT_INSTALL_CMAKEDIR})
+# pkg-config: every library, most dependent first.
+set(ARLIGHT_PC_LIBS "")
+foreach(m render post_gpu ao_gpu gpu capture post ao sh envmap io core)
+  if(m IN_LIST ARLIGHT_MODULES)
+    string(APPEND ARLIGHT_PC_LIBS " -larlight_${m}")
+  endif()
+endforeach()
+set(ARLIGHT_PC_REQUIRES "OpenEXR stb tinyobjloader opencv4 libexif")
+set(ARLIGHT_PC_LIBS_PRIVATE "-lembree3 -pthread")
+if(ARLIGHT_WITH_GPU)
+  string(APPEND ARLIGHT_PC_REQUIRES " epoxy egl")
+endif()
+configure_file(cmake/package/arlight.pc.in ${PROJECT_BINARY_DIR}/package/arlight.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/package/arlight.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+install(DIRECTORY assets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/arlight COMPONENT assets)

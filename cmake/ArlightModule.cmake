@@ -1,6 +1,9 @@
-# Helpers shared by every module: warnings, sanitizers, tests and shader embedding.
+# Helpers shared by every module: warnings, sanitizers, tests, shader embedding and installation.
+
+include(GNUInstallDirs)
 
 set(ARLIGHT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Werror)
+set(ARLIGHT_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/arlight)
 
 # Flags applied to every arlight target.
 function(arlight_target_defaults target)
@@ -12,15 +15,51 @@ function(arlight_target_defaults target)
   endif()
 endfunction()
 
-# arlight_add_module(NAME SOURCES ... PUBLIC_DEPS ... PRIVATE_DEPS ...)
-# Defines target arlight_<NAME> (alias arlight::<NAME>) from libs/<NAME>/{include,src}.
+# arlight_add_module(NAME SOURCES ... PUBLIC_DEPS ... PRIVATE_DEPS ... PACKAGES ...)
+# Defines target arlight_<NAME> (alias arlight::<NAME>) from libs/<NAME>/{include,src}, and installs it as
+# the component <NAME> of find_package(arlight): its library, its public headers, and a file
+# arlight-<NAME>.cmake that finds what it needs first - the arlight modules among its deps (their own
+# component files) and the third-party PACKAGES, one string each: "Name [args...]" for find_dependency,
+# or "PKG <prefix> <module>" for a pkg-config module (target PkgConfig::<prefix>).
 function(arlight_add_module name)
-  cmake_parse_arguments(M "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  cmake_parse_arguments(M "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS;PACKAGES" ${ARGN})
   add_library(arlight_${name} STATIC ${M_SOURCES})
   add_library(arlight::${name} ALIAS arlight_${name})
-  target_include_directories(arlight_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_include_directories(arlight_${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(arlight_${name} PUBLIC ${M_PUBLIC_DEPS} PRIVATE ${M_PRIVATE_DEPS})
+  set_target_properties(arlight_${name} PROPERTIES EXPORT_NAME ${name})
   arlight_target_defaults(arlight_${name})
+
+  # Installation: the library, the headers, and the component file.
+  install(TARGETS arlight_${name} EXPORT arlight-${name}-targets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT ${name})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT ${name})
+  endif()
+  install(EXPORT arlight-${name}-targets NAMESPACE arlight:: DESTINATION ${ARLIGHT_INSTALL_CMAKEDIR})
+  set(text "# The arlight component '${name}': what it needs, then its target arlight::${name}.\ninclude_guard(GLOBAL)\ninclude(CMakeFindDependencyMacro)\n")
+  foreach(dep ${M_PUBLIC_DEPS} ${M_PRIVATE_DEPS})
+    if(dep MATCHES "^arlight::(.+)$")
+      string(APPEND text "include(\${CMAKE_CURRENT_LIST_DIR}/arlight-${CMAKE_MATCH_1}.cmake)\n")
+    endif()
+  endforeach()
+  foreach(pkg ${M_PACKAGES})
+    separate_arguments(words UNIX_COMMAND "${pkg}")
+    list(GET words 0 first)
+    if(first STREQUAL "PKG")
+      list(GET words 1 prefix)
+      list(GET words 2 module)
+      string(APPEND text "if(NOT TARGET PkgConfig::${prefix})\n  find_dependency(PkgConfig)\n"
+                         "  pkg_check_modules(${prefix} REQUIRED IMPORTED_TARGET ${module})\nendif()\n")
+    else()
+      string(APPEND text "find_dependency(${pkg})\n")
+    endif()
+  endforeach()
+  string(APPEND text "include(\${CMAKE_CURRENT_LIST_DIR}/arlight-${name}-targets.cmake)\n")
+  file(WRITE ${PROJECT_BINARY_DIR}/package/arlight-${name}.cmake "${text}")
+  install(FILES ${PROJECT_BINARY_DIR}/package/arlight-${name}.cmake DESTINATION ${ARLIGHT_INSTALL_CMAKEDIR})
+  set_property(GLOBAL APPEND PROPERTY ARLIGHT_MODULES ${name})
 endfunction()
 
 # arlight_add_test(NAME SOURCES ... DEPS ... LABELS ...)

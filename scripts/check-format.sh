@@ -13,8 +13,8 @@ if [ "${1:-}" = "--fix" ]; then
     exit 0
 fi
 if ! clang-format --dry-run --Werror "${files[@]}" 2>/tmp/arlight-format.$$; then
-    grep -o '^[^:]*:[0-9]*' /tmp/arlight-format.$$ | sort -u | head -20 | sed 's/^/arlight: not formatted: /'
-    echo "arlight: $(grep -c 'error:' /tmp/arlight-format.$$) places differ from clang-format; run scripts/check-format.sh --fix"
+    grep -oE '^[^ :]+:[0-9]+:[0-9]+: error' /tmp/arlight-format.$$ | cut -d: -f1,2 | head -20 | sed 's/^/arlight: not formatted: /'
+    echo "arlight: $(grep -cE '^[^ :]+:[0-9]+:[0-9]+: error' /tmp/arlight-format.$$) places differ from clang-format; run scripts/check-format.sh --fix"
     rm -f /tmp/arlight-format.$$
     exit 1
 fi

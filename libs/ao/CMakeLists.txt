@@ -2,7 +2,8 @@ find_package(embree 3 REQUIRED)
 arlight_add_module(ao
   SOURCES src/Surfels.cpp src/ShadowTerm.cpp src/SurfelTree.cpp src/Occlusion.cpp src/RayTraced.cpp
   PUBLIC_DEPS arlight::core glm::glm
-  PRIVATE_DEPS embree)
+  PRIVATE_DEPS embree
+  PACKAGES "glm" "embree 3")
 # The all-pairs loop: OpenMP SIMD reductions (no runtime) and sqrt without errno, so that it vectorises.
 target_compile_options(arlight_ao PRIVATE -fopenmp-simd -fno-math-errno)
 arlight_add_test(ao_tests SOURCES tests/OcclusionTests.cpp DEPS arlight::ao arlight::io LABELS cpu)

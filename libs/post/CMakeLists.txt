@@ -1,6 +1,7 @@
 arlight_add_module(post
   SOURCES src/Post.cpp src/Adaptation.cpp
-  PUBLIC_DEPS arlight::core glm::glm)
+  PUBLIC_DEPS arlight::core glm::glm
+  PACKAGES "glm")
 arlight_add_test(post_tests SOURCES tests/PostTests.cpp DEPS arlight::post arlight::io LABELS cpu)
 
 if(ARLIGHT_WITH_GPU)

@@ -10,6 +10,7 @@
 
 #include "BenchUtil.h"
 #include "Commands.h"
+#include "arlight/core/Assets.h"
 #include "arlight/core/Parallel.h"
 #include "arlight/gpu/Context.h"
 #include "arlight/io/SceneFile.h"
@@ -38,7 +39,7 @@ ImageRGBA resized(const ImageRGBA& src, int w, int h) {
 
 int runArBench(int frames, bool json) {
     auto context = gpu::HeadlessContext::create(false);
-    io::SceneDesc desc = io::readSceneFile(fs::path(ARLIGHT_ASSET_DIR) / "scenes" / "ar.json");
+    io::SceneDesc desc = io::readSceneFile(assetDirectory() / "scenes" / "ar.json");
     desc.post.enabled = true;  // everything on: exposure, paper bloom, glare
     desc.post.bloom = "paper";
     desc.post.glare = "cross";

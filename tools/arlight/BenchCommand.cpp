@@ -9,6 +9,7 @@
 
 #include "BenchUtil.h"
 #include "Commands.h"
+#include "arlight/core/Assets.h"
 #include "arlight/core/Error.h"
 #include "arlight/core/Log.h"
 #include "arlight/core/Parallel.h"
@@ -82,7 +83,7 @@ Action addBenchCommand(CLI::App& app) {
             o->ao.json = o->json;
             return runAoBench(o->ao);
         }
-        io::SceneDesc desc = io::readSceneFile(fs::path(ARLIGHT_ASSET_DIR) / "scenes" / "demo.json");
+        io::SceneDesc desc = io::readSceneFile(assetDirectory() / "scenes" / "demo.json");
         desc.output.width = o->width;
         desc.output.height = o->height;
         desc.output.samples = o->samples;

@@ -12,6 +12,7 @@
 
 #include "BenchUtil.h"
 #include "Commands.h"
+#include "arlight/core/Assets.h"
 #include "arlight/core/Parallel.h"
 #include "arlight/gpu/Context.h"
 #include "arlight/io/SceneFile.h"
@@ -34,7 +35,7 @@ struct Row {
 
 int runFrameBench(int frames, bool json) {
     auto context = gpu::HeadlessContext::create(false);
-    io::SceneDesc desc = io::readSceneFile(fs::path(ARLIGHT_ASSET_DIR) / "scenes" / "demo.json");
+    io::SceneDesc desc = io::readSceneFile(assetDirectory() / "scenes" / "demo.json");
     desc.sh.window = "off";
     const Row rows[] = {
         {"IBL alone (Fig. 9): SH 32x32 every frame, diffuse + glossy", "115 FPS (32x32)", 115, false, false,

@@ -12,6 +12,7 @@
 
 #include "BenchUtil.h"
 #include "Commands.h"
+#include "arlight/core/Assets.h"
 #include "arlight/core/Math.h"
 #include "arlight/core/Parallel.h"
 #include "arlight/envmap/Synthetic.h"
@@ -32,7 +33,7 @@ int runLightsBench(int frames, int width, int height, bool json) {
     nlohmann::ordered_json probes = nlohmann::ordered_json::array();
     for (const char* name : {"apartment", "park", "sunset", "studio"}) {
         const envmap::EnvMap file =
-            envmap::loadEnvMap(fs::path(ARLIGHT_ASSET_DIR) / "hdri" / (std::string(name) + ".exr"));
+            envmap::loadEnvMap(assetDirectory() / "hdri" / (std::string(name) + ".exr"));
         for (int w : {512, 2048}) {
             const envmap::EnvMap env =
                 file.width() == w ? file : file.convert(envmap::Projection::LatLong, w);
@@ -53,7 +54,7 @@ int runLightsBench(int frames, int width, int height, bool json) {
     j["probes"] = probes;
 
     // (2) Shadowed lights in the frame: four suns of different sizes over a sky.
-    io::SceneDesc desc = io::readSceneFile(fs::path(ARLIGHT_ASSET_DIR) / "scenes" / "demo.json");
+    io::SceneDesc desc = io::readSceneFile(assetDirectory() / "scenes" / "demo.json");
     desc.output.width = width;
     desc.output.height = height;
     desc.output.samples = 1;

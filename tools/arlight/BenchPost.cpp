@@ -9,6 +9,7 @@
 
 #include "BenchUtil.h"
 #include "Commands.h"
+#include "arlight/core/Assets.h"
 #include "arlight/core/Parallel.h"
 #include "arlight/gpu/Context.h"
 #include "arlight/io/SceneFile.h"
@@ -19,7 +20,7 @@ namespace arlight::tool {
 namespace fs = std::filesystem;
 
 int runPostBench(int frames, bool json) {
-    io::SceneDesc desc = io::readSceneFile(fs::path(ARLIGHT_ASSET_DIR) / "scenes" / "demo.json");
+    io::SceneDesc desc = io::readSceneFile(assetDirectory() / "scenes" / "demo.json");
     desc.output.samples = 1;
     auto context = gpu::HeadlessContext::create(false);
     struct Variant {

@@ -10,6 +10,7 @@
 
 #include "BenchUtil.h"
 #include "Commands.h"
+#include "arlight/core/Assets.h"
 #include "arlight/core/Parallel.h"
 #include "arlight/envmap/Prefilter.h"
 #include "arlight/gpu/Context.h"
@@ -21,7 +22,7 @@ namespace fs = std::filesystem;
 
 int runProbeBench(int frames, bool json) {
     auto context = gpu::HeadlessContext::create(false);
-    const envmap::EnvMap probe = envmap::loadEnvMap(fs::path(ARLIGHT_ASSET_DIR) / "hdri" / "apartment.exr");
+    const envmap::EnvMap probe = envmap::loadEnvMap(assetDirectory() / "hdri" / "apartment.exr");
     render::EnvironmentSettings settings;  // the renderer's defaults: 128^2 faces, 6 levels, 128 samples
     settings.lights.maxLights = 0;         // the cheapest per-frame update (docs/probes.md)
     nlohmann::ordered_json rows = nlohmann::ordered_json::array();

@@ -1,8 +1,8 @@
 add_executable(arlight main.cpp RenderCommand.cpp ShCommand.cpp ProbeCommand.cpp BenchCommand.cpp BenchAo.cpp BenchPost.cpp BenchLights.cpp BenchProbe.cpp BenchAr.cpp BenchFrame.cpp PoseCommand.cpp AoCommand.cpp TonemapCommand.cpp ViewCommand.cpp SceneSources.cpp DiffCommand.cpp)
 target_link_libraries(arlight PRIVATE arlight::capture arlight::render arlight::post arlight::ao arlight::ao_gpu arlight::gpu arlight::sh arlight::envmap arlight::io CLI11::CLI11
                                       nlohmann_json::nlohmann_json PkgConfig::EPOXY PkgConfig::GLFW PkgConfig::IMGUI)
-target_compile_definitions(arlight PRIVATE ARLIGHT_ASSET_DIR="${ARLIGHT_ASSET_DIR}")
 arlight_target_defaults(arlight)
+install(TARGETS arlight RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT tool)
 
 # End-to-end: the command line on the shipped assets and on malformed files.
 if(ARLIGHT_BUILD_TESTS)
@@ -14,6 +14,10 @@ if(ARLIGHT_BUILD_TESTS)
                                      ${ARLIGHT_ASSET_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/tests/golden
                                      ${CMAKE_BINARY_DIR}/test-output/golden)
   set_tests_properties(golden_tests PROPERTIES LABELS "gpu;cli" TIMEOUT 1800)
+  # The package: install into a temporary prefix, build and run examples/ against it.
+  add_test(NAME install_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/install_tests.sh ${CMAKE_BINARY_DIR}
+                                      ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-output/install)
+  set_tests_properties(install_tests PROPERTIES LABELS "gpu;install" TIMEOUT 1800)
   # The viewer in a window on a virtual X display (xvfb-run, from scripts/install-deps.sh).
   add_test(NAME viewer_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/viewer_tests.sh $<TARGET_FILE:arlight>
                                      ${ARLIGHT_ASSET_DIR} ${CMAKE_BINARY_DIR}/test-output/viewer)

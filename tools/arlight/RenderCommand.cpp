@@ -10,6 +10,7 @@
 #include "SceneSources.h"
 #include "arlight/capture/Calibration.h"
 #include "arlight/capture/Video.h"
+#include "arlight/core/Assets.h"
 #include "arlight/core/Error.h"
 #include "arlight/core/Log.h"
 #include "arlight/gpu/Context.h"
@@ -161,10 +162,10 @@ Action addRenderCommand(CLI::App& app) {
     cmd->add_option("--fps", o->fps, "Frames per second of the animation time (overrides the scene)")
         ->check(CLI::Range(1e-3f, 1e4f));
     return [o]() {
-        const fs::path scenePath = !o->scene.empty()
-                                       ? fs::path(o->scene)
-                                       : fs::path(ARLIGHT_ASSET_DIR) / "scenes" /
-                                             ((o->demo.empty() ? std::string("demo") : o->demo) + ".json");
+        const fs::path scenePath =
+            !o->scene.empty()
+                ? fs::path(o->scene)
+                : assetDirectory() / "scenes" / ((o->demo.empty() ? std::string("demo") : o->demo) + ".json");
         io::SceneDesc desc = io::readSceneFile(scenePath);
         if (!o->env.empty()) desc.environment.file = o->env;
         if (!o->model.empty()) desc.model.file = o->model;

@@ -30,6 +30,7 @@
 #include "Commands.h"
 #include "SceneSources.h"
 #include "arlight/capture/Video.h"
+#include "arlight/core/Assets.h"
 #include "arlight/core/Error.h"
 #include "arlight/core/Log.h"
 #include "arlight/core/Math.h"
@@ -169,7 +170,7 @@ Viewer::~Viewer() {
 }
 
 io::SceneDesc Viewer::describe(const std::string& input) const {
-    const fs::path demo = fs::path(ARLIGHT_ASSET_DIR) / "scenes" / "demo.json";
+    const fs::path demo = assetDirectory() / "scenes" / "demo.json";
     if (input.empty()) return io::readSceneFile(demo);
     const fs::path p = input;
     if (lower(p.extension().string()) == ".json") return io::readSceneFile(p);
@@ -657,8 +658,7 @@ int Viewer::run() {
 
     load(desc, false, "");
     for (const std::string& s : mOptions.sets) applySetting(s);
-    for (const fs::path& dir :
-         {fs::path(ARLIGHT_ASSET_DIR) / "hdri", fs::path(ARLIGHT_ASSET_DIR) / "models"}) {
+    for (const fs::path& dir : {assetDirectory() / "hdri", assetDirectory() / "models"}) {
         std::vector<fs::path> found;
         for (const auto& e : fs::directory_iterator(dir))
             if (isImageFile(e.path()) || isModelFile(e.path())) found.push_back(fs::absolute(e.path()));
