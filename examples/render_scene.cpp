@@ -6,9 +6,9 @@
 
 #include "arlight/gpu/Context.h"
 #include "arlight/io/ImageIO.h"
-#include "arlight/io/SceneFile.h"
 #include "arlight/render/Renderer.h"
 #include "arlight/render/Scene.h"
+#include "arlight/render/SceneFile.h"
 
 int main(int argc, char** argv) {
     if (argc != 3 && argc != 5) {
@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
     }
     try {
         using namespace arlight;
-        io::SceneDesc desc = io::readSceneFile(argv[1]);
+        render::SceneDesc desc = render::readSceneFile(argv[1]);
         if (argc == 5) desc.output.width = std::atoi(argv[3]), desc.output.height = std::atoi(argv[4]);
         const render::Scene scene = render::loadScene(desc);
         auto context = gpu::HeadlessContext::create(false);

@@ -1,6 +1,6 @@
 find_package(embree 3 REQUIRED)
 arlight_add_module(ao
-  SOURCES src/Surfels.cpp src/ShadowTerm.cpp src/SurfelTree.cpp src/Occlusion.cpp src/RayTraced.cpp
+  SOURCES src/Surfels.cpp src/ShadowTerm.cpp src/SurfelTree.cpp src/Occlusion.cpp src/RayTraced.cpp src/AoSchema.cpp
   PUBLIC_DEPS arlight::core glm::glm
   PRIVATE_DEPS embree
   PACKAGES "glm" "embree 3")

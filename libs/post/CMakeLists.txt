@@ -1,5 +1,5 @@
 arlight_add_module(post
-  SOURCES src/Post.cpp src/Adaptation.cpp
+  SOURCES src/Post.cpp src/Adaptation.cpp src/PostSchema.cpp
   PUBLIC_DEPS arlight::core glm::glm
   PACKAGES "glm")
 arlight_add_test(post_tests SOURCES tests/PostTests.cpp DEPS arlight::post arlight::io LABELS cpu)

@@ -13,8 +13,8 @@
 #include "arlight/core/Assets.h"
 #include "arlight/core/Parallel.h"
 #include "arlight/gpu/Context.h"
-#include "arlight/io/SceneFile.h"
 #include "arlight/render/Scene.h"
+#include "arlight/render/SceneFile.h"
 
 namespace arlight::tool {
 namespace fs = std::filesystem;
@@ -39,11 +39,11 @@ ImageRGBA resized(const ImageRGBA& src, int w, int h) {
 
 int runArBench(int frames, bool json) {
     auto context = gpu::HeadlessContext::create(false);
-    io::SceneDesc desc = io::readSceneFile(assetDirectory() / "scenes" / "ar.json");
+    render::SceneDesc desc = render::readSceneFile(assetDirectory() / "scenes" / "ar.json");
     desc.post.enabled = true;  // everything on: exposure, paper bloom, glare
-    desc.post.bloom = "paper";
-    desc.post.glare = "cross";
-    desc.post.exposure = "manual";
+    desc.post.settings.bloom.mode = post::BloomMode::Paper;
+    desc.post.settings.glare = post::glarePreset(post::GlarePreset::Cross);
+    desc.post.settings.exposure.manual = true;
     nlohmann::ordered_json sizes = nlohmann::ordered_json::array();
     for (auto [w, h] : {std::pair{1280, 720}, std::pair{1920, 1080}}) {
         render::Scene scene = render::loadScene(desc);
@@ -91,9 +91,9 @@ int runArBench(int frames, bool json) {
                            {"draw", draw},
                            {"post", post}}},
                          {"draw_passes_ms",
-                          {{"background", passes.backgroundMs},
-                           {"object_and_ground", passes.objectMs},
-                           {"resolve", passes.resolveMs}}}});
+                          {{"background", passes.ms("background")},
+                           {"object_and_ground", passes.ms("object and ground")},
+                           {"resolve", passes.ms("msaa resolve")}}}});
     }
     nlohmann::ordered_json j;
     j["renderer"] = context->renderer();

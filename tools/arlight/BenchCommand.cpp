@@ -14,8 +14,8 @@
 #include "arlight/core/Log.h"
 #include "arlight/core/Parallel.h"
 #include "arlight/gpu/Context.h"
-#include "arlight/io/SceneFile.h"
 #include "arlight/render/Scene.h"
+#include "arlight/render/SceneFile.h"
 #include "arlight/sh/Projection.h"
 
 namespace arlight::tool {
@@ -83,11 +83,11 @@ Action addBenchCommand(CLI::App& app) {
             o->ao.json = o->json;
             return runAoBench(o->ao);
         }
-        io::SceneDesc desc = io::readSceneFile(assetDirectory() / "scenes" / "demo.json");
+        render::SceneDesc desc = render::readSceneFile(assetDirectory() / "scenes" / "demo.json");
         desc.output.width = o->width;
         desc.output.height = o->height;
         desc.output.samples = o->samples;
-        desc.sh.window = "off";
+        desc.sh.window = 0.0;
         desc.post.enabled = false;  // Figure 9 is the lighting alone; `bench post` times the effects
         desc.ao.enabled = false;    // and `bench ao` the occlusion
         const render::Scene scene = render::loadScene(desc);
@@ -118,10 +118,8 @@ Action addBenchCommand(CLI::App& app) {
         renderer.render(scene.camera);
         const render::PassTimings pt = renderer.lastTimings();
         renderer.setTiming(false);
-        j["passes_ms"] = {{"projection", pt.projectionMs},
-                          {"background", pt.backgroundMs},
-                          {"object", pt.objectMs},
-                          {"resolve", pt.resolveMs}};
+        j["passes_ms"] = nlohmann::json::object();
+        for (const render::PassTime& p : pt.passes) j["passes_ms"][p.name] = p.ms;
         renderer.setShProjection(render::ShMethod::Exact, 1);
         const double exactFrame = timeMs(o->frames, [&] { renderer.render(scene.camera); });
         j["uniform"] = rows;
@@ -161,10 +159,9 @@ Action addBenchCommand(CLI::App& app) {
                         r["frame_ms"].get<double>(), r["fps"].get<double>(),
                         r["projection_ms"].get<double>());
         std::printf("  exact       %10.2f %8.1f\n\n", exactFrame, 1000.0 / exactFrame);
-        std::printf(
-            "  GPU time per pass at 32 x 32: projection %.2f ms, background %.2f ms, object %.2f ms, resolve "
-            "%.2f ms\n\n",
-            pt.projectionMs, pt.backgroundMs, pt.objectMs, pt.resolveMs);
+        std::printf("  time per pass at 32 x 32 (fenced):");
+        for (const render::PassTime& p : pt.passes) std::printf(" %s %.2f ms,", p.name.c_str(), p.ms);
+        std::printf("\n\n");
         std::printf("  exact projection alone    CPU ms     GPU ms\n");
         for (const auto& e : exact)
             std::printf("  %-22s %9.2f %10.3f\n", e["probe"].get<std::string>().c_str(),

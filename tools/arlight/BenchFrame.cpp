@@ -15,8 +15,8 @@
 #include "arlight/core/Assets.h"
 #include "arlight/core/Parallel.h"
 #include "arlight/gpu/Context.h"
-#include "arlight/io/SceneFile.h"
 #include "arlight/render/Scene.h"
+#include "arlight/render/SceneFile.h"
 
 namespace arlight::tool {
 namespace fs = std::filesystem;
@@ -35,8 +35,8 @@ struct Row {
 
 int runFrameBench(int frames, bool json) {
     auto context = gpu::HeadlessContext::create(false);
-    io::SceneDesc desc = io::readSceneFile(assetDirectory() / "scenes" / "demo.json");
-    desc.sh.window = "off";
+    render::SceneDesc desc = render::readSceneFile(assetDirectory() / "scenes" / "demo.json");
+    desc.sh.window = 0.0;
     const Row rows[] = {
         {"IBL alone (Fig. 9): SH 32x32 every frame, diffuse + glossy", "115 FPS (32x32)", 115, false, false,
          false, post::BloomMode::Off, false, post::GlarePreset::Off},

@@ -17,8 +17,8 @@
 #include "arlight/core/Parallel.h"
 #include "arlight/envmap/Synthetic.h"
 #include "arlight/gpu/Context.h"
-#include "arlight/io/SceneFile.h"
 #include "arlight/render/Scene.h"
+#include "arlight/render/SceneFile.h"
 #include "arlight/sh/Lights.h"
 #include "arlight/sh/Projection.h"
 
@@ -54,7 +54,7 @@ int runLightsBench(int frames, int width, int height, bool json) {
     j["probes"] = probes;
 
     // (2) Shadowed lights in the frame: four suns of different sizes over a sky.
-    io::SceneDesc desc = io::readSceneFile(assetDirectory() / "scenes" / "demo.json");
+    render::SceneDesc desc = render::readSceneFile(assetDirectory() / "scenes" / "demo.json");
     desc.output.width = width;
     desc.output.height = height;
     desc.output.samples = 1;

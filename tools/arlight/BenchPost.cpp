@@ -12,15 +12,15 @@
 #include "arlight/core/Assets.h"
 #include "arlight/core/Parallel.h"
 #include "arlight/gpu/Context.h"
-#include "arlight/io/SceneFile.h"
 #include "arlight/post/GpuPost.h"
 #include "arlight/render/Scene.h"
+#include "arlight/render/SceneFile.h"
 
 namespace arlight::tool {
 namespace fs = std::filesystem;
 
 int runPostBench(int frames, bool json) {
-    io::SceneDesc desc = io::readSceneFile(assetDirectory() / "scenes" / "demo.json");
+    render::SceneDesc desc = render::readSceneFile(assetDirectory() / "scenes" / "demo.json");
     desc.output.samples = 1;
     auto context = gpu::HeadlessContext::create(false);
     struct Variant {

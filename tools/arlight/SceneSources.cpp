@@ -9,9 +9,9 @@
 
 namespace arlight::tool {
 
-SceneSources::SceneSources(io::SceneDesc& desc, int maxFrames, bool keepFps)
+SceneSources::SceneSources(render::SceneDesc& desc, int maxFrames, bool keepFps)
     : mMatch(desc.background.matchHalfLife, desc.background.matchHalfLife) {
-    const io::SceneDesc::Background& bg = desc.background;
+    const render::SceneDesc::Background& bg = desc.background;
     if (bg.board.present()) {
         mTarget = capture::parseBoardTarget(bg.board.chessboard, bg.board.square, bg.board.aruco,
                                             bg.board.markerLength, bg.board.charuco);
@@ -24,7 +24,7 @@ SceneSources::SceneSources(io::SceneDesc& desc, int maxFrames, bool keepFps)
         fail(bg.intrinsics.string(), "intrinsics need a background plate (--background)");
 
     // A changing environment: its first frame replaces the environment file.
-    const io::SceneDesc::Environment& env = desc.environment;
+    const render::SceneDesc::Environment& env = desc.environment;
     if (!env.sequence.empty() && !env.video.empty())
         throw Error("give a probe sequence or a ball video, not both");
     if (!env.sequence.empty()) mEnvironment = capture::openProbeSequence(env.sequence);
@@ -61,7 +61,7 @@ void SceneSources::placeCamera(render::Scene& scene) const {
     scene.camera.up = mPlate.pose->up();
 }
 
-render::Scene SceneSources::load(const io::SceneDesc& desc) {
+render::Scene SceneSources::load(const render::SceneDesc& desc) {
     render::Scene scene =
         render::loadScene(desc, mFirst, mPlates ? std::optional<ImageRGBA>(mPlate.image) : std::nullopt);
     if (mPlates && mPlates->calibration()) {

@@ -9,10 +9,10 @@
 
 #include "arlight/capture/Plate.h"
 #include "arlight/capture/Sequence.h"
-#include "arlight/io/SceneFile.h"
 #include "arlight/post/Adaptation.h"
 #include "arlight/render/PlateMatch.h"
 #include "arlight/render/Scene.h"
+#include "arlight/render/SceneFile.h"
 
 namespace arlight::tool {
 
@@ -21,11 +21,11 @@ class SceneSources {
     /// Opens the description's sources and reads their first frames. The sequence then has the shortest
     /// source's frames (at most `maxFrames` when > 0), and a video plate's frame rate unless `keepFps`.
     /// Throws Error naming the file or key.
-    SceneSources(io::SceneDesc& desc, int maxFrames, bool keepFps);
+    SceneSources(render::SceneDesc& desc, int maxFrames, bool keepFps);
 
     /// The scene with the first frames: the plate undistorted, the camera given the plate's intrinsics
     /// and the pose found in it.
-    render::Scene load(const io::SceneDesc& desc);
+    render::Scene load(const render::SceneDesc& desc);
 
     /// Moves to frame k (> 0): the next environment and plate into the renderer, the camera to the pose
     /// found in the plate (the last one where the board is not found). False when a source has ended.
@@ -41,7 +41,7 @@ class SceneSources {
   private:
     void placeCamera(render::Scene& scene) const;
 
-    io::SceneDesc mDesc;
+    render::SceneDesc mDesc;
     std::unique_ptr<capture::EnvironmentSource> mEnvironment;
     std::optional<envmap::EnvMap> mFirst;
     envmap::EnvMap mLatest;

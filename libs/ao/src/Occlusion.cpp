@@ -155,51 +155,47 @@ float blendPasses(float previous, float last, PassBlend mode) {
     return last;
 }
 
+namespace {
+template <class E>
+E parseName(const std::vector<std::pair<std::string, E>>& names, const std::string& t, const char* what) {
+    std::string list;
+    for (std::size_t i = 0; i < names.size(); ++i) {
+        if (names[i].first == t) return names[i].second;
+        list += (i == 0 ? "" : (i + 1 == names.size() ? " or " : ", ")) + names[i].first;
+    }
+    throw Error("ao: unknown " + std::string(what) + " '" + t + "' (expected " + list + ")");
+}
+template <class E>
+const char* nameOf(const std::vector<std::pair<std::string, E>>& names, E e) {
+    for (const auto& [n, v] : names)
+        if (v == e) return n.c_str();
+    return "?";
+}
+}  // namespace
+
 Method parseMethod(const std::string& t) {
-    if (t == "pairs") return Method::Pairs;
-    if (t == "tree") return Method::Tree;
-    throw Error("ao: unknown method '" + t + "' (expected pairs or tree)");
+    return parseName(methodNames(), t, "method");
 }
 ShadowModel parseShadowModel(const std::string& t) {
-    if (t == "bunnell") return ShadowModel::Bunnell;
-    if (t == "disc") return ShadowModel::Disc;
-    if (t == "triangle") return ShadowModel::Triangle;
-    throw Error("ao: unknown shadow model '" + t + "' (expected bunnell, disc or triangle)");
+    return parseName(shadowModelNames(), t, "shadow model");
 }
 PassBlend parsePassBlend(const std::string& t) {
-    if (t == "last") return PassBlend::Last;
-    if (t == "average") return PassBlend::Average;
-    if (t == "weighted") return PassBlend::Weighted;
-    if (t == "minmax") return PassBlend::MinMax;
-    throw Error("ao: unknown pass blend '" + t + "' (expected last, average, weighted or minmax)");
+    return parseName(passBlendNames(), t, "pass blend");
+}
+EmitterSide parseEmitterSide(const std::string& t) {
+    return parseName(emitterSideNames(), t, "emitter side");
 }
 const char* toString(Method m) {
-    return m == Method::Pairs ? "pairs" : "tree";
+    return nameOf(methodNames(), m);
 }
 const char* toString(ShadowModel m) {
-    return m == ShadowModel::Bunnell ? "bunnell" : (m == ShadowModel::Disc ? "disc" : "triangle");
+    return nameOf(shadowModelNames(), m);
 }
 const char* toString(PassBlend m) {
-    switch (m) {
-        case PassBlend::Last:
-            return "last";
-        case PassBlend::Average:
-            return "average";
-        case PassBlend::Weighted:
-            return "weighted";
-        case PassBlend::MinMax:
-            return "minmax";
-    }
-    return "last";
-}
-
-EmitterSide parseEmitterSide(const std::string& t) {
-    if (t == "back") return EmitterSide::Back;
-    if (t == "front") return EmitterSide::Front;
-    throw Error("ao: unknown emitter side '" + t + "' (expected back or front)");
+    return nameOf(passBlendNames(), m);
 }
 const char* toString(EmitterSide m) {
-    return m == EmitterSide::Back ? "back" : "front";
+    return nameOf(emitterSideNames(), m);
 }
 
 Occlusion::Occlusion(const Settings& settings) {

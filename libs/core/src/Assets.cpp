@@ -24,9 +24,15 @@ std::filesystem::path assetDirectory() {
     std::error_code ec;
     const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
     if (!ec) {
+        // Installed: <prefix>/bin/arlight and <prefix>/share/arlight. In a build tree: the source tree's
+        // assets/ a few folders up (build/<preset>/tools/arlight/arlight).
         const fs::path bin = exe.parent_path();
-        for (const fs::path& dir : {bin / ".." / "share" / "arlight", bin / ".." / ".." / ".." / "assets"})
-            if (holdsAssets(dir)) return fs::weakly_canonical(dir, ec);
+        if (holdsAssets(bin.parent_path() / "share" / "arlight"))
+            return fs::weakly_canonical(bin.parent_path() / "share" / "arlight", ec);
+        fs::path dir = bin;
+        for (int up = 0; up < 6 && dir.has_parent_path() && dir != dir.root_path();
+             ++up, dir = dir.parent_path())
+            if (fs::exists(dir / "CMakeLists.txt", ec) && holdsAssets(dir / "assets")) return dir / "assets";
     }
     std::string places;
     for (const fs::path& p : tried) places += (places.empty() ? "" : ", ") + p.string();

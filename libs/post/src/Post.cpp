@@ -89,25 +89,47 @@ GlareSettings glarePreset(GlarePreset preset) {
     return g;
 }
 
+const std::vector<std::pair<std::string, ToneOperator>>& toneOperatorNames() {
+    static const std::vector<std::pair<std::string, ToneOperator>> names = {
+        {"reinhard", ToneOperator::Reinhard},
+        {"aces", ToneOperator::Aces},
+        {"neutral", ToneOperator::Neutral},
+        {"linear", ToneOperator::Linear}};
+    return names;
+}
+const std::vector<std::pair<std::string, BloomMode>>& bloomModeNames() {
+    static const std::vector<std::pair<std::string, BloomMode>> names = {
+        {"off", BloomMode::Off}, {"paper", BloomMode::Paper}, {"modern", BloomMode::Modern}};
+    return names;
+}
+const std::vector<std::pair<std::string, GlarePreset>>& glarePresetNames() {
+    static const std::vector<std::pair<std::string, GlarePreset>> names = {{"off", GlarePreset::Off},
+                                                                           {"cross", GlarePreset::Cross},
+                                                                           {"snow", GlarePreset::Snow},
+                                                                           {"sunny", GlarePreset::Sunny}};
+    return names;
+}
+
+namespace {
+template <class E>
+E parseName(const std::vector<std::pair<std::string, E>>& names, const std::string& t, const char* what) {
+    std::string list;
+    for (const auto& [n, e] : names) {
+        if (n == t) return e;
+        list += (list.empty() ? "" : ", ") + n;
+    }
+    throw Error("unknown " + std::string(what) + " '" + t + "' (expected " + list + ")");
+}
+}  // namespace
+
 ToneOperator parseToneOperator(const std::string& t) {
-    if (t == "reinhard") return ToneOperator::Reinhard;
-    if (t == "aces") return ToneOperator::Aces;
-    if (t == "neutral") return ToneOperator::Neutral;
-    if (t == "linear") return ToneOperator::Linear;
-    throw Error("unknown tone operator '" + t + "' (expected reinhard, aces, neutral or linear)");
+    return parseName(toneOperatorNames(), t, "tone operator");
 }
 BloomMode parseBloomMode(const std::string& t) {
-    if (t == "off") return BloomMode::Off;
-    if (t == "paper") return BloomMode::Paper;
-    if (t == "modern") return BloomMode::Modern;
-    throw Error("unknown bloom '" + t + "' (expected off, paper or modern)");
+    return parseName(bloomModeNames(), t, "bloom");
 }
 GlarePreset parseGlarePreset(const std::string& t) {
-    if (t == "off") return GlarePreset::Off;
-    if (t == "cross") return GlarePreset::Cross;
-    if (t == "snow") return GlarePreset::Snow;
-    if (t == "sunny") return GlarePreset::Sunny;
-    throw Error("unknown glare '" + t + "' (expected off, cross, snow or sunny)");
+    return parseName(glarePresetNames(), t, "glare");
 }
 
 float luminance(glm::vec3 c) {

@@ -12,6 +12,7 @@
 #include <span>
 #include <string>
 
+#include "PassTimer.h"
 #include "ShaderInterface.h"
 #include "arlight/ao/GpuOcclusion.h"
 #include "arlight/ao/RayTraced.h"
@@ -256,34 +257,13 @@ struct Renderer::Impl {
     gpu::Renderbuffer msaaColor, msaaDepth;
     gpu::Texture resolveTex, displayTex;
 
-    bool timing = false;
-    std::chrono::steady_clock::time_point passStart;
-    std::unique_ptr<gpu::GpuTimer> timers[7];
-    PassTimings gpuTimings;
+    PassTimer timer;
     // Post chain.
     std::optional<post::PostSettings> postSettings;
     std::unique_ptr<post::GpuPost> gpuPost;
     bool postDone = false;
-    PassTimings timings;
     // The display pass: the frame encoded to 8-bit sRGB in displayTex.
     void encodeDisplay(float exposureEv);
-    // Pass times: wall-clock between two glFinish fences, and a GL timer query inside them. (A timer
-    // query measures next to nothing on llvmpipe, which rasterises at the flush; the fences give the
-    // pass's whole cost on any driver.)
-    void begin(int i) {
-        if (!timing) return;
-        glFinish();
-        passStart = std::chrono::steady_clock::now();
-        timers[i]->begin();
-    }
-    void end(int i, double PassTimings::*slot) {
-        if (!timing) return;
-        timers[i]->end();
-        glFinish();
-        timings.*slot =
-            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - passStart).count();
-        gpuTimings.*slot = timers[i]->milliseconds();
-    }
 };
 
 Renderer::Renderer() : mImpl(std::make_unique<Impl>()) {
@@ -666,7 +646,7 @@ void Renderer::computeAo() {
         return;
     }
     const GLuint vao = m.meshVao.id();
-    m.begin(4);
+    m.timer.begin("ambient occlusion");
     if (!m.aoOptions.enabled) {
         glDisableVertexArrayAttrib(vao, 3);
     } else if (aoOnGpu()) {
@@ -685,7 +665,7 @@ void Renderer::computeAo() {
     }
     m.groundAoDirty = true;
     m.computeGroundAo();
-    m.end(4, &PassTimings::aoMs);
+    m.timer.end("ambient occlusion");
     m.aoDirty = false;
     gpu::checkGlError("Renderer::computeAo");
 }
@@ -716,10 +696,10 @@ void Renderer::applyPost(float dt) {
     Impl& m = *mImpl;
     m.postDone = false;
     if (!m.postSettings) return;
-    m.begin(5);
+    m.timer.begin("post chain");
     // The resolved frame is bottom-up: the glare's vertical direction is flipped to match the picture.
     m.gpuPost->process(m.resolveTex.id(), m.width, m.height, *m.postSettings, dt, true);
-    m.end(5, &PassTimings::postMs);
+    m.timer.end("post chain");
     m.postDone = true;
 }
 
@@ -960,7 +940,7 @@ void Renderer::projectSh(float dt) {
     Impl& m = *mImpl;
     if (!m.envTex.id()) throw Error("Renderer: no environment set");
     const bool uniform = m.method == ShMethod::Uniform;
-    m.begin(0);
+    m.timer.begin("sh projection");
     const GLuint p = uniform ? m.shUniform.id() : m.shExact.id();
     const int count = uniform ? m.uniformN * m.uniformN : m.residual.width() * m.residual.height();
     // Enough groups to fill the GPU, few enough for a cheap second pass.
@@ -984,7 +964,7 @@ void Renderer::projectSh(float dt) {
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, shader::SSBO_COEFFS, m.coeffs.id());
     glDispatchCompute(1, 1, 1);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
-    m.end(0, &PassTimings::projectionMs);
+    m.timer.end("sh projection");
 }
 
 void Renderer::drawFrame(const Camera& camera) {
@@ -998,9 +978,9 @@ void Renderer::drawFrame(const Camera& camera) {
     const glm::mat3 toEnv(glm::vec3(c, 0.0f, -sn), glm::vec3(0.0f, 1.0f, 0.0f), glm::vec3(sn, 0.0f, c));
 
     // Shadow maps.
-    m.begin(6);
+    m.timer.begin("shadow maps");
     m.renderShadowMaps(toEnv);
-    m.end(6, &PassTimings::shadowMs);
+    m.timer.end("shadow maps");
 
     glBindFramebuffer(GL_FRAMEBUFFER, m.msaaFbo.id());
     glViewport(0, 0, m.width, m.height);
@@ -1012,7 +992,7 @@ void Renderer::drawFrame(const Camera& camera) {
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
 
     // Background.
-    m.begin(1);
+    m.timer.begin("background");
     glDisable(GL_DEPTH_TEST);
     glDepthMask(GL_FALSE);
     if (m.plateTex.id() && (m.plateWidth != m.width || m.plateHeight != m.height))
@@ -1029,10 +1009,10 @@ void Renderer::drawFrame(const Camera& camera) {
     glBindTextureUnit(shader::UNIT_PLATE, m.plateTex.id());
     glBindVertexArray(m.emptyVao.id());
     if (m.pass == Impl::Pass::Composite) glDrawArrays(GL_TRIANGLES, 0, 3);
-    m.end(1, &PassTimings::backgroundMs);
+    m.timer.end("background");
 
     // Object, then the ground.
-    m.begin(2);
+    m.timer.begin("object and ground");
     if (m.meshVao.id()) {
         glEnable(GL_DEPTH_TEST);
         glDepthMask(GL_TRUE);
@@ -1171,11 +1151,11 @@ void Renderer::drawFrame(const Camera& camera) {
         glBindSampler(shader::UNIT_SHADOW_DEPTH, 0);
         glBindSampler(shader::UNIT_SHADOW_COMPARE, 0);
     }
-    m.end(2, &PassTimings::objectMs);
-    m.begin(3);
+    m.timer.end("object and ground");
+    m.timer.begin("msaa resolve");
     glBlitNamedFramebuffer(m.msaaFbo.id(), m.resolveFbo.id(), 0, 0, m.width, m.height, 0, 0, m.width,
                            m.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-    m.end(3, &PassTimings::resolveMs);
+    m.timer.end("msaa resolve");
     gpu::checkGlError("Renderer::drawFrame");
 }
 
@@ -1283,18 +1263,15 @@ void Renderer::readShCoefficients(sh::ShCoeffs& radiance, sh::ShCoeffs& irradian
 }
 
 void Renderer::setTiming(bool on) {
-    Impl& m = *mImpl;
-    m.timing = on;
-    if (on && !m.timers[0])
-        for (auto& t : m.timers) t = std::make_unique<gpu::GpuTimer>();
+    mImpl->timer.enable(on);
 }
 
 PassTimings Renderer::lastGpuTimings() const {
-    return mImpl->gpuTimings;
+    return mImpl->timer.gpu();
 }
 
 PassTimings Renderer::lastTimings() const {
-    return mImpl->timings;
+    return mImpl->timer.wall();
 }
 
 const envmap::EnvMap& Renderer::environment() const {

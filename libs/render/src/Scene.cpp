@@ -14,20 +14,18 @@
 
 namespace arlight::render {
 
-Scene loadScene(const io::SceneDesc& d, std::optional<envmap::EnvMap> environment,
+Scene loadScene(const SceneDesc& d, std::optional<envmap::EnvMap> environment,
                 std::optional<ImageRGBA> plate) {
     Scene s;
     if (d.environment.file.empty() && !environment)
         throw Error("the scene names no environment (key 'environment.file' or --env)");
     // No model: an empty mesh (a plate of the ground alone, for instance).
-    const std::optional<envmap::Projection> projection =
-        envmap::parseProjectionOrAuto(d.environment.projection, "environment.projection");
-    s.environment =
-        environment ? std::move(*environment) : envmap::loadEnvMap(d.environment.file, projection);
+    s.environment = environment ? std::move(*environment)
+                                : envmap::loadEnvMap(d.environment.file, d.environment.projection);
     s.shSmoothing = d.environment.smoothing;
     s.environmentSettings.rotation = static_cast<float>(d.environment.rotationDegrees * PI / 180.0);
     s.environmentSettings.intensity = d.environment.intensity;
-    s.environmentSettings.lights = sh::parseLights(d.environment.lights, "environment.lights");
+    s.environmentSettings.lights = d.environment.lights;
     s.environmentSettings.specularSize = d.specular.size;
     s.environmentSettings.specularLevels = d.specular.levels;
     s.environmentSettings.specularSamples = d.specular.samples;
@@ -63,13 +61,10 @@ Scene loadScene(const io::SceneDesc& d, std::optional<envmap::EnvMap> environmen
             glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, d.model.position.y - lowest, 0.0f)) * s.model;
     }
 
-    s.shadows.lights = d.shadows.lights;
-    s.shadows.mapSize = d.shadows.mapSize;
-    s.shadows.blockerSamples = d.shadows.blockerSamples;
-    s.shadows.filterSamples = d.shadows.filterSamples;
+    s.shadows = d.shadows;
     validate(s.shadows);
     // AR: a plate behind the object, a shadow-catching ground under it unless the scene says otherwise.
-    io::SceneDesc::Ground groundDesc = d.ground;
+    SceneDesc::Ground groundDesc = d.ground;
     if (plate) {
         s.plate = std::move(plate);
     } else if (!d.background.file.empty()) {
@@ -92,14 +87,7 @@ Scene loadScene(const io::SceneDesc& d, std::optional<envmap::EnvMap> environmen
         s.ground = g;
     }
 
-    if (d.material.enabled) {
-        MaterialOverride m;
-        m.baseColor = glm::vec3(d.material.baseColor);
-        m.metallic = d.material.metallic;
-        m.roughness = d.material.roughness;
-        m.reflectance = d.material.reflectance;
-        s.material = m;
-    }
+    if (d.material.enabled) s.material = materialOverride(d.material);
 
     // Camera: explicit, or an orbit that frames the model's bounding sphere.
     const float fov = static_cast<float>(d.camera.fovDegrees * PI / 180.0);
@@ -120,12 +108,12 @@ Scene loadScene(const io::SceneDesc& d, std::optional<envmap::EnvMap> environmen
                                  static_cast<float>(d.camera.pitchDegrees * PI / 180.0), distance, fov);
     }
 
-    s.shMethod = d.sh.method == "uniform" ? ShMethod::Uniform : ShMethod::Exact;
+    s.shMethod = d.sh.method;
     s.shSamples = d.sh.samples;
-    if (d.sh.window == "auto") {
+    if (d.sh.window < 0) {
         s.shWindowWidth = sh::autoWindow(sh::projectExact(s.environment));
-    } else if (d.sh.window != "off") {
-        s.shWindowWidth = std::stod(d.sh.window);
+    } else {
+        s.shWindowWidth = d.sh.window;
     }
     if (s.shWindowWidth > 0) {
         const auto f = sh::lanczosFactors(s.shWindowWidth);
@@ -136,38 +124,28 @@ Scene loadScene(const io::SceneDesc& d, std::optional<envmap::EnvMap> environmen
     s.samples = d.output.samples;
     s.exposure = d.output.exposure;
 
-    s.ao.enabled = d.ao.enabled;
-    s.ao.device = parseAoDevice(d.ao.device);
-    if (d.ao.method) s.ao.settings.method = ao::parseMethod(*d.ao.method);
-    if (d.ao.passes) s.ao.settings.passes = *d.ao.passes;
-    if (d.ao.shadow) s.ao.settings.shadow = ao::parseShadowModel(*d.ao.shadow);
-    if (d.ao.blend) s.ao.settings.blend = ao::parsePassBlend(*d.ao.blend);
-    if (d.ao.side) s.ao.settings.emitterSide = ao::parseEmitterSide(*d.ao.side);
-    if (d.ao.opening) s.ao.settings.opening = *d.ao.opening;
-    if (d.ao.blendBand) s.ao.settings.blendBand = *d.ao.blendBand;
-    if (d.ao.nearDistance) s.ao.settings.nearDistance = *d.ao.nearDistance;
+    s.ao = d.ao;
     ao::validate(s.ao.settings);
-    if (d.post.enabled) {
-        post::PostSettings p;
-        p.exposure.op = post::parseToneOperator(d.post.op);
-        p.exposure.key = d.post.key == "auto" ? std::nullopt : std::optional<float>(std::stof(d.post.key));
-        p.exposure.white =
-            d.post.white == "auto" ? std::nullopt : std::optional<float>(std::stof(d.post.white));
-        p.exposure.manual = d.post.exposure == "manual";
-        p.exposure.ev = d.output.exposure;
-        p.exposure.sampleGrid = d.post.samples;
-        p.bloom.mode = post::parseBloomMode(d.post.bloom);
-        p.glare = post::glarePreset(post::parseGlarePreset(d.post.glare));
-        s.post = p;
-        s.brighten = d.post.brighten;
-        s.darken = d.post.darken;
-    }
-    s.deformation.kind = parseDeformKind(d.animation.deform);
+    s.post = postSettings(d);
+    s.brighten = d.post.brighten;
+    s.darken = d.post.darken;
+    s.deformation.kind = d.animation.deform;
     s.deformation.amount = static_cast<float>(d.animation.amountDegrees * PI / 180.0);
     s.deformation.period = d.animation.period;
     s.frames = d.animation.frames;
     s.fps = d.animation.fps;
     return s;
+}
+
+MaterialOverride materialOverride(const SceneDesc::Material& m) {
+    return MaterialOverride{m.baseColor, m.metallic, m.roughness, m.reflectance};
+}
+
+std::optional<post::PostSettings> postSettings(const SceneDesc& d) {
+    if (!d.post.enabled) return std::nullopt;
+    post::PostSettings p = d.post.settings;
+    p.exposure.ev = d.output.exposure;
+    return p;
 }
 
 void applyScene(Renderer& r, const Scene& s) {

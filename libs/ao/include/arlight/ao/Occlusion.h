@@ -17,6 +17,7 @@
 
 #include "arlight/ao/SurfelTree.h"
 #include "arlight/ao/Surfels.h"
+#include "arlight/core/Settings.h"
 
 namespace arlight::ao {
 
@@ -46,6 +47,15 @@ void validate(const Settings& settings);
 
 /// Blends the last two passes' accessibility as `mode` says (previous = pass k-1, last = pass k).
 float blendPasses(float previous, float last, PassBlend mode);
+
+/// The names of the methods, shadow models, pass blends and emitter sides, in the order docs list them.
+const std::vector<std::pair<std::string, Method>>& methodNames();
+const std::vector<std::pair<std::string, ShadowModel>>& shadowModelNames();
+const std::vector<std::pair<std::string, PassBlend>>& passBlendNames();
+const std::vector<std::pair<std::string, EmitterSide>>& emitterSideNames();
+
+/// The settings above, declared once (core/Settings.h): the scene file's "ao" keys, the flags, the panel.
+const settings::Schema<Settings>& settingsSchema();
 
 /// Parses "pairs"/"tree", "bunnell"/"disc"/"triangle", "last"/"average"/"weighted"/"minmax" and
 /// "back"/"front"; throws Error.

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "arlight/core/Image.h"
+#include "arlight/core/Settings.h"
 
 namespace arlight::post {
 
@@ -79,7 +80,23 @@ GlareSettings glarePreset(GlarePreset preset);
 /// The last glare pass's per-sample tints (all white unless chromatic), each of luminance 1.
 std::array<glm::vec3, 4> glareTints(bool chromatic);
 
-/// Parses "reinhard|aces|neutral|linear", "off|paper|modern", "off|cross|snow|sunny"; throws Error.
+/// The names of the tone curves, bloom modes and glare presets, in the order docs and panels list them.
+const std::vector<std::pair<std::string, ToneOperator>>& toneOperatorNames();
+const std::vector<std::pair<std::string, BloomMode>>& bloomModeNames();
+const std::vector<std::pair<std::string, GlarePreset>>& glarePresetNames();
+
+/// The post chain as a scene sets it up: on or off, its settings, and the eye adaptation's half-lives.
+struct PostOptions {
+    bool enabled = true;
+    PostSettings settings;
+    float brighten = 0.6f, darken = 0.25f;  ///< seconds: adaptation half-lives toward brighter / darker
+};
+
+/// The post chain's settings, declared once: the scene file's "post" section, the `render` and `tonemap`
+/// flags, the viewer's lens controls and panel (core/Settings.h).
+const settings::Schema<PostOptions>& postSchema();
+
+/// Parses the names above; throws Error listing the accepted ones.
 ToneOperator parseToneOperator(const std::string& text);
 BloomMode parseBloomMode(const std::string& text);
 GlarePreset parseGlarePreset(const std::string& text);

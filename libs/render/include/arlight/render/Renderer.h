@@ -113,10 +113,21 @@ struct ArPasses {
     Image<float> depth;  ///< camera distance along the view axis, metres, of the object (1e10 where none)
 };
 
-/// Time of each pass of the last frame (fenced by glFinish), when timing is on.
+/// One pass's time.
+struct PassTime {
+    std::string name;  ///< the pass's name (Renderer's pass names: "sh projection", "shadow maps", ...)
+    double ms = 0.0;
+};
+
+/// Time of each pass of the last frame (fenced by glFinish), when timing is on, in the order they ran.
 struct PassTimings {
-    double projectionMs = 0, aoMs = 0, backgroundMs = 0, objectMs = 0, resolveMs = 0, postMs = 0,
-           shadowMs = 0;
+    std::vector<PassTime> passes;
+    /// The time of the pass named `name` (0 when it has not run).
+    double ms(const std::string& name) const {
+        for (const PassTime& p : passes)
+            if (p.name == name) return p.ms;
+        return 0.0;
+    }
 };
 
 class Renderer {

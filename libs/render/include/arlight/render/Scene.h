@@ -1,13 +1,13 @@
 #pragma once
-// Scene: a scene description (io::SceneDesc) loaded into memory and handed to a Renderer.
+// Scene: a scene description (render::SceneDesc) loaded into memory and handed to a Renderer.
 
 #include <optional>
 
 #include "arlight/envmap/EnvMap.h"
 #include "arlight/io/Mesh.h"
-#include "arlight/io/SceneFile.h"
 #include "arlight/render/Deformation.h"
 #include "arlight/render/Renderer.h"
+#include "arlight/render/SceneFile.h"
 
 namespace arlight::render {
 
@@ -42,8 +42,13 @@ struct Scene {
 /// sequence or a ball video); `plate` likewise replaces reading background.file (the first frame of a
 /// video plate, undistorted: capture::PlateSource). With a board in the background, the board's plane is
 /// the ground (world y = 0) and the model stands on it: its lowest point at model.position.y.
-Scene loadScene(const io::SceneDesc& desc, std::optional<envmap::EnvMap> environment = std::nullopt,
+Scene loadScene(const SceneDesc& desc, std::optional<envmap::EnvMap> environment = std::nullopt,
                 std::optional<ImageRGBA> plate = std::nullopt);
+
+/// The material override a scene's material section describes.
+MaterialOverride materialOverride(const SceneDesc::Material& material);
+/// The post chain a scene describes (its EV from output.exposure), or none when it is off.
+std::optional<post::PostSettings> postSettings(const SceneDesc& desc);
 
 /// Gives a loaded scene to a renderer (size, environment, mesh, material, SH projection, AO).
 void applyScene(Renderer& renderer, const Scene& scene);

@@ -3,14 +3,14 @@
 #include <filesystem>
 
 #include "arlight/core/Error.h"
-#include "arlight/io/SceneFile.h"
+#include "arlight/render/SceneFile.h"
 
 using namespace arlight;
 
 namespace {
 std::string errorOf(const std::string& text) {
     try {
-        io::parseScene(text, "scene.json", "/base");
+        render::parseScene(text, "scene.json", "/base");
     } catch (const Error& e) {
         return e.what();
     }
@@ -19,7 +19,7 @@ std::string errorOf(const std::string& text) {
 }  // namespace
 
 TEST(SceneFile, ParsesEveryKey) {
-    const io::SceneDesc s = io::parseScene(R"({
+    const render::SceneDesc s = render::parseScene(R"({
         "environment": {"file": "hdri/park.exr", "projection": "latlong", "rotation": 90, "intensity": 2},
         "model": {"file": "/abs/suzanne.obj", "position": [0, 1, 0], "rotation": 30, "scale": 2, "fit": false},
         "material": {"preset": "mirror", "roughness": 0.1},
@@ -27,14 +27,14 @@ TEST(SceneFile, ParsesEveryKey) {
         "output": {"width": 320, "height": 200, "samples": 8, "exposure": -1},
         "sh": {"method": "uniform", "samples": 64, "window": "auto"},
         "specular": {"size": 64, "levels": 5, "samples": 32}})",
-                                           "scene.json", "/base");
+                                                   "scene.json", "/base");
     EXPECT_EQ(s.environment.file, "/base/hdri/park.exr");
     EXPECT_EQ(s.model.file, "/abs/suzanne.obj");
     EXPECT_TRUE(s.material.enabled);
     EXPECT_EQ(s.material.metallic, 1.0f);
     EXPECT_NEAR(s.material.roughness, 0.1f, 1e-6f);
     EXPECT_EQ(s.output.samples, 8);
-    EXPECT_EQ(s.sh.window, "auto");
+    EXPECT_LT(s.sh.window, 0.0);  // auto
     EXPECT_EQ(s.specular.levels, 5);
     EXPECT_FALSE(s.camera.position.has_value());
 }
@@ -53,36 +53,36 @@ TEST(SceneFile, ErrorsNameTheFileAndKey) {
 }
 
 TEST(SceneFile, AoPostAndAnimationKeys) {
-    const io::SceneDesc s = io::parseScene(R"({
+    const render::SceneDesc s = render::parseScene(R"({
         "ao": {"enabled": false, "method": "pairs", "passes": 3, "shadow": "disc", "blend": "minmax", "side": "front",
                "opening": 3.5, "blendBand": 0.25, "nearDistance": 1.5, "device": "cpu"},
         "post": {"operator": "aces", "key": "auto", "white": 8, "exposure": "manual", "samples": 64,
                  "bloom": "modern", "glare": "snow", "adaptation": {"brighten": 1.5, "darken": 0.5}},
         "animation": {"deform": "bend", "amount": 45, "period": 3, "frames": 12, "fps": 24}})",
-                                           "scene.json", "/base");
+                                                   "scene.json", "/base");
     EXPECT_FALSE(s.ao.enabled);
-    EXPECT_EQ(*s.ao.method, "pairs");
-    EXPECT_EQ(*s.ao.passes, 3);
-    EXPECT_EQ(*s.ao.shadow, "disc");
-    EXPECT_EQ(*s.ao.blend, "minmax");
-    EXPECT_EQ(*s.ao.side, "front");
-    EXPECT_FLOAT_EQ(*s.ao.opening, 3.5f);
-    EXPECT_FLOAT_EQ(*s.ao.blendBand, 0.25f);
-    EXPECT_FLOAT_EQ(*s.ao.nearDistance, 1.5f);
-    EXPECT_EQ(s.ao.device, "cpu");
-    EXPECT_EQ(s.post.op, "aces");
-    EXPECT_EQ(s.post.key, "auto");
-    EXPECT_FLOAT_EQ(std::stof(s.post.white), 8.0f);
-    EXPECT_EQ(s.post.exposure, "manual");
-    EXPECT_EQ(s.post.samples, 64);
-    EXPECT_EQ(s.post.bloom, "modern");
-    EXPECT_EQ(s.post.glare, "snow");
+    EXPECT_EQ(s.ao.settings.method, ao::Method::Pairs);
+    EXPECT_EQ(s.ao.settings.passes, 3);
+    EXPECT_EQ(s.ao.settings.shadow, ao::ShadowModel::Disc);
+    EXPECT_EQ(s.ao.settings.blend, ao::PassBlend::MinMax);
+    EXPECT_EQ(s.ao.settings.emitterSide, ao::EmitterSide::Front);
+    EXPECT_FLOAT_EQ(s.ao.settings.opening, 3.5f);
+    EXPECT_FLOAT_EQ(s.ao.settings.blendBand, 0.25f);
+    EXPECT_FLOAT_EQ(s.ao.settings.nearDistance, 1.5f);
+    EXPECT_EQ(s.ao.device, render::AoDevice::Cpu);
+    EXPECT_EQ(s.post.settings.exposure.op, post::ToneOperator::Aces);
+    EXPECT_FALSE(s.post.settings.exposure.key.has_value());  // auto
+    EXPECT_FLOAT_EQ(*s.post.settings.exposure.white, 8.0f);
+    EXPECT_TRUE(s.post.settings.exposure.manual);
+    EXPECT_EQ(s.post.settings.exposure.sampleGrid, 64);
+    EXPECT_EQ(s.post.settings.bloom.mode, post::BloomMode::Modern);
+    EXPECT_EQ(s.post.settings.glare.preset, post::GlarePreset::Snow);
     EXPECT_FLOAT_EQ(s.post.brighten, 1.5f);
     EXPECT_FLOAT_EQ(s.post.darken, 0.5f);
-    EXPECT_EQ(s.animation.deform, "bend");
+    EXPECT_EQ(s.animation.deform, render::DeformKind::Bend);
     EXPECT_EQ(s.animation.frames, 12);
-    // Absent AO keys stay unset (ao::Settings' defaults apply).
-    EXPECT_FALSE(io::parseScene("{}", "scene.json", "/base").ao.method.has_value());
+    // Absent AO keys keep ao::Settings' defaults.
+    EXPECT_EQ(render::parseScene("{}", "scene.json", "/base").ao.settings.method, ao::Settings{}.method);
     EXPECT_EQ(errorOf(R"({"ao": {"passes": 4}})"), "scene.json: key 'ao.passes' must be between 1 and 3");
     EXPECT_EQ(errorOf(R"({"ao": {"opening": 0.5}})"),
               "scene.json: key 'ao.opening' must be between 1.01 and 1e+06");
@@ -95,10 +95,10 @@ TEST(SceneFile, AoPostAndAnimationKeys) {
 }
 
 TEST(SceneFile, ShadowAndGroundKeys) {
-    const io::SceneDesc s = io::parseScene(R"({
+    const render::SceneDesc s = render::parseScene(R"({
         "shadows": {"lights": 2, "mapSize": 512, "blockerSamples": 8, "filterSamples": 24},
         "ground": {"height": -0.25, "size": 3, "baseColor": [0.4, 0.3, 0.2], "roughness": 0.8, "reflectance": 0.5}})",
-                                           "scene.json", "/base");
+                                                   "scene.json", "/base");
     EXPECT_EQ(s.shadows.lights, 2);
     EXPECT_EQ(s.shadows.mapSize, 512);
     EXPECT_EQ(s.shadows.blockerSamples, 8);
@@ -110,10 +110,11 @@ TEST(SceneFile, ShadowAndGroundKeys) {
     EXPECT_FLOAT_EQ(s.ground.baseColor.z, 0.2f);
     EXPECT_FLOAT_EQ(s.ground.reflectance, 0.5f);
     // Absent: no ground; "auto" height: the model's lowest point (none here); enabled false turns it off.
-    EXPECT_FALSE(io::parseScene("{}", "scene.json", "/base").ground.enabled);
+    EXPECT_FALSE(render::parseScene("{}", "scene.json", "/base").ground.enabled);
+    EXPECT_FALSE(render::parseScene(R"({"ground": {"height": "auto"}})", "scene.json", "/base")
+                     .ground.height.has_value());
     EXPECT_FALSE(
-        io::parseScene(R"({"ground": {"height": "auto"}})", "scene.json", "/base").ground.height.has_value());
-    EXPECT_FALSE(io::parseScene(R"({"ground": {"enabled": false}})", "scene.json", "/base").ground.enabled);
+        render::parseScene(R"({"ground": {"enabled": false}})", "scene.json", "/base").ground.enabled);
     EXPECT_EQ(errorOf(R"({"shadows": {"lights": 5}})"),
               "scene.json: key 'shadows.lights' must be between 0 and 4");
     EXPECT_EQ(errorOf(R"({"shadows": {"mapSize": 100}})"),
@@ -123,12 +124,12 @@ TEST(SceneFile, ShadowAndGroundKeys) {
     EXPECT_EQ(errorOf(R"({"ground": {"size": -1}})"),
               "scene.json: key 'ground.size' must be between 0 and 1e+06");
     EXPECT_EQ(errorOf(R"({"ground": {"colour": [1, 1, 1]}})"), "scene.json: unknown key 'ground.colour'");
-    EXPECT_EQ(io::parseScene(R"({"ground": {"proxy": "room.obj"}})", "scene.json", "/base").ground.proxy,
+    EXPECT_EQ(render::parseScene(R"({"ground": {"proxy": "room.obj"}})", "scene.json", "/base").ground.proxy,
               std::filesystem::path("/base/room.obj"));
 }
 
 TEST(SceneFile, BackgroundKeys) {
-    const io::SceneDesc s = io::parseScene(
+    const render::SceneDesc s = render::parseScene(
         R"({"background": {"file": "clip.mp4", "intrinsics": "k.yml", "match": "auto", "matchHalfLife": 2,
         "board": {"charuco": "7x5", "square": 0.04, "markerLength": 0.03, "aruco": "DICT_5X5_100"}}})",
         "scene.json", "/base");
@@ -138,7 +139,7 @@ TEST(SceneFile, BackgroundKeys) {
     EXPECT_EQ(s.background.board.charuco, "7x5");
     EXPECT_EQ(s.background.board.aruco, "DICT_5X5_100");
     EXPECT_TRUE(s.background.board.present());
-    EXPECT_FALSE(io::parseScene("{}", "scene.json", "/base").background.board.present());
+    EXPECT_FALSE(render::parseScene("{}", "scene.json", "/base").background.board.present());
     EXPECT_EQ(errorOf(R"({"background": {"match": "yes"}})"),
               "scene.json: key 'background.match' must be one of off, auto (got 'yes')");
     EXPECT_EQ(errorOf(R"({"background": {"board": {"chessboard": "9x6"}}})"),

@@ -1,0 +1,422 @@
+// The scene file's sections, declared once (core/Settings.h); post and ao declare their own.
+#include "arlight/render/SceneFile.h"
+
+#include <fstream>
+#include <sstream>
+
+#include "arlight/core/Error.h"
+#include "arlight/io/SettingsFile.h"
+
+namespace arlight::render {
+namespace fs = std::filesystem;
+using settings::Invalid;
+using settings::Schema;
+using settings::Value;
+using D = SceneDesc;
+
+namespace {
+
+const Schema<D::Environment>& environmentSchema() {
+    static const Schema<D::Environment> schema = [] {
+        Schema<D::Environment> s("The light probe: an HDR image of the surroundings, or one per frame.");
+        s.path("file", &D::Environment::file, "Probe image: EXR, HDR, PNG, JPEG; {face} for six faces").flag =
+            "--env";
+        s.choice("projection", &D::Environment::projection,
+                 std::vector<std::pair<std::string, std::optional<envmap::Projection>>>{
+                     {"auto", std::nullopt},
+                     {"latlong", envmap::Projection::LatLong},
+                     {"mirrorball", envmap::Projection::MirrorBall},
+                     {"angular", envmap::Projection::Angular},
+                     {"hcross", envmap::Projection::HorizontalCross},
+                     {"vcross", envmap::Projection::VerticalCross},
+                     {"cross", envmap::Projection::HorizontalCross}},
+                 "The probe's projection; auto: from the image's shape");
+        auto& rotation =
+            s.number("rotation", &D::Environment::rotationDegrees, -3600, 3600, "Rotation about +Y", "deg");
+        rotation.control = "env.rotation", rotation.uiLo = -180, rotation.uiHi = 180;
+        auto& intensity = s.number("intensity", &D::Environment::intensity, 0, 1e6, "Radiance scale");
+        intensity.flag = "--intensity", intensity.control = "env.intensity", intensity.uiLo = 0.05,
+        intensity.uiHi = 8, intensity.uiLog = true;
+        s.custom(
+             "lights", "off \\| auto \\| count",
+             "Lights extracted from the probe (suns, lamps) with shadows; auto: up to 8",
+             [](D::Environment& e, const Value& v) {
+                 if (const double* d = std::get_if<double>(&v)) {
+                     if (*d != static_cast<int>(*d) || *d < 0 || *d > 64)
+                         throw Invalid("must be between 0 and 64");
+                     e.lights.maxLights = static_cast<int>(*d);
+                     return;
+                 }
+                 const std::string* t = std::get_if<std::string>(&v);
+                 if (!t) throw Invalid("must be off, auto or a light count");
+                 try {
+                     e.lights = sh::parseLights(*t, "lights");
+                 } catch (const Error&) {
+                     throw Invalid("must be off, auto or a light count (got '" + *t + "')");
+                 }
+             },
+             [](const D::Environment& e) {
+                 if (e.lights.maxLights == 0) return std::string("\"off\"");
+                 if (e.lights.maxLights == sh::LightOptions{}.maxLights) return std::string("\"auto\"");
+                 return std::to_string(e.lights.maxLights);
+             })
+            .flag = "--lights";
+        s.path("sequence", &D::Environment::sequence, "A probe per frame: a file pattern with one %d field")
+            .flag = "--env-sequence";
+        s.path("video", &D::Environment::video, "A video of a mirror ball: one environment per frame").flag =
+            "--env-video";
+        s.custom(
+             "ball", "\"detect\" \\| [cx, cy, r]", "The ball's outline in the video, pixels; detect: found",
+             [](D::Environment& e, const Value& v) {
+                 if (const auto* a = std::get_if<std::vector<double>>(&v)) {
+                     if (a->size() != 3) throw Invalid("must be an array of 3 numbers");
+                     e.ball = std::to_string(static_cast<float>((*a)[0])) + "," +
+                              std::to_string(static_cast<float>((*a)[1])) + "," +
+                              std::to_string(static_cast<float>((*a)[2]));
+                     return;
+                 }
+                 const std::string* t = std::get_if<std::string>(&v);
+                 if (!t) throw Invalid("must be \"detect\" or an array of 3 numbers");
+                 e.ball = *t;  // "detect", or CX,CY,R from a flag (checked where the video is opened)
+             },
+             [](const D::Environment& e) { return "\"" + e.ball + "\""; })
+            .flag = "--ball";
+        s.number("smoothing", &D::Environment::smoothing, 0, 1e4,
+                 "Time constant of the SH smoothing over frames; 0: off", "s")
+            .flag = "--smoothing";
+        return s;
+    }();
+    return schema;
+}
+
+const Schema<D::Model>& modelSchema() {
+    static const Schema<D::Model> schema = [] {
+        Schema<D::Model> s("The object: a mesh and where it stands.");
+        s.path("file", &D::Model::file, "Mesh: OBJ, glTF, GLB").flag = "--model";
+        s.vec3("position", &D::Model::position, "World position", "m");
+        s.number("rotation", &D::Model::rotationDegrees, -3600, 3600, "Rotation about +Y", "deg");
+        s.number("scale", &D::Model::scale, 1e-6, 1e6, "Scale; with fit, the largest side", "m");
+        s.boolean("fit", &D::Model::fit, "Centre the model and scale its largest side to `scale`");
+        return s;
+    }();
+    return schema;
+}
+
+const Schema<D::Material>& materialSchema() {
+    static const Schema<D::Material> schema = [] {
+        Schema<D::Material> s(
+            "A material for every primitive instead of the file's (the section present: on).");
+        s.onPresent([](D::Material& m) { m.enabled = true; });
+        auto& enabled = s.boolean("enabled", &D::Material::enabled, "Override the model's materials");
+        enabled.control = "material";
+        s.custom(
+            "preset", "diffuse \\| glossy \\| mirror \\| metal", "Starting values the other keys then change",
+            [](D::Material& m, const Value& v) {
+                const std::string* t = std::get_if<std::string>(&v);
+                if (!t) throw Invalid("must be a string");
+                m.preset = *t;
+                if (*t == "diffuse")
+                    m.reflectance = 0.0f, m.roughness = 1.0f;
+                else if (*t == "glossy")
+                    m.roughness = 0.25f;
+                else if (*t == "mirror")
+                    m.metallic = 1.0f, m.roughness = 0.0f, m.baseColor = glm::vec3(0.95f);
+                else if (*t == "metal")
+                    m.metallic = 1.0f, m.roughness = 0.3f, m.baseColor = {0.95f, 0.64f, 0.54f};
+                else
+                    throw Invalid("must be one of diffuse, glossy, mirror, metal (got '" + *t + "')");
+            },
+            [](const D::Material& m) { return "\"" + m.preset + "\""; });
+        const auto enable = [](void* self) { static_cast<D::Material*>(self)->enabled = true; };
+        auto& color = s.vec3("baseColor", &D::Material::baseColor, "Albedo (linear RGB)", "", true);
+        color.control = "material.albedo", color.afterSet = enable;
+        auto& metallic = s.number("metallic", &D::Material::metallic, 0, 1, "Metallic");
+        metallic.control = "material.metallic", metallic.afterSet = enable;
+        auto& roughness = s.number("roughness", &D::Material::roughness, 0, 1, "Perceptual roughness");
+        roughness.control = "material.roughness", roughness.afterSet = enable;
+        s.number("reflectance", &D::Material::reflectance, 0, 1, "Dielectric reflectance (0.5: 4%)");
+        return s;
+    }();
+    return schema;
+}
+
+const Schema<D::CameraDesc>& cameraSchema() {
+    static const Schema<D::CameraDesc> schema = [] {
+        Schema<D::CameraDesc> s("The camera: placed, or an orbit that frames the model.");
+        s.vec3("up", &D::CameraDesc::up, "With position: the picture's up");
+        s.custom(
+            "position", "[x, y, z]", "World position (m); absent: an orbit framing the model",
+            [](D::CameraDesc& c, const Value& v) {
+                const auto* a = std::get_if<std::vector<double>>(&v);
+                if (!a || a->size() != 3) throw Invalid("must be an array of 3 numbers");
+                c.position = glm::vec3(static_cast<float>((*a)[0]), static_cast<float>((*a)[1]),
+                                       static_cast<float>((*a)[2]));
+            },
+            [](const D::CameraDesc& c) {
+                return c.position ? "[" + settings::formatNumber(c.position->x) + ", " +
+                                        settings::formatNumber(c.position->y) + ", " +
+                                        settings::formatNumber(c.position->z) + "]"
+                                  : std::string("none");
+            });
+        s.vec3("target", &D::CameraDesc::target,
+               "The point looked at (the orbit's centre, offset from the model)", "m");
+        s.number("fov", &D::CameraDesc::fovDegrees, 1, 179, "Vertical field of view", "deg");
+        s.number("yaw", &D::CameraDesc::yawDegrees, -3600, 3600, "Orbit: angle about +Y", "deg");
+        s.number("pitch", &D::CameraDesc::pitchDegrees, -89, 89, "Orbit: angle above the horizon", "deg");
+        s.number("distance", &D::CameraDesc::distance, 0, 1e6, "Orbit: distance; 0 frames the model", "m");
+        return s;
+    }();
+    return schema;
+}
+
+const Schema<D::Output>& outputSchema() {
+    static const Schema<D::Output> schema = [] {
+        Schema<D::Output> s("The frame (a background plate sets its size instead).");
+        s.integer("width", &D::Output::width, 1, 16384, "Width", "px").flag = "--width";
+        s.integer("height", &D::Output::height, 1, 16384, "Height", "px").flag = "--height";
+        s.integer("samples", &D::Output::samples, 1, 8, "MSAA samples: 1, 2, 4 or 8");
+        auto& ev = s.number("exposure", &D::Output::exposure, -30, 30,
+                            "Exposure added before display encoding (the post chain's compensation)", "EV");
+        ev.flag = "--exposure", ev.control = "ev", ev.uiLo = -8, ev.uiHi = 8;
+        s.onValidate([](D::Output& o) {
+            if (o.samples & (o.samples - 1)) throw Invalid("key 'output.samples' must be 1, 2, 4 or 8");
+        });
+        return s;
+    }();
+    return schema;
+}
+
+const Schema<D::Sh>& shSchema() {
+    static const Schema<D::Sh> schema = [] {
+        Schema<D::Sh> s("Spherical-harmonic projection of the probe (9 coefficients).");
+        s.choice("method", &D::Sh::method,
+                 std::vector<std::pair<std::string, ShMethod>>{{"exact", ShMethod::Exact},
+                                                               {"uniform", ShMethod::Uniform}},
+                 "exact: every texel by its solid angle; uniform: the paper's N x N samples");
+        s.integer("samples", &D::Sh::samples, 1, 4096, "N of the uniform N x N sampling");
+        s.custom(
+            "window", "\"off\" \\| \"auto\" \\| width",
+            "Lanczos window against ringing; auto: the least that "
+            "keeps irradiance positive",
+            [](D::Sh& h, const Value& v) {
+                const double* d = std::get_if<double>(&v);
+                const std::string* t = std::get_if<std::string>(&v);
+                if (d && *d > 0)
+                    h.window = *d;
+                else if (t && *t == "off")
+                    h.window = 0.0;
+                else if (t && *t == "auto")
+                    h.window = -1.0;
+                else
+                    throw Invalid("must be \"off\", \"auto\" or a positive number");
+            },
+            [](const D::Sh& h) {
+                return h.window == 0.0
+                           ? std::string("\"off\"")
+                           : (h.window < 0 ? std::string("\"auto\"") : settings::formatNumber(h.window));
+            });
+        return s;
+    }();
+    return schema;
+}
+
+const Schema<D::Specular>& specularSchema() {
+    static const Schema<D::Specular> schema = [] {
+        Schema<D::Specular> s("The GGX-prefiltered cube for reflections.");
+        s.integer("size", &D::Specular::size, 1, 2048, "Cube face side (a power of two)", "px");
+        s.integer("levels", &D::Specular::levels, 1, 12, "Roughness levels (mips)");
+        s.integer("samples", &D::Specular::samples, 1, 65536, "Importance samples per texel");
+        s.onValidate([](D::Specular& p) {
+            if (p.size & (p.size - 1)) throw Invalid("key 'specular.size' must be a power of two");
+        });
+        return s;
+    }();
+    return schema;
+}
+
+const Schema<AoOptions>& aoSchema() {
+    static const Schema<AoOptions> schema = [] {
+        Schema<AoOptions> s("Dynamic ambient occlusion (Bunnell), docs/ambient-occlusion.md.");
+        auto& enabled = s.boolean("enabled", &AoOptions::enabled, "Ambient occlusion on");
+        enabled.flag = "--ao", enabled.control = "ao";
+        s.include(&AoOptions::settings, ao::settingsSchema());
+        s.choice("device", &AoOptions::device,
+                 std::vector<std::pair<std::string, AoDevice>>{
+                     {"auto", AoDevice::Auto}, {"gpu", AoDevice::Gpu}, {"cpu", AoDevice::Cpu}},
+                 "Where AO runs; auto: the GPU unless GL is a software rasteriser")
+            .flag = "--ao-device";
+        return s;
+    }();
+    return schema;
+}
+
+const Schema<ShadowSettings>& shadowSchema() {
+    static const Schema<ShadowSettings> schema = [] {
+        Schema<ShadowSettings> s("Soft shadows of the lights extracted from the probe (docs/lights.md).");
+        auto& lights = s.integer("lights", &ShadowSettings::lights, 0, kMaxShadowedLights,
+                                 "The brightest this many lights cast shadows");
+        lights.flag = "--shadows", lights.control = "shadows";
+        s.integer("mapSize", &ShadowSettings::mapSize, 256, 8192, "Shadow map side", "texels");
+        s.integer("blockerSamples", &ShadowSettings::blockerSamples, 1, 64, "PCSS blocker-search taps");
+        s.integer("filterSamples", &ShadowSettings::filterSamples, 1, 64, "PCSS filter taps");
+        return s;
+    }();
+    return schema;
+}
+
+const Schema<D::Background>& backgroundSchema() {
+    static const Schema<D::Background::Board> board = [] {
+        Schema<D::Background::Board> s("The camera's pose found in the plate; the board is the ground.");
+        using B = D::Background::Board;
+        s.text("chessboard", &B::chessboard, "A chessboard: COLSxROWS inner corners");
+        s.text("aruco", &B::aruco,
+               "An ArUco marker's dictionary (DICT_4X4_50, ...); with charuco, its board's");
+        s.text("charuco", &B::charuco, "A ChArUco board: COLSxROWS squares");
+        s.number("square", &B::square, 1e-6, 1e3, "Square side", "m");
+        s.number("markerLength", &B::markerLength, 1e-6, 1e3, "Marker side", "m");
+        s.onValidate([](B& b) {
+            if (!b.charuco.empty() && !b.chessboard.empty())
+                throw Invalid("key 'background.board' has both 'chessboard' and 'charuco'");
+            if (!b.charuco.empty() && !(b.square > 0.0f && b.markerLength > 0.0f))
+                throw Invalid(
+                    "key 'background.board' needs 'square' and 'markerLength' with a ChArUco board");
+            if (b.charuco.empty() && b.chessboard.empty() == b.aruco.empty())
+                throw Invalid(
+                    "key 'background.board' needs either 'chessboard' (with 'square'), 'aruco' (with "
+                    "'markerLength') or 'charuco' (with both)");
+            if (!b.chessboard.empty() && !(b.square > 0.0f))
+                throw Invalid("key 'background.board.square' is needed with a chessboard");
+            if (b.charuco.empty() && !b.aruco.empty() && !(b.markerLength > 0.0f))
+                throw Invalid("key 'background.board.markerLength' is needed with an ArUco marker");
+        });
+        return s;
+    }();
+    static const Schema<D::Background> schema = [] {
+        Schema<D::Background> s("AR: a photograph or video behind the object, and its camera (docs/ar.md).");
+        s.path("file", &D::Background::file, "Plate: PNG, JPEG, EXR, HDR, or a video").flag = "--background";
+        s.path("intrinsics", &D::Background::intrinsics, "OpenCV calibration (YAML/XML)").flag =
+            "--intrinsics";
+        s.choice("match", &D::Background::match,
+                 std::vector<std::pair<std::string, std::string>>{{"off", "off"}, {"auto", "auto"}},
+                 "The probe's intensity matched to the plate")
+            .flag = "--match";
+        s.number("matchHalfLife", &D::Background::matchHalfLife, 1e-3, 1e4,
+                 "How fast the automatic match follows a video", "s");
+        s.child("board", &D::Background::board, board);
+        return s;
+    }();
+    return schema;
+}
+
+const Schema<D::Ground>& groundSchema() {
+    static const Schema<D::Ground> schema = [] {
+        Schema<D::Ground> s("A ground under the model, receiving its shadows and occlusion (present: on).");
+        s.onPresent([](D::Ground& g) { g.enabled = true; });
+        s.path("proxy", &D::Ground::proxy,
+               "A mesh of the real surroundings (world metres) instead of the plane");
+        s.custom(
+            "catcher", "bool", "A shadow catcher (AR); absent: one when there is a background",
+            [](D::Ground& g, const Value& v) {
+                if (!std::holds_alternative<bool>(v)) throw Invalid("must be true or false");
+                g.catcher = std::get<bool>(v);
+            },
+            [](const D::Ground& g) {
+                return g.catcher ? std::string(*g.catcher ? "true" : "false") : std::string("auto");
+            });
+        s.boolean("enabled", &D::Ground::enabled, "The ground on").flag = "--ground";
+        s.autoNumber("height", &D::Ground::height, -1e6, 1e6, "World Y; auto: the model's lowest point",
+                     "must be a number or \"auto\"", "m");
+        s.number("size", &D::Ground::size, 0, 1e6, "Side; 0: eight times the model's bounding radius", "m");
+        s.vec3("baseColor", &D::Ground::baseColor, "Albedo (linear RGB)", "", true);
+        s.number("metallic", &D::Ground::metallic, 0, 1, "Metallic");
+        s.number("roughness", &D::Ground::roughness, 0, 1, "Perceptual roughness");
+        s.number("reflectance", &D::Ground::reflectance, 0, 1, "Dielectric reflectance");
+        return s;
+    }();
+    return schema;
+}
+
+const Schema<D::Animation>& animationSchema() {
+    static const Schema<D::Animation> schema = [] {
+        Schema<D::Animation> s("A deforming mesh (AO is recomputed every frame) and the frames to render.");
+        s.choice("deform", &D::Animation::deform,
+                 std::vector<std::pair<std::string, DeformKind>>{
+                     {"none", DeformKind::None}, {"twist", DeformKind::Twist}, {"bend", DeformKind::Bend}},
+                 "The deformation");
+        s.number("amount", &D::Animation::amountDegrees, -720, 720, "Peak twist (end to end) or bend", "deg");
+        s.number("period", &D::Animation::period, 1e-3, 1e6, "One cycle", "s");
+        s.integer("frames", &D::Animation::frames, 1, 100000, "Frames `arlight render` draws").flag =
+            "--frames";
+        s.number("fps", &D::Animation::fps, 1e-3, 1e4, "Frames per second of the animation's time").flag =
+            "--fps";
+        return s;
+    }();
+    return schema;
+}
+
+// The sections in the scene file's order, each with its schema and the member it fills.
+template <class Fn>
+void forEachSection(Fn&& fn) {
+    fn("environment", environmentSchema(), &D::environment);
+    fn("model", modelSchema(), &D::model);
+    fn("material", materialSchema(), &D::material);
+    fn("camera", cameraSchema(), &D::camera);
+    fn("output", outputSchema(), &D::output);
+    fn("sh", shSchema(), &D::sh);
+    fn("specular", specularSchema(), &D::specular);
+    fn("shadows", shadowSchema(), &D::shadows);
+    fn("ground", groundSchema(), &D::ground);
+    fn("ao", aoSchema(), &D::ao);
+    fn("post", post::postSchema(), &D::post);
+    fn("animation", animationSchema(), &D::animation);
+    fn("background", backgroundSchema(), &D::background);
+}
+
+}  // namespace
+
+std::vector<settings::Section> sceneSections(SceneDesc& desc) {
+    std::vector<settings::Section> out;
+    forEachSection([&](const char* name, const auto& schema, auto member) {
+        out.push_back({name, schema.bind(desc.*member)});
+    });
+    return out;
+}
+
+void setSceneValue(SceneDesc& desc, const std::string& key, const std::string& text,
+                   const std::string& origin) {
+    const std::size_t dot = key.find('.');
+    for (const settings::Section& s : sceneSections(desc))
+        if (dot != std::string::npos && s.name == key.substr(0, dot)) {
+            try {
+                settings::setFromText(s.bound, key.substr(dot + 1), text);
+                return;
+            } catch (const Invalid& e) {
+                fail(origin, e.what());
+            }
+        }
+    fail(origin, "'" + key + "' is not a scene setting");
+}
+
+std::string sceneReference() {
+    std::vector<std::pair<std::string, const settings::SchemaBase*>> sections;
+    forEachSection([&](const char* name, const auto& schema, auto) { sections.emplace_back(name, &schema); });
+    return settings::markdownReference(sections);
+}
+
+SceneDesc parseScene(const std::string& text, const std::string& origin, const fs::path& base) {
+    SceneDesc s;
+    s.present = io::readSettingsJson(text, origin, base, sceneSections(s));
+    return s;
+}
+
+SceneDesc readSceneFile(const fs::path& path) {
+    std::error_code ec;
+    if (!fs::exists(path, ec)) fail(path.string(), "no such file");
+    std::ifstream in(path);
+    if (!in) fail(path.string(), "cannot open for reading");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return parseScene(ss.str(), path.string(), path.parent_path());
+}
+
+}  // namespace arlight::render
