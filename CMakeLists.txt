@@ -53,11 +53,10 @@ add_subdirectory(libs/capture)
 if(ARLIGHT_WITH_GPU)
   add_subdirectory(libs/gpu)
   add_subdirectory(libs/render)
+  add_subdirectory(libs/sources)
   add_subdirectory(tools/arlight)
 endif()
-if(ARLIGHT_BUILD_BENCH)
-  add_subdirectory(bench)
-endif()
+add_subdirectory(bench)
 
 # The package: cmake --install puts the libraries, headers, the arlight binary and the shipped assets
 # under the prefix, with arlightConfig.cmake (find_package(arlight COMPONENTS ...)) and arlight.pc.

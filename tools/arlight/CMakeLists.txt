@@ -1,7 +1,15 @@
-add_executable(arlight main.cpp RenderCommand.cpp ShCommand.cpp ProbeCommand.cpp BenchCommand.cpp BenchAo.cpp BenchPost.cpp BenchLights.cpp BenchProbe.cpp BenchAr.cpp BenchFrame.cpp PoseCommand.cpp AoCommand.cpp TonemapCommand.cpp SceneSources.cpp DiffCommand.cpp SettingFlags.cpp
-  viewer/Viewer.cpp viewer/Controls.cpp viewer/Panel.cpp viewer/Input.cpp viewer/Script.cpp viewer/ViewCommand.cpp)
-target_link_libraries(arlight PRIVATE arlight::capture arlight::render arlight::post arlight::ao arlight::ao_gpu arlight::gpu arlight::sh arlight::envmap arlight::io CLI11::CLI11
-                                      nlohmann_json::nlohmann_json PkgConfig::EPOXY PkgConfig::GLFW PkgConfig::IMGUI)
+# The command line: one file per command (commands/, the probe tools in commands/probe/), the viewer in
+# viewer/, the benchmarks in bench/ (arlight_benchmarks).
+add_executable(arlight main.cpp Commands.cpp SettingFlags.cpp
+  commands/Render.cpp commands/Tonemap.cpp commands/Sh.cpp commands/Ao.cpp commands/Pose.cpp commands/Diff.cpp
+  commands/Bench.cpp commands/Settings.cpp
+  commands/probe/Probe.cpp commands/probe/Convert.cpp commands/probe/Lights.cpp commands/probe/Irradiance.cpp
+  commands/probe/Merge.cpp commands/probe/Unwrap.cpp commands/probe/Bake.cpp commands/probe/FromArcore.cpp
+  viewer/ViewCommand.cpp viewer/Viewer.cpp viewer/Controls.cpp viewer/Panel.cpp viewer/Input.cpp viewer/Script.cpp)
+target_link_libraries(arlight PRIVATE arlight::sources arlight::capture arlight::render arlight::post arlight::ao
+                                      arlight::ao_gpu arlight::gpu arlight::sh arlight::envmap arlight::io
+                                      arlight_benchmarks CLI11::CLI11 nlohmann_json::nlohmann_json
+                                      PkgConfig::EPOXY PkgConfig::GLFW PkgConfig::IMGUI)
 arlight_target_defaults(arlight)
 install(TARGETS arlight RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT tool)
 
@@ -15,6 +23,10 @@ if(ARLIGHT_BUILD_TESTS)
                                      ${ARLIGHT_ASSET_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/tests/golden
                                      ${CMAKE_BINARY_DIR}/test-output/golden)
   set_tests_properties(golden_tests PROPERTIES LABELS "gpu;cli" TIMEOUT 1800)
+  # The settings reference in the docs, generated from the declarations (ARLIGHT_UPDATE_DOCS=1 rewrites it).
+  add_test(NAME docs_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/docs_tests.sh $<TARGET_FILE:arlight>
+                                   ${PROJECT_SOURCE_DIR}/docs ${CMAKE_BINARY_DIR}/test-output/docs)
+  set_tests_properties(docs_tests PROPERTIES LABELS "cli;docs" TIMEOUT 600)
   # The package: install into a temporary prefix, build and run examples/ against it.
   add_test(NAME install_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/install_tests.sh ${CMAKE_BINARY_DIR}
                                       ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-output/install)

@@ -1,9 +1,11 @@
 #pragma once
-// The arlight command line: one function per subcommand, each registering its options on the app and
-// returning the action to run once parsing succeeded.
+// The arlight command line: one file per subcommand (commands/, commands/probe/, viewer/), each with a
+// function that registers its options on the app and returns the action to run once parsing succeeded;
+// commands() is the registry main() builds the app from.
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <span>
 #include <string>
 
 namespace arlight::tool {
@@ -14,7 +16,7 @@ using Action = std::function<int()>;
 Action addRenderCommand(CLI::App& app);
 /// `arlight sh`: prints SH radiance and irradiance coefficients of an environment as JSON.
 Action addShCommand(CLI::App& app);
-/// `arlight probe convert`: converts an environment between projections.
+/// `arlight probe ...`: light-probe tools (convert, lights, irradiance, merge, unwrap, bake, from-arcore).
 Action addProbeCommand(CLI::App& app);
 /// `arlight ao`: per-vertex ambient occlusion of a mesh (surfels on CPU/GPU, or Embree ray tracing).
 Action addAoCommand(CLI::App& app);
@@ -27,29 +29,18 @@ Action addTonemapCommand(CLI::App& app);
 /// `arlight diff`: PSNR and a difference picture of two pictures.
 Action addDiffCommand(CLI::App& app);
 
-/// `arlight bench ibl|ao|post|lights|probe|ar`: the paper's Figures 9 and 10 on this machine, the post chain,
-/// the lights.
+/// `arlight bench ibl|ao|post|lights|probe|ar|frame`: the benchmarks of bench/frame on this machine.
 Action addBenchCommand(CLI::App& app);
+/// `arlight settings`: the reference of every declared setting (docs/scene-format.md, docs/viewer.md).
+Action addSettingsCommand(CLI::App& app);
 
-/// Options of `arlight bench ao`.
-struct AoBenchOptions {
-    int maxVertices = 1 << 20;
-    double budgetSeconds = 30.0;
-    int raytraceMaxVertices = 16384;
-    bool json = false;
+/// One subcommand: its name and the function that registers it.
+struct Command {
+    const char* name;
+    Action (*add)(CLI::App& app);
 };
-/// Runs `arlight bench ao`; returns the exit code.
-int runAoBench(const AoBenchOptions& options);
-/// Runs `arlight bench post` with `frames` timed frames per row; returns the exit code.
-int runPostBench(int frames, bool json);
-/// Runs `arlight bench lights`: extraction and projection per probe, and the frame with 0, 1, 2, 4
-/// shadowed lights; returns the exit code.
-int runLightsBench(int frames, int width, int height, bool json);
-/// Runs `arlight bench probe`: SH projection and specular prefilter per frame, CPU and GPU, per probe size.
-int runProbeBench(int frames, bool json);
-/// Runs `arlight bench ar`: the full AR frame and each step's share at 1280x720 and 1920x1080.
-/// Runs `arlight bench frame` (Figure 13: every technique together, and each alone); returns the exit code.
-int runFrameBench(int frames, bool json);
-int runArBench(int frames, bool json);
+
+/// Every subcommand, in the order `arlight --help` lists them.
+std::span<const Command> commands();
 
 }  // namespace arlight::tool

@@ -1,7 +1,8 @@
 // arlight: photorealistic lighting for augmented reality (Pessoa et al., SVR 2008, and beyond).
 #include <cstdio>
 #include <exception>
-#include <iterator>
+#include <map>
+#include <string>
 
 #include "Commands.h"
 #include "arlight/core/Error.h"
@@ -20,10 +21,8 @@ int main(int argc, char** argv) {
     });
     bool verbose = false;
     app.add_flag("-v,--verbose", verbose, "Print debug messages (GL renderer, timings)");
-    const tool::Action actions[] = {
-        tool::addRenderCommand(app), tool::addShCommand(app),   tool::addProbeCommand(app),
-        tool::addBenchCommand(app),  tool::addAoCommand(app),   tool::addTonemapCommand(app),
-        tool::addPoseCommand(app),   tool::addViewCommand(app), tool::addDiffCommand(app)};
+    std::map<std::string, tool::Action> actions;
+    for (const tool::Command& c : tool::commands()) actions.emplace(c.name, c.add(app));
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -31,12 +30,7 @@ int main(int argc, char** argv) {
     }
     if (verbose) log::setLevel(log::Level::Debug);
     try {
-        const CLI::App* sub = app.get_subcommands().front();
-        const char* names[] = {"render", "sh", "probe", "bench", "ao", "tonemap", "pose", "view", "diff"};
-        static_assert(std::size(names) == std::size(actions), "one name per subcommand");
-        for (std::size_t i = 0; i < std::size(names); ++i)
-            if (sub->get_name() == names[i]) return actions[i]();
-        return 2;
+        return actions.at(app.get_subcommands().front()->get_name())();
     } catch (const Error& e) {
         std::fprintf(stderr, "arlight: %s\n", e.what());
         return 1;

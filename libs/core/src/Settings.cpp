@@ -145,6 +145,7 @@ std::string markdownReference(const std::vector<std::pair<std::string, const Sch
                "\n\n| key | type | default | meaning |\n|---|---|---|---|\n";
         appendRows(out, name + ".", *schema);
         appendChildren(out, name + ".", *schema);
+        if (!schema->example.empty()) out += "\n```json\n" + schema->example + "\n```\n";
         out += "\n";
     }
     return out;

@@ -19,8 +19,10 @@ namespace {
 const Schema<D::Environment>& environmentSchema() {
     static const Schema<D::Environment> schema = [] {
         Schema<D::Environment> s("The light probe: an HDR image of the surroundings, or one per frame.");
-        s.path("file", &D::Environment::file, "Probe image: EXR, HDR, PNG, JPEG; {face} for six faces").flag =
-            "--env";
+        s.path("file", &D::Environment::file,
+               "HDR light probe: EXR, HDR, PNG, JPEG; a path with `{face}` is six cube faces `px nx py ny pz "
+               "nz`")
+            .flag = "--env";
         s.choice("projection", &D::Environment::projection,
                  std::vector<std::pair<std::string, std::optional<envmap::Projection>>>{
                      {"auto", std::nullopt},
@@ -30,16 +32,20 @@ const Schema<D::Environment>& environmentSchema() {
                      {"hcross", envmap::Projection::HorizontalCross},
                      {"vcross", envmap::Projection::VerticalCross},
                      {"cross", envmap::Projection::HorizontalCross}},
-                 "The probe's projection; auto: from the image's shape");
-        auto& rotation =
-            s.number("rotation", &D::Environment::rotationDegrees, -3600, 3600, "Rotation about +Y", "deg");
+                 "`auto`: from the aspect ratio (2:1 lat-long, 1:1 mirror ball, 4:3 / 3:4 cross); `cross` is "
+                 "`hcross`");
+        auto& rotation = s.number(
+            "rotation", &D::Environment::rotationDegrees, -3600, 3600,
+            "About +Y; the environment seen along d is the file's seen along rotateY(d, -rotation)", "deg");
         rotation.control = "env.rotation", rotation.uiLo = -180, rotation.uiHi = 180;
-        auto& intensity = s.number("intensity", &D::Environment::intensity, 0, 1e6, "Radiance scale");
+        auto& intensity = s.number("intensity", &D::Environment::intensity, 0, 1e6,
+                                   "Radiance scale (with `background.match auto`: scales the match)");
         intensity.flag = "--intensity", intensity.control = "env.intensity", intensity.uiLo = 0.05,
         intensity.uiHi = 8, intensity.uiLog = true;
         s.custom(
              "lights", "off \\| auto \\| count",
-             "Lights extracted from the probe (suns, lamps) with shadows; auto: up to 8",
+             "Lights extracted from the probe ([lights.md](lights.md)): `off`, `auto` (up to 8, automatic "
+             "threshold) or a count 0 to 64",
              [](D::Environment& e, const Value& v) {
                  if (const double* d = std::get_if<double>(&v)) {
                      if (*d != static_cast<int>(*d) || *d < 0 || *d > 64)
@@ -61,12 +67,16 @@ const Schema<D::Environment>& environmentSchema() {
                  return std::to_string(e.lights.maxLights);
              })
             .flag = "--lights";
-        s.path("sequence", &D::Environment::sequence, "A probe per frame: a file pattern with one %d field")
+        s.path("sequence", &D::Environment::sequence,
+               "A probe per frame: a file pattern with one `%d` field (`probes/frame_%04d.exr`); replaces "
+               "`file`")
             .flag = "--env-sequence";
-        s.path("video", &D::Environment::video, "A video of a mirror ball: one environment per frame").flag =
-            "--env-video";
+        s.path("video", &D::Environment::video,
+               "A video of a mirror ball, one environment per frame (OpenCV videoio); replaces `file`")
+            .flag = "--env-video";
         s.custom(
-             "ball", "\"detect\" \\| [cx, cy, r]", "The ball's outline in the video, pixels; detect: found",
+             "ball", "\"detect\" \\| [cx, cy, r]",
+             "The ball's outline in the video, pixels (x right, y down), or found in the first frame",
              [](D::Environment& e, const Value& v) {
                  if (const auto* a = std::get_if<std::vector<double>>(&v)) {
                      if (a->size() != 3) throw Invalid("must be an array of 3 numbers");
@@ -82,8 +92,10 @@ const Schema<D::Environment>& environmentSchema() {
              [](const D::Environment& e) { return "\"" + e.ball + "\""; })
             .flag = "--ball";
         s.number("smoothing", &D::Environment::smoothing, 0, 1e4,
-                 "Time constant of the SH smoothing over frames; 0: off", "s")
+                 "Time constant of the SH coefficients' smoothing over frames (0: off)", "s")
             .flag = "--smoothing";
+        s.example =
+            R"("environment": {"file": "../hdri/park.exr", "projection": "latlong", "rotation": 90, "intensity": 1.0})";
         return s;
     }();
     return schema;
@@ -92,11 +104,17 @@ const Schema<D::Environment>& environmentSchema() {
 const Schema<D::Model>& modelSchema() {
     static const Schema<D::Model> schema = [] {
         Schema<D::Model> s("The object: a mesh and where it stands.");
-        s.path("file", &D::Model::file, "Mesh: OBJ, glTF, GLB").flag = "--model";
+        s.path("file", &D::Model::file,
+               "OBJ (+MTL), glTF 2.0 `.gltf` or `.glb`; none: no model (a ground alone, for a plate)")
+            .flag = "--model";
         s.vec3("position", &D::Model::position, "World position", "m");
         s.number("rotation", &D::Model::rotationDegrees, -3600, 3600, "Rotation about +Y", "deg");
-        s.number("scale", &D::Model::scale, 1e-6, 1e6, "Scale; with fit, the largest side", "m");
-        s.boolean("fit", &D::Model::fit, "Centre the model and scale its largest side to `scale`");
+        s.number("scale", &D::Model::scale, 1e-6, 1e6, "With `fit`: the largest side; without: a plain scale",
+                 "m");
+        s.boolean("fit", &D::Model::fit,
+                  "Centre the model's bounding box at `position` and scale its largest side to `scale`");
+        s.example =
+            R"("model": {"file": "../models/suzanne.obj", "position": [0, 0, 0], "rotation": 30, "scale": 1.0, "fit": true})";
         return s;
     }();
     return schema;
@@ -105,12 +123,16 @@ const Schema<D::Model>& modelSchema() {
 const Schema<D::Material>& materialSchema() {
     static const Schema<D::Material> schema = [] {
         Schema<D::Material> s(
-            "A material for every primitive instead of the file's (the section present: on).");
+            "Present: replaces every material of the model. Absent: the file's materials (glTF "
+            "metallic-roughness, OBJ `Kd`/`map_Kd`/`Pr`/`Pm`).");
         s.onPresent([](D::Material& m) { m.enabled = true; });
-        auto& enabled = s.boolean("enabled", &D::Material::enabled, "Override the model's materials");
+        auto& enabled = s.boolean("enabled", &D::Material::enabled,
+                                  "Override the model's materials (the section present: true)");
         enabled.control = "material";
         s.custom(
-            "preset", "diffuse \\| glossy \\| mirror \\| metal", "Starting values the other keys then change",
+            "preset", "diffuse \\| glossy \\| mirror \\| metal",
+            "`diffuse` (reflectance 0, roughness 1), `glossy` (roughness 0.25), `mirror` (metal, roughness "
+            "0, base colour 0.95), `metal` (copper, roughness 0.3); the keys below change it",
             [](D::Material& m, const Value& v) {
                 const std::string* t = std::get_if<std::string>(&v);
                 if (!t) throw Invalid("must be a string");
@@ -128,13 +150,18 @@ const Schema<D::Material>& materialSchema() {
             },
             [](const D::Material& m) { return "\"" + m.preset + "\""; });
         const auto enable = [](void* self) { static_cast<D::Material*>(self)->enabled = true; };
-        auto& color = s.vec3("baseColor", &D::Material::baseColor, "Albedo (linear RGB)", "", true);
+        auto& color = s.vec3("baseColor", &D::Material::baseColor, "Linear albedo (dielectric) or F0 (metal)",
+                             "", true);
         color.control = "material.albedo", color.afterSet = enable;
         auto& metallic = s.number("metallic", &D::Material::metallic, 0, 1, "Metallic");
         metallic.control = "material.metallic", metallic.afterSet = enable;
-        auto& roughness = s.number("roughness", &D::Material::roughness, 0, 1, "Perceptual roughness");
+        auto& roughness = s.number("roughness", &D::Material::roughness, 0, 1,
+                                   "Perceptual, 0 (mirror) to 1 (matte); GGX alpha = roughness^2");
         roughness.control = "material.roughness", roughness.afterSet = enable;
-        s.number("reflectance", &D::Material::reflectance, 0, 1, "Dielectric reflectance (0.5: 4%)");
+        s.number("reflectance", &D::Material::reflectance, 0, 1,
+                 "Dielectric F0 = 0.16 reflectance^2 (0.5 gives 4%); 0 makes a pure Lambertian surface");
+        s.example =
+            R"("material": {"preset": "glossy", "baseColor": [0.8, 0.8, 0.8], "roughness": 0.25, "metallic": 0, "reflectance": 0.5})";
         return s;
     }();
     return schema;
@@ -143,9 +170,10 @@ const Schema<D::Material>& materialSchema() {
 const Schema<D::CameraDesc>& cameraSchema() {
     static const Schema<D::CameraDesc> schema = [] {
         Schema<D::CameraDesc> s("The camera: placed, or an orbit that frames the model.");
-        s.vec3("up", &D::CameraDesc::up, "With position: the picture's up");
+        s.vec3("up", &D::CameraDesc::up,
+               "With `position`: the picture's up direction (`arlight pose` prints position, target and up)");
         s.custom(
-            "position", "[x, y, z]", "World position (m); absent: an orbit framing the model",
+            "position", "[x, y, z]", "Eye position (m); absent: an orbit around the model that frames it",
             [](D::CameraDesc& c, const Value& v) {
                 const auto* a = std::get_if<std::vector<double>>(&v);
                 if (!a || a->size() != 3) throw Invalid("must be an array of 3 numbers");
@@ -159,11 +187,14 @@ const Schema<D::CameraDesc>& cameraSchema() {
                                   : std::string("none");
             });
         s.vec3("target", &D::CameraDesc::target,
-               "The point looked at (the orbit's centre, offset from the model)", "m");
+               "Look-at point (with `position`), or an offset from the model centre (orbit)", "m");
         s.number("fov", &D::CameraDesc::fovDegrees, 1, 179, "Vertical field of view", "deg");
-        s.number("yaw", &D::CameraDesc::yawDegrees, -3600, 3600, "Orbit: angle about +Y", "deg");
+        s.number("yaw", &D::CameraDesc::yawDegrees, -3600, 3600, "Orbit: about +Y, from +Z toward +X", "deg");
         s.number("pitch", &D::CameraDesc::pitchDegrees, -89, 89, "Orbit: angle above the horizon", "deg");
-        s.number("distance", &D::CameraDesc::distance, 0, 1e6, "Orbit: distance; 0 frames the model", "m");
+        s.number("distance", &D::CameraDesc::distance, 0, 1e6,
+                 "Orbit distance; 0 frames the model's bounding sphere", "m");
+        s.example = R"("camera": {"fov": 40, "yaw": 30, "pitch": 8, "distance": 0}
+"camera": {"position": [0, 0.3, 2.5], "target": [0, 0, 0], "fov": 35})";
         return s;
     }();
     return schema;
@@ -176,11 +207,14 @@ const Schema<D::Output>& outputSchema() {
         s.integer("height", &D::Output::height, 1, 16384, "Height", "px").flag = "--height";
         s.integer("samples", &D::Output::samples, 1, 8, "MSAA samples: 1, 2, 4 or 8");
         auto& ev = s.number("exposure", &D::Output::exposure, -30, 30,
-                            "Exposure added before display encoding (the post chain's compensation)", "EV");
+                            "The HDR frame times 2^exposure before sRGB encoding (PNG only; EXR stays "
+                            "linear); with the post chain metering, a compensation",
+                            "EV");
         ev.flag = "--exposure", ev.control = "ev", ev.uiLo = -8, ev.uiHi = 8;
         s.onValidate([](D::Output& o) {
             if (o.samples & (o.samples - 1)) throw Invalid("key 'output.samples' must be 1, 2, 4 or 8");
         });
+        s.example = R"("output": {"width": 1280, "height": 720, "samples": 4, "exposure": -0.5})";
         return s;
     }();
     return schema;
@@ -192,8 +226,8 @@ const Schema<D::Sh>& shSchema() {
         s.choice("method", &D::Sh::method,
                  std::vector<std::pair<std::string, ShMethod>>{{"exact", ShMethod::Exact},
                                                                {"uniform", ShMethod::Uniform}},
-                 "exact: every texel by its solid angle; uniform: the paper's N x N samples");
-        s.integer("samples", &D::Sh::samples, 1, 4096, "N of the uniform N x N sampling");
+                 "`exact`: every texel weighted by its solid angle; `uniform`: the paper's N x N sampling");
+        s.integer("samples", &D::Sh::samples, 1, 4096, "N for `uniform`");
         s.custom(
             "window", "\"off\" \\| \"auto\" \\| width",
             "Lanczos window against ringing; auto: the least that "
@@ -215,6 +249,7 @@ const Schema<D::Sh>& shSchema() {
                            ? std::string("\"off\"")
                            : (h.window < 0 ? std::string("\"auto\"") : settings::formatNumber(h.window));
             });
+        s.example = R"("sh": {"method": "uniform", "samples": 32, "window": "auto"})";
         return s;
     }();
     return schema;
@@ -223,12 +258,16 @@ const Schema<D::Sh>& shSchema() {
 const Schema<D::Specular>& specularSchema() {
     static const Schema<D::Specular> schema = [] {
         Schema<D::Specular> s("The GGX-prefiltered cube for reflections.");
-        s.integer("size", &D::Specular::size, 1, 2048, "Cube face side (a power of two)", "px");
-        s.integer("levels", &D::Specular::levels, 1, 12, "Roughness levels (mips)");
-        s.integer("samples", &D::Specular::samples, 1, 65536, "Importance samples per texel");
+        s.integer("size", &D::Specular::size, 1, 2048,
+                  "Face side of the prefiltered cube's level 0 (a power of two)", "px");
+        s.integer("levels", &D::Specular::levels, 1, 12,
+                  "Mip levels; level l holds perceptual roughness l / (levels - 1)");
+        s.integer("samples", &D::Specular::samples, 1, 65536,
+                  "GGX importance samples per texel (mip-filtered)");
         s.onValidate([](D::Specular& p) {
             if (p.size & (p.size - 1)) throw Invalid("key 'specular.size' must be a power of two");
         });
+        s.example = R"("specular": {"size": 128, "levels": 6, "samples": 128})";
         return s;
     }();
     return schema;
@@ -236,15 +275,19 @@ const Schema<D::Specular>& specularSchema() {
 
 const Schema<AoOptions>& aoSchema() {
     static const Schema<AoOptions> schema = [] {
-        Schema<AoOptions> s("Dynamic ambient occlusion (Bunnell), docs/ambient-occlusion.md.");
-        auto& enabled = s.boolean("enabled", &AoOptions::enabled, "Ambient occlusion on");
+        Schema<AoOptions> s(ao::settingsSchema().doc());
+        auto& enabled = s.boolean("enabled", &AoOptions::enabled, "Off: accessibility 1 everywhere");
         enabled.flag = "--ao", enabled.control = "ao";
         s.include(&AoOptions::settings, ao::settingsSchema());
         s.choice("device", &AoOptions::device,
                  std::vector<std::pair<std::string, AoDevice>>{
                      {"auto", AoDevice::Auto}, {"gpu", AoDevice::Gpu}, {"cpu", AoDevice::Cpu}},
-                 "Where AO runs; auto: the GPU unless GL is a software rasteriser")
+                 "`gpu` (OpenGL compute), `cpu` (the reference, threaded), or `auto`: the GPU unless GL is a "
+                 "software rasteriser (llvmpipe, softpipe, SwiftShader), where the CPU code is faster on the "
+                 "same cores")
             .flag = "--ao-device";
+        s.example =
+            R"("ao": {"enabled": true, "method": "tree", "passes": 2, "shadow": "triangle", "device": "auto"})";
         return s;
     }();
     return schema;
@@ -254,11 +297,14 @@ const Schema<ShadowSettings>& shadowSchema() {
     static const Schema<ShadowSettings> schema = [] {
         Schema<ShadowSettings> s("Soft shadows of the lights extracted from the probe (docs/lights.md).");
         auto& lights = s.integer("lights", &ShadowSettings::lights, 0, kMaxShadowedLights,
-                                 "The brightest this many lights cast shadows");
+                                 "The brightest this many lights cast shadows (0: none)");
         lights.flag = "--shadows", lights.control = "shadows";
         s.integer("mapSize", &ShadowSettings::mapSize, 256, 8192, "Shadow map side", "texels");
-        s.integer("blockerSamples", &ShadowSettings::blockerSamples, 1, 64, "PCSS blocker-search taps");
-        s.integer("filterSamples", &ShadowSettings::filterSamples, 1, 64, "PCSS filter taps");
+        s.integer("blockerSamples", &ShadowSettings::blockerSamples, 1, 64,
+                  "Soft-shadow blocker-search taps");
+        s.integer("filterSamples", &ShadowSettings::filterSamples, 1, 64,
+                  "Soft-shadow filter taps (each a bilinear depth comparison)");
+        s.example = R"("shadows": {"lights": 2, "mapSize": 2048})";
         return s;
     }();
     return schema;
@@ -266,12 +312,17 @@ const Schema<ShadowSettings>& shadowSchema() {
 
 const Schema<D::Background>& backgroundSchema() {
     static const Schema<D::Background::Board> board = [] {
-        Schema<D::Background::Board> s("The camera's pose found in the plate; the board is the ground.");
+        Schema<D::Background::Board> s(
+            "The camera's pose found in the plate, every frame of a video (needs `intrinsics`): a chessboard "
+            "with `square`, an ArUco marker with `markerLength`, or a ChArUco board with both. The board is "
+            "the ground (y = 0) and replaces `camera`; the model stands on it, its lowest point at "
+            "`model.position.y` ([ar.md](ar.md#the-pose-from-the-picture)).");
         using B = D::Background::Board;
         s.text("chessboard", &B::chessboard, "A chessboard: COLSxROWS inner corners");
         s.text("aruco", &B::aruco,
                "An ArUco marker's dictionary (DICT_4X4_50, ...); with charuco, its board's");
-        s.text("charuco", &B::charuco, "A ChArUco board: COLSxROWS squares");
+        s.text("charuco", &B::charuco,
+               "A ChArUco board: COLSxROWS squares (dictionary `aruco`, default `DICT_4X4_50`)");
         s.number("square", &B::square, 1e-6, 1e3, "Square side", "m");
         s.number("markerLength", &B::markerLength, 1e-6, 1e3, "Marker side", "m");
         s.onValidate([](B& b) {
@@ -289,20 +340,29 @@ const Schema<D::Background>& backgroundSchema() {
             if (b.charuco.empty() && !b.aruco.empty() && !(b.markerLength > 0.0f))
                 throw Invalid("key 'background.board.markerLength' is needed with an ArUco marker");
         });
+        s.example = R"("ground": {"size": 6, "baseColor": [0.45, 0.45, 0.45]})";
         return s;
     }();
     static const Schema<D::Background> schema = [] {
         Schema<D::Background> s("AR: a photograph or video behind the object, and its camera (docs/ar.md).");
-        s.path("file", &D::Background::file, "Plate: PNG, JPEG, EXR, HDR, or a video").flag = "--background";
-        s.path("intrinsics", &D::Background::intrinsics, "OpenCV calibration (YAML/XML)").flag =
-            "--intrinsics";
+        s.path("file", &D::Background::file,
+               "The plate: PNG, JPEG (sRGB), EXR, HDR, or a video (`.mp4`, `.m4v`, `.mov`, `.mkv`, `.avi`; "
+               "one plate per frame, its frame rate the animation's)")
+            .flag = "--background";
+        s.path("intrinsics", &D::Background::intrinsics,
+               "OpenCV calibration (YAML or XML: `camera_matrix`, `distortion_coefficients`, `image_width`, "
+               "`image_height`); a distorted plate is undistorted; without it `camera.fov` applies")
+            .flag = "--intrinsics";
         s.choice("match", &D::Background::match,
                  std::vector<std::pair<std::string, std::string>>{{"off", "off"}, {"auto", "auto"}},
-                 "The probe's intensity matched to the plate")
+                 "`auto`: the probe's intensity matched to the plate's exposure "
+                 "([ar.md](ar.md#lighting-match)); `environment.intensity` then scales the match")
             .flag = "--match";
         s.number("matchHalfLife", &D::Background::matchHalfLife, 1e-3, 1e4,
-                 "How fast the automatic match follows a video", "s");
+                 "How fast the automatic match follows a video, up and down", "s");
         s.child("board", &D::Background::board, board);
+        s.example = R"("background": {"file": "clip.mp4", "intrinsics": "camera.yml", "match": "auto",
+               "board": {"chessboard": "9x6", "square": 0.025}})";
         return s;
     }();
     return schema;
@@ -310,12 +370,18 @@ const Schema<D::Background>& backgroundSchema() {
 
 const Schema<D::Ground>& groundSchema() {
     static const Schema<D::Ground> schema = [] {
-        Schema<D::Ground> s("A ground under the model, receiving its shadows and occlusion (present: on).");
+        Schema<D::Ground> s(
+            "A receiver under the model: a horizontal square, lit and shadowed like the model, with its own "
+            "material. Present: on (`--ground on|off` overrides).");
         s.onPresent([](D::Ground& g) { g.enabled = true; });
         s.path("proxy", &D::Ground::proxy,
-               "A mesh of the real surroundings (world metres) instead of the plane");
+               "A mesh (OBJ, glTF) of the real surroundings in world metres (a table, a wall, steps) instead "
+               "of the plane: it receives the shadows and the contact AO at its vertices; `height` and "
+               "`size` are then unused");
         s.custom(
-            "catcher", "bool", "A shadow catcher (AR); absent: one when there is a background",
+            "catcher", "bool",
+            "A shadow catcher: not drawn; the plate behind it is multiplied by the share of light the model "
+            "leaves it ([ar.md](ar.md)); absent: one when there is a background",
             [](D::Ground& g, const Value& v) {
                 if (!std::holds_alternative<bool>(v)) throw Invalid("must be true or false");
                 g.catcher = std::get<bool>(v);
@@ -326,7 +392,8 @@ const Schema<D::Ground>& groundSchema() {
         s.boolean("enabled", &D::Ground::enabled, "The ground on").flag = "--ground";
         s.autoNumber("height", &D::Ground::height, -1e6, 1e6, "World Y; auto: the model's lowest point",
                      "must be a number or \"auto\"", "m");
-        s.number("size", &D::Ground::size, 0, 1e6, "Side; 0: eight times the model's bounding radius", "m");
+        s.number("size", &D::Ground::size, 0, 1e6,
+                 "Side, centred under the model; 0: eight times the model's bounding radius", "m");
         s.vec3("baseColor", &D::Ground::baseColor, "Albedo (linear RGB)", "", true);
         s.number("metallic", &D::Ground::metallic, 0, 1, "Metallic");
         s.number("roughness", &D::Ground::roughness, 0, 1, "Perceptual roughness");
@@ -338,17 +405,24 @@ const Schema<D::Ground>& groundSchema() {
 
 const Schema<D::Animation>& animationSchema() {
     static const Schema<D::Animation> schema = [] {
-        Schema<D::Animation> s("A deforming mesh (AO is recomputed every frame) and the frames to render.");
+        Schema<D::Animation> s(
+            "A procedural deformation of the model, so that the occlusion can be seen following the motion. "
+            "`arlight render` writes `frames` images, `OUT_0000.png`, `OUT_0001.png`, ...");
         s.choice("deform", &D::Animation::deform,
                  std::vector<std::pair<std::string, DeformKind>>{
                      {"none", DeformKind::None}, {"twist", DeformKind::Twist}, {"bend", DeformKind::Bend}},
-                 "The deformation");
-        s.number("amount", &D::Animation::amountDegrees, -720, 720, "Peak twist (end to end) or bend", "deg");
-        s.number("period", &D::Animation::period, 1e-3, 1e6, "One cycle", "s");
-        s.integer("frames", &D::Animation::frames, 1, 100000, "Frames `arlight render` draws").flag =
-            "--frames";
+                 "`twist`: rotation about +Y through the model's centre growing linearly with height; "
+                 "`bend`: the model bent in its XY plane along a circular arc");
+        s.number("amount", &D::Animation::amountDegrees, -720, 720,
+                 "Peak angle: the twist from bottom to top, or the turn of the top relative to the bottom",
+                 "deg");
+        s.number("period", &D::Animation::period, 1e-3, 1e6,
+                 "Per cycle; the angle is `amount * sin(2 pi t / period)`", "s");
+        s.integer("frames", &D::Animation::frames, 1, 100000, "Frames rendered; frame k is at time k / fps")
+            .flag = "--frames";
         s.number("fps", &D::Animation::fps, 1e-3, 1e4, "Frames per second of the animation's time").flag =
             "--fps";
+        s.example = R"("animation": {"deform": "twist", "amount": 70, "period": 2, "frames": 60, "fps": 30})";
         return s;
     }();
     return schema;

@@ -77,12 +77,12 @@ void Viewer::setStatus(const std::string& text, bool error) {
 // Loads a description into a new scene; on failure the current scene stays and the panel says why.
 void Viewer::load(const render::SceneDesc& desc, bool keepControls, const std::string& what) {
     render::Scene scene;
-    std::unique_ptr<SceneSources> sources;
+    std::unique_ptr<sources::SceneSources> frameSources;
     render::SceneDesc d = desc;
     try {
         // The same sources and loading as `arlight render`: video plates, calibrations, poses, matches.
-        sources = std::make_unique<SceneSources>(d, 0, false);
-        scene = sources->load(d);
+        frameSources = std::make_unique<sources::SceneSources>(d, 0, false);
+        scene = frameSources->load(d);
     } catch (const Error& e) {
         if (!mRenderer) throw;  // nothing to keep yet
         setStatus(e.what(), true);
@@ -90,7 +90,7 @@ void Viewer::load(const render::SceneDesc& desc, bool keepControls, const std::s
     }
     const bool first = !mRenderer;
     mDesc = d;
-    mSources = std::move(sources);
+    mSources = std::move(frameSources);
     mSourcesEnded = false;
     mScene = std::move(scene);
     if (first) mRenderer = std::make_unique<render::Renderer>();

@@ -18,11 +18,11 @@
 #include <string>
 #include <vector>
 
-#include "../SceneSources.h"
 #include "arlight/core/Settings.h"
 #include "arlight/render/Renderer.h"
 #include "arlight/render/Scene.h"
 #include "arlight/render/SceneFile.h"
+#include "arlight/sources/SceneSources.h"
 
 struct GLFWwindow;
 
@@ -94,7 +94,7 @@ class Viewer {
     GLFWwindow* mWindow = nullptr;
     bool mImGui = false;
     render::SceneDesc mDesc;
-    std::unique_ptr<SceneSources> mSources;
+    std::unique_ptr<sources::SceneSources> mSources;
     bool mSourcesEnded = false;
     render::Scene mScene;
     std::unique_ptr<render::Renderer> mRenderer;

@@ -84,8 +84,10 @@ struct Child {
 class SchemaBase {
   public:
     virtual ~SchemaBase() = default;
-    /// The section's one-line doc.
+    /// The section's doc.
     const std::string& doc() const { return mDoc; }
+    /// An example of the section in a scene file, for the docs ("" if none).
+    std::string example;
     /// The fields, in declaration order (the order values are applied in).
     const std::deque<Field>& fields() const { return mFields; }
     /// The nested objects.

@@ -6,7 +6,7 @@
 #include <memory>
 #include <string>
 
-#include "Commands.h"
+#include "../Commands.h"
 #include "arlight/core/Error.h"
 #include "arlight/core/ImageCompare.h"
 #include "arlight/io/ImageIO.h"

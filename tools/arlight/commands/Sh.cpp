@@ -3,8 +3,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "Commands.h"
-#include "LightJson.h"
+#include "../Commands.h"
+#include "../LightJson.h"
 #include "arlight/core/Error.h"
 #include "arlight/envmap/EnvMap.h"
 #include "arlight/io/ImageIO.h"

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "BenchUtil.h"
-#include "Commands.h"
+#include "Benchmarks.h"
 #include "arlight/ao/GpuOcclusion.h"
 #include "arlight/ao/Occlusion.h"
 #include "arlight/ao/RayTraced.h"
@@ -20,7 +20,7 @@
 #include "arlight/gpu/Context.h"
 #include "arlight/io/Shapes.h"
 
-namespace arlight::tool {
+namespace arlight::bench {
 
 namespace {
 
@@ -212,4 +212,4 @@ int runAoBench(const AoBenchOptions& o) {
     return 0;
 }
 
-}  // namespace arlight::tool
+}  // namespace arlight::bench

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "Commands.h"
+#include "../Commands.h"
 #include "arlight/ao/GpuOcclusion.h"
 #include "arlight/ao/Occlusion.h"
 #include "arlight/ao/RayTraced.h"

@@ -14,7 +14,7 @@
 #include "arlight/render/Scene.h"
 #include "arlight/render/SceneFile.h"
 
-namespace arlight::tool {
+namespace arlight::sources {
 
 class SceneSources {
   public:
@@ -58,4 +58,4 @@ class SceneSources {
     render::Camera mMeasuredCamera;
 };
 
-}  // namespace arlight::tool
+}  // namespace arlight::sources

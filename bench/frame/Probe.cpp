@@ -9,7 +9,7 @@
 #include <string>
 
 #include "BenchUtil.h"
-#include "Commands.h"
+#include "Benchmarks.h"
 #include "arlight/core/Assets.h"
 #include "arlight/core/Parallel.h"
 #include "arlight/envmap/Prefilter.h"
@@ -17,7 +17,7 @@
 #include "arlight/render/Renderer.h"
 #include "arlight/sh/Projection.h"
 
-namespace arlight::tool {
+namespace arlight::bench {
 namespace fs = std::filesystem;
 
 int runProbeBench(int frames, bool json) {
@@ -116,4 +116,4 @@ int runProbeBench(int frames, bool json) {
     return 0;
 }
 
-}  // namespace arlight::tool
+}  // namespace arlight::bench

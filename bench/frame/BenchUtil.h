@@ -7,7 +7,7 @@
 #include <chrono>
 #include <vector>
 
-namespace arlight::tool {
+namespace arlight::bench {
 
 using Clock = std::chrono::steady_clock;
 
@@ -34,4 +34,4 @@ double timeMs(int runs, F&& f, int warmup = 2) {
     return times[times.size() / 2];
 }
 
-}  // namespace arlight::tool
+}  // namespace arlight::bench

@@ -3,6 +3,8 @@
 // (2) The frame at 1280x720 (Suzanne on a ground, a probe with four suns) with 0, 1, 2 and 4 shadowed
 // lights against the same frame with the lights unshadowed, in the same run: with the shadow maps kept
 // (a static scene) and redrawn every frame (a moving one).
+#include "arlight/sh/Lights.h"
+
 #include <cstdio>
 #include <filesystem>
 #include <glm/geometric.hpp>
@@ -11,7 +13,7 @@
 #include <vector>
 
 #include "BenchUtil.h"
-#include "Commands.h"
+#include "Benchmarks.h"
 #include "arlight/core/Assets.h"
 #include "arlight/core/Math.h"
 #include "arlight/core/Parallel.h"
@@ -19,10 +21,9 @@
 #include "arlight/gpu/Context.h"
 #include "arlight/render/Scene.h"
 #include "arlight/render/SceneFile.h"
-#include "arlight/sh/Lights.h"
 #include "arlight/sh/Projection.h"
 
-namespace arlight::tool {
+namespace arlight::bench {
 namespace fs = std::filesystem;
 
 int runLightsBench(int frames, int width, int height, bool json) {
@@ -131,4 +132,4 @@ int runLightsBench(int frames, int width, int height, bool json) {
     return 0;
 }
 
-}  // namespace arlight::tool
+}  // namespace arlight::bench

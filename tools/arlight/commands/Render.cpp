@@ -5,10 +5,9 @@
 #include <memory>
 #include <string>
 
-#include "Commands.h"
-#include "Progress.h"
-#include "SceneSources.h"
-#include "SettingFlags.h"
+#include "../Commands.h"
+#include "../Progress.h"
+#include "../SettingFlags.h"
 #include "arlight/capture/Calibration.h"
 #include "arlight/capture/Video.h"
 #include "arlight/core/Assets.h"
@@ -18,6 +17,7 @@
 #include "arlight/io/ImageIO.h"
 #include "arlight/render/Scene.h"
 #include "arlight/sh/Lights.h"
+#include "arlight/sources/SceneSources.h"
 
 namespace arlight::tool {
 namespace fs = std::filesystem;
@@ -107,8 +107,8 @@ Action addRenderCommand(CLI::App& app) {
         if (!fs::is_directory(outDir))
             fail(out.string(), "cannot write: folder '" + outDir.string() + "' does not exist");
 
-        SceneSources sources(desc, o->flags.given("--frames") ? desc.animation.frames : 0,
-                             o->flags.given("--fps"));
+        sources::SceneSources sources(desc, o->flags.given("--frames") ? desc.animation.frames : 0,
+                                      o->flags.given("--fps"));
         render::Scene scene = sources.load(desc);
 
         auto context = gpu::HeadlessContext::create(false);

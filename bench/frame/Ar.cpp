@@ -9,14 +9,14 @@
 #include <string>
 
 #include "BenchUtil.h"
-#include "Commands.h"
+#include "Benchmarks.h"
 #include "arlight/core/Assets.h"
 #include "arlight/core/Parallel.h"
 #include "arlight/gpu/Context.h"
 #include "arlight/render/Scene.h"
 #include "arlight/render/SceneFile.h"
 
-namespace arlight::tool {
+namespace arlight::bench {
 namespace fs = std::filesystem;
 
 namespace {
@@ -131,4 +131,4 @@ int runArBench(int frames, bool json) {
     return 0;
 }
 
-}  // namespace arlight::tool
+}  // namespace arlight::bench

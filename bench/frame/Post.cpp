@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "BenchUtil.h"
-#include "Commands.h"
+#include "Benchmarks.h"
 #include "arlight/core/Assets.h"
 #include "arlight/core/Parallel.h"
 #include "arlight/gpu/Context.h"
@@ -16,7 +16,7 @@
 #include "arlight/render/Scene.h"
 #include "arlight/render/SceneFile.h"
 
-namespace arlight::tool {
+namespace arlight::bench {
 namespace fs = std::filesystem;
 
 int runPostBench(int frames, bool json) {
@@ -95,4 +95,4 @@ int runPostBench(int frames, bool json) {
     return 0;
 }
 
-}  // namespace arlight::tool
+}  // namespace arlight::bench

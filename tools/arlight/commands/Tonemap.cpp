@@ -5,8 +5,8 @@
 #include <optional>
 #include <string>
 
-#include "Commands.h"
-#include "SettingFlags.h"
+#include "../Commands.h"
+#include "../SettingFlags.h"
 #include "arlight/core/Error.h"
 #include "arlight/core/Log.h"
 #include "arlight/io/ImageIO.h"

@@ -1,10 +1,11 @@
+#include "arlight/capture/Pose.h"
+
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "Commands.h"
-#include "arlight/capture/Pose.h"
+#include "../Commands.h"
 #include "arlight/core/Error.h"
 #include "arlight/io/ImageIO.h"
 

@@ -1,4 +1,4 @@
-#include "SceneSources.h"
+#include "arlight/sources/SceneSources.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -7,7 +7,7 @@
 #include "arlight/core/Error.h"
 #include "arlight/core/Log.h"
 
-namespace arlight::tool {
+namespace arlight::sources {
 
 SceneSources::SceneSources(render::SceneDesc& desc, int maxFrames, bool keepFps)
     : mMatch(desc.background.matchHalfLife, desc.background.matchHalfLife) {
@@ -121,4 +121,4 @@ void SceneSources::match(render::Renderer& renderer, const render::Scene& scene,
     }
 }
 
-}  // namespace arlight::tool
+}  // namespace arlight::sources

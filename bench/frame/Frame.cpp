@@ -11,14 +11,14 @@
 #include <vector>
 
 #include "BenchUtil.h"
-#include "Commands.h"
+#include "Benchmarks.h"
 #include "arlight/core/Assets.h"
 #include "arlight/core/Parallel.h"
 #include "arlight/gpu/Context.h"
 #include "arlight/render/Scene.h"
 #include "arlight/render/SceneFile.h"
 
-namespace arlight::tool {
+namespace arlight::bench {
 namespace fs = std::filesystem;
 
 namespace {
@@ -128,4 +128,4 @@ int runFrameBench(int frames, bool json) {
     return 0;
 }
 
-}  // namespace arlight::tool
+}  // namespace arlight::bench
