@@ -7,6 +7,49 @@
 
 namespace arlight::gpu {
 
+void setUniformAt(GLuint p, GLint loc, float v) {
+    glProgramUniform1f(p, loc, v);
+}
+void setUniformAt(GLuint p, GLint loc, int v) {
+    glProgramUniform1i(p, loc, v);
+}
+void setUniformAt(GLuint p, GLint loc, unsigned v) {
+    glProgramUniform1ui(p, loc, v);
+}
+void setUniformAt(GLuint p, GLint loc, const glm::vec2& v) {
+    glProgramUniform2fv(p, loc, 1, glm::value_ptr(v));
+}
+void setUniformAt(GLuint p, GLint loc, const glm::vec3& v) {
+    glProgramUniform3fv(p, loc, 1, glm::value_ptr(v));
+}
+void setUniformAt(GLuint p, GLint loc, const glm::vec4& v) {
+    glProgramUniform4fv(p, loc, 1, glm::value_ptr(v));
+}
+void setUniformAt(GLuint p, GLint loc, const glm::mat3& m) {
+    glProgramUniformMatrix3fv(p, loc, 1, GL_FALSE, glm::value_ptr(m));
+}
+void setUniformAt(GLuint p, GLint loc, const glm::mat4& m) {
+    glProgramUniformMatrix4fv(p, loc, 1, GL_FALSE, glm::value_ptr(m));
+}
+void setUniformArrayAt(GLuint p, GLint loc, const float* v, GLsizei n) {
+    glProgramUniform1fv(p, loc, n, v);
+}
+void setUniformArrayAt(GLuint p, GLint loc, const glm::vec2* v, GLsizei n) {
+    glProgramUniform2fv(p, loc, n, glm::value_ptr(*v));
+}
+void setUniformArrayAt(GLuint p, GLint loc, const glm::vec3* v, GLsizei n) {
+    glProgramUniform3fv(p, loc, n, glm::value_ptr(*v));
+}
+void setUniformArrayAt(GLuint p, GLint loc, const glm::vec4* v, GLsizei n) {
+    glProgramUniform4fv(p, loc, n, glm::value_ptr(*v));
+}
+void setUniformArrayAt(GLuint p, GLint loc, const glm::mat3* m, GLsizei n) {
+    glProgramUniformMatrix3fv(p, loc, n, GL_FALSE, glm::value_ptr(*m));
+}
+void setUniformArrayAt(GLuint p, GLint loc, const glm::mat4* m, GLsizei n) {
+    glProgramUniformMatrix4fv(p, loc, n, GL_FALSE, glm::value_ptr(*m));
+}
+
 void setUniform(GLuint p, const char* name, float v) {
     glProgramUniform1f(p, glGetUniformLocation(p, name), v);
 }

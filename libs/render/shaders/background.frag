@@ -1,5 +1,5 @@
 // The environment seen through the camera: the view ray of each pixel looks up the lat-long map.
-#include "common.glsl"
+#include "latlong.glsl"
 noperspective in vec4 vRay;  // world point on the far plane, homogeneous (see background.vert)
 layout(location = 0) out vec4 oColor;
 layout(binding = UNIT_ENV) uniform sampler2D uEnv;

@@ -1,4 +1,4 @@
-#include "common.glsl"
+#include "latlong.glsl"
 #include "shading.glsl"
 #include "shadow.glsl"
 in vec3 vWorldPos;

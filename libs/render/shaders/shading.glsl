@@ -5,6 +5,9 @@
 // diffuse part, and the specular part through Lagarde's specular occlusion (Shading.h). The lights
 // extracted from the probe add their cap irradiance and GGX highlights (Shading.h: lightSpecular), times
 // their visibility (shadow.glsl; 1 for lights that cast no shadow).
+#include "latlong.glsl"
+#include "sh_basis.glsl"
+
 layout(std430, binding = SSBO_COEFFS) readonly buffer Coeffs { vec4 shRadiance[9]; vec4 shIrradiance[9]; };
 
 vec3 shIrradianceAt(vec3 n) {

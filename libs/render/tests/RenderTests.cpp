@@ -19,6 +19,7 @@
 #include "arlight/io/MeshIO.h"
 #include "arlight/io/Shapes.h"
 #include "arlight/post/Post.h"
+#include "arlight/render/Inspection.h"
 #include "arlight/render/PlateMatch.h"
 #include "arlight/render/Renderer.h"
 #include "arlight/render/Shading.h"
@@ -80,9 +81,10 @@ TEST_F(RenderTest, GpuShProjectionMatchesCpu) {
         r.setShProjection(method, std::max(n, 1));
         r.projectSh();
         sh::ShCoeffs gpuL, gpuE;
-        r.readShCoefficients(gpuL, gpuE);
-        const sh::ShCoeffs cpuL =
-            method == ShMethod::Exact ? sh::projectExact(r.residual()) : sh::projectUniform(r.residual(), n);
+        render::RendererInspection(r).readShCoefficients(gpuL, gpuE);
+        const sh::ShCoeffs cpuL = method == ShMethod::Exact
+                                      ? sh::projectExact(render::RendererInspection(r).residual())
+                                      : sh::projectUniform(render::RendererInspection(r).residual(), n);
         const sh::ShCoeffs cpuE = sh::convolveCosine(cpuL);
         // Exact: float against double sums. Uniform: GPU bilinear filtering has coarse fixed-point weights
         // (8 bits on llvmpipe), which matters when a few samples land next to the sun.
@@ -119,7 +121,7 @@ TEST_F(RenderTest, DiffuseAndGlossySphereMatchCpuShading) {
     r.setShProjection(ShMethod::Exact, 1);
     ASSERT_FALSE(r.lights().empty())
         << "park.exr's sun is extracted, and its light is held against the CPU shading too";
-    const sh::ShCoeffs E = sh::convolveCosine(sh::projectExact(r.residual()));
+    const sh::ShCoeffs E = sh::convolveCosine(sh::projectExact(render::RendererInspection(r).residual()));
     const Camera cam = frontCamera();
     for (const MaterialOverride& m : {MaterialOverride{glm::vec3(0.8f, 0.5f, 0.3f), 0.0f, 1.0f, 0.0f},
                                       MaterialOverride{glm::vec3(0.6f), 0.0f, 0.4f, 0.5f},
@@ -137,7 +139,8 @@ TEST_F(RenderTest, DiffuseAndGlossySphereMatchCpuShading) {
                     continue;  // away from the silhouette
                 const glm::vec3 v = glm::normalize(cam.position - normal);
                 const glm::vec3 ref = shadeCpu({m.baseColor, m.metallic, m.roughness, m.reflectance}, normal,
-                                               v, E, &r.prefiltered(), &r.dfg(), r.lights());
+                                               v, E, &render::RendererInspection(r).prefiltered(),
+                                               &render::RendererInspection(r).dfg(), r.lights());
                 const glm::vec3 got(hdr.at(x, y));
                 want.at(x, y) = glm::vec4(ref, 1.0f);
                 const double e = glm::length(got - ref) / std::max(0.05f, glm::length(ref));
@@ -233,7 +236,8 @@ TEST_F(RenderTest, AmbientOcclusionGpuAndCpuPathsAgree) {
         r.setAmbientOcclusion(o);
         r.render(cam);
         images[gpu ? 0 : 1] = r.readHdr();
-        const std::vector<float> got = r.readAo(), want = cpuAo(mesh, model, o.settings);
+        const std::vector<float> got = render::RendererInspection(r).readAo(),
+                                 want = cpuAo(mesh, model, o.settings);
         ASSERT_EQ(got.size(), want.size());
         double maxErr = 0;
         for (std::size_t i = 0; i < got.size(); ++i)
@@ -264,7 +268,7 @@ TEST_F(RenderTest, AmbientOcclusionDarkensOnlyWhereOccluded) {
     r.setAmbientOcclusion(o);
     r.render(frontCamera());
     const ImageRGBA off = r.readHdr();
-    const std::vector<float> disabled = r.readAo();
+    const std::vector<float> disabled = render::RendererInspection(r).readAo();
     EXPECT_TRUE(std::all_of(disabled.begin(), disabled.end(), [](float v) { return v == 1.0f; }));
     double darkest = 1.0;
     int brighter = 0;
@@ -288,12 +292,13 @@ TEST_F(RenderTest, DeformingMeshUpdatesTheOcclusion) {
     o.settings.method = ao::Method::Pairs;
     r.setAmbientOcclusion(o);
     r.computeAo();
-    const std::vector<float> rest = r.readAo();
+    const std::vector<float> rest = render::RendererInspection(r).readAo();
     for (auto& p : torus.positions) p = glm::vec3(p.x, p.y + 0.6f * p.x * p.x, p.z);  // bend the ring up
     io::computeNormals(torus);
     r.updateMeshVertices(torus.positions, torus.normals);
     r.computeAo();
-    const std::vector<float> moved = r.readAo(), want = cpuAo(torus, glm::mat4(1.0f), o.settings);
+    const std::vector<float> moved = render::RendererInspection(r).readAo(),
+                             want = cpuAo(torus, glm::mat4(1.0f), o.settings);
     double change = 0, maxErr = 0;
     for (std::size_t i = 0; i < moved.size(); ++i) {
         change = std::max(change, static_cast<double>(std::abs(moved[i] - rest[i])));
@@ -322,9 +327,9 @@ TEST_F(RenderTest, PostChainOnTheFrameMatchesTheCpuReference) {
     Camera cam = frontCamera();
     r.render(cam);
     const ImageRGBA hdr = r.readHdr();
-    const ImageRGBA got = r.readPostLinear();
+    const ImageRGBA got = render::RendererInspection(r).readPostLinear();
     const post::Exposure e = post::computeExposure(post::measureLuminance(hdr, 0), s.exposure);
-    EXPECT_NEAR(r.postExposure().scale / e.scale, 1.0, 1e-3);
+    EXPECT_NEAR(render::RendererInspection(r).postExposure().scale / e.scale, 1.0, 1e-3);
     const ImageRGBA want = post::applyPost(hdr, s, e);
     double maxErr = 0, sum = 0;
     for (std::size_t i = 0; i < got.size(); ++i) {
@@ -610,7 +615,7 @@ TEST_F(RenderTest, ObjectShadowsItselfAndTheGroundWithoutAcne) {
     ao.enabled = false;
     r.setAmbientOcclusion(ao);
     r.setShProjection(ShMethod::Exact, 1);
-    ASSERT_EQ(r.shadowedLightCount(), 1);
+    ASSERT_EQ(render::RendererInspection(r).shadowedLightCount(), 1);
     Camera cam;
     cam.position = {0.0f, 3.0f, 3.0f};  // sees the tile under the ball
     cam.fovY = 0.9f;
@@ -655,9 +660,9 @@ TEST_F(RenderTest, GpuPrefilterMatchesTheCpuReference) {
     Renderer r;
     r.resize(8, 8, 1);
     r.setEnvironment(env, settings);
-    const envmap::PrefilteredCube cpu = r.prefiltered();
+    const envmap::PrefilteredCube cpu = render::RendererInspection(r).prefiltered();
     r.updateEnvironment(env);
-    const envmap::PrefilteredCube gpu = r.readPrefiltered();
+    const envmap::PrefilteredCube gpu = render::RendererInspection(r).readPrefiltered();
     ASSERT_EQ(gpu.levels.size(), cpu.levels.size());
     for (std::size_t l = 0; l < cpu.levels.size(); ++l) {
         double sum = 0.0, ref = 0.0, worst = 0.0;
@@ -698,7 +703,7 @@ TEST_F(RenderTest, RotatingEnvironmentGivesRotatingCoefficients) {
         r.updateEnvironment(turned);
         r.projectSh(1.0f / 30.0f);
         sh::ShCoeffs gpuL, gpuE;
-        r.readShCoefficients(gpuL, gpuE);
+        render::RendererInspection(r).readShCoefficients(gpuL, gpuE);
         const sh::ShCoeffs cpuL = sh::projectExact(turned), rotated = sh::rotateY(L0, angle);
         for (std::size_t k = 0; k < 9; ++k) {
             worstCpu =
@@ -729,13 +734,13 @@ TEST_F(RenderTest, SmoothedCoefficientsFollowAStepWithTheirTimeConstant) {
     r.setShSmoothing(tau);
     r.projectSh(dt);  // the first projection is taken as it is
     sh::ShCoeffs L, E;
-    r.readShCoefficients(L, E);
+    render::RendererInspection(r).readShCoefficients(L, E);
     const float a = L[0].g, b = 3.0f * a;
     EXPECT_NEAR(a, std::sqrt(4.0f * PI_F), 1e-3f) << "a uniform probe of radiance 1 has L00 = sqrt(4 pi)";
     r.updateEnvironment(bright);
     for (int frame = 1; frame <= 45; ++frame) {
         r.projectSh(dt);
-        r.readShCoefficients(L, E);
+        render::RendererInspection(r).readShCoefficients(L, E);
         const float t = static_cast<float>(frame) * dt, want = b - (b - a) * std::exp(-t / tau);
         EXPECT_NEAR(L[0].g, want, 1e-4f * b) << "frame " << frame;
         if (frame == 15) {

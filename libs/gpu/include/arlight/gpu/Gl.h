@@ -7,8 +7,10 @@
 #include <cstdint>
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
+#include <span>
 #include <utility>
 
 namespace arlight::gpu {
@@ -88,7 +90,49 @@ VertexArray createVertexArray();
 /// A new sampler object with the given min/mag filter and wrap mode on both axes (and a transparent black
 /// border, for GL_CLAMP_TO_BORDER).
 Sampler createSampler(GLenum filter, GLenum wrap);
-/// Sets a uniform of `program` by name (glProgramUniform*; a name the linker removed is ignored).
+/// Sets a uniform at a location of `program` (glProgramUniform*; location -1, a uniform the linker
+/// removed, is ignored); the array forms set `count` consecutive elements.
+void setUniformAt(GLuint program, GLint location, float v);
+void setUniformAt(GLuint program, GLint location, int v);
+void setUniformAt(GLuint program, GLint location, unsigned v);
+void setUniformAt(GLuint program, GLint location, const glm::vec2& v);
+void setUniformAt(GLuint program, GLint location, const glm::vec3& v);
+void setUniformAt(GLuint program, GLint location, const glm::vec4& v);
+void setUniformAt(GLuint program, GLint location, const glm::mat3& m);
+void setUniformAt(GLuint program, GLint location, const glm::mat4& m);
+void setUniformArrayAt(GLuint program, GLint location, const float* v, GLsizei count);
+void setUniformArrayAt(GLuint program, GLint location, const glm::vec2* v, GLsizei count);
+void setUniformArrayAt(GLuint program, GLint location, const glm::vec3* v, GLsizei count);
+void setUniformArrayAt(GLuint program, GLint location, const glm::vec4* v, GLsizei count);
+void setUniformArrayAt(GLuint program, GLint location, const glm::mat3* m, GLsizei count);
+void setUniformArrayAt(GLuint program, GLint location, const glm::mat4* m, GLsizei count);
+
+/// A typed uniform of a program: its location looked up once, when the program is built (Magnum's way);
+/// set() costs one glProgramUniform call and no string lookup.
+template <class T>
+class Uniform {
+  public:
+    Uniform() = default;
+    /// Looks `name` up in `program` (a name the linker removed sets nothing).
+    Uniform(GLuint program, const char* name)
+        : mProgram(program), mLocation(glGetUniformLocation(program, name)) {}
+    /// Sets the value.
+    void set(const T& v) const { setUniformAt(mProgram, mLocation, v); }
+    /// Sets the first `values.size()` elements of an array uniform.
+    void set(std::span<const T> values) const {
+        if (!values.empty())
+            setUniformArrayAt(mProgram, mLocation, values.data(), static_cast<GLsizei>(values.size()));
+    }
+    /// Whether the program uses the uniform.
+    bool active() const { return mLocation >= 0; }
+
+  private:
+    GLuint mProgram = 0;
+    GLint mLocation = -1;
+};
+
+/// Sets a uniform of `program` by name (glProgramUniform*; a name the linker removed is ignored). For
+/// one-off use; a program run every frame holds Uniform<T>s instead.
 void setUniform(GLuint program, const char* name, float v);
 void setUniform(GLuint program, const char* name, int v);
 void setUniform(GLuint program, const char* name, unsigned v);

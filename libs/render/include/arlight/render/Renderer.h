@@ -1,21 +1,26 @@
 #pragma once
-// Renderer: the image-based-lighting frame on OpenGL 4.5.
-//   1. SH projection of the environment on the GPU (compute, two passes, no readback): the paper's
-//      uniform N x N sampling or the exact per-texel sum; clamped-cosine factors and optional window;
-//      optional temporal smoothing of the coefficients. A changing environment (updateEnvironment) also
-//      has its prefiltered specular cube rebuilt on the GPU each frame.
-//   2. Background: the environment through the camera.
-//   2b. Ambient occlusion of the object (ao module, GPU or CPU), per vertex, when the mesh moved.
-//   2a. Shadow maps: one orthographic depth map per shadowed light (the brightest kMaxShadowedLights of
-//      the lights extracted from the probe), fitted to the object's bounding sphere; object and ground
-//      both cast.
-//   3. Object (and the ground, when set): albedo / pi * E(n) * AO + split-sum GGX specular from the
-//      prefiltered cube, with specular occlusion, plus each light extracted from the probe (Shading.h)
-//      times its shadow visibility; E and the cube then come from the residual probe. Shadows are
-//      percentage-closer soft shadows (Fernando 2005): a blocker search, then a filter whose radius is
-//      the penumbra of a cap of the light's half-angle s at the blocker distance, (d_receiver -
-//      d_blocker) tan s, with per-tap receiver-plane depths (docs/lights.md).
-//   Into an RGBA16F multisampled target, resolved; then exposure and sRGB encoding for display.
+// Renderer: the image-based-lighting frame on OpenGL 4.5, an explicit list of named passes (framePasses(),
+// each with the resources it reads and writes; the names are the timing's):
+//   sh projection      the residual probe onto 9 SH coefficients on the GPU (sh::GpuProjection: the
+//                      paper's uniform N x N sampling or the exact per-texel sum, clamped-cosine factors,
+//                      optional window and temporal smoothing). A changing environment (updateEnvironment)
+//                      also has its prefiltered cube rebuilt on the GPU (envmap::GpuPrefilter).
+//   ambient occlusion  the object's per-vertex AO (ao module, GPU or CPU), when the mesh moved, and the
+//                      ground's, ray traced against it.
+//   shadow maps        one orthographic depth map per shadowed light (the brightest kMaxShadowedLights of
+//                      the lights extracted from the probe), fitted to the object; object and ground cast.
+//   background         the environment through the camera, or a background plate texel for pixel.
+//   object and ground  albedo / pi * E(n) * AO + split-sum GGX specular from the prefiltered cube, with
+//                      specular occlusion, plus each light extracted from the probe (Shading.h) times its
+//                      percentage-closer soft shadow (Fernando 2005: a blocker search, then a filter whose
+//                      radius is the penumbra of a cap of the light's half-angle s at the blocker distance,
+//                      (d_receiver - d_blocker) tan s, with per-tap receiver-plane depths; docs/lights.md);
+//                      the ground drawn alike or, as a shadow catcher, multiplying what is behind it.
+//   msaa resolve       into the RGBA16F frame (readHdr).
+//   post chain         exposure, bloom, glare and the tone curve (post::GpuPost), when set.
+// The parts are internal classes (src/): IblEnvironment, ObjectMesh, GroundReceiver, ShadowMaps,
+// FrameTargets, and one typed class per GPU program (Programs.h). What tests read back is in
+// render/Inspection.h.
 // Requires a current GL 4.5 context (gpu::HeadlessContext).
 
 #include <glm/mat4x4.hpp>
@@ -58,9 +63,6 @@ struct MaterialOverride {
 /// threaded), or Auto: the GPU, unless the GL renderer is a software rasteriser (llvmpipe, softpipe,
 /// SwiftShader), where the CPU code runs several times faster on the same cores.
 enum class AoDevice { Auto, Gpu, Cpu };
-
-/// Parses "auto" | "gpu" | "cpu"; throws Error.
-AoDevice parseAoDevice(const std::string& text);
 
 /// Ambient occlusion of the object.
 struct AoOptions {
@@ -130,6 +132,12 @@ struct PassTimings {
     }
 };
 
+/// One pass of the frame: its name (the timing's) and the resources it reads and writes.
+struct PassInfo {
+    std::string name;
+    std::vector<std::string> reads, writes;
+};
+
 class Renderer {
   public:
     /// Compiles the programs and builds the DFG table; a GL 4.5 context must be current.
@@ -156,8 +164,6 @@ class Renderer {
     /// Changes only the environment's rotation about +Y (EnvironmentSettings::rotation, radians): the
     /// shading turns the probe by a uniform, and the lights' shadow maps are redrawn at the next frame.
     void setEnvironmentRotation(float radians);
-    /// The prefiltered cube the shading reads, read back from the GPU (arlight's face layout).
-    envmap::PrefilteredCube readPrefiltered() const;
     /// Temporal smoothing of the SH coefficients across projectSh(dt) calls: each projection moves the
     /// coefficients toward the new ones by 1 - exp(-dt / timeConstant) (a first-order low-pass: after a
     /// step change, 63% of the way in one time constant). 0 (the default): none. Throws Error if negative.
@@ -171,10 +177,6 @@ class Renderer {
     void setAmbientOcclusion(const AoOptions& options);
     /// Recomputes the per-vertex ambient occlusion if the mesh or the options changed (step 2b).
     void computeAo();
-    /// The per-vertex accessibility the object is shaded with (mesh vertex order; all 1 when AO is off).
-    std::vector<float> readAo() const;
-    /// Whether AO runs on the GPU with the current options (AoDevice::Auto resolved).
-    bool aoOnGpu() const;
     /// Sets the post chain (post::GpuPost: exposure, bloom, glare, tone curve) run by applyPost(), or
     /// none (nullopt, the default): the display is then the HDR frame times 2^exposure, clamped.
     void setPost(std::optional<post::PostSettings> settings, float brightenHalfLife = 0.6f,
@@ -182,8 +184,6 @@ class Renderer {
     /// Runs the post chain on the resolved frame (step 4); dt = seconds since the previous frame for eye
     /// adaptation (negative: none, the frame's own exposure). Nothing without post settings.
     void applyPost(float dt = -1.0f);
-    /// The exposure the post chain used last (read back).
-    post::Exposure postExposure() const;
     /// Sets the shadow settings (validated; throws Error). Shadows are on by default.
     void setShadows(const ShadowSettings& settings);
     /// Sets the ground receiver, or none (nullopt, the default).
@@ -194,9 +194,6 @@ class Renderer {
     void setPlate(std::optional<ImageRGBA> plate);
     /// setPlate by reference: a plate of the same size as the last one reuses its texture (video frames).
     void setPlate(const ImageRGBA& plate);
-    /// The ground's per-vertex accessibility (kGroundGrid^2, row-major, or the proxy's vertices; empty
-    /// without a ground).
-    std::vector<float> readGroundAo() const;
     /// Replaces every material (or restores the mesh's own with nullopt).
     void setMaterialOverride(std::optional<MaterialOverride> m);
     /// Chooses the SH projection run by projectSh(); `windowFactors` scale bands 0, 1, 2.
@@ -221,10 +218,6 @@ class Renderer {
     /// Draws the display image (as readDisplay encodes it) into `framebuffer` (0: the window), scaled to
     /// the rectangle (x, y, width, height) in GL's window coordinates (origin at the bottom left).
     void presentTo(unsigned framebuffer, int x, int y, int width, int height, float exposureEv);
-    /// The post chain's display-linear result (RGBA, row 0 at the top); throws Error without post.
-    ImageRGBA readPostLinear() const;
-    /// The SH radiance and irradiance coefficients the GPU computed last (for tests and tools).
-    void readShCoefficients(sh::ShCoeffs& radiance, sh::ShCoeffs& irradiance) const;
 
     /// Turns per-pass timing on or off (off by default): each pass is fenced by glFinish and timed on the
     /// wall clock, which serialises CPU and GPU.
@@ -234,25 +227,17 @@ class Renderer {
     /// The same passes' GL timer queries (GPU time on a GPU; next to nothing on llvmpipe).
     PassTimings lastGpuTimings() const;
 
-    /// The lat-long environment as uploaded (what the background shows).
-    const envmap::EnvMap& environment() const;
-    /// The residual environment the GPU projection and the prefiltered cube read (the environment
-    /// itself when no lights were extracted).
-    const envmap::EnvMap& residual() const;
     /// The lights extracted from the environment (environment axes; at most 8 reach the shader).
     const std::vector<sh::Light>& lights() const;
-    /// How many of lights() cast shadows in the next frame (the first ones: they are brightest first).
-    int shadowedLightCount() const;
-    /// The prefiltered cube as uploaded by setEnvironment (CPU-built; empty after updateEnvironment).
-    const envmap::PrefilteredCube& prefiltered() const;
-    /// The DFG table as uploaded.
-    const Image<glm::vec2>& dfg() const;
+    /// The frame's passes in the order they run, with what each reads and writes.
+    std::vector<PassInfo> framePasses() const;
     /// Frame width in pixels.
     int width() const;
     /// Frame height in pixels.
     int height() const;
 
   private:
+    friend class RendererInspection;
     struct Impl;
     std::unique_ptr<Impl> mImpl;
 };

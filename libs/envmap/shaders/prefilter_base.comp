@@ -1,10 +1,10 @@
 // Per-frame specular prefilter, step 1 (CPU reference: envmap::toCubeFaces): the lat-long environment
 // resampled into the six GL cube faces of the source cube's level 0, each texel the mean of k x k
 // bilinear samples over its footprint. The source's mip chain (2 x 2 means) is then built by GL.
-#include "common.glsl"
+#include "latlong.glsl"
 #include "cube.glsl"
 layout(local_size_x = 8, local_size_y = 8) in;
-layout(binding = UNIT_ENV) uniform sampler2D uEnv;  // lat-long radiance
+layout(binding = 0) uniform sampler2D uEnv;  // lat-long radiance
 layout(rgba16f, binding = 0) writeonly uniform imageCube uOut;
 uniform int uSize;  // face side
 uniform int uK;     // samples per axis

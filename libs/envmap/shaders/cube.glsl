@@ -1,5 +1,5 @@
 // Direction of GL cube face `face` at face point st in [0, 1]^2 (t = 0: the first row), per the GL
-// specification's face table (Renderer.cpp: glCubeDirection is the same on the CPU).
+// specification's face table (GpuPrefilter.cpp: glCubeDirection is the same on the CPU).
 vec3 glCubeDirection(int face, vec2 st) {
     float sc = 2.0 * st.x - 1.0, tc = 2.0 * st.y - 1.0;
     if (face == 0) return vec3(1.0, -tc, -sc);

@@ -1,10 +1,11 @@
 // SH projection, pass 1 of 2: each work group sums L(w) Y_lm(w) dw over its share of the samples and
 // writes one partial sum (9 RGB). UNIFORM: the paper's N x N sampling; otherwise every texel of the
 // lat-long map with its exact solid angle (King, GPU Gems 2 ch. 10).
-#include "common.glsl"
+#include "latlong.glsl"
+#include "sh_basis.glsl"
 layout(local_size_x = 128) in;
-layout(binding = UNIT_ENV) uniform sampler2D uEnv;  // lat-long radiance
-layout(std430, binding = SSBO_PARTIALS) writeonly buffer Partials { vec4 partials[]; };  // 9 per group
+layout(binding = SH_UNIT_ENV) uniform sampler2D uEnv;  // lat-long radiance
+layout(std430, binding = SH_SSBO_PARTIALS) writeonly buffer Partials { vec4 partials[]; };  // 9 per group
 uniform int uCount;  // samples (N^2) or texels (W * H)
 uniform int uN;      // UNIFORM: N; else: the map's width
 shared vec3 sSum[128][9];

@@ -2,7 +2,7 @@
 // prefiltered cube, n = v = r, each texel the NoL-weighted mean of `uSamples` Hammersley importance samples
 // of the GGX lobe read from the source cube's mip chain at the level whose texels match the sample's solid
 // angle (Colbert & Krivanek, GPU Gems 3 ch. 20).
-#include "common.glsl"
+#include "latlong.glsl"
 #include "cube.glsl"
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(binding = 0) uniform samplerCube uSource;  // level 0 and its 2 x 2 mip chain

@@ -2,8 +2,8 @@
 // Lanczos window, and writes radiance and irradiance coefficients for the shading passes (no readback),
 // optionally blended with the previous frame's (exponential smoothing with a time constant).
 layout(local_size_x = 9) in;
-layout(std430, binding = SSBO_PARTIALS) readonly buffer Partials { vec4 partials[]; };
-layout(std430, binding = SSBO_COEFFS) buffer Coeffs { vec4 radiance[9]; vec4 irradiance[9]; };
+layout(std430, binding = SH_SSBO_PARTIALS) readonly buffer Partials { vec4 partials[]; };
+layout(std430, binding = SH_SSBO_COEFFS) buffer Coeffs { vec4 radiance[9]; vec4 irradiance[9]; };
 uniform int uGroups;
 uniform float uWindow[3];  // per-band window factor (1 when off)
 uniform float uBlend;      // temporal smoothing: the new sums' weight, 1 - exp(-dt / tau) (1: none)

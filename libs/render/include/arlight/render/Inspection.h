@@ -1,0 +1,49 @@
+#pragma once
+// RendererInspection: what tests and tools read back from a Renderer to hold its GPU passes against the
+// CPU references (the prefiltered cube, the SH coefficients, the ambient occlusion, the post chain's
+// result) - kept apart from the renderer's own interface.
+
+#include <vector>
+
+#include "arlight/envmap/EnvMap.h"
+#include "arlight/envmap/Prefilter.h"
+#include "arlight/post/Post.h"
+#include "arlight/render/Renderer.h"
+#include "arlight/sh/Basis.h"
+
+namespace arlight::render {
+
+class RendererInspection {
+  public:
+    explicit RendererInspection(const Renderer& renderer) : mRenderer(renderer) {}
+    /// The lat-long environment as uploaded (what the background shows).
+    const envmap::EnvMap& environment() const;
+    /// The residual environment the GPU projection and the prefiltered cube read (the environment itself
+    /// when no lights were extracted).
+    const envmap::EnvMap& residual() const;
+    /// The prefiltered cube as uploaded by setEnvironment (CPU-built; empty after updateEnvironment).
+    const envmap::PrefilteredCube& prefiltered() const;
+    /// The prefiltered cube the shading reads, read back from the GPU (arlight's face layout).
+    envmap::PrefilteredCube readPrefiltered() const;
+    /// The DFG table as uploaded.
+    const Image<glm::vec2>& dfg() const;
+    /// The SH radiance and irradiance coefficients the GPU computed last.
+    void readShCoefficients(sh::ShCoeffs& radiance, sh::ShCoeffs& irradiance) const;
+    /// The per-vertex accessibility the object is shaded with (mesh vertex order; all 1 when AO is off).
+    std::vector<float> readAo() const;
+    /// Whether AO runs on the GPU with the current options (AoDevice::Auto resolved).
+    bool aoOnGpu() const;
+    /// The ground's per-vertex accessibility (kGroundGrid^2, row-major, or the proxy's; empty without one).
+    std::vector<float> readGroundAo() const;
+    /// How many of lights() cast shadows in the next frame (the first ones: they are brightest first).
+    int shadowedLightCount() const;
+    /// The exposure the post chain used last (read back).
+    post::Exposure postExposure() const;
+    /// The post chain's display-linear result (RGBA, row 0 at the top); throws Error without post.
+    ImageRGBA readPostLinear() const;
+
+  private:
+    const Renderer& mRenderer;
+};
+
+}  // namespace arlight::render

@@ -1,0 +1,115 @@
+#include "FrameTargets.h"
+
+#include <algorithm>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "arlight/core/Error.h"
+#include "arlight/gpu/Context.h"
+
+namespace arlight::render {
+
+namespace {
+
+gpu::Renderbuffer makeRenderbuffer(GLenum format, int width, int height, int samples) {
+    GLuint id = 0;
+    glCreateRenderbuffers(1, &id);
+    if (samples > 0)
+        glNamedRenderbufferStorageMultisample(id, samples > 1 ? samples : 0, format, width, height);
+    else
+        glNamedRenderbufferStorage(id, format, width, height);
+    return gpu::Renderbuffer(id);
+}
+
+void makeTarget(GLenum format, int width, int height, gpu::Texture& tex, gpu::Framebuffer& fbo,
+                const char* name) {
+    tex = gpu::createTexture(GL_TEXTURE_2D);
+    glTextureStorage2D(tex.id(), 1, format, width, height);
+    glTextureParameteri(tex.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTextureParameteri(tex.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    fbo = gpu::createFramebuffer();
+    glNamedFramebufferTexture(fbo.id(), GL_COLOR_ATTACHMENT0, tex.id(), 0);
+    gpu::checkFramebuffer(fbo.id(), name);
+}
+
+}  // namespace
+
+void FrameTargets::resize(int width, int height, int samples) {
+    GLint maxSize = 0, maxSamples = 0;
+    glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &maxSize);
+    glGetIntegerv(GL_MAX_SAMPLES, &maxSamples);
+    const std::string size = std::to_string(width) + "x" + std::to_string(height);
+    if (width < 1 || height < 1) throw Error("frame size " + size + " is empty");
+    if (width > maxSize || height > maxSize)
+        throw Error("frame size " + size + " exceeds the GPU's limit of " + std::to_string(maxSize));
+    if (static_cast<double>(width) * height > 268435456.0)
+        throw Error("frame size " + size + " is too large");
+    samples = std::clamp(samples, 1, std::max(1, maxSamples));
+    if (width == mWidth && height == mHeight && samples == mSamples && mMsaaFbo.id()) return;
+    mWidth = width, mHeight = height, mSamples = samples;
+    mMsaaColor = makeRenderbuffer(GL_RGBA16F, width, height, samples);
+    mMsaaDepth = makeRenderbuffer(GL_DEPTH_COMPONENT24, width, height, samples);
+    mMsaaFbo = gpu::createFramebuffer();
+    glNamedFramebufferRenderbuffer(mMsaaFbo.id(), GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, mMsaaColor.id());
+    glNamedFramebufferRenderbuffer(mMsaaFbo.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, mMsaaDepth.id());
+    gpu::checkFramebuffer(mMsaaFbo.id(), "multisampled HDR");
+    makeTarget(GL_RGBA16F, width, height, mResolveTex, mResolveFbo, "resolved HDR");
+    // One-sample depth for the depth pass.
+    mDepthResolved = makeRenderbuffer(GL_DEPTH_COMPONENT24, width, height, 0);
+    mDepthFbo = gpu::createFramebuffer();
+    glNamedFramebufferRenderbuffer(mDepthFbo.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, mDepthResolved.id());
+    glNamedFramebufferDrawBuffer(mDepthFbo.id(), GL_NONE);
+    glNamedFramebufferReadBuffer(mDepthFbo.id(), GL_NONE);
+    gpu::checkFramebuffer(mDepthFbo.id(), "resolved depth");
+    makeTarget(GL_RGBA8, width, height, mDisplayTex, mDisplayFbo, "display");
+    gpu::checkGlError("Renderer::resize");
+}
+
+void FrameTargets::resolve() const {
+    glBlitNamedFramebuffer(mMsaaFbo.id(), mResolveFbo.id(), 0, 0, mWidth, mHeight, 0, 0, mWidth, mHeight,
+                           GL_COLOR_BUFFER_BIT, GL_NEAREST);
+}
+
+ImageRGBA FrameTargets::readHdr() const {
+    ImageRGBA img(mWidth, mHeight);
+    std::vector<glm::vec4> raw(img.size());
+    glGetTextureImage(mResolveTex.id(), 0, GL_RGBA, GL_FLOAT,
+                      static_cast<GLsizei>(raw.size() * sizeof(glm::vec4)), raw.data());
+    for (int y = 0; y < mHeight; ++y)
+        std::memcpy(&img.at(0, y), &raw[static_cast<std::size_t>((mHeight - 1 - y) * mWidth)],
+                    sizeof(glm::vec4) * static_cast<std::size_t>(mWidth));
+    return img;
+}
+
+Image<float> FrameTargets::readDepth(const Camera& camera) const {
+    glBlitNamedFramebuffer(mMsaaFbo.id(), mDepthFbo.id(), 0, 0, mWidth, mHeight, 0, 0, mWidth, mHeight,
+                           GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+    std::vector<float> d(static_cast<std::size_t>(mWidth) * mHeight);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, mDepthFbo.id());
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    glReadPixels(0, 0, mWidth, mHeight, GL_DEPTH_COMPONENT, GL_FLOAT, d.data());
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+    Image<float> out(mWidth, mHeight);
+    const double n = camera.nearPlane, f = camera.farPlane;
+    for (int y = 0; y < mHeight; ++y)
+        for (int x = 0; x < mWidth; ++x) {
+            const double z = d[static_cast<std::size_t>(mHeight - 1 - y) * mWidth + x];
+            out.at(x, y) =
+                z >= 1.0 ? 1e10f : static_cast<float>(2.0 * n * f / ((f + n) - (2.0 * z - 1.0) * (f - n)));
+        }
+    return out;
+}
+
+std::vector<unsigned char> FrameTargets::readDisplay() const {
+    std::vector<unsigned char> raw(static_cast<std::size_t>(mWidth) * mHeight * 4), out(raw.size());
+    glGetTextureImage(mDisplayTex.id(), 0, GL_RGBA, GL_UNSIGNED_BYTE, static_cast<GLsizei>(raw.size()),
+                      raw.data());
+    const std::size_t row = static_cast<std::size_t>(mWidth) * 4;
+    for (int y = 0; y < mHeight; ++y)
+        std::memcpy(&out[static_cast<std::size_t>(y) * row],
+                    &raw[static_cast<std::size_t>(mHeight - 1 - y) * row], row);
+    return out;
+}
+
+}  // namespace arlight::render

@@ -1,0 +1,79 @@
+#pragma once
+// ObjectMesh: the object on the GPU - its vertices (moving for a deforming mesh), primitives and
+// materials, its world bounding sphere, and its per-vertex ambient occlusion (the ao module's surfels,
+// on the GPU or the CPU reference), recomputed when the mesh or the options change.
+
+#include <memory>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "arlight/ao/GpuOcclusion.h"
+#include "arlight/ao/Occlusion.h"
+#include "arlight/ao/Surfels.h"
+#include "arlight/gpu/Gl.h"
+#include "arlight/io/Mesh.h"
+#include "arlight/render/Renderer.h"
+
+namespace arlight::render {
+
+/// A material as the GPU draws it.
+struct GpuMaterial {
+    glm::vec4 baseColor{1.0f};
+    float metallic = 0.0f, roughness = 0.5f, reflectance = 0.5f;
+    gpu::Texture baseColorTex, metalRoughTex;
+};
+
+class ObjectMesh {
+  public:
+    void set(const io::Mesh& mesh, const glm::mat4& model);
+    /// New vertex positions and normals (object space) of the same mesh; throws Error on a count mismatch.
+    void updateVertices(std::span<const glm::vec3> positions, std::span<const glm::vec3> normals);
+    bool present() const { return mVao.id() != 0; }
+
+    void setAo(const AoOptions& options);
+    const AoOptions& aoOptions() const { return mAo; }
+    /// Whether AO runs on the GPU with the current options (Auto: not on a software rasteriser).
+    bool aoOnGpu() const;
+    /// Whether the mesh or the options changed since the last computeAo.
+    bool aoDirty() const { return mAoDirty && mSurfels && present(); }
+    /// The per-vertex accessibility into the vertex array (attribute 3).
+    void computeAo();
+    /// The per-vertex accessibility (all 1 when AO is off).
+    std::vector<float> readAo() const;
+
+    const ao::Surfels* surfels() const { return mSurfels ? &*mSurfels : nullptr; }
+    const glm::mat4& model() const { return mModel; }
+    glm::vec3 centre() const { return mCentre; }
+    float radius() const { return mRadius; }
+    GLuint vertexArray() const { return mVao.id(); }
+    const std::vector<io::Primitive>& primitives() const { return mPrimitives; }
+    const GpuMaterial& material(const io::Primitive& p) const {
+        return mMaterials[static_cast<std::size_t>(p.material)];
+    }
+    /// Draws one primitive of the bound vertex array.
+    static void drawPrimitive(const io::Primitive& p);
+
+  private:
+    void upload(std::span<const glm::vec3> positions, std::span<const glm::vec3> normals);
+    void placeInWorld(std::span<const glm::vec3> positions);
+    gpu::VertexArray mVao;
+    gpu::Buffer mVertices, mIndices;
+    std::vector<glm::vec2> mUvs;
+    std::vector<io::Primitive> mPrimitives;
+    std::vector<GpuMaterial> mMaterials;
+    glm::mat4 mModel{1.0f};
+    glm::vec3 mCentre{0.0f};
+    float mRadius = 0.0f;
+    std::vector<glm::vec3> mWorld;
+    // Ambient occlusion: surfels in world space.
+    AoOptions mAo;
+    std::optional<ao::Surfels> mSurfels;
+    bool mAoDirty = true;
+    std::unique_ptr<ao::GpuOcclusion> mGpuAo;
+    ao::Occlusion mCpuAo;
+    gpu::Buffer mCpuAoBuffer;
+    std::vector<float> mCpuAoValues;
+};
+
+}  // namespace arlight::render

@@ -1,0 +1,73 @@
+#include "Programs.h"
+
+#include <span>
+
+#include "ShaderInterface.h"
+
+namespace arlight::gpu::embedded {
+std::span<const EmbeddedShader> arlight_envmap_gpu();
+std::span<const EmbeddedShader> arlight_sh_gpu();
+std::span<const EmbeddedShader> arlight_render();
+}  // namespace arlight::gpu::embedded
+
+namespace arlight::render {
+
+gpu::ShaderLibrary rendererShaders() {
+    gpu::ShaderLibrary lib;
+    lib.add(gpu::embedded::arlight_envmap_gpu());
+    lib.add(gpu::embedded::arlight_sh_gpu());
+    lib.add(gpu::embedded::arlight_render());
+    shader::defineConstants(lib);
+    return lib;
+}
+
+namespace {
+std::vector<std::string> variant(bool on, const char* define) {
+    return on ? std::vector<std::string>{define} : std::vector<std::string>{};
+}
+}  // namespace
+
+BackgroundProgram::BackgroundProgram(const gpu::ShaderLibrary& lib, bool plate)
+    : program(lib.build({"background.vert", "background.frag"}, variant(plate, "PLATE"))),
+      invViewProj(program.id(), "uInvViewProj"),
+      toEnv(program.id(), "uToEnv"),
+      cameraPos(program.id(), "uCameraPos"),
+      intensity(program.id(), "uIntensity") {}
+
+MeshProgram::MeshProgram(const gpu::ShaderLibrary& lib, bool catcher)
+    : program(lib.build({"mesh.vert", "mesh.frag"}, variant(catcher, "CATCHER"))),
+      viewProj(program.id(), "uViewProj"),
+      model(program.id(), "uModel"),
+      normalMatrix(program.id(), "uNormalMatrix"),
+      toEnv(program.id(), "uToEnv"),
+      cameraPos(program.id(), "uCameraPos"),
+      maxLod(program.id(), "uMaxLod"),
+      intensity(program.id(), "uIntensity"),
+      metallic(program.id(), "uMetallic"),
+      roughness(program.id(), "uRoughness"),
+      reflectance(program.id(), "uReflectance"),
+      baseColor(program.id(), "uBaseColor"),
+      hasBaseColorTex(program.id(), "uHasBaseColorTex"),
+      hasMetalRoughTex(program.id(), "uHasMetalRoughTex"),
+      lightCount(program.id(), "uLightCount"),
+      lightDir(program.id(), "uLightDir"),
+      lightPower(program.id(), "uLightPower"),
+      shadowCount(program.id(), "uShadowCount"),
+      blockerSamples(program.id(), "uBlockerSamples"),
+      filterSamples(program.id(), "uFilterSamples"),
+      shadowMatrix(program.id(), "uShadowMatrix"),
+      shadowRotation(program.id(), "uShadowRotation"),
+      shadowParams(program.id(), "uShadowParams"),
+      blockerDisc(program.id(), "uBlockerDisc"),
+      filterDisc(program.id(), "uFilterDisc") {}
+
+ShadowDepthProgram::ShadowDepthProgram(const gpu::ShaderLibrary& lib)
+    : program(lib.build({"shadow.vert", "shadow.frag"})),
+      lightViewProj(program.id(), "uLightViewProj"),
+      model(program.id(), "uModel") {}
+
+DisplayProgram::DisplayProgram(const gpu::ShaderLibrary& lib)
+    : program(lib.build({"fullscreen.vert", "display.frag"})),
+      exposureScale(program.id(), "uExposureScale") {}
+
+}  // namespace arlight::render

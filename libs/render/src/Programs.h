@@ -1,0 +1,62 @@
+#pragma once
+// The renderer's GPU programs, one typed class each: built once from the embedded shaders (with the
+// constants of ShaderInterface.h injected), their uniform locations looked up once.
+
+#include <string>
+#include <vector>
+
+#include "arlight/gpu/Gl.h"
+#include "arlight/gpu/ShaderLibrary.h"
+
+namespace arlight::render {
+
+/// The renderer's shader files (gpu's, envmap_gpu's lat-long GLSL, sh_gpu's basis, render's own), with
+/// ShaderInterface.h's constants.
+gpu::ShaderLibrary rendererShaders();
+
+/// background.vert/.frag: the environment through the camera, or (PLATE) a photograph texel for pixel.
+struct BackgroundProgram {
+    gpu::Program program;
+    gpu::Uniform<glm::mat4> invViewProj;
+    gpu::Uniform<glm::mat3> toEnv;
+    gpu::Uniform<glm::vec3> cameraPos;
+    gpu::Uniform<float> intensity;
+    BackgroundProgram(const gpu::ShaderLibrary& lib, bool plate);
+};
+
+/// mesh.vert/.frag: the shading model (shading.glsl) with the lights and their shadows (shadow.glsl);
+/// CATCHER: the shadow catcher's ratio only.
+struct MeshProgram {
+    gpu::Program program;
+    gpu::Uniform<glm::mat4> viewProj, model;
+    gpu::Uniform<glm::mat3> normalMatrix, toEnv;
+    gpu::Uniform<glm::vec3> cameraPos;
+    gpu::Uniform<float> maxLod, intensity, metallic, roughness, reflectance;
+    gpu::Uniform<glm::vec4> baseColor;
+    gpu::Uniform<int> hasBaseColorTex, hasMetalRoughTex;
+    gpu::Uniform<int> lightCount;
+    gpu::Uniform<glm::vec4> lightDir;
+    gpu::Uniform<glm::vec3> lightPower;
+    gpu::Uniform<int> shadowCount, blockerSamples, filterSamples;
+    gpu::Uniform<glm::mat4> shadowMatrix;
+    gpu::Uniform<glm::mat3> shadowRotation;
+    gpu::Uniform<glm::vec4> shadowParams;
+    gpu::Uniform<glm::vec2> blockerDisc, filterDisc;
+    MeshProgram(const gpu::ShaderLibrary& lib, bool catcher);
+};
+
+/// shadow.vert/.frag: depth from a light.
+struct ShadowDepthProgram {
+    gpu::Program program;
+    gpu::Uniform<glm::mat4> lightViewProj, model;
+    explicit ShadowDepthProgram(const gpu::ShaderLibrary& lib);
+};
+
+/// fullscreen.vert + display.frag: a frame encoded to 8-bit sRGB.
+struct DisplayProgram {
+    gpu::Program program;
+    gpu::Uniform<float> exposureScale;
+    explicit DisplayProgram(const gpu::ShaderLibrary& lib);
+};
+
+}  // namespace arlight::render
