@@ -6,7 +6,8 @@ arlight_add_test(post_tests SOURCES tests/PostTests.cpp DEPS arlight::post arlig
 
 if(ARLIGHT_WITH_GPU)
   arlight_add_module(post_gpu
-    SOURCES src/GpuPost.cpp
+    SOURCES src/GpuPost.cpp src/gpu/PostPasses.cpp src/gpu/Metering.cpp src/gpu/PaperBloom.cpp src/gpu/ModernBloom.cpp
+            src/gpu/Glare.cpp
     PUBLIC_DEPS arlight::post
     PRIVATE_DEPS arlight::gpu)
   arlight_embed_shaders(arlight_post_gpu FILES

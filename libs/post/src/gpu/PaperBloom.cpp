@@ -1,0 +1,83 @@
+// The paper's bloom (Post.h: paperBloom): the bright pass fused with the first downsample (and, with glare
+// on, the glare's bright pass from the same reads: one pass, two outputs), further halvings to
+// 1/2^firstLevel and the next level from it, each blurred by a separable Gaussian `iterations` times.
+#include <cmath>
+#include <string>
+
+#include "PostPasses.h"
+#include "arlight/core/Error.h"
+
+namespace arlight::post::gpupost {
+
+PaperBloom::PaperBloom(const gpu::ShaderLibrary& lib)
+    : mBright(lib, false), mBrightDual(lib, true), mDown2(lib.build({"fullscreen.vert", "post_down2.frag"})) {
+    mBlur.program = lib.build({"fullscreen.vert", "post_blur.frag"});
+    const GLuint p = mBlur.program.id();
+    mBlur.radius = {p, "uRadius"}, mBlur.weights = {p, "uWeights"};
+    mBlur.direction = glGetUniformLocation(p, "uDirection");
+    mDualFbo = gpu::createFramebuffer();
+    const GLenum both[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+    glNamedFramebufferDrawBuffers(mDualFbo.id(), 2, both);
+}
+
+void PaperBloom::run(Frame& f, const BloomSettings& b, const GlareSettings& glare) {
+    const int r = std::max(1, static_cast<int>(std::ceil(3.0f * b.sigma)));
+    if (r > 32) throw Error("post: bloom sigma too large (at most 10.6 pixels)");
+    if (b.firstLevel < 1) throw Error("post: bloom firstLevel must be at least 1");
+    std::vector<float> wts(static_cast<std::size_t>(r + 1));
+    float wsum = 0.0f;
+    for (int k = -r; k <= r; ++k) wsum += std::exp(-0.5f * static_cast<float>(k * k) / (b.sigma * b.sigma));
+    for (int k = 0; k <= r; ++k)
+        wts[static_cast<std::size_t>(k)] =
+            std::exp(-0.5f * static_cast<float>(k * k) / (b.sigma * b.sigma)) / wsum;
+    const GLuint bl = mBlur.program.id();
+    mBlur.radius.set(r);
+    mBlur.weights.set(std::span<const float>(wts));
+    mBright.threshold.set(b.threshold);
+    mBright.knee.set(b.knee);
+    Target* level0 = &f.targets->get("paperdown0", half(f.width), half(f.height));
+    glBindTextureUnit(0, f.source);
+    if (glare.preset != GlarePreset::Off) {
+        const BrightProgram& d = mBrightDual;
+        d.threshold.set(b.threshold);
+        d.knee.set(b.knee);
+        d.threshold2.set(glare.threshold);
+        d.knee2.set(GLARE_KNEE);
+        Target& glareHalf = f.targets->get("ghalf", half(f.width), half(f.height));
+        glNamedFramebufferTexture(mDualFbo.id(), GL_COLOR_ATTACHMENT0, level0->texture.id(), 0);
+        glNamedFramebufferTexture(mDualFbo.id(), GL_COLOR_ATTACHMENT1, glareHalf.texture.id(), 0);
+        gpu::checkFramebuffer(mDualFbo.id(), "bright passes");
+        glBindFramebuffer(GL_FRAMEBUFFER, mDualFbo.id());
+        glViewport(0, 0, level0->width, level0->height);
+        glUseProgram(d.program.id());
+        glDrawArrays(GL_TRIANGLES, 0, 3);
+        f.glareBrightDone = true;
+    } else {
+        draw(mBright.program.id(), *level0);
+    }
+    for (int l = 1; l < b.firstLevel; ++l) {
+        Target* next =
+            &f.targets->get("paperdown" + std::to_string(l), half(level0->width), half(level0->height));
+        glBindTextureUnit(0, level0->texture.id());
+        draw(mDown2.id(), *next);
+        level0 = next;
+    }
+    Target& quarter = f.targets->get("paper1", half(level0->width), half(level0->height));
+    glBindTextureUnit(0, level0->texture.id());
+    draw(mDown2.id(), quarter);
+    for (int level = 0; level < 2; ++level) {
+        Target& t = level == 0 ? *level0 : quarter;
+        Target& tmp = f.targets->get("paper" + std::to_string(level) + "tmp", t.width, t.height);
+        for (int i = 0; i < b.iterations; ++i) {
+            glProgramUniform2i(bl, mBlur.direction, 1, 0);
+            glBindTextureUnit(0, t.texture.id());
+            draw(bl, tmp);
+            glProgramUniform2i(bl, mBlur.direction, 0, 1);
+            glBindTextureUnit(0, tmp.texture.id());
+            draw(bl, t);
+        }
+        (level == 0 ? f.bloomA : f.bloomB) = t.texture.id();
+    }
+}
+
+}  // namespace arlight::post::gpupost

@@ -1,0 +1,40 @@
+#include "PostPasses.h"
+
+namespace arlight::post::gpupost {
+
+Target makeTarget(int w, int h) {
+    Target t;
+    t.width = w;
+    t.height = h;
+    t.texture = gpu::createTexture(GL_TEXTURE_2D);
+    glTextureStorage2D(t.texture.id(), 1, GL_RGBA16F, w, h);
+    glTextureParameteri(t.texture.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTextureParameteri(t.texture.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    t.fbo = gpu::createFramebuffer();
+    glNamedFramebufferTexture(t.fbo.id(), GL_COLOR_ATTACHMENT0, t.texture.id(), 0);
+    gpu::checkFramebuffer(t.fbo.id(), "post target");
+    return t;
+}
+
+Target& Targets::get(const std::string& role, int w, int h) {
+    Target& t = mTargets[role];
+    if (t.width != w || t.height != h) t = makeTarget(w, h);
+    return t;
+}
+
+void draw(GLuint program, const Target& out) {
+    glBindFramebuffer(GL_FRAMEBUFFER, out.fbo.id());
+    glViewport(0, 0, out.width, out.height);
+    glUseProgram(program);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+}
+
+BrightProgram::BrightProgram(const gpu::ShaderLibrary& lib, bool dual)
+    : program(lib.build({"fullscreen.vert", "post_bright.frag"},
+                        dual ? std::vector<std::string>{"DUAL"} : std::vector<std::string>{})),
+      threshold(program.id(), "uThreshold"),
+      knee(program.id(), "uKnee"),
+      threshold2(program.id(), "uThreshold2"),
+      knee2(program.id(), "uKnee2") {}
+
+}  // namespace arlight::post::gpupost

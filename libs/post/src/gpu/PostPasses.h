@@ -1,0 +1,144 @@
+#pragma once
+// The GPU post chain's parts (GpuPost.cpp runs them in order): the shared render targets, then one file
+// per stage - metering and exposure (Metering.cpp), the paper's bloom (PaperBloom.cpp), the modern bloom
+// (ModernBloom.cpp), glare streaks (Glare.cpp) - each with its typed programs (uniform locations looked up
+// once). A stage's outputs are textures the composite (post_final.frag) reads.
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "arlight/gpu/Gl.h"
+#include "arlight/gpu/ShaderLibrary.h"
+#include "arlight/post/Post.h"
+
+namespace arlight::post::gpupost {
+
+/// An RGBA16F render target.
+struct Target {
+    gpu::Texture texture;
+    gpu::Framebuffer fbo;
+    int width = 0, height = 0;
+};
+
+/// A new target of w x h.
+Target makeTarget(int w, int h);
+/// ceil(v / 2): the next mip level's side.
+inline int half(int v) {
+    return (v + 1) / 2;
+}
+
+/// The targets of one chain, kept by role and reallocated when the size changes.
+class Targets {
+  public:
+    Target& get(const std::string& role, int w, int h);
+
+  private:
+    std::map<std::string, Target> mTargets;
+};
+
+/// Draws `program` (a full-screen fragment pass) over the whole of `out`.
+void draw(GLuint program, const Target& out);
+
+/// What the stages of one frame share: the source frame, its size, the targets, and what earlier stages
+/// left for later ones.
+struct Frame {
+    GLuint source = 0;
+    int width = 0, height = 0;
+    bool flipY = false;  // the source is bottom-up (a GL frame)
+    Targets* targets = nullptr;
+    GLuint bloomA = 0, bloomB = 0, glare = 0;  // the composite's inputs (0: none)
+    float bloomLevels = 1.0f;                  // modern bloom: the mip levels summed
+    bool glareBrightDone = false;              // the paper bloom's bright pass also wrote the glare's
+};
+
+/// The bright pass (threshold and soft knee; DUAL: two thresholds into two outputs).
+struct BrightProgram {
+    gpu::Program program;
+    gpu::Uniform<float> threshold, knee, threshold2, knee2;
+    BrightProgram(const gpu::ShaderLibrary& lib, bool dual);
+};
+
+/// Metering (log-average and histogram) and exposure with eye adaptation, into the state buffer.
+class Metering {
+  public:
+    explicit Metering(const gpu::ShaderLibrary& lib);
+    void run(const Frame& f, const ExposureSettings& s, float dt, float brighten, float darken);
+    /// The state buffer (exposure scale, white, adaptation).
+    GLuint state() const { return mState.id(); }
+    void reset();
+
+  private:
+    struct Meter {
+        gpu::Program program;
+        gpu::Uniform<int> grid;
+    } mMeter;
+    struct ExposureProgram {
+        gpu::Program program;
+        gpu::Uniform<int> groups, count, manual;
+        gpu::Uniform<float> ev, key, white, dt, brighten, darken;
+    } mExposure;
+    gpu::Buffer mState, mHistogram, mPartials;
+};
+
+/// The paper's bloom: a bright pass, blurred reductions at 1/2 and 1/4 (Post.h: paperBloom).
+class PaperBloom {
+  public:
+    explicit PaperBloom(const gpu::ShaderLibrary& lib);
+    void run(Frame& f, const BloomSettings& b, const GlareSettings& glare);
+
+  private:
+    BrightProgram mBright, mBrightDual;
+    gpu::Program mDown2;
+    struct Blur {
+        gpu::Program program;
+        gpu::Uniform<int> radius;
+        gpu::Uniform<float> weights;
+        GLint direction = -1;
+    } mBlur;
+    gpu::Framebuffer mDualFbo;
+};
+
+/// The modern bloom: a 13-tap mip chain and tent upsampling (Jimenez 2014; Post.h: modernBloom).
+class ModernBloom {
+  public:
+    explicit ModernBloom(const gpu::ShaderLibrary& lib);
+    void run(Frame& f, const BloomSettings& b);
+
+  private:
+    gpu::Program mDownFirst, mDown, mTent;
+};
+
+/// Glare streaks (Kawase): from the quarter-size bright pass, every direction in each pass's one draw.
+class Glare {
+  public:
+    explicit Glare(const gpu::ShaderLibrary& lib);
+    void run(Frame& f, const GlareSettings& g);
+
+  private:
+    struct Streaks {
+        gpu::Program program;
+        gpu::Uniform<float> step, weights;
+        gpu::Uniform<glm::vec3> tints;
+        gpu::Uniform<glm::vec2> dirs;
+        Streaks(const gpu::ShaderLibrary& lib, int n, bool sum);
+    };
+    struct Programs {
+        Streaks split, sum;
+    };
+    Programs& programs(int n);  // built on first use for n directions
+    const gpu::ShaderLibrary& mLib;
+    BrightProgram mBright;
+    gpu::Program mDown2;
+    std::map<int, std::unique_ptr<Programs>> mPrograms;
+    gpu::Framebuffer mStreakFbo[2];
+    gpu::Sampler mLinearZero, mLinearClamp;
+};
+
+/// At most this many streak directions.
+inline constexpr int MAX_STREAKS = 8;
+/// The glare bright pass's soft knee (Post.cpp).
+inline constexpr float GLARE_KNEE = 0.5f;
+
+}  // namespace arlight::post::gpupost
