@@ -16,8 +16,6 @@ std::span<const EmbeddedShader> arlight_ao_gpu();
 
 namespace arlight::ao {
 
-using gpu::setUniform;
-
 namespace {
 
 // Binding points shared with shaders/ao_common.glsl, ao_tree.comp and ao_refit.comp.
@@ -56,10 +54,52 @@ struct SizedBuffer {
 
 }  // namespace
 
+// An occlusion pass (all pairs or the tree walk), one variant per shadow model.
+struct PassProgram {
+    gpu::Program program;
+    gpu::Uniform<unsigned> count;
+    gpu::Uniform<float> side, nearDistance, opening, blendBand;
+    gpu::Uniform<int> blend;
+    PassProgram(const gpu::ShaderLibrary& lib, const char* stage, int model)
+        : program(lib.build({stage}, {"MODEL " + std::to_string(model)})),
+          count(program.id(), "uCount"),
+          side(program.id(), "uSide"),
+          nearDistance(program.id(), "uNearDistance"),
+          opening(program.id(), "uOpening"),
+          blendBand(program.id(), "uBlendBand"),
+          blend(program.id(), "uBlend") {}
+};
+
+// The tree's node accessibility refitted from the previous pass, level by level.
+struct RefitProgram {
+    gpu::Program program;
+    gpu::Uniform<unsigned> offset, listCount;
+    explicit RefitProgram(const gpu::ShaderLibrary& lib)
+        : program(lib.build({"ao_refit.comp"})),
+          offset(program.id(), "uOffset"),
+          listCount(program.id(), "uListCount") {}
+};
+
+// Per-vertex values from the surfels' slots.
+struct GatherProgram {
+    gpu::Program program;
+    gpu::Uniform<unsigned> vertexCount;
+    explicit GatherProgram(const gpu::ShaderLibrary& lib)
+        : program(lib.build({"ao_gather.comp"})), vertexCount(program.id(), "uVertexCount") {}
+};
+
+gpu::ShaderLibrary aoShaders() {
+    gpu::ShaderLibrary lib;
+    lib.add(gpu::embedded::arlight_ao_gpu());
+    return lib;
+}
+
 struct GpuOcclusion::Impl {
     Settings settings;
-    gpu::ShaderLibrary shaders;
-    gpu::Program pairs[3], tree[3], refit, gather;
+    gpu::ShaderLibrary shaders = aoShaders();
+    std::vector<PassProgram> pairs, tree;  // per shadow model
+    RefitProgram refit{shaders};
+    GatherProgram gather{shaders};
     SurfelTree surfelTree;
     // Layout of the current topology.
     bool layoutValid = false;
@@ -80,14 +120,10 @@ struct GpuOcclusion::Impl {
 
 GpuOcclusion::GpuOcclusion() : mImpl(std::make_unique<Impl>()) {
     Impl& m = *mImpl;
-    m.shaders.add(gpu::embedded::arlight_ao_gpu());
     for (int model = 0; model < 3; ++model) {
-        const std::string define = "MODEL " + std::to_string(model);
-        m.pairs[model] = m.shaders.build({"ao_pairs.comp"}, {define});
-        m.tree[model] = m.shaders.build({"ao_tree.comp"}, {define});
+        m.pairs.emplace_back(m.shaders, "ao_pairs.comp", model);
+        m.tree.emplace_back(m.shaders, "ao_tree.comp", model);
     }
-    m.refit = m.shaders.build({"ao_refit.comp"});
-    m.gather = m.shaders.build({"ao_gather.comp"});
 }
 
 GpuOcclusion::~GpuOcclusion() = default;
@@ -190,12 +226,14 @@ void GpuOcclusion::compute(const Surfels& s) {
 
     if (m.timing) m.timer.begin();
     const int model = static_cast<int>(st.shadow);
-    const GLuint program = st.method == Method::Tree ? m.tree[model].id() : m.pairs[model].id();
-    setUniform(program, "uCount", static_cast<unsigned>(n));
-    setUniform(program, "uSide", st.emitterSide == EmitterSide::Back ? 1.0f : -1.0f);
-    setUniform(program, "uNearDistance", st.nearDistance);
-    setUniform(program, "uOpening", st.opening);
-    setUniform(program, "uBlendBand", st.blendBand);
+    const PassProgram& pass = st.method == Method::Tree ? m.tree[static_cast<std::size_t>(model)]
+                                                        : m.pairs[static_cast<std::size_t>(model)];
+    const GLuint program = pass.program.id();
+    pass.count.set(static_cast<unsigned>(n));
+    pass.side.set(st.emitterSide == EmitterSide::Back ? 1.0f : -1.0f);
+    pass.nearDistance.set(st.nearDistance);
+    pass.opening.set(st.opening);
+    pass.blendBand.set(st.blendBand);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, POS_AREA, m.posArea.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, NORMALS, m.normals.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, ADJ_OFFSETS, m.adjOffsets.id());
@@ -214,15 +252,15 @@ void GpuOcclusion::compute(const Surfels& s) {
         if (st.method == Method::Tree) {
             // Node accessibility from the previous pass (all 1 in pass 1).
             for (std::size_t d = 0; d < m.refitOffsets.size(); ++d) {
-                setUniform(m.refit.id(), "uOffset", m.refitOffsets[d]);
-                setUniform(m.refit.id(), "uListCount", m.refitCounts[d]);
-                glUseProgram(m.refit.id());
+                m.refit.offset.set(m.refitOffsets[d]);
+                m.refit.listCount.set(m.refitCounts[d]);
+                glUseProgram(m.refit.program.id());
                 glDispatchCompute((m.refitCounts[d] + 63) / 64, 1, 1);
                 glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
             }
         }
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, RESULT, target);
-        setUniform(program, "uBlend", last && st.passes > 1 ? static_cast<int>(st.blend) : -1);
+        pass.blend.set(last && st.passes > 1 ? static_cast<int>(st.blend) : -1);
         glUseProgram(program);
         const GLuint local = st.method == Method::Tree ? 64 : 128;
         glDispatchCompute(static_cast<GLuint>((n + local - 1) / local), 1, 1);
@@ -233,8 +271,8 @@ void GpuOcclusion::compute(const Surfels& s) {
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, RESULT, m.result.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, VERTEX_SLOTS, m.vertexSlots.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, VERTEX_ACC, m.vertexAcc.id());
-    setUniform(m.gather.id(), "uVertexCount", static_cast<unsigned>(m.vertexCount));
-    glUseProgram(m.gather.id());
+    m.gather.vertexCount.set(static_cast<unsigned>(m.vertexCount));
+    glUseProgram(m.gather.program.id());
     glDispatchCompute(static_cast<GLuint>((m.vertexCount + 127) / 128), 1, 1);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_VERTEX_ATTRIB_ARRAY_BARRIER_BIT |
                     GL_BUFFER_UPDATE_BARRIER_BIT);
