@@ -63,6 +63,94 @@ double growthExponent(const std::vector<std::pair<double, double>>& pts) {
     return (k * sxy - sx * sy) / (k * sxx - sx * sx);
 }
 
+struct Variant {
+    const char* name;
+    ao::Method method;
+    bool gpu;
+    double exponentGuess;
+};
+
+// The median time of one full AO update of the deforming mesh (new positions -> surfels -> refit -> every
+// pass), over enough runs for half a second, at least one after a warm-up (which builds the tree).
+double timeUpdates(const Variant& v, Frames& frames, ao::Surfels& surfels, ao::GpuOcclusion& gpuAo,
+                   ao::Occlusion& cpu) {
+    int frame = 0;
+    auto update = [&] {
+        surfels.update(frames.frame[frame++ % 2]);
+        if (v.gpu)
+            gpuAo.compute(surfels);
+        else
+            (void)cpu.compute(surfels);
+    };
+    const auto t0 = Clock::now();
+    update();
+    glFinish();
+    const double first = msSince(t0);
+    const int runs = std::clamp(static_cast<int>(500.0 / std::max(first, 1e-3)), 1, 20);
+    return timeMs(runs, update, 0);
+}
+
+// The growth exponents of each variant's times, over all sizes and from 16k vertices.
+nlohmann::ordered_json growthOf(const std::map<std::string, std::vector<std::pair<double, double>>>& points) {
+    nlohmann::ordered_json growth;
+    for (const auto& [name, all] : points) {
+        std::vector<std::pair<double, double>> big;
+        for (auto p : all)
+            if (p.first >= 16384) big.push_back(p);
+        growth[name] = {{"exponent_from_16k", growthExponent(big)}, {"exponent_all", growthExponent(all)}};
+    }
+    return growth;
+}
+
+// tree_speedup_<device>: the tree's speed-up over all pairs on a device, where both were measured.
+void addSpeedup(nlohmann::ordered_json& row, const std::string& device) {
+    const std::string pairs = "pairs " + device, tree = "tree " + device;
+    if (row.contains(pairs) && row[pairs].contains("ms") && row.contains(tree) && row[tree].contains("ms"))
+        row["tree_speedup_" + device] = row[pairs]["ms"].get<double>() / row[tree]["ms"].get<double>();
+}
+
+// The table of `arlight bench ao` from its JSON.
+void printAoTable(const nlohmann::ordered_json& j) {
+    std::printf(
+        "arlight bench ao: time per full AO update of a deforming mesh (surfels, refit, %d passes, %s)\n",
+        j["settings"]["passes"].get<int>(), j["settings"]["shadow"].get<std::string>().c_str());
+    std::printf(
+        "GL renderer: %s, CPU threads: %d; paper (GeForce 7900 GTX, 1 pass): 64 v 320 FPS, 256 v 312, 1024 v "
+        "172\n\n",
+        j["renderer"].get<std::string>().c_str(), j["cpu_threads"].get<int>());
+    std::printf(
+        "  vertices   pairs cpu ms   tree cpu ms   pairs gpu ms   tree gpu ms   tree/pairs cpu  gpu   err "
+        "pairs  err tree\n");
+    for (const auto& r : j["rows"]) {
+        auto cell = [&](const char* k) {
+            char buf[32];
+            if (!r.contains(k)) return std::string("-");
+            if (r[k].contains("skipped"))
+                std::snprintf(buf, sizeof buf, "(~%.0fs)", r[k]["estimated_ms"].get<double>() / 1000.0);
+            else
+                std::snprintf(buf, sizeof buf, "%.2f", r[k]["ms"].get<double>());
+            return std::string(buf);
+        };
+        auto num = [&](const char* k, const char* sub = nullptr) {
+            char buf[32] = "-";
+            if (sub && r.contains(k) && r[k].contains(sub))
+                std::snprintf(buf, sizeof buf, "%.4f", r[k][sub].get<double>());
+            if (!sub && r.contains(k)) std::snprintf(buf, sizeof buf, "%.1fx", r[k].get<double>());
+            return std::string(buf);
+        };
+        std::printf("  %8d %14s %13s %14s %13s %16s %6s %10s %9s\n", r["vertices"].get<int>(),
+                    cell("pairs cpu").c_str(), cell("tree cpu").c_str(), cell("pairs gpu").c_str(),
+                    cell("tree gpu").c_str(), num("tree_speedup_cpu").c_str(),
+                    num("tree_speedup_gpu").c_str(), num("mean_abs_error_vs_embree", "pairs cpu").c_str(),
+                    num("mean_abs_error_vs_embree", "tree cpu").c_str());
+    }
+    std::printf("\n  growth exponent (time ~ n^k):");
+    for (const auto& [name, g] : j["growth"].items())
+        std::printf("  %s %.2f (from 16k: %.2f)", name.c_str(), g["exponent_all"].get<double>(),
+                    g["exponent_from_16k"].get<double>());
+    std::printf("\n");
+}
+
 }  // namespace
 
 int runAoBench(const AoBenchOptions& o) {
@@ -71,12 +159,6 @@ int runAoBench(const AoBenchOptions& o) {
     std::vector<int> sides;
     for (int side = 8; side * side <= o.maxVertices; side *= 2) sides.push_back(side);
 
-    struct Variant {
-        const char* name;
-        ao::Method method;
-        bool gpu;
-        double exponentGuess;
-    };
     const Variant variants[] = {{"pairs cpu", ao::Method::Pairs, false, 2.0},
                                 {"tree cpu", ao::Method::Tree, false, 1.3},
                                 {"pairs gpu", ao::Method::Pairs, true, 2.0},
@@ -107,22 +189,7 @@ int runAoBench(const AoBenchOptions& o) {
             st.method = v.method;
             ao::Occlusion cpu(st);
             gpuAo.setSettings(st);
-            int frame = 0;
-            // One full update of a deforming mesh: new positions -> surfels -> refit -> every pass.
-            auto update = [&] {
-                surfels.update(frames.frame[frame++ % 2]);
-                if (v.gpu)
-                    gpuAo.compute(surfels);
-                else
-                    (void)cpu.compute(surfels);
-            };
-            // Runs: enough for half a second, at least one after a warm-up (which builds the tree).
-            const auto t0 = Clock::now();
-            update();
-            glFinish();
-            const double first = msSince(t0);
-            const int runs = std::clamp(static_cast<int>(500.0 / std::max(first, 1e-3)), 1, 20);
-            const double ms = timeMs(runs, update, 0);
+            const double ms = timeUpdates(v, frames, surfels, gpuAo, cpu);
             row[v.name] = {{"ms", ms}, {"fps", 1000.0 / ms}};
             last[v.name] = {static_cast<double>(n), ms};
             points[v.name].push_back({static_cast<double>(n), ms});
@@ -130,12 +197,7 @@ int runAoBench(const AoBenchOptions& o) {
             log::info("bench ao: " + std::to_string(n) + " vertices, " + v.name + ": " + std::to_string(ms) +
                       " ms");
         }
-        if (row.contains("pairs cpu") && row["pairs cpu"].contains("ms") && row["tree cpu"].contains("ms"))
-            row["tree_speedup_cpu"] =
-                row["pairs cpu"]["ms"].get<double>() / row["tree cpu"]["ms"].get<double>();
-        if (row.contains("pairs gpu") && row["pairs gpu"].contains("ms") && row["tree gpu"].contains("ms"))
-            row["tree_speedup_gpu"] =
-                row["pairs gpu"]["ms"].get<double>() / row["tree gpu"]["ms"].get<double>();
+        for (const char* device : {"cpu", "gpu"}) addSpeedup(row, device);
         // Error against Embree where it is affordable (on the last frame's shape).
         if (n <= o.raytraceMaxVertices) {
             const ao::RayTraceResult truth = ao::rayTracedAccessibility(surfels);
@@ -159,56 +221,12 @@ int runAoBench(const AoBenchOptions& o) {
                      {"leaf_size", defaults.leafSize}};
     j["paper_figure10_fps"] = {{"64", 320}, {"256", 312}, {"1024", 172}};
     j["rows"] = rows;
-    nlohmann::ordered_json growth;
-    for (const Variant& v : variants) {
-        std::vector<std::pair<double, double>> all = points[v.name], big;
-        for (auto p : all)
-            if (p.first >= 16384) big.push_back(p);
-        growth[v.name] = {{"exponent_from_16k", growthExponent(big)}, {"exponent_all", growthExponent(all)}};
-    }
-    j["growth"] = growth;
+    j["growth"] = growthOf(points);
     if (o.json) {
         std::printf("%s\n", j.dump(2).c_str());
         return 0;
     }
-    std::printf(
-        "arlight bench ao: time per full AO update of a deforming mesh (surfels, refit, %d passes, %s)\n",
-        defaults.passes, ao::toString(defaults.shadow));
-    std::printf(
-        "GL renderer: %s, CPU threads: %d; paper (GeForce 7900 GTX, 1 pass): 64 v 320 FPS, 256 v 312, 1024 v "
-        "172\n\n",
-        context->renderer().c_str(), threadCount());
-    std::printf(
-        "  vertices   pairs cpu ms   tree cpu ms   pairs gpu ms   tree gpu ms   tree/pairs cpu  gpu   err "
-        "pairs  err tree\n");
-    for (const auto& r : rows) {
-        auto cell = [&](const char* k) {
-            char buf[32];
-            if (!r.contains(k)) return std::string("-");
-            if (r[k].contains("skipped"))
-                std::snprintf(buf, sizeof buf, "(~%.0fs)", r[k]["estimated_ms"].get<double>() / 1000.0);
-            else
-                std::snprintf(buf, sizeof buf, "%.2f", r[k]["ms"].get<double>());
-            return std::string(buf);
-        };
-        auto num = [&](const char* k, const char* sub = nullptr) {
-            char buf[32] = "-";
-            if (sub && r.contains(k) && r[k].contains(sub))
-                std::snprintf(buf, sizeof buf, "%.4f", r[k][sub].get<double>());
-            if (!sub && r.contains(k)) std::snprintf(buf, sizeof buf, "%.1fx", r[k].get<double>());
-            return std::string(buf);
-        };
-        std::printf("  %8d %14s %13s %14s %13s %16s %6s %10s %9s\n", r["vertices"].get<int>(),
-                    cell("pairs cpu").c_str(), cell("tree cpu").c_str(), cell("pairs gpu").c_str(),
-                    cell("tree gpu").c_str(), num("tree_speedup_cpu").c_str(),
-                    num("tree_speedup_gpu").c_str(), num("mean_abs_error_vs_embree", "pairs cpu").c_str(),
-                    num("mean_abs_error_vs_embree", "tree cpu").c_str());
-    }
-    std::printf("\n  growth exponent (time ~ n^k):");
-    for (const Variant& v : variants)
-        std::printf("  %s %.2f (from 16k: %.2f)", v.name, growth[v.name]["exponent_all"].get<double>(),
-                    growth[v.name]["exponent_from_16k"].get<double>());
-    std::printf("\n");
+    printAoTable(j);
     return 0;
 }
 

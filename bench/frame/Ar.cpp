@@ -37,6 +37,39 @@ ImageRGBA resized(const ImageRGBA& src, int w, int h) {
 }
 }  // namespace
 
+namespace {
+
+// The table of `arlight bench ar`.
+void printArTable(const gpu::HeadlessContext& context, const nlohmann::ordered_json& sizes) {
+    std::printf(
+        "arlight bench ar: the AR demo frame (plate, bunny with IBL and AO, ground shadows and contact AO, "
+        "exposure + bloom + glare)\n");
+    std::printf(
+        "GL renderer %s, CPU threads %d; target on llvmpipe: 30 FPS at 1280x720 with everything on\n\n",
+        context.renderer().c_str(), threadCount());
+    std::printf(
+        "  size         still ms   FPS   moving ms   FPS  | SH ms  AO ms  maps ms  draw ms  post ms (moving: "
+        "all of them)\n");
+    for (const auto& s : sizes) {
+        const auto& st = s["steps_ms"];
+        std::printf("  %4dx%-5d %9.1f %6.1f %10.1f %6.1f | %5.2f %6.1f %8.1f %8.1f %8.1f\n",
+                    s["width"].get<int>(), s["height"].get<int>(), s["still_frame_ms"].get<double>(),
+                    s["still_fps"].get<double>(), s["moving_frame_ms"].get<double>(),
+                    s["moving_fps"].get<double>(), st["sh_projection"].get<double>(),
+                    st["ao_object_and_ground"].get<double>(), st["shadow_maps"].get<double>(),
+                    st["draw"].get<double>(), st["post"].get<double>());
+    }
+    std::printf("\n  the draw's passes (each fenced by glFinish):\n");
+    for (const auto& s : sizes) {
+        const auto& d = s["draw_passes_ms"];
+        std::printf("  %4dx%-5d background %.1f ms, object and ground %.1f ms, MSAA resolve %.1f ms\n",
+                    s["width"].get<int>(), s["height"].get<int>(), d["background"].get<double>(),
+                    d["object_and_ground"].get<double>(), d["resolve"].get<double>());
+    }
+}
+
+}  // namespace
+
 int runArBench(int frames, bool json) {
     auto context = gpu::HeadlessContext::create(false);
     render::SceneDesc desc = render::readSceneFile(assetDirectory() / "scenes" / "ar.json");
@@ -103,31 +136,7 @@ int runArBench(int frames, bool json) {
         std::printf("%s\n", j.dump(2).c_str());
         return 0;
     }
-    std::printf(
-        "arlight bench ar: the AR demo frame (plate, bunny with IBL and AO, ground shadows and contact AO, "
-        "exposure + bloom + glare)\n");
-    std::printf(
-        "GL renderer %s, CPU threads %d; target on llvmpipe: 30 FPS at 1280x720 with everything on\n\n",
-        context->renderer().c_str(), threadCount());
-    std::printf(
-        "  size         still ms   FPS   moving ms   FPS  | SH ms  AO ms  maps ms  draw ms  post ms (moving: "
-        "all of them)\n");
-    for (const auto& s : sizes) {
-        const auto& st = s["steps_ms"];
-        std::printf("  %4dx%-5d %9.1f %6.1f %10.1f %6.1f | %5.2f %6.1f %8.1f %8.1f %8.1f\n",
-                    s["width"].get<int>(), s["height"].get<int>(), s["still_frame_ms"].get<double>(),
-                    s["still_fps"].get<double>(), s["moving_frame_ms"].get<double>(),
-                    s["moving_fps"].get<double>(), st["sh_projection"].get<double>(),
-                    st["ao_object_and_ground"].get<double>(), st["shadow_maps"].get<double>(),
-                    st["draw"].get<double>(), st["post"].get<double>());
-    }
-    std::printf("\n  the draw's passes (each fenced by glFinish):\n");
-    for (const auto& s : sizes) {
-        const auto& d = s["draw_passes_ms"];
-        std::printf("  %4dx%-5d background %.1f ms, object and ground %.1f ms, MSAA resolve %.1f ms\n",
-                    s["width"].get<int>(), s["height"].get<int>(), d["background"].get<double>(),
-                    d["object_and_ground"].get<double>(), d["resolve"].get<double>());
-    }
+    printArTable(*context, sizes);
     return 0;
 }
 

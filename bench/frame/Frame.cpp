@@ -33,6 +33,30 @@ struct Row {
 };
 }  // namespace
 
+namespace {
+
+// The table of `arlight bench frame`.
+void printFrameTable(const gpu::HeadlessContext& context, const nlohmann::ordered_json& sizes,
+                     std::size_t vertices, std::size_t triangles, int samples) {
+    std::printf(
+        "arlight bench frame: the paper's Figure 13 setting, Suzanne (%zu vertices, %zu triangles), "
+        "park.exr, MSAA %d\n",
+        vertices, triangles, samples);
+    std::printf("GL renderer %s (EGL %s), CPU threads %d; paper: GeForce 7900 GTX, 2008\n",
+                context.renderer().c_str(), context.platform().c_str(), threadCount());
+    for (const auto& s : sizes) {
+        std::printf(
+            "\n  %dx%d                                                     frame ms     FPS  x IBL   paper\n",
+            s["width"].get<int>(), s["height"].get<int>());
+        for (const auto& row : s["rows"])
+            std::printf("  %-60s %8.1f %7.1f %6.2f   %s\n", row["technique"].get<std::string>().c_str(),
+                        row["frame_ms"].get<double>(), row["fps"].get<double>(),
+                        row["ratio_to_ibl_alone"].get<double>(), row["paper"].get<std::string>().c_str());
+    }
+}
+
+}  // namespace
+
 int runFrameBench(int frames, bool json) {
     auto context = gpu::HeadlessContext::create(false);
     render::SceneDesc desc = render::readSceneFile(assetDirectory() / "scenes" / "demo.json");
@@ -110,21 +134,7 @@ int runFrameBench(int frames, bool json) {
         std::printf("%s\n", j.dump(2).c_str());
         return 0;
     }
-    std::printf(
-        "arlight bench frame: the paper's Figure 13 setting, Suzanne (%zu vertices, %zu triangles), "
-        "park.exr, MSAA %d\n",
-        vertices, triangles, samples);
-    std::printf("GL renderer %s (EGL %s), CPU threads %d; paper: GeForce 7900 GTX, 2008\n",
-                context->renderer().c_str(), context->platform().c_str(), threadCount());
-    for (const auto& s : sizes) {
-        std::printf(
-            "\n  %dx%d                                                     frame ms     FPS  x IBL   paper\n",
-            s["width"].get<int>(), s["height"].get<int>());
-        for (const auto& row : s["rows"])
-            std::printf("  %-60s %8.1f %7.1f %6.2f   %s\n", row["technique"].get<std::string>().c_str(),
-                        row["frame_ms"].get<double>(), row["fps"].get<double>(),
-                        row["ratio_to_ibl_alone"].get<double>(), row["paper"].get<std::string>().c_str());
-    }
+    printFrameTable(*context, sizes, vertices, triangles, samples);
     return 0;
 }
 

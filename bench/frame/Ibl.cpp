@@ -16,6 +16,32 @@
 
 namespace arlight::bench {
 
+namespace {
+
+// The table of `arlight bench ibl`.
+void printIblTable(const gpu::HeadlessContext& context, const render::Scene& scene, int width, int height,
+                   int samples, const nlohmann::json& rows, double exactFrame, const render::PassTimings& pt,
+                   const nlohmann::json& exact) {
+    std::printf("arlight bench ibl: %dx%d, MSAA %d, Suzanne (%zu triangles), park.exr\n", width, height,
+                samples, scene.mesh.triangleCount());
+    std::printf("GL renderer: %s (EGL %s), CPU threads: %d\n\n", context.renderer().c_str(),
+                context.platform().c_str(), threadCount());
+    std::printf("  SH samples    frame ms      FPS   projection ms\n");
+    for (const auto& r : rows)
+        std::printf("  %4d x %-4d %10.2f %8.1f %12.3f\n", r["n"].get<int>(), r["n"].get<int>(),
+                    r["frame_ms"].get<double>(), r["fps"].get<double>(), r["projection_ms"].get<double>());
+    std::printf("  exact       %10.2f %8.1f\n\n", exactFrame, 1000.0 / exactFrame);
+    std::printf("  time per pass at 32 x 32 (fenced):");
+    for (const render::PassTime& p : pt.passes) std::printf(" %s %.2f ms,", p.name.c_str(), p.ms);
+    std::printf("\n\n");
+    std::printf("  exact projection alone    CPU ms     GPU ms\n");
+    for (const auto& e : exact)
+        std::printf("  %-22s %9.2f %10.3f\n", e["probe"].get<std::string>().c_str(),
+                    e["cpu_ms"].get<double>(), e["gpu_ms"].get<double>());
+}
+
+}  // namespace
+
 int runIblBench(int frames, int width, int height, int samples, bool json) {
     render::SceneDesc desc = render::readSceneFile(assetDirectory() / "scenes" / "demo.json");
     desc.output.width = width;
@@ -81,22 +107,7 @@ int runIblBench(int frames, int width, int height, int samples, bool json) {
         std::printf("%s\n", j.dump(2).c_str());
         return 0;
     }
-    std::printf("arlight bench ibl: %dx%d, MSAA %d, Suzanne (%zu triangles), park.exr\n", width, height,
-                samples, scene.mesh.triangleCount());
-    std::printf("GL renderer: %s (EGL %s), CPU threads: %d\n\n", context->renderer().c_str(),
-                context->platform().c_str(), threadCount());
-    std::printf("  SH samples    frame ms      FPS   projection ms\n");
-    for (const auto& r : rows)
-        std::printf("  %4d x %-4d %10.2f %8.1f %12.3f\n", r["n"].get<int>(), r["n"].get<int>(),
-                    r["frame_ms"].get<double>(), r["fps"].get<double>(), r["projection_ms"].get<double>());
-    std::printf("  exact       %10.2f %8.1f\n\n", exactFrame, 1000.0 / exactFrame);
-    std::printf("  time per pass at 32 x 32 (fenced):");
-    for (const render::PassTime& p : pt.passes) std::printf(" %s %.2f ms,", p.name.c_str(), p.ms);
-    std::printf("\n\n");
-    std::printf("  exact projection alone    CPU ms     GPU ms\n");
-    for (const auto& e : exact)
-        std::printf("  %-22s %9.2f %10.3f\n", e["probe"].get<std::string>().c_str(),
-                    e["cpu_ms"].get<double>(), e["gpu_ms"].get<double>());
+    printIblTable(*context, scene, width, height, samples, rows, exactFrame, pt, exact);
     return 0;
 }
 

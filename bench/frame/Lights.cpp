@@ -26,11 +26,10 @@
 namespace arlight::bench {
 namespace fs = std::filesystem;
 
-int runLightsBench(int frames, int width, int height, bool json) {
-    nlohmann::ordered_json j;
-    j["cpu_threads"] = threadCount();
+namespace {
 
-    // (1) Extraction and projection per probe.
+// The lights' extraction and the residual's SH projection, per shipped probe, at two sizes.
+nlohmann::ordered_json extractionPerProbe() {
     nlohmann::ordered_json probes = nlohmann::ordered_json::array();
     for (const char* name : {"apartment", "park", "sunset", "studio"}) {
         const envmap::EnvMap file =
@@ -52,6 +51,40 @@ int runLightsBench(int frames, int width, int height, bool json) {
                               {"total_ms", extract + project}});
         }
     }
+    return probes;
+}
+
+// The table of `arlight bench lights`.
+void printLightsTable(const gpu::HeadlessContext& context, const nlohmann::ordered_json& probes,
+                      const nlohmann::ordered_json& rows, int width, int height, const render::Scene& scene) {
+    std::printf("arlight bench lights: GL renderer %s, CPU threads %d\n\n", context.renderer().c_str(),
+                threadCount());
+    std::printf("  extraction (automatic threshold) and SH projection of the residual, CPU\n");
+    std::printf("  probe       size        lights  extraction ms  projection ms   total ms\n");
+    for (const auto& p : probes)
+        std::printf("  %-10s  %-10s  %6d  %13.2f  %13.2f  %9.2f\n", p["probe"].get<std::string>().c_str(),
+                    p["size"].get<std::string>().c_str(), p["lights"].get<int>(),
+                    p["extraction_ms"].get<double>(), p["projection_ms"].get<double>(),
+                    p["total_ms"].get<double>());
+    std::printf(
+        "\n  %dx%d, Suzanne on a ground (%zu triangles), four suns; shadow maps %d^2, PCSS %d + %d taps\n",
+        width, height, scene.mesh.triangleCount(), scene.shadows.mapSize, scene.shadows.blockerSamples,
+        scene.shadows.filterSamples);
+    std::printf("  shadowed lights   static frame ms   x unshadowed   moving frame ms   x unshadowed\n");
+    for (const auto& r : rows)
+        std::printf("  %15d %17.2f %13.2fx %17.2f %13.2fx\n", r["shadowed_lights"].get<int>(),
+                    r["static_frame_ms"].get<double>(), r["static_over_unshadowed"].get<double>(),
+                    r["moving_frame_ms"].get<double>(), r["moving_over_unshadowed"].get<double>());
+}
+
+}  // namespace
+
+int runLightsBench(int frames, int width, int height, bool json) {
+    nlohmann::ordered_json j;
+    j["cpu_threads"] = threadCount();
+
+    // (1) Extraction and projection per probe.
+    const nlohmann::ordered_json probes = extractionPerProbe();
     j["probes"] = probes;
 
     // (2) Shadowed lights in the frame: four suns of different sizes over a sky.
@@ -111,24 +144,7 @@ int runLightsBench(int frames, int width, int height, bool json) {
         std::printf("%s\n", j.dump(2).c_str());
         return 0;
     }
-    std::printf("arlight bench lights: GL renderer %s, CPU threads %d\n\n", context->renderer().c_str(),
-                threadCount());
-    std::printf("  extraction (automatic threshold) and SH projection of the residual, CPU\n");
-    std::printf("  probe       size        lights  extraction ms  projection ms   total ms\n");
-    for (const auto& p : probes)
-        std::printf("  %-10s  %-10s  %6d  %13.2f  %13.2f  %9.2f\n", p["probe"].get<std::string>().c_str(),
-                    p["size"].get<std::string>().c_str(), p["lights"].get<int>(),
-                    p["extraction_ms"].get<double>(), p["projection_ms"].get<double>(),
-                    p["total_ms"].get<double>());
-    std::printf(
-        "\n  %dx%d, Suzanne on a ground (%zu triangles), four suns; shadow maps %d^2, PCSS %d + %d taps\n",
-        width, height, scene.mesh.triangleCount(), scene.shadows.mapSize, scene.shadows.blockerSamples,
-        scene.shadows.filterSamples);
-    std::printf("  shadowed lights   static frame ms   x unshadowed   moving frame ms   x unshadowed\n");
-    for (const auto& r : rows)
-        std::printf("  %15d %17.2f %13.2fx %17.2f %13.2fx\n", r["shadowed_lights"].get<int>(),
-                    r["static_frame_ms"].get<double>(), r["static_over_unshadowed"].get<double>(),
-                    r["moving_frame_ms"].get<double>(), r["moving_over_unshadowed"].get<double>());
+    printLightsTable(*context, probes, rows, width, height, scene);
     return 0;
 }
 

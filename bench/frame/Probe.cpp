@@ -20,6 +20,43 @@
 namespace arlight::bench {
 namespace fs = std::filesystem;
 
+namespace {
+
+// The table of `arlight bench probe`.
+void printProbeTable(const gpu::HeadlessContext& context, const render::EnvironmentSettings& settings,
+                     const nlohmann::ordered_json& rows) {
+    std::printf(
+        "arlight bench probe: GL renderer %s, CPU threads %d; prefilter %d^2 faces, %d levels, %d samples\n",
+        context.renderer().c_str(), threadCount(), settings.specularSize, settings.specularLevels,
+        settings.specularSamples);
+    std::printf(
+        "target: the whole relight (upload, prefilter, projection) of a 512x256 probe under 10 ms on "
+        "llvmpipe\n\n");
+    std::printf(
+        "  probe        SH uniform 32       SH uniform 128      SH exact            prefilter            "
+        "relight, GPU ms: defaults | per frame\n");
+    std::printf(
+        "               CPU ms   GPU ms     CPU ms   GPU ms     CPU ms   GPU ms     CPU ms  GPU ms*     "
+        "exact  unif. 32 |  exact  unif. 32\n");
+    for (const auto& r : rows)
+        std::printf(
+            "  %-10s %8.2f %8.2f   %8.2f %8.2f   %8.2f %8.2f   %8.1f %8.2f   %7.2f %7.2f  | %6.2f %7.2f\n",
+            r["probe"].get<std::string>().c_str(), r["uniform_32"]["cpu_ms"].get<double>(),
+            r["uniform_32"]["gpu_ms"].get<double>(), r["uniform_128"]["cpu_ms"].get<double>(),
+            r["uniform_128"]["gpu_ms"].get<double>(), r["exact"]["cpu_ms"].get<double>(),
+            r["exact"]["gpu_ms"].get<double>(), r["prefilter"]["cpu_ms"].get<double>(),
+            r["prefilter"]["gpu_update_ms"].get<double>(), r["relight_gpu_ms"]["exact"].get<double>(),
+            r["relight_gpu_ms"]["uniform_32"].get<double>(),
+            r["per_frame_relight_gpu_ms"]["exact"].get<double>(),
+            r["per_frame_relight_gpu_ms"]["uniform_32"].get<double>());
+    std::printf("\n  * Renderer::updateEnvironment with the defaults: the upload and the prefilter.\n");
+    std::printf(
+        "  relight: updateEnvironment + projectSh; per frame: 64^2 faces, 32 samples (specular.size, "
+        "specular.samples).\n");
+}
+
+}  // namespace
+
 int runProbeBench(int frames, bool json) {
     auto context = gpu::HeadlessContext::create(false);
     const envmap::EnvMap probe = envmap::loadEnvMap(assetDirectory() / "hdri" / "apartment.exr");
@@ -85,34 +122,7 @@ int runProbeBench(int frames, bool json) {
         std::printf("%s\n", j.dump(2).c_str());
         return 0;
     }
-    std::printf(
-        "arlight bench probe: GL renderer %s, CPU threads %d; prefilter %d^2 faces, %d levels, %d samples\n",
-        context->renderer().c_str(), threadCount(), settings.specularSize, settings.specularLevels,
-        settings.specularSamples);
-    std::printf(
-        "target: the whole relight (upload, prefilter, projection) of a 512x256 probe under 10 ms on "
-        "llvmpipe\n\n");
-    std::printf(
-        "  probe        SH uniform 32       SH uniform 128      SH exact            prefilter            "
-        "relight, GPU ms: defaults | per frame\n");
-    std::printf(
-        "               CPU ms   GPU ms     CPU ms   GPU ms     CPU ms   GPU ms     CPU ms  GPU ms*     "
-        "exact  unif. 32 |  exact  unif. 32\n");
-    for (const auto& r : rows)
-        std::printf(
-            "  %-10s %8.2f %8.2f   %8.2f %8.2f   %8.2f %8.2f   %8.1f %8.2f   %7.2f %7.2f  | %6.2f %7.2f\n",
-            r["probe"].get<std::string>().c_str(), r["uniform_32"]["cpu_ms"].get<double>(),
-            r["uniform_32"]["gpu_ms"].get<double>(), r["uniform_128"]["cpu_ms"].get<double>(),
-            r["uniform_128"]["gpu_ms"].get<double>(), r["exact"]["cpu_ms"].get<double>(),
-            r["exact"]["gpu_ms"].get<double>(), r["prefilter"]["cpu_ms"].get<double>(),
-            r["prefilter"]["gpu_update_ms"].get<double>(), r["relight_gpu_ms"]["exact"].get<double>(),
-            r["relight_gpu_ms"]["uniform_32"].get<double>(),
-            r["per_frame_relight_gpu_ms"]["exact"].get<double>(),
-            r["per_frame_relight_gpu_ms"]["uniform_32"].get<double>());
-    std::printf("\n  * Renderer::updateEnvironment with the defaults: the upload and the prefilter.\n");
-    std::printf(
-        "  relight: updateEnvironment + projectSh; per frame: 64^2 faces, 32 samples (specular.size, "
-        "specular.samples).\n");
+    printProbeTable(*context, settings, rows);
     return 0;
 }
 

@@ -116,6 +116,7 @@ struct GpuOcclusion::Impl {
     GpuOcclusionTimings timings;
 
     void buildLayout(const Surfels& s);
+    void upload(const Surfels& s);
 };
 
 GpuOcclusion::GpuOcclusion() : mImpl(std::make_unique<Impl>()) {
@@ -195,33 +196,37 @@ void GpuOcclusion::Impl::buildLayout(const Surfels& s) {
     layoutValid = true;
 }
 
-void GpuOcclusion::compute(const Surfels& s) {
-    Impl& m = *mImpl;
-    const Settings& st = m.settings;
+// The surfels (and the tree) uploaded in slot order; the layout rebuilt when the topology changed.
+void GpuOcclusion::Impl::upload(const Surfels& s) {
     const auto t0 = std::chrono::steady_clock::now();
-    if (!m.layoutValid || m.count != s.size() || m.vertexCount != s.vertexCount() ||
-        m.layoutLeafSize != st.leafSize)
-        m.buildLayout(s);
+    if (!layoutValid || count != s.size() || vertexCount != s.vertexCount() ||
+        layoutLeafSize != settings.leafSize)
+        buildLayout(s);
     else
-        m.surfelTree.refit(s);
-
-    // Surfels in slot order.
+        surfelTree.refit(s);
     const std::size_t n = s.size();
     std::vector<glm::vec4> pa(n), nr(n);
     for (std::size_t k = 0; k < n; ++k) {
-        const std::uint32_t j = m.slotToSurfel[k];
+        const std::uint32_t j = slotToSurfel[k];
         pa[k] = glm::vec4(s.position(j), s.area()[j]);
         nr[k] = glm::vec4(s.normal(j), 0.0f);
     }
-    m.posArea.set(pa.data(), n * 16);
-    m.normals.set(nr.data(), n * 16);
-    for (auto& a : m.acc) a.set(nullptr, n * 4);
-    m.result.set(nullptr, n * 4);
-    const auto& nodes = m.surfelTree.nodes();
-    m.nodes.set(nodes.data(), nodes.size() * sizeof(TreeNode));
-    m.nodeAcc.set(nullptr, nodes.size() * 4);
-    m.timings.uploadMs =
+    posArea.set(pa.data(), n * 16);
+    normals.set(nr.data(), n * 16);
+    for (auto& a : acc) a.set(nullptr, n * 4);
+    result.set(nullptr, n * 4);
+    const auto& treeNodes = surfelTree.nodes();
+    nodes.set(treeNodes.data(), treeNodes.size() * sizeof(TreeNode));
+    nodeAcc.set(nullptr, treeNodes.size() * 4);
+    timings.uploadMs =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void GpuOcclusion::compute(const Surfels& s) {
+    Impl& m = *mImpl;
+    const Settings& st = m.settings;
+    m.upload(s);
+    const std::size_t n = s.size();
     if (n == 0) return;
 
     if (m.timing) m.timer.begin();

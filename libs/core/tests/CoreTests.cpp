@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <vector>
 
 #include "arlight/core/AtomicFile.h"
@@ -13,6 +14,7 @@
 #include "arlight/core/ImageCompare.h"
 #include "arlight/core/Math.h"
 #include "arlight/core/Parallel.h"
+#include "arlight/core/Settings.h"
 
 namespace fs = std::filesystem;
 using namespace arlight;
@@ -111,4 +113,98 @@ TEST(ImageCompare, ComparesDisplayEncodedValuesAndMarksTheDifference) {
 TEST(ImageCompare, DifferentSizesAreAnError) {
     EXPECT_THROW(compareImages(ImageRGBA(2, 2), ImageRGBA(2, 3)), Error);
     EXPECT_THROW(compareImages(ImageRGBA(), ImageRGBA()), Error);
+}
+
+namespace {
+enum class Fruit { Apple, Pear };
+struct Inner {
+    float halfLife = 0.5f;
+};
+struct Options {
+    bool on = true;
+    int count = 2;
+    float gain = 1.0f;
+    Fruit fruit = Fruit::Apple;
+    std::optional<float> key = 0.18f;
+    glm::vec3 colour{0.5f};
+    Inner inner;
+};
+const settings::Schema<Options>& optionsSchema() {
+    static const settings::Schema<Options> schema = [] {
+        settings::Schema<Options> s("Test options.");
+        s.boolean("on", &Options::on, "On").control = "switch";
+        s.integer("count", &Options::count, 1, 3, "Count");
+        s.number("gain", &Options::gain, 0.0, 10.0, "Gain", "x");
+        s.choice("fruit", &Options::fruit,
+                 std::vector<std::pair<std::string, Fruit>>{{"apple", Fruit::Apple}, {"pear", Fruit::Pear}},
+                 "Fruit");
+        s.autoNumber("key", &Options::key, 1e-6, 1e6, "Key", "must be \"auto\" or a positive number");
+        s.vec3("colour", &Options::colour, "Colour", "", true);
+        static settings::Schema<Inner> inner("Inner.");
+        inner.number("halfLife", &Inner::halfLife, 0.001, 100.0, "Half-life", "s");
+        s.child("inner", &Options::inner, inner);
+        return s;
+    }();
+    return schema;
+}
+std::string invalid(Options& o, const std::string& key, const std::string& text) {
+    try {
+        settings::setFromText(optionsSchema().bind(o), key, text);
+    } catch (const settings::Invalid& e) {
+        return e.what();
+    }
+    return "";
+}
+}  // namespace
+
+TEST(Settings, TextSetsEachKindAndDefaultsComeFromTheStruct) {
+    Options o;
+    const settings::Bound b = optionsSchema().bind(o);
+    settings::setFromText(b, "on", "off");
+    settings::setFromText(b, "count", "3");
+    settings::setFromText(b, "gain", "2.5");
+    settings::setFromText(b, "fruit", "pear");
+    settings::setFromText(b, "key", "auto");
+    settings::setFromText(b, "colour", "0.1,0.2,0.3");
+    settings::setFromText(b, "inner.halfLife", "4");
+    EXPECT_FALSE(o.on);
+    EXPECT_EQ(o.count, 3);
+    EXPECT_FLOAT_EQ(o.gain, 2.5f);
+    EXPECT_EQ(o.fruit, Fruit::Pear);
+    EXPECT_FALSE(o.key.has_value());
+    EXPECT_FLOAT_EQ(o.colour.z, 0.3f);
+    EXPECT_FLOAT_EQ(o.inner.halfLife, 4.0f);
+    EXPECT_EQ(optionsSchema().defaults(),
+              (std::vector<std::string>{"true", "2", "1", "apple", "0.18", "[0.5, 0.5, 0.5]"}));
+}
+
+TEST(Settings, BadValuesSayWhatIsAccepted) {
+    Options o;
+    EXPECT_EQ(invalid(o, "on", "maybe"), "expected on or off, got 'maybe'");
+    EXPECT_EQ(invalid(o, "count", "4"), "must be between 1 and 3");
+    EXPECT_EQ(invalid(o, "count", "2.5"), "must be an integer");
+    EXPECT_EQ(invalid(o, "gain", "loud"), "expected a number, got 'loud'");
+    EXPECT_EQ(invalid(o, "fruit", "plum"), "must be one of apple, pear (got 'plum')");
+    EXPECT_EQ(invalid(o, "key", "-1"), "must be \"auto\" or a positive number");
+    EXPECT_EQ(invalid(o, "colour", "1,2"), "expected X,Y,Z, got '1,2'");
+    EXPECT_EQ(invalid(o, "nothing", "1"), "is not a setting");
+    // Typed values (a scene file's JSON) are checked by type too.
+    EXPECT_THROW(optionsSchema().find("gain")->set(&o, settings::Value(std::string("2"))), settings::Invalid);
+    EXPECT_THROW(optionsSchema().find("on")->set(&o, settings::Value(1.0)), settings::Invalid);
+    EXPECT_EQ(o.count, 2);  // nothing changed by the failures
+}
+
+TEST(Settings, ControlsByNameOrKeyPathAndTheGeneratedReference) {
+    Options o;
+    const std::vector<settings::Section> sections = {{"opts", optionsSchema().bind(o)}};
+    void* target = nullptr;
+    EXPECT_EQ(settings::findControl(sections, "switch", &target)->name, "on");
+    EXPECT_EQ(target, &o);
+    EXPECT_EQ(settings::findControl(sections, "opts.inner.halfLife", &target)->name, "halfLife");
+    EXPECT_EQ(target, &o.inner);
+    EXPECT_EQ(settings::findControl(sections, "opts.nothing", &target), nullptr);
+    const std::string md = settings::markdownReference({{"opts", &optionsSchema()}});
+    EXPECT_NE(md.find("| `opts.gain` | number | 1 | Gain (x); 0 to 10 |"), std::string::npos) << md;
+    EXPECT_NE(md.find("`opts.inner.halfLife`"), std::string::npos);
+    EXPECT_NE(md.find("apple \\| pear"), std::string::npos);
 }

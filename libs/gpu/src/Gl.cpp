@@ -50,28 +50,6 @@ void setUniformArrayAt(GLuint p, GLint loc, const glm::mat4* m, GLsizei n) {
     glProgramUniformMatrix4fv(p, loc, n, GL_FALSE, glm::value_ptr(*m));
 }
 
-void setUniform(GLuint p, const char* name, float v) {
-    glProgramUniform1f(p, glGetUniformLocation(p, name), v);
-}
-void setUniform(GLuint p, const char* name, int v) {
-    glProgramUniform1i(p, glGetUniformLocation(p, name), v);
-}
-void setUniform(GLuint p, const char* name, unsigned v) {
-    glProgramUniform1ui(p, glGetUniformLocation(p, name), v);
-}
-void setUniform(GLuint p, const char* name, const glm::vec3& v) {
-    glProgramUniform3fv(p, glGetUniformLocation(p, name), 1, glm::value_ptr(v));
-}
-void setUniform(GLuint p, const char* name, const glm::vec4& v) {
-    glProgramUniform4fv(p, glGetUniformLocation(p, name), 1, glm::value_ptr(v));
-}
-void setUniform(GLuint p, const char* name, const glm::mat3& m) {
-    glProgramUniformMatrix3fv(p, glGetUniformLocation(p, name), 1, GL_FALSE, glm::value_ptr(m));
-}
-void setUniform(GLuint p, const char* name, const glm::mat4& m) {
-    glProgramUniformMatrix4fv(p, glGetUniformLocation(p, name), 1, GL_FALSE, glm::value_ptr(m));
-}
-
 Buffer createBuffer(std::size_t bytes, const void* data, GLbitfield flags) {
     GLuint id = 0;
     glCreateBuffers(1, &id);

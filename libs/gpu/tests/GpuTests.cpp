@@ -125,3 +125,35 @@ TEST(Gpu, EglDevicePlatformGivesTheSameCore45Context) {
     std::printf("  EGL device platform renderer: %s\n", ctx->renderer().c_str());
     EXPECT_THROW(HeadlessContext::create(true, "wayland"), Error);
 }
+
+TEST(Gpu, TypedUniformsSetByTheirCachedLocation) {
+    auto ctx = HeadlessContext::create();
+    static const EmbeddedShader files[] = {
+        {"scale.comp",
+         "layout(local_size_x = 4) in;\nlayout(std430, binding = 0) buffer B { float v[]; };\nuniform float "
+         "uScale;\n"
+         "uniform vec2 uPair[2];\nvoid main() { uint i = gl_GlobalInvocationID.x; v[i] = uScale * uPair[i / "
+         "2u][i % 2u]; }\n"}};
+    ShaderLibrary lib;
+    lib.add(files);
+    Program p = lib.build({"scale.comp"});
+    const Uniform<float> scale(p.id(), "uScale");
+    const Uniform<glm::vec2> pair(p.id(), "uPair");
+    const Uniform<float> removed(p.id(), "uNotInTheShader");
+    EXPECT_TRUE(scale.active());
+    EXPECT_FALSE(removed.active());
+    scale.set(3.0f);
+    const glm::vec2 values[2] = {{1.0f, 2.0f}, {3.0f, 4.0f}};
+    pair.set(std::span<const glm::vec2>(values));
+    removed.set(1.0f);  // a uniform the linker removed sets nothing, and no GL error
+    Buffer buf = createBuffer(4 * sizeof(float), nullptr, GL_DYNAMIC_STORAGE_BIT);
+    glUseProgram(p.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, buf.id());
+    glDispatchCompute(1, 1, 1);
+    glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+    float out[4] = {};
+    glGetNamedBufferSubData(buf.id(), 0, sizeof out, out);
+    EXPECT_EQ(out[0], 3.0f);
+    EXPECT_EQ(out[3], 12.0f);
+    EXPECT_TRUE(ctx->takeDebugErrors().empty());
+}

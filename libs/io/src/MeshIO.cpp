@@ -74,23 +74,36 @@ std::shared_ptr<const ImageRGBA> loadTextureFile(const fs::path& file) {
 
 // ---- OBJ ----
 
-Mesh readObj(const fs::path& path) {
-    // tinyobjloader reads "nan" as 0 without complaint: look for non-finite vertex values first.
-    {
-        std::ifstream in(path);
-        std::string line;
-        std::size_t lineNo = 0;
-        while (std::getline(in, line)) {
-            ++lineNo;
-            if (line.rfind("v ", 0) != 0) continue;
-            std::string lowered = line;
-            std::transform(lowered.begin(), lowered.end(), lowered.begin(),
-                           [](unsigned char c) { return std::tolower(c); });
-            if (lowered.find("nan") != std::string::npos || lowered.find("inf") != std::string::npos)
-                fail(path.string(),
-                     "line " + std::to_string(lineNo) + ": vertex position is not finite (NaN or Inf)");
-        }
+// tinyobjloader reads "nan" as 0 without complaint: look for non-finite vertex values first.
+void checkObjVerticesFinite(const fs::path& path) {
+    std::ifstream in(path);
+    std::string line;
+    std::size_t lineNo = 0;
+    while (std::getline(in, line)) {
+        ++lineNo;
+        if (line.rfind("v ", 0) != 0) continue;
+        std::string lowered = line;
+        std::transform(lowered.begin(), lowered.end(), lowered.begin(),
+                       [](unsigned char c) { return std::tolower(c); });
+        if (lowered.find("nan") != std::string::npos || lowered.find("inf") != std::string::npos)
+            fail(path.string(),
+                 "line " + std::to_string(lineNo) + ": vertex position is not finite (NaN or Inf)");
     }
+}
+
+// An MTL material: Kd and its texture, d, Pr, Pm.
+Material objMaterial(const tinyobj::material_t& m, const fs::path& dir) {
+    Material mat;
+    mat.name = m.name;
+    mat.baseColor = glm::vec4(m.diffuse[0], m.diffuse[1], m.diffuse[2], m.dissolve);
+    mat.roughness = m.roughness > 0.0f ? m.roughness : 0.5f;
+    mat.metallic = m.metallic;
+    if (!m.diffuse_texname.empty()) mat.baseColorTexture = loadTextureFile(dir / m.diffuse_texname);
+    return mat;
+}
+
+Mesh readObj(const fs::path& path) {
+    checkObjVerticesFinite(path);
     tinyobj::ObjReader reader;
     tinyobj::ObjReaderConfig config;
     config.triangulate = true;
@@ -102,15 +115,7 @@ Mesh readObj(const fs::path& path) {
     const tinyobj::attrib_t& attrib = reader.GetAttrib();
     Mesh mesh;
     const fs::path dir = path.parent_path();
-    for (const tinyobj::material_t& m : reader.GetMaterials()) {
-        Material mat;
-        mat.name = m.name;
-        mat.baseColor = glm::vec4(m.diffuse[0], m.diffuse[1], m.diffuse[2], m.dissolve);
-        mat.roughness = m.roughness > 0.0f ? m.roughness : 0.5f;
-        mat.metallic = m.metallic;
-        if (!m.diffuse_texname.empty()) mat.baseColorTexture = loadTextureFile(dir / m.diffuse_texname);
-        mesh.materials.push_back(mat);
-    }
+    for (const tinyobj::material_t& m : reader.GetMaterials()) mesh.materials.push_back(objMaterial(m, dir));
     if (mesh.materials.empty()) mesh.materials.push_back(Material{});
 
     // One vertex per distinct (position, normal, uv) triple; triangles grouped by material.

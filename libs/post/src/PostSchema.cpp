@@ -3,6 +3,50 @@
 
 namespace arlight::post {
 
+namespace {
+
+// The glare streaks and the eye's adaptation.
+void declareGlareAndAdaptation(settings::Schema<PostOptions>& s) {
+    auto& glare = s.custom(
+        "glare", "off \\| cross \\| snow \\| sunny",
+        "Kawase streaks: `off`, `cross` (4), `snow` (6, chromatic), `sunny` (8, chromatic)",
+        [](PostOptions& p, const settings::Value& v) {
+            const std::string* t = std::get_if<std::string>(&v);
+            if (!t) throw settings::Invalid("must be a string");
+            for (const auto& [n, e] : glarePresetNames())
+                if (n == *t) {
+                    const float strength = p.settings.glare.strength;
+                    p.settings.glare = glarePreset(e);
+                    p.settings.glare.strength = strength;
+                    return;
+                }
+            throw settings::Invalid("must be one of off, cross, snow, sunny (got '" + *t + "')");
+        },
+        [](const PostOptions& p) {
+            for (const auto& [n, e] : glarePresetNames())
+                if (e == p.settings.glare.preset) return n;
+            return std::string("?");
+        });
+    glare.flag = "--glare", glare.control = "glare";
+    for (const auto& entry : glarePresetNames()) glare.choices.push_back(entry.first);
+    auto& glareStrength = s.number(
+        "glareStrength", [](PostOptions & p) -> auto& { return p.settings.glare.strength; }, 0.0, 10.0,
+        "The streaks added times this");
+    glareStrength.uiHi = 1.0, glareStrength.control = "glare.strength";
+    static settings::Schema<PostOptions> adaptation(
+        "Eye-adaptation half-lives, used over `--frames` sequences.");
+    auto& brighten = adaptation.number("brighten", &PostOptions::brighten, 1e-3, 1e4,
+                                       "Half-life toward a brighter frame", "s");
+    brighten.uiLo = 0.01, brighten.uiHi = 5.0, brighten.control = "adapt.brighten";
+    auto& darken =
+        adaptation.number("darken", &PostOptions::darken, 1e-3, 1e4, "Half-life toward a darker frame", "s");
+    darken.uiLo = 0.01, darken.uiHi = 5.0, darken.control = "adapt.darken";
+    s.child(
+        "adaptation", [](PostOptions& p) -> PostOptions& { return p; }, adaptation);
+}
+
+}  // namespace
+
 const settings::Schema<PostOptions>& postSchema() {
     static const settings::Schema<PostOptions> schema = [] {
         settings::Schema<PostOptions> s(
@@ -50,42 +94,7 @@ const settings::Schema<PostOptions>& postSchema() {
             auto& b = static_cast<PostOptions*>(self)->settings.bloom;
             b.weight = std::min(1.0f, b.strength * BloomSettings{}.weight / BloomSettings{}.strength);
         };
-        auto& glare = s.custom(
-            "glare", "off \\| cross \\| snow \\| sunny",
-            "Kawase streaks: `off`, `cross` (4), `snow` (6, chromatic), `sunny` (8, chromatic)",
-            [](PostOptions& p, const settings::Value& v) {
-                const std::string* t = std::get_if<std::string>(&v);
-                if (!t) throw settings::Invalid("must be a string");
-                for (const auto& [n, e] : glarePresetNames())
-                    if (n == *t) {
-                        const float strength = p.settings.glare.strength;
-                        p.settings.glare = glarePreset(e);
-                        p.settings.glare.strength = strength;
-                        return;
-                    }
-                throw settings::Invalid("must be one of off, cross, snow, sunny (got '" + *t + "')");
-            },
-            [](const PostOptions& p) {
-                for (const auto& [n, e] : glarePresetNames())
-                    if (e == p.settings.glare.preset) return n;
-                return std::string("?");
-            });
-        glare.flag = "--glare", glare.control = "glare";
-        for (const auto& entry : glarePresetNames()) glare.choices.push_back(entry.first);
-        auto& glareStrength = s.number(
-            "glareStrength", [](PostOptions & p) -> auto& { return p.settings.glare.strength; }, 0.0, 10.0,
-            "The streaks added times this");
-        glareStrength.uiHi = 1.0, glareStrength.control = "glare.strength";
-        static settings::Schema<PostOptions> adaptation(
-            "Eye-adaptation half-lives, used over `--frames` sequences.");
-        auto& brighten = adaptation.number("brighten", &PostOptions::brighten, 1e-3, 1e4,
-                                           "Half-life toward a brighter frame", "s");
-        brighten.uiLo = 0.01, brighten.uiHi = 5.0, brighten.control = "adapt.brighten";
-        auto& darken = adaptation.number("darken", &PostOptions::darken, 1e-3, 1e4,
-                                         "Half-life toward a darker frame", "s");
-        darken.uiLo = 0.01, darken.uiHi = 5.0, darken.control = "adapt.darken";
-        s.child(
-            "adaptation", [](PostOptions& p) -> PostOptions& { return p; }, adaptation);
+        declareGlareAndAdaptation(s);
         s.example =
             R"("post": {"operator": "aces", "key": "auto", "white": "auto", "bloom": "paper", "glare": "cross"})";
         return s;

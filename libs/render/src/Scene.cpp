@@ -14,12 +14,19 @@
 
 namespace arlight::render {
 
-Scene loadScene(const SceneDesc& d, std::optional<envmap::EnvMap> environment,
-                std::optional<ImageRGBA> plate) {
-    Scene s;
+namespace {
+
+// The lowest world Y of the mesh under `model` (+inf for an empty mesh).
+float lowestPoint(const io::Mesh& mesh, const glm::mat4& model) {
+    float lowest = std::numeric_limits<float>::max();
+    for (const glm::vec3& p : mesh.positions) lowest = std::min(lowest, (model * glm::vec4(p, 1.0f)).y);
+    return lowest;
+}
+
+// The environment and its settings.
+void loadEnvironment(const SceneDesc& d, std::optional<envmap::EnvMap> environment, Scene& s) {
     if (d.environment.file.empty() && !environment)
         throw Error("the scene names no environment (key 'environment.file' or --env)");
-    // No model: an empty mesh (a plate of the ground alone, for instance).
     s.environment = environment ? std::move(*environment)
                                 : envmap::loadEnvMap(d.environment.file, d.environment.projection);
     s.shSmoothing = d.environment.smoothing;
@@ -29,8 +36,11 @@ Scene loadScene(const SceneDesc& d, std::optional<envmap::EnvMap> environment,
     s.environmentSettings.specularSize = d.specular.size;
     s.environmentSettings.specularLevels = d.specular.levels;
     s.environmentSettings.specularSamples = d.specular.samples;
+}
 
-    // Model: optionally centred with its largest side scaled to `scale` metres.
+// The model, optionally centred with its largest side scaled to `scale` metres; returns its bounding
+// radius in world units. No model: an empty mesh (a plate of the ground alone, for instance).
+float loadModel(const SceneDesc& d, Scene& s) {
     if (!d.model.file.empty()) {
         s.mesh = io::readMesh(d.model.file);
     } else {
@@ -54,42 +64,35 @@ Scene loadScene(const SceneDesc& d, std::optional<envmap::EnvMap> environment,
               fit;
     if (d.background.board.present() && !s.mesh.positions.empty()) {
         // On the board: the lowest point at the offset's height.
-        float lowest = std::numeric_limits<float>::max();
-        for (const glm::vec3& p : s.mesh.positions)
-            lowest = std::min(lowest, (s.model * glm::vec4(p, 1.0f)).y);
+        const float lowest = lowestPoint(s.mesh, s.model);
         s.model =
             glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, d.model.position.y - lowest, 0.0f)) * s.model;
     }
+    return radius;
+}
 
-    s.shadows = d.shadows;
-    validate(s.shadows);
-    // AR: a plate behind the object, a shadow-catching ground under it unless the scene says otherwise.
-    SceneDesc::Ground groundDesc = d.ground;
+// AR: a plate behind the object, a shadow-catching ground under it unless the scene says otherwise.
+void loadPlateAndGround(const SceneDesc& d, std::optional<ImageRGBA> plate, float radius, Scene& s) {
+    SceneDesc::Ground g = d.ground;
     if (plate) {
         s.plate = std::move(plate);
     } else if (!d.background.file.empty()) {
         s.plate = io::readImage(d.background.file);
     }
     // (Without an object there is nothing to catch.)
-    if (s.plate && !s.mesh.positions.empty() && !groundDesc.enabled && !groundDesc.catcher)
-        groundDesc.enabled = true;
-    if (groundDesc.enabled) {
-        GroundPlane g;
-        float lowest = std::numeric_limits<float>::max();
-        for (const glm::vec3& p : s.mesh.positions)
-            lowest = std::min(lowest, (s.model * glm::vec4(p, 1.0f)).y);
-        g.height = groundDesc.height ? *groundDesc.height : (s.mesh.positions.empty() ? 0.0f : lowest);
-        g.size = groundDesc.size > 0.0f ? groundDesc.size : 8.0f * std::max(radius, 1e-3f);
-        g.material = MaterialOverride{groundDesc.baseColor, groundDesc.metallic, groundDesc.roughness,
-                                      groundDesc.reflectance};
-        g.catcher = groundDesc.catcher.value_or(s.plate.has_value());
-        if (!groundDesc.proxy.empty()) g.proxy = io::readMesh(groundDesc.proxy);
-        s.ground = g;
-    }
+    if (s.plate && !s.mesh.positions.empty() && !g.enabled && !g.catcher) g.enabled = true;
+    if (!g.enabled) return;
+    GroundPlane ground;
+    ground.height = g.height ? *g.height : (s.mesh.positions.empty() ? 0.0f : lowestPoint(s.mesh, s.model));
+    ground.size = g.size > 0.0f ? g.size : 8.0f * std::max(radius, 1e-3f);
+    ground.material = MaterialOverride{g.baseColor, g.metallic, g.roughness, g.reflectance};
+    ground.catcher = g.catcher.value_or(s.plate.has_value());
+    if (!g.proxy.empty()) ground.proxy = io::readMesh(g.proxy);
+    s.ground = ground;
+}
 
-    if (d.material.enabled) s.material = materialOverride(d.material);
-
-    // Camera: explicit, or an orbit that frames the model's bounding sphere.
+// The camera: explicit, or an orbit that frames the model's bounding sphere.
+void placeCamera(const SceneDesc& d, float radius, Scene& s) {
     const float fov = static_cast<float>(d.camera.fovDegrees * PI / 180.0);
     if (d.camera.position) {
         s.camera.position = *d.camera.position;
@@ -97,33 +100,46 @@ Scene loadScene(const SceneDesc& d, std::optional<envmap::EnvMap> environment,
         if (!(glm::length(d.camera.up) > 0.0f)) throw Error("the scene's camera.up has no direction");
         s.camera.up = glm::normalize(d.camera.up);
         s.camera.fovY = fov;
-    } else {
-        const glm::vec3 target = d.model.fit ? d.model.position + d.camera.target : d.camera.target;
-        const float aspect =
-            s.plate ? static_cast<float>(s.plate->width()) / static_cast<float>(s.plate->height())
-                    : static_cast<float>(d.output.width) / static_cast<float>(d.output.height);
-        const float halfFov = 0.5f * std::min(fov, 2.0f * std::atan(std::tan(0.5f * fov) * aspect));
-        const float distance = d.camera.distance > 0 ? d.camera.distance : 1.05f * radius / std::sin(halfFov);
-        s.camera = Camera::orbit(target, static_cast<float>(d.camera.yawDegrees * PI / 180.0),
-                                 static_cast<float>(d.camera.pitchDegrees * PI / 180.0), distance, fov);
+        return;
     }
+    const glm::vec3 target = d.model.fit ? d.model.position + d.camera.target : d.camera.target;
+    const float aspect = s.plate
+                             ? static_cast<float>(s.plate->width()) / static_cast<float>(s.plate->height())
+                             : static_cast<float>(d.output.width) / static_cast<float>(d.output.height);
+    const float halfFov = 0.5f * std::min(fov, 2.0f * std::atan(std::tan(0.5f * fov) * aspect));
+    const float distance = d.camera.distance > 0 ? d.camera.distance : 1.05f * radius / std::sin(halfFov);
+    s.camera = Camera::orbit(target, static_cast<float>(d.camera.yawDegrees * PI / 180.0),
+                             static_cast<float>(d.camera.pitchDegrees * PI / 180.0), distance, fov);
+}
 
+// The SH projection and its window.
+void setShProjection(const SceneDesc& d, Scene& s) {
     s.shMethod = d.sh.method;
     s.shSamples = d.sh.samples;
-    if (d.sh.window < 0) {
-        s.shWindowWidth = sh::autoWindow(sh::projectExact(s.environment));
-    } else {
-        s.shWindowWidth = d.sh.window;
-    }
+    s.shWindowWidth = d.sh.window < 0 ? sh::autoWindow(sh::projectExact(s.environment)) : d.sh.window;
     if (s.shWindowWidth > 0) {
         const auto f = sh::lanczosFactors(s.shWindowWidth);
         s.shWindow = glm::vec3(static_cast<float>(f[0]), static_cast<float>(f[1]), static_cast<float>(f[2]));
     }
+}
+
+}  // namespace
+
+Scene loadScene(const SceneDesc& d, std::optional<envmap::EnvMap> environment,
+                std::optional<ImageRGBA> plate) {
+    Scene s;
+    loadEnvironment(d, std::move(environment), s);
+    const float radius = loadModel(d, s);
+    s.shadows = d.shadows;
+    validate(s.shadows);
+    loadPlateAndGround(d, std::move(plate), radius, s);
+    if (d.material.enabled) s.material = materialOverride(d.material);
+    placeCamera(d, radius, s);
+    setShProjection(d, s);
     s.width = s.plate ? s.plate->width() : d.output.width;
     s.height = s.plate ? s.plate->height() : d.output.height;
     s.samples = d.output.samples;
     s.exposure = d.output.exposure;
-
     s.ao = d.ao;
     ao::validate(s.ao.settings);
     s.post = postSettings(d);

@@ -16,6 +16,62 @@ using D = SceneDesc;
 
 namespace {
 
+// The environment's lights and its per-frame sources (a probe sequence, a ball video).
+void declareLightsAndSources(Schema<D::Environment>& s) {
+    s.custom(
+         "lights", "off \\| auto \\| count",
+         "Lights extracted from the probe ([lights.md](lights.md)): `off`, `auto` (up to 8, automatic "
+         "threshold) or a count 0 to 64",
+         [](D::Environment& e, const Value& v) {
+             if (const double* d = std::get_if<double>(&v)) {
+                 if (*d != static_cast<int>(*d) || *d < 0 || *d > 64)
+                     throw Invalid("must be between 0 and 64");
+                 e.lights.maxLights = static_cast<int>(*d);
+                 return;
+             }
+             const std::string* t = std::get_if<std::string>(&v);
+             if (!t) throw Invalid("must be off, auto or a light count");
+             try {
+                 e.lights = sh::parseLights(*t, "lights");
+             } catch (const Error&) {
+                 throw Invalid("must be off, auto or a light count (got '" + *t + "')");
+             }
+         },
+         [](const D::Environment& e) {
+             if (e.lights.maxLights == 0) return std::string("\"off\"");
+             if (e.lights.maxLights == sh::LightOptions{}.maxLights) return std::string("\"auto\"");
+             return std::to_string(e.lights.maxLights);
+         })
+        .flag = "--lights";
+    s.path("sequence", &D::Environment::sequence,
+           "A probe per frame: a file pattern with one `%d` field (`probes/frame_%04d.exr`); replaces "
+           "`file`")
+        .flag = "--env-sequence";
+    s.path("video", &D::Environment::video,
+           "A video of a mirror ball, one environment per frame (OpenCV videoio); replaces `file`")
+        .flag = "--env-video";
+    s.custom(
+         "ball", "\"detect\" \\| [cx, cy, r]",
+         "The ball's outline in the video, pixels (x right, y down), or found in the first frame",
+         [](D::Environment& e, const Value& v) {
+             if (const auto* a = std::get_if<std::vector<double>>(&v)) {
+                 if (a->size() != 3) throw Invalid("must be an array of 3 numbers");
+                 e.ball = std::to_string(static_cast<float>((*a)[0])) + "," +
+                          std::to_string(static_cast<float>((*a)[1])) + "," +
+                          std::to_string(static_cast<float>((*a)[2]));
+                 return;
+             }
+             const std::string* t = std::get_if<std::string>(&v);
+             if (!t) throw Invalid("must be \"detect\" or an array of 3 numbers");
+             e.ball = *t;  // "detect", or CX,CY,R from a flag (checked where the video is opened)
+         },
+         [](const D::Environment& e) { return "\"" + e.ball + "\""; })
+        .flag = "--ball";
+    s.number("smoothing", &D::Environment::smoothing, 0, 1e4,
+             "Time constant of the SH coefficients' smoothing over frames (0: off)", "s")
+        .flag = "--smoothing";
+}
+
 const Schema<D::Environment>& environmentSchema() {
     static const Schema<D::Environment> schema = [] {
         Schema<D::Environment> s("The light probe: an HDR image of the surroundings, or one per frame.");
@@ -42,58 +98,7 @@ const Schema<D::Environment>& environmentSchema() {
                                    "Radiance scale (with `background.match auto`: scales the match)");
         intensity.flag = "--intensity", intensity.control = "env.intensity", intensity.uiLo = 0.05,
         intensity.uiHi = 8, intensity.uiLog = true;
-        s.custom(
-             "lights", "off \\| auto \\| count",
-             "Lights extracted from the probe ([lights.md](lights.md)): `off`, `auto` (up to 8, automatic "
-             "threshold) or a count 0 to 64",
-             [](D::Environment& e, const Value& v) {
-                 if (const double* d = std::get_if<double>(&v)) {
-                     if (*d != static_cast<int>(*d) || *d < 0 || *d > 64)
-                         throw Invalid("must be between 0 and 64");
-                     e.lights.maxLights = static_cast<int>(*d);
-                     return;
-                 }
-                 const std::string* t = std::get_if<std::string>(&v);
-                 if (!t) throw Invalid("must be off, auto or a light count");
-                 try {
-                     e.lights = sh::parseLights(*t, "lights");
-                 } catch (const Error&) {
-                     throw Invalid("must be off, auto or a light count (got '" + *t + "')");
-                 }
-             },
-             [](const D::Environment& e) {
-                 if (e.lights.maxLights == 0) return std::string("\"off\"");
-                 if (e.lights.maxLights == sh::LightOptions{}.maxLights) return std::string("\"auto\"");
-                 return std::to_string(e.lights.maxLights);
-             })
-            .flag = "--lights";
-        s.path("sequence", &D::Environment::sequence,
-               "A probe per frame: a file pattern with one `%d` field (`probes/frame_%04d.exr`); replaces "
-               "`file`")
-            .flag = "--env-sequence";
-        s.path("video", &D::Environment::video,
-               "A video of a mirror ball, one environment per frame (OpenCV videoio); replaces `file`")
-            .flag = "--env-video";
-        s.custom(
-             "ball", "\"detect\" \\| [cx, cy, r]",
-             "The ball's outline in the video, pixels (x right, y down), or found in the first frame",
-             [](D::Environment& e, const Value& v) {
-                 if (const auto* a = std::get_if<std::vector<double>>(&v)) {
-                     if (a->size() != 3) throw Invalid("must be an array of 3 numbers");
-                     e.ball = std::to_string(static_cast<float>((*a)[0])) + "," +
-                              std::to_string(static_cast<float>((*a)[1])) + "," +
-                              std::to_string(static_cast<float>((*a)[2]));
-                     return;
-                 }
-                 const std::string* t = std::get_if<std::string>(&v);
-                 if (!t) throw Invalid("must be \"detect\" or an array of 3 numbers");
-                 e.ball = *t;  // "detect", or CX,CY,R from a flag (checked where the video is opened)
-             },
-             [](const D::Environment& e) { return "\"" + e.ball + "\""; })
-            .flag = "--ball";
-        s.number("smoothing", &D::Environment::smoothing, 0, 1e4,
-                 "Time constant of the SH coefficients' smoothing over frames (0: off)", "s")
-            .flag = "--smoothing";
+        declareLightsAndSources(s);
         s.example =
             R"("environment": {"file": "../hdri/park.exr", "projection": "latlong", "rotation": 90, "intensity": 1.0})";
         return s;

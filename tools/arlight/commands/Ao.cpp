@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -13,6 +14,7 @@
 #include "arlight/ao/RayTraced.h"
 #include "arlight/core/Error.h"
 #include "arlight/core/Log.h"
+#include "arlight/core/Settings.h"
 #include "arlight/gpu/Context.h"
 #include "arlight/io/MeshIO.h"
 
@@ -26,14 +28,17 @@ namespace {
 const ao::Settings DEFAULTS;
 
 struct AoOptions {
-    std::string mesh, method = ao::toString(DEFAULTS.method), output, compare,
-                      shadow = ao::toString(DEFAULTS.shadow), blend = ao::toString(DEFAULTS.blend),
-                      side = ao::toString(DEFAULTS.emitterSide);
-    int passes = DEFAULTS.passes, rays = 0;
-    float opening = DEFAULTS.opening, nearDistance = DEFAULTS.nearDistance, maxDistance = 0.0f;
+    std::string mesh, method = ao::toString(DEFAULTS.method), output, compare;
+    std::map<std::string, std::string> surfelSettings;  // ao::settingsSchema() key -> text
+    int rays = 0;
+    float maxDistance = 0.0f;
     bool gpu = false, json = false;
 };
 
+// The names an ao::settingsSchema() choice takes, for a flag's check.
+std::vector<std::string> choicesOf(const char* key) {
+    return ao::settingsSchema().find(key)->choices;
+}
 double msSince(Clock::time_point t0) {
     return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
@@ -56,6 +61,129 @@ Errors errorsAgainst(const std::vector<float>& a, const std::vector<float>& trut
     return r;
 }
 
+// The surfel settings the flags give (ao::settingsSchema(), validated).
+ao::Settings surfelSettings(const AoOptions& o) {
+    ao::Settings st;
+    st.method = ao::parseMethod(o.method);
+    for (const auto& [key, text] : o.surfelSettings) {
+        try {
+            settings::setFromText(ao::settingsSchema().bind(st), key, text);
+        } catch (const settings::Invalid& e) {
+            fail("--" + key, e.what());
+        }
+    }
+    ao::validate(st);
+    return st;
+}
+
+// Bunnell's surfels on the GPU or the CPU; the time of one update (after a warm-up on the GPU).
+std::vector<float> surfelAccessibility(const ao::Surfels& surfels, const ao::Settings& st, bool onGpu,
+                                       double& ms, std::string& device) {
+    std::vector<float> perSurfel;
+    if (onGpu) {
+        auto context = gpu::HeadlessContext::create(false);
+        device = context->renderer();
+        ao::GpuOcclusion g;
+        g.setSettings(st);
+        g.compute(surfels);  // warm-up: compiles, builds the layout
+        (void)g.read();
+        const auto t0 = Clock::now();
+        g.compute(surfels);
+        perSurfel = g.read();
+        ms = msSince(t0);
+    } else {
+        ao::Occlusion occ(st);
+        const auto t0 = Clock::now();
+        perSurfel = occ.compute(surfels);
+        ms = msSince(t0);
+    }
+    return perSurfel;
+}
+
+int runAo(const AoOptions& o) {
+    if (!o.output.empty()) {
+        const fs::path out = o.output;
+        if (out.extension() != ".ply" && out.extension() != ".obj")
+            fail(o.output, "output must be .ply or .obj");
+        const fs::path dir = out.has_parent_path() ? out.parent_path() : fs::path(".");
+        if (!fs::is_directory(dir))
+            fail(o.output, "cannot write: folder '" + dir.string() + "' does not exist");
+    }
+    const io::Mesh mesh = io::readMesh(o.mesh);
+    const auto tBuild = Clock::now();
+    const ao::Surfels surfels(mesh.positions, mesh.indices);
+    const double surfelMs = msSince(tBuild);
+    ao::RayTraceSettings rt;
+    rt.rays = o.rays;
+    if (o.maxDistance > 0) rt.maxDistance = o.maxDistance;
+    const auto rayTrace = [&](double& ms) {
+        const auto t0 = Clock::now();
+        ao::RayTraceResult res = ao::rayTracedAccessibility(surfels, rt);
+        ms = msSince(t0);
+        return res;
+    };
+    ao::Settings st;
+    std::vector<float> perSurfel;
+    double ms = 0;
+    ao::RayTraceResult rtResult;
+    std::string device = "cpu";
+    if (o.method == "raytrace") {
+        rtResult = rayTrace(ms);
+        perSurfel = rtResult.accessibility;
+    } else {
+        st = surfelSettings(o);
+        perSurfel = surfelAccessibility(surfels, st, o.gpu, ms, device);
+    }
+    const std::vector<float> values = surfels.toVertices(perSurfel);
+    nlohmann::ordered_json j;
+    j["mesh"] = o.mesh;
+    j["vertices"] = mesh.positions.size();
+    j["surfels"] = surfels.size();
+    j["triangles"] = surfels.triangles().size() / 3;
+    j["method"] = o.method;
+    if (o.method != "raytrace") {
+        j["device"] = device;
+        j["passes"] = st.passes;
+        j["shadow"] = ao::toString(st.shadow);
+        j["blend"] = ao::toString(st.blend);
+        j["side"] = ao::toString(st.emitterSide);
+        if (st.method == ao::Method::Tree) j["opening"] = st.opening;
+    } else {
+        j["rays"] = rtResult.totalRays;
+        j["maxStandardError"] = rtResult.maxStandardError;
+    }
+    j["surfelsMs"] = surfelMs;
+    j["timeMs"] = ms;
+    if (o.compare == "raytrace") {
+        double rtMs = 0;
+        const ao::RayTraceResult truth = rayTrace(rtMs);
+        const Errors e = errorsAgainst(perSurfel, truth.accessibility);
+        j["compare"] = {{"reference", "raytrace"},
+                        {"meanAbsError", e.mean},
+                        {"p95AbsError", e.p95},
+                        {"maxAbsError", e.max},
+                        {"referenceMs", rtMs},
+                        {"referenceRays", truth.totalRays},
+                        {"referenceMaxStandardError", truth.maxStandardError}};
+        std::fprintf(
+            stderr,
+            "arlight: %s against Embree (%zu surfels): mean abs error %.4f, 95th percentile %.4f, max %.4f; "
+            "%.1f ms (ray tracing %.0f ms)\n",
+            o.method.c_str(), surfels.size(), e.mean, e.p95, e.max, ms, rtMs);
+    }
+    if (!o.output.empty()) {
+        io::writeMeshWithValues(o.output, mesh, values, "accessibility");
+        std::printf("%s\n", fs::absolute(o.output).string().c_str());
+    } else if (o.json) {
+        j["accessibility"] = values;
+        std::printf("%s\n", j.dump(2).c_str());
+    } else {
+        std::printf("%s\n", nlohmann::json(values).dump().c_str());
+    }
+    if (!o.output.empty() && o.json) std::fprintf(stderr, "%s\n", j.dump(2).c_str());
+    return 0;
+}
+
 }  // namespace
 
 Action addAoCommand(CLI::App& app) {
@@ -66,28 +194,26 @@ Action addAoCommand(CLI::App& app) {
         "all pairs or the disc tree, on the CPU or the GPU, or ray traced with Embree. Prints a JSON\n"
         "array in vertex order; -o writes the mesh with it as vertex colour.");
     cmd->add_option("mesh", o->mesh, "Mesh file: OBJ, glTF, GLB")->required();
+    std::vector<std::string> methods = choicesOf("method");
+    methods.push_back("raytrace");
     cmd->add_option("--method", o->method, "pairs, tree or raytrace")
-        ->check(CLI::IsMember({"pairs", "tree", "raytrace"}))
+        ->check(CLI::IsMember(methods))
         ->capture_default_str();
-    cmd->add_option("--passes", o->passes, "Surfel passes: 1, 2 or 3")
-        ->check(CLI::Range(1, 3))
-        ->capture_default_str();
-    cmd->add_option("--shadow", o->shadow, "Shadow term: bunnell, disc or triangle (exact near the receiver)")
-        ->check(CLI::IsMember({"bunnell", "disc", "triangle"}))
-        ->capture_default_str();
-    cmd->add_option("--blend", o->blend, "Blend of the last two passes: last, average, weighted, minmax")
-        ->check(CLI::IsMember({"last", "average", "weighted", "minmax"}))
-        ->capture_default_str();
-    cmd->add_option("--side", o->side,
-                    "Face of a surfel that blocks light: back (closed meshes) or front (open surfaces)")
-        ->check(CLI::IsMember({"back", "front"}))
-        ->capture_default_str();
-    cmd->add_option("--opening", o->opening, "Tree: use a node whole beyond this many of its radii")
-        ->check(CLI::Range(1.01f, 1e6f))
-        ->capture_default_str();
-    cmd->add_option("--near", o->nearDistance, "Triangle term: exact within this many disc radii")
-        ->check(CLI::Range(0.0f, 1e3f))
-        ->capture_default_str();
+    // The surfel settings, as ao::settingsSchema() declares them (docs: scene key ao.<name>).
+    const ao::Settings defaults;
+    for (const auto& [flag, key] :
+         std::vector<std::pair<std::string, std::string>>{{"--passes", "passes"},
+                                                          {"--shadow", "shadow"},
+                                                          {"--blend", "blend"},
+                                                          {"--side", "side"},
+                                                          {"--opening", "opening"},
+                                                          {"--near", "nearDistance"}}) {
+        const settings::Field& f = *ao::settingsSchema().find(key);
+        const std::string k = key;
+        cmd->add_option_function<std::string>(
+            flag, [o, k](const std::string& v) { o->surfelSettings[k] = v; },
+            f.doc + " (default " + f.show(&defaults) + ")");
+    }
     cmd->add_flag("--gpu", o->gpu, "Run the surfel method on the GPU (OpenGL compute)");
     cmd->add_option("--rays", o->rays,
                     "Ray tracing: rays per vertex (default: adaptive, standard error below 0.005)")
@@ -101,114 +227,7 @@ Action addAoCommand(CLI::App& app) {
     cmd->add_flag("--json", o->json, "Print a JSON object with the settings, timings, errors and the values");
     cmd->add_option("-o,--output", o->output,
                     "Write the mesh with accessibility as vertex colour: .ply or .obj");
-    return [o]() {
-        if (!o->output.empty()) {
-            const fs::path out = o->output;
-            if (out.extension() != ".ply" && out.extension() != ".obj")
-                fail(o->output, "output must be .ply or .obj");
-            const fs::path dir = out.has_parent_path() ? out.parent_path() : fs::path(".");
-            if (!fs::is_directory(dir))
-                fail(o->output, "cannot write: folder '" + dir.string() + "' does not exist");
-        }
-        const io::Mesh mesh = io::readMesh(o->mesh);
-        const auto tBuild = Clock::now();
-        const ao::Surfels surfels(mesh.positions, mesh.indices);
-        const double surfelMs = msSince(tBuild);
-
-        ao::RayTraceSettings rt;
-        rt.rays = o->rays;
-        if (o->maxDistance > 0) rt.maxDistance = o->maxDistance;
-        auto rayTrace = [&](double& ms, ao::RayTraceResult& res) {
-            const auto t0 = Clock::now();
-            res = ao::rayTracedAccessibility(surfels, rt);
-            ms = msSince(t0);
-        };
-
-        ao::Settings st;
-        std::vector<float> perSurfel;
-        double ms = 0, rtMs = 0;
-        ao::RayTraceResult rtResult;
-        std::string device = "cpu";
-        if (o->method == "raytrace") {
-            rayTrace(ms, rtResult);
-            perSurfel = rtResult.accessibility;
-        } else {
-            st.method = ao::parseMethod(o->method);
-            st.passes = o->passes;
-            st.shadow = ao::parseShadowModel(o->shadow);
-            st.blend = ao::parsePassBlend(o->blend);
-            st.emitterSide = ao::parseEmitterSide(o->side);
-            st.opening = o->opening;
-            st.nearDistance = o->nearDistance;
-            ao::validate(st);
-            if (o->gpu) {
-                auto context = gpu::HeadlessContext::create(false);
-                device = context->renderer();
-                ao::GpuOcclusion g;
-                g.setSettings(st);
-                g.compute(surfels);  // warm-up: compiles, builds the layout
-                (void)g.read();
-                const auto t0 = Clock::now();
-                g.compute(surfels);
-                perSurfel = g.read();
-                ms = msSince(t0);
-            } else {
-                ao::Occlusion occ(st);
-                const auto t0 = Clock::now();
-                perSurfel = occ.compute(surfels);
-                ms = msSince(t0);
-            }
-        }
-        const std::vector<float> values = surfels.toVertices(perSurfel);
-
-        nlohmann::ordered_json j;
-        j["mesh"] = o->mesh;
-        j["vertices"] = mesh.positions.size();
-        j["surfels"] = surfels.size();
-        j["triangles"] = surfels.triangles().size() / 3;
-        j["method"] = o->method;
-        if (o->method != "raytrace") {
-            j["device"] = device;
-            j["passes"] = st.passes;
-            j["shadow"] = ao::toString(st.shadow);
-            j["blend"] = ao::toString(st.blend);
-            j["side"] = ao::toString(st.emitterSide);
-            if (st.method == ao::Method::Tree) j["opening"] = st.opening;
-        } else {
-            j["rays"] = rtResult.totalRays;
-            j["maxStandardError"] = rtResult.maxStandardError;
-        }
-        j["surfelsMs"] = surfelMs;
-        j["timeMs"] = ms;
-        if (o->compare == "raytrace") {
-            ao::RayTraceResult truth;
-            rayTrace(rtMs, truth);
-            const Errors e = errorsAgainst(perSurfel, truth.accessibility);
-            j["compare"] = {{"reference", "raytrace"},
-                            {"meanAbsError", e.mean},
-                            {"p95AbsError", e.p95},
-                            {"maxAbsError", e.max},
-                            {"referenceMs", rtMs},
-                            {"referenceRays", truth.totalRays},
-                            {"referenceMaxStandardError", truth.maxStandardError}};
-            std::fprintf(stderr,
-                         "arlight: %s against Embree (%zu surfels): mean abs error %.4f, 95th percentile "
-                         "%.4f, max %.4f; "
-                         "%.1f ms (ray tracing %.0f ms)\n",
-                         o->method.c_str(), surfels.size(), e.mean, e.p95, e.max, ms, rtMs);
-        }
-        if (!o->output.empty()) {
-            io::writeMeshWithValues(o->output, mesh, values, "accessibility");
-            std::printf("%s\n", fs::absolute(o->output).string().c_str());
-        } else if (o->json) {
-            j["accessibility"] = values;
-            std::printf("%s\n", j.dump(2).c_str());
-        } else {
-            std::printf("%s\n", nlohmann::json(values).dump().c_str());
-        }
-        if (!o->output.empty() && o->json) std::fprintf(stderr, "%s\n", j.dump(2).c_str());
-        return 0;
-    };
+    return [o]() { return runAo(*o); };
 }
 
 }  // namespace arlight::tool

@@ -35,6 +35,107 @@ fs::path framePath(const fs::path& out, int k) {
     std::snprintf(suffix, sizeof suffix, "_%04d", k);
     return out.parent_path() / (out.stem().string() + suffix + out.extension().string());
 }
+// The scene the options describe: the file or demo, the flags over it.
+render::SceneDesc describe(const RenderOptions& o) {
+    const fs::path scenePath =
+        !o.scene.empty()
+            ? fs::path(o.scene)
+            : assetDirectory() / "scenes" / ((o.demo.empty() ? std::string("demo") : o.demo) + ".json");
+    render::SceneDesc desc = render::readSceneFile(scenePath);
+    o.flags.apply(render::sceneSections(desc));
+    if (!o.chessboard.empty() || !o.aruco.empty() || !o.charuco.empty()) {
+        desc.background.board = {};
+        desc.background.board.chessboard = o.chessboard, desc.background.board.aruco = o.aruco,
+        desc.background.board.charuco = o.charuco;
+        desc.background.board.square = static_cast<float>(o.square),
+        desc.background.board.markerLength = static_cast<float>(o.markerLength);
+    }
+    // The plate is display-referred: no tone curve or metering over it unless asked for.
+    if (!desc.background.file.empty() && !o.flags.given("--post") && !desc.has("post"))
+        desc.post.enabled = false;
+    return desc;
+}
+
+// Checks the outputs can be written before anything is rendered.
+void checkOutputs(const RenderOptions& o) {
+    const fs::path passes = o.passes, out = o.output;
+    if (!passes.empty() && !fs::is_directory(passes.has_parent_path() ? passes.parent_path() : fs::path(".")))
+        fail(o.passes, "cannot write: its parent folder does not exist");
+    const std::string ext = out.extension().string();
+    if (ext != ".png" && ext != ".exr" && !capture::isVideoFile(out))
+        fail(out.string(), "output must be .png, .exr or a video (.mp4, .m4v, .mov, .mkv, .avi)");
+    const fs::path outDir = out.has_parent_path() ? out.parent_path() : fs::path(".");
+    if (!fs::is_directory(outDir))
+        fail(out.string(), "cannot write: folder '" + outDir.string() + "' does not exist");
+}
+
+// The compositor's layers of frame k: one multi-layer EXR, or object/shadow/depth.exr in a folder.
+void writePasses(render::Renderer& renderer, const render::Scene& scene, const fs::path& passes, int k) {
+    const render::ArPasses layers = renderer.renderPasses(scene.camera);
+    ImageRGBA depth(layers.depth.width(), layers.depth.height());
+    for (std::size_t i = 0; i < depth.size(); ++i)
+        depth.data()[i] = glm::vec4(glm::vec3(layers.depth.data()[i]), 1.0f);
+    if (passes.extension() == ".exr") {
+        // One multi-layer file: the composite as the default layer, then the compositor's layers.
+        const ImageRGBA composite = renderer.readHdr();
+        const io::ExrLayer all[] = {{"", &composite, {"R", "G", "B", "A"}, io::ExrPixelType::Half},
+                                    {"object", &layers.object, {"R", "G", "B", "A"}, io::ExrPixelType::Half},
+                                    {"shadow", &layers.shadow, {"R", "G", "B"}, io::ExrPixelType::Half},
+                                    {"depth", &depth, {"Z"}, io::ExrPixelType::Float}};
+        io::writeExrLayers(scene.frames > 1 ? framePath(passes, k) : passes, all);
+        return;
+    }
+    fs::create_directories(passes);
+    const std::string suffix =
+        scene.frames > 1 ? framePath(fs::path("x"), k).string().substr(1) : std::string();
+    io::writeImage(passes / ("object" + suffix + ".exr"), layers.object, io::ExrPixelType::Half);
+    io::writeImage(passes / ("shadow" + suffix + ".exr"), layers.shadow, io::ExrPixelType::Half);
+    io::writeImage(passes / ("depth" + suffix + ".exr"), depth, io::ExrPixelType::Float);
+}
+
+int runRender(const RenderOptions& o) {
+    render::SceneDesc desc = describe(o);
+    checkOutputs(o);
+    const fs::path out = o.output;
+    sources::SceneSources sources(desc, o.flags.given("--frames") ? desc.animation.frames : 0,
+                                  o.flags.given("--fps"));
+    render::Scene scene = sources.load(desc);
+    auto context = gpu::HeadlessContext::create(false);
+    log::info("rendering " + std::to_string(scene.width) + "x" + std::to_string(scene.height) + " on " +
+              context->renderer() + " (EGL " + context->platform() + ")");
+    render::Renderer renderer;
+    render::applyScene(renderer, scene);
+    std::unique_ptr<capture::VideoWriter> writer;
+    if (capture::isVideoFile(out))
+        writer = std::make_unique<capture::VideoWriter>(out, scene.width, scene.height, scene.fps);
+    Progress progress(scene.frames, "frames");
+    const float dt = 1.0f / scene.fps;
+    for (int k = 0; k < scene.frames; ++k) {
+        render::applyFrame(renderer, scene, k);
+        if (k > 0 && !sources.advance(renderer, scene, k)) break;
+        sources.match(renderer, scene, k, k == 0 ? -1.0f : dt);
+        // Eye adaptation runs over a sequence; a single frame uses its own exposure.
+        renderer.render(scene.camera, k == 0 ? -1.0f : dt);
+        if (writer) {
+            writer->write(renderer.readDisplay(scene.exposure));
+        } else {
+            const fs::path path = scene.frames > 1 ? framePath(out, k) : out;
+            if (out.extension() == ".exr")
+                io::writeImage(path, renderer.readHdr(), io::ExrPixelType::Half);
+            else
+                io::writePngRgba8(path, scene.width, scene.height, renderer.readDisplay(scene.exposure));
+            progress.print(fs::absolute(path).string());
+        }
+        if (!o.passes.empty()) writePasses(renderer, scene, o.passes, k);
+        progress.step();
+    }
+    if (writer) {
+        writer->close();
+        progress.print(fs::absolute(out).string());
+    }
+    return 0;
+}
+
 }  // namespace
 
 Action addRenderCommand(CLI::App& app) {
@@ -77,100 +178,7 @@ Action addRenderCommand(CLI::App& app) {
         "(RGBA the composite, object.RGBA, shadow.RGB, depth.Z); frames get _0000, ...");
     render::SceneDesc defaults;
     o->flags.add(cmd, render::sceneSections(defaults));
-    return [o]() {
-        const fs::path scenePath =
-            !o->scene.empty()
-                ? fs::path(o->scene)
-                : assetDirectory() / "scenes" / ((o->demo.empty() ? std::string("demo") : o->demo) + ".json");
-        render::SceneDesc desc = render::readSceneFile(scenePath);
-        o->flags.apply(render::sceneSections(desc));
-        if (!o->chessboard.empty() || !o->aruco.empty() || !o->charuco.empty()) {
-            desc.background.board = {};
-            desc.background.board.chessboard = o->chessboard, desc.background.board.aruco = o->aruco,
-            desc.background.board.charuco = o->charuco;
-            desc.background.board.square = static_cast<float>(o->square),
-            desc.background.board.markerLength = static_cast<float>(o->markerLength);
-        }
-        // The plate is display-referred: no tone curve or metering over it unless asked for.
-        if (!desc.background.file.empty() && !o->flags.given("--post") && !desc.has("post"))
-            desc.post.enabled = false;
-        if (!o->passes.empty() &&
-            (!fs::is_directory(fs::path(o->passes).has_parent_path() ? fs::path(o->passes).parent_path()
-                                                                     : fs::path("."))))
-            fail(o->passes, "cannot write: its parent folder does not exist");
-        const fs::path out = o->output;
-        const std::string ext = out.extension().string();
-        const bool video = capture::isVideoFile(out);
-        if (ext != ".png" && ext != ".exr" && !video)
-            fail(out.string(), "output must be .png, .exr or a video (.mp4, .m4v, .mov, .mkv, .avi)");
-        const fs::path outDir = out.has_parent_path() ? out.parent_path() : fs::path(".");
-        if (!fs::is_directory(outDir))
-            fail(out.string(), "cannot write: folder '" + outDir.string() + "' does not exist");
-
-        sources::SceneSources sources(desc, o->flags.given("--frames") ? desc.animation.frames : 0,
-                                      o->flags.given("--fps"));
-        render::Scene scene = sources.load(desc);
-
-        auto context = gpu::HeadlessContext::create(false);
-        log::info("rendering " + std::to_string(scene.width) + "x" + std::to_string(scene.height) + " on " +
-                  context->renderer() + " (EGL " + context->platform() + ")");
-        render::Renderer renderer;
-        render::applyScene(renderer, scene);
-        std::unique_ptr<capture::VideoWriter> writer;
-        if (video) writer = std::make_unique<capture::VideoWriter>(out, scene.width, scene.height, scene.fps);
-        Progress progress(scene.frames, "frames");
-        const float dt = 1.0f / scene.fps;
-        for (int k = 0; k < scene.frames; ++k) {
-            render::applyFrame(renderer, scene, k);
-            if (k > 0 && !sources.advance(renderer, scene, k)) break;
-            sources.match(renderer, scene, k, k == 0 ? -1.0f : dt);
-            // Eye adaptation runs over a sequence; a single frame uses its own exposure.
-            renderer.render(scene.camera, k == 0 ? -1.0f : dt);
-            if (writer) {
-                writer->write(renderer.readDisplay(scene.exposure));
-            } else {
-                const fs::path path = scene.frames > 1 ? framePath(out, k) : out;
-                if (ext == ".exr") {
-                    io::writeImage(path, renderer.readHdr(), io::ExrPixelType::Half);
-                } else {
-                    io::writePngRgba8(path, scene.width, scene.height, renderer.readDisplay(scene.exposure));
-                }
-                progress.print(fs::absolute(path).string());
-            }
-            if (!o->passes.empty()) {
-                const render::ArPasses layers = renderer.renderPasses(scene.camera);
-                ImageRGBA depth(layers.depth.width(), layers.depth.height());
-                for (std::size_t i = 0; i < depth.size(); ++i)
-                    depth.data()[i] = glm::vec4(glm::vec3(layers.depth.data()[i]), 1.0f);
-                const fs::path passes = o->passes;
-                if (passes.extension() == ".exr") {
-                    // One multi-layer file: the composite as the default layer, then the compositor's layers.
-                    const ImageRGBA composite = renderer.readHdr();
-                    const io::ExrLayer all[] = {
-                        {"", &composite, {"R", "G", "B", "A"}, io::ExrPixelType::Half},
-                        {"object", &layers.object, {"R", "G", "B", "A"}, io::ExrPixelType::Half},
-                        {"shadow", &layers.shadow, {"R", "G", "B"}, io::ExrPixelType::Half},
-                        {"depth", &depth, {"Z"}, io::ExrPixelType::Float}};
-                    io::writeExrLayers(scene.frames > 1 ? framePath(passes, k) : passes, all);
-                } else {
-                    fs::create_directories(passes);
-                    const std::string suffix =
-                        scene.frames > 1 ? framePath(fs::path("x"), k).string().substr(1) : std::string();
-                    io::writeImage(passes / ("object" + suffix + ".exr"), layers.object,
-                                   io::ExrPixelType::Half);
-                    io::writeImage(passes / ("shadow" + suffix + ".exr"), layers.shadow,
-                                   io::ExrPixelType::Half);
-                    io::writeImage(passes / ("depth" + suffix + ".exr"), depth, io::ExrPixelType::Float);
-                }
-            }
-            progress.step();
-        }
-        if (writer) {
-            writer->close();
-            progress.print(fs::absolute(out).string());
-        }
-        return 0;
-    };
+    return [o]() { return runRender(*o); };
 }
 
 }  // namespace arlight::tool

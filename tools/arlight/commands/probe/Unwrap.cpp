@@ -26,6 +26,72 @@ struct UnwrapOptions {
     double cameraCap = 15.0, rimLimit = 170.0;
 };
 
+// The balls cropped from the photographs, each with its camera's yaw; `largest` their largest radius.
+std::vector<capture::BallView> cropBalls(const UnwrapOptions& o, double& largest) {
+    std::vector<capture::BallView> views;
+    largest = 0.0;
+    for (std::size_t i = 0; i < o.balls.size(); ++i) {
+        const ImageRGBA rgba = io::readImage(o.balls[i]);
+        ImageRGB photo(rgba.width(), rgba.height());
+        for (std::size_t k = 0; k < photo.size(); ++k) photo.data()[k] = glm::vec3(rgba.data()[k]);
+        capture::Circle circle;
+        try {
+            circle = o.detect ? capture::detectBall(photo) : capture::parseCircle(o.circles[i], "--circle");
+            views.push_back(
+                {capture::cropBall(photo, circle),
+                 static_cast<float>((o.yaws.empty() ? 360.0 * i / o.balls.size() : o.yaws[i]) * PI / 180.0)});
+        } catch (const Error& e) {
+            fail(o.balls[i], e.what());
+        }
+        if (o.detect)
+            std::fprintf(stderr, "arlight: %s: ball at %.2f,%.2f radius %.2f\n", o.balls[i].c_str(),
+                         circle.cx, circle.cy, circle.radius);
+        largest = std::max(largest, circle.radius);
+    }
+    return views;
+}
+
+int runUnwrap(const UnwrapOptions& o) {
+    if (o.detect == !o.circles.empty())
+        throw Error("--circle or --detect: give one circle per photograph, or --detect");
+    if (!o.circles.empty() && o.circles.size() != o.balls.size())
+        throw Error("--circle: " + std::to_string(o.circles.size()) + " circles for " +
+                    std::to_string(o.balls.size()) + " photographs");
+    if (!o.yaws.empty() && o.yaws.size() != o.balls.size())
+        throw Error("--yaw: " + std::to_string(o.yaws.size()) + " angles for " +
+                    std::to_string(o.balls.size()) + " photographs");
+    const std::filesystem::path out = o.output;
+    const std::string ext = out.extension().string();
+    if (ext != ".exr" && ext != ".hdr" && ext != ".png") fail(o.output, "output must be .exr, .hdr or .png");
+    double largest = 0.0;
+    const std::vector<capture::BallView> views = cropBalls(o, largest);
+    capture::BallWeights weights;
+    weights.cameraCap = o.cameraCap * PI / 180.0;
+    weights.rimLimit = o.rimLimit * PI / 180.0;
+    // A ball of radius R has about pi R^2 texels over 4 pi sr: a lat-long of width 2 R keeps them.
+    const int width = o.to == "latlong"
+                          ? (o.size ? o.size : std::max(64, 2 * static_cast<int>(std::ceil(largest))))
+                          : 4 * std::max(64, 2 * static_cast<int>(std::ceil(largest)));
+    const capture::Unwrapped u = capture::unwrapBalls(views, width + width % 2, weights);
+    envmap::EnvMap env = u.env;
+    ImageRGB weightImage(u.weight.width(), u.weight.height());
+    for (std::size_t k = 0; k < u.weight.size(); ++k) weightImage.data()[k] = glm::vec3(u.weight.data()[k]);
+    envmap::EnvMap weight(std::move(weightImage), envmap::Projection::LatLong);
+    if (o.to == "cross") {
+        const int face = o.size ? o.size : std::max(16, width / 4);
+        env = env.convert(envmap::Projection::HorizontalCross, face);
+        weight = weight.convert(envmap::Projection::HorizontalCross, face);
+    }
+    ImageRGBA rgba(env.width(), env.height());
+    // The confidence as alpha in EXR; PNG and HDR stay opaque.
+    for (std::size_t k = 0; k < rgba.size(); ++k)
+        rgba.data()[k] = glm::vec4(env.image().data()[k],
+                                   ext == ".exr" ? std::min(1.0f, weight.image().data()[k].r) : 1.0f);
+    io::writeImage(out, rgba, io::ExrPixelType::Half);
+    std::printf("%s\n", out.string().c_str());
+    return 0;
+}
+
 }  // namespace
 
 Action addProbeUnwrapCommand(CLI::App& probe) {
@@ -71,68 +137,7 @@ Action addProbeUnwrapCommand(CLI::App& probe) {
         ->check(CLI::Range(90.0, 180.0))
         ->capture_default_str();
 
-    return [uo]() {
-        if (uo->detect == !uo->circles.empty())
-            throw Error("--circle or --detect: give one circle per photograph, or --detect");
-        if (!uo->circles.empty() && uo->circles.size() != uo->balls.size())
-            throw Error("--circle: " + std::to_string(uo->circles.size()) + " circles for " +
-                        std::to_string(uo->balls.size()) + " photographs");
-        if (!uo->yaws.empty() && uo->yaws.size() != uo->balls.size())
-            throw Error("--yaw: " + std::to_string(uo->yaws.size()) + " angles for " +
-                        std::to_string(uo->balls.size()) + " photographs");
-        const std::filesystem::path out = uo->output;
-        const std::string ext = out.extension().string();
-        if (ext != ".exr" && ext != ".hdr" && ext != ".png")
-            fail(uo->output, "output must be .exr, .hdr or .png");
-        std::vector<capture::BallView> views;
-        double largest = 0.0;
-        for (std::size_t i = 0; i < uo->balls.size(); ++i) {
-            const ImageRGBA rgba = io::readImage(uo->balls[i]);
-            ImageRGB photo(rgba.width(), rgba.height());
-            for (std::size_t k = 0; k < photo.size(); ++k) photo.data()[k] = glm::vec3(rgba.data()[k]);
-            capture::Circle circle;
-            try {
-                circle = uo->detect ? capture::detectBall(photo)
-                                    : capture::parseCircle(uo->circles[i], "--circle");
-                views.push_back(
-                    {capture::cropBall(photo, circle),
-                     static_cast<float>((uo->yaws.empty() ? 360.0 * i / uo->balls.size() : uo->yaws[i]) * PI /
-                                        180.0)});
-            } catch (const Error& e) {
-                fail(uo->balls[i], e.what());
-            }
-            if (uo->detect)
-                std::fprintf(stderr, "arlight: %s: ball at %.2f,%.2f radius %.2f\n", uo->balls[i].c_str(),
-                             circle.cx, circle.cy, circle.radius);
-            largest = std::max(largest, circle.radius);
-        }
-        capture::BallWeights weights;
-        weights.cameraCap = uo->cameraCap * PI / 180.0;
-        weights.rimLimit = uo->rimLimit * PI / 180.0;
-        // A ball of radius R has about pi R^2 texels over 4 pi sr: a lat-long of width 2 R keeps them.
-        const int width = uo->to == "latlong"
-                              ? (uo->size ? uo->size : std::max(64, 2 * static_cast<int>(std::ceil(largest))))
-                              : 4 * std::max(64, 2 * static_cast<int>(std::ceil(largest)));
-        const capture::Unwrapped u = capture::unwrapBalls(views, width + width % 2, weights);
-        envmap::EnvMap env = u.env;
-        ImageRGB weightImage(u.weight.width(), u.weight.height());
-        for (std::size_t k = 0; k < u.weight.size(); ++k)
-            weightImage.data()[k] = glm::vec3(u.weight.data()[k]);
-        envmap::EnvMap weight(std::move(weightImage), envmap::Projection::LatLong);
-        if (uo->to == "cross") {
-            const int face = uo->size ? uo->size : std::max(16, width / 4);
-            env = env.convert(envmap::Projection::HorizontalCross, face);
-            weight = weight.convert(envmap::Projection::HorizontalCross, face);
-        }
-        ImageRGBA rgba(env.width(), env.height());
-        // The confidence as alpha in EXR; PNG and HDR stay opaque.
-        for (std::size_t k = 0; k < rgba.size(); ++k)
-            rgba.data()[k] = glm::vec4(env.image().data()[k],
-                                       ext == ".exr" ? std::min(1.0f, weight.image().data()[k].r) : 1.0f);
-        io::writeImage(out, rgba, io::ExrPixelType::Half);
-        std::printf("%s\n", out.string().c_str());
-        return 0;
-    };
+    return [uo]() { return runUnwrap(*uo); };
 }
 
 }  // namespace arlight::tool

@@ -131,16 +131,6 @@ class Uniform {
     GLint mLocation = -1;
 };
 
-/// Sets a uniform of `program` by name (glProgramUniform*; a name the linker removed is ignored). For
-/// one-off use; a program run every frame holds Uniform<T>s instead.
-void setUniform(GLuint program, const char* name, float v);
-void setUniform(GLuint program, const char* name, int v);
-void setUniform(GLuint program, const char* name, unsigned v);
-void setUniform(GLuint program, const char* name, const glm::vec3& v);
-void setUniform(GLuint program, const char* name, const glm::vec4& v);
-void setUniform(GLuint program, const char* name, const glm::mat3& m);
-void setUniform(GLuint program, const char* name, const glm::mat4& m);
-
 /// Throws Error unless the framebuffer is complete.
 void checkFramebuffer(GLuint fbo, const char* what);
 

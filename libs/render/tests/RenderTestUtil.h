@@ -1,0 +1,72 @@
+#pragma once
+// What the renderer's GPU tests share: the fixture, a probe, a camera, a sphere's normals, diff images.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "arlight/ao/Occlusion.h"
+#include "arlight/core/Color.h"
+#include "arlight/core/Error.h"
+#include "arlight/core/Math.h"
+#include "arlight/envmap/Synthetic.h"
+#include "arlight/gpu/GlTest.h"
+#include "arlight/io/ImageIO.h"
+#include "arlight/io/MeshIO.h"
+#include "arlight/io/Shapes.h"
+#include "arlight/post/Post.h"
+#include "arlight/render/Inspection.h"
+#include "arlight/render/PlateMatch.h"
+#include "arlight/render/Renderer.h"
+#include "arlight/render/Shading.h"
+#include "arlight/sh/Irradiance.h"
+#include "arlight/sh/Projection.h"
+
+namespace arlight::render::testing {
+
+namespace fs = std::filesystem;
+
+using RenderTest = gpu::testing::GlTest;
+
+inline envmap::EnvMap park() {
+    return envmap::loadEnvMap(fs::path(ARLIGHT_ASSET_DIR) / "hdri" / "park.exr");
+}
+
+// Camera on +Z looking at the origin; the unit sphere fills the middle of the frame.
+inline Camera frontCamera() {
+    Camera c;
+    c.position = {0.0f, 0.0f, 3.0f};
+    c.fovY = 0.8f;
+    return c;
+}
+
+// Ray through pixel (x, y) (row 0 at the top) hits the unit sphere? Gives the normal there.
+inline bool sphereNormalAt(const Camera& cam, int w, int h, int x, int y, glm::vec3& n) {
+    const glm::mat4 inv =
+        glm::inverse(cam.projection(static_cast<float>(w) / static_cast<float>(h)) * cam.view());
+    const glm::vec2 ndc(2.0f * (static_cast<float>(x) + 0.5f) / static_cast<float>(w) - 1.0f,
+                        1.0f - 2.0f * (static_cast<float>(y) + 0.5f) / static_cast<float>(h));
+    const glm::vec4 a = inv * glm::vec4(ndc, -1, 1), b = inv * glm::vec4(ndc, 1, 1);
+    const glm::vec3 o = glm::vec3(a) / a.w, d = glm::normalize(glm::vec3(b) / b.w - o);
+    const float bq = glm::dot(o, d), c = glm::dot(o, o) - 1.0f, disc = bq * bq - c;
+    if (disc < 0.0f) return false;
+    n = glm::normalize(o + (-bq - std::sqrt(disc)) * d);
+    return true;
+}
+
+inline void writeDiff(const std::string& name, const ImageRGBA& got, const ImageRGBA& want) {
+    const fs::path dir = fs::path(ARLIGHT_TEST_OUTPUT_DIR) / "render";
+    fs::create_directories(dir);
+    ImageRGBA diff(got.width(), got.height());
+    for (std::size_t i = 0; i < got.size(); ++i)
+        diff.data()[i] = glm::vec4(glm::abs(glm::vec3(got.data()[i] - want.data()[i])) * 10.0f, 1.0f);
+    io::writeImage(dir / (name + "-got.exr"), got);
+    io::writeImage(dir / (name + "-diff.png"), diff);
+}
+
+}  // namespace arlight::render::testing
