@@ -238,6 +238,81 @@ const std::vector<float>& Occlusion::compute(const Surfels& s) {
     return mResult;
 }
 
+namespace {
+
+// The triangle model's near emitters of a receiver, found through the tree (a node is skipped when even
+// its largest disc, of the node's radius, would be too far).
+void findNear(const Surfels& s, const SurfelTree& tree, const Receiver& r, float nearDistance,
+              std::vector<std::uint32_t>& near) {
+    const auto& nodes = tree.nodes();
+    const auto& order = tree.order();
+    near.clear();
+    std::uint32_t stack[128];
+    int top = 0;
+    if (!nodes.empty()) stack[top++] = 0;
+    const float reach = 1.5f * nearDistance;
+    while (top > 0) {
+        const std::uint32_t k = stack[--top];
+        const TreeNode& nd = nodes[k];
+        const float dist = glm::length(glm::vec3(nd.px, nd.py, nd.pz) - r.p);
+        if (dist - nd.radius >= reach * nd.radius) continue;
+        if (nd.count == 0) {
+            stack[top++] = nd.right;
+            stack[top++] = k + 1;
+            continue;
+        }
+        for (std::uint32_t q = nd.first; q < nd.first + nd.count; ++q)
+            if (nearWeight(s, order[q], r, nearDistance) > 0.0f) near.push_back(order[q]);
+    }
+}
+
+// The occlusion of receiver i by the tree: a node is used whole beyond `opening` of its radii, blended
+// with its children over the band, its emitters one by one at the leaves.
+float treeSum(const Surfels& s, const SurfelTree& tree, const Receiver& r, std::uint32_t i,
+              const Settings& st, const float* acc) {
+    struct Item {
+        std::uint32_t node;
+        float weight;
+    };
+    const auto& nodes = tree.nodes();
+    const auto& order = tree.order();
+    Item stack[128];
+    float sum = 0.0f;
+    int top = 0;
+    if (!nodes.empty()) stack[top++] = {0, 1.0f};
+    while (top > 0) {
+        const Item it = stack[--top];
+        const TreeNode& nd = nodes[it.node];
+        const glm::vec3 d = glm::vec3(nd.px, nd.py, nd.pz) - r.p;
+        const float dist = glm::length(d);
+        const float open = st.opening * nd.radius;
+        float childWeight = it.weight;
+        if (dist > open) {
+            const float sw = smoothstep(open, open * (1.0f + st.blendBand), dist);
+            const float whole = discTerm(st.shadow, d, r.side * glm::vec3(nd.nx, nd.ny, nd.nz), nd.area, r.n);
+            sum += it.weight * sw * whole * nd.accessibility;
+            childWeight = it.weight * (1.0f - sw);
+            if (!(childWeight > 0.0f)) continue;
+        }
+        if (nd.count > 0) {
+            float leaf = 0.0f;
+            for (std::uint32_t k = nd.first; k < nd.first + nd.count; ++k) {
+                const std::uint32_t j = order[k];
+                if (j != i)
+                    leaf += discTerm(st.shadow, s.position(j) - r.p, r.side * s.normal(j), s.area()[j], r.n) *
+                            acc[j];
+            }
+            sum += childWeight * leaf;
+        } else {
+            stack[top++] = {nd.right, childWeight};
+            stack[top++] = {it.node + 1, childWeight};
+        }
+    }
+    return sum;
+}
+
+}  // namespace
+
 void Occlusion::pass(const Surfels& s, const std::vector<float>* previous, std::vector<float>& out) {
     const std::size_t n = s.size();
     std::vector<float> ones;
@@ -248,32 +323,7 @@ void Occlusion::pass(const Surfels& s, const std::vector<float>* previous, std::
     const float* acc = previous->data();
     const Settings st = mSettings;
     const float side = st.emitterSide == EmitterSide::Back ? 1.0f : -1.0f;
-    const auto& nodes = mTree.nodes();
     const auto& order = mTree.order();
-
-    // The triangle model's near emitters of a receiver, found through the tree (a node is skipped when
-    // even its largest disc, of the node's radius, would be too far).
-    auto findNear = [&](const Receiver& r, std::vector<std::uint32_t>& near) {
-        near.clear();
-        std::uint32_t stack[128];
-        int top = 0;
-        if (!nodes.empty()) stack[top++] = 0;
-        const float reach = 1.5f * st.nearDistance;
-        while (top > 0) {
-            const std::uint32_t k = stack[--top];
-            const TreeNode& nd = nodes[k];
-            const float dist = glm::length(glm::vec3(nd.px, nd.py, nd.pz) - r.p);
-            if (dist - nd.radius >= reach * nd.radius) continue;
-            if (nd.count == 0) {
-                stack[top++] = nd.right;
-                stack[top++] = k + 1;
-                continue;
-            }
-            for (std::uint32_t q = nd.first; q < nd.first + nd.count; ++q)
-                if (nearWeight(s, order[q], r, st.nearDistance) > 0.0f) near.push_back(order[q]);
-        }
-    };
-
     if (st.method == Method::Pairs) {
         const float *px = s.px().data(), *py = s.py().data(), *pz = s.pz().data();
         const float *nx = s.nx().data(), *ny = s.ny().data(), *nz = s.nz().data(), *ar = s.area().data();
@@ -287,7 +337,7 @@ void Occlusion::pass(const Surfels& s, const std::vector<float>* previous, std::
                                          acc, px[i], py[i], pz[i], nx[i], ny[i], nz[i], side);
                     if (st.shadow == ShadowModel::Triangle) {
                         const Receiver r = makeReceiver(s, static_cast<std::uint32_t>(i), st.emitterSide);
-                        findNear(r, near);
+                        findNear(s, mTree, r, st.nearDistance, near);
                         sum += nearCorrection(s, r, st, acc, near);
                     }
                     out[i] = std::clamp(1.0f - sum, 0.0f, 1.0f);
@@ -296,56 +346,18 @@ void Occlusion::pass(const Surfels& s, const std::vector<float>* previous, std::
             16);
         return;
     }
-
     // Tree traversal per receiver, receivers in tree order (neighbours traverse alike, which keeps the
     // caches warm), with the parent/children blend carried as a weight on the stack.
     parallelForChunks(
         static_cast<std::int64_t>(n),
         [&](std::int64_t b, std::int64_t e) {
-            struct Item {
-                std::uint32_t node;
-                float weight;
-            };
-            Item stack[128];
             std::vector<std::uint32_t> near;
             for (std::int64_t slot = b; slot < e; ++slot) {
                 const std::uint32_t i = order[slot];
                 const Receiver r = makeReceiver(s, i, st.emitterSide);
-                float sum = 0.0f;
-                int top = 0;
-                if (!nodes.empty()) stack[top++] = {0, 1.0f};
-                while (top > 0) {
-                    const Item it = stack[--top];
-                    const TreeNode& nd = nodes[it.node];
-                    const glm::vec3 d = glm::vec3(nd.px, nd.py, nd.pz) - r.p;
-                    const float dist = glm::length(d);
-                    const float open = st.opening * nd.radius;
-                    float childWeight = it.weight;
-                    if (dist > open) {
-                        const float sw = smoothstep(open, open * (1.0f + st.blendBand), dist);
-                        const float whole =
-                            discTerm(st.shadow, d, r.side * glm::vec3(nd.nx, nd.ny, nd.nz), nd.area, r.n);
-                        sum += it.weight * sw * whole * nd.accessibility;
-                        childWeight = it.weight * (1.0f - sw);
-                        if (!(childWeight > 0.0f)) continue;
-                    }
-                    if (nd.count > 0) {
-                        float leaf = 0.0f;
-                        for (std::uint32_t k = nd.first; k < nd.first + nd.count; ++k) {
-                            const std::uint32_t j = order[k];
-                            if (j != i)
-                                leaf += discTerm(st.shadow, s.position(j) - r.p, r.side * s.normal(j),
-                                                 s.area()[j], r.n) *
-                                        acc[j];
-                        }
-                        sum += childWeight * leaf;
-                    } else {
-                        stack[top++] = {nd.right, childWeight};
-                        stack[top++] = {it.node + 1, childWeight};
-                    }
-                }
+                float sum = treeSum(s, mTree, r, i, st, acc);
                 if (st.shadow == ShadowModel::Triangle) {
-                    findNear(r, near);
+                    findNear(s, mTree, r, st.nearDistance, near);
                     sum += nearCorrection(s, r, st, acc, near);
                 }
                 out[i] = std::clamp(1.0f - sum, 0.0f, 1.0f);

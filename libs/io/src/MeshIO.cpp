@@ -306,6 +306,83 @@ std::shared_ptr<const ImageRGBA> gltfTexture(const fs::path& path, const tinyglt
     return img;
 }
 
+// A glTF metallic-roughness material with its textures.
+Material gltfMaterial(const fs::path& path, const tinygltf::Model& model, const tinygltf::Material& m) {
+    Material mat;
+    mat.name = m.name;
+    const auto& pbr = m.pbrMetallicRoughness;
+    if (pbr.baseColorFactor.size() == 4)
+        mat.baseColor = glm::vec4(pbr.baseColorFactor[0], pbr.baseColorFactor[1], pbr.baseColorFactor[2],
+                                  pbr.baseColorFactor[3]);
+    mat.metallic = static_cast<float>(pbr.metallicFactor);
+    mat.roughness = static_cast<float>(pbr.roughnessFactor);
+    mat.baseColorTexture = gltfTexture(path, model, pbr.baseColorTexture.index, true);
+    mat.metallicRoughnessTexture = gltfTexture(path, model, pbr.metallicRoughnessTexture.index, false);
+    return mat;
+}
+
+// Appends one triangle primitive under the node transform `world` (positions, normals, uvs, indices);
+// `allHaveNormals` turns false when it has none.
+void appendPrimitive(const fs::path& path, const tinygltf::Model& model, const tinygltf::Primitive& prim,
+                     const glm::mat4& world, int defaultMaterial, Mesh& mesh, bool& allHaveNormals) {
+    const glm::mat3 normalMatrix = glm::inverseTranspose(glm::mat3(world));
+    if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) {
+        log::warn(path.string() + ": skipping a primitive that is not made of triangles");
+        return;
+    }
+    auto posIt = prim.attributes.find("POSITION");
+    if (posIt == prim.attributes.end()) fail(path.string(), "glTF primitive has no POSITION");
+    const AccessorView pos = viewOf(path, model, posIt->second);
+    if (pos.components != 3) fail(path.string(), "glTF POSITION must be VEC3");
+    const std::uint32_t base = static_cast<std::uint32_t>(mesh.positions.size());
+    for (std::size_t i = 0; i < pos.count; ++i)
+        mesh.positions.push_back(
+            glm::vec3(world * glm::vec4(componentAsFloat(pos, i, 0), componentAsFloat(pos, i, 1),
+                                        componentAsFloat(pos, i, 2), 1.0f)));
+    auto nIt = prim.attributes.find("NORMAL");
+    if (nIt != prim.attributes.end()) {
+        const AccessorView nv = viewOf(path, model, nIt->second);
+        if (nv.count != pos.count) fail(path.string(), "glTF NORMAL count differs from POSITION count");
+        for (std::size_t i = 0; i < nv.count; ++i)
+            mesh.normals.push_back(normalMatrix * glm::vec3(componentAsFloat(nv, i, 0),
+                                                            componentAsFloat(nv, i, 1),
+                                                            componentAsFloat(nv, i, 2)));
+    } else {
+        allHaveNormals = false;
+        mesh.normals.resize(mesh.positions.size(), glm::vec3(0.0f));
+    }
+    auto tIt = prim.attributes.find("TEXCOORD_0");
+    if (tIt != prim.attributes.end()) {
+        const AccessorView tv = viewOf(path, model, tIt->second);
+        if (tv.count != pos.count) fail(path.string(), "glTF TEXCOORD_0 count differs from POSITION count");
+        for (std::size_t i = 0; i < tv.count; ++i)
+            mesh.uvs.emplace_back(componentAsFloat(tv, i, 0), componentAsFloat(tv, i, 1));
+    } else {
+        mesh.uvs.resize(mesh.positions.size(), glm::vec2(0.0f));
+    }
+    Primitive out;
+    out.firstIndex = static_cast<std::uint32_t>(mesh.indices.size());
+    out.material = prim.material >= 0 && prim.material < defaultMaterial ? prim.material : defaultMaterial;
+    if (prim.indices >= 0) {
+        const AccessorView iv = viewOf(path, model, prim.indices);
+        for (std::size_t i = 0; i < iv.count; ++i) {
+            const std::uint32_t idx = indexAt(iv, i);
+            if (idx >= pos.count) fail(path.string(), "glTF index out of range of its primitive");
+            mesh.indices.push_back(base + idx);
+        }
+    } else {
+        for (std::uint32_t i = 0; i < pos.count; ++i) mesh.indices.push_back(base + i);
+    }
+    // A mirroring transform flips the winding; keep faces counter-clockwise.
+    const std::size_t added = mesh.indices.size() - out.firstIndex;
+    mesh.indices.resize(out.firstIndex + added / 3 * 3);
+    if (glm::determinant(glm::mat3(world)) < 0.0f)
+        for (std::size_t t = out.firstIndex; t < mesh.indices.size(); t += 3)
+            std::swap(mesh.indices[t + 1], mesh.indices[t + 2]);
+    out.indexCount = static_cast<std::uint32_t>(mesh.indices.size() - out.firstIndex);
+    if (out.indexCount > 0) mesh.primitives.push_back(out);
+}
+
 Mesh readGltf(const fs::path& path, bool binary) {
     tinygltf::Model model;
     tinygltf::TinyGLTF loader;
@@ -318,19 +395,8 @@ Mesh readGltf(const fs::path& path, bool binary) {
     if (!warn.empty()) log::debug(path.string() + ": " + firstLine(warn));
 
     Mesh mesh;
-    for (const tinygltf::Material& m : model.materials) {
-        Material mat;
-        mat.name = m.name;
-        const auto& pbr = m.pbrMetallicRoughness;
-        if (pbr.baseColorFactor.size() == 4)
-            mat.baseColor = glm::vec4(pbr.baseColorFactor[0], pbr.baseColorFactor[1], pbr.baseColorFactor[2],
-                                      pbr.baseColorFactor[3]);
-        mat.metallic = static_cast<float>(pbr.metallicFactor);
-        mat.roughness = static_cast<float>(pbr.roughnessFactor);
-        mat.baseColorTexture = gltfTexture(path, model, pbr.baseColorTexture.index, true);
-        mat.metallicRoughnessTexture = gltfTexture(path, model, pbr.metallicRoughnessTexture.index, false);
-        mesh.materials.push_back(mat);
-    }
+    for (const tinygltf::Material& m : model.materials)
+        mesh.materials.push_back(gltfMaterial(path, model, m));
     const int defaultMaterial = static_cast<int>(mesh.materials.size());
     mesh.materials.push_back(Material{});  // for primitives without a material
     bool allHaveNormals = true;
@@ -342,71 +408,12 @@ Mesh readGltf(const fs::path& path, bool binary) {
             fail(path.string(), "glTF node tree is invalid (bad index or a cycle)");
         const tinygltf::Node& node = model.nodes[static_cast<std::size_t>(nodeIndex)];
         const glm::mat4 world = parent * nodeMatrix(node);
-        const glm::mat3 normalMatrix = glm::inverseTranspose(glm::mat3(world));
         if (node.mesh >= 0) {
             if (node.mesh >= static_cast<int>(model.meshes.size()))
                 fail(path.string(), "glTF node refers to a missing mesh");
             for (const tinygltf::Primitive& prim :
-                 model.meshes[static_cast<std::size_t>(node.mesh)].primitives) {
-                if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) {
-                    log::warn(path.string() + ": skipping a primitive that is not made of triangles");
-                    continue;
-                }
-                auto posIt = prim.attributes.find("POSITION");
-                if (posIt == prim.attributes.end()) fail(path.string(), "glTF primitive has no POSITION");
-                const AccessorView pos = viewOf(path, model, posIt->second);
-                if (pos.components != 3) fail(path.string(), "glTF POSITION must be VEC3");
-                const std::uint32_t base = static_cast<std::uint32_t>(mesh.positions.size());
-                for (std::size_t i = 0; i < pos.count; ++i)
-                    mesh.positions.push_back(
-                        glm::vec3(world * glm::vec4(componentAsFloat(pos, i, 0), componentAsFloat(pos, i, 1),
-                                                    componentAsFloat(pos, i, 2), 1.0f)));
-                auto nIt = prim.attributes.find("NORMAL");
-                if (nIt != prim.attributes.end()) {
-                    const AccessorView nv = viewOf(path, model, nIt->second);
-                    if (nv.count != pos.count)
-                        fail(path.string(), "glTF NORMAL count differs from POSITION count");
-                    for (std::size_t i = 0; i < nv.count; ++i)
-                        mesh.normals.push_back(normalMatrix * glm::vec3(componentAsFloat(nv, i, 0),
-                                                                        componentAsFloat(nv, i, 1),
-                                                                        componentAsFloat(nv, i, 2)));
-                } else {
-                    allHaveNormals = false;
-                    mesh.normals.resize(mesh.positions.size(), glm::vec3(0.0f));
-                }
-                auto tIt = prim.attributes.find("TEXCOORD_0");
-                if (tIt != prim.attributes.end()) {
-                    const AccessorView tv = viewOf(path, model, tIt->second);
-                    if (tv.count != pos.count)
-                        fail(path.string(), "glTF TEXCOORD_0 count differs from POSITION count");
-                    for (std::size_t i = 0; i < tv.count; ++i)
-                        mesh.uvs.emplace_back(componentAsFloat(tv, i, 0), componentAsFloat(tv, i, 1));
-                } else {
-                    mesh.uvs.resize(mesh.positions.size(), glm::vec2(0.0f));
-                }
-                Primitive out;
-                out.firstIndex = static_cast<std::uint32_t>(mesh.indices.size());
-                out.material =
-                    prim.material >= 0 && prim.material < defaultMaterial ? prim.material : defaultMaterial;
-                if (prim.indices >= 0) {
-                    const AccessorView iv = viewOf(path, model, prim.indices);
-                    for (std::size_t i = 0; i < iv.count; ++i) {
-                        const std::uint32_t idx = indexAt(iv, i);
-                        if (idx >= pos.count) fail(path.string(), "glTF index out of range of its primitive");
-                        mesh.indices.push_back(base + idx);
-                    }
-                } else {
-                    for (std::uint32_t i = 0; i < pos.count; ++i) mesh.indices.push_back(base + i);
-                }
-                // A mirroring transform flips the winding; keep faces counter-clockwise.
-                const std::size_t added = mesh.indices.size() - out.firstIndex;
-                mesh.indices.resize(out.firstIndex + added / 3 * 3);
-                if (glm::determinant(glm::mat3(world)) < 0.0f)
-                    for (std::size_t t = out.firstIndex; t < mesh.indices.size(); t += 3)
-                        std::swap(mesh.indices[t + 1], mesh.indices[t + 2]);
-                out.indexCount = static_cast<std::uint32_t>(mesh.indices.size() - out.firstIndex);
-                if (out.indexCount > 0) mesh.primitives.push_back(out);
-            }
+                 model.meshes[static_cast<std::size_t>(node.mesh)].primitives)
+                appendPrimitive(path, model, prim, world, defaultMaterial, mesh, allHaveNormals);
         }
         for (int child : node.children) visit(child, world, depth + 1);
     };

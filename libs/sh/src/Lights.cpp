@@ -5,6 +5,7 @@
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <numeric>
+#include <optional>
 
 #include "arlight/core/Color.h"
 #include "arlight/core/Error.h"
@@ -69,32 +70,24 @@ namespace {
 // Extraction at one threshold factor (times the mean luminance), steps 1-5.
 // `removed` (optional): the SH projection of original - residual, so that the residual's coefficients are
 // the original's minus it (projection is linear) without projecting the whole residual again.
-LightExtraction extractAt(const envmap::EnvMap& env, float factor, const LightOptions& o,
-                          ShCoeffs* removed = nullptr) {
-    LightExtraction out;
+// A connected region of texels brighter than the threshold, and the radiance of the non-bright ring
+// around it (weighted by solid angle).
+struct Region {
+    std::vector<int> texels;
+    glm::dvec3 ring{0.0};
+    double ringWeight = 0.0;
+};
+
+// The regions of texels brighter than `threshold`, connected across the seam and the poles.
+std::vector<Region> brightRegions(const envmap::EnvMap& env, const std::vector<double>& solid,
+                                  float threshold) {
     const int w = env.width(), h = env.height();
     const ImageRGB& img = env.image();
-    ImageRGB residual = img;
-    std::vector<double> solid(static_cast<std::size_t>(h));
-    for (int y = 0; y < h; ++y) solid[static_cast<std::size_t>(y)] = env.texelSolidAngle(0, y);
-
-    // 1. Threshold relative to the mean luminance.
-    double total = 0.0;
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) total += lum(img.at(x, y)) * solid[static_cast<std::size_t>(y)];
-    const double mean = total / FOUR_PI;
-    out.threshold = static_cast<float>(factor * mean);
-    if (o.maxLights == 0 || !(total > 0.0)) {
-        out.residual = envmap::EnvMap(residual, envmap::Projection::LatLong);
-        return out;
-    }
-
-    // 2. Connected bright regions on the sphere.
     auto index = [w](int x, int y) { return y * w + x; };
     std::vector<char> bright(static_cast<std::size_t>(w * h), 0);
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x)
-            bright[static_cast<std::size_t>(index(x, y))] = lum(img.at(x, y)) > out.threshold;
+            bright[static_cast<std::size_t>(index(x, y))] = lum(img.at(x, y)) > threshold;
     DisjointSets sets(static_cast<std::size_t>(w * h));
     auto isBright = [&](int x, int y) { return bright[static_cast<std::size_t>(index(x, y))] != 0; };
     for (int y = 0; y < h; ++y)
@@ -115,12 +108,7 @@ LightExtraction extractAt(const envmap::EnvMap& env, float factor, const LightOp
             }
         }
 
-    // 3-4. Per region: the surrounding ring's mean, the residual and the light.
-    struct Region {
-        std::vector<int> texels;
-        glm::dvec3 ring{0.0};
-        double ringWeight = 0.0;
-    };
+    // Per region: its texels, then the surrounding ring's mean.
     std::vector<int> regionOf(static_cast<std::size_t>(w * h), -1);
     std::vector<Region> regions;
     for (int i = 0; i < w * h; ++i) {
@@ -156,6 +144,64 @@ LightExtraction extractAt(const envmap::EnvMap& env, float factor, const LightOp
         }
     }
 
+    return regions;
+}
+
+// The light a region holds above its ring's radiance `fill`; `lumSum` its luminance power and `area` its
+// solid angle. Nothing when the region holds no light.
+std::optional<Light> regionLight(const envmap::EnvMap& env, const Region& region,
+                                 const std::vector<double>& solid, glm::vec3 fill, double& lumSum,
+                                 double& area) {
+    const int w = env.width();
+    Light l;
+    glm::dvec3 dirSum(0.0);
+    double lumSq = 0.0;
+    lumSum = 0.0, area = 0.0;
+    for (int t : region.texels) {
+        const int x = t % w, y = t / w;
+        const double sa = solid[static_cast<std::size_t>(y)];
+        const glm::vec3 c = env.image().data()[t];
+        const glm::vec3 excess = c - glm::min(c, fill);
+        const double dl = lum(excess);
+        l.power += glm::dvec3(excess) * sa;
+        glm::vec3 d;
+        env.texelDirection(x, y, d);
+        dirSum += glm::dvec3(d) * (dl * sa);
+        lumSum += dl * sa;
+        lumSq += dl * dl * sa;
+        area += sa;
+    }
+    if (!(lumSum > 0.0) || glm::length(dirSum) == 0.0) return std::nullopt;
+    l.direction = glm::vec3(glm::normalize(dirSum));
+    l.solidAngle = lumSum * lumSum / lumSq;
+    l.radiance = glm::vec3(l.power / l.solidAngle);
+    l.texels = static_cast<int>(region.texels.size());
+    return l;
+}
+
+LightExtraction extractAt(const envmap::EnvMap& env, float factor, const LightOptions& o,
+                          ShCoeffs* removed = nullptr) {
+    LightExtraction out;
+    const int w = env.width(), h = env.height();
+    const ImageRGB& img = env.image();
+    ImageRGB residual = img;
+    std::vector<double> solid(static_cast<std::size_t>(h));
+    for (int y = 0; y < h; ++y) solid[static_cast<std::size_t>(y)] = env.texelSolidAngle(0, y);
+
+    // 1. Threshold relative to the mean luminance.
+    double total = 0.0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) total += lum(img.at(x, y)) * solid[static_cast<std::size_t>(y)];
+    const double mean = total / FOUR_PI;
+    out.threshold = static_cast<float>(factor * mean);
+    if (o.maxLights == 0 || !(total > 0.0)) {
+        out.residual = envmap::EnvMap(residual, envmap::Projection::LatLong);
+        return out;
+    }
+
+    // 2. Connected bright regions on the sphere, each with the mean of its surrounding ring.
+    const std::vector<Region> regions = brightRegions(env, solid, out.threshold);
+
     struct Candidate {
         Light light;
         int region;
@@ -166,30 +212,11 @@ LightExtraction extractAt(const envmap::EnvMap& env, float factor, const LightOp
         const Region& region = regions[r];
         const glm::vec3 fill =
             region.ringWeight > 0.0 ? glm::vec3(region.ring / region.ringWeight) : glm::vec3(out.threshold);
-        Light l;
-        glm::dvec3 dirSum(0.0);
-        double lumSum = 0.0, lumSq = 0.0, area = 0.0;
-        for (int t : region.texels) {
-            const int x = t % w, y = t / w;
-            const double sa = solid[static_cast<std::size_t>(y)];
-            const glm::vec3 c = img.data()[t];
-            const glm::vec3 excess = c - glm::min(c, fill);
-            const double dl = lum(excess);
-            l.power += glm::dvec3(excess) * sa;
-            glm::vec3 d;
-            env.texelDirection(x, y, d);
-            dirSum += glm::dvec3(d) * (dl * sa);
-            lumSum += dl * sa;
-            lumSq += dl * dl * sa;
-            area += sa;
-        }
-        if (!(lumSum > 0.0) || glm::length(dirSum) == 0.0) continue;
-        l.direction = glm::vec3(glm::normalize(dirSum));
-        l.solidAngle = lumSum * lumSum / lumSq;
-        l.radiance = glm::vec3(l.power / l.solidAngle);
-        l.texels = static_cast<int>(region.texels.size());
+        double lumSum = 0.0, area = 0.0;
+        const std::optional<Light> l = regionLight(env, region, solid, fill, lumSum, area);
+        if (!l) continue;
         if (area > o.maxSolidAngle || lumSum < o.minShare * total) continue;
-        candidates.push_back({l, static_cast<int>(r), lumSum});
+        candidates.push_back({*l, static_cast<int>(r), lumSum});
     }
 
     // 5. Brightest first; the kept regions leave the residual.
