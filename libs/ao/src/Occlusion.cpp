@@ -155,35 +155,19 @@ float blendPasses(float previous, float last, PassBlend mode) {
     return last;
 }
 
-namespace {
-template <class E>
-E parseName(const std::vector<std::pair<std::string, E>>& names, const std::string& t, const char* what) {
-    std::string list;
-    for (std::size_t i = 0; i < names.size(); ++i) {
-        if (names[i].first == t) return names[i].second;
-        list += (i == 0 ? "" : (i + 1 == names.size() ? " or " : ", ")) + names[i].first;
-    }
-    throw Error("ao: unknown " + std::string(what) + " '" + t + "' (expected " + list + ")");
-}
-template <class E>
-const char* nameOf(const std::vector<std::pair<std::string, E>>& names, E e) {
-    for (const auto& [n, v] : names)
-        if (v == e) return n.c_str();
-    return "?";
-}
-}  // namespace
+using settings::nameOf;
 
 Method parseMethod(const std::string& t) {
-    return parseName(methodNames(), t, "method");
+    return settings::parseName(methodNames(), t, "method", "ao: ");
 }
 ShadowModel parseShadowModel(const std::string& t) {
-    return parseName(shadowModelNames(), t, "shadow model");
+    return settings::parseName(shadowModelNames(), t, "shadow model", "ao: ");
 }
 PassBlend parsePassBlend(const std::string& t) {
-    return parseName(passBlendNames(), t, "pass blend");
+    return settings::parseName(passBlendNames(), t, "pass blend", "ao: ");
 }
 EmitterSide parseEmitterSide(const std::string& t) {
-    return parseName(emitterSideNames(), t, "emitter side");
+    return settings::parseName(emitterSideNames(), t, "emitter side", "ao: ");
 }
 const char* toString(Method m) {
     return nameOf(methodNames(), m);

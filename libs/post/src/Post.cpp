@@ -110,17 +110,7 @@ const std::vector<std::pair<std::string, GlarePreset>>& glarePresetNames() {
     return names;
 }
 
-namespace {
-template <class E>
-E parseName(const std::vector<std::pair<std::string, E>>& names, const std::string& t, const char* what) {
-    std::string list;
-    for (const auto& [n, e] : names) {
-        if (n == t) return e;
-        list += (list.empty() ? "" : ", ") + n;
-    }
-    throw Error("unknown " + std::string(what) + " '" + t + "' (expected " + list + ")");
-}
-}  // namespace
+using settings::parseName;
 
 ToneOperator parseToneOperator(const std::string& t) {
     return parseName(toneOperatorNames(), t, "tone operator");

@@ -23,6 +23,8 @@
 #include <variant>
 #include <vector>
 
+#include "arlight/core/Error.h"
+
 namespace arlight::settings {
 
 /// A value as a scene file or a command line gives it.
@@ -355,6 +357,27 @@ const Field& setFromText(const Bound& bound, const std::string& key, const std::
 
 /// Finds a field by dotted key below a bound schema; null if none. `target` receives its object.
 const Field* findField(const Bound& bound, const std::string& key, void** target);
+
+/// The value `text` names in a table of (name, value), or Error("<prefix>unknown <what> 'x' (expected a, b
+/// or c)").
+template <class E>
+E parseName(const std::vector<std::pair<std::string, E>>& names, const std::string& text,
+            const std::string& what, const std::string& prefix = {}) {
+    std::string list;
+    for (std::size_t i = 0; i < names.size(); ++i) {
+        if (names[i].first == text) return names[i].second;
+        list += (i == 0 ? "" : (i + 1 == names.size() ? " or " : ", ")) + names[i].first;
+    }
+    throw Error(prefix + "unknown " + what + " '" + text + "' (expected " + list + ")");
+}
+
+/// The name of `value` in a table of (name, value) ("?" if it has none).
+template <class E>
+const char* nameOf(const std::vector<std::pair<std::string, E>>& names, E value) {
+    for (const auto& [n, v] : names)
+        if (v == value) return n.c_str();
+    return "?";
+}
 
 /// Finds a field by its control name (Field::control) or its key path ("post.bloom") among sections;
 /// null if none. `target` receives its object.
