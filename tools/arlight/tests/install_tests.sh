@@ -45,6 +45,12 @@ if PKG_CONFIG_PATH="$PREFIX/lib/pkgconfig" g++ -std=c++20 "$SOURCE/examples/irra
     && "$OUT/irradiance-pc" "$PREFIX/share/arlight/hdri/studio.exr" | grep -q "^E(1, 0, 0) = "; then
     pass "pkg-config build"; else fail "pkg-config build: $(head -c 600 "$OUT/pc.log")"; fi
 
+if PKG_CONFIG_PATH="$PREFIX/lib/pkgconfig" g++ -std=c++20 "$SOURCE/examples/render_scene.cpp" -o "$OUT/render-pc" \
+    $(PKG_CONFIG_PATH="$PREFIX/lib/pkgconfig" pkg-config --static --cflags --libs arlight) >"$OUT/pc-render.log" 2>&1 \
+    && "$OUT/render-pc" "$PREFIX/share/arlight/scenes/demo.json" "$OUT/example-pc.png" 64 36 >/dev/null 2>&1 \
+    && [ -s "$OUT/example-pc.png" ]; then
+    pass "pkg-config build of the renderer"; else fail "pkg-config build of the renderer: $(head -c 600 "$OUT/pc-render.log")"; fi
+
 # The installed binary, run from elsewhere, finds its own assets (the demo scene and its files).
 if (cd "$OUT" && env -u ARLIGHT_ASSET_DIR "$PREFIX/bin/arlight" render --width 64 --height 36 -o "$OUT/installed.png" >/dev/null 2>&1) \
     && [ -s "$OUT/installed.png" ]; then pass "installed arlight renders the demo"; else fail "installed arlight renders the demo"; fi
