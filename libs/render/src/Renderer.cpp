@@ -14,6 +14,7 @@
 #include "GroundReceiver.h"
 #include "ObjectMesh.h"
 #include "PassTimer.h"
+#include "Plate.h"
 #include "Programs.h"
 #include "ShaderInterface.h"
 #include "ShadowMaps.h"
@@ -53,9 +54,9 @@ struct Renderer::Impl {
     ShadowMaps shadows{shaders};
     FrameTargets targets;
     gpu::VertexArray emptyVao = gpu::createVertexArray();
-    gpu::Texture dfgTex, whiteTex, plateTex;
+    Plate plate;
+    gpu::Texture dfgTex, whiteTex;
     Image<glm::vec2> dfgTable;
-    int plateWidth = 0, plateHeight = 0;
     std::optional<MaterialOverride> override_;
     std::optional<post::PostSettings> postSettings;
     std::unique_ptr<post::GpuPost> gpuPost;
@@ -141,18 +142,18 @@ void Renderer::Impl::drawBackground(const FrameContext& ctx) {
     glDisable(GL_DEPTH_TEST);
     glDepthMask(GL_FALSE);
     const int w = targets.width(), h = targets.height();
-    if (plateTex.id() && (plateWidth != w || plateHeight != h))
+    if (plate.present() && (plate.width() != w || plate.height() != h))
         throw Error("Renderer: the frame is " + std::to_string(w) + "x" + std::to_string(h) +
-                    " but the background plate is " + std::to_string(plateWidth) + "x" +
-                    std::to_string(plateHeight));
-    const BackgroundProgram& bg = plateTex.id() ? backgroundPlate : background;
+                    " but the background plate is " + std::to_string(plate.width()) + "x" +
+                    std::to_string(plate.height()));
+    const BackgroundProgram& bg = plate.present() ? backgroundPlate : background;
     glUseProgram(bg.program.id());
     bg.invViewProj.set(glm::inverse(ctx.viewProj));
     bg.toEnv.set(ctx.toEnv);
     bg.cameraPos.set(ctx.cameraPosition);
     bg.intensity.set(environment.settings().intensity);
     glBindTextureUnit(shader::UNIT_ENV, environment.envTexture());
-    glBindTextureUnit(shader::UNIT_PLATE, plateTex.id());
+    glBindTextureUnit(shader::UNIT_PLATE, plate.texture());
     glBindVertexArray(emptyVao.id());
     if (layer == Layer::Composite) glDrawArrays(GL_TRIANGLES, 0, 3);
 }
@@ -337,27 +338,14 @@ void Renderer::setGround(std::optional<GroundPlane> ground) {
 }
 
 void Renderer::setPlate(std::optional<ImageRGBA> plate) {
-    Impl& m = *mImpl;
-    if (!plate) {
-        m.plateTex.reset();
-        m.plateWidth = m.plateHeight = 0;
-        return;
-    }
-    setPlate(*plate);
+    if (plate)
+        mImpl->plate.set(*plate);
+    else
+        mImpl->plate.clear();
 }
 
 void Renderer::setPlate(const ImageRGBA& plate) {
-    Impl& m = *mImpl;
-    if (plate.width() < 1 || plate.height() < 1) throw Error("Renderer: the background plate is empty");
-    if (!m.plateTex.id() || m.plateWidth != plate.width() || m.plateHeight != plate.height()) {
-        m.plateTex = gpu::createTexture(GL_TEXTURE_2D);
-        glTextureStorage2D(m.plateTex.id(), 1, GL_RGBA32F, plate.width(), plate.height());
-    }
-    glTextureSubImage2D(m.plateTex.id(), 0, 0, 0, plate.width(), plate.height(), GL_RGBA, GL_FLOAT,
-                        plate.data());
-    m.plateWidth = plate.width();
-    m.plateHeight = plate.height();
-    gpu::checkGlError("Renderer::setPlate");
+    mImpl->plate.set(plate);
 }
 
 void Renderer::setPost(std::optional<post::PostSettings> settings, float brighten, float darken) {

@@ -18,7 +18,7 @@
 //                      the ground drawn alike or, as a shadow catcher, multiplying what is behind it.
 //   msaa resolve       into the RGBA16F frame (readHdr).
 //   post chain         exposure, bloom, glare and the tone curve (post::GpuPost), when set.
-// The parts are internal classes (src/): IblEnvironment, ObjectMesh, GroundReceiver, ShadowMaps,
+// The parts are internal classes (src/): IblEnvironment, ObjectMesh, GroundReceiver, ShadowMaps, Plate,
 // FrameTargets, and one typed class per GPU program (Programs.h). What tests read back is in
 // render/Inspection.h.
 // Requires a current GL 4.5 context (gpu::HeadlessContext).
