@@ -53,7 +53,7 @@ struct Field {
     double uiLo = 0, uiHi = 0;         ///< the panel's slider range (the accepted range if not set)
     bool uiLog = false;                ///< the panel's slider is logarithmic
     double uiAuto = 0;                 ///< AutoNumber: the value the panel starts from when "auto"
-    std::vector<std::string> choices;  ///< Choice: the names, in order; Custom: the documented forms
+    std::vector<std::string> choices;  ///< Choice: the names, in order; Custom: names the panel offers (optional)
     std::string flag;                  ///< command-line flag ("--ao-passes"; "" = none)
     std::string control;               ///< viewer `--set` name ("" = the section's key path)
     std::string type;                  ///< the docs' type column
@@ -203,7 +203,7 @@ class Schema : public SchemaBase {
         return f;
     }
 
-    /// Free text (a pattern, a dictionary name); `choices` lists accepted words for the docs only.
+    /// Free text (a pattern, a dictionary name).
     template <class Get>
     Field& text(std::string name, Get get, std::string doc) {
         Field& f = add(std::move(name), Kind::Text, std::move(doc), "string", get);
@@ -270,8 +270,8 @@ class Schema : public SchemaBase {
         return f;
     }
 
-    /// Anything else: `set` takes the Value (throwing Invalid), `show` prints it; `forms` are the
-    /// accepted forms for the docs ("off", "auto", "a count").
+    /// Anything else: `set` takes the Value (throwing Invalid), `show` prints it; `type` is the docs' type
+    /// column, the accepted forms ("off \\| auto \\| count").
     Field& custom(std::string name, std::string type, std::string doc,
                   std::function<void(T&, const Value&)> set, std::function<std::string(const T&)> show) {
         Field f;
