@@ -141,6 +141,47 @@ ImageRGBA readExr(const fs::path& path, ImageInfo& info) {
     }
 }
 
+// stb's Radiance decoder trusts the run-length data: a literal run of 0 never advances (it spins forever),
+// and a file that ends early is filled with zeros. This pass walks the scanlines the way the decoder will
+// and refuses such data first: it follows the new-style RLE scanlines (2, 2, width) and stops at the first
+// flat one, whose reads are bounded.
+void checkHdrData(const fs::path& path, const std::vector<unsigned char>& bytes, int width, int height) {
+    // The pixel data starts after the blank line that ends the header and the resolution line.
+    std::size_t pos = 0;
+    const auto nextLine = [&] {
+        const std::size_t start = pos;
+        while (pos < bytes.size() && bytes[pos] != '\n') ++pos;
+        if (pos < bytes.size()) ++pos;
+        return pos - start;
+    };
+    while (pos < bytes.size() && nextLine() > 1) {
+    }
+    nextLine();  // the resolution
+    if (bytes.size() - pos < 4)
+        fail(path.string(), "Radiance HDR has no pixel data (the file ends after its header)");
+    if (width < 8 || width >= 32768) return;  // scanlines the decoder reads flat
+    for (int y = 0; y < height; ++y) {
+        if (bytes.size() - pos < 4)
+            fail(path.string(), "Radiance HDR is truncated at scanline " + std::to_string(y));
+        const unsigned char* h = &bytes[pos];
+        if (h[0] != 2 || h[1] != 2 || (h[2] & 0x80)) return;  // flat from here on
+        pos += 4;
+        for (int k = 0; k < 4; ++k)
+            for (int x = 0; x < width;) {
+                if (pos >= bytes.size())
+                    fail(path.string(), "Radiance HDR is truncated at scanline " + std::to_string(y));
+                int count = bytes[pos++];
+                const bool run = count > 128;
+                if (run) count -= 128;
+                if (count == 0 || count > width - x)
+                    fail(path.string(),
+                         "Radiance HDR has bad run-length data at scanline " + std::to_string(y));
+                pos += run ? 1 : static_cast<std::size_t>(count);
+                x += count;
+            }
+    }
+}
+
 ImageRGBA readStb(const fs::path& path, const std::vector<unsigned char>& bytes, Format format,
                   ImageInfo& info) {
     const int len = static_cast<int>(bytes.size());
@@ -161,6 +202,7 @@ ImageRGBA readStb(const fs::path& path, const std::vector<unsigned char>& bytes,
         stbi_image_free(data);
     };
     if (format == Format::Hdr) {
+        checkHdrData(path, bytes, w, h);
         float* data = stbi_loadf_from_memory(bytes.data(), len, &w, &h, &comp, 4);
         fill(data, [](float v) { return v; });
     } else if (stbi_is_16_bit_from_memory(bytes.data(), len)) {

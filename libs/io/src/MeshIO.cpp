@@ -195,11 +195,18 @@ AccessorView viewOf(const fs::path& path, const tinygltf::Model& model, int acce
     if (v.components <= 0 || compSize <= 0) fail(path.string(), "glTF accessor has an unknown type");
     const std::size_t elemSize = static_cast<std::size_t>(compSize * v.components);
     v.stride = bv.byteStride ? bv.byteStride : elemSize;
-    const std::size_t begin = bv.byteOffset + acc.byteOffset;
-    const std::size_t end = v.count == 0 ? begin : begin + (v.count - 1) * v.stride + elemSize;
-    if (end > buf.data.size() || end > bv.byteOffset + bv.byteLength)
+    // The accessor's bytes must lie in its view and the view in its buffer; every sum and product is
+    // checked before it is formed, so a huge count or offset cannot wrap around the bound.
+    const std::size_t size = buf.data.size();
+    const auto past = [&] {
         fail(path.string(),
              "glTF accessor " + std::to_string(accessorIndex) + " reads past the end of its buffer");
+    };
+    if (bv.byteOffset > size || bv.byteLength > size - bv.byteOffset) past();
+    const std::size_t limit = bv.byteOffset + bv.byteLength;
+    if (acc.byteOffset > limit - bv.byteOffset) past();
+    const std::size_t begin = bv.byteOffset + acc.byteOffset, available = limit - begin;
+    if (v.count > 0 && (elemSize > available || (v.count - 1) > (available - elemSize) / v.stride)) past();
     v.data = buf.data.data() + begin;
     return v;
 }

@@ -235,3 +235,22 @@ TEST(ImageIO, WriteToUnknownExtensionFailsAndLeavesNothing) {
     EXPECT_THROW(io::writeImage(p, ramp(2, 2)), Error);
     EXPECT_FALSE(fs::exists(p));
 }
+
+// Radiance files whose run-length data the decoder would trust: a literal run of 0 (53 bytes; it spun
+// forever), data that ends inside a scanline, and a header with no pixels (it read as black).
+TEST(ImageIO, MalformedRadianceRunsAreRefused) {
+    const fs::path data = fs::path(ARLIGHT_IO_TEST_DATA);
+    expectThrowsMentioning(data / "rle-zero-run.hdr", "bad run-length data at scanline 0");
+    expectThrowsMentioning(data / "rle-truncated.hdr", "truncated at scanline 0");
+    expectThrowsMentioning(data / "header-only.hdr", "no pixel data");
+    // A run-length-encoded file as arlight writes it still reads back.
+    const fs::path dir = fs::path(ARLIGHT_TEST_OUTPUT_DIR) / "io";
+    fs::create_directories(dir);
+    ImageRGBA img(40, 3, glm::vec4(0.25f, 0.5f, 2.0f, 1.0f));
+    img.at(7, 1) = glm::vec4(8.0f, 0.0f, 0.125f, 1.0f);
+    io::writeImage(dir / "rle.hdr", img);
+    const ImageRGBA back = io::readImage(dir / "rle.hdr");
+    ASSERT_EQ(back.width(), 40);
+    EXPECT_NEAR(back.at(7, 1).r, 8.0f, 0.05f);
+    EXPECT_NEAR(back.at(0, 0).b, 2.0f, 0.02f);
+}

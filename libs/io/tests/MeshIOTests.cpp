@@ -163,3 +163,11 @@ TEST(MeshIO, BadMeshFiles) {
     std::ofstream(dir / "mesh.ply") << "ply";
     expectMeshError(dir / "mesh.ply", "unknown mesh format");
 }
+
+// Accessors whose count or offset would wrap the bounds check around (2^62 elements, an offset near
+// 2^64): an error naming the file, not a read out of bounds.
+TEST(MeshIO, GltfAccessorsCannotWrapTheBoundsCheck) {
+    const fs::path data = fs::path(ARLIGHT_IO_TEST_DATA);
+    expectMeshError(data / "huge-count.gltf", "reads past the end of its buffer");
+    expectMeshError(data / "huge-offset.gltf", "reads past the end of its buffer");
+}

@@ -289,5 +289,12 @@ head -c 100 "$OUT/diff-a.png" >"$OUT/diff-cut.png"
 expect_error "diff: a truncated PNG" "" "diff-cut.png" -- "$ARLIGHT" diff "$OUT/diff-a.png" "$OUT/diff-cut.png"
 expect_error "diff: sizes differ" "" "differ in size" -- "$ARLIGHT" diff "$OUT/diff-a.png" "$OUT/demo.png"
 
+# Hostile files (libs/io/tests/data): a glTF accessor count of 2^62 (it crashed), a Radiance run of 0 (it hung).
+DATA="$(cd "$(dirname "$0")/../../../libs/io/tests/data" && pwd)"
+expect_error "ao: a glTF accessor count that wraps" "$OUT/wrap.ply" "reads past the end of its buffer" -- timeout 60 "$ARLIGHT" ao "$DATA/huge-count.gltf" -o "$OUT/wrap.ply"
+expect_error "render: a glTF accessor offset that wraps" "$OUT/wrap.png" "reads past the end of its buffer" -- timeout 60 "$ARLIGHT" render --model "$DATA/huge-offset.gltf" -o "$OUT/wrap.png"
+expect_error "render: a Radiance run of 0" "$OUT/rle0.png" "bad run-length data" -- timeout 60 "$ARLIGHT" render --env "$DATA/rle-zero-run.hdr" -o "$OUT/rle0.png"
+expect_error "tonemap: a header-only Radiance file" "$OUT/hdronly.png" "no pixel data" -- timeout 60 "$ARLIGHT" tonemap "$DATA/header-only.hdr" -o "$OUT/hdronly.png"
+
 if [ $failures -ne 0 ]; then echo "$failures CLI test(s) failed"; exit 1; fi
 echo "all CLI tests passed"

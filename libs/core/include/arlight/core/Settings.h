@@ -47,16 +47,17 @@ std::string formatNumber(double v);
 struct Field {
     std::string name;  ///< key within its section ("passes")
     Kind kind = Kind::Text;
-    std::string doc;                   ///< one line
-    std::string units;                 ///< "s", "m", "deg", "EV" ("" if none)
-    double lo = 0, hi = 0;             ///< Int, Number, AutoNumber: the accepted range
-    double uiLo = 0, uiHi = 0;         ///< the panel's slider range (the accepted range if not set)
-    bool uiLog = false;                ///< the panel's slider is logarithmic
-    double uiAuto = 0;                 ///< AutoNumber: the value the panel starts from when "auto"
-    std::vector<std::string> choices;  ///< Choice: the names, in order; Custom: names the panel offers (optional)
-    std::string flag;                  ///< command-line flag ("--ao-passes"; "" = none)
-    std::string control;               ///< viewer `--set` name ("" = the section's key path)
-    std::string type;                  ///< the docs' type column
+    std::string doc;            ///< one line
+    std::string units;          ///< "s", "m", "deg", "EV" ("" if none)
+    double lo = 0, hi = 0;      ///< Int, Number, AutoNumber: the accepted range
+    double uiLo = 0, uiHi = 0;  ///< the panel's slider range (the accepted range if not set)
+    bool uiLog = false;         ///< the panel's slider is logarithmic
+    double uiAuto = 0;          ///< AutoNumber: the value the panel starts from when "auto"
+    std::vector<std::string>
+        choices;          ///< Choice: the names, in order; Custom: names the panel offers (optional)
+    std::string flag;     ///< command-line flag ("--ao-passes"; "" = none)
+    std::string control;  ///< viewer `--set` name ("" = the section's key path)
+    std::string type;     ///< the docs' type column
     std::function<void(void* self, const Value& v)> assign;  ///< throws Invalid
     std::function<std::string(const void* self)> show;       ///< the current value as text
     std::function<void*(void* self)> address;  ///< the member (Bool: bool, Int: int, Number: float...)
