@@ -72,15 +72,29 @@ std::shared_ptr<const ImageRGBA> loadTextureFile(const fs::path& file) {
     return std::make_shared<const ImageRGBA>(readImage(file));
 }
 
+// Refuses a file a model refers to outside its root (named as the model wrote it).
+void requireInside(const fs::path& model, const fs::path& file, const std::string& written,
+                   const fs::path& root) {
+    if (!insideFolder(file, root))
+        fail(model.string(), "refers to '" + written + "', outside the model's folder " + root.string() +
+                                 " (set model.root to allow a wider one)");
+}
+
 // ---- OBJ ----
 
-// tinyobjloader reads "nan" as 0 without complaint: look for non-finite vertex values first.
-void checkObjVerticesFinite(const fs::path& path) {
+// tinyobjloader reads "nan" as 0 without complaint: look for non-finite vertex values first; and the
+// material libraries it would open must lie inside the root.
+void prescanObj(const fs::path& path, const fs::path& root) {
     std::ifstream in(path);
     std::string line;
     std::size_t lineNo = 0;
     while (std::getline(in, line)) {
         ++lineNo;
+        if (line.rfind("mtllib", 0) == 0) {
+            std::istringstream words(line.substr(6));
+            for (std::string lib; words >> lib;) requireInside(path, path.parent_path() / lib, lib, root);
+            continue;
+        }
         if (line.rfind("v ", 0) != 0) continue;
         std::string lowered = line;
         std::transform(lowered.begin(), lowered.end(), lowered.begin(),
@@ -92,18 +106,22 @@ void checkObjVerticesFinite(const fs::path& path) {
 }
 
 // An MTL material: Kd and its texture, d, Pr, Pm.
-Material objMaterial(const tinyobj::material_t& m, const fs::path& dir) {
+Material objMaterial(const fs::path& path, const tinyobj::material_t& m, const fs::path& dir,
+                     const fs::path& root) {
     Material mat;
     mat.name = m.name;
     mat.baseColor = glm::vec4(m.diffuse[0], m.diffuse[1], m.diffuse[2], m.dissolve);
     mat.roughness = m.roughness > 0.0f ? m.roughness : 0.5f;
     mat.metallic = m.metallic;
-    if (!m.diffuse_texname.empty()) mat.baseColorTexture = loadTextureFile(dir / m.diffuse_texname);
+    if (!m.diffuse_texname.empty()) {
+        requireInside(path, dir / m.diffuse_texname, m.diffuse_texname, root);
+        mat.baseColorTexture = loadTextureFile(dir / m.diffuse_texname);
+    }
     return mat;
 }
 
-Mesh readObj(const fs::path& path) {
-    checkObjVerticesFinite(path);
+Mesh readObj(const fs::path& path, const fs::path& root) {
+    prescanObj(path, root);
     tinyobj::ObjReader reader;
     tinyobj::ObjReaderConfig config;
     config.triangulate = true;
@@ -115,7 +133,8 @@ Mesh readObj(const fs::path& path) {
     const tinyobj::attrib_t& attrib = reader.GetAttrib();
     Mesh mesh;
     const fs::path dir = path.parent_path();
-    for (const tinyobj::material_t& m : reader.GetMaterials()) mesh.materials.push_back(objMaterial(m, dir));
+    for (const tinyobj::material_t& m : reader.GetMaterials())
+        mesh.materials.push_back(objMaterial(path, m, dir, root));
     if (mesh.materials.empty()) mesh.materials.push_back(Material{});
 
     // One vertex per distinct (position, normal, uv) triple; triangles grouped by material.
@@ -390,12 +409,55 @@ void appendPrimitive(const fs::path& path, const tinygltf::Model& model, const t
     if (out.indexCount > 0) mesh.primitives.push_back(out);
 }
 
-Mesh readGltf(const fs::path& path, bool binary) {
+// tinygltf's file access, kept inside the root: a file outside is refused before it is opened.
+struct GltfFiles {
+    fs::path root;
+    std::string base;     // the model's folder as tinygltf joins it to a URI
+    std::string refused;  // the first path refused
+};
+
+tinygltf::FsCallbacks gltfFiles(GltfFiles& files) {
+    tinygltf::FsCallbacks fsc;
+    fsc.FileExists = [](const std::string& file, void* user) {
+        auto& f = *static_cast<GltfFiles*>(user);
+        // A URI that leads out of the model's folder is "found", so that ReadWholeFile refuses it by name;
+        // tinygltf's second guess, the working directory, is not searched.
+        if (!insideFolder(file, f.root)) return file.rfind(f.base, 0) == 0 && !f.base.empty();
+        return tinygltf::FileExists(file, nullptr);
+    };
+    fsc.ExpandFilePath = [](const std::string& file, void*) { return file; };
+    fsc.ReadWholeFile = [](std::vector<unsigned char>* out, std::string* err, const std::string& file,
+                           void* user) {
+        auto& f = *static_cast<GltfFiles*>(user);
+        if (!insideFolder(file, f.root)) {
+            if (f.refused.empty()) f.refused = file;
+            if (err) *err = "outside the model's folder";
+            return false;
+        }
+        std::error_code ec;
+        if (fs::is_directory(file, ec)) {
+            if (err) *err = "is a folder";
+            return false;
+        }
+        return tinygltf::ReadWholeFile(out, err, file, nullptr);
+    };
+    fsc.WriteWholeFile = nullptr;
+    fsc.user_data = &files;
+    return fsc;
+}
+
+Mesh readGltf(const fs::path& path, bool binary, const fs::path& root) {
     tinygltf::Model model;
     tinygltf::TinyGLTF loader;
+    GltfFiles files{root, path.parent_path().string(), {}};
+    loader.SetFsCallbacks(gltfFiles(files));
     std::string err, warn;
     const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path.string())
                            : loader.LoadASCIIFromFile(&model, &err, &warn, path.string());
+    if (!files.refused.empty()) {
+        const fs::path refused = fs::path(files.refused).lexically_relative(path.parent_path());
+        requireInside(path, files.refused, refused.empty() ? files.refused : refused.string(), root);
+    }
     if (!ok)
         fail(path.string(),
              "cannot read glTF: " + firstLine(err.empty() ? std::string("unknown error") : err));
@@ -438,7 +500,22 @@ Mesh readGltf(const fs::path& path, bool binary) {
 
 }  // namespace
 
-Mesh readMesh(const fs::path& path) {
+bool insideFolder(const fs::path& file, const fs::path& root) {
+    std::error_code ec;
+    const fs::path f = fs::weakly_canonical(fs::absolute(file, ec), ec);
+    const fs::path r = fs::weakly_canonical(fs::absolute(root, ec), ec);
+    if (ec || r.empty()) return false;
+    auto fi = f.begin();
+    for (auto ri = r.begin(); ri != r.end(); ++ri, ++fi) {
+        if (ri->empty()) continue;  // a trailing separator
+        if (fi == f.end() || *fi != *ri) return false;
+    }
+    return true;
+}
+
+Mesh readMesh(const fs::path& path, const fs::path& rootIn) {
+    const fs::path root =
+        rootIn.empty() ? (path.has_parent_path() ? path.parent_path() : fs::path(".")) : rootIn;
     std::error_code ec;
     if (!fs::exists(path, ec)) fail(path.string(), "no such file");
     if (fs::is_directory(path, ec)) fail(path.string(), "is a folder, not a mesh file");
@@ -446,9 +523,9 @@ Mesh readMesh(const fs::path& path) {
     const std::string ext = lowerExtension(path);
     Mesh mesh;
     if (ext == ".obj") {
-        mesh = readObj(path);
+        mesh = readObj(path, root);
     } else if (ext == ".gltf" || ext == ".glb") {
-        mesh = readGltf(path, ext == ".glb");
+        mesh = readGltf(path, ext == ".glb", root);
     } else {
         fail(path.string(), "unknown mesh format (use .obj, .gltf or .glb)");
     }

@@ -171,3 +171,37 @@ TEST(MeshIO, GltfAccessorsCannotWrapTheBoundsCheck) {
     expectMeshError(data / "huge-count.gltf", "reads past the end of its buffer");
     expectMeshError(data / "huge-offset.gltf", "reads past the end of its buffer");
 }
+
+// A model reads files in its own folder only: buffers, MTL files and textures outside it (by `..` or by a
+// link) are refused by name, without being opened; model.root widens the folder.
+TEST(MeshIO, ModelsReadOnlyInsideTheirFolder) {
+    const fs::path data = fs::path(ARLIGHT_IO_TEST_DATA) / "outside";
+    expectMeshError(data / "escape.gltf", "outside the model's folder");
+    expectMeshError(data / "escape.obj", "outside the model's folder");
+    expectMeshError(data / "texture.obj", "outside the model's folder");
+    // A link in the folder that leads out of it.
+    const fs::path dir = outDir() / "linked";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    fs::create_symlink("/etc/passwd", dir / "quad.bin");
+    std::ofstream(dir / "quad.gltf") << makeGltf("quad.bin").dump();
+    expectMeshError(dir / "quad.gltf", "outside the model's folder");
+    try {
+        io::readMesh(data / "escape.gltf");
+    } catch (const Error& e) {
+        EXPECT_EQ(std::string(e.what()).find("root:"),
+                  std::string::npos);  // nothing of /etc/passwd's content
+        EXPECT_EQ(std::string(e.what()).find("byteLength"), std::string::npos) << e.what();
+    }
+    // A wider root lets a model use its library's shared folder.
+    const fs::path lib = outDir() / "library";
+    fs::create_directories(lib / "models");
+    const std::vector<unsigned char> bin = quadBuffer();
+    std::ofstream(lib / "quad.bin", std::ios::binary)
+        .write(reinterpret_cast<const char*>(bin.data()), static_cast<std::streamsize>(bin.size()));
+    std::ofstream(lib / "models" / "quad.gltf") << makeGltf("../quad.bin").dump();
+    expectMeshError(lib / "models" / "quad.gltf", "outside the model's folder");
+    EXPECT_EQ(io::readMesh(lib / "models" / "quad.gltf", lib).positions.size(), 8u);  // two primitives
+    EXPECT_TRUE(io::insideFolder(lib / "models" / "quad.gltf", lib));
+    EXPECT_FALSE(io::insideFolder(lib / ".." / "x", lib));
+}

@@ -42,7 +42,7 @@ void loadEnvironment(const SceneDesc& d, std::optional<envmap::EnvMap> environme
 // radius in world units. No model: an empty mesh (a plate of the ground alone, for instance).
 float loadModel(const SceneDesc& d, Scene& s) {
     if (!d.model.file.empty()) {
-        s.mesh = io::readMesh(d.model.file);
+        s.mesh = io::readMesh(d.model.file, d.model.root);
     } else {
         s.mesh.materials.emplace_back();
     }

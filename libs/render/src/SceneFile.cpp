@@ -118,6 +118,11 @@ const Schema<D::Model>& modelSchema() {
                  "m");
         s.boolean("fit", &D::Model::fit,
                   "Centre the model's bounding box at `position` and scale its largest side to `scale`");
+        s.path("root", &D::Model::root,
+               "The folder the model's buffers, materials and textures may come from; none: the model's own "
+               "folder "
+               "and below (an asset library's shared `../textures` needs its parent)")
+            .flag = "--model-root";
         s.example =
             R"("model": {"file": "../models/suzanne.obj", "position": [0, 0, 0], "rotation": 30, "scale": 1.0, "fit": true})";
         return s;

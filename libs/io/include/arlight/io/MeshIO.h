@@ -13,8 +13,14 @@
 
 namespace arlight::io {
 
-/// Reads .obj, .gltf or .glb; throws Error("<path>: <problem>").
-Mesh readMesh(const std::filesystem::path& path);
+/// Reads .obj, .gltf or .glb; throws Error("<path>: <problem>"). The files a model refers to (glTF buffers
+/// and images, OBJ material libraries and textures) must lie inside `root` - by default the model file's
+/// folder - once links are followed; one outside is refused without being opened, and the error says
+/// nothing about it but its name (docs/scene-format.md: model.root).
+Mesh readMesh(const std::filesystem::path& path, const std::filesystem::path& root = {});
+
+/// Whether `file`, with its links followed, lies inside the folder `root`.
+bool insideFolder(const std::filesystem::path& file, const std::filesystem::path& root);
 
 /// Writes the mesh's positions, normals and triangles with one value in [0, 1] per vertex as a grey vertex
 /// colour: .ply (binary little-endian; 8-bit sRGB-encoded colour plus the exact value as a float property

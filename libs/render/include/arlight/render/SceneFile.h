@@ -42,7 +42,8 @@ struct SceneDesc {
         glm::vec3 position{0.0f};      ///< metres, world
         float rotationDegrees = 0.0f;  ///< about +Y
         float scale = 1.0f;
-        bool fit = true;  ///< centre the model and scale its largest side to `scale` metres
+        bool fit = true;             ///< centre the model and scale its largest side to `scale` metres
+        std::filesystem::path root;  ///< the folder the model's files may come from ("" = the model's own)
     } model;
     struct Material {
         bool enabled = false;  ///< false: use the file's materials (the section present: true)
