@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <string>
@@ -83,7 +84,31 @@ std::string exrMessage(const std::exception& e) {
 }
 
 // OpenEXR through the general InputFile, which also reads tiled files scanline by scanline.
+// The resource policy for images (docs/limits.md): at most pixelBudget() pixels, and no more than the
+// file's size can hold at the densest its format allows, so a header that claims a huge image from a few
+// bytes is refused before anything is allocated.
+void checkPixels(const fs::path& path, std::int64_t w, std::int64_t h, std::size_t fileBytes,
+                 std::int64_t pixelsPerByte, const char* what) {
+    const std::string size = std::to_string(w) + "x" + std::to_string(h);
+    if (w <= 0 || h <= 0) fail(path.string(), std::string(what) + " has no pixels (" + size + ")");
+    const std::int64_t budget = pixelBudget();
+    if (w > budget || h > budget || w * h > budget)
+        fail(path.string(), std::string(what) + " of " + size + " is beyond the pixel budget of " +
+                                std::to_string(budget) + " (ARLIGHT_MAX_PIXELS)");
+    if (w * h > pixelsPerByte * (static_cast<std::int64_t>(fileBytes) + 1024))
+        fail(path.string(), std::string(what) + " claims " + size + " pixels but the file holds only " +
+                                std::to_string(fileBytes) + " bytes (corrupt or truncated)");
+}
+
+// The densest each format can be: deflate expands at most 1032:1 and a PNG pixel can be 1 bit; a Radiance
+// run of 127 takes 2 bytes per channel; JPEG's end-of-band runs and OpenEXR's compressors are bounded
+// generously.
+constexpr std::int64_t PNG_PIXELS_PER_BYTE = 8300, JPEG_PIXELS_PER_BYTE = 16384, HDR_PIXELS_PER_BYTE = 32,
+                       EXR_PIXELS_PER_BYTE = 4096;
+
 ImageRGBA readExr(const fs::path& path, ImageInfo& info) {
+    std::error_code ec;
+    const std::size_t fileBytes = static_cast<std::size_t>(fs::file_size(path, ec));
     try {
         Imf::InputFile file(path.c_str());
         const Imath::Box2i dw = file.header().dataWindow();
@@ -97,8 +122,10 @@ ImageRGBA readExr(const fs::path& path, ImageInfo& info) {
 
         const std::int64_t w = std::int64_t(dw.max.x) - dw.min.x + 1,
                            h = std::int64_t(dw.max.y) - dw.min.y + 1;
-        if (w <= 0 || h <= 0 || w * h > (std::int64_t(1) << 28))
-            fail(path.string(), "OpenEXR data window is empty or too large");
+        checkPixels(path, w, h, fileBytes, EXR_PIXELS_PER_BYTE, "OpenEXR data window");
+        checkPixels(path, std::int64_t(disp.max.x) - disp.min.x + 1,
+                    std::int64_t(disp.max.y) - disp.min.y + 1, fileBytes, EXR_PIXELS_PER_BYTE,
+                    "OpenEXR display window");
         std::vector<float> rgba(static_cast<std::size_t>(w * h * 4), 0.0f);
         Imf::FrameBuffer fb;
         const std::size_t xs = 4 * sizeof(float), ys = xs * static_cast<std::size_t>(w);
@@ -120,8 +147,6 @@ ImageRGBA readExr(const fs::path& path, ImageInfo& info) {
 
         // Place the data window inside the display window.
         const int W = disp.max.x - disp.min.x + 1, H = disp.max.y - disp.min.y + 1;
-        if (W <= 0 || H <= 0 || std::int64_t(W) * H > (std::int64_t(1) << 28))
-            fail(path.string(), "OpenEXR display window is empty or too large");
         ImageRGBA img(W, H, glm::vec4(0.0f));
         for (int y = 0; y < H; ++y) {
             const std::int64_t sy = std::int64_t(y) + disp.min.y - dw.min.y;
@@ -188,7 +213,11 @@ ImageRGBA readStb(const fs::path& path, const std::vector<unsigned char>& bytes,
     int w = 0, h = 0, comp = 0;
     if (!stbi_info_from_memory(bytes.data(), len, &w, &h, &comp))
         fail(path.string(), std::string("cannot read ") + formatName(format) + ": " + stbi_failure_reason());
-    if (std::int64_t(w) * h > (std::int64_t(1) << 28)) fail(path.string(), "image too large");
+    checkPixels(path, w, h, bytes.size(),
+                format == Format::Hdr    ? HDR_PIXELS_PER_BYTE
+                : format == Format::Jpeg ? JPEG_PIXELS_PER_BYTE
+                                         : PNG_PIXELS_PER_BYTE,
+                formatName(format));
     info.hadAlpha = comp == 2 || comp == 4;
     ImageRGBA img(w, h);
     auto fill = [&](auto* data, auto decode) {
@@ -218,6 +247,17 @@ ImageRGBA readStb(const fs::path& path, const std::vector<unsigned char>& bytes,
 }
 
 }  // namespace
+
+std::int64_t pixelBudget() {
+    if (const char* env = std::getenv("ARLIGHT_MAX_PIXELS"); env && *env) {
+        char* end = nullptr;
+        const long long v = std::strtoll(env, &end, 10);
+        if (end != env && *end == '\0' && v > 0) return v;
+        throw Error(std::string("ARLIGHT_MAX_PIXELS: expected a positive number of pixels, got '") + env +
+                    "'");
+    }
+    return std::int64_t(16384) * 16384;
+}
 
 std::size_t sanitizeTexels(ImageRGBA& image) {
     std::size_t count = 0;

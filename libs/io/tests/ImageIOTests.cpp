@@ -2,11 +2,13 @@
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
+#include <ImfOutputFile.h>
 #include <ImfTiledOutputFile.h>
 #include <gtest/gtest.h>
 #include <stb_image_write.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -253,4 +255,37 @@ TEST(ImageIO, MalformedRadianceRunsAreRefused) {
     ASSERT_EQ(back.width(), 40);
     EXPECT_NEAR(back.at(7, 1).r, 8.0f, 0.05f);
     EXPECT_NEAR(back.at(0, 0).b, 2.0f, 0.02f);
+}
+
+// Headers that claim far more pixels than their files hold (a 69-byte PNG and a 59-byte HDR claiming
+// 16384 x 16384; an EXR with a 1 x 1 data window in an 8192 x 4096 display window) are refused before any
+// allocation; a budget below an image's size refuses it too.
+TEST(ImageIO, ImagesTheFileCannotHoldAreRefusedFromTheHeader) {
+    const fs::path data = fs::path(ARLIGHT_IO_TEST_DATA);
+    expectThrowsMentioning(data / "huge-header.png", "claims 16384x16384 pixels but the file holds only");
+    expectThrowsMentioning(data / "huge-header.hdr", "claims 16384x16384 pixels but the file holds only");
+    const fs::path dir = fs::path(ARLIGHT_TEST_OUTPUT_DIR) / "io";
+    fs::create_directories(dir);
+    {
+        Imf::Header header(Imath::Box2i({0, 0}, {8191, 4095}), Imath::Box2i({0, 0}, {0, 0}));
+        header.channels().insert("R", Imf::Channel(Imf::FLOAT));
+        header.channels().insert("G", Imf::Channel(Imf::FLOAT));
+        header.channels().insert("B", Imf::Channel(Imf::FLOAT));
+        Imf::OutputFile out((dir / "tiny-window.exr").c_str(), header);
+        float px[3] = {1.0f, 1.0f, 1.0f};
+        Imf::FrameBuffer fb;
+        fb.insert("R", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(&px[0]), sizeof(float), sizeof(float)));
+        fb.insert("G", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(&px[1]), sizeof(float), sizeof(float)));
+        fb.insert("B", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(&px[2]), sizeof(float), sizeof(float)));
+        out.setFrameBuffer(fb);
+        out.writePixels(1);
+    }
+    expectThrowsMentioning(dir / "tiny-window.exr", "OpenEXR display window claims 8192x4096 pixels");
+    // The budget: an ordinary image is refused below its size, and read at it.
+    io::writeImage(dir / "budget.png", ImageRGBA(40, 30, glm::vec4(0.5f)));
+    setenv("ARLIGHT_MAX_PIXELS", "1000", 1);
+    expectThrowsMentioning(dir / "budget.png", "beyond the pixel budget of 1000 (ARLIGHT_MAX_PIXELS)");
+    setenv("ARLIGHT_MAX_PIXELS", "1200", 1);
+    EXPECT_EQ(io::readImage(dir / "budget.png").width(), 40);
+    unsetenv("ARLIGHT_MAX_PIXELS");
 }

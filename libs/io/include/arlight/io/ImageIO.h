@@ -10,6 +10,7 @@
 //   (a PNG renamed .exr) is an error, as are unreadable, truncated and empty files.
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <span>
 #include <string>
@@ -52,6 +53,11 @@ void writeExrLayers(const std::filesystem::path& path, std::span<const ExrLayer>
 /// Writes already-encoded 8-bit sRGB RGBA bytes (row 0 at the top) as a PNG, atomically.
 void writePngRgba8(const std::filesystem::path& path, int width, int height,
                    const std::vector<unsigned char>& rgba);
+
+/// The most pixels an image may have: ARLIGHT_MAX_PIXELS, or 16384 x 16384. An image beyond it, or one whose
+/// header claims more pixels than its file can hold, is refused before anything is allocated
+/// (docs/limits.md).
+std::int64_t pixelBudget();
 
 /// Clamps NaN/Inf/negative values to 0 in place and returns how many texels had one.
 std::size_t sanitizeTexels(ImageRGBA& image);
