@@ -15,7 +15,8 @@ nlohmann::json readJsonFile(const std::filesystem::path& path) {
     text << in.rdbuf();
     try {
         return nlohmann::json::parse(text.str());
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {
+        // A syntax error, or a number that does not fit (1e999).
         const std::string m = e.what();
         fail(path.string(), "not valid JSON (" + m.substr(m.find(']') + 2) + ")");
     }

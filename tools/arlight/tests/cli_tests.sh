@@ -295,6 +295,10 @@ expect_error "ao: a glTF accessor count that wraps" "$OUT/wrap.ply" "reads past 
 expect_error "render: a glTF accessor offset that wraps" "$OUT/wrap.png" "reads past the end of its buffer" -- timeout 60 "$ARLIGHT" render --model "$DATA/huge-offset.gltf" -o "$OUT/wrap.png"
 expect_error "ao: a glTF buffer outside the model's folder" "$OUT/escape.ply" "outside the model's folder" -- "$ARLIGHT" ao "$DATA/outside/escape.gltf" -o "$OUT/escape.ply"
 expect_error "render: an MTL texture outside the model's folder" "$OUT/escape.png" "outside the model's folder" -- "$ARLIGHT" render --model "$DATA/outside/texture.obj" -o "$OUT/escape.png"
+echo '[[0, 1e999, 0]]' >"$OUT/huge-number.json"
+expect_error "probe irradiance: a number that does not fit" "" "huge-number.json: not valid JSON" -- "$ARLIGHT" probe irradiance "$ASSETS/hdri/studio.exr" --normals "$OUT/huge-number.json"
+echo '{"camera": {"fov": 1e999}}' >"$OUT/huge-number-scene.json"
+expect_error "render: a scene number that does not fit" "$OUT/hn.png" "huge-number-scene.json: not valid JSON" -- "$ARLIGHT" render "$OUT/huge-number-scene.json" -o "$OUT/hn.png"
 expect_error "render: a Radiance run of 0" "$OUT/rle0.png" "bad run-length data" -- timeout 60 "$ARLIGHT" render --env "$DATA/rle-zero-run.hdr" -o "$OUT/rle0.png"
 expect_error "tonemap: a header-only Radiance file" "$OUT/hdronly.png" "no pixel data" -- timeout 60 "$ARLIGHT" tonemap "$DATA/header-only.hdr" -o "$OUT/hdronly.png"
 
