@@ -31,6 +31,7 @@ void writeFileAtomically(const fs::path& path, const std::function<void(const fs
     std::error_code ec;
     if (!fs::is_directory(parent, ec))
         fail(path.string(), "cannot write: folder '" + parent.string() + "' does not exist");
+    if (fs::is_directory(path, ec)) fail(path.string(), "cannot write: it is a folder");
     const fs::path tmp = temporaryBeside(path);
     try {
         writer(tmp);
@@ -40,8 +41,10 @@ void writeFileAtomically(const fs::path& path, const std::function<void(const fs
     }
     fs::rename(tmp, path, ec);
     if (ec) {
-        fs::remove(tmp, ec);
-        fail(path.string(), "cannot write: " + ec.message());
+        const std::string why = ec.message();  // (remove() below would overwrite ec)
+        std::error_code ignored;
+        fs::remove(tmp, ignored);
+        fail(path.string(), "cannot write: " + why);
     }
 }
 

@@ -208,3 +208,19 @@ TEST(Settings, ControlsByNameOrKeyPathAndTheGeneratedReference) {
     EXPECT_NE(md.find("`opts.inner.halfLife`"), std::string::npos);
     EXPECT_NE(md.find("apple \\| pear"), std::string::npos);
 }
+
+TEST(AtomicFile, AFolderInTheWayIsNamedAndLeftAlone) {
+    const fs::path dir = fs::path(ARLIGHT_TEST_OUTPUT_DIR) / "core" / "out.png";
+    fs::create_directories(dir);
+    const unsigned char bytes[] = {1, 2, 3};
+    try {
+        writeFileAtomically(dir, std::span<const unsigned char>(bytes));
+        FAIL() << "wrote over a folder";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("out.png: cannot write: it is a folder"), std::string::npos)
+            << e.what();
+    }
+    EXPECT_TRUE(fs::is_directory(dir));
+    for (const auto& entry : fs::directory_iterator(dir.parent_path()))
+        EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+}
