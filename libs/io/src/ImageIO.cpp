@@ -207,17 +207,25 @@ void checkHdrData(const fs::path& path, const std::vector<unsigned char>& bytes,
     }
 }
 
-ImageRGBA readStb(const fs::path& path, const std::vector<unsigned char>& bytes, Format format,
-                  ImageInfo& info) {
-    const int len = static_cast<int>(bytes.size());
-    int w = 0, h = 0, comp = 0;
-    if (!stbi_info_from_memory(bytes.data(), len, &w, &h, &comp))
+// The header checks of an image stb decodes (size, budget, what the bytes can hold, HDR runs); gives its
+// size and channel count.
+void checkStbImage(const fs::path& path, const std::vector<unsigned char>& bytes, Format format, int& w,
+                   int& h, int& comp) {
+    if (!stbi_info_from_memory(bytes.data(), static_cast<int>(bytes.size()), &w, &h, &comp))
         fail(path.string(), std::string("cannot read ") + formatName(format) + ": " + stbi_failure_reason());
     checkPixels(path, w, h, bytes.size(),
                 format == Format::Hdr    ? HDR_PIXELS_PER_BYTE
                 : format == Format::Jpeg ? JPEG_PIXELS_PER_BYTE
                                          : PNG_PIXELS_PER_BYTE,
                 formatName(format));
+    if (format == Format::Hdr) checkHdrData(path, bytes, w, h);
+}
+
+ImageRGBA readStb(const fs::path& path, const std::vector<unsigned char>& bytes, Format format,
+                  ImageInfo& info) {
+    const int len = static_cast<int>(bytes.size());
+    int w = 0, h = 0, comp = 0;
+    checkStbImage(path, bytes, format, w, h, comp);
     info.hadAlpha = comp == 2 || comp == 4;
     ImageRGBA img(w, h);
     auto fill = [&](auto* data, auto decode) {
@@ -231,7 +239,6 @@ ImageRGBA readStb(const fs::path& path, const std::vector<unsigned char>& bytes,
         stbi_image_free(data);
     };
     if (format == Format::Hdr) {
-        checkHdrData(path, bytes, w, h);
         float* data = stbi_loadf_from_memory(bytes.data(), len, &w, &h, &comp, 4);
         fill(data, [](float v) { return v; });
     } else if (stbi_is_16_bit_from_memory(bytes.data(), len)) {
@@ -247,6 +254,14 @@ ImageRGBA readStb(const fs::path& path, const std::vector<unsigned char>& bytes,
 }
 
 }  // namespace
+
+void checkImageBytes(const std::string& name, const std::vector<unsigned char>& bytes) {
+    const Format format = formatFromContent(bytes);
+    if (format == Format::Unknown || format == Format::Exr)
+        fail(name, "not an image arlight decodes in a model (PNG, JPEG or Radiance HDR)");
+    int w = 0, h = 0, comp = 0;
+    checkStbImage(name, bytes, format, w, h, comp);
+}
 
 std::int64_t pixelBudget() {
     if (const char* env = std::getenv("ARLIGHT_MAX_PIXELS"); env && *env) {

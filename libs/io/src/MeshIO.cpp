@@ -451,9 +451,27 @@ Mesh readGltf(const fs::path& path, bool binary, const fs::path& root) {
     tinygltf::TinyGLTF loader;
     GltfFiles files{root, path.parent_path().string(), {}};
     loader.SetFsCallbacks(gltfFiles(files));
+    // tinygltf decodes images with stb: the same header checks as readImage first (a Radiance run of 0
+    // would hang it, a tiny PNG could claim 4 GB).
+    std::string imageError;
+    loader.SetImageLoader(
+        [](tinygltf::Image* image, const int index, std::string* err, std::string* warn, int w, int h,
+           const unsigned char* bytes, int size, void* user) {
+            try {
+                checkImageBytes("image " + std::to_string(index),
+                                std::vector<unsigned char>(bytes, bytes + size));
+            } catch (const Error& e) {
+                *static_cast<std::string*>(user) = e.what();
+                if (err) *err += e.what();
+                return false;
+            }
+            return tinygltf::LoadImageData(image, index, err, warn, w, h, bytes, size, nullptr);
+        },
+        &imageError);
     std::string err, warn;
     const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path.string())
                            : loader.LoadASCIIFromFile(&model, &err, &warn, path.string());
+    if (!imageError.empty()) fail(path.string(), "glTF " + imageError);
     if (!files.refused.empty()) {
         const fs::path refused = fs::path(files.refused).lexically_relative(path.parent_path());
         requireInside(path, files.refused, refused.empty() ? files.refused : refused.string(), root);

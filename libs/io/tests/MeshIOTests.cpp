@@ -205,3 +205,11 @@ TEST(MeshIO, ModelsReadOnlyInsideTheirFolder) {
     EXPECT_TRUE(io::insideFolder(lib / "models" / "quad.gltf", lib));
     EXPECT_FALSE(io::insideFolder(lib / ".." / "x", lib));
 }
+
+// A glTF's images get readImage's checks before tinygltf's stb decodes them: a Radiance run of 0 (it would
+// hang) and a 69-byte PNG claiming 16384 x 16384 (4 GB) are refused naming the model and the image.
+TEST(MeshIO, GltfImagesAreCheckedBeforeTheyAreDecoded) {
+    const fs::path data = fs::path(ARLIGHT_IO_TEST_DATA) / "gltf-image";
+    expectMeshError(data / "zero-run.gltf", "glTF image 0: Radiance HDR has bad run-length data");
+    expectMeshError(data / "huge-png.gltf", "glTF image 0: PNG claims 16384x16384 pixels");
+}

@@ -59,6 +59,11 @@ void writePngRgba8(const std::filesystem::path& path, int width, int height,
 /// (docs/limits.md).
 std::int64_t pixelBudget();
 
+/// The checks readImage makes before decoding a PNG, JPEG or Radiance HDR (the budget, what the bytes can
+/// hold, run-length data), for image bytes another decoder will read (a glTF's images); throws Error
+/// naming `name`.
+void checkImageBytes(const std::string& name, const std::vector<unsigned char>& bytes);
+
 /// Clamps NaN/Inf/negative values to 0 in place and returns how many texels had one.
 std::size_t sanitizeTexels(ImageRGBA& image);
 
