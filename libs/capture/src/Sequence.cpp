@@ -65,6 +65,13 @@ class BallVideo : public EnvironmentSource {
 }  // namespace
 
 std::string sequenceFileName(const std::string& pattern, int index) {
+    // A path no longer than a file system takes, and a field no wider than a frame number needs: a
+    // pattern cannot make a name (or a message) of gigabytes, and its width cannot overflow.
+    constexpr std::size_t MAX_PATTERN = 4096;
+    constexpr int MAX_WIDTH = 12;
+    if (pattern.size() > MAX_PATTERN)
+        throw Error("probe sequence pattern of " + std::to_string(pattern.size()) + " characters: at most " +
+                    std::to_string(MAX_PATTERN));
     // One field: '%', an optional '0' (pad with zeros, else spaces), an optional width, 'd'.
     std::size_t fieldStart = std::string::npos, fieldEnd = 0;
     bool zeros = false;
@@ -75,8 +82,12 @@ std::string sequenceFileName(const std::string& pattern, int index) {
         const bool z = j < pattern.size() && pattern[j] == '0';
         if (z) ++j;
         int w = 0;
-        while (j < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[j])))
+        while (j < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[j]))) {
             w = 10 * w + (pattern[j++] - '0');
+            if (w > MAX_WIDTH)
+                throw Error("probe sequence '" + pattern + "': the frame-number field is wider than " +
+                            std::to_string(MAX_WIDTH) + " digits");
+        }
         if (j < pattern.size() && pattern[j] == 'd') {
             ++fields;
             fieldStart = i, fieldEnd = j + 1, zeros = z, digits = w;

@@ -116,3 +116,21 @@ TEST(Sequence, MirrorBallVideoUnwrapsFrameByFrame) {
         },
         Error);
 }
+
+// A field of a billion digits (it took 5.8 GB and printed 1 GB) or wider than an int (it overflowed), and
+// a pattern longer than any path, are refused at once.
+TEST(Sequence, PatternsAreBounded) {
+    EXPECT_EQ(capture::sequenceFileName("p_%012d.exr", 7), "p_000000000007.exr");
+    const auto message = [](const std::string& pattern) {
+        try {
+            capture::sequenceFileName(pattern, 1);
+        } catch (const Error& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    EXPECT_NE(message("p_%0999999999d.exr").find("wider than 12 digits"), std::string::npos);
+    EXPECT_NE(message("p_%099999999999999999999999d.exr").find("wider than 12 digits"), std::string::npos);
+    EXPECT_NE(message(std::string(5000, 'a') + "%d").find("at most 4096"), std::string::npos);
+    EXPECT_LT(message(std::string(5000, 'a') + "%d").size(), 200u);
+}
