@@ -98,6 +98,11 @@ void placeCamera(const SceneDesc& d, float radius, Scene& s) {
         s.camera.position = *d.camera.position;
         s.camera.target = d.camera.target;
         if (!(glm::length(d.camera.up) > 0.0f)) throw Error("the scene's camera.up has no direction");
+        const glm::vec3 view = d.camera.target - *d.camera.position;
+        if (!(glm::length(view) > 0.0f))
+            throw Error("the scene's camera.position is its camera.target: the camera looks nowhere");
+        if (glm::length(glm::cross(glm::normalize(view), glm::normalize(d.camera.up))) < 1e-6f)
+            throw Error("the scene's camera.up is parallel to the view direction");
         s.camera.up = glm::normalize(d.camera.up);
         s.camera.fovY = fov;
         return;

@@ -300,6 +300,10 @@ expect_error "probe irradiance: a number that does not fit" "" "huge-number.json
 echo '{"camera": {"fov": 1e999}}' >"$OUT/huge-number-scene.json"
 expect_error "render: a scene number that does not fit" "$OUT/hn.png" "huge-number-scene.json: not valid JSON" -- "$ARLIGHT" render "$OUT/huge-number-scene.json" -o "$OUT/hn.png"
 expect_error "render: a sequence field a billion digits wide" "$OUT/wide.png" "wider than 12 digits" -- timeout 60 "$ARLIGHT" render --env-sequence "$OUT/p_%0999999999d.exr" -o "$OUT/wide.png"
+echo '{"environment": {"file": "'"$ASSETS"'/hdri/studio.exr"}, "camera": {"position": [0, 1, 0], "target": [0, 1, 0]}}' >"$OUT/cam-same.json"
+expect_error "render: a camera at its target" "$OUT/cam.png" "looks nowhere" -- "$ARLIGHT" render "$OUT/cam-same.json" -o "$OUT/cam.png"
+echo '{"environment": {"file": "'"$ASSETS"'/hdri/studio.exr"}, "camera": {"position": [0, 2, 0], "target": [0, 0, 0]}}' >"$OUT/cam-up.json"
+expect_error "render: a camera looking along its up" "$OUT/cam2.png" "parallel to the view" -- "$ARLIGHT" render "$OUT/cam-up.json" -o "$OUT/cam2.png"
 expect_error "render: a Radiance run of 0" "$OUT/rle0.png" "bad run-length data" -- timeout 60 "$ARLIGHT" render --env "$DATA/rle-zero-run.hdr" -o "$OUT/rle0.png"
 expect_error "tonemap: a header-only Radiance file" "$OUT/hdronly.png" "no pixel data" -- timeout 60 "$ARLIGHT" tonemap "$DATA/header-only.hdr" -o "$OUT/hdronly.png"
 
