@@ -52,15 +52,15 @@ struct CompositeProgram {
 
 struct GpuPost::Impl {
     gpu::ShaderLibrary shaders = postShaders();
+    gpupost::SharedPrograms common{shaders};
     gpupost::Metering metering{shaders};
-    gpupost::PaperBloom paperBloom{shaders};
+    gpupost::PaperBloom paperBloom{shaders, common};
     gpupost::ModernBloom modernBloom{shaders};
-    gpupost::Glare glare{shaders};
+    gpupost::Glare glare{shaders, common};
     std::vector<CompositeProgram> composites;  // [bloom mode * 2 + glare]
     gpupost::Targets targets;
     gpupost::Target result;
     gpu::VertexArray vao = gpu::createVertexArray();
-    gpu::Sampler linearClamp = gpu::createSampler(GL_LINEAR, GL_CLAMP_TO_EDGE);  // bilinear, edge-clamped
     float brighten = 0.6f, darken = 0.25f;
     bool timing = false;
     gpu::GpuTimer timer;
@@ -109,7 +109,7 @@ void GpuPost::process(unsigned source, int w, int h, const PostSettings& s, floa
     glBindVertexArray(m.vao.id());
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_BLEND);
-    for (GLuint unit = 0; unit < 4; ++unit) glBindSampler(unit, m.linearClamp.id());
+    for (GLuint unit = 0; unit < 4; ++unit) glBindSampler(unit, m.common.linearClamp.id());
     gpupost::Frame f;
     f.source = source, f.width = w, f.height = h, f.flipY = flipY, f.targets = &m.targets;
     m.metering.run(f, s.exposure, dt, m.brighten, m.darken);

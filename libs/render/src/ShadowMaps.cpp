@@ -59,6 +59,7 @@ void validate(const ShadowSettings& s) {
 }
 
 ShadowMaps::ShadowMaps(const gpu::ShaderLibrary& shaders) : mDepth(shaders) {
+    setSettings(ShadowSettings{});
     mDepthSampler = gpu::createSampler(GL_NEAREST, GL_CLAMP_TO_EDGE);
     mCompareSampler = gpu::createSampler(GL_LINEAR, GL_CLAMP_TO_EDGE);
     glSamplerParameteri(mCompareSampler.id(), GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
@@ -68,6 +69,8 @@ ShadowMaps::ShadowMaps(const gpu::ShaderLibrary& shaders) : mDepth(shaders) {
 void ShadowMaps::setSettings(const ShadowSettings& settings) {
     validate(settings);
     mSettings = settings;
+    mBlockerDisc = vogelDisc(settings.blockerSamples);
+    mFilterDisc = vogelDisc(settings.filterSamples);
     mDirty = true;
 }
 
@@ -151,10 +154,8 @@ void ShadowMaps::bind(const MeshProgram& p) const {
     p.shadowParams.set(std::span<const glm::vec4>(params));
     p.blockerSamples.set(mSettings.blockerSamples);
     p.filterSamples.set(mSettings.filterSamples);
-    const std::vector<glm::vec2> blocker = vogelDisc(mSettings.blockerSamples),
-                                 filter = vogelDisc(mSettings.filterSamples);
-    p.blockerDisc.set(std::span<const glm::vec2>(blocker));
-    p.filterDisc.set(std::span<const glm::vec2>(filter));
+    p.blockerDisc.set(std::span<const glm::vec2>(mBlockerDisc));
+    p.filterDisc.set(std::span<const glm::vec2>(mFilterDisc));
     glBindTextureUnit(shader::UNIT_SHADOW_DEPTH, mTexture.id());
     glBindTextureUnit(shader::UNIT_SHADOW_COMPARE, mTexture.id());
     glBindSampler(shader::UNIT_SHADOW_DEPTH, mDepthSampler.id());

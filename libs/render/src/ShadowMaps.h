@@ -51,6 +51,7 @@ class ShadowMaps {
     std::vector<gpu::Framebuffer> mFbos;
     int mSize = 0;
     std::vector<ShadowView> mViews;
+    std::vector<glm::vec2> mBlockerDisc, mFilterDisc;  // the PCSS taps (Vogel discs), per settings
     bool mDirty = true;
 };
 

@@ -72,12 +72,13 @@ bool widget(const char* label, const settings::Field& f, void* self) {
 
 void Viewer::drawPanel() {
     // Each row: the label, and the control it draws (the viewer's own or a scene setting's).
+    const std::vector<settings::Section> sections = render::sceneSections(mControls.desc);
     const auto rows = [&](std::initializer_list<std::pair<const char*, const char*>> list) {
         bool changed = false;
         for (const auto& [label, name] : list) {
             void* target = &mControls;
             const settings::Field* f = viewerControls().find(name);
-            if (!f) f = settings::findControl(render::sceneSections(mControls.desc), name, &target);
+            if (!f) f = settings::findControl(sections, name, &target);
             if (f) changed |= widget(label, *f, target);
         }
         return changed;

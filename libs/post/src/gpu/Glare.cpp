@@ -19,12 +19,10 @@ Glare::Streaks::Streaks(const gpu::ShaderLibrary& lib, int n, bool sum)
       tints(program.id(), "uTints"),
       dirs(program.id(), "uDirs") {}
 
-Glare::Glare(const gpu::ShaderLibrary& lib)
-    : mLib(lib), mBright(lib, false), mDown2(lib.build({"fullscreen.vert", "post_down2.frag"})) {
+Glare::Glare(const gpu::ShaderLibrary& lib, const SharedPrograms& shared) : mLib(lib), mShared(shared) {
     mStreakFbo[0] = gpu::createFramebuffer();
     mStreakFbo[1] = gpu::createFramebuffer();
     mLinearZero = gpu::createSampler(GL_LINEAR, GL_CLAMP_TO_BORDER);
-    mLinearClamp = gpu::createSampler(GL_LINEAR, GL_CLAMP_TO_EDGE);
 }
 
 Glare::Programs& Glare::programs(int n) {
@@ -36,15 +34,15 @@ Glare::Programs& Glare::programs(int n) {
 void Glare::run(Frame& f, const GlareSettings& g) {
     Target& h2 = f.targets->get("ghalf", half(f.width), half(f.height));
     if (!f.glareBrightDone) {
-        mBright.threshold.set(g.threshold);
-        mBright.knee.set(GLARE_KNEE);
+        mShared.bright.threshold.set(g.threshold);
+        mShared.bright.knee.set(GLARE_KNEE);
         glBindTextureUnit(0, f.source);
-        draw(mBright.program.id(), h2);
+        draw(mShared.bright.program.id(), h2);
     }
     const int qw = half(half(f.width)), qh = half(half(f.height));
     Target& q = f.targets->get("gquarter", qw, qh);
     glBindTextureUnit(0, h2.texture.id());
-    draw(mDown2.id(), q);
+    draw(mShared.down2.id(), q);
     // The streaks' ping-pong targets (one per direction, drawn together) and the sum.
     const int n = g.streaks;
     if (n < 1 || n > MAX_STREAKS || g.passes < 1)
@@ -100,7 +98,7 @@ void Glare::run(Frame& f, const GlareSettings& g) {
                               ping[static_cast<std::size_t>(set * n + st)]->texture.id());
     }
     for (int st = 0; st < MAX_STREAKS; ++st)
-        glBindSampler(static_cast<GLuint>(st), st < 4 ? mLinearClamp.id() : 0);
+        glBindSampler(static_cast<GLuint>(st), st < 4 ? mShared.linearClamp.id() : 0);
     f.glare = acc.texture.id();
 }
 

@@ -9,8 +9,8 @@
 
 namespace arlight::post::gpupost {
 
-PaperBloom::PaperBloom(const gpu::ShaderLibrary& lib)
-    : mBright(lib, false), mBrightDual(lib, true), mDown2(lib.build({"fullscreen.vert", "post_down2.frag"})) {
+PaperBloom::PaperBloom(const gpu::ShaderLibrary& lib, const SharedPrograms& shared)
+    : mShared(shared), mBrightDual(lib, true) {
     mBlur.program = lib.build({"fullscreen.vert", "post_blur.frag"});
     const GLuint p = mBlur.program.id();
     mBlur.radius = {p, "uRadius"}, mBlur.weights = {p, "uWeights"};
@@ -33,8 +33,8 @@ void PaperBloom::run(Frame& f, const BloomSettings& b, const GlareSettings& glar
     const GLuint bl = mBlur.program.id();
     mBlur.radius.set(r);
     mBlur.weights.set(std::span<const float>(wts));
-    mBright.threshold.set(b.threshold);
-    mBright.knee.set(b.knee);
+    mShared.bright.threshold.set(b.threshold);
+    mShared.bright.knee.set(b.knee);
     Target* level0 = &f.targets->get("paperdown0", half(f.width), half(f.height));
     glBindTextureUnit(0, f.source);
     if (glare.preset != GlarePreset::Off) {
@@ -53,18 +53,18 @@ void PaperBloom::run(Frame& f, const BloomSettings& b, const GlareSettings& glar
         glDrawArrays(GL_TRIANGLES, 0, 3);
         f.glareBrightDone = true;
     } else {
-        draw(mBright.program.id(), *level0);
+        draw(mShared.bright.program.id(), *level0);
     }
     for (int l = 1; l < b.firstLevel; ++l) {
         Target* next =
             &f.targets->get("paperdown" + std::to_string(l), half(level0->width), half(level0->height));
         glBindTextureUnit(0, level0->texture.id());
-        draw(mDown2.id(), *next);
+        draw(mShared.down2.id(), *next);
         level0 = next;
     }
     Target& quarter = f.targets->get("paper1", half(level0->width), half(level0->height));
     glBindTextureUnit(0, level0->texture.id());
-    draw(mDown2.id(), quarter);
+    draw(mShared.down2.id(), quarter);
     for (int level = 0; level < 2; ++level) {
         Target& t = level == 0 ? *level0 : quarter;
         Target& tmp = f.targets->get("paper" + std::to_string(level) + "tmp", t.width, t.height);

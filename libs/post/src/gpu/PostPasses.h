@@ -60,6 +60,16 @@ struct BrightProgram {
     BrightProgram(const gpu::ShaderLibrary& lib, bool dual);
 };
 
+/// The programs and sampler more than one stage uses, built once: the bright pass, the 2 x 2 downsample,
+/// and bilinear edge-clamped taps.
+struct SharedPrograms {
+    BrightProgram bright;
+    gpu::Program down2;
+    gpu::Sampler linearClamp = gpu::createSampler(GL_LINEAR, GL_CLAMP_TO_EDGE);
+    explicit SharedPrograms(const gpu::ShaderLibrary& lib)
+        : bright(lib, false), down2(lib.build({"fullscreen.vert", "post_down2.frag"})) {}
+};
+
 /// Metering (log-average and histogram) and exposure with eye adaptation, into the state buffer.
 class Metering {
   public:
@@ -85,12 +95,12 @@ class Metering {
 /// The paper's bloom: a bright pass, blurred reductions at 1/2 and 1/4 (Post.h: paperBloom).
 class PaperBloom {
   public:
-    explicit PaperBloom(const gpu::ShaderLibrary& lib);
+    PaperBloom(const gpu::ShaderLibrary& lib, const SharedPrograms& shared);
     void run(Frame& f, const BloomSettings& b, const GlareSettings& glare);
 
   private:
-    BrightProgram mBright, mBrightDual;
-    gpu::Program mDown2;
+    const SharedPrograms& mShared;
+    BrightProgram mBrightDual;
     struct Blur {
         gpu::Program program;
         gpu::Uniform<int> radius;
@@ -113,7 +123,7 @@ class ModernBloom {
 /// Glare streaks (Kawase): from the quarter-size bright pass, every direction in each pass's one draw.
 class Glare {
   public:
-    explicit Glare(const gpu::ShaderLibrary& lib);
+    Glare(const gpu::ShaderLibrary& lib, const SharedPrograms& shared);
     void run(Frame& f, const GlareSettings& g);
 
   private:
@@ -129,11 +139,10 @@ class Glare {
     };
     Programs& programs(int n);  // built on first use for n directions
     const gpu::ShaderLibrary& mLib;
-    BrightProgram mBright;
-    gpu::Program mDown2;
+    const SharedPrograms& mShared;
     std::map<int, std::unique_ptr<Programs>> mPrograms;
     gpu::Framebuffer mStreakFbo[2];
-    gpu::Sampler mLinearZero, mLinearClamp;
+    gpu::Sampler mLinearZero;
 };
 
 /// At most this many streak directions.
