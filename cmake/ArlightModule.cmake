@@ -13,6 +13,13 @@ function(arlight_target_defaults target)
                                              -fno-sanitize-recover=undefined)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
+  if(ARLIGHT_FUZZ)
+    # Coverage for libFuzzer in every arlight target; the fuzz targets themselves link -fsanitize=fuzzer.
+    # (-Wno-pass-failed: the sanitizers keep clang from vectorising the "omp simd" loops.)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -Wno-pass-failed
+                                             -fno-sanitize-recover=undefined)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
 endfunction()
 
 # arlight_add_module(NAME SOURCES ... PUBLIC_DEPS ... PRIVATE_DEPS ... PACKAGES ...)

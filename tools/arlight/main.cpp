@@ -5,6 +5,7 @@
 #include <string>
 
 #include "Commands.h"
+#include "arlight/core/AtomicFile.h"
 #include "arlight/core/Error.h"
 #include "arlight/core/Log.h"
 
@@ -29,6 +30,7 @@ int main(int argc, char** argv) {
         return app.exit(e);
     }
     if (verbose) log::setLevel(log::Level::Debug);
+    installInterruptCleanup();  // Ctrl-C or TERM while an output is written leaves no partial file
     try {
         return actions.at(app.get_subcommands().front()->get_name())();
     } catch (const Error& e) {

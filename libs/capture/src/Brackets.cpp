@@ -2,7 +2,9 @@
 
 #include <libexif/exif-data.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -82,6 +84,19 @@ std::vector<cv::Mat> checked(const std::vector<LdrImage>& brackets, const std::v
     return mats;
 }
 
+// One exposure time (the same photograph taken again, or EXIF that says so) leaves the response
+// unconstrained: the calibration gave radiances of 1e32. Brackets are at least a third of a stop apart.
+void checkTimesDiffer(const std::vector<LdrImage>& brackets, const std::vector<double>& times) {
+    const auto [shortest, longest] = std::minmax_element(times.begin(), times.end());
+    if (*longest < std::cbrt(2.0) * *shortest) {
+        char span[96];
+        std::snprintf(span, sizeof span, "%g s to %g s", *shortest, *longest);
+        fail(nameOf(brackets[0], 0) + " and the other brackets",
+             std::string("have exposure times from ") + span +
+                 ": a merge needs two at least a third of a stop (1.26x) apart");
+    }
+}
+
 cv::Mat toCvResponse(const ResponseCurve& r) {
     cv::Mat m(256, 1, CV_32FC3);
     for (int i = 0; i < 256; ++i)
@@ -121,6 +136,7 @@ ResponseCurve calibrateResponse(const std::vector<LdrImage>& brackets, const std
                                 int samples, float lambda) {
     std::vector<float> t;
     const std::vector<cv::Mat> mats = checked(brackets, times, t);
+    checkTimesDiffer(brackets, times);
     if (samples < 2 || !(lambda > 0.0f))
         throw Error("response calibration needs at least 2 samples and a positive smoothness");
     cv::Mat response;

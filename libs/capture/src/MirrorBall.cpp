@@ -53,7 +53,7 @@ Circle parseCircle(const std::string& text, const std::string& what) {
     return c;
 }
 
-Circle detectBall(const ImageRGB& photo) {
+Circle detectBall(const ImageRGB& photo, const std::string& howToGive) {
     if (photo.width() < 16 || photo.height() < 16)
         throw Error("ball detection needs an image of at least 16x16 pixels");
     // Luminance, log-compressed so that an HDR ball's bright reflections do not dominate the edges.
@@ -72,8 +72,8 @@ Circle detectBall(const ImageRGB& photo) {
     cv::HoughCircles(grey, circles, cv::HOUGH_GRADIENT, 1.0, side / 2.0, 120.0, 30.0, side / 6, side / 2 + 2);
     if (circles.empty())
         throw Error(
-            "no mirror ball found in the image (no circle between a sixth of and the whole shorter side); "
-            "give it with --circle CX,CY,R");
+            "no mirror ball found in the image (no circle between a sixth of and the whole shorter side); " +
+            howToGive);
     // Refine the strongest around its Hough estimate: centre and radius in quarter-pixel steps.
     Circle best{circles[0][0] + 0.5, circles[0][1] + 0.5, circles[0][2]};
     // Hough's estimate may reach past the edge when the ball fills the frame.

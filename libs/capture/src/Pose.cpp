@@ -128,6 +128,17 @@ cv::Ptr<cv::aruco::Dictionary> dictionaryNamed(const std::string& dictionary) {
 }
 
 // The markers of `dict` in the picture, corners refined to sub-pixel.
+// Half a ChArUco board's squares hold a marker, each a different one of the dictionary's: a board that needs
+// more is refused before OpenCV builds it (its size is otherwise unbounded).
+void checkCharucoMarkers(int cols, int rows, const cv::aruco::Dictionary& dict, const std::string& dictionary,
+                         const std::string& what) {
+    const int markers = dict.bytesList.rows;
+    if (cols > markers || rows > markers || cols * rows / 2 > markers)
+        throw Error(what + ": a board of " + std::to_string(cols) + "x" + std::to_string(rows) +
+                    " squares needs more markers than " + dictionary + " has (" + std::to_string(markers) +
+                    ")");
+}
+
 void detect(const cv::Mat& grey, const cv::Ptr<cv::aruco::Dictionary>& dict,
             std::vector<std::vector<cv::Point2f>>& corners, std::vector<int>& ids) {
     const cv::Ptr<cv::aruco::DetectorParameters> params = cv::aruco::DetectorParameters::create();
@@ -162,6 +173,7 @@ Pose charucoPose(const ImageRGB& photo, const Calibration& c, int squaresX, int 
         throw Error(
             "a ChArUco board needs at least 3 x 3 squares and a marker side smaller than the square's");
     const cv::Ptr<cv::aruco::Dictionary> dict = dictionaryNamed(dictionary);
+    checkCharucoMarkers(squaresX, squaresY, *dict, dictionary, "ChArUco board");
     const cv::Ptr<cv::aruco::CharucoBoard> board = cv::aruco::CharucoBoard::create(
         squaresX, squaresY, static_cast<float>(square), static_cast<float>(markerLength), dict);
     const cv::Mat grey = greyOf(photo);
@@ -206,6 +218,8 @@ BoardTarget parseBoardTarget(const std::string& chessboard, double square, const
         t.kind = BoardTarget::Kind::Charuco;
         t.square = square, t.markerLength = markerLength;
         t.dictionary = aruco.empty() ? std::string("DICT_4X4_50") : aruco;
+        checkCharucoMarkers(t.cols, t.rows, *dictionaryNamed(t.dictionary), t.dictionary,
+                            "--charuco " + charuco);
         return t;
     }
     if (chessboard.empty() == aruco.empty())
@@ -218,6 +232,9 @@ BoardTarget parseBoardTarget(const std::string& chessboard, double square, const
             (x != 'x' && x != 'X') || t.cols < 2 || t.rows < 2)
             throw Error("--chessboard: expected COLSxROWS (inner corners, at least 2x2), got '" + chessboard +
                         "'");
+        if (t.cols > MAX_CHESSBOARD_CORNERS || t.rows > MAX_CHESSBOARD_CORNERS)
+            throw Error("--chessboard " + chessboard + ": at most " + std::to_string(MAX_CHESSBOARD_CORNERS) +
+                        " inner corners a side (docs/limits.md)");
         if (!(square > 0.0) || !std::isfinite(square))
             throw Error("--square: the chessboard's square side (metres) is needed");
         t.kind = BoardTarget::Kind::Chessboard;

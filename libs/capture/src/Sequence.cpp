@@ -39,7 +39,8 @@ class BallVideo : public EnvironmentSource {
         const std::string name = mVideo.path().string();
         if (!mCircle) {
             try {
-                mCircle = detectBall(photo);
+                mCircle =
+                    detectBall(photo, "give it with environment.ball [cx, cy, r] (flag --ball CX,CY,R)");
             } catch (const Error& e) {
                 fail(name, e.what());
             }

@@ -8,6 +8,7 @@
 #include <string>
 #include <system_error>
 
+#include "arlight/core/AtomicFile.h"
 #include "arlight/core/Color.h"
 #include "arlight/core/Error.h"
 
@@ -57,6 +58,11 @@ bool VideoReader::next(ImageRGBA& out) {
     cv::Mat frame;
     if (!m.capture.read(frame) || frame.empty()) {
         if (m.decoded == 0) fail(m.path.string(), "has no frame that can be decoded");
+        // FFmpeg stops at a corrupt packet; ending there would drop the rest of the video without a word.
+        if (m.decoded < m.count)
+            fail(m.path.string(), "frame " + std::to_string(m.decoded + 1) + " of " +
+                                      std::to_string(m.count) +
+                                      " cannot be decoded (corrupt or truncated video)");
         return false;
     }
     if (frame.type() != CV_8UC3)
@@ -91,6 +97,7 @@ const fs::path& VideoReader::path() const {
 
 struct VideoWriter::Impl {
     fs::path path, temp;
+    std::unique_ptr<PartialFile> partial;  // removed by Ctrl-C or TERM while it is written
     int width = 0, height = 0;
     cv::VideoWriter writer;
     cv::Mat bgr;
@@ -111,6 +118,7 @@ VideoWriter::VideoWriter(const fs::path& path, int width, int height, double fps
     name.insert(name.begin(), '.');  // (not "." + name: GCC 12 warns falsely about that concatenation)
     name += ".partial-" + std::to_string(::getpid()) + path.extension().string();
     m.temp = dir / name;
+    m.partial = std::make_unique<PartialFile>(m.temp);
     const int fourcc = lowerExtension(path) == ".avi" ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G')
                                                       : cv::VideoWriter::fourcc('m', 'p', '4', 'v');
     if (!m.writer.open(m.temp.string(), cv::CAP_FFMPEG, fourcc, fps, cv::Size(width, height)) ||
@@ -163,6 +171,7 @@ void VideoWriter::close() {
         fail(m.path.string(), "cannot write: " + ec.message());
     }
     m.temp.clear();
+    m.partial.reset();
 }
 
 }  // namespace arlight::capture

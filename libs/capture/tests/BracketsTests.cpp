@@ -175,6 +175,13 @@ TEST(Brackets, BadInputGetsClearErrors) {
                   capture::calibrateResponse({a, a}, {1.0});
               }),
               "merging exposures needs one exposure time per image (2 images, 1 times)");
+    // One exposure time for all (merged into values of 1.7e32 with exit 0).
+    EXPECT_EQ(
+        message([&] {
+            capture::calibrateResponse({a, a}, {0.5, 0.5});
+        }),
+        "a.jpg and the other brackets: have exposure times from 0.5 s to 0.5 s: a merge needs two at least a "
+        "third of a stop (1.26x) apart");
     EXPECT_NE(message([&] {
                   capture::calibrateResponse({a, a}, {1.0, -2.0});
               }).find("a.jpg: needs a positive exposure time"),

@@ -36,6 +36,26 @@ TEST(Calibration, RoundTripAndErrors) {
     std::ofstream(dir / "garbage.yml") << "this: [is: not yaml\n";
     EXPECT_NE(message(dir / "garbage.yml").find("garbage.yml: "), std::string::npos);
     EXPECT_EQ(message(dir / "absent.yml"), (dir / "absent.yml").string() + ": cannot open: no such file");
+    // Real files: an infinite focal length made the object vanish, a NaN coefficient blacked out the plate.
+    const fs::path data = ARLIGHT_CAPTURE_TEST_DATA;
+    EXPECT_EQ(message(data / "infinite-focal.yml"),
+              (data / "infinite-focal.yml").string() +
+                  ": camera_matrix needs positive, finite focal lengths and a finite principal point");
+    EXPECT_EQ(message(data / "nan-distortion.yml"),
+              (data / "nan-distortion.yml").string() + ": distortion coefficient 1 is not a finite number");
+    // OpenCV's reader allocated the claimed 10^9 x 16 doubles (128 GB) before looking at the data (fuzz).
+    EXPECT_EQ(message(data / "huge-matrix.yml"), (data / "huge-matrix.yml").string() +
+                                                     ": distortion_coefficients must be an opencv-matrix of "
+                                                     "at most 14 numbers (rows x cols of them in data)");
+    // Binary bytes in a key threw std::length_error out of OpenCV's parser, and a second %YAML line hung it
+    // (fuzz; these files are now read by yaml-cpp and tinyxml2).
+    EXPECT_EQ(message(data / "binary-key.yml"),
+              (data / "binary-key.yml").string() + ": is not a text file (byte 15): not YAML or XML");
+    EXPECT_NE(
+        message(data / "second-directive.yml").find("second-directive.yml: is not a valid calibration (YAML"),
+        std::string::npos);
+    EXPECT_EQ(message(data / "deep.yml"),
+              (data / "deep.yml").string() + ": nests more than 32 brackets deep");
 }
 
 TEST(Calibration, UndistortionKeepsTheCentreAndChecksTheSize) {

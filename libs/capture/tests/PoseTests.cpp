@@ -15,9 +15,11 @@
 #include "arlight/core/Color.h"
 #include "arlight/core/Error.h"
 #include "arlight/core/Math.h"
+#include "arlight/testing/ErrorOf.h"
 
 namespace fs = std::filesystem;
 using namespace arlight;
+using arlight::test::errorOf;
 
 namespace {
 
@@ -225,4 +227,15 @@ TEST(Pose, CharucoBoardAtAKnownPose) {
     EXPECT_EQ(capture::parseBoardTarget("", 0.04, "", 0.03, "7x5").kind, capture::BoardTarget::Kind::Charuco);
     EXPECT_THROW(capture::parseBoardTarget("", 0.04, "", 0.05, "7x5"), Error)
         << "markers larger than the squares";
+    // Boards beyond what a dictionary or a photo can hold (100000 x 100000 took 15.6 GB).
+    EXPECT_EQ(
+        errorOf([] { capture::parseBoardTarget("", 0.04, "", 0.03, "100000x100000"); }),
+        "--charuco 100000x100000: a board of 100000x100000 squares needs more markers than DICT_4X4_50 has "
+        "(50)");
+    EXPECT_EQ(errorOf([] { capture::parseBoardTarget("", 0.04, "", 0.03, "11x10"); }),
+              "--charuco 11x10: a board of 11x10 squares needs more markers than DICT_4X4_50 has (50)");
+    EXPECT_NO_THROW(capture::parseBoardTarget("", 0.04, "DICT_4X4_250", 0.03, "11x10"));
+    EXPECT_THROW(capture::charucoPose(blank, kCamera, 100000, 100000, square, marker, "DICT_4X4_50"), Error);
+    EXPECT_EQ(errorOf([] { capture::parseBoardTarget("100000x100000", 0.02, "", 0.0); }),
+              "--chessboard 100000x100000: at most 256 inner corners a side (docs/limits.md)");
 }

@@ -115,6 +115,24 @@ TEST(Sequence, MirrorBallVideoUnwrapsFrameByFrame) {
             s->next(env);
         },
         Error);
+    // A video without a ball: the message says how to give the outline in a scene (it named unwrap's
+    // --circle).
+    const fs::path flat = outDir() / "flat.avi";
+    {
+        cv::VideoWriter writer(flat.string(), cv::CAP_FFMPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'),
+                               10.0, cv::Size(96, 64));
+        for (int k = 0; k < 2; ++k) writer.write(cv::Mat(64, 96, CV_8UC3, cv::Scalar(90, 90, 90)));
+    }
+    try {
+        capture::openBallVideo(flat, std::nullopt)->next(env);
+        ADD_FAILURE() << "a flat video has no ball";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("flat.avi: no mirror ball found"), std::string::npos)
+            << e.what();
+        EXPECT_NE(std::string(e.what()).find("environment.ball [cx, cy, r] (flag --ball CX,CY,R)"),
+                  std::string::npos)
+            << e.what();
+    }
 }
 
 // A field of a billion digits (it took 5.8 GB and printed 1 GB) or wider than an int (it overflowed), and

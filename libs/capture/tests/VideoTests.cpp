@@ -12,9 +12,11 @@
 #include "arlight/core/Color.h"
 #include "arlight/core/Error.h"
 #include "arlight/io/ImageIO.h"
+#include "arlight/testing/ErrorOf.h"
 
 namespace fs = std::filesystem;
 using namespace arlight;
+using arlight::test::errorOf;
 
 namespace {
 fs::path outDir() {
@@ -40,15 +42,6 @@ std::vector<unsigned char> numberedFrame(int k) {
 // The sRGB code of a decoded frame's pixel (green channel).
 int codeAt(const ImageRGBA& frame, int x, int y) {
     return static_cast<int>(linearToSrgb8(frame.at(x, y).g));
-}
-
-std::string errorOf(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
 }
 
 bool leftovers(const fs::path& dir, const std::string& stem) {
@@ -139,6 +132,38 @@ TEST(Video, BadFilesGiveErrorsNamingThem) {
                   capture::VideoWriter w(outDir() / "x.png", 16, 16, 30.0);
               }).find("not a video file name"),
               std::string::npos);
+}
+
+TEST(Video, ACorruptPacketIsAnErrorNotTheEnd) {
+    // FFmpeg stops at a damaged packet; the reader used to end the video there, so a render of 10 frames
+    // made 7 and exited 0.
+    for (const char* name : {"corrupt.mp4", "corrupt.mkv"}) {
+        SCOPED_TRACE(name);
+        const fs::path path = outDir() / name;
+        {
+            capture::VideoWriter writer(path, kWidth, kHeight, 25.0);
+            for (int k = 0; k < kFrames; ++k) writer.write(numberedFrame(k));
+            writer.close();
+        }
+        std::fstream file(path, std::ios::in | std::ios::out | std::ios::binary);
+        file.seekg(0, std::ios::end);
+        const std::streamoff size = file.tellg();
+        file.seekp(size * 45 / 100);
+        const std::string damage(200, '\xab');
+        file.write(damage.data(), static_cast<std::streamsize>(damage.size()));
+        file.close();
+        capture::VideoReader reader(path);
+        const std::string e = errorOf([&] {
+            ImageRGBA f;
+            while (reader.next(f)) {
+            }
+        });
+        EXPECT_NE(e.find(std::string(name) + ": frame "), std::string::npos) << e;
+        EXPECT_NE(
+            e.find(" of " + std::to_string(kFrames) + " cannot be decoded (corrupt or truncated video)"),
+            std::string::npos)
+            << e;
+    }
 }
 
 TEST(Plate, AVideoPlateGivesItsFramesAndChecksTheCalibration) {

@@ -2,7 +2,10 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <atomic>
+#include <csignal>
+#include <cstring>
 #include <fstream>
 #include <string>
 #include <system_error>
@@ -24,7 +27,57 @@ fs::path temporaryBeside(const fs::path& path) {
     return tmp;
 }
 
+// The partial files, for the signal handler: fixed slots, claimed and released with atomics, so that the
+// handler reads them without locks or allocation (unlink is async-signal-safe).
+struct PartialSlot {
+    std::atomic<int> state{0};  // 0 free, 1 being filled, 2 holds a path
+    char path[4096] = {};
+};
+std::array<PartialSlot, 64> gPartial;
+
+extern "C" void removePartialFiles(int signal) {
+    for (PartialSlot& slot : gPartial)
+        if (slot.state.load() == 2) ::unlink(slot.path);
+    std::signal(signal, SIG_DFL);
+    std::raise(signal);
+}
+
 }  // namespace
+
+PartialFile::PartialFile(const fs::path& path) {
+    const std::string text = fs::absolute(path).string();
+    if (text.size() >= sizeof(PartialSlot::path)) return;
+    for (int i = 0; i < static_cast<int>(gPartial.size()); ++i) {
+        int expected = 0;
+        if (gPartial[i].state.compare_exchange_strong(expected, 1)) {
+            std::memcpy(gPartial[i].path, text.c_str(), text.size() + 1);
+            gPartial[i].state.store(2);
+            mSlot = i;
+            return;
+        }
+    }
+}
+
+PartialFile::~PartialFile() {
+    if (mSlot >= 0) gPartial[static_cast<std::size_t>(mSlot)].state.store(0);
+}
+
+void installInterruptCleanup() {
+    for (const int s : {SIGINT, SIGTERM, SIGHUP}) std::signal(s, removePartialFiles);
+}
+
+void refuseInputAsOutput(const fs::path& output, std::span<const fs::path> inputs) {
+    if (output.empty()) return;
+    std::error_code ec;
+    const fs::path out = fs::weakly_canonical(output, ec);
+    for (const fs::path& in : inputs) {
+        if (in.empty()) continue;
+        std::error_code e1, e2;
+        const bool same = fs::exists(output, e1) && fs::exists(in, e2) ? fs::equivalent(output, in, ec)
+                                                                       : out == fs::weakly_canonical(in, e1);
+        if (same) fail(output.string(), "is also an input; write the result elsewhere");
+    }
+}
 
 void writeFileAtomically(const fs::path& path, const std::function<void(const fs::path&)>& writer) {
     const fs::path parent = path.has_parent_path() ? path.parent_path() : fs::path(".");
@@ -33,6 +86,7 @@ void writeFileAtomically(const fs::path& path, const std::function<void(const fs
         fail(path.string(), "cannot write: folder '" + parent.string() + "' does not exist");
     if (fs::is_directory(path, ec)) fail(path.string(), "cannot write: it is a folder");
     const fs::path tmp = temporaryBeside(path);
+    const PartialFile partial(tmp);
     try {
         writer(tmp);
     } catch (...) {

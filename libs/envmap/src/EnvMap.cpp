@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <glm/geometric.hpp>
 #include <string>
 
@@ -213,6 +214,11 @@ EnvMap EnvMap::convert(Projection to, int size) const {
     if (size < 1 || size > 16384)
         throw Error("environment conversion: size " + std::to_string(size) + " is out of range (1..16384)");
     const glm::ivec2 dims = imageSizeFor(to, size);
+    const std::int64_t pixels = static_cast<std::int64_t>(dims.x) * dims.y, budget = io::pixelBudget();
+    if (pixels > budget)
+        throw Error("environment conversion: a " + std::string(projectionName(to)) + " map of " +
+                    std::to_string(dims.x) + "x" + std::to_string(dims.y) +
+                    " is beyond the pixel budget of " + std::to_string(budget) + " (ARLIGHT_MAX_PIXELS)");
     ImageRGB out(dims.x, dims.y, glm::vec3(0.0f));
     // Supersampling: enough samples per output texel to cover the input texels it spans.
     const double ratio = static_cast<double>(width()) * height() / (static_cast<double>(dims.x) * dims.y);

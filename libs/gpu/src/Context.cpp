@@ -3,6 +3,7 @@
 #include <epoxy/egl.h>
 #include <epoxy/gl.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <mutex>
 
@@ -149,9 +150,29 @@ std::vector<std::string> HeadlessContext::takeDebugErrors() {
     return out;
 }
 
+std::string glEnumName(unsigned int value) {
+    switch (value) {
+        case GL_INVALID_ENUM:
+            return "GL_INVALID_ENUM";
+        case GL_INVALID_VALUE:
+            return "GL_INVALID_VALUE";
+        case GL_INVALID_OPERATION:
+            return "GL_INVALID_OPERATION";
+        case GL_INVALID_FRAMEBUFFER_OPERATION:
+            return "GL_INVALID_FRAMEBUFFER_OPERATION";
+        case GL_OUT_OF_MEMORY:
+            return "GL_OUT_OF_MEMORY (out of GPU memory)";
+        default: {
+            char hex[16];
+            std::snprintf(hex, sizeof hex, "0x%04X", value);
+            return hex;
+        }
+    }
+}
+
 void checkGlError(const char* what) {
     const GLenum e = glGetError();
-    if (e != GL_NO_ERROR) throw Error(std::string("OpenGL error 0x") + std::to_string(e) + " in " + what);
+    if (e != GL_NO_ERROR) throw Error(std::string("OpenGL error ") + glEnumName(e) + " in " + what);
 }
 
 }  // namespace arlight::gpu

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "arlight/core/Error.h"
+#include "arlight/gpu/Context.h"
 
 namespace arlight::gpu {
 
@@ -89,9 +90,16 @@ Sampler createSampler(GLenum filter, GLenum wrap) {
 
 void checkFramebuffer(GLuint fbo, const char* what) {
     const GLenum status = glCheckNamedFramebufferStatus(fbo, GL_FRAMEBUFFER);
-    if (status != GL_FRAMEBUFFER_COMPLETE)
-        throw Error(std::string("framebuffer '") + what + "' is incomplete (0x" + std::to_string(status) +
-                    ")");
+    if (status == GL_FRAMEBUFFER_COMPLETE) return;
+    // An attachment the driver could not allocate shows as an incomplete attachment, with an error queued.
+    const GLenum error = glGetError();
+    const std::string why =
+        error == GL_OUT_OF_MEMORY                         ? "out of GPU memory"
+        : status == GL_FRAMEBUFFER_INCOMPLETE_ATTACHMENT  ? "an attachment could not be allocated"
+        : status == GL_FRAMEBUFFER_UNSUPPORTED            ? "its formats are not supported together"
+        : status == GL_FRAMEBUFFER_INCOMPLETE_MULTISAMPLE ? "its attachments differ in samples"
+                                                          : "status " + glEnumName(status);
+    throw Error(std::string("framebuffer '") + what + "' is incomplete: " + why);
 }
 
 GpuTimer::GpuTimer() {

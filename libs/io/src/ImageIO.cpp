@@ -275,11 +275,12 @@ std::int64_t pixelBudget() {
 }
 
 std::size_t sanitizeTexels(ImageRGBA& image) {
+    // (Beyond MAX_TEXEL, sums over an image - SH projection, metering - overflow a float to infinity.)
     std::size_t count = 0;
     for (auto& p : image.pixels()) {
         bool bad = false;
         for (int c = 0; c < 4; ++c) {
-            if (!std::isfinite(p[c]) || p[c] < 0.0f) {
+            if (!std::isfinite(p[c]) || p[c] < 0.0f || p[c] > MAX_TEXEL) {
                 p[c] = 0.0f;
                 bad = true;
             }
@@ -305,7 +306,7 @@ ImageRGBA readImage(const fs::path& path, ImageInfo* infoOut) {
     info.clampedTexels = sanitizeTexels(img);
     if (info.clampedTexels > 0)
         log::warn(path.string() + ": " + std::to_string(info.clampedTexels) +
-                  " texels were NaN, infinite or negative and were set to 0");
+                  " texels were NaN, infinite, negative or above 1e20 and were set to 0");
     if (infoOut) *infoOut = info;
     return img;
 }

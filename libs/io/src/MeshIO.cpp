@@ -43,6 +43,41 @@ std::string firstLine(std::string s) {
     return s;
 }
 
+// Geometry that would draw as nothing or as one flat colour: coordinates whose squares overflow a float
+// (areas, normals and the fit's scale are computed in float), a model of no size, or triangles that all lack
+// an area.
+void checkGeometry(const fs::path& path, const Mesh& mesh) {
+    constexpr double MAX_COORDINATE = 1e18, MIN_EXTENT = 1e-9;
+    glm::dvec3 lo(HUGE_VAL), hi(-HUGE_VAL);
+    for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+        const glm::dvec3 p = mesh.positions[i];
+        const double far = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+        if (far > MAX_COORDINATE) {
+            char text[160];
+            std::snprintf(text, sizeof text,
+                          "vertex %zu lies %.3g from the origin; beyond %.0e float arithmetic overflows", i,
+                          far, MAX_COORDINATE);
+            fail(path.string(), text);
+        }
+        lo = glm::min(lo, p), hi = glm::max(hi, p);
+    }
+    const glm::dvec3 size = hi - lo;
+    const double extent = std::max({size.x, size.y, size.z});
+    if (!(extent >= MIN_EXTENT)) {
+        char text[160];
+        std::snprintf(text, sizeof text, "the model is %.3g across, smaller than %.0e: it has no shape",
+                      extent, MIN_EXTENT);
+        fail(path.string(), text);
+    }
+    for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+        const glm::dvec3 a = mesh.positions[mesh.indices[t]], b = mesh.positions[mesh.indices[t + 1]],
+                         c = mesh.positions[mesh.indices[t + 2]];
+        if (glm::length(glm::cross(b - a, c - a)) > 1e-12 * extent * extent) return;
+    }
+    fail(path.string(), "all " + std::to_string(mesh.indices.size() / 3) +
+                            " triangles are degenerate (no area): nothing to draw");
+}
+
 // Checks what every reader must guarantee before a mesh leaves io.
 void validate(const fs::path& path, Mesh& mesh) {
     if (mesh.indices.empty()) fail(path.string(), "the mesh has no triangles");
@@ -54,6 +89,7 @@ void validate(const fs::path& path, Mesh& mesh) {
     for (std::uint32_t idx : mesh.indices)
         if (idx >= mesh.positions.size())
             fail(path.string(), "a triangle refers to a vertex that does not exist");
+    checkGeometry(path, mesh);
     if (mesh.materials.empty()) mesh.materials.push_back(Material{});
     if (mesh.uvs.size() != mesh.positions.size()) mesh.uvs.assign(mesh.positions.size(), glm::vec2(0.0f));
     bool normalsOk = mesh.normals.size() == mesh.positions.size();

@@ -159,6 +159,7 @@ TEST(ImageIO, NonFiniteAndNegativeTexelsAreClampedAndCounted) {
     img.at(0, 0).r = std::nanf("");
     img.at(1, 0).g = INFINITY;
     img.at(2, 0).b = -3.0f;
+    img.at(3, 0).r = 3e38f;  // finite, but an SH projection of it gave infinities (null in the JSON)
     const fs::path p = outDir() / "bad-texels.exr";
     io::writeImage(p, img, io::ExrPixelType::Float);
     std::string warning;
@@ -166,11 +167,12 @@ TEST(ImageIO, NonFiniteAndNegativeTexelsAreClampedAndCounted) {
     io::ImageInfo info;
     const ImageRGBA back = io::readImage(p, &info);
     log::setSink(previous);
-    EXPECT_EQ(info.clampedTexels, 3u);
+    EXPECT_EQ(info.clampedTexels, 4u);
     EXPECT_EQ(back.at(0, 0).r, 0.0f);
     EXPECT_EQ(back.at(1, 0).g, 0.0f);
     EXPECT_EQ(back.at(2, 0).b, 0.0f);
-    EXPECT_NE(warning.find("3 texels"), std::string::npos) << warning;
+    EXPECT_EQ(back.at(3, 0).r, 0.0f);
+    EXPECT_NE(warning.find("4 texels"), std::string::npos) << warning;
     EXPECT_NE(warning.find(p.string()), std::string::npos) << warning;
 }
 

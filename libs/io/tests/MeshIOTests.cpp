@@ -172,6 +172,16 @@ TEST(MeshIO, GltfAccessorsCannotWrapTheBoundsCheck) {
     expectMeshError(data / "huge-offset.gltf", "reads past the end of its buffer");
 }
 
+// Meshes that rendered as one flat colour with exit 0: every triangle without an area, coordinates whose
+// squares overflow a float, a model a picometre across.
+TEST(MeshIO, GeometryThatDrawsNothingIsRefused) {
+    const fs::path data = fs::path(ARLIGHT_IO_TEST_DATA);
+    expectMeshError(data / "degenerate.obj", "all 3 triangles are degenerate (no area): nothing to draw");
+    expectMeshError(data / "huge-coordinates.obj",
+                    "vertex 1 lies 1e+30 from the origin; beyond 1e+18 float arithmetic overflows");
+    expectMeshError(data / "speck.obj", "the model is 1e-12 across, smaller than 1e-09: it has no shape");
+}
+
 // A model reads files in its own folder only: buffers, MTL files and textures outside it (by `..` or by a
 // link) are refused by name, without being opened; model.root widens the folder.
 TEST(MeshIO, ModelsReadOnlyInsideTheirFolder) {

@@ -1,12 +1,15 @@
 #include "FrameTargets.h"
 
 #include <algorithm>
+#include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <string>
 #include <vector>
 
 #include "arlight/core/Error.h"
 #include "arlight/gpu/Context.h"
+#include "arlight/io/ImageIO.h"
 
 namespace arlight::render {
 
@@ -43,11 +46,27 @@ void FrameTargets::resize(int width, int height, int samples) {
     if (width < 1 || height < 1) throw Error("frame size " + size + " is empty");
     if (width > maxSize || height > maxSize)
         throw Error("frame size " + size + " exceeds the GPU's limit of " + std::to_string(maxSize));
-    if (static_cast<double>(width) * height > 268435456.0)
-        throw Error("frame size " + size + " is too large");
+    const std::int64_t budget = io::pixelBudget();
+    if (static_cast<std::int64_t>(width) * height > budget)
+        throw Error("frame size " + size + " is beyond the pixel budget of " + std::to_string(budget) +
+                    " (ARLIGHT_MAX_PIXELS)");
     samples = std::clamp(samples, 1, std::max(1, maxSamples));
     if (width == mWidth && height == mHeight && samples == mSamples && mMsaaFbo.id()) return;
     mWidth = width, mHeight = height, mSamples = samples;
+    try {
+        allocate(width, height, samples);
+    } catch (const Error& e) {
+        // What the frame asks of the GPU: half-float colour and depth per sample, then the resolved copies.
+        const double gb = static_cast<double>(width) * height * (12.0 * samples + 16.0) / 1e9;
+        char need[32];
+        std::snprintf(need, sizeof need, "%.1f GB", gb);
+        mWidth = mHeight = mSamples = 0;
+        throw Error("frame size " + size + " with " + std::to_string(samples) + " samples (about " + need +
+                    " of GPU memory): " + e.what());
+    }
+}
+
+void FrameTargets::allocate(int width, int height, int samples) {
     mMsaaColor = makeRenderbuffer(GL_RGBA16F, width, height, samples);
     mMsaaDepth = makeRenderbuffer(GL_DEPTH_COMPONENT24, width, height, samples);
     mMsaaFbo = gpu::createFramebuffer();

@@ -32,6 +32,7 @@ class FrameTargets {
     std::vector<unsigned char> readDisplay() const;
 
   private:
+    void allocate(int width, int height, int samples);
     int mWidth = 0, mHeight = 0, mSamples = 1;
     gpu::Framebuffer mMsaaFbo, mResolveFbo, mDisplayFbo, mDepthFbo;
     gpu::Renderbuffer mDepthResolved, mMsaaColor, mMsaaDepth;

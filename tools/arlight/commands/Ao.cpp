@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include "arlight/ao/GpuOcclusion.h"
 #include "arlight/ao/Occlusion.h"
 #include "arlight/ao/RayTraced.h"
+#include "arlight/core/AtomicFile.h"
 #include "arlight/core/Error.h"
 #include "arlight/core/Log.h"
 #include "arlight/core/Settings.h"
@@ -101,6 +103,7 @@ std::vector<float> surfelAccessibility(const ao::Surfels& surfels, const ao::Set
 }
 
 int runAo(const AoOptions& o) {
+    refuseInputAsOutput(o.output, std::array{fs::path(o.mesh), fs::path(o.compare)});
     if (!o.output.empty()) {
         const fs::path out = o.output;
         if (out.extension() != ".ply" && out.extension() != ".obj")

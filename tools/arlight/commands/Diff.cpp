@@ -1,5 +1,6 @@
 // `arlight diff`: how far two pictures are apart (PSNR of the display-encoded values), with a difference
 // picture; the golden-image tests use it.
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -7,6 +8,7 @@
 #include <string>
 
 #include "../Commands.h"
+#include "arlight/core/AtomicFile.h"
 #include "arlight/core/Error.h"
 #include "arlight/core/ImageCompare.h"
 #include "arlight/io/ImageIO.h"
@@ -36,6 +38,7 @@ Action addDiffCommand(CLI::App& app) {
     cmd->add_option("-o,--output", o->output,
                     "Write the difference picture (10x the difference, PNG or EXR)");
     return [o]() {
+        refuseInputAsOutput(o->output, std::array{fs::path(o->reference), fs::path(o->test)});
         const ImageRGBA a = io::readImage(o->reference), b = io::readImage(o->test);
         ImageDifference d;
         try {

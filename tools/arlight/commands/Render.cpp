@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "../Commands.h"
 #include "../Progress.h"
@@ -11,6 +12,7 @@
 #include "arlight/capture/Calibration.h"
 #include "arlight/capture/Video.h"
 #include "arlight/core/Assets.h"
+#include "arlight/core/AtomicFile.h"
 #include "arlight/core/Error.h"
 #include "arlight/core/Log.h"
 #include "arlight/gpu/Context.h"
@@ -61,6 +63,14 @@ void checkOutputs(const RenderOptions& o) {
     const fs::path passes = o.passes, out = o.output;
     if (!passes.empty() && !fs::is_directory(passes.has_parent_path() ? passes.parent_path() : fs::path(".")))
         fail(o.passes, "cannot write: its parent folder does not exist");
+    // A folder of passes, or one multi-layer .exr: either must be what the path already is, if anything.
+    std::error_code ec;
+    if (!passes.empty() && passes.extension() == ".exr" && fs::is_directory(passes, ec))
+        fail(o.passes, "cannot write: it is a folder");
+    if (!passes.empty() && passes.extension() != ".exr" && fs::exists(passes, ec) &&
+        !fs::is_directory(passes, ec))
+        fail(o.passes,
+             "cannot write the passes there: it is a file, not a folder (name a folder, or a .exr)");
     const std::string ext = out.extension().string();
     if (ext != ".png" && ext != ".exr" && !capture::isVideoFile(out))
         fail(out.string(), "output must be .png, .exr or a video (.mp4, .m4v, .mov, .mkv, .avi)");
@@ -69,8 +79,10 @@ void checkOutputs(const RenderOptions& o) {
         fail(out.string(), "cannot write: folder '" + outDir.string() + "' does not exist");
 }
 
-// The compositor's layers of frame k: one multi-layer EXR, or object/shadow/depth.exr in a folder.
-void writePasses(render::Renderer& renderer, const render::Scene& scene, const fs::path& passes, int k) {
+// The compositor's layers of frame k: one multi-layer EXR, or object/shadow/depth.exr in a folder. Returns
+// the files written.
+std::vector<fs::path> writePasses(render::Renderer& renderer, const render::Scene& scene,
+                                  const fs::path& passes, int k) {
     const render::ArPasses layers = renderer.renderPasses(scene.camera);
     ImageRGBA depth(layers.depth.width(), layers.depth.height());
     for (std::size_t i = 0; i < depth.size(); ++i)
@@ -82,20 +94,44 @@ void writePasses(render::Renderer& renderer, const render::Scene& scene, const f
                                     {"object", &layers.object, {"R", "G", "B", "A"}, io::ExrPixelType::Half},
                                     {"shadow", &layers.shadow, {"R", "G", "B"}, io::ExrPixelType::Half},
                                     {"depth", &depth, {"Z"}, io::ExrPixelType::Float}};
-        io::writeExrLayers(scene.frames > 1 ? framePath(passes, k) : passes, all);
-        return;
+        const fs::path file = scene.frames > 1 ? framePath(passes, k) : passes;
+        io::writeExrLayers(file, all);
+        return {file};
     }
     fs::create_directories(passes);
     const std::string suffix =
         scene.frames > 1 ? framePath(fs::path("x"), k).string().substr(1) : std::string();
-    io::writeImage(passes / ("object" + suffix + ".exr"), layers.object, io::ExrPixelType::Half);
-    io::writeImage(passes / ("shadow" + suffix + ".exr"), layers.shadow, io::ExrPixelType::Half);
-    io::writeImage(passes / ("depth" + suffix + ".exr"), depth, io::ExrPixelType::Float);
+    const std::vector<fs::path> files{passes / ("object" + suffix + ".exr"),
+                                      passes / ("shadow" + suffix + ".exr"),
+                                      passes / ("depth" + suffix + ".exr")};
+    io::writeImage(files[0], layers.object, io::ExrPixelType::Half);
+    io::writeImage(files[1], layers.shadow, io::ExrPixelType::Half);
+    io::writeImage(files[2], depth, io::ExrPixelType::Float);
+    return files;
 }
+
+// The frames of a sequence written so far: removed if the render fails part-way (a corrupt plate video, a
+// probe missing from a sequence), so that a failed run leaves no sequence that looks complete.
+class WrittenFrames {
+  public:
+    void add(const fs::path& p) { mPaths.push_back(p); }
+    void keep() { mPaths.clear(); }
+    ~WrittenFrames() {
+        std::error_code ec;
+        for (const fs::path& p : mPaths) fs::remove(p, ec);
+    }
+
+  private:
+    std::vector<fs::path> mPaths;
+};
 
 int runRender(const RenderOptions& o) {
     render::SceneDesc desc = describe(o);
     checkOutputs(o);
+    std::vector<fs::path> inputs = desc.inputFiles();
+    inputs.emplace_back(o.scene);
+    refuseInputAsOutput(o.output, inputs);
+    refuseInputAsOutput(o.passes, inputs);
     const fs::path out = o.output;
     sources::SceneSources sources(desc, o.flags.given("--frames") ? desc.animation.frames : 0,
                                   o.flags.given("--fps"));
@@ -110,6 +146,7 @@ int runRender(const RenderOptions& o) {
         writer = std::make_unique<capture::VideoWriter>(out, scene.width, scene.height, scene.fps);
     Progress progress(scene.frames, "frames");
     const float dt = 1.0f / scene.fps;
+    WrittenFrames written;
     for (int k = 0; k < scene.frames; ++k) {
         render::applyFrame(renderer, scene, k);
         if (k > 0 && !sources.advance(renderer, scene, k)) break;
@@ -124,11 +161,14 @@ int runRender(const RenderOptions& o) {
                 io::writeImage(path, renderer.readHdr(), io::ExrPixelType::Half);
             else
                 io::writePngRgba8(path, scene.width, scene.height, renderer.readDisplay(scene.exposure));
+            written.add(path);
             progress.print(fs::absolute(path).string());
         }
-        if (!o.passes.empty()) writePasses(renderer, scene, o.passes, k);
+        if (!o.passes.empty())
+            for (const fs::path& p : writePasses(renderer, scene, o.passes, k)) written.add(p);
         progress.step();
     }
+    written.keep();
     if (writer) {
         writer->close();
         progress.print(fs::absolute(out).string());

@@ -1,3 +1,4 @@
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -7,6 +8,7 @@
 
 #include "../Commands.h"
 #include "../SettingFlags.h"
+#include "arlight/core/AtomicFile.h"
 #include "arlight/core/Error.h"
 #include "arlight/core/Log.h"
 #include "arlight/io/ImageIO.h"
@@ -44,6 +46,7 @@ Action addTonemapCommand(CLI::App& app) {
     o->flags.add(cmd, postSection(defaults), {"--post"});
     return [o, ev]() {
         const fs::path in = o->input, out = o->output;
+        refuseInputAsOutput(out, std::array{in});
         const std::string inExt = in.extension().string(), outExt = out.extension().string();
         if (inExt != ".exr" && inExt != ".hdr")
             fail(in.string(),

@@ -23,6 +23,9 @@ expect_error() {
     if ! grep -q -- "$fragment" <<<"$err"; then fail "$name: message lacks '$fragment': $err"; return; fi
     if [ "$(grep -v '^arlight: warning:\|^arlight: rendering' <<<"$err" | grep -c '^arlight: ')" -ne 1 ]; then fail "$name: not exactly one error line: $err"; return; fi
     if [ -n "$outfile" ] && ls "$outfile"* >/dev/null 2>&1; then fail "$name: left $(ls "$outfile"*)"; return; fi
+    local partial
+    partial="$(dirname "$outfile")/.$(basename "${outfile%.*}")"
+    if [ -n "$outfile" ] && ls "$partial"* >/dev/null 2>&1; then fail "$name: left $(ls "$partial"*)"; return; fi
     pass "$name"
 }
 
@@ -37,6 +40,7 @@ if "$ARLIGHT" probe lights "$ASSETS/hdri/studio.exr" --json 2>/dev/null | grep -
 echo '[[0, 1, 0], [1, 0, 0], [0, 0, -2]]' >"$OUT/normals.json"
 if [ "$("$ARLIGHT" probe irradiance "$ASSETS/hdri/park.exr" --normals "$OUT/normals.json" 2>/dev/null | grep -o '\],\[' | wc -l)" -eq 2 ]; then
     pass "probe irradiance: one RGB per normal"; else fail "probe irradiance: one RGB per normal"; fi
+expect_error "probe convert: a cross beyond the pixel budget" "$OUT/huge-cross.exr" "huge-cross.exr: environment conversion: a hcross map of 65536x49152 is beyond the pixel budget" -- "$ARLIGHT" probe convert "$ASSETS/hdri/apartment.exr" "$OUT/huge-cross.exr" --to cross --size 16384
 echo '[[0, 1, 0], [1, 0]]' >"$OUT/short.json"
 echo '[[0, 1, 0],' >"$OUT/broken.json"
 if "$ARLIGHT" probe convert "$ASSETS/hdri/apartment.exr" "$OUT/cross.exr" --to cross --size 32 >/dev/null 2>&1 \
@@ -258,6 +262,8 @@ expect_error "render: --match auto without a plate" "$OUT/o44.png" "needs a back
 expect_error "pose: no board" "" "flat.png: no 9x6 chessboard found" -- "$ARLIGHT" pose "$OUT/flat.png" --intrinsics "$OUT/cam640x480.yml" --chessboard 9x6 --square 0.04
 expect_error "pose: no marker" "" "flat.png: no ArUco marker of DICT_4X4_50 found" -- "$ARLIGHT" pose "$OUT/flat.png" --intrinsics "$OUT/cam640x480.yml" --aruco DICT_4X4_50 --marker-length 0.1
 expect_error "pose: picture of another size" "" "board.png: the picture is 640x480 but the calibration is for 960x540" -- "$ARLIGHT" pose "$OUT/board.png" --intrinsics "$OUT/cam.yml" --chessboard 9x6 --square 0.04
+expect_error "pose: a ChArUco board beyond its dictionary" "" "--charuco 100000x100000: a board of 100000x100000 squares needs more markers than DICT_4X4_50 has (50)" -- "$ARLIGHT" pose "$OUT/board.png" --intrinsics "$OUT/cam640x480.yml" --charuco 100000x100000 --square 0.04 --marker-length 0.03
+expect_error "pose: a chessboard beyond the corner bound" "" "--chessboard 100000x100000: at most 256 inner corners a side" -- "$ARLIGHT" pose "$OUT/board.png" --intrinsics "$OUT/cam640x480.yml" --chessboard 100000x100000 --square 0.04
 expect_error "pose: no target" "" "give --chessboard" -- "$ARLIGHT" pose "$OUT/board.png" --intrinsics "$OUT/cam640x480.yml"
 # Video round trip: a 30-frame plate video made by arlight (the twisting demo over its first quarter
 # period, so every frame differs from the others; Motion JPEG), composited
@@ -274,10 +280,42 @@ if "$ARLIGHT" render --demo twist --frames 30 --fps 120 --width 192 --height 108
     && python3 "$FRAMES" order "$OUT/vid/back_%04d.png" "$OUT/vid/twist_%04d.png" 30 192 108 >/dev/null; then
     pass "video round trip: 30 frames in, 30 out, same size and order"; else fail "video round trip: 30 frames in, 30 out, same size and order"; fi
 echo "not a video" >"$OUT/vid/junk.mp4"
+# Damaged packets: FFmpeg stops there; the render used to end early with exit 0. Neither a video nor the
+# frames of a sequence written before the damage are left.
+python3 -c "import sys; b = bytearray(open(sys.argv[1], 'rb').read()); n = len(b) * 45 // 100; b[n:n + 2000] = b'\xab' * 2000; open(sys.argv[2], 'wb').write(b)" "$OUT/vid/comp.mp4" "$OUT/vid/damaged.mp4"
+expect_error "render: a plate video with a corrupt packet" "$OUT/vid/o45.mp4" "damaged.mp4: frame 14 of 30 cannot be decoded (corrupt or truncated video)" -- "$ARLIGHT" render "$OUT/vid/plate-only.json" --background "$OUT/vid/damaged.mp4" -o "$OUT/vid/o45.mp4"
+expect_error "render: frames from a plate video with a corrupt packet" "$OUT/vid/o46" "damaged.mp4: frame 14 of 30" -- "$ARLIGHT" render "$OUT/vid/plate-only.json" --background "$OUT/vid/damaged.mp4" -o "$OUT/vid/o46.png"
 expect_error "render: a plate video that cannot be opened" "$OUT/vid/o40.mp4" "junk.mp4: " -- "$ARLIGHT" render "$OUT/vid/plate-only.json" --background "$OUT/vid/junk.mp4" -o "$OUT/vid/o40.mp4"
 expect_error "render: a missing plate video" "$OUT/vid/o41.png" "gone.mp4: cannot open: no such file" -- "$ARLIGHT" render "$OUT/vid/plate-only.json" --background "$OUT/vid/gone.mp4" -o "$OUT/vid/o41.png"
 expect_error "render: video to a missing folder" "" "cannot write: folder" -- "$ARLIGHT" render --demo twist --frames 2 -o "$OUT/vid/nowhere/x.mp4"
 expect_error "render: bad --lights" "$OUT/badlights.png" "--lights" -- "$ARLIGHT" render --lights many -o "$OUT/badlights.png"
+
+# Outputs that would destroy an input, or that cannot be written, are refused before anything is rendered.
+mkdir -p "$OUT/inout"
+cp "$ASSETS/plates/table.png" "$OUT/inout/plate.png"
+cp "$OUT/demo.exr" "$OUT/inout/frame.exr"
+plate_sum=$(md5sum <"$OUT/inout/plate.png")
+expect_error "render: the output is the plate" "" "plate.png: is also an input; write the result elsewhere" -- "$ARLIGHT" render --background "$OUT/inout/plate.png" -o "$OUT/inout/plate.png"
+expect_error "render: the output is the plate by another name" "" "is also an input" -- "$ARLIGHT" render --background "$OUT/inout/plate.png" -o "$OUT/inout/../inout/./plate.png"
+if [ "$(md5sum <"$OUT/inout/plate.png")" = "$plate_sum" ]; then pass "the plate is untouched"; else fail "the plate was changed"; fi
+expect_error "tonemap: the output is the input" "" "frame.exr: is also an input" -- "$ARLIGHT" tonemap "$OUT/inout/frame.exr" -o "$OUT/inout/frame.exr"
+touch "$OUT/inout/afile"
+expect_error "render: --passes names a file" "$OUT/inout/main.png" "afile: cannot write the passes there: it is a file" -- "$ARLIGHT" render --demo ar --passes "$OUT/inout/afile" -o "$OUT/inout/main.png"
+# A frame the GPU cannot hold (here: llvmpipe in 6 GB of address space) is named with what it asked for.
+expect_error "render: a frame beyond the GPU's memory" "$OUT/inout/huge.png" "frame size 16384x16384 with 4 samples (about 17.2 GB of GPU memory)" -- bash -c "ulimit -v 6000000; exec \"\$0\" \"\$@\"" "$ARLIGHT" render --width 16384 --height 16384 -o "$OUT/inout/huge.png"
+# Ctrl-C (INT) and TERM while a video is written remove its hidden partial file.
+for sig in INT TERM; do
+    rm -rf "$OUT/sig" && mkdir -p "$OUT/sig"
+    "$ARLIGHT" render --demo twist --frames 3000 --width 96 --height 64 -o "$OUT/sig/long.mp4" 2>/dev/null &
+    pid=$!
+    for _ in $(seq 1 300); do ls -A "$OUT/sig" | grep -q partial && break; sleep 0.1; done
+    seen=$(ls -A "$OUT/sig")
+    kill -"$sig" "$pid"
+    wait "$pid"
+    rc=$?
+    if [ -n "$seen" ] && [ -z "$(ls -A "$OUT/sig")" ] && [ "$rc" -ge 128 ]; then
+        pass "render: $sig leaves no partial video (exit $rc)"; else fail "render: $sig left '$(ls -A "$OUT/sig")' (saw '$seen', exit $rc)"; fi
+done
 
 # arlight diff: equal pictures, a threshold missed, and malformed input.
 "$ARLIGHT" render --width 64 --height 48 -o "$OUT/diff-a.png" >/dev/null 2>&1

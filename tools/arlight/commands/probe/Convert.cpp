@@ -68,7 +68,13 @@ Action addProbeConvertCommand(CLI::App& probe) {
                     break;
             }
         }
-        const envmap::EnvMap out = in.convert(to, size);
+        const envmap::EnvMap out = [&] {
+            try {
+                return in.convert(to, size);
+            } catch (const Error& e) {
+                throw Error(o->output + ": " + e.what());
+            }
+        }();
         const bool faces = o->output.find("{face}") != std::string::npos;
         if (faces && to != envmap::Projection::HorizontalCross && to != envmap::Projection::VerticalCross)
             throw Error(o->output + ": a {face} output needs --to cross");

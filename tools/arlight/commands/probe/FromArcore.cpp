@@ -1,10 +1,12 @@
 // `arlight probe from-arcore`: an environment from SH lighting in ARCore's convention.
+#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <string>
 
 #include "../../Commands.h"
+#include "arlight/core/AtomicFile.h"
 #include "arlight/core/Error.h"
 #include "arlight/envmap/EnvMap.h"
 #include "arlight/sh/Interchange.h"
@@ -33,6 +35,7 @@ Action addProbeFromArcoreCommand(CLI::App& probe) {
         ->capture_default_str();
 
     return [ao]() {
+        refuseInputAsOutput(ao->output, std::array{std::filesystem::path(ao->arcore)});
         const std::string ext = std::filesystem::path(ao->output).extension().string();
         if (ext != ".exr" && ext != ".hdr") fail(ao->output, "output must be .exr or .hdr");
         const sh::ShCoeffs L = sh::readArcoreFile(ao->arcore);

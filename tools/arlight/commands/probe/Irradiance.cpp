@@ -23,23 +23,6 @@ struct IrradianceOptions {
     std::string env, projection = "auto", lights = "auto", normals;
 };
 
-// Reads [[x, y, z], ...] (each normalised); throws Error naming the file.
-std::vector<glm::vec3> readNormals(const std::string& path) {
-    const nlohmann::json j = io::readJsonFile(path);
-    if (!j.is_array()) throw Error(path + ": expected a JSON array of [x, y, z] normals");
-    std::vector<glm::vec3> out;
-    for (std::size_t i = 0; i < j.size(); ++i) {
-        const nlohmann::json& v = j[i];
-        if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number())
-            throw Error(path + ": entry " + std::to_string(i) + " is not an [x, y, z] array of numbers");
-        const glm::vec3 n(v[0].get<float>(), v[1].get<float>(), v[2].get<float>());
-        const float len = glm::length(n);
-        if (!(len > 0.0f) || !std::isfinite(len))
-            throw Error(path + ": entry " + std::to_string(i) + " has no direction (zero or not finite)");
-        out.push_back(n / len);
-    }
-    return out;
-}
 }  // namespace
 
 Action addProbeIrradianceCommand(CLI::App& probe) {
@@ -58,7 +41,7 @@ Action addProbeIrradianceCommand(CLI::App& probe) {
     irr->add_option("--normals", o->normals, "JSON file: [[x, y, z], ...]")->required();
     return [o]() {
         const sh::LightOptions options = sh::parseLights(o->lights);
-        const std::vector<glm::vec3> normals = readNormals(o->normals);
+        const std::vector<glm::vec3> normals = io::readDirectionList(o->normals);
         const envmap::EnvMap env =
             envmap::loadEnvMap(o->env, envmap::parseProjectionOrAuto(o->projection, "--projection"));
         const sh::LightExtraction x = sh::extractLights(env, options);

@@ -7,6 +7,7 @@
 
 #include "../../Commands.h"
 #include "arlight/capture/Brackets.h"
+#include "arlight/core/AtomicFile.h"
 #include "arlight/core/Error.h"
 #include "arlight/io/ImageIO.h"
 
@@ -54,6 +55,10 @@ Action addProbeMergeCommand(CLI::App& probe) {
 
     return [mo]() {
         const std::filesystem::path out = mo->output;
+        std::vector<std::filesystem::path> inputs(mo->images.begin(), mo->images.end());
+        inputs.emplace_back(mo->responseIn);
+        refuseInputAsOutput(out, inputs);
+        refuseInputAsOutput(mo->responseOut, inputs);
         const std::string ext = out.extension().string();
         if (ext != ".exr" && ext != ".hdr") fail(mo->output, "output must be .exr or .hdr");
         if (!mo->times.empty() && mo->times.size() != mo->images.size())

@@ -9,6 +9,7 @@
 
 #include "../../Commands.h"
 #include "arlight/capture/MirrorBall.h"
+#include "arlight/core/AtomicFile.h"
 #include "arlight/core/Error.h"
 #include "arlight/core/Math.h"
 #include "arlight/envmap/EnvMap.h"
@@ -36,7 +37,8 @@ std::vector<capture::BallView> cropBalls(const UnwrapOptions& o, double& largest
         for (std::size_t k = 0; k < photo.size(); ++k) photo.data()[k] = glm::vec3(rgba.data()[k]);
         capture::Circle circle;
         try {
-            circle = o.detect ? capture::detectBall(photo) : capture::parseCircle(o.circles[i], "--circle");
+            circle = o.detect ? capture::detectBall(photo, "give it with --circle CX,CY,R")
+                              : capture::parseCircle(o.circles[i], "--circle");
             views.push_back(
                 {capture::cropBall(photo, circle),
                  static_cast<float>((o.yaws.empty() ? 360.0 * i / o.balls.size() : o.yaws[i]) * PI / 180.0)});
@@ -61,6 +63,7 @@ int runUnwrap(const UnwrapOptions& o) {
         throw Error("--yaw: " + std::to_string(o.yaws.size()) + " angles for " +
                     std::to_string(o.balls.size()) + " photographs");
     const std::filesystem::path out = o.output;
+    refuseInputAsOutput(out, std::vector<std::filesystem::path>(o.balls.begin(), o.balls.end()));
     const std::string ext = out.extension().string();
     if (ext != ".exr" && ext != ".hdr" && ext != ".png") fail(o.output, "output must be .exr, .hdr or .png");
     double largest = 0.0;

@@ -1,8 +1,9 @@
 #pragma once
-// Camera calibrations in OpenCV's YAML/XML format (cv::FileStorage, as OpenCV's calibration sample writes
-// them): camera_matrix (3 x 3), distortion_coefficients (1 x N or N x 1, N = 4, 5, 8, 12 or 14),
-// image_width, image_height. A plate with lens distortion is undistorted with the same camera matrix, so
-// that a pinhole render with these intrinsics lines up with it.
+// Camera calibrations in OpenCV's YAML/XML format (as cv::FileStorage and OpenCV's calibration sample write
+// them; read with yaml-cpp and tinyxml2, not OpenCV's unhardened parser): camera_matrix (3 x 3),
+// distortion_coefficients (1 x N or N x 1, N = 4, 5, 8, 12 or 14), image_width, image_height. A plate with
+// lens distortion is undistorted with the same camera matrix, so that a pinhole render with these intrinsics
+// lines up with it.
 
 #include <filesystem>
 #include <vector>

@@ -29,8 +29,9 @@ Circle parseCircle(const std::string& text, const std::string& what = "circle");
 
 /// Finds the ball: the strongest circle of the Hough transform (cv::HoughCircles, gradient method) on the
 /// blurred luminance, radius between a sixth of and the whole shorter side, then refined to the sub-pixel
-/// centre and radius that maximise the mean gradient across it. Throws Error when none is found.
-Circle detectBall(const ImageRGB& photo);
+/// centre and radius that maximise the mean gradient across it. Throws Error when none is found, ending with
+/// `howToGive`: how the caller's user gives the outline instead ("give it with --circle CX,CY,R").
+Circle detectBall(const ImageRGB& photo, const std::string& howToGive = "give its outline CX,CY,R by hand");
 
 /// The ball as a mirror-ball environment of side `side` (0: twice the radius, rounded up), bilinearly
 /// resampled so that the circle fills the square's inscribed disc. Throws Error when the circle leaves

@@ -52,6 +52,10 @@ Pose arucoPose(const ImageRGB& photo, const Calibration& calibration, const std:
 Pose charucoPose(const ImageRGB& photo, const Calibration& calibration, int squaresX, int squaresY,
                  double square, double markerLength, const std::string& dictionary);
 
+/// The most inner corners a chessboard may have a side: beyond it no photo shows squares the detector can
+/// find (a 4K frame would give them under 15 pixels), and OpenCV's search grows with the count.
+constexpr int MAX_CHESSBOARD_CORNERS = 256;
+
 /// What to look for in a picture: a chessboard, an ArUco marker or a ChArUco board, and its size.
 struct BoardTarget {
     enum class Kind { Chessboard, Aruco, Charuco } kind = Kind::Chessboard;

@@ -25,7 +25,8 @@ class VideoReader {
     VideoReader& operator=(VideoReader&&) noexcept;
 
     /// The next frame, 8-bit sRGB decoded to linear (alpha 1); false after the last. Throws Error naming
-    /// the file when not even the first frame decodes.
+    /// the file when not even the first frame decodes, or when a frame the container counts does not
+    /// (a corrupt packet or a truncated file: FFmpeg stops there).
     bool next(ImageRGBA& frame);
     /// Frames in the container as it reports them (may be 0 when unknown), minus those read.
     int framesLeft() const;

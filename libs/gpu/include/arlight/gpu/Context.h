@@ -41,5 +41,7 @@ class HeadlessContext {
 
 /// Throws Error if glGetError reports anything, naming `what`.
 void checkGlError(const char* what);
+/// An OpenGL error or status by name (GL_OUT_OF_MEMORY, ...), or in hex when it has none here.
+std::string glEnumName(unsigned int value);
 
 }  // namespace arlight::gpu

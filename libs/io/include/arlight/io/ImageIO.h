@@ -5,7 +5,8 @@
 // Conventions: every image in memory is linear Rec.709 RGBA float, row 0 at the top.
 // - 8-bit and 16-bit PNG/JPEG are sRGB-decoded on load (alpha stays linear).
 // - EXR: the result covers the display window; texels outside the data window are 0.
-// - NaN, infinite and negative texels are set to 0 and counted in one warning naming the file.
+// - NaN, infinite, negative and absurd (above MAX_TEXEL = 1e20) texels are set to 0 and counted in one
+//   warning naming the file: the sums over an image (SH projection, metering) must not overflow a float.
 // - The format is recognised from the file's content; a content that disagrees with the extension
 //   (a PNG renamed .exr) is an error, as are unreadable, truncated and empty files.
 
@@ -64,7 +65,11 @@ std::int64_t pixelBudget();
 /// naming `name`.
 void checkImageBytes(const std::string& name, const std::vector<unsigned char>& bytes);
 
-/// Clamps NaN/Inf/negative values to 0 in place and returns how many texels had one.
+/// The largest texel value an image may hold: 10^20, far above any sun (~10^9 in a float EXR), low enough
+/// that the sum over 10^18 of them stays finite in a float.
+constexpr float MAX_TEXEL = 1e20f;
+
+/// Clamps NaN/Inf/negative/above-MAX_TEXEL values to 0 in place and returns how many texels had one.
 std::size_t sanitizeTexels(ImageRGBA& image);
 
 /// Encodes linear RGBA to 8-bit sRGB RGBA bytes (alpha linear), clamped to [0, 1].

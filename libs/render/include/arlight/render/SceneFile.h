@@ -113,6 +113,12 @@ struct SceneDesc {
     std::set<std::string> present;
     /// Whether the file had section `name`.
     bool has(const std::string& name) const { return present.count(name) > 0; }
+    /// The files the scene reads (probe, probe video, plate, calibration, model, proxy), for refusing an
+    /// output that would overwrite one; a probe sequence's pattern is not expanded.
+    std::vector<std::filesystem::path> inputFiles() const {
+        return {environment.file,      environment.video, background.file,
+                background.intrinsics, model.file,        ground.proxy};
+    }
 };
 
 /// Every section of a scene description, bound to `desc`, in the scene file's order.
