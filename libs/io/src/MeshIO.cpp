@@ -184,7 +184,7 @@ Mesh readObj(const fs::path& path, const fs::path& root) {
                                        static_cast<int>(mesh.materials.size()) - 1);
             for (int k = 0; k < 3; ++k) {
                 const tinyobj::index_t& ix = idx[3 * f + static_cast<std::size_t>(k)];
-                if (ix.vertex_index < 0 || std::size_t(3 * ix.vertex_index + 2) >= attrib.vertices.size())
+                if (ix.vertex_index < 0 || 3 * std::size_t(ix.vertex_index) + 2 >= attrib.vertices.size())
                     fail(path.string(), "a face refers to a vertex that does not exist");
                 const int ni = hasNormals ? ix.normal_index : -1;
                 auto key = std::make_tuple(ix.vertex_index, ni, ix.texcoord_index);
@@ -193,14 +193,14 @@ Mesh readObj(const fs::path& path, const fs::path& root) {
                 if (inserted) {
                     const float* v = &attrib.vertices[3 * static_cast<std::size_t>(ix.vertex_index)];
                     mesh.positions.emplace_back(v[0], v[1], v[2]);
-                    if (ni >= 0 && std::size_t(3 * ni + 2) < attrib.normals.size()) {
+                    if (ni >= 0 && 3 * std::size_t(ni) + 2 < attrib.normals.size()) {
                         const float* n = &attrib.normals[3 * static_cast<std::size_t>(ni)];
                         mesh.normals.emplace_back(n[0], n[1], n[2]);
                     } else {
                         mesh.normals.emplace_back(0.0f);
                     }
                     if (ix.texcoord_index >= 0 &&
-                        std::size_t(2 * ix.texcoord_index + 1) < attrib.texcoords.size()) {
+                        2 * std::size_t(ix.texcoord_index) + 1 < attrib.texcoords.size()) {
                         const float* t = &attrib.texcoords[2 * static_cast<std::size_t>(ix.texcoord_index)];
                         mesh.uvs.emplace_back(t[0], 1.0f - t[1]);  // OBJ v goes up; images go down
                     } else {
@@ -230,7 +230,10 @@ struct AccessorView {
     bool normalized = false;
 };
 
-AccessorView viewOf(const fs::path& path, const tinygltf::Model& model, int accessorIndex) {
+// The accessor `accessorIndex`, used as `use` (POSITION, NORMAL, ...) with `components` per element (3 for
+// VEC3, 1 for SCALAR): a reader reads that many, so an accessor with fewer would be read past its bytes.
+AccessorView viewOf(const fs::path& path, const tinygltf::Model& model, int accessorIndex, const char* use,
+                    int components) {
     if (accessorIndex < 0 || accessorIndex >= static_cast<int>(model.accessors.size()))
         fail(path.string(), "glTF accessor " + std::to_string(accessorIndex) + " does not exist");
     const tinygltf::Accessor& acc = model.accessors[static_cast<std::size_t>(accessorIndex)];
@@ -248,6 +251,10 @@ AccessorView viewOf(const fs::path& path, const tinygltf::Model& model, int acce
     v.count = acc.count;
     const int compSize = tinygltf::GetComponentSizeInBytes(static_cast<std::uint32_t>(acc.componentType));
     if (v.components <= 0 || compSize <= 0) fail(path.string(), "glTF accessor has an unknown type");
+    if (v.components != components)
+        fail(path.string(), "glTF accessor " + std::to_string(accessorIndex) + " (" + use + ") has " +
+                                std::to_string(v.components) + " components, not " +
+                                std::to_string(components));
     const std::size_t elemSize = static_cast<std::size_t>(compSize * v.components);
     v.stride = bv.byteStride ? bv.byteStride : elemSize;
     // The accessor's bytes must lie in its view and the view in its buffer; every sum and product is
@@ -394,7 +401,7 @@ void appendPrimitive(const fs::path& path, const tinygltf::Model& model, const t
     }
     auto posIt = prim.attributes.find("POSITION");
     if (posIt == prim.attributes.end()) fail(path.string(), "glTF primitive has no POSITION");
-    const AccessorView pos = viewOf(path, model, posIt->second);
+    const AccessorView pos = viewOf(path, model, posIt->second, "POSITION", 3);
     if (pos.components != 3) fail(path.string(), "glTF POSITION must be VEC3");
     const std::uint32_t base = static_cast<std::uint32_t>(mesh.positions.size());
     for (std::size_t i = 0; i < pos.count; ++i)
@@ -403,7 +410,7 @@ void appendPrimitive(const fs::path& path, const tinygltf::Model& model, const t
                                         componentAsFloat(pos, i, 2), 1.0f)));
     auto nIt = prim.attributes.find("NORMAL");
     if (nIt != prim.attributes.end()) {
-        const AccessorView nv = viewOf(path, model, nIt->second);
+        const AccessorView nv = viewOf(path, model, nIt->second, "NORMAL", 3);
         if (nv.count != pos.count) fail(path.string(), "glTF NORMAL count differs from POSITION count");
         for (std::size_t i = 0; i < nv.count; ++i)
             mesh.normals.push_back(normalMatrix * glm::vec3(componentAsFloat(nv, i, 0),
@@ -415,7 +422,7 @@ void appendPrimitive(const fs::path& path, const tinygltf::Model& model, const t
     }
     auto tIt = prim.attributes.find("TEXCOORD_0");
     if (tIt != prim.attributes.end()) {
-        const AccessorView tv = viewOf(path, model, tIt->second);
+        const AccessorView tv = viewOf(path, model, tIt->second, "TEXCOORD_0", 2);
         if (tv.count != pos.count) fail(path.string(), "glTF TEXCOORD_0 count differs from POSITION count");
         for (std::size_t i = 0; i < tv.count; ++i)
             mesh.uvs.emplace_back(componentAsFloat(tv, i, 0), componentAsFloat(tv, i, 1));
@@ -426,7 +433,7 @@ void appendPrimitive(const fs::path& path, const tinygltf::Model& model, const t
     out.firstIndex = static_cast<std::uint32_t>(mesh.indices.size());
     out.material = prim.material >= 0 && prim.material < defaultMaterial ? prim.material : defaultMaterial;
     if (prim.indices >= 0) {
-        const AccessorView iv = viewOf(path, model, prim.indices);
+        const AccessorView iv = viewOf(path, model, prim.indices, "indices", 1);
         for (std::size_t i = 0; i < iv.count; ++i) {
             const std::uint32_t idx = indexAt(iv, i);
             if (idx >= pos.count) fail(path.string(), "glTF index out of range of its primitive");

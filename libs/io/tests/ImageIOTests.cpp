@@ -247,6 +247,9 @@ TEST(ImageIO, MalformedRadianceRunsAreRefused) {
     expectThrowsMentioning(data / "rle-zero-run.hdr", "bad run-length data at scanline 0");
     expectThrowsMentioning(data / "rle-truncated.hdr", "truncated at scanline 0");
     expectThrowsMentioning(data / "header-only.hdr", "no pixel data");
+    // A size of 0x0 was blamed on the output; a negative one reached Image's constructor unnamed.
+    expectThrowsMentioning(data / "zero-size.hdr", "Radiance HDR has no pixels (0x0)");
+    expectThrowsMentioning(data / "negative-size.hdr", "Radiance HDR has no pixels (5x-3)");
     // A run-length-encoded file as arlight writes it still reads back.
     const fs::path dir = fs::path(ARLIGHT_TEST_OUTPUT_DIR) / "io";
     fs::create_directories(dir);

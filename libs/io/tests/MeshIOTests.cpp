@@ -170,6 +170,9 @@ TEST(MeshIO, GltfAccessorsCannotWrapTheBoundsCheck) {
     const fs::path data = fs::path(ARLIGHT_IO_TEST_DATA);
     expectMeshError(data / "huge-count.gltf", "reads past the end of its buffer");
     expectMeshError(data / "huge-offset.gltf", "reads past the end of its buffer");
+    // A SCALAR accessor as POSITION: its bounds were checked for one float and three were read (ASan,
+    // found by fuzz_gltf and fuzz_glb).
+    expectMeshError(data / "scalar-positions.gltf", "glTF accessor 0 (POSITION) has 1 components, not 3");
 }
 
 // Meshes that rendered as one flat colour with exit 0: every triangle without an area, coordinates whose
@@ -180,6 +183,8 @@ TEST(MeshIO, GeometryThatDrawsNothingIsRefused) {
     expectMeshError(data / "huge-coordinates.obj",
                     "vertex 1 lies 1e+30 from the origin; beyond 1e+18 float arithmetic overflows");
     expectMeshError(data / "speck.obj", "the model is 1e-12 across, smaller than 1e-09: it has no shape");
+    // An index whose triple overflowed an int in the bounds check (UBSan, found by fuzz_obj).
+    expectMeshError(data / "huge-index.obj", "a face refers to a vertex that does not exist");
 }
 
 // A model reads files in its own folder only: buffers, MTL files and textures outside it (by `..` or by a

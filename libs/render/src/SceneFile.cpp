@@ -1,6 +1,7 @@
 // The scene file's sections, declared once (core/Settings.h); post and ao declare their own.
 #include "arlight/render/SceneFile.h"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -24,8 +25,7 @@ void declareLightsAndSources(Schema<D::Environment>& s) {
          "threshold) or a count 0 to 64",
          [](D::Environment& e, const Value& v) {
              if (const double* d = std::get_if<double>(&v)) {
-                 if (*d != static_cast<int>(*d) || *d < 0 || *d > 64)
-                     throw Invalid("must be between 0 and 64");
+                 if (*d < 0 || *d > 64 || *d != std::trunc(*d)) throw Invalid("must be between 0 and 64");
                  e.lights.maxLights = static_cast<int>(*d);
                  return;
              }
@@ -54,11 +54,9 @@ void declareLightsAndSources(Schema<D::Environment>& s) {
          "ball", "\"detect\" \\| [cx, cy, r]",
          "The ball's outline in the video, pixels (x right, y down), or found in the first frame",
          [](D::Environment& e, const Value& v) {
-             if (const auto* a = std::get_if<std::vector<double>>(&v)) {
-                 if (a->size() != 3) throw Invalid("must be an array of 3 numbers");
-                 e.ball = std::to_string(static_cast<float>((*a)[0])) + "," +
-                          std::to_string(static_cast<float>((*a)[1])) + "," +
-                          std::to_string(static_cast<float>((*a)[2]));
+             if (std::holds_alternative<std::vector<double>>(v)) {
+                 const glm::vec3 b = settings::vec3Of(v);
+                 e.ball = std::to_string(b.x) + "," + std::to_string(b.y) + "," + std::to_string(b.z);
                  return;
              }
              const std::string* t = std::get_if<std::string>(&v);
@@ -184,12 +182,7 @@ const Schema<D::CameraDesc>& cameraSchema() {
                "With `position`: the picture's up direction (`arlight pose` prints position, target and up)");
         s.custom(
             "position", "[x, y, z]", "Eye position (m); absent: an orbit around the model that frames it",
-            [](D::CameraDesc& c, const Value& v) {
-                const auto* a = std::get_if<std::vector<double>>(&v);
-                if (!a || a->size() != 3) throw Invalid("must be an array of 3 numbers");
-                c.position = glm::vec3(static_cast<float>((*a)[0]), static_cast<float>((*a)[1]),
-                                       static_cast<float>((*a)[2]));
-            },
+            [](D::CameraDesc& c, const Value& v) { c.position = settings::vec3Of(v); },
             [](const D::CameraDesc& c) {
                 return c.position ? "[" + settings::formatNumber(c.position->x) + ", " +
                                         settings::formatNumber(c.position->y) + ", " +

@@ -50,6 +50,15 @@ TEST(SceneFile, ErrorsNameTheFileAndKey) {
               "scene.json: key 'model.position' must be an array of 3 numbers");
     EXPECT_NE(errorOf("{ broken").find("scene.json: not valid JSON"), std::string::npos);
     EXPECT_EQ(errorOf(R"({"lights": 1})"), "scene.json: unknown key 'lights'");
+    // Numbers no int or float can hold: the checks themselves were undefined behaviour (UBSan, fuzz_scene).
+    EXPECT_EQ(errorOf(R"({"output": {"width": 9622222222222222222222222222222222222222222222220}})"),
+              "scene.json: key 'output.width' must be between 1 and 16384");
+    EXPECT_EQ(errorOf(R"({"environment": {"lights": 1e300}})"),
+              "scene.json: key 'environment.lights' must be between 0 and 64");
+    EXPECT_EQ(errorOf(R"({"model": {"position": [1e300, 0, 0]}})"),
+              "scene.json: key 'model.position' must be an array of 3 finite numbers within +-3.4e38");
+    EXPECT_EQ(errorOf(R"({"camera": {"position": [0, -1e39, 0]}})"),
+              "scene.json: key 'camera.position' must be an array of 3 finite numbers within +-3.4e38");
 }
 
 TEST(SceneFile, AoPostAndAnimationKeys) {

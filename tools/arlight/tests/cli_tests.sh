@@ -40,6 +40,10 @@ if "$ARLIGHT" probe lights "$ASSETS/hdri/studio.exr" --json 2>/dev/null | grep -
 echo '[[0, 1, 0], [1, 0, 0], [0, 0, -2]]' >"$OUT/normals.json"
 if [ "$("$ARLIGHT" probe irradiance "$ASSETS/hdri/park.exr" --normals "$OUT/normals.json" 2>/dev/null | grep -o '\],\[' | wc -l)" -eq 2 ]; then
     pass "probe irradiance: one RGB per normal"; else fail "probe irradiance: one RGB per normal"; fi
+cp "$OUT/cross.exr" "$OUT/inplace.exr"
+if "$ARLIGHT" probe convert "$OUT/inplace.exr" "$OUT/inplace.exr" --to latlong --size 64 >/dev/null 2>&1 \
+    && "$ARLIGHT" sh "$OUT/inplace.exr" --json 2>/dev/null | grep -q '"samples": 2048'; then
+    pass "probe convert: in place (the conversion that may overwrite its input)"; else fail "probe convert: in place"; fi
 expect_error "probe convert: a cross beyond the pixel budget" "$OUT/huge-cross.exr" "huge-cross.exr: environment conversion: a hcross map of 65536x49152 is beyond the pixel budget" -- "$ARLIGHT" probe convert "$ASSETS/hdri/apartment.exr" "$OUT/huge-cross.exr" --to cross --size 16384
 echo '[[0, 1, 0], [1, 0]]' >"$OUT/short.json"
 echo '[[0, 1, 0],' >"$OUT/broken.json"

@@ -26,7 +26,10 @@ Action addProbeConvertCommand(CLI::App& probe) {
     convert->add_option("input", o->input, "Input environment (EXR, HDR, PNG, JPEG, or a {face} pattern)")
         ->required();
     convert
-        ->add_option("output", o->output, "Output file (EXR, HDR or PNG by extension, or a {face} pattern)")
+        ->add_option(
+            "output", o->output,
+            "Output file (EXR, HDR or PNG by extension, or a {face} pattern); it may be the input, which is "
+            "read whole first")
         ->required();
     convert
         ->add_option("--to", o->to,

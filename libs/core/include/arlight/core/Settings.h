@@ -12,9 +12,11 @@
 // between 1 and 3", "must be one of off, paper, modern (got 'x')"), which the consumer prefixes with where
 // the value came from ("scene.json: key 'ao.passes' ", "--ao-passes: ").
 
+#include <cmath>
 #include <deque>
 #include <functional>
 #include <glm/vec3.hpp>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -35,6 +37,17 @@ class Invalid : public std::runtime_error {
   public:
     explicit Invalid(const std::string& what) : std::runtime_error(what) {}
 };
+
+/// Three numbers as floats; throws Invalid unless `v` is an array of three that a float can hold (a cast
+/// of 1e300 to float is undefined behaviour).
+inline glm::vec3 vec3Of(const Value& v) {
+    const auto* a = std::get_if<std::vector<double>>(&v);
+    if (!a || a->size() != 3) throw Invalid("must be an array of 3 numbers");
+    for (const double x : *a)
+        if (!(std::abs(x) <= static_cast<double>(std::numeric_limits<float>::max())))
+            throw Invalid("must be an array of 3 finite numbers within +-3.4e38");
+    return {static_cast<float>((*a)[0]), static_cast<float>((*a)[1]), static_cast<float>((*a)[2])};
+}
 
 /// What a field holds, for text parsing, the panel's widget and the docs.
 enum class Kind { Bool, Int, Number, Choice, Text, Path, Vec3, Color, AutoNumber, Custom };
@@ -150,8 +163,8 @@ class Schema : public SchemaBase {
         f.lo = f.uiLo = lo, f.hi = f.uiHi = hi, f.units = std::move(units);
         f.assign = [get, lo, hi](void* s, const Value& v) {
             const double* d = std::get_if<double>(&v);
-            if (!d || *d != static_cast<double>(static_cast<long long>(*d)))
-                throw Invalid("must be an integer");
+            // (std::trunc, not a cast to long long: casting a value beyond its range is undefined behaviour.)
+            if (!d || !std::isfinite(*d) || *d != std::trunc(*d)) throw Invalid("must be an integer");
             if (*d < lo || *d > hi)
                 throw Invalid("must be between " + std::to_string(lo) + " and " + std::to_string(hi));
             ref(get, s) = static_cast<int>(*d);
@@ -236,12 +249,7 @@ class Schema : public SchemaBase {
         Field& f = add(std::move(name), color ? Kind::Color : Kind::Vec3, std::move(doc),
                        color ? "[r, g, b]" : "[x, y, z]", get);
         f.units = std::move(units);
-        f.assign = [get](void* s, const Value& v) {
-            const auto* a = std::get_if<std::vector<double>>(&v);
-            if (!a || a->size() != 3) throw Invalid("must be an array of 3 numbers");
-            ref(get, s) = glm::vec3(static_cast<float>((*a)[0]), static_cast<float>((*a)[1]),
-                                    static_cast<float>((*a)[2]));
-        };
+        f.assign = [get](void* s, const Value& v) { ref(get, s) = vec3Of(v); };
         f.show = [get](const void* s) {
             const glm::vec3 c = cref(get, s);
             return "[" + formatNumber(c.x) + ", " + formatNumber(c.y) + ", " + formatNumber(c.z) + "]";
