@@ -402,7 +402,6 @@ void appendPrimitive(const fs::path& path, const tinygltf::Model& model, const t
     auto posIt = prim.attributes.find("POSITION");
     if (posIt == prim.attributes.end()) fail(path.string(), "glTF primitive has no POSITION");
     const AccessorView pos = viewOf(path, model, posIt->second, "POSITION", 3);
-    if (pos.components != 3) fail(path.string(), "glTF POSITION must be VEC3");
     const std::uint32_t base = static_cast<std::uint32_t>(mesh.positions.size());
     for (std::size_t i = 0; i < pos.count; ++i)
         mesh.positions.push_back(
@@ -519,6 +518,11 @@ Mesh readGltf(const fs::path& path, bool binary, const fs::path& root) {
         const fs::path refused = fs::path(files.refused).lexically_relative(path.parent_path());
         requireInside(path, files.refused, refused.empty() ? files.refused : refused.string(), root);
     }
+    // A required extension arlight does not read is named first: tinygltf fails on what it leaves out (a
+    // Draco file's accessors have no buffer view) with a message that blames the accessor.
+    for (const std::string& ext : model.extensionsRequired)
+        fail(path.string(), "requires the glTF extension " + ext +
+                                ", which arlight does not read (docs/gltf.md lists what it reads)");
     if (!ok)
         fail(path.string(),
              "cannot read glTF: " + firstLine(err.empty() ? std::string("unknown error") : err));

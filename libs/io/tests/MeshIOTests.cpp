@@ -187,6 +187,12 @@ TEST(MeshIO, GeometryThatDrawsNothingIsRefused) {
     expectMeshError(data / "huge-index.obj", "a face refers to a vertex that does not exist");
 }
 
+// A required extension arlight does not read is named (a Draco file said "accessor[0] invalid bufferView").
+TEST(MeshIO, AnUnsupportedRequiredExtensionIsNamed) {
+    expectMeshError(fs::path(ARLIGHT_IO_TEST_DATA) / "draco-required.gltf",
+                    "requires the glTF extension KHR_draco_mesh_compression, which arlight does not read");
+}
+
 // A model reads files in its own folder only: buffers, MTL files and textures outside it (by `..` or by a
 // link) are refused by name, without being opened; model.root widens the folder.
 TEST(MeshIO, ModelsReadOnlyInsideTheirFolder) {

@@ -38,9 +38,15 @@ void loadEnvironment(const SceneDesc& d, std::optional<envmap::EnvMap> environme
     s.environmentSettings.specularSamples = d.specular.samples;
 }
 
+// Where the model stands in the world: its bounding sphere.
+struct ModelBounds {
+    glm::vec3 centre{0.0f};
+    float radius = 0.0f;
+};
+
 // The model, optionally centred with its largest side scaled to `scale` metres; returns its bounding
-// radius in world units. No model: an empty mesh (a plate of the ground alone, for instance).
-float loadModel(const SceneDesc& d, Scene& s) {
+// sphere in world units. No model: an empty mesh (a plate of the ground alone, for instance).
+ModelBounds loadModel(const SceneDesc& d, Scene& s) {
     if (!d.model.file.empty()) {
         s.mesh = io::readMesh(d.model.file, d.model.root);
     } else {
@@ -68,7 +74,7 @@ float loadModel(const SceneDesc& d, Scene& s) {
         s.model =
             glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, d.model.position.y - lowest, 0.0f)) * s.model;
     }
-    return radius;
+    return {glm::vec3(s.model * glm::vec4(0.5f * (lo + hi), 1.0f)), radius};
 }
 
 // AR: a plate behind the object, a shadow-catching ground under it unless the scene says otherwise.
@@ -92,7 +98,7 @@ void loadPlateAndGround(const SceneDesc& d, std::optional<ImageRGBA> plate, floa
 }
 
 // The camera: explicit, or an orbit that frames the model's bounding sphere.
-void placeCamera(const SceneDesc& d, float radius, Scene& s) {
+void placeCamera(const SceneDesc& d, const ModelBounds& model, Scene& s) {
     const float fov = static_cast<float>(d.camera.fovDegrees * PI / 180.0);
     if (d.camera.position) {
         s.camera.position = *d.camera.position;
@@ -107,12 +113,13 @@ void placeCamera(const SceneDesc& d, float radius, Scene& s) {
         s.camera.fovY = fov;
         return;
     }
-    const glm::vec3 target = d.model.fit ? d.model.position + d.camera.target : d.camera.target;
+    const glm::vec3 target = model.centre + d.camera.target;
     const float aspect = s.plate
                              ? static_cast<float>(s.plate->width()) / static_cast<float>(s.plate->height())
                              : static_cast<float>(d.output.width) / static_cast<float>(d.output.height);
     const float halfFov = 0.5f * std::min(fov, 2.0f * std::atan(std::tan(0.5f * fov) * aspect));
-    const float distance = d.camera.distance > 0 ? d.camera.distance : 1.05f * radius / std::sin(halfFov);
+    const float distance =
+        d.camera.distance > 0 ? d.camera.distance : 1.05f * model.radius / std::sin(halfFov);
     s.camera = Camera::orbit(target, static_cast<float>(d.camera.yawDegrees * PI / 180.0),
                              static_cast<float>(d.camera.pitchDegrees * PI / 180.0), distance, fov);
 }
@@ -134,12 +141,12 @@ Scene loadScene(const SceneDesc& d, std::optional<envmap::EnvMap> environment,
                 std::optional<ImageRGBA> plate) {
     Scene s;
     loadEnvironment(d, std::move(environment), s);
-    const float radius = loadModel(d, s);
+    const ModelBounds model = loadModel(d, s);
     s.shadows = d.shadows;
     validate(s.shadows);
-    loadPlateAndGround(d, std::move(plate), radius, s);
+    loadPlateAndGround(d, std::move(plate), model.radius, s);
     if (d.material.enabled) s.material = materialOverride(d.material);
-    placeCamera(d, radius, s);
+    placeCamera(d, model, s);
     setShProjection(d, s);
     s.width = s.plate ? s.plate->width() : d.output.width;
     s.height = s.plate ? s.plate->height() : d.output.height;

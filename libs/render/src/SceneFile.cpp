@@ -1,6 +1,8 @@
 // The scene file's sections, declared once (core/Settings.h); post and ao declare their own.
 #include "arlight/render/SceneFile.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -137,7 +139,7 @@ const Schema<D::Material>& materialSchema() {
         auto& enabled = s.boolean("enabled", &D::Material::enabled,
                                   "Override the model's materials (the section present: true)");
         enabled.control = "material";
-        s.custom(
+        auto& preset = s.custom(
             "preset", "diffuse \\| glossy \\| mirror \\| metal",
             "`diffuse` (reflectance 0, roughness 1), `glossy` (roughness 0.25), `mirror` (metal, roughness "
             "0, base colour 0.95), `metal` (copper, roughness 0.3); the keys below change it",
@@ -158,6 +160,7 @@ const Schema<D::Material>& materialSchema() {
             },
             [](const D::Material& m) { return "\"" + m.preset + "\""; });
         const auto enable = [](void* self) { static_cast<D::Material*>(self)->enabled = true; };
+        preset.flag = "--material", preset.afterSet = enable;
         auto& color = s.vec3("baseColor", &D::Material::baseColor, "Linear albedo (dielectric) or F0 (metal)",
                              "", true);
         color.control = "material.albedo", color.afterSet = enable;
@@ -494,6 +497,14 @@ SceneDesc readSceneFile(const fs::path& path) {
     std::stringstream ss;
     ss << in.rdbuf();
     return parseScene(ss.str(), path.string(), path.parent_path());
+}
+
+void useModelInShippedScene(SceneDesc& desc, const std::filesystem::path& model) {
+    desc.model.file = model;
+    desc.material.enabled = false;
+    std::string ext = model.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (ext == ".gltf" || ext == ".glb") desc.model.fit = false;
 }
 
 }  // namespace arlight::render

@@ -6,6 +6,7 @@
 #include "arlight/render/SceneFile.h"
 
 using namespace arlight;
+namespace fs = std::filesystem;
 
 namespace {
 std::string errorOf(const std::string& text) {
@@ -59,6 +60,21 @@ TEST(SceneFile, ErrorsNameTheFileAndKey) {
               "scene.json: key 'model.position' must be an array of 3 finite numbers within +-3.4e38");
     EXPECT_EQ(errorOf(R"({"camera": {"position": [0, -1e39, 0]}})"),
               "scene.json: key 'camera.position' must be an array of 3 finite numbers within +-3.4e38");
+}
+
+// A model brought into a shipped scene shows its own materials (the demo's `material` was chosen for the
+// demo's model; with it `render --model X.glb` was plain white) and a glTF keeps its authored size.
+TEST(SceneFile, AModelInAShippedSceneKeepsItsMaterialsAndSize) {
+    render::SceneDesc demo = render::readSceneFile(fs::path(ARLIGHT_ASSET_DIR) / "scenes" / "demo.json");
+    ASSERT_TRUE(demo.material.enabled);
+    render::SceneDesc gltf = demo, obj = demo;
+    render::useModelInShippedScene(gltf, "chair.GLB");
+    EXPECT_EQ(gltf.model.file, fs::path("chair.GLB"));
+    EXPECT_FALSE(gltf.material.enabled);
+    EXPECT_FALSE(gltf.model.fit) << "glTF is in metres";
+    render::useModelInShippedScene(obj, "bunny.obj");
+    EXPECT_FALSE(obj.material.enabled);
+    EXPECT_TRUE(obj.model.fit) << "an OBJ has no units: still fitted";
 }
 
 TEST(SceneFile, AoPostAndAnimationKeys) {

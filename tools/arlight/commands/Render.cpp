@@ -45,6 +45,12 @@ render::SceneDesc describe(const RenderOptions& o) {
             : assetDirectory() / "scenes" / ((o.demo.empty() ? std::string("demo") : o.demo) + ".json");
     render::SceneDesc desc = render::readSceneFile(scenePath);
     o.flags.apply(render::sceneSections(desc));
+    // A model brought into a demo keeps its own materials (and a glTF its size), unless --material says.
+    if (o.scene.empty() && o.flags.given("--model")) {
+        const render::SceneDesc::Material asked = desc.material;
+        render::useModelInShippedScene(desc, desc.model.file);
+        if (o.flags.given("--material")) desc.material = asked;
+    }
     if (!o.chessboard.empty() || !o.aruco.empty() || !o.charuco.empty()) {
         desc.background.board = {};
         desc.background.board.chessboard = o.chessboard, desc.background.board.aruco = o.aruco,

@@ -40,10 +40,6 @@ if "$ARLIGHT" probe lights "$ASSETS/hdri/studio.exr" --json 2>/dev/null | grep -
 echo '[[0, 1, 0], [1, 0, 0], [0, 0, -2]]' >"$OUT/normals.json"
 if [ "$("$ARLIGHT" probe irradiance "$ASSETS/hdri/park.exr" --normals "$OUT/normals.json" 2>/dev/null | grep -o '\],\[' | wc -l)" -eq 2 ]; then
     pass "probe irradiance: one RGB per normal"; else fail "probe irradiance: one RGB per normal"; fi
-cp "$OUT/cross.exr" "$OUT/inplace.exr"
-if "$ARLIGHT" probe convert "$OUT/inplace.exr" "$OUT/inplace.exr" --to latlong --size 64 >/dev/null 2>&1 \
-    && "$ARLIGHT" sh "$OUT/inplace.exr" --json 2>/dev/null | grep -q '"samples": 2048'; then
-    pass "probe convert: in place (the conversion that may overwrite its input)"; else fail "probe convert: in place"; fi
 expect_error "probe convert: a cross beyond the pixel budget" "$OUT/huge-cross.exr" "huge-cross.exr: environment conversion: a hcross map of 65536x49152 is beyond the pixel budget" -- "$ARLIGHT" probe convert "$ASSETS/hdri/apartment.exr" "$OUT/huge-cross.exr" --to cross --size 16384
 echo '[[0, 1, 0], [1, 0]]' >"$OUT/short.json"
 echo '[[0, 1, 0],' >"$OUT/broken.json"
@@ -52,6 +48,10 @@ if "$ARLIGHT" probe convert "$ASSETS/hdri/apartment.exr" "$OUT/cross.exr" --to c
     && "$ARLIGHT" probe convert "$OUT/ball.hdr" "$OUT/back.exr" --to latlong --size 128 >/dev/null 2>&1 \
     && "$ARLIGHT" probe convert "$OUT/cross.exr" "$OUT/face_{face}.exr" --to cross >/dev/null 2>&1 \
     && [ -s "$OUT/back.exr" ] && [ -s "$OUT/face_pz.exr" ]; then pass "probe convert chain"; else fail "probe convert chain"; fi
+cp "$OUT/cross.exr" "$OUT/inplace.exr"
+if "$ARLIGHT" probe convert "$OUT/inplace.exr" "$OUT/inplace.exr" --to latlong --size 64 >/dev/null 2>&1 \
+    && "$ARLIGHT" sh "$OUT/inplace.exr" --json 2>/dev/null | grep -q '"samples": 2048'; then
+    pass "probe convert: in place (the conversion that may overwrite its input)"; else fail "probe convert: in place"; fi
 # Ambient occlusion: the JSON array, the object with a comparison against Embree, PLY/OBJ outputs, and a
 # rendered sequence of a deforming mesh.
 if "$ARLIGHT" ao "$ASSETS/models/bunny.obj" 2>/dev/null | python3 -c "
@@ -333,6 +333,15 @@ expect_error "diff: sizes differ" "" "differ in size" -- "$ARLIGHT" diff "$OUT/d
 
 # Hostile files (libs/io/tests/data): a glTF accessor count of 2^62 (it crashed), a Radiance run of 0 (it hung).
 DATA="$(cd "$(dirname "$0")/../../../libs/io/tests/data" && pwd)"
+# A model brought into the demo shows its own materials, as with a scene file that has no `material`
+# (the demo's material was applied to every model: all came out white); --material overrides them.
+sed -e '/"material"/d' -e "s|\.\./hdri/|$ASSETS/hdri/|" -e 's|"scale": 1.0}|"scale": 1.0, "fit": false}|' "$ASSETS/scenes/demo.json" >"$OUT/nomaterial.json"
+"$ARLIGHT" render --model "$DATA/triangle.gltf" --width 96 --height 54 -o "$OUT/own-demo.png" >/dev/null 2>&1
+"$ARLIGHT" render "$OUT/nomaterial.json" --model "$DATA/triangle.gltf" --width 96 --height 54 -o "$OUT/own-scene.png" >/dev/null 2>&1
+"$ARLIGHT" render --model "$DATA/triangle.gltf" --material diffuse --width 96 --height 54 -o "$OUT/own-diffuse.png" >/dev/null 2>&1
+if "$ARLIGHT" diff "$OUT/own-demo.png" "$OUT/own-scene.png" --min-psnr 99 >/dev/null 2>&1 \
+    && ! "$ARLIGHT" diff "$OUT/own-demo.png" "$OUT/own-diffuse.png" --min-psnr 40 >/dev/null 2>&1; then
+    pass "render --model: the file's materials, --material overrides"; else fail "render --model: the file's materials, --material overrides"; fi
 expect_error "ao: a glTF accessor count that wraps" "$OUT/wrap.ply" "reads past the end of its buffer" -- timeout 60 "$ARLIGHT" ao "$DATA/huge-count.gltf" -o "$OUT/wrap.ply"
 expect_error "render: a glTF accessor offset that wraps" "$OUT/wrap.png" "reads past the end of its buffer" -- timeout 60 "$ARLIGHT" render --model "$DATA/huge-offset.gltf" -o "$OUT/wrap.png"
 expect_error "ao: a glTF buffer outside the model's folder" "$OUT/escape.ply" "outside the model's folder" -- "$ARLIGHT" ao "$DATA/outside/escape.gltf" -o "$OUT/escape.ply"

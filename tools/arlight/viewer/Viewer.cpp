@@ -62,7 +62,7 @@ render::SceneDesc Viewer::describe(const std::string& input) const {
     if (isModelFile(p)) {
         render::SceneDesc d = render::readSceneFile(demo);
         if (!fs::exists(p)) fail(p.string(), "cannot open: no such file");
-        d.model.file = fs::absolute(p);
+        render::useModelInShippedScene(d, fs::absolute(p));
         return d;
     }
     fail(p.string(), "not a scene (.json) or a model (.obj, .gltf, .glb)");
@@ -133,7 +133,7 @@ void Viewer::dropOne(const fs::path& p) {
         }
         load(d, false, p.filename().string());
     } else if (isModelFile(p)) {
-        d.model.file = fs::absolute(p);
+        render::useModelInShippedScene(d, fs::absolute(p));
         load(d, true, p.filename().string());
         remember(mModelChoices, d.model.file);
     } else if (capture::isVideoFile(p) || (isImageFile(p) && shift)) {

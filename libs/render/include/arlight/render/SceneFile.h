@@ -138,4 +138,10 @@ SceneDesc readSceneFile(const std::filesystem::path& path);
 /// Parses scene JSON text (origin names the source in errors; base resolves relative paths).
 SceneDesc parseScene(const std::string& text, const std::string& origin, const std::filesystem::path& base);
 
+/// Puts `model` in a shipped scene (a demo, the viewer's default) in place of the scene's own model, as
+/// glTF viewers show a file: with its own materials, since the scene's `material` section was chosen for the
+/// model it replaces, and a glTF at its authored size (glTF is in metres; an OBJ is still fitted). A user's
+/// own scene file is not changed this way: what it says applies to whatever model it names.
+void useModelInShippedScene(SceneDesc& desc, const std::filesystem::path& model);
+
 }  // namespace arlight::render
