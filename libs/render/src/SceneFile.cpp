@@ -94,6 +94,7 @@ const Schema<D::Environment>& environmentSchema() {
             "rotation", &D::Environment::rotationDegrees, -3600, 3600,
             "About +Y; the environment seen along d is the file's seen along rotateY(d, -rotation)", "deg");
         rotation.control = "env.rotation", rotation.uiLo = -180, rotation.uiHi = 180;
+        rotation.flag = "--env-rotation";
         auto& intensity = s.number("intensity", &D::Environment::intensity, 0, 1e6,
                                    "Radiance scale (with `background.match auto`: scales the match)");
         intensity.flag = "--intensity", intensity.control = "env.intensity", intensity.uiLo = 0.05,
@@ -112,12 +113,15 @@ const Schema<D::Model>& modelSchema() {
         s.path("file", &D::Model::file,
                "OBJ (+MTL), glTF 2.0 `.gltf` or `.glb`; none: no model (a ground alone, for a plate)")
             .flag = "--model";
-        s.vec3("position", &D::Model::position, "World position", "m");
-        s.number("rotation", &D::Model::rotationDegrees, -3600, 3600, "Rotation about +Y", "deg");
+        s.vec3("position", &D::Model::position, "World position", "m").flag = "--position";
+        s.number("rotation", &D::Model::rotationDegrees, -3600, 3600, "Rotation about +Y", "deg").flag =
+            "--rotation";
         s.number("scale", &D::Model::scale, 1e-6, 1e6, "With `fit`: the largest side; without: a plain scale",
-                 "m");
+                 "m")
+            .flag = "--scale";
         s.boolean("fit", &D::Model::fit,
-                  "Centre the model's bounding box at `position` and scale its largest side to `scale`");
+                  "Centre the model's bounding box at `position` and scale its largest side to `scale`")
+            .flag = "--fit";
         s.path("root", &D::Model::root,
                "The folder the model's buffers, materials and textures may come from; none: the model's own "
                "folder "
@@ -194,7 +198,7 @@ const Schema<D::CameraDesc>& cameraSchema() {
             });
         s.vec3("target", &D::CameraDesc::target,
                "Look-at point (with `position`), or an offset from the model centre (orbit)", "m");
-        s.number("fov", &D::CameraDesc::fovDegrees, 1, 179, "Vertical field of view", "deg");
+        s.number("fov", &D::CameraDesc::fovDegrees, 1, 179, "Vertical field of view", "deg").flag = "--fov";
         s.number("yaw", &D::CameraDesc::yawDegrees, -3600, 3600, "Orbit: about +Y, from +Z toward +X", "deg");
         s.number("pitch", &D::CameraDesc::pitchDegrees, -89, 89, "Orbit: angle above the horizon", "deg");
         s.number("distance", &D::CameraDesc::distance, 0, 1e6,

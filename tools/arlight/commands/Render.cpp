@@ -26,7 +26,7 @@ namespace fs = std::filesystem;
 
 namespace {
 struct RenderOptions {
-    std::string scene, output = "arlight-demo.png", demo, passes, chessboard, aruco, charuco;
+    std::string scene, output = "arlight-demo.png", demo, passes, chessboard, aruco, charuco, orbit;
     double square = 0.0, markerLength = 0.0;
     SettingFlags flags;  // every scene setting with a flag (--env, --bloom, --ao-passes, ...)
 };
@@ -50,6 +50,15 @@ render::SceneDesc describe(const RenderOptions& o) {
         const render::SceneDesc::Material asked = desc.material;
         render::useModelInShippedScene(desc, desc.model.file);
         if (o.flags.given("--material")) desc.material = asked;
+    }
+    if (!o.orbit.empty()) {
+        // Three comma-separated values, each checked as its own scene key.
+        const std::size_t a = o.orbit.find(','), b = a == std::string::npos ? a : o.orbit.find(',', a + 1);
+        if (b == std::string::npos || o.orbit.find(',', b + 1) != std::string::npos)
+            throw Error("--orbit: expected YAW,PITCH,DIST, got '" + o.orbit + "'");
+        render::setSceneValue(desc, "camera.yaw", o.orbit.substr(0, a), "--orbit (yaw)");
+        render::setSceneValue(desc, "camera.pitch", o.orbit.substr(a + 1, b - a - 1), "--orbit (pitch)");
+        render::setSceneValue(desc, "camera.distance", o.orbit.substr(b + 1), "--orbit (distance)");
     }
     if (!o.chessboard.empty() || !o.aruco.empty() || !o.charuco.empty()) {
         desc.background.board = {};
@@ -217,6 +226,10 @@ Action addRenderCommand(CLI::App& app) {
            "--charuco", o->charuco,
            "AR: the camera's pose from a ChArUco board of COLSxROWS squares (--square, --marker-length)")
         ->excludes(board);
+    cmd->add_option(
+        "--orbit", o->orbit,
+        "YAW,PITCH,DIST: the orbit camera around the model (camera.yaw, camera.pitch in degrees,\n"
+        "camera.distance in metres; 0 frames the model)");
     cmd->add_option(
         "--passes", o->passes,
         "AR: also write a compositor's layers: to a folder, object.exr (premultiplied RGBA), shadow.exr\n"

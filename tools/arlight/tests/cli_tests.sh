@@ -342,6 +342,17 @@ sed -e '/"material"/d' -e "s|\.\./hdri/|$ASSETS/hdri/|" -e 's|"scale": 1.0}|"sca
 if "$ARLIGHT" diff "$OUT/own-demo.png" "$OUT/own-scene.png" --min-psnr 99 >/dev/null 2>&1 \
     && ! "$ARLIGHT" diff "$OUT/own-demo.png" "$OUT/own-diffuse.png" --min-psnr 40 >/dev/null 2>&1; then
     pass "render --model: the file's materials, --material overrides"; else fail "render --model: the file's materials, --material overrides"; fi
+# Placement flags for the common jobs without a scene file: the same picture as the scene keys they set.
+sed -e "s|\.\./|$ASSETS/|g" -e 's|"camera": {[^}]*}|"camera": {"fov": 30, "yaw": 60, "pitch": 15, "distance": 0}|' \
+    -e 's|"rotation": 0, "scale": 1.0}|"rotation": 45, "scale": 0.5, "position": [0, 0.1, 0]}|' \
+    -e 's|park.exr", "rotation": 0|park.exr", "rotation": 90|' "$ASSETS/scenes/demo.json" >"$OUT/placed.json"
+"$ARLIGHT" render "$OUT/placed.json" --width 96 --height 54 -o "$OUT/placed-scene.png" >/dev/null 2>&1
+"$ARLIGHT" render --width 96 --height 54 -o "$OUT/placed-default.png" >/dev/null 2>&1
+"$ARLIGHT" render --scale 0.5 --rotation 45 --position 0,0.1,0 --env-rotation 90 --fov 30 --orbit 60,15,0 --width 96 --height 54 -o "$OUT/placed-flags.png" >/dev/null 2>&1
+if "$ARLIGHT" diff "$OUT/placed-scene.png" "$OUT/placed-flags.png" --min-psnr 99 >/dev/null 2>&1 \
+    && ! "$ARLIGHT" diff "$OUT/placed-scene.png" "$OUT/placed-default.png" --min-psnr 40 >/dev/null 2>&1; then
+    pass "render: --scale --rotation --position --env-rotation --fov --orbit set their scene keys"; else fail "render: placement flags"; fi
+expect_error "render: a malformed --orbit" "$OUT/orbit.png" "--orbit: expected YAW,PITCH,DIST, got '10,20'" -- "$ARLIGHT" render --orbit 10,20 -o "$OUT/orbit.png"
 expect_error "ao: a glTF accessor count that wraps" "$OUT/wrap.ply" "reads past the end of its buffer" -- timeout 60 "$ARLIGHT" ao "$DATA/huge-count.gltf" -o "$OUT/wrap.ply"
 expect_error "render: a glTF accessor offset that wraps" "$OUT/wrap.png" "reads past the end of its buffer" -- timeout 60 "$ARLIGHT" render --model "$DATA/huge-offset.gltf" -o "$OUT/wrap.png"
 expect_error "ao: a glTF buffer outside the model's folder" "$OUT/escape.ply" "outside the model's folder" -- "$ARLIGHT" ao "$DATA/outside/escape.gltf" -o "$OUT/escape.ply"
