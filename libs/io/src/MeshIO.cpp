@@ -141,7 +141,7 @@ void prescanObj(const fs::path& path, const fs::path& root) {
     }
 }
 
-// An MTL material: Kd and its texture, d, Pr, Pm.
+// An MTL material: Kd and its texture, d, Pr, Pm, Ke and its texture.
 Material objMaterial(const fs::path& path, const tinyobj::material_t& m, const fs::path& dir,
                      const fs::path& root) {
     Material mat;
@@ -152,6 +152,12 @@ Material objMaterial(const fs::path& path, const tinyobj::material_t& m, const f
     if (!m.diffuse_texname.empty()) {
         requireInside(path, dir / m.diffuse_texname, m.diffuse_texname, root);
         mat.baseColorTexture = loadTextureFile(dir / m.diffuse_texname);
+    }
+    for (int c = 0; c < 3; ++c)
+        mat.emissive[c] = std::isfinite(m.emission[c]) ? std::clamp(m.emission[c], 0.0f, MAX_TEXEL) : 0.0f;
+    if (!m.emissive_texname.empty()) {
+        requireInside(path, dir / m.emissive_texname, m.emissive_texname, root);
+        mat.emissiveTexture = loadTextureFile(dir / m.emissive_texname);
     }
     return mat;
 }
@@ -387,6 +393,20 @@ Material gltfMaterial(const fs::path& path, const tinygltf::Model& model, const 
     mat.roughness = static_cast<float>(pbr.roughnessFactor);
     mat.baseColorTexture = gltfTexture(path, model, pbr.baseColorTexture.index, true);
     mat.metallicRoughnessTexture = gltfTexture(path, model, pbr.metallicRoughnessTexture.index, false);
+    if (m.emissiveFactor.size() == 3) {
+        // (Finite and non-negative: a factor is a radiance; JSON can say anything.)
+        for (int c = 0; c < 3; ++c)
+            mat.emissive[c] = static_cast<float>(std::clamp(m.emissiveFactor[static_cast<std::size_t>(c)],
+                                                            0.0, static_cast<double>(MAX_TEXEL)));
+    }
+    const auto strength = m.extensions.find("KHR_materials_emissive_strength");
+    if (strength != m.extensions.end() && strength->second.Has("emissiveStrength")) {
+        const double k = strength->second.Get("emissiveStrength").GetNumberAsDouble();
+        if (!(k >= 0.0 && k <= 1e9))
+            fail(path.string(), "glTF emissiveStrength must be a number in [0, 1e9]");
+        mat.emissive *= static_cast<float>(k);
+    }
+    mat.emissiveTexture = gltfTexture(path, model, m.emissiveTexture.index, true);
     return mat;
 }
 

@@ -187,6 +187,14 @@ TEST(MeshIO, GeometryThatDrawsNothingIsRefused) {
     expectMeshError(data / "huge-index.obj", "a face refers to a vertex that does not exist");
 }
 
+// Emission: emissiveFactor times KHR_materials_emissive_strength; none by default.
+TEST(MeshIO, GltfEmissionIsItsFactorTimesItsStrength) {
+    const io::Mesh m = io::readMesh(fs::path(ARLIGHT_IO_TEST_DATA) / "emissive.gltf");
+    EXPECT_EQ(m.materials.front().emissive, glm::vec3(4.0f, 2.0f, 1.0f));
+    EXPECT_EQ(io::readMesh(fs::path(ARLIGHT_IO_TEST_DATA) / "triangle.gltf").materials.front().emissive,
+              glm::vec3(0.0f));
+}
+
 // A required extension arlight does not read is named (a Draco file said "accessor[0] invalid bufferView").
 TEST(MeshIO, AnUnsupportedRequiredExtensionIsNamed) {
     expectMeshError(fs::path(ARLIGHT_IO_TEST_DATA) / "draco-required.gltf",

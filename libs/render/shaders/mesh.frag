@@ -10,6 +10,7 @@ layout(binding = UNIT_PREFILTERED) uniform samplerCube uPrefiltered;
 layout(binding = UNIT_DFG) uniform sampler2D uDfg;
 layout(binding = UNIT_BASE_COLOR) uniform sampler2D uBaseColorTex;
 layout(binding = UNIT_METAL_ROUGH) uniform sampler2D uMetalRoughTex;
+layout(binding = UNIT_EMISSIVE) uniform sampler2D uEmissiveTex;
 uniform vec3 uCameraPos;
 uniform vec4 uBaseColor;
 uniform float uMetallic;
@@ -20,6 +21,8 @@ uniform mat3 uToEnv;  // world direction -> environment map direction
 uniform float uIntensity;
 uniform bool uHasBaseColorTex;
 uniform bool uHasMetalRoughTex;
+uniform bool uHasEmissiveTex;
+uniform vec3 uEmissive;  // emitted radiance, added after the lighting (not scaled by the probe's intensity)
 
 void main() {
     vec3 n = normalize(vNormal);
@@ -45,6 +48,8 @@ void main() {
     oColor = vec4(shadowRatio(n, vAo, uToEnv, visibility), 1.0);
 #else
     vec3 color = shadeIbl(n, v, base.rgb, metallic, roughness, uReflectance, vAo, uPrefiltered, uMaxLod, uDfg, uToEnv, visibility);
-    oColor = vec4(color * uIntensity, 1.0);
+    vec3 emitted = uEmissive;
+    if (uHasEmissiveTex) emitted *= texture(uEmissiveTex, vUv).rgb;
+    oColor = vec4(color * uIntensity + emitted, 1.0);
 #endif
 }

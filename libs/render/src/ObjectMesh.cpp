@@ -58,6 +58,8 @@ void ObjectMesh::set(const io::Mesh& mesh, const glm::mat4& model) {
         if (src.baseColorTexture) g.baseColorTex = uploadTexture2D(*src.baseColorTexture, true);
         if (src.metallicRoughnessTexture)
             g.metalRoughTex = uploadTexture2D(*src.metallicRoughnessTexture, true);
+        g.emissive = src.emissive;
+        if (src.emissiveTexture) g.emissiveTex = uploadTexture2D(*src.emissiveTexture, true);
         mMaterials.push_back(std::move(g));
     }
     gpu::checkGlError("Renderer::setMesh");

@@ -21,7 +21,8 @@ namespace arlight::render {
 struct GpuMaterial {
     glm::vec4 baseColor{1.0f};
     float metallic = 0.0f, roughness = 0.5f, reflectance = 0.5f;
-    gpu::Texture baseColorTex, metalRoughTex;
+    glm::vec3 emissive{0.0f};
+    gpu::Texture baseColorTex, metalRoughTex, emissiveTex;
 };
 
 class ObjectMesh {

@@ -49,6 +49,8 @@ MeshProgram::MeshProgram(const gpu::ShaderLibrary& lib, bool catcher)
       baseColor(program.id(), "uBaseColor"),
       hasBaseColorTex(program.id(), "uHasBaseColorTex"),
       hasMetalRoughTex(program.id(), "uHasMetalRoughTex"),
+      hasEmissiveTex(program.id(), "uHasEmissiveTex"),
+      emissive(program.id(), "uEmissive"),
       lightCount(program.id(), "uLightCount"),
       lightDir(program.id(), "uLightDir"),
       lightPower(program.id(), "uLightPower"),

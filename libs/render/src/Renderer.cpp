@@ -205,6 +205,10 @@ void Renderer::Impl::drawObject(const MeshProgram& p) const {
                           mat.baseColorTex.id() ? mat.baseColorTex.id() : whiteTex.id());
         glBindTextureUnit(shader::UNIT_METAL_ROUGH,
                           mat.metalRoughTex.id() ? mat.metalRoughTex.id() : whiteTex.id());
+        // An override replaces the whole material, emission included.
+        p.emissive.set(override_ ? glm::vec3(0.0f) : mat.emissive);
+        p.hasEmissiveTex.set(static_cast<int>(useTex && mat.emissiveTex.id() != 0));
+        glBindTextureUnit(shader::UNIT_EMISSIVE, mat.emissiveTex.id() ? mat.emissiveTex.id() : whiteTex.id());
         ObjectMesh::drawPrimitive(prim);
     }
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
@@ -226,6 +230,8 @@ void Renderer::Impl::drawGround(const MeshProgram& p, const FrameContext& ctx) c
     q.reflectance.set(g.material.reflectance);
     q.hasBaseColorTex.set(0);
     q.hasMetalRoughTex.set(0);
+    q.hasEmissiveTex.set(0);
+    q.emissive.set(glm::vec3(0.0f));
     if (g.catcher) {
         // What is behind (the plate) times the share of light the object leaves the ground; the object,
         // drawn first, hides the ground by depth.

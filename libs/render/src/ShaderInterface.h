@@ -18,6 +18,7 @@
     X(UNIT_METAL_ROUGH, 4)             /* material metallic-roughness texture */           \
     X(UNIT_SHADOW_DEPTH, 5)            /* shadow maps, nearest depth */                    \
     X(UNIT_SHADOW_COMPARE, 6)          /* shadow maps, bilinear comparison */              \
+    X(UNIT_EMISSIVE, 7)                /* material emissive texture */                     \
     X(SSBO_PARTIALS, 0)                /* SH projection: per-group partial sums */         \
     X(SSBO_COEFFS, 1)                  /* SH radiance and irradiance coefficients */
 

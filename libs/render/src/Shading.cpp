@@ -88,7 +88,7 @@ glm::vec3 shadeCpu(const SurfacePoint& s, const glm::vec3& n, const glm::vec3& v
         if (f90 > 0.0f) directSpec += vis * lightSpecular(lights[i], n, v, f0, f90, s.roughness);
     }
     return diffuseColor / PI_F * (irradiance * s.occlusion + direct) * (1.0f - specAlbedo) +
-           spec * specAlbedo * specularOcclusion(NoV, s.occlusion, s.roughness) + directSpec;
+           spec * specAlbedo * specularOcclusion(NoV, s.occlusion, s.roughness) + directSpec + s.emission;
 }
 
 }  // namespace arlight::render

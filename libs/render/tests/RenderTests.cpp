@@ -91,6 +91,58 @@ TEST_F(RenderTest, DiffuseAndGlossySphereMatchCpuShading) {
     }
 }
 
+// Emission (glTF emissiveFactor) is added after the lighting: an emissive-only sphere in a black
+// environment renders its emissive value, over a lit surface it adds to the CPU reference's shading (the
+// environment's intensity scales the reflected light, not the emission), and an override removes it.
+TEST_F(RenderTest, EmissionAddsAfterTheLighting) {
+    const int W = 96, H = 96;
+    const Camera cam = frontCamera();
+    Renderer r;
+    r.resize(W, H, 1);
+    io::Mesh sphere = io::uvSphere(1.0f);
+    sphere.materials[0].baseColor = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
+    sphere.materials[0].emissive = {2.0f, 1.0f, 0.5f};
+    r.setEnvironment(envmap::EnvMap(ImageRGB(64, 32, glm::vec3(0.0f)), envmap::Projection::LatLong),
+                     EnvironmentSettings{0.0f, 1.0f, 16, 3, 16, {}});
+    r.setMesh(sphere, glm::mat4(1.0f));
+    r.setShProjection(ShMethod::Exact, 1);
+    r.render(cam);
+    const glm::vec4 centre = r.readHdr().at(W / 2, H / 2);
+    EXPECT_NEAR(centre.r, 2.0f, 1e-3f);
+    EXPECT_NEAR(centre.g, 1.0f, 1e-3f);
+    EXPECT_NEAR(centre.b, 0.5f, 1e-3f);
+    r.setMaterialOverride(MaterialOverride{glm::vec3(0.0f), 0.0f, 1.0f, 0.0f});
+    r.render(cam);
+    EXPECT_NEAR(glm::length(glm::vec3(r.readHdr().at(W / 2, H / 2))), 0.0f, 1e-4f) << "the override has none";
+
+    // Lit: park.exr at intensity 0.5, a diffuse emissive sphere, against shadeCpu.
+    r.setMaterialOverride(std::nullopt);
+    sphere.materials[0].baseColor = glm::vec4(0.8f, 0.5f, 0.3f, 1.0f);
+    sphere.materials[0].roughness = 1.0f;
+    sphere.materials[0].emissive = {0.5f, 0.2f, 0.1f};
+    r.setMesh(sphere, glm::mat4(1.0f));
+    r.setEnvironment(park(), EnvironmentSettings{0.0f, 0.5f, 64, 6, 64, {}});
+    r.render(cam);
+    const ImageRGBA hdr = r.readHdr();
+    const sh::ShCoeffs E = sh::convolveCosine(sh::projectExact(render::RendererInspection(r).residual()));
+    double sumErr = 0;
+    int n = 0;
+    for (int y = 0; y < H; y += 3)
+        for (int x = 0; x < W; x += 3) {
+            glm::vec3 normal;
+            if (!sphereNormalAt(cam, W, H, x, y, normal) || normal.z < 0.3f) continue;
+            const glm::vec3 v = glm::normalize(cam.position - normal);
+            const glm::vec3 reflected = shadeCpu({glm::vec3(0.8f, 0.5f, 0.3f), 0.0f, 1.0f, 0.5f}, normal, v,
+                                                 E, &render::RendererInspection(r).prefiltered(),
+                                                 &render::RendererInspection(r).dfg(), r.lights());
+            const glm::vec3 ref = 0.5f * reflected + glm::vec3(0.5f, 0.2f, 0.1f);
+            sumErr += glm::length(glm::vec3(hdr.at(x, y)) - ref) / glm::length(ref);
+            ++n;
+        }
+    ASSERT_GT(n, 100);
+    EXPECT_LT(sumErr / n, 0.01);
+}
+
 TEST_F(RenderTest, DisplayEncodingMatchesCpu) {
     Renderer r;
     r.resize(64, 32, 1);

@@ -22,6 +22,10 @@ struct Material {
     float roughness = 0.5f;     ///< perceptual roughness in [0, 1]; alpha = roughness^2
     std::shared_ptr<const ImageRGBA> baseColorTexture;          ///< linear (decoded from sRGB), or null
     std::shared_ptr<const ImageRGBA> metallicRoughnessTexture;  ///< linear; G = roughness, B = metallic
+    /// Emitted radiance (glTF emissiveFactor times KHR_materials_emissive_strength; OBJ Ke), added after the
+    /// lighting: an emission of 1 is as bright as a probe texel of 1. The texture multiplies it.
+    glm::vec3 emissive{0.0f};
+    std::shared_ptr<const ImageRGBA> emissiveTexture;  ///< linear (decoded from sRGB), or null
 };
 
 /// A run of indices drawn with one material.

@@ -1,7 +1,8 @@
 #pragma once
 // Mesh files: Wavefront OBJ (+ MTL) and glTF 2.0 (.gltf with external or embedded buffers, .glb).
 // glTF: the default scene's node tree with its transforms, every triangle primitive, POSITION, NORMAL,
-// TEXCOORD_0, indices, base colour factor/texture and metallic/roughness factors/texture.
+// TEXCOORD_0, indices, base colour factor/texture, metallic/roughness factors/texture, emission (factor,
+// texture, KHR_materials_emissive_strength; OBJ Ke, map_Ke); docs/gltf.md is the full table.
 // Normals are computed (area-weighted) when a file has none. Non-finite positions, out-of-range
 // indices, missing buffers and files with no triangle are errors naming the file.
 

@@ -30,7 +30,8 @@ namespace arlight::render {
 struct SurfacePoint {
     glm::vec3 baseColor{0.8f};
     float metallic = 0.0f, roughness = 0.5f, reflectance = 0.5f;
-    float occlusion = 1.0f;  ///< ambient accessibility, 1 = unoccluded
+    float occlusion = 1.0f;    ///< ambient accessibility, 1 = unoccluded
+    glm::vec3 emission{0.0f};  ///< emitted radiance, added to the reflected (io::Material::emissive)
 };
 
 /// Lagarde's specular occlusion for accessibility ao at NoV and perceptual roughness.
@@ -41,7 +42,9 @@ float specularOcclusion(float NoV, float ao, float roughness);
 glm::vec3 lightSpecular(const sh::Light& light, const glm::vec3& n, const glm::vec3& v, const glm::vec3& f0,
                         float f90, float roughness);
 
-/// Outgoing radiance toward v (unit, pointing to the viewer) at unit normal n, in probe units.
+/// Outgoing radiance toward v (unit, pointing to the viewer) at unit normal n, in probe units: the light
+/// reflected, plus s.emission (the renderer scales the reflected part by the environment's intensity, and
+/// not the emission).
 /// `prefiltered` and `dfg` may be null when the surface has no specular part (reflectance 0, metallic 0).
 /// With lights, E and prefiltered are the residual probe's, and each light adds its cap irradiance and
 /// highlight times its visibility (the fraction of the cap not in shadow; `visibility` empty or shorter
