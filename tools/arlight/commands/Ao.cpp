@@ -102,16 +102,18 @@ std::vector<float> surfelAccessibility(const ao::Surfels& surfels, const ao::Set
     return perSurfel;
 }
 
+// Checks the output can be written, and is not the mesh, before anything is computed.
+void checkOutput(const AoOptions& o) {
+    if (o.output.empty()) return;
+    refuseInputAsOutput(o.output, std::array{fs::path(o.mesh)});
+    const fs::path out = o.output;
+    if (out.extension() != ".ply" && out.extension() != ".obj") fail(o.output, "output must be .ply or .obj");
+    const fs::path dir = out.has_parent_path() ? out.parent_path() : fs::path(".");
+    if (!fs::is_directory(dir)) fail(o.output, "cannot write: folder '" + dir.string() + "' does not exist");
+}
+
 int runAo(const AoOptions& o) {
-    refuseInputAsOutput(o.output, std::array{fs::path(o.mesh), fs::path(o.compare)});
-    if (!o.output.empty()) {
-        const fs::path out = o.output;
-        if (out.extension() != ".ply" && out.extension() != ".obj")
-            fail(o.output, "output must be .ply or .obj");
-        const fs::path dir = out.has_parent_path() ? out.parent_path() : fs::path(".");
-        if (!fs::is_directory(dir))
-            fail(o.output, "cannot write: folder '" + dir.string() + "' does not exist");
-    }
+    checkOutput(o);
     const io::Mesh mesh = io::readMesh(o.mesh);
     const auto tBuild = Clock::now();
     const ao::Surfels surfels(mesh.positions, mesh.indices);
