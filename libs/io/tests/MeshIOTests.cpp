@@ -195,6 +195,14 @@ TEST(MeshIO, GltfEmissionIsItsFactorTimesItsStrength) {
               glm::vec3(0.0f));
 }
 
+// Baked occlusion: the texture (linear, not sRGB-decoded) and its strength.
+TEST(MeshIO, GltfOcclusionTextureIsLinearWithItsStrength) {
+    const io::Mesh m = io::readMesh(fs::path(ARLIGHT_IO_TEST_DATA) / "occlusion.gltf");
+    ASSERT_TRUE(m.materials.front().occlusionTexture);
+    EXPECT_NEAR(m.materials.front().occlusionTexture->at(1, 1).r, 64.0f / 255.0f, 1e-6f);
+    EXPECT_FLOAT_EQ(m.materials.front().occlusionStrength, 0.5f);
+}
+
 // A required extension arlight does not read is named (a Draco file said "accessor[0] invalid bufferView").
 TEST(MeshIO, AnUnsupportedRequiredExtensionIsNamed) {
     expectMeshError(fs::path(ARLIGHT_IO_TEST_DATA) / "draco-required.gltf",

@@ -11,6 +11,7 @@ layout(binding = UNIT_DFG) uniform sampler2D uDfg;
 layout(binding = UNIT_BASE_COLOR) uniform sampler2D uBaseColorTex;
 layout(binding = UNIT_METAL_ROUGH) uniform sampler2D uMetalRoughTex;
 layout(binding = UNIT_EMISSIVE) uniform sampler2D uEmissiveTex;
+layout(binding = UNIT_OCCLUSION) uniform sampler2D uOcclusionTex;
 uniform vec3 uCameraPos;
 uniform vec4 uBaseColor;
 uniform float uMetallic;
@@ -23,6 +24,8 @@ uniform bool uHasBaseColorTex;
 uniform bool uHasMetalRoughTex;
 uniform bool uHasEmissiveTex;
 uniform vec3 uEmissive;  // emitted radiance, added after the lighting (not scaled by the probe's intensity)
+uniform bool uHasOcclusionTex;
+uniform float uOcclusionStrength;
 
 void main() {
     vec3 n = normalize(vNormal);
@@ -36,6 +39,9 @@ void main() {
         roughness *= mr.g;
         metallic *= mr.b;
     }
+    // The file's baked occlusion and the dynamic AO estimate the same thing: the smaller counts (io/Mesh.h).
+    float ao = vAo;
+    if (uHasOcclusionTex) ao = min(ao, 1.0 + uOcclusionStrength * (texture(uOcclusionTex, vUv).r - 1.0));
     float visibility[MAX_LIGHTS];
     for (int i = 0; i < MAX_LIGHTS; ++i) visibility[i] = 1.0;
     if (uShadowCount > 0) {
@@ -47,7 +53,7 @@ void main() {
     // The ground as a shadow catcher: the shadow ratio, multiplied onto the plate by blending.
     oColor = vec4(shadowRatio(n, vAo, uToEnv, visibility), 1.0);
 #else
-    vec3 color = shadeIbl(n, v, base.rgb, metallic, roughness, uReflectance, vAo, uPrefiltered, uMaxLod, uDfg, uToEnv, visibility);
+    vec3 color = shadeIbl(n, v, base.rgb, metallic, roughness, uReflectance, ao, uPrefiltered, uMaxLod, uDfg, uToEnv, visibility);
     vec3 emitted = uEmissive;
     if (uHasEmissiveTex) emitted *= texture(uEmissiveTex, vUv).rgb;
     oColor = vec4(color * uIntensity + emitted, 1.0);

@@ -60,6 +60,8 @@ void ObjectMesh::set(const io::Mesh& mesh, const glm::mat4& model) {
             g.metalRoughTex = uploadTexture2D(*src.metallicRoughnessTexture, true);
         g.emissive = src.emissive;
         if (src.emissiveTexture) g.emissiveTex = uploadTexture2D(*src.emissiveTexture, true);
+        g.occlusionStrength = src.occlusionStrength;
+        if (src.occlusionTexture) g.occlusionTex = uploadTexture2D(*src.occlusionTexture, true);
         mMaterials.push_back(std::move(g));
     }
     gpu::checkGlError("Renderer::setMesh");

@@ -22,7 +22,8 @@ struct GpuMaterial {
     glm::vec4 baseColor{1.0f};
     float metallic = 0.0f, roughness = 0.5f, reflectance = 0.5f;
     glm::vec3 emissive{0.0f};
-    gpu::Texture baseColorTex, metalRoughTex, emissiveTex;
+    float occlusionStrength = 1.0f;
+    gpu::Texture baseColorTex, metalRoughTex, emissiveTex, occlusionTex;
 };
 
 class ObjectMesh {

@@ -33,8 +33,9 @@ struct MeshProgram {
     gpu::Uniform<glm::vec3> cameraPos;
     gpu::Uniform<float> maxLod, intensity, metallic, roughness, reflectance;
     gpu::Uniform<glm::vec4> baseColor;
-    gpu::Uniform<int> hasBaseColorTex, hasMetalRoughTex, hasEmissiveTex;
+    gpu::Uniform<int> hasBaseColorTex, hasMetalRoughTex, hasEmissiveTex, hasOcclusionTex;
     gpu::Uniform<glm::vec3> emissive;
+    gpu::Uniform<float> occlusionStrength;
     gpu::Uniform<int> lightCount;
     gpu::Uniform<glm::vec4> lightDir;
     gpu::Uniform<glm::vec3> lightPower;

@@ -209,6 +209,10 @@ void Renderer::Impl::drawObject(const MeshProgram& p) const {
         p.emissive.set(override_ ? glm::vec3(0.0f) : mat.emissive);
         p.hasEmissiveTex.set(static_cast<int>(useTex && mat.emissiveTex.id() != 0));
         glBindTextureUnit(shader::UNIT_EMISSIVE, mat.emissiveTex.id() ? mat.emissiveTex.id() : whiteTex.id());
+        p.hasOcclusionTex.set(static_cast<int>(useTex && mat.occlusionTex.id() != 0));
+        p.occlusionStrength.set(mat.occlusionStrength);
+        glBindTextureUnit(shader::UNIT_OCCLUSION,
+                          mat.occlusionTex.id() ? mat.occlusionTex.id() : whiteTex.id());
         ObjectMesh::drawPrimitive(prim);
     }
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
@@ -231,6 +235,7 @@ void Renderer::Impl::drawGround(const MeshProgram& p, const FrameContext& ctx) c
     q.hasBaseColorTex.set(0);
     q.hasMetalRoughTex.set(0);
     q.hasEmissiveTex.set(0);
+    q.hasOcclusionTex.set(0);
     q.emissive.set(glm::vec3(0.0f));
     if (g.catcher) {
         // What is behind (the plate) times the share of light the object leaves the ground; the object,

@@ -19,6 +19,7 @@
     X(UNIT_SHADOW_DEPTH, 5)            /* shadow maps, nearest depth */                    \
     X(UNIT_SHADOW_COMPARE, 6)          /* shadow maps, bilinear comparison */              \
     X(UNIT_EMISSIVE, 7)                /* material emissive texture */                     \
+    X(UNIT_OCCLUSION, 8)               /* material baked-occlusion texture */              \
     X(SSBO_PARTIALS, 0)                /* SH projection: per-group partial sums */         \
     X(SSBO_COEFFS, 1)                  /* SH radiance and irradiance coefficients */
 

@@ -143,6 +143,45 @@ TEST_F(RenderTest, EmissionAddsAfterTheLighting) {
     EXPECT_LT(sumErr / n, 0.01);
 }
 
+// A baked occlusion texture (glTF occlusionTexture, with its strength) darkens the ambient light as the
+// CPU reference's occlusion does, and the smaller of it and the dynamic AO counts (here AO is off).
+TEST_F(RenderTest, BakedOcclusionDarkensLikeTheCpuReference) {
+    const int W = 96, H = 96;
+    const Camera cam = frontCamera();
+    Renderer r;
+    r.resize(W, H, 1);
+    r.setEnvironment(park(), EnvironmentSettings{0.0f, 1.0f, 64, 6, 64, {}});
+    r.setShProjection(ShMethod::Exact, 1);
+    const sh::ShCoeffs E = sh::convolveCosine(sh::projectExact(render::RendererInspection(r).residual()));
+    for (const float strength : {1.0f, 0.5f}) {
+        io::Mesh sphere = io::uvSphere(1.0f);
+        sphere.materials[0].baseColor = glm::vec4(0.7f, 0.7f, 0.7f, 1.0f);
+        sphere.materials[0].roughness = 0.6f;
+        sphere.materials[0].occlusionTexture =
+            std::make_shared<const ImageRGBA>(4, 4, glm::vec4(0.25f, 0, 0, 1));
+        sphere.materials[0].occlusionStrength = strength;
+        r.setMesh(sphere, glm::mat4(1.0f));
+        r.render(cam);
+        const ImageRGBA hdr = r.readHdr();
+        render::SurfacePoint sp{glm::vec3(0.7f), 0.0f, 0.6f, 0.5f};
+        sp.occlusion = 1.0f + strength * (0.25f - 1.0f);
+        double sumErr = 0;
+        int n = 0;
+        for (int y = 0; y < H; y += 3)
+            for (int x = 0; x < W; x += 3) {
+                glm::vec3 normal;
+                if (!sphereNormalAt(cam, W, H, x, y, normal) || normal.z < 0.3f) continue;
+                const glm::vec3 v = glm::normalize(cam.position - normal);
+                const glm::vec3 ref = shadeCpu(sp, normal, v, E, &render::RendererInspection(r).prefiltered(),
+                                               &render::RendererInspection(r).dfg(), r.lights());
+                sumErr += glm::length(glm::vec3(hdr.at(x, y)) - ref) / std::max(0.05f, glm::length(ref));
+                ++n;
+            }
+        ASSERT_GT(n, 100);
+        EXPECT_LT(sumErr / n, 0.01) << "strength " << strength;
+    }
+}
+
 TEST_F(RenderTest, DisplayEncodingMatchesCpu) {
     Renderer r;
     r.resize(64, 32, 1);

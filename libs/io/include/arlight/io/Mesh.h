@@ -26,6 +26,11 @@ struct Material {
     /// lighting: an emission of 1 is as bright as a probe texel of 1. The texture multiplies it.
     glm::vec3 emissive{0.0f};
     std::shared_ptr<const ImageRGBA> emissiveTexture;  ///< linear (decoded from sRGB), or null
+    /// Baked ambient occlusion (glTF occlusionTexture, R channel, linear), or null, and its strength: the
+    /// occlusion used is 1 + strength (R - 1). The renderer takes the minimum of it and the dynamic AO, as
+    /// both estimate the same quantity and a product would darken every crease twice.
+    std::shared_ptr<const ImageRGBA> occlusionTexture;
+    float occlusionStrength = 1.0f;
 };
 
 /// A run of indices drawn with one material.
