@@ -224,3 +224,30 @@ TEST(AtomicFile, AFolderInTheWayIsNamedAndLeftAlone) {
     for (const auto& entry : fs::directory_iterator(dir.parent_path()))
         EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
 }
+
+// An output that names an input (the same file, by another spelling, or through a link) is refused; a
+// different file, or an input not yet written, by its normalised path.
+TEST(AtomicFile, AnOutputThatIsAnInputIsRefused) {
+    const fs::path dir = fs::path(ARLIGHT_TEST_OUTPUT_DIR) / "core" / "inout";
+    fs::create_directories(dir / "sub");
+    std::ofstream(dir / "plate.png") << "x";
+    std::error_code ec;
+    fs::remove(dir / "link.png", ec);
+    fs::create_symlink(dir / "plate.png", dir / "link.png");
+    const std::vector<fs::path> inputs{dir / "plate.png", {}, dir / "later.exr"};
+    auto refused = [&](const fs::path& out) {
+        try {
+            refuseInputAsOutput(out, inputs);
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find("is also an input"), std::string::npos) << e.what();
+            return true;
+        }
+        return false;
+    };
+    EXPECT_TRUE(refused(dir / "plate.png"));
+    EXPECT_TRUE(refused(dir / "sub" / ".." / "." / "plate.png"));
+    EXPECT_TRUE(refused(dir / "link.png")) << "a link to the input is the input";
+    EXPECT_TRUE(refused(dir / "sub" / ".." / "later.exr")) << "by path when neither exists";
+    EXPECT_FALSE(refused(dir / "other.png"));
+    EXPECT_FALSE(refused({}));
+}
