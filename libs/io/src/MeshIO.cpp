@@ -533,8 +533,14 @@ Mesh readGltf(const fs::path& path, bool binary, const fs::path& root) {
         },
         &imageError);
     std::string err, warn;
-    const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path.string())
-                           : loader.LoadASCIIFromFile(&model, &err, &warn, path.string());
+    bool ok = false;
+    try {
+        ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path.string())
+                    : loader.LoadASCIIFromFile(&model, &err, &warn, path.string());
+    } catch (const std::exception& e) {
+        // tinygltf lets some malformed files throw (a GLB buffer of length 0: std::out_of_range; fuzz_glb).
+        fail(path.string(), std::string("cannot read glTF: the file is malformed (") + e.what() + ")");
+    }
     if (!imageError.empty()) fail(path.string(), "glTF " + imageError);
     if (!files.refused.empty()) {
         const fs::path refused = fs::path(files.refused).lexically_relative(path.parent_path());

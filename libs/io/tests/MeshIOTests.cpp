@@ -173,6 +173,8 @@ TEST(MeshIO, GltfAccessorsCannotWrapTheBoundsCheck) {
     // A SCALAR accessor as POSITION: its bounds were checked for one float and three were read (ASan,
     // found by fuzz_gltf and fuzz_glb).
     expectMeshError(data / "scalar-positions.gltf", "glTF accessor 0 (POSITION) has 1 components, not 3");
+    // A GLB buffer of length 0 made tinygltf throw std::out_of_range (an "internal error"; fuzz_glb).
+    expectMeshError(data / "zero-length-buffer.glb", "cannot read glTF: the file is malformed");
 }
 
 // Meshes that rendered as one flat colour with exit 0: every triangle without an area, coordinates whose
