@@ -45,11 +45,14 @@ render::SceneDesc describe(const RenderOptions& o) {
             : assetDirectory() / "scenes" / ((o.demo.empty() ? std::string("demo") : o.demo) + ".json");
     render::SceneDesc desc = render::readSceneFile(scenePath);
     o.flags.apply(render::sceneSections(desc));
-    // A model brought into a demo keeps its own materials (and a glTF its size), unless --material says.
+    // A model brought into a demo keeps its own materials (and a glTF its size), unless --material (--fit)
+    // says otherwise.
     if (o.scene.empty() && o.flags.given("--model")) {
         const render::SceneDesc::Material asked = desc.material;
+        const bool fit = desc.model.fit;
         render::useModelInShippedScene(desc, desc.model.file);
         if (o.flags.given("--material")) desc.material = asked;
+        if (o.flags.given("--fit")) desc.model.fit = fit;
     }
     if (!o.orbit.empty()) {
         // Three comma-separated values, each checked as its own scene key.
