@@ -2,7 +2,7 @@
 # Installs the dependencies, checks the formatting (clang-format), builds everything, and runs every test:
 # the release build (CPU, GPU on a headless EGL context - Mesa llvmpipe without a GPU - the command line,
 # golden images, the install test), then an ASan + UBSan build of the CPU modules and their tests, then the
-# loaders' fuzz targets (clang, libFuzzer): every seed and past finding replayed, and 5000 fixed-seed
+# loaders' fuzz targets (clang, libFuzzer): every seed and past finding replayed, and 20000 fixed-seed
 # mutations each, so the run is the same on every machine (docs/limits.md; scripts/fuzz.sh SECONDS for a
 # long run).
 set -euo pipefail
@@ -16,5 +16,5 @@ ctest --preset release
 cmake --preset asan
 cmake --build --preset asan -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --preset asan
-scripts/fuzz.sh --runs 5000
+scripts/fuzz.sh --runs 20000
 echo "arlight: all tests passed"
