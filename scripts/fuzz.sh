@@ -8,7 +8,7 @@
 # - SECONDS (default 600): fuzz each target that long from its seeds and its working corpus
 #   (build/fuzz/corpus/<target>, kept between runs). A long run is for example `scripts/fuzz.sh 3600`.
 # - --runs N: the test command's mode. Replay every seed, then N mutations from a fixed random seed and an
-#   empty working corpus, so that the same tree gives the same run on every machine.
+#   empty working corpus: bounded by count, not by the machine's speed or a corpus left by earlier runs.
 # Seeds are in fuzz/seeds/<target>: the shipped test data and every past finding, kept once fixed.
 # A finding (crash, sanitizer report, an exception other than arlight::Error, a run over 10 s, over 2 GB)
 # is written to build/fuzz/findings/<target>-*; the script then exits 1. To reproduce one:

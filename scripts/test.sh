@@ -3,7 +3,7 @@
 # the release build (CPU, GPU on a headless EGL context - Mesa llvmpipe without a GPU - the command line,
 # golden images, the install test), then an ASan + UBSan build of the CPU modules and their tests, then the
 # loaders' fuzz targets (clang, libFuzzer): every seed and past finding replayed, and 20000 fixed-seed
-# mutations each, so the run is the same on every machine (docs/limits.md; scripts/fuzz.sh SECONDS for a
+# mutations each, bounded by count rather than time (docs/limits.md; scripts/fuzz.sh SECONDS for a
 # long run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
