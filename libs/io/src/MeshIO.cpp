@@ -409,6 +409,7 @@ Material gltfMaterial(const fs::path& path, const tinygltf::Model& model, const 
     mat.emissiveTexture = gltfTexture(path, model, m.emissiveTexture.index, true);
     mat.occlusionTexture = gltfTexture(path, model, m.occlusionTexture.index, false);
     mat.occlusionStrength = static_cast<float>(std::clamp(m.occlusionTexture.strength, 0.0, 1.0));
+    mat.doubleSided = m.doubleSided;
     return mat;
 }
 

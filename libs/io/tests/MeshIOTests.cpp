@@ -195,6 +195,10 @@ TEST(MeshIO, GltfEmissionIsItsFactorTimesItsStrength) {
     EXPECT_EQ(m.materials.front().emissive, glm::vec3(4.0f, 2.0f, 1.0f));
     EXPECT_EQ(io::readMesh(fs::path(ARLIGHT_IO_TEST_DATA) / "triangle.gltf").materials.front().emissive,
               glm::vec3(0.0f));
+    // doubleSided: glTF's default is one-sided; an OBJ says nothing and stays two-sided.
+    EXPECT_FALSE(m.materials.front().doubleSided);
+    EXPECT_TRUE(
+        io::readMesh(fs::path(ARLIGHT_ASSET_DIR) / "models" / "bunny.obj").materials.front().doubleSided);
 }
 
 // Baked occlusion: the texture (linear, not sRGB-decoded) and its strength.

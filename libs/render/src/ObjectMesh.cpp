@@ -61,6 +61,7 @@ void ObjectMesh::set(const io::Mesh& mesh, const glm::mat4& model) {
         g.emissive = src.emissive;
         if (src.emissiveTexture) g.emissiveTex = uploadTexture2D(*src.emissiveTexture, true);
         g.occlusionStrength = src.occlusionStrength;
+        g.doubleSided = src.doubleSided;
         if (src.occlusionTexture) g.occlusionTex = uploadTexture2D(*src.occlusionTexture, true);
         mMaterials.push_back(std::move(g));
     }

@@ -23,6 +23,7 @@ struct GpuMaterial {
     float metallic = 0.0f, roughness = 0.5f, reflectance = 0.5f;
     glm::vec3 emissive{0.0f};
     float occlusionStrength = 1.0f;
+    bool doubleSided = true;
     gpu::Texture baseColorTex, metalRoughTex, emissiveTex, occlusionTex;
 };
 

@@ -213,8 +213,15 @@ void Renderer::Impl::drawObject(const MeshProgram& p) const {
         p.occlusionStrength.set(mat.occlusionStrength);
         glBindTextureUnit(shader::UNIT_OCCLUSION,
                           mat.occlusionTex.id() ? mat.occlusionTex.id() : whiteTex.id());
+        // One-sided materials (glTF's default) cull their back faces; the loader keeps faces
+        // counter-clockwise under mirroring transforms. (The shadow maps draw both sides, as before.)
+        if (mat.doubleSided)
+            glDisable(GL_CULL_FACE);
+        else
+            glEnable(GL_CULL_FACE);
         ObjectMesh::drawPrimitive(prim);
     }
+    glDisable(GL_CULL_FACE);
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
 }
 

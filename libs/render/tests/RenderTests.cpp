@@ -182,6 +182,37 @@ TEST_F(RenderTest, BakedOcclusionDarkensLikeTheCpuReference) {
     }
 }
 
+// glTF's doubleSided: a one-sided material's back faces are culled (the background shows through), a
+// double-sided one's are drawn, lit with the flipped normal.
+TEST_F(RenderTest, OneSidedMaterialsCullTheirBackFaces) {
+    const int W = 64, H = 64;
+    Renderer r;
+    r.resize(W, H, 1);
+    r.setEnvironment(envmap::EnvMap(ImageRGB(64, 32, glm::vec3(1.0f)), envmap::Projection::LatLong),
+                     EnvironmentSettings{0.0f, 1.0f, 16, 3, 16, {}});
+    r.setShProjection(ShMethod::Exact, 1);
+    // A quad in the z = 0 plane whose front (counter-clockwise) faces -Z, away from the camera on +Z.
+    io::Mesh quad;
+    quad.positions = {{-1, -1, 0}, {-1, 1, 0}, {1, 1, 0}, {1, -1, 0}};
+    quad.normals.assign(4, glm::vec3(0, 0, -1));
+    quad.uvs.assign(4, glm::vec2(0.0f));
+    quad.indices = {0, 1, 2, 0, 2, 3};
+    quad.primitives = {{0, 6, 0}};
+    quad.materials.resize(1);
+    quad.materials[0].baseColor = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);  // black: the background is white
+    quad.materials[0].roughness = 1.0f;
+    for (const bool two : {true, false}) {
+        quad.materials[0].doubleSided = two;
+        r.setMesh(quad, glm::mat4(1.0f));
+        r.render(frontCamera());
+        const float centre = r.readHdr().at(W / 2, H / 2).g;
+        if (two)
+            EXPECT_LT(centre, 0.2f) << "the back face is drawn";
+        else
+            EXPECT_NEAR(centre, 1.0f, 0.01f) << "the back face is culled: the white background";
+    }
+}
+
 TEST_F(RenderTest, DisplayEncodingMatchesCpu) {
     Renderer r;
     r.resize(64, 32, 1);

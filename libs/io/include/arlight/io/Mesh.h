@@ -31,6 +31,9 @@ struct Material {
     /// both estimate the same quantity and a product would darken every crease twice.
     std::shared_ptr<const ImageRGBA> occlusionTexture;
     float occlusionStrength = 1.0f;
+    /// Both sides drawn (a back face lit with the flipped normal); false: back faces culled (glTF's
+    /// doubleSided, whose default is false; an OBJ says nothing and is drawn two-sided).
+    bool doubleSided = true;
 };
 
 /// A run of indices drawn with one material.
