@@ -594,6 +594,11 @@ Mesh readGltf(const fs::path& path, bool binary, const fs::path& root) {
 
 }  // namespace
 
+bool isGltfFile(const fs::path& path) {
+    const std::string ext = lowerExtension(path);
+    return ext == ".gltf" || ext == ".glb";
+}
+
 bool insideFolder(const fs::path& file, const fs::path& root) {
     std::error_code ec;
     const fs::path f = fs::weakly_canonical(fs::absolute(file, ec), ec);
@@ -618,7 +623,7 @@ Mesh readMesh(const fs::path& path, const fs::path& rootIn) {
     Mesh mesh;
     if (ext == ".obj") {
         mesh = readObj(path, root);
-    } else if (ext == ".gltf" || ext == ".glb") {
+    } else if (isGltfFile(path)) {
         mesh = readGltf(path, ext == ".glb", root);
     } else {
         fail(path.string(), "unknown mesh format (use .obj, .gltf or .glb)");

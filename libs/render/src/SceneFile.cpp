@@ -1,13 +1,12 @@
 // The scene file's sections, declared once (core/Settings.h); post and ao declare their own.
 #include "arlight/render/SceneFile.h"
 
-#include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
 #include "arlight/core/Error.h"
+#include "arlight/io/MeshIO.h"
 #include "arlight/io/SettingsFile.h"
 
 namespace arlight::render {
@@ -506,9 +505,7 @@ SceneDesc readSceneFile(const fs::path& path) {
 void useModelInShippedScene(SceneDesc& desc, const std::filesystem::path& model) {
     desc.model.file = model;
     desc.material.enabled = false;
-    std::string ext = model.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-    if (ext == ".gltf" || ext == ".glb") desc.model.fit = false;
+    if (io::isGltfFile(model)) desc.model.fit = false;
 }
 
 }  // namespace arlight::render

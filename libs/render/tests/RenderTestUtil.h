@@ -59,6 +59,34 @@ inline bool sphereNormalAt(const Camera& cam, int w, int h, int x, int y, glm::v
     return true;
 }
 
+/// The frame against a reference shading of the unit sphere, every third pixel away from the silhouette:
+/// `reference(normal, v)` is the radiance expected there. The relative errors are against at least 0.05;
+/// `want` holds the reference where it was compared (for writeDiff).
+struct SphereComparison {
+    double mean = 0, max = 0;
+    int pixels = 0;
+    ImageRGBA want;
+};
+template <class Reference>
+SphereComparison compareOnSphere(const ImageRGBA& hdr, const Camera& cam, Reference reference) {
+    SphereComparison c;
+    c.want = hdr;
+    double sum = 0;
+    for (int y = 0; y < hdr.height(); y += 3)
+        for (int x = 0; x < hdr.width(); x += 3) {
+            glm::vec3 normal;
+            if (!sphereNormalAt(cam, hdr.width(), hdr.height(), x, y, normal) || normal.z < 0.3f) continue;
+            const glm::vec3 ref = reference(normal, glm::normalize(cam.position - normal));
+            c.want.at(x, y) = glm::vec4(ref, 1.0f);
+            const double e = glm::length(glm::vec3(hdr.at(x, y)) - ref) / std::max(0.05f, glm::length(ref));
+            sum += e;
+            c.max = std::max(c.max, e);
+            ++c.pixels;
+        }
+    c.mean = c.pixels > 0 ? sum / c.pixels : 0.0;
+    return c;
+}
+
 inline void writeDiff(const std::string& name, const ImageRGBA& got, const ImageRGBA& want) {
     const fs::path dir = fs::path(ARLIGHT_TEST_OUTPUT_DIR) / "render";
     fs::create_directories(dir);

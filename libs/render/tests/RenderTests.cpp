@@ -64,30 +64,17 @@ TEST_F(RenderTest, DiffuseAndGlossySphereMatchCpuShading) {
         r.setMaterialOverride(m);
         r.render(cam);
         const ImageRGBA hdr = r.readHdr();
-        ImageRGBA want = hdr;
-        double sumErr = 0, maxErr = 0;
-        int n = 0;
-        for (int y = 0; y < H; y += 3)
-            for (int x = 0; x < W; x += 3) {
-                glm::vec3 normal;
-                if (!sphereNormalAt(cam, W, H, x, y, normal) || normal.z < 0.3f)
-                    continue;  // away from the silhouette
-                const glm::vec3 v = glm::normalize(cam.position - normal);
-                const glm::vec3 ref = shadeCpu({m.baseColor, m.metallic, m.roughness, m.reflectance}, normal,
-                                               v, E, &render::RendererInspection(r).prefiltered(),
-                                               &render::RendererInspection(r).dfg(), r.lights());
-                const glm::vec3 got(hdr.at(x, y));
-                want.at(x, y) = glm::vec4(ref, 1.0f);
-                const double e = glm::length(got - ref) / std::max(0.05f, glm::length(ref));
-                sumErr += e;
-                maxErr = std::max(maxErr, e);
-                ++n;
-            }
-        ASSERT_GT(n, 300);
+        const SphereComparison c =
+            compareOnSphere(hdr, cam, [&](const glm::vec3& normal, const glm::vec3& v) {
+                return shadeCpu({m.baseColor, m.metallic, m.roughness, m.reflectance}, normal, v, E,
+                                &render::RendererInspection(r).prefiltered(),
+                                &render::RendererInspection(r).dfg(), r.lights());
+            });
+        ASSERT_GT(c.pixels, 300);
         // Tessellated normals and half-float targets against analytic normals: small errors.
-        EXPECT_LT(sumErr / n, 0.01) << "metallic " << m.metallic << " roughness " << m.roughness;
-        EXPECT_LT(maxErr, 0.15) << "metallic " << m.metallic << " roughness " << m.roughness;
-        if (HasFailure()) writeDiff("sphere", hdr, want);
+        EXPECT_LT(c.mean, 0.01) << "metallic " << m.metallic << " roughness " << m.roughness;
+        EXPECT_LT(c.max, 0.15) << "metallic " << m.metallic << " roughness " << m.roughness;
+        if (HasFailure()) writeDiff("sphere", hdr, c.want);
     }
 }
 
@@ -125,22 +112,14 @@ TEST_F(RenderTest, EmissionAddsAfterTheLighting) {
     r.render(cam);
     const ImageRGBA hdr = r.readHdr();
     const sh::ShCoeffs E = sh::convolveCosine(sh::projectExact(render::RendererInspection(r).residual()));
-    double sumErr = 0;
-    int n = 0;
-    for (int y = 0; y < H; y += 3)
-        for (int x = 0; x < W; x += 3) {
-            glm::vec3 normal;
-            if (!sphereNormalAt(cam, W, H, x, y, normal) || normal.z < 0.3f) continue;
-            const glm::vec3 v = glm::normalize(cam.position - normal);
-            const glm::vec3 reflected = shadeCpu({glm::vec3(0.8f, 0.5f, 0.3f), 0.0f, 1.0f, 0.5f}, normal, v,
-                                                 E, &render::RendererInspection(r).prefiltered(),
-                                                 &render::RendererInspection(r).dfg(), r.lights());
-            const glm::vec3 ref = 0.5f * reflected + glm::vec3(0.5f, 0.2f, 0.1f);
-            sumErr += glm::length(glm::vec3(hdr.at(x, y)) - ref) / glm::length(ref);
-            ++n;
-        }
-    ASSERT_GT(n, 100);
-    EXPECT_LT(sumErr / n, 0.01);
+    const SphereComparison c = compareOnSphere(hdr, cam, [&](const glm::vec3& normal, const glm::vec3& v) {
+        const glm::vec3 reflected = shadeCpu({glm::vec3(0.8f, 0.5f, 0.3f), 0.0f, 1.0f, 0.5f}, normal, v, E,
+                                             &render::RendererInspection(r).prefiltered(),
+                                             &render::RendererInspection(r).dfg(), r.lights());
+        return 0.5f * reflected + glm::vec3(0.5f, 0.2f, 0.1f);
+    });
+    ASSERT_GT(c.pixels, 100);
+    EXPECT_LT(c.mean, 0.01);
 }
 
 // A baked occlusion texture (glTF occlusionTexture, with its strength) darkens the ambient light as the
@@ -165,20 +144,13 @@ TEST_F(RenderTest, BakedOcclusionDarkensLikeTheCpuReference) {
         const ImageRGBA hdr = r.readHdr();
         render::SurfacePoint sp{glm::vec3(0.7f), 0.0f, 0.6f, 0.5f};
         sp.occlusion = 1.0f + strength * (0.25f - 1.0f);
-        double sumErr = 0;
-        int n = 0;
-        for (int y = 0; y < H; y += 3)
-            for (int x = 0; x < W; x += 3) {
-                glm::vec3 normal;
-                if (!sphereNormalAt(cam, W, H, x, y, normal) || normal.z < 0.3f) continue;
-                const glm::vec3 v = glm::normalize(cam.position - normal);
-                const glm::vec3 ref = shadeCpu(sp, normal, v, E, &render::RendererInspection(r).prefiltered(),
-                                               &render::RendererInspection(r).dfg(), r.lights());
-                sumErr += glm::length(glm::vec3(hdr.at(x, y)) - ref) / std::max(0.05f, glm::length(ref));
-                ++n;
-            }
-        ASSERT_GT(n, 100);
-        EXPECT_LT(sumErr / n, 0.01) << "strength " << strength;
+        const SphereComparison c =
+            compareOnSphere(hdr, cam, [&](const glm::vec3& normal, const glm::vec3& v) {
+                return shadeCpu(sp, normal, v, E, &render::RendererInspection(r).prefiltered(),
+                                &render::RendererInspection(r).dfg(), r.lights());
+            });
+        ASSERT_GT(c.pixels, 100);
+        EXPECT_LT(c.mean, 0.01) << "strength " << strength;
     }
 }
 

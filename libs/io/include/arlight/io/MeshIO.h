@@ -20,6 +20,9 @@ namespace arlight::io {
 /// nothing about it but its name (docs/scene-format.md: model.root).
 Mesh readMesh(const std::filesystem::path& path, const std::filesystem::path& root = {});
 
+/// Whether the path names a glTF file (.gltf or .glb, any case): glTF is in metres, an OBJ has no unit.
+bool isGltfFile(const std::filesystem::path& path);
+
 /// Whether `file`, with its links followed, lies inside the folder `root`.
 bool insideFolder(const std::filesystem::path& file, const std::filesystem::path& root);
 
