@@ -15,6 +15,16 @@ void Mesh::bounds(glm::vec3& min, glm::vec3& max) const {
     }
 }
 
+std::uint32_t Mesh::duplicateVertex(std::uint32_t v) {
+    const auto copy = [&](auto& attribute) {
+        if (attribute.size() == positions.size()) attribute.push_back(attribute[v]);
+    };
+    const std::uint32_t index = static_cast<std::uint32_t>(positions.size());
+    copy(normals), copy(uvs), copy(tangents), copy(uvs1), copy(colors);
+    positions.push_back(positions[v]);
+    return index;
+}
+
 namespace {
 struct PositionHash {
     std::size_t operator()(const glm::vec3& p) const {

@@ -24,6 +24,7 @@
 #include "arlight/core/Error.h"
 #include "arlight/core/Log.h"
 #include "arlight/io/ImageIO.h"
+#include "arlight/io/Tangents.h"
 
 namespace arlight::io {
 namespace fs = std::filesystem;
@@ -78,6 +79,31 @@ void checkGeometry(const fs::path& path, const Mesh& mesh) {
                             " triangles are degenerate (no area): nothing to draw");
 }
 
+// The optional attributes as Mesh documents them (a file can hold anything): a tangent of unit length
+// with w = +-1, one that is not finite, zero or along its normal replaced by a direction orthogonal to the
+// normal (the file's own otherwise, not re-orthogonalised: the shader does that per pixel, and MikkTSpace
+// leaves triangles without texture area at (1, 0, 0)); colours finite and non-negative; a second uv set
+// finite.
+void sanitizeOptionalAttributes(Mesh& mesh) {
+    const auto finite = [](const auto& v) {
+        for (int c = 0; c < v.length(); ++c)
+            if (!std::isfinite(v[c])) return false;
+        return true;
+    };
+    for (std::size_t i = 0; i < mesh.tangents.size(); ++i) {
+        glm::vec4& t = mesh.tangents[i];
+        const glm::vec3 n = mesh.normals[i];
+        glm::vec3 d = finite(t) ? glm::vec3(t) : glm::vec3(0.0f);
+        if (!(glm::length(d - glm::dot(d, n) * n) > 1e-6f * glm::length(d)) || !(glm::length(d) > 0.0f))
+            d = glm::cross(n, std::abs(n.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0));
+        t = glm::vec4(glm::normalize(d), t.w < 0.0f ? -1.0f : 1.0f);
+    }
+    for (glm::vec4& c : mesh.colors)
+        for (int k = 0; k < 4; ++k) c[k] = std::isfinite(c[k]) ? std::clamp(c[k], 0.0f, MAX_TEXEL) : 1.0f;
+    for (glm::vec2& uv : mesh.uvs1)
+        if (!finite(uv)) uv = glm::vec2(0.0f);
+}
+
 // Checks what every reader must guarantee before a mesh leaves io.
 void validate(const fs::path& path, Mesh& mesh) {
     if (mesh.indices.empty()) fail(path.string(), "the mesh has no triangles");
@@ -102,6 +128,7 @@ void validate(const fs::path& path, Mesh& mesh) {
     } else {
         for (auto& n : mesh.normals) n = glm::normalize(n);
     }
+    sanitizeOptionalAttributes(mesh);
 }
 
 std::shared_ptr<const ImageRGBA> loadTextureFile(const fs::path& file) {
@@ -149,16 +176,19 @@ Material objMaterial(const fs::path& path, const tinyobj::material_t& m, const f
     mat.baseColor = glm::vec4(m.diffuse[0], m.diffuse[1], m.diffuse[2], m.dissolve);
     mat.roughness = m.roughness > 0.0f ? m.roughness : 0.5f;
     mat.metallic = m.metallic;
-    if (!m.diffuse_texname.empty()) {
-        requireInside(path, dir / m.diffuse_texname, m.diffuse_texname, root);
-        mat.baseColorTexture = loadTextureFile(dir / m.diffuse_texname);
-    }
+    if (m.dissolve < 1.0f) mat.alphaMode = AlphaMode::Blend;  // d (dissolve) below 1: see-through
+    const auto texture = [&](const std::string& name) {
+        TextureRef ref;
+        if (name.empty()) return ref;
+        requireInside(path, dir / name, name, root);
+        ref.image = loadTextureFile(dir / name);
+        return ref;
+    };
+    mat.baseColorTexture = texture(m.diffuse_texname);
+    mat.normalTexture = texture(m.normal_texname);  // `norm`: a tangent-space normal map
     for (int c = 0; c < 3; ++c)
         mat.emissive[c] = std::isfinite(m.emission[c]) ? std::clamp(m.emission[c], 0.0f, MAX_TEXEL) : 0.0f;
-    if (!m.emissive_texname.empty()) {
-        requireInside(path, dir / m.emissive_texname, m.emissive_texname, root);
-        mat.emissiveTexture = loadTextureFile(dir / m.emissive_texname);
-    }
+    mat.emissiveTexture = texture(m.emissive_texname);
     return mat;
 }
 
@@ -346,9 +376,8 @@ glm::mat4 nodeMatrix(const tinygltf::Node& node) {
 }
 
 // Decodes a glTF image (already loaded by tinygltf) to linear RGBA; sRGB for colour, linear for data.
-std::shared_ptr<const ImageRGBA> gltfTexture(const fs::path& path, const tinygltf::Model& model,
-                                             int textureIndex, bool srgb) {
-    if (textureIndex < 0) return nullptr;
+std::shared_ptr<const ImageRGBA> gltfImage(const fs::path& path, const tinygltf::Model& model,
+                                           int textureIndex, bool srgb) {
     if (textureIndex >= static_cast<int>(model.textures.size()))
         fail(path.string(), "glTF texture index out of range");
     const int source = model.textures[static_cast<std::size_t>(textureIndex)].source;
@@ -381,6 +410,102 @@ std::shared_ptr<const ImageRGBA> gltfTexture(const fs::path& path, const tinyglt
     return img;
 }
 
+// A glTF sampler's wrap mode and filters.
+void applySampler(const fs::path& path, const tinygltf::Model& model, int samplerIndex, TextureRef& ref) {
+    if (samplerIndex < 0) return;  // no sampler: repeat, and filters of the reader's choice
+    if (samplerIndex >= static_cast<int>(model.samplers.size()))
+        fail(path.string(), "glTF texture refers to a missing sampler");
+    const tinygltf::Sampler& s = model.samplers[static_cast<std::size_t>(samplerIndex)];
+    const auto wrap = [](int mode) {
+        return mode == TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE     ? Wrap::ClampToEdge
+               : mode == TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT ? Wrap::MirroredRepeat
+                                                               : Wrap::Repeat;
+    };
+    ref.wrapS = wrap(s.wrapS), ref.wrapT = wrap(s.wrapT);
+    if (s.magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST) ref.magFilter = Filter::Nearest;
+    switch (s.minFilter) {
+        case TINYGLTF_TEXTURE_FILTER_NEAREST:
+            ref.minFilter = Filter::Nearest, ref.mipmaps = false;
+            break;
+        case TINYGLTF_TEXTURE_FILTER_LINEAR:
+            ref.mipmaps = false;
+            break;
+        case TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_NEAREST:
+        case TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_LINEAR:
+            ref.minFilter = Filter::Nearest;
+            break;
+        default:  // LINEAR_MIPMAP_* or none given: trilinear
+            break;
+    }
+}
+
+// KHR_texture_transform: uv' = translation * rotation * scale * uv, and the set it may override.
+void applyTextureTransform(const fs::path& path, const tinygltf::ExtensionMap& extensions, TextureRef& ref) {
+    const auto it = extensions.find("KHR_texture_transform");
+    if (it == extensions.end()) return;
+    const tinygltf::Value& t = it->second;
+    const auto number = [&](const tinygltf::Value& v, double fallback) {
+        if (!v.IsNumber()) return fallback;
+        const double x = v.GetNumberAsDouble();
+        if (!std::isfinite(x) || std::abs(x) > 1e6)
+            fail(path.string(), "KHR_texture_transform holds a value that is not a finite number below 1e6");
+        return x;
+    };
+    const auto pair = [&](const char* key, double fallback) {
+        if (!t.Has(key) || !t.Get(key).IsArray() || t.Get(key).ArrayLen() != 2)
+            return glm::vec2(static_cast<float>(fallback));
+        return glm::vec2(static_cast<float>(number(t.Get(key).Get(0), fallback)),
+                         static_cast<float>(number(t.Get(key).Get(1), fallback)));
+    };
+    const glm::vec2 offset = pair("offset", 0.0), scale = pair("scale", 1.0);
+    const float rotation = t.Has("rotation") ? static_cast<float>(number(t.Get("rotation"), 0.0)) : 0.0f;
+    const float c = std::cos(rotation), sn = std::sin(rotation);
+    // Columns: the spec's row-major [[c, s, 0], [-s, c, 0], [0, 0, 1]] and the offset in the third column.
+    const glm::mat3 translate(glm::vec3(1, 0, 0), glm::vec3(0, 1, 0), glm::vec3(offset, 1));
+    const glm::mat3 rotate(glm::vec3(c, -sn, 0), glm::vec3(sn, c, 0), glm::vec3(0, 0, 1));
+    const glm::mat3 scaling(glm::vec3(scale.x, 0, 0), glm::vec3(0, scale.y, 0), glm::vec3(0, 0, 1));
+    ref.transform = translate * rotate * scaling;
+    if (t.Has("texCoord") && t.Get("texCoord").IsNumber()) ref.texCoord = t.Get("texCoord").GetNumberAsInt();
+}
+
+// A glTF textureInfo (index, texCoord, extensions): the image, its set, transform and sampler.
+TextureRef gltfTexture(const fs::path& path, const tinygltf::Model& model, int index, int texCoord,
+                       const tinygltf::ExtensionMap& extensions, bool srgb) {
+    TextureRef ref;
+    if (index < 0) return ref;
+    ref.image = gltfImage(path, model, index, srgb);
+    ref.texCoord = texCoord;
+    applySampler(path, model, model.textures[static_cast<std::size_t>(index)].sampler, ref);
+    applyTextureTransform(path, extensions, ref);
+    if (ref.texCoord != 0 && ref.texCoord != 1)
+        fail(path.string(), "a texture reads TEXCOORD_" + std::to_string(ref.texCoord) +
+                                "; arlight reads TEXCOORD_0 and TEXCOORD_1");
+    return ref;
+}
+template <class Info>
+TextureRef gltfTexture(const fs::path& path, const tinygltf::Model& model, const Info& info, bool srgb) {
+    return gltfTexture(path, model, info.index, info.texCoord, info.extensions, srgb);
+}
+
+// KHR_materials_ior and the scalar part of KHR_materials_specular: the dielectric's reflectance at normal
+// incidence, ((ior - 1) / (ior + 1))^2 times specularFactor (docs/gltf.md: the colour and textures are not
+// read).
+void gltfSpecular(const fs::path& path, const tinygltf::Material& m, Material& mat) {
+    const auto number = [&](const char* ext, const char* key, double lo, double hi, double fallback) {
+        const auto it = m.extensions.find(ext);
+        if (it == m.extensions.end() || !it->second.Has(key)) return fallback;
+        const double x = it->second.Get(key).GetNumberAsDouble();
+        if (!(x >= lo && x <= hi))
+            fail(path.string(), std::string("glTF ") + ext + " " + key + " must be a number in [" +
+                                    std::to_string(lo) + ", " + std::to_string(hi) + "]");
+        return x;
+    };
+    const double ior = number("KHR_materials_ior", "ior", 1.0, 10.0, 1.5);
+    const double factor = number("KHR_materials_specular", "specularFactor", 0.0, 1.0, 1.0);
+    const double f0 = (ior - 1.0) / (ior + 1.0);
+    mat.specularF0 = static_cast<float>(f0 * f0 * factor);
+}
+
 // A glTF metallic-roughness material with its textures.
 Material gltfMaterial(const fs::path& path, const tinygltf::Model& model, const tinygltf::Material& m) {
     Material mat;
@@ -391,8 +516,10 @@ Material gltfMaterial(const fs::path& path, const tinygltf::Model& model, const 
                                   pbr.baseColorFactor[3]);
     mat.metallic = static_cast<float>(pbr.metallicFactor);
     mat.roughness = static_cast<float>(pbr.roughnessFactor);
-    mat.baseColorTexture = gltfTexture(path, model, pbr.baseColorTexture.index, true);
-    mat.metallicRoughnessTexture = gltfTexture(path, model, pbr.metallicRoughnessTexture.index, false);
+    mat.baseColorTexture = gltfTexture(path, model, pbr.baseColorTexture, true);
+    mat.metallicRoughnessTexture = gltfTexture(path, model, pbr.metallicRoughnessTexture, false);
+    mat.normalTexture = gltfTexture(path, model, m.normalTexture, false);
+    mat.normalScale = static_cast<float>(std::clamp(m.normalTexture.scale, -1e3, 1e3));
     if (m.emissiveFactor.size() == 3) {
         // (Finite and non-negative: a factor is a radiance; JSON can say anything.)
         for (int c = 0; c < 3; ++c)
@@ -406,17 +533,49 @@ Material gltfMaterial(const fs::path& path, const tinygltf::Model& model, const 
             fail(path.string(), "glTF emissiveStrength must be a number in [0, 1e9]");
         mat.emissive *= static_cast<float>(k);
     }
-    mat.emissiveTexture = gltfTexture(path, model, m.emissiveTexture.index, true);
-    mat.occlusionTexture = gltfTexture(path, model, m.occlusionTexture.index, false);
+    mat.emissiveTexture = gltfTexture(path, model, m.emissiveTexture, true);
+    mat.occlusionTexture = gltfTexture(path, model, m.occlusionTexture, false);
     mat.occlusionStrength = static_cast<float>(std::clamp(m.occlusionTexture.strength, 0.0, 1.0));
     mat.doubleSided = m.doubleSided;
+    if (m.alphaMode == "MASK") mat.alphaMode = AlphaMode::Mask;
+    if (m.alphaMode == "BLEND") mat.alphaMode = AlphaMode::Blend;
+    mat.alphaCutoff = static_cast<float>(std::clamp(m.alphaCutoff, 0.0, 1.0));
+    gltfSpecular(path, m, mat);
     return mat;
 }
 
-// Appends one triangle primitive under the node transform `world` (positions, normals, uvs, indices);
-// `allHaveNormals` turns false when it has none.
+// An optional per-vertex attribute of a primitive appended to `out` (which other primitives may have left
+// empty): padded with `fallback` where earlier primitives had none, read with `read(view, i)` when the
+// primitive has it, and left to the next one's padding when not. `components` lists the element sizes the
+// attribute may have (COLOR_0: 3 or 4).
+template <class T, class Read>
+void appendOptional(const fs::path& path, const tinygltf::Model& model, const tinygltf::Primitive& prim,
+                    const char* name, std::initializer_list<int> components, std::size_t base,
+                    std::size_t count, const T& fallback, std::vector<T>& out, Read read) {
+    const auto it = prim.attributes.find(name);
+    if (it == prim.attributes.end()) {
+        if (!out.empty()) out.resize(base + count, fallback);
+        return;
+    }
+    int n = *components.begin();
+    if (it->second >= 0 && it->second < static_cast<int>(model.accessors.size())) {
+        const int type = model.accessors[static_cast<std::size_t>(it->second)].type;
+        const int have = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(type));
+        if (std::find(components.begin(), components.end(), have) != components.end()) n = have;
+    }
+    const AccessorView v = viewOf(path, model, it->second, name, n);
+    if (v.count != count)
+        fail(path.string(), std::string("glTF ") + name + " count differs from POSITION count");
+    out.resize(base, fallback);
+    for (std::size_t i = 0; i < v.count; ++i) out.push_back(read(v, i));
+}
+
+// Appends one triangle primitive under the node transform `world` (its attributes and indices);
+// `allHaveNormals` turns false when it has none, and `needsTangents` lists it when its material has a normal
+// map and the file gives no TANGENT.
 void appendPrimitive(const fs::path& path, const tinygltf::Model& model, const tinygltf::Primitive& prim,
-                     const glm::mat4& world, int defaultMaterial, Mesh& mesh, bool& allHaveNormals) {
+                     const glm::mat4& world, int defaultMaterial, Mesh& mesh, bool& allHaveNormals,
+                     std::vector<std::size_t>& needsTangents) {
     const glm::mat3 normalMatrix = glm::inverseTranspose(glm::mat3(world));
     if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) {
         log::warn(path.string() + ": skipping a primitive that is not made of triangles");
@@ -426,34 +585,44 @@ void appendPrimitive(const fs::path& path, const tinygltf::Model& model, const t
     if (posIt == prim.attributes.end()) fail(path.string(), "glTF primitive has no POSITION");
     const AccessorView pos = viewOf(path, model, posIt->second, "POSITION", 3);
     const std::uint32_t base = static_cast<std::uint32_t>(mesh.positions.size());
+    const auto vec3At = [](const AccessorView& v, std::size_t i) {
+        return glm::vec3(componentAsFloat(v, i, 0), componentAsFloat(v, i, 1), componentAsFloat(v, i, 2));
+    };
     for (std::size_t i = 0; i < pos.count; ++i)
-        mesh.positions.push_back(
-            glm::vec3(world * glm::vec4(componentAsFloat(pos, i, 0), componentAsFloat(pos, i, 1),
-                                        componentAsFloat(pos, i, 2), 1.0f)));
-    auto nIt = prim.attributes.find("NORMAL");
-    if (nIt != prim.attributes.end()) {
-        const AccessorView nv = viewOf(path, model, nIt->second, "NORMAL", 3);
-        if (nv.count != pos.count) fail(path.string(), "glTF NORMAL count differs from POSITION count");
-        for (std::size_t i = 0; i < nv.count; ++i)
-            mesh.normals.push_back(normalMatrix * glm::vec3(componentAsFloat(nv, i, 0),
-                                                            componentAsFloat(nv, i, 1),
-                                                            componentAsFloat(nv, i, 2)));
-    } else {
-        allHaveNormals = false;
-        mesh.normals.resize(mesh.positions.size(), glm::vec3(0.0f));
-    }
-    auto tIt = prim.attributes.find("TEXCOORD_0");
-    if (tIt != prim.attributes.end()) {
-        const AccessorView tv = viewOf(path, model, tIt->second, "TEXCOORD_0", 2);
-        if (tv.count != pos.count) fail(path.string(), "glTF TEXCOORD_0 count differs from POSITION count");
-        for (std::size_t i = 0; i < tv.count; ++i)
-            mesh.uvs.emplace_back(componentAsFloat(tv, i, 0), componentAsFloat(tv, i, 1));
-    } else {
-        mesh.uvs.resize(mesh.positions.size(), glm::vec2(0.0f));
-    }
+        mesh.positions.push_back(glm::vec3(world * glm::vec4(vec3At(pos, i), 1.0f)));
+    std::vector<glm::vec3> normals = std::move(mesh.normals);
+    normals.resize(base, glm::vec3(0.0f));
+    appendOptional(path, model, prim, "NORMAL", {3}, base, pos.count, glm::vec3(0.0f), normals,
+                   [&](const AccessorView& v, std::size_t i) { return normalMatrix * vec3At(v, i); });
+    if (normals.size() != mesh.positions.size()) allHaveNormals = false;
+    normals.resize(mesh.positions.size(), glm::vec3(0.0f));
+    mesh.normals = std::move(normals);
+    const auto uvAt = [](const AccessorView& v, std::size_t i) {
+        return glm::vec2(componentAsFloat(v, i, 0), componentAsFloat(v, i, 1));
+    };
+    appendOptional(path, model, prim, "TEXCOORD_0", {2}, base, pos.count, glm::vec2(0.0f), mesh.uvs, uvAt);
+    mesh.uvs.resize(mesh.positions.size(), glm::vec2(0.0f));
+    appendOptional(path, model, prim, "TEXCOORD_1", {2}, base, pos.count, glm::vec2(0.0f), mesh.uvs1, uvAt);
+    appendOptional(path, model, prim, "COLOR_0", {4, 3}, base, pos.count, glm::vec4(1.0f), mesh.colors,
+                   [](const AccessorView& v, std::size_t i) {
+                       return glm::vec4(componentAsFloat(v, i, 0), componentAsFloat(v, i, 1),
+                                        componentAsFloat(v, i, 2),
+                                        v.components == 4 ? componentAsFloat(v, i, 3) : 1.0f);
+                   });
+    // Tangents follow the surface (the model matrix, not the normal matrix); a mirror flips the bitangent.
+    const int materialIndex =
+        prim.material >= 0 && prim.material < defaultMaterial ? prim.material : defaultMaterial;
+    const float handedness = glm::determinant(glm::mat3(world)) < 0.0f ? -1.0f : 1.0f;
+    appendOptional(path, model, prim, "TANGENT", {4}, base, pos.count, glm::vec4(1.0f, 0.0f, 0.0f, 1.0f),
+                   mesh.tangents, [&](const AccessorView& v, std::size_t i) {
+                       const glm::vec3 t = glm::mat3(world) * vec3At(v, i);
+                       return glm::vec4(t, componentAsFloat(v, i, 3) < 0.0f ? -handedness : handedness);
+                   });
+    const bool generate = prim.attributes.count("TANGENT") == 0 &&
+                          mesh.materials[static_cast<std::size_t>(materialIndex)].normalTexture;
     Primitive out;
     out.firstIndex = static_cast<std::uint32_t>(mesh.indices.size());
-    out.material = prim.material >= 0 && prim.material < defaultMaterial ? prim.material : defaultMaterial;
+    out.material = materialIndex;
     if (prim.indices >= 0) {
         const AccessorView iv = viewOf(path, model, prim.indices, "indices", 1);
         for (std::size_t i = 0; i < iv.count; ++i) {
@@ -471,7 +640,9 @@ void appendPrimitive(const fs::path& path, const tinygltf::Model& model, const t
         for (std::size_t t = out.firstIndex; t < mesh.indices.size(); t += 3)
             std::swap(mesh.indices[t + 1], mesh.indices[t + 2]);
     out.indexCount = static_cast<std::uint32_t>(mesh.indices.size() - out.firstIndex);
-    if (out.indexCount > 0) mesh.primitives.push_back(out);
+    if (out.indexCount == 0) return;
+    if (generate) needsTangents.push_back(mesh.primitives.size());
+    mesh.primitives.push_back(out);
 }
 
 // tinygltf's file access, kept inside the root: a file outside is refused before it is opened.
@@ -511,7 +682,8 @@ tinygltf::FsCallbacks gltfFiles(GltfFiles& files) {
     return fsc;
 }
 
-Mesh readGltf(const fs::path& path, bool binary, const fs::path& root) {
+Mesh readGltf(const fs::path& path, bool binary, const fs::path& root,
+              std::vector<std::size_t>& needsTangents) {
     tinygltf::Model model;
     tinygltf::TinyGLTF loader;
     GltfFiles files{root, path.parent_path().string(), {}};
@@ -549,9 +721,13 @@ Mesh readGltf(const fs::path& path, bool binary, const fs::path& root) {
     }
     // A required extension arlight does not read is named first: tinygltf fails on what it leaves out (a
     // Draco file's accessors have no buffer view) with a message that blames the accessor.
+    static const char* const read[] = {"KHR_texture_transform", "KHR_mesh_quantization",
+                                       "KHR_materials_emissive_strength", "KHR_materials_ior",
+                                       "KHR_materials_specular"};
     for (const std::string& ext : model.extensionsRequired)
-        fail(path.string(), "requires the glTF extension " + ext +
-                                ", which arlight does not read (docs/gltf.md lists what it reads)");
+        if (std::find(std::begin(read), std::end(read), ext) == std::end(read))
+            fail(path.string(), "requires the glTF extension " + ext +
+                                    ", which arlight does not read (docs/gltf.md lists what it reads)");
     if (!ok)
         fail(path.string(),
              "cannot read glTF: " + firstLine(err.empty() ? std::string("unknown error") : err));
@@ -576,7 +752,8 @@ Mesh readGltf(const fs::path& path, bool binary, const fs::path& root) {
                 fail(path.string(), "glTF node refers to a missing mesh");
             for (const tinygltf::Primitive& prim :
                  model.meshes[static_cast<std::size_t>(node.mesh)].primitives)
-                appendPrimitive(path, model, prim, world, defaultMaterial, mesh, allHaveNormals);
+                appendPrimitive(path, model, prim, world, defaultMaterial, mesh, allHaveNormals,
+                                needsTangents);
         }
         for (int child : node.children) visit(child, world, depth + 1);
     };
@@ -621,14 +798,19 @@ Mesh readMesh(const fs::path& path, const fs::path& rootIn) {
     if (fs::file_size(path, ec) == 0) fail(path.string(), "empty file");
     const std::string ext = lowerExtension(path);
     Mesh mesh;
+    std::vector<std::size_t> needsTangents;  // primitives with a normal map and no tangents in the file
     if (ext == ".obj") {
         mesh = readObj(path, root);
+        for (std::size_t i = 0; i < mesh.primitives.size(); ++i)
+            if (mesh.materials[static_cast<std::size_t>(mesh.primitives[i].material)].normalTexture)
+                needsTangents.push_back(i);
     } else if (isGltfFile(path)) {
-        mesh = readGltf(path, ext == ".glb", root);
+        mesh = readGltf(path, ext == ".glb", root, needsTangents);
     } else {
         fail(path.string(), "unknown mesh format (use .obj, .gltf or .glb)");
     }
     validate(path, mesh);
+    if (!needsTangents.empty()) generateTangents(mesh, needsTangents);
     return mesh;
 }
 

@@ -205,7 +205,7 @@ TEST(MeshIO, GltfEmissionIsItsFactorTimesItsStrength) {
 TEST(MeshIO, GltfOcclusionTextureIsLinearWithItsStrength) {
     const io::Mesh m = io::readMesh(fs::path(ARLIGHT_IO_TEST_DATA) / "occlusion.gltf");
     ASSERT_TRUE(m.materials.front().occlusionTexture);
-    EXPECT_NEAR(m.materials.front().occlusionTexture->at(1, 1).r, 64.0f / 255.0f, 1e-6f);
+    EXPECT_NEAR(m.materials.front().occlusionTexture.image->at(1, 1).r, 64.0f / 255.0f, 1e-6f);
     EXPECT_FLOAT_EQ(m.materials.front().occlusionStrength, 0.5f);
 }
 

@@ -136,7 +136,7 @@ TEST_F(RenderTest, BakedOcclusionDarkensLikeTheCpuReference) {
         io::Mesh sphere = io::uvSphere(1.0f);
         sphere.materials[0].baseColor = glm::vec4(0.7f, 0.7f, 0.7f, 1.0f);
         sphere.materials[0].roughness = 0.6f;
-        sphere.materials[0].occlusionTexture =
+        sphere.materials[0].occlusionTexture.image =
             std::make_shared<const ImageRGBA>(4, 4, glm::vec4(0.25f, 0, 0, 1));
         sphere.materials[0].occlusionStrength = strength;
         r.setMesh(sphere, glm::mat4(1.0f));
