@@ -35,6 +35,9 @@ void setUniformAt(GLuint p, GLint loc, const glm::mat4& m) {
 void setUniformArrayAt(GLuint p, GLint loc, const float* v, GLsizei n) {
     glProgramUniform1fv(p, loc, n, v);
 }
+void setUniformArrayAt(GLuint p, GLint loc, const int* v, GLsizei n) {
+    glProgramUniform1iv(p, loc, n, v);
+}
 void setUniformArrayAt(GLuint p, GLint loc, const glm::vec2* v, GLsizei n) {
     glProgramUniform2fv(p, loc, n, glm::value_ptr(*v));
 }

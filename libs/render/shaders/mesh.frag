@@ -1,9 +1,13 @@
 #include "latlong.glsl"
 #include "shading.glsl"
 #include "shadow.glsl"
+#include "material.glsl"
 in vec3 vWorldPos;
 in vec3 vNormal;
 in vec2 vUv;
+in vec2 vUv1;
+in vec4 vTangent;
+in vec4 vColor;
 in float vAo;
 layout(location = 0) out vec4 oColor;
 layout(binding = UNIT_PREFILTERED) uniform samplerCube uPrefiltered;
@@ -12,6 +16,7 @@ layout(binding = UNIT_BASE_COLOR) uniform sampler2D uBaseColorTex;
 layout(binding = UNIT_METAL_ROUGH) uniform sampler2D uMetalRoughTex;
 layout(binding = UNIT_EMISSIVE) uniform sampler2D uEmissiveTex;
 layout(binding = UNIT_OCCLUSION) uniform sampler2D uOcclusionTex;
+layout(binding = UNIT_NORMAL) uniform sampler2D uNormalTex;
 uniform vec3 uCameraPos;
 uniform vec4 uBaseColor;
 uniform float uMetallic;
@@ -20,42 +25,41 @@ uniform float uReflectance;
 uniform float uMaxLod;
 uniform mat3 uToEnv;  // world direction -> environment map direction
 uniform float uIntensity;
-uniform bool uHasBaseColorTex;
-uniform bool uHasMetalRoughTex;
-uniform bool uHasEmissiveTex;
 uniform vec3 uEmissive;  // emitted radiance, added after the lighting (not scaled by the probe's intensity)
-uniform bool uHasOcclusionTex;
 uniform float uOcclusionStrength;
+uniform float uNormalScale;
+
+vec4 materialTexel(sampler2D s, int slot) {
+    return uTexOn[slot] != 0 ? texture(s, materialUv(slot, vUv, vUv1)) : vec4(1.0);
+}
 
 void main() {
     vec3 n = normalize(vNormal);
     vec3 v = normalize(uCameraPos - vWorldPos);
-    if (!gl_FrontFacing) n = -n;
-    vec4 base = uBaseColor;
-    if (uHasBaseColorTex) base *= texture(uBaseColorTex, vUv);
-    float metallic = uMetallic, roughness = uRoughness;
-    if (uHasMetalRoughTex) {
-        vec4 mr = texture(uMetalRoughTex, vUv);
-        roughness *= mr.g;
-        metallic *= mr.b;
-    }
+    vec4 tangent = vTangent;
+    // A back face (double-sided material) is lit with its frame flipped: normal, tangent and bitangent.
+    if (!gl_FrontFacing) n = -n, tangent = -tangent;
+    // The shadow lookups' offset direction: the face's own normal, taken before any discard (derivatives).
+    vec3 geometric = normalize(cross(dFdx(vWorldPos), dFdy(vWorldPos)));
+    if (dot(geometric, n) < 0.0) geometric = -geometric;
+    vec4 base = uBaseColor * vColor * materialTexel(uBaseColorTex, TEX_BASE_COLOR);
+    if (uAlphaMode == ALPHA_MASK && base.a < uAlphaCutoff) discard;
+    if (uTexOn[TEX_NORMAL] != 0) n = perturbNormal(n, tangent, materialTexel(uNormalTex, TEX_NORMAL).rgb, uNormalScale);
+    vec4 mr = materialTexel(uMetalRoughTex, TEX_METAL_ROUGH);
+    float metallic = uMetallic * mr.b, roughness = uRoughness * mr.g;
     // The file's baked occlusion and the dynamic AO estimate the same thing: the smaller counts (io/Mesh.h).
     float ao = vAo;
-    if (uHasOcclusionTex) ao = min(ao, 1.0 + uOcclusionStrength * (texture(uOcclusionTex, vUv).r - 1.0));
+    if (uTexOn[TEX_OCCLUSION] != 0) ao = min(ao, 1.0 + uOcclusionStrength * (materialTexel(uOcclusionTex, TEX_OCCLUSION).r - 1.0));
     float visibility[MAX_LIGHTS];
     for (int i = 0; i < MAX_LIGHTS; ++i) visibility[i] = 1.0;
-    if (uShadowCount > 0) {
-        vec3 geometric = normalize(cross(dFdx(vWorldPos), dFdy(vWorldPos)));
-        if (dot(geometric, n) < 0.0) geometric = -geometric;
-        for (int i = 0; i < uShadowCount; ++i) visibility[i] = shadowVisibility(i, vWorldPos, geometric);
-    }
+    for (int i = 0; i < uShadowCount; ++i) visibility[i] = shadowVisibility(i, vWorldPos, geometric);
 #ifdef CATCHER
     // The ground as a shadow catcher: the shadow ratio, multiplied onto the plate by blending.
     oColor = vec4(shadowRatio(n, vAo, uToEnv, visibility), 1.0);
 #else
     vec3 color = shadeIbl(n, v, base.rgb, metallic, roughness, uReflectance, ao, uPrefiltered, uMaxLod, uDfg, uToEnv, visibility);
-    vec3 emitted = uEmissive;
-    if (uHasEmissiveTex) emitted *= texture(uEmissiveTex, vUv).rgb;
-    oColor = vec4(color * uIntensity + emitted, 1.0);
+    vec3 emitted = uEmissive * materialTexel(uEmissiveTex, TEX_EMISSIVE).rgb;
+    // BLEND: the surface covers alpha of what is behind it (blended by the renderer, back to front).
+    oColor = vec4(color * uIntensity + emitted, uAlphaMode == ALPHA_BLEND ? base.a : 1.0);
 #endif
 }

@@ -2,18 +2,28 @@ layout(location = 0) in vec3 aPosition;
 layout(location = 1) in vec3 aNormal;
 layout(location = 2) in vec2 aUv;
 layout(location = 3) in float aAo;  // ambient accessibility (constant 1 when AO is off)
+layout(location = 4) in vec2 aUv1;
+layout(location = 5) in vec4 aTangent;  // xyz along +u, w: bitangent = w n x t (io/Mesh.h)
+layout(location = 6) in vec4 aColor;    // vertex colour (1 when the mesh has none)
 uniform mat4 uModel;
 uniform mat3 uNormalMatrix;
 uniform mat4 uViewProj;
 out vec3 vWorldPos;
 out vec3 vNormal;
 out vec2 vUv;
+out vec2 vUv1;
+out vec4 vTangent;
+out vec4 vColor;
 out float vAo;
 void main() {
     vec4 w = uModel * vec4(aPosition, 1.0);
     vWorldPos = w.xyz;
     vNormal = uNormalMatrix * aNormal;
     vUv = aUv;
+    vUv1 = aUv1;
+    // A tangent follows the surface (the model matrix); a mirroring model matrix flips the bitangent.
+    vTangent = vec4(mat3(uModel) * aTangent.xyz, aTangent.w * sign(determinant(mat3(uModel))));
+    vColor = aColor;
     vAo = aAo;
     gl_Position = uViewProj * w;
 }

@@ -46,14 +46,37 @@ gpu::Texture uploadTexture2D(const ImageRGBA& img, bool mipmaps) {
     return tex;
 }
 
-std::vector<float> interleaveVertices(std::span<const glm::vec3> positions,
-                                      std::span<const glm::vec3> normals, std::span<const glm::vec2> uvs) {
+gpu::Texture uploadTexture2D(const io::TextureRef& ref) {
+    gpu::Texture tex = uploadTexture2D(*ref.image, ref.mipmaps);
+    const auto wrap = [](io::Wrap w) {
+        return w == io::Wrap::ClampToEdge ? GL_CLAMP_TO_EDGE : w == io::Wrap::MirroredRepeat ? GL_MIRRORED_REPEAT : GL_REPEAT;
+    };
+    glTextureParameteri(tex.id(), GL_TEXTURE_WRAP_S, wrap(ref.wrapS));
+    glTextureParameteri(tex.id(), GL_TEXTURE_WRAP_T, wrap(ref.wrapT));
+    glTextureParameteri(tex.id(), GL_TEXTURE_MAG_FILTER, ref.magFilter == io::Filter::Nearest ? GL_NEAREST : GL_LINEAR);
+    const bool nearest = ref.minFilter == io::Filter::Nearest;
+    glTextureParameteri(tex.id(), GL_TEXTURE_MIN_FILTER,
+                        ref.mipmaps ? (nearest ? GL_NEAREST_MIPMAP_LINEAR : GL_LINEAR_MIPMAP_LINEAR)
+                                    : (nearest ? GL_NEAREST : GL_LINEAR));
+    return tex;
+}
+
+StaticAttributes StaticAttributes::of(const io::Mesh& mesh) {
+    return {mesh.uvs, mesh.uvs1, mesh.tangents, mesh.colors};
+}
+
+std::vector<float> interleaveVertices(std::span<const glm::vec3> positions, std::span<const glm::vec3> normals,
+                                      const StaticAttributes& a) {
     std::vector<float> out;
-    out.reserve(positions.size() * 8);
+    out.reserve(positions.size() * kVertexFloats);
     for (std::size_t i = 0; i < positions.size(); ++i) {
         const glm::vec3 p = positions[i], n = normals[i];
-        const glm::vec2 uv = i < uvs.size() ? uvs[i] : glm::vec2(0.0f);
-        out.insert(out.end(), {p.x, p.y, p.z, n.x, n.y, n.z, uv.x, uv.y});
+        const glm::vec2 uv = i < a.uvs.size() ? a.uvs[i] : glm::vec2(0.0f);
+        const glm::vec2 uv1 = i < a.uvs1.size() ? a.uvs1[i] : uv;
+        const glm::vec4 t = i < a.tangents.size() ? a.tangents[i] : glm::vec4(1, 0, 0, 1);
+        const glm::vec4 c = i < a.colors.size() ? a.colors[i] : glm::vec4(1.0f);
+        out.insert(out.end(), {p.x, p.y, p.z, n.x, n.y, n.z, uv.x, uv.y, uv1.x, uv1.y, t.x, t.y, t.z, t.w, c.r, c.g,
+                               c.b, c.a});
     }
     return out;
 }
@@ -61,11 +84,15 @@ std::vector<float> interleaveVertices(std::span<const glm::vec3> positions,
 gpu::VertexArray meshVertexArray(GLuint vertices, GLuint indices) {
     gpu::VertexArray vao = gpu::createVertexArray();
     const GLuint id = vao.id();
-    glVertexArrayVertexBuffer(id, 0, vertices, 0, 8 * sizeof(float));
+    glVertexArrayVertexBuffer(id, 0, vertices, 0, kVertexFloats * sizeof(float));
     glVertexArrayElementBuffer(id, indices);
-    for (GLuint a = 0; a < 3; ++a) {
+    // (attribute, components, offset in floats)
+    const int layout[][3] = {{0, 3, 0}, {1, 3, 3}, {2, 2, 6}, {4, 2, 8}, {5, 4, 10}, {6, 4, 14}};
+    for (const auto& [attribute, components, offset] : layout) {
+        const GLuint a = static_cast<GLuint>(attribute);
         glEnableVertexArrayAttrib(id, a);
-        glVertexArrayAttribFormat(id, a, a == 2 ? 2 : 3, GL_FLOAT, GL_FALSE, a * 3 * sizeof(float));
+        glVertexArrayAttribFormat(id, a, components, GL_FLOAT, GL_FALSE,
+                                  static_cast<GLuint>(offset) * sizeof(float));
         glVertexArrayAttribBinding(id, a, 0);
     }
     glVertexArrayAttribFormat(id, 3, 1, GL_FLOAT, GL_FALSE, 0);

@@ -6,6 +6,7 @@
 #include "arlight/core/Image.h"
 #include "arlight/envmap/EnvMap.h"
 #include "arlight/gpu/Gl.h"
+#include "arlight/io/Mesh.h"
 
 namespace arlight::render {
 
@@ -17,13 +18,27 @@ void uploadEnvironment(const envmap::EnvMap& e, gpu::Texture& tex);
 
 /// An RGBA16F texture of an image (row 0 first), repeating, with a mip chain if asked.
 gpu::Texture uploadTexture2D(const ImageRGBA& img, bool mipmaps);
+/// A material texture with its sampler's wrap modes and filters (io::TextureRef).
+gpu::Texture uploadTexture2D(const io::TextureRef& ref);
 
-/// Interleaves (position, normal, uv) per vertex, as meshVertexArray reads them.
-std::vector<float> interleaveVertices(std::span<const glm::vec3> positions,
-                                      std::span<const glm::vec3> normals, std::span<const glm::vec2> uvs);
+/// The vertex attributes that do not move with a deforming mesh (io::Mesh's; any may be empty).
+struct StaticAttributes {
+    std::vector<glm::vec2> uvs, uvs1;
+    std::vector<glm::vec4> tangents, colors;
+    static StaticAttributes of(const io::Mesh& mesh);
+};
 
-/// A vertex array over interleaved (position, normal, uv) vertices at binding 0, and attribute 3, the
-/// per-vertex accessibility, at binding 1 (its buffer is bound later).
+/// Floats per interleaved vertex: position 3, normal 3, uv 2, uv1 2, tangent 4, colour 4.
+inline constexpr int kVertexFloats = 18;
+
+/// Interleaves the vertices as meshVertexArray reads them; a missing attribute gets its default (uv 0,
+/// uv1 = uv, tangent (1, 0, 0, 1), colour 1).
+std::vector<float> interleaveVertices(std::span<const glm::vec3> positions, std::span<const glm::vec3> normals,
+                                      const StaticAttributes& attributes);
+
+/// A vertex array over interleaved vertices at binding 0 (attributes 0 position, 1 normal, 2 uv, 4 uv1,
+/// 5 tangent, 6 colour), and attribute 3, the per-vertex accessibility, at binding 1 (its buffer is bound
+/// later).
 gpu::VertexArray meshVertexArray(GLuint vertices, GLuint indices);
 
 }  // namespace arlight::render

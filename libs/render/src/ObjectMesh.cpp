@@ -1,17 +1,65 @@
 #include "ObjectMesh.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <string>
 
 #include "GlUpload.h"
+#include "Programs.h"
+#include "ShaderInterface.h"
 #include "arlight/core/Error.h"
 #include "arlight/gpu/Context.h"
 
 namespace arlight::render {
 
+GpuTexture::GpuTexture(const io::TextureRef& ref) : texCoord(ref.texCoord), transform(ref.transform) {
+    if (ref) texture = uploadTexture2D(ref);
+}
+
+GpuMaterial::GpuMaterial(const io::Material& m)
+    : baseColor(m.baseColor),
+      metallic(m.metallic),
+      roughness(m.roughness),
+      // Filament's reflectance parameter: f0 = 0.16 reflectance^2.
+      reflectance(std::sqrt(std::max(m.specularF0, 0.0f) / 0.16f)),
+      emissive(m.emissive),
+      occlusionStrength(m.occlusionStrength),
+      normalScale(m.normalScale),
+      doubleSided(m.doubleSided),
+      alphaMode(m.alphaMode),
+      alphaCutoff(m.alphaCutoff) {
+    textures[shader::TEX_BASE_COLOR] = GpuTexture(m.baseColorTexture);
+    textures[shader::TEX_METAL_ROUGH] = GpuTexture(m.metallicRoughnessTexture);
+    textures[shader::TEX_NORMAL] = GpuTexture(m.normalTexture);
+    textures[shader::TEX_OCCLUSION] = GpuTexture(m.occlusionTexture);
+    textures[shader::TEX_EMISSIVE] = GpuTexture(m.emissiveTexture);
+}
+
+void bindMaterial(const MaterialUniforms& u, const GpuMaterial& m, bool own) {
+    static_assert(static_cast<int>(io::AlphaMode::Mask) == shader::ALPHA_MASK &&
+                  static_cast<int>(io::AlphaMode::Blend) == shader::ALPHA_BLEND);
+    constexpr int units[shader::TEX_SLOTS] = {shader::UNIT_BASE_COLOR, shader::UNIT_METAL_ROUGH, shader::UNIT_NORMAL,
+                                              shader::UNIT_OCCLUSION, shader::UNIT_EMISSIVE};
+    std::array<int, shader::TEX_SLOTS> on{}, set{};
+    std::array<glm::mat3, shader::TEX_SLOTS> transform{};
+    for (int k = 0; k < shader::TEX_SLOTS; ++k) {
+        const GpuTexture& t = m.textures[static_cast<std::size_t>(k)];
+        const bool use = own && t.texture.id() != 0;
+        on[static_cast<std::size_t>(k)] = use ? 1 : 0;
+        set[static_cast<std::size_t>(k)] = t.texCoord;
+        transform[static_cast<std::size_t>(k)] = t.transform;
+        if (use) glBindTextureUnit(static_cast<GLuint>(units[k]), t.texture.id());
+    }
+    u.texOn.set(std::span<const int>(on));
+    u.texSet.set(std::span<const int>(set));
+    u.texTransform.set(std::span<const glm::mat3>(transform));
+    u.alphaMode.set(own ? static_cast<int>(m.alphaMode) : shader::ALPHA_OPAQUE);
+    u.alphaCutoff.set(m.alphaCutoff);
+}
+
 void ObjectMesh::upload(std::span<const glm::vec3> positions, std::span<const glm::vec3> normals) {
-    const std::vector<float> interleaved = interleaveVertices(positions, normals, mUvs);
+    const std::vector<float> interleaved = interleaveVertices(positions, normals, mAttributes);
     // Same size (a deforming mesh): update in place, so the vertex array keeps its binding.
     const std::size_t bytes = std::max<std::size_t>(interleaved.size(), 1) * sizeof(float);
     GLint size = 0;
@@ -32,46 +80,42 @@ void ObjectMesh::placeInWorld(std::span<const glm::vec3> positions) {
     mCentre = mWorld.empty() ? glm::vec3(0.0f) : 0.5f * (lo + hi);
     mRadius = 0.0f;
     for (const glm::vec3& p : mWorld) mRadius = std::max(mRadius, glm::length(p - mCentre));
+    mPrimitiveCentres.clear();
+    for (const io::Primitive& prim : mPrimitives) {
+        glm::vec3 plo(std::numeric_limits<float>::max()), phi(-std::numeric_limits<float>::max());
+        for (std::uint32_t k = 0; k < prim.indexCount; ++k) {
+            const glm::vec3& p = positions[mIndexCopy[prim.firstIndex + k]];
+            plo = glm::min(plo, p), phi = glm::max(phi, p);
+        }
+        mPrimitiveCentres.push_back(prim.indexCount ? 0.5f * (plo + phi) : glm::vec3(0.0f));
+    }
 }
 
 void ObjectMesh::set(const io::Mesh& mesh, const glm::mat4& model) {
     mModel = model;
-    mUvs = mesh.uvs;
-    mUvs.resize(mesh.positions.size(), glm::vec2(0.0f));
+    mAttributes = StaticAttributes::of(mesh);
+    mVertexCount = mesh.positions.size();
     mVertices.reset();
     upload(mesh.positions, mesh.normals);
     mIndices = gpu::createBuffer(std::max<std::size_t>(mesh.indices.size(), 1) * sizeof(std::uint32_t),
                                  mesh.indices.empty() ? nullptr : mesh.indices.data());
     mVao = meshVertexArray(mVertices.id(), mIndices.id());  // accessibility bound by computeAo
+    mPrimitives = mesh.primitives;
+    mIndexCopy = mesh.indices;
     placeInWorld(mesh.positions);
     mSurfels.emplace(mWorld, mesh.indices);
     mCpuAo.invalidateTopology();
     if (mGpuAo) mGpuAo->invalidateTopology();
     mAoDirty = true;
-    mPrimitives = mesh.primitives;
     mMaterials.clear();
-    for (const io::Material& src : mesh.materials) {
-        GpuMaterial g;
-        g.baseColor = src.baseColor;
-        g.metallic = src.metallic;
-        g.roughness = src.roughness;
-        if (src.baseColorTexture) g.baseColorTex = uploadTexture2D(*src.baseColorTexture, true);
-        if (src.metallicRoughnessTexture)
-            g.metalRoughTex = uploadTexture2D(*src.metallicRoughnessTexture, true);
-        g.emissive = src.emissive;
-        if (src.emissiveTexture) g.emissiveTex = uploadTexture2D(*src.emissiveTexture, true);
-        g.occlusionStrength = src.occlusionStrength;
-        g.doubleSided = src.doubleSided;
-        if (src.occlusionTexture) g.occlusionTex = uploadTexture2D(*src.occlusionTexture, true);
-        mMaterials.push_back(std::move(g));
-    }
+    for (const io::Material& src : mesh.materials) mMaterials.emplace_back(src);
     gpu::checkGlError("Renderer::setMesh");
 }
 
 void ObjectMesh::updateVertices(std::span<const glm::vec3> positions, std::span<const glm::vec3> normals) {
-    if (!mSurfels || positions.size() != mUvs.size() || normals.size() != positions.size())
+    if (!mSurfels || positions.size() != mVertexCount || normals.size() != positions.size())
         throw Error("Renderer: updateMeshVertices needs the vertex count of the mesh given to setMesh (" +
-                    std::to_string(mUvs.size()) + "), got " + std::to_string(positions.size()));
+                    std::to_string(mVertexCount) + "), got " + std::to_string(positions.size()));
     upload(positions, normals);
     placeInWorld(positions);
     mSurfels->update(mWorld);
@@ -118,7 +162,7 @@ void ObjectMesh::computeAo() {
 }
 
 std::vector<float> ObjectMesh::readAo() const {
-    const std::size_t n = mUvs.size();
+    const std::size_t n = mVertexCount;
     if (!mAo.enabled || !mSurfels) return std::vector<float>(n, 1.0f);
     if (!aoOnGpu()) return mCpuAoValues;
     std::vector<float> out(n);

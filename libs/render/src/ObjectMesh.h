@@ -3,6 +3,7 @@
 // materials, its world bounding sphere, and its per-vertex ambient occlusion (the ao module's surfels,
 // on the GPU or the CPU reference), recomputed when the mesh or the options change.
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <span>
@@ -10,6 +11,7 @@
 
 #include "arlight/ao/GpuOcclusion.h"
 #include "arlight/ao/Occlusion.h"
+#include "GlUpload.h"
 #include "arlight/ao/Surfels.h"
 #include "arlight/gpu/Gl.h"
 #include "arlight/io/Mesh.h"
@@ -17,15 +19,34 @@
 
 namespace arlight::render {
 
-/// A material as the GPU draws it.
+/// A material texture on the GPU: the texture and how it is read (io::TextureRef).
+struct GpuTexture {
+    gpu::Texture texture;
+    int texCoord = 0;
+    glm::mat3 transform{1.0f};
+    GpuTexture() = default;
+    explicit GpuTexture(const io::TextureRef& ref);
+};
+
+/// A material as the GPU draws it; textures by slot (ShaderInterface.h: TEX_BASE_COLOR, ...).
 struct GpuMaterial {
     glm::vec4 baseColor{1.0f};
     float metallic = 0.0f, roughness = 0.5f, reflectance = 0.5f;
     glm::vec3 emissive{0.0f};
-    float occlusionStrength = 1.0f;
+    float occlusionStrength = 1.0f, normalScale = 1.0f;
     bool doubleSided = true;
-    gpu::Texture baseColorTex, metalRoughTex, emissiveTex, occlusionTex;
+    io::AlphaMode alphaMode = io::AlphaMode::Opaque;
+    float alphaCutoff = 0.5f;
+    std::array<GpuTexture, 5> textures;
+    GpuMaterial() = default;
+    explicit GpuMaterial(const io::Material& m);
 };
+
+struct MaterialUniforms;
+
+/// Binds a material's textures to their units and sets how a program reads them and its alpha mode
+/// (material.glsl); `own` false (a material override): no textures, opaque.
+void bindMaterial(const MaterialUniforms& u, const GpuMaterial& m, bool own);
 
 class ObjectMesh {
   public:
@@ -54,6 +75,10 @@ class ObjectMesh {
     const GpuMaterial& material(const io::Primitive& p) const {
         return mMaterials[static_cast<std::size_t>(p.material)];
     }
+    /// The centre of a primitive's bounding box (object space): the sort key of see-through primitives.
+    glm::vec3 primitiveCentre(const io::Primitive& p) const {
+        return mPrimitiveCentres[static_cast<std::size_t>(&p - mPrimitives.data())];
+    }
     /// Draws one primitive of the bound vertex array.
     static void drawPrimitive(const io::Primitive& p);
 
@@ -62,8 +87,11 @@ class ObjectMesh {
     void placeInWorld(std::span<const glm::vec3> positions);
     gpu::VertexArray mVao;
     gpu::Buffer mVertices, mIndices;
-    std::vector<glm::vec2> mUvs;
+    StaticAttributes mAttributes;
+    std::size_t mVertexCount = 0;
     std::vector<io::Primitive> mPrimitives;
+    std::vector<glm::vec3> mPrimitiveCentres;
+    std::vector<std::uint32_t> mIndexCopy;  // the primitives' centres follow a deforming mesh
     std::vector<GpuMaterial> mMaterials;
     glm::mat4 mModel{1.0f};
     glm::vec3 mCentre{0.0f};

@@ -27,6 +27,13 @@ std::vector<std::string> variant(bool on, const char* define) {
 }
 }  // namespace
 
+MaterialUniforms::MaterialUniforms(GLuint program)
+    : texOn(program, "uTexOn"),
+      texSet(program, "uTexSet"),
+      alphaMode(program, "uAlphaMode"),
+      texTransform(program, "uTexTransform"),
+      alphaCutoff(program, "uAlphaCutoff") {}
+
 BackgroundProgram::BackgroundProgram(const gpu::ShaderLibrary& lib, bool plate)
     : program(lib.build({"background.vert", "background.frag"}, variant(plate, "PLATE"))),
       invViewProj(program.id(), "uInvViewProj"),
@@ -47,12 +54,10 @@ MeshProgram::MeshProgram(const gpu::ShaderLibrary& lib, bool catcher)
       roughness(program.id(), "uRoughness"),
       reflectance(program.id(), "uReflectance"),
       baseColor(program.id(), "uBaseColor"),
-      hasBaseColorTex(program.id(), "uHasBaseColorTex"),
-      hasMetalRoughTex(program.id(), "uHasMetalRoughTex"),
-      hasEmissiveTex(program.id(), "uHasEmissiveTex"),
-      hasOcclusionTex(program.id(), "uHasOcclusionTex"),
+      material(program.id()),
       emissive(program.id(), "uEmissive"),
       occlusionStrength(program.id(), "uOcclusionStrength"),
+      normalScale(program.id(), "uNormalScale"),
       lightCount(program.id(), "uLightCount"),
       lightDir(program.id(), "uLightDir"),
       lightPower(program.id(), "uLightPower"),
@@ -68,7 +73,9 @@ MeshProgram::MeshProgram(const gpu::ShaderLibrary& lib, bool catcher)
 ShadowDepthProgram::ShadowDepthProgram(const gpu::ShaderLibrary& lib)
     : program(lib.build({"shadow.vert", "shadow.frag"})),
       lightViewProj(program.id(), "uLightViewProj"),
-      model(program.id(), "uModel") {}
+      model(program.id(), "uModel"),
+      material(program.id()),
+      baseAlpha(program.id(), "uBaseAlpha") {}
 
 DisplayProgram::DisplayProgram(const gpu::ShaderLibrary& lib)
     : program(lib.build({"fullscreen.vert", "display.frag"})),

@@ -24,6 +24,14 @@ struct BackgroundProgram {
     BackgroundProgram(const gpu::ShaderLibrary& lib, bool plate);
 };
 
+/// The material uniforms the mesh and shadow programs share (material.glsl).
+struct MaterialUniforms {
+    gpu::Uniform<int> texOn, texSet, alphaMode;
+    gpu::Uniform<glm::mat3> texTransform;
+    gpu::Uniform<float> alphaCutoff;
+    explicit MaterialUniforms(GLuint program);
+};
+
 /// mesh.vert/.frag: the shading model (shading.glsl) with the lights and their shadows (shadow.glsl);
 /// CATCHER: the shadow catcher's ratio only.
 struct MeshProgram {
@@ -33,9 +41,9 @@ struct MeshProgram {
     gpu::Uniform<glm::vec3> cameraPos;
     gpu::Uniform<float> maxLod, intensity, metallic, roughness, reflectance;
     gpu::Uniform<glm::vec4> baseColor;
-    gpu::Uniform<int> hasBaseColorTex, hasMetalRoughTex, hasEmissiveTex, hasOcclusionTex;
+    MaterialUniforms material;
     gpu::Uniform<glm::vec3> emissive;
-    gpu::Uniform<float> occlusionStrength;
+    gpu::Uniform<float> occlusionStrength, normalScale;
     gpu::Uniform<int> lightCount;
     gpu::Uniform<glm::vec4> lightDir;
     gpu::Uniform<glm::vec3> lightPower;
@@ -47,10 +55,12 @@ struct MeshProgram {
     MeshProgram(const gpu::ShaderLibrary& lib, bool catcher);
 };
 
-/// shadow.vert/.frag: depth from a light.
+/// shadow.vert/.frag: depth from a light, less what a cut-out's alpha removes.
 struct ShadowDepthProgram {
     gpu::Program program;
     gpu::Uniform<glm::mat4> lightViewProj, model;
+    MaterialUniforms material;
+    gpu::Uniform<float> baseAlpha;
     explicit ShadowDepthProgram(const gpu::ShaderLibrary& lib);
 };
 

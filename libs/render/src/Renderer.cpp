@@ -74,7 +74,8 @@ struct Renderer::Impl {
     void drawBackground(const FrameContext& ctx);
     void drawObjectAndGround(const FrameContext& ctx);
     void setFrameUniforms(const MeshProgram& p, const FrameContext& ctx) const;
-    void drawObject(const MeshProgram& p) const;
+    void setMaterial(const MeshProgram& p, const GpuMaterial& mat) const;
+    void drawObject(const MeshProgram& p, const glm::vec3& cameraPosition) const;
     void drawGround(const MeshProgram& p, const FrameContext& ctx) const;
     void encodeDisplay(float exposureEv);
 };
@@ -89,7 +90,7 @@ Renderer::Impl::Impl() {
     pass("ambient occlusion", {"object mesh", "ground"}, {"object ao", "ground ao"},
          [this](const FrameContext&) { computeAo(); });
     pass("shadow maps", {"lights", "object mesh", "ground"}, {"shadow maps"},
-         [this](const FrameContext& c) { shadows.render(object, ground, environment.lights(), c.toEnv); });
+         [this](const FrameContext& c) { shadows.render(object, ground, environment.lights(), c.toEnv, !override_); });
     pass("background", {"environment", "plate"}, {"hdr msaa"},
          [this](const FrameContext& c) { drawBackground(c); });
     pass("object and ground",
@@ -182,44 +183,62 @@ void Renderer::Impl::setFrameUniforms(const MeshProgram& p, const FrameContext& 
     shadows.bind(p);
 }
 
-void Renderer::Impl::drawObject(const MeshProgram& p) const {
+void setCapability(GLenum capability, bool on) {
+    if (on)
+        glEnable(capability);
+    else
+        glDisable(capability);
+}
+
+// One primitive's material: its own, or (an override) the override's factors with no textures.
+void Renderer::Impl::setMaterial(const MeshProgram& p, const GpuMaterial& mat) const {
+    p.baseColor.set(override_ ? glm::vec4(override_->baseColor, 1.0f) : mat.baseColor);
+    p.metallic.set(override_ ? override_->metallic : mat.metallic);
+    p.roughness.set(override_ ? override_->roughness : mat.roughness);
+    p.reflectance.set(override_ ? override_->reflectance : mat.reflectance);
+    p.emissive.set(override_ ? glm::vec3(0.0f) : mat.emissive);  // an override replaces emission too
+    p.occlusionStrength.set(mat.occlusionStrength);
+    p.normalScale.set(mat.normalScale);
+    bindMaterial(p.material, mat, !override_);
+}
+
+// The object's primitives: opaque and cut-out ones first, then see-through (BLEND) ones sorted back to
+// front by the distance of their centres from the camera, blended over what is drawn, without writing
+// depth (glTF's order is not a depth order). One-sided materials (glTF's default) cull their back faces;
+// the loader keeps faces counter-clockwise under mirroring transforms.
+void Renderer::Impl::drawObject(const MeshProgram& p, const glm::vec3& cameraPosition) const {
     p.model.set(object.model());
     p.normalMatrix.set(glm::mat3(glm::inverseTranspose(glm::mat3(object.model()))));
     glBindVertexArray(object.vertexArray());
     glVertexAttrib1f(3, 1.0f);  // the accessibility when AO is off (attribute 3 disabled)
     if (layer == Layer::Shadow)
         glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);  // the object only hides the ground
+    std::vector<std::pair<float, const io::Primitive*>> blended;
     for (const io::Primitive& prim : object.primitives()) {
         const GpuMaterial& mat = object.material(prim);
-        const MaterialOverride m =
-            override_ ? *override_
-                      : MaterialOverride{glm::vec3(mat.baseColor), mat.metallic, mat.roughness, 0.5f};
-        p.baseColor.set(override_ ? glm::vec4(m.baseColor, 1.0f) : mat.baseColor);
-        p.metallic.set(m.metallic);
-        p.roughness.set(m.roughness);
-        p.reflectance.set(m.reflectance);
-        const bool useTex = !override_;
-        p.hasBaseColorTex.set(static_cast<int>(useTex && mat.baseColorTex.id() != 0));
-        p.hasMetalRoughTex.set(static_cast<int>(useTex && mat.metalRoughTex.id() != 0));
-        glBindTextureUnit(shader::UNIT_BASE_COLOR,
-                          mat.baseColorTex.id() ? mat.baseColorTex.id() : whiteTex.id());
-        glBindTextureUnit(shader::UNIT_METAL_ROUGH,
-                          mat.metalRoughTex.id() ? mat.metalRoughTex.id() : whiteTex.id());
-        // An override replaces the whole material, emission included.
-        p.emissive.set(override_ ? glm::vec3(0.0f) : mat.emissive);
-        p.hasEmissiveTex.set(static_cast<int>(useTex && mat.emissiveTex.id() != 0));
-        glBindTextureUnit(shader::UNIT_EMISSIVE, mat.emissiveTex.id() ? mat.emissiveTex.id() : whiteTex.id());
-        p.hasOcclusionTex.set(static_cast<int>(useTex && mat.occlusionTex.id() != 0));
-        p.occlusionStrength.set(mat.occlusionStrength);
-        glBindTextureUnit(shader::UNIT_OCCLUSION,
-                          mat.occlusionTex.id() ? mat.occlusionTex.id() : whiteTex.id());
-        // One-sided materials (glTF's default) cull their back faces; the loader keeps faces
-        // counter-clockwise under mirroring transforms. (The shadow maps draw both sides, as before.)
-        if (mat.doubleSided)
-            glDisable(GL_CULL_FACE);
-        else
-            glEnable(GL_CULL_FACE);
+        if (!override_ && mat.alphaMode == io::AlphaMode::Blend) {
+            const glm::vec3 c = glm::vec3(object.model() * glm::vec4(object.primitiveCentre(prim), 1.0f));
+            blended.emplace_back(glm::length(c - cameraPosition), &prim);
+            continue;
+        }
+        setMaterial(p, mat);
+        setCapability(GL_CULL_FACE, !mat.doubleSided);
         ObjectMesh::drawPrimitive(prim);
+    }
+    std::sort(blended.begin(), blended.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    if (!blended.empty() && layer != Layer::Shadow) {
+        glEnable(GL_BLEND);
+        // Over: colour by alpha; the alpha channel (object.exr's coverage) accumulates 1 - prod(1 - a).
+        glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+        glDepthMask(GL_FALSE);
+        for (const auto& [distance, prim] : blended) {
+            const GpuMaterial& mat = object.material(*prim);
+            setMaterial(p, mat);
+            setCapability(GL_CULL_FACE, !mat.doubleSided);
+            ObjectMesh::drawPrimitive(*prim);
+        }
+        glDepthMask(GL_TRUE);
+        glDisable(GL_BLEND);
     }
     glDisable(GL_CULL_FACE);
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
@@ -239,11 +258,8 @@ void Renderer::Impl::drawGround(const MeshProgram& p, const FrameContext& ctx) c
     q.metallic.set(g.material.metallic);
     q.roughness.set(g.material.roughness);
     q.reflectance.set(g.material.reflectance);
-    q.hasBaseColorTex.set(0);
-    q.hasMetalRoughTex.set(0);
-    q.hasEmissiveTex.set(0);
-    q.hasOcclusionTex.set(0);
     q.emissive.set(glm::vec3(0.0f));
+    bindMaterial(q.material, GpuMaterial{}, false);
     if (g.catcher) {
         // What is behind (the plate) times the share of light the object leaves the ground; the object,
         // drawn first, hides the ground by depth.
@@ -269,7 +285,7 @@ void Renderer::Impl::drawObjectAndGround(const FrameContext& ctx) {
                      environment.projection().coefficientBuffer());
     glBindTextureUnit(shader::UNIT_PREFILTERED, environment.prefilter().cube());
     glBindTextureUnit(shader::UNIT_DFG, dfgTex.id());
-    drawObject(mesh);
+    drawObject(mesh, ctx.cameraPosition);
     // The catcher belongs to the shadow layer and the composite; a drawn ground to the object layer too.
     if (ground.present() && (ground.plane().catcher ? layer != Layer::Object : layer != Layer::Shadow))
         drawGround(mesh, ctx);
@@ -344,6 +360,7 @@ void Renderer::setAmbientOcclusion(const AoOptions& options) {
 
 void Renderer::setMaterialOverride(std::optional<MaterialOverride> o) {
     mImpl->override_ = o;
+    mImpl->shadows.invalidate();  // an override's materials are opaque: cut-outs cast whole shadows
 }
 
 void Renderer::setShadows(const ShadowSettings& settings) {

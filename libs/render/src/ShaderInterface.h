@@ -20,6 +20,16 @@
     X(UNIT_SHADOW_COMPARE, 6)          /* shadow maps, bilinear comparison */              \
     X(UNIT_EMISSIVE, 7)                /* material emissive texture */                     \
     X(UNIT_OCCLUSION, 8)               /* material baked-occlusion texture */              \
+    X(UNIT_NORMAL, 9)                  /* material normal map */                           \
+    X(TEX_BASE_COLOR, 0)               /* material texture slots (uTexOn[], uTexSet[]...) */\
+    X(TEX_METAL_ROUGH, 1)                                                                  \
+    X(TEX_NORMAL, 2)                                                                       \
+    X(TEX_OCCLUSION, 3)                                                                    \
+    X(TEX_EMISSIVE, 4)                                                                     \
+    X(TEX_SLOTS, 5)                                                                        \
+    X(ALPHA_OPAQUE, 0)                 /* io::AlphaMode, as uAlphaMode */                  \
+    X(ALPHA_MASK, 1)                                                                       \
+    X(ALPHA_BLEND, 2)                                                                      \
     X(SSBO_PARTIALS, 0)                /* SH projection: per-group partial sums */         \
     X(SSBO_COEFFS, 1)                  /* SH radiance and irradiance coefficients */
 

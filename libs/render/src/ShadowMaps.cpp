@@ -96,7 +96,7 @@ void ShadowMaps::allocate(int size) {
 }
 
 void ShadowMaps::render(const ObjectMesh& object, const GroundReceiver& ground,
-                        const std::vector<sh::Light>& lights, const glm::mat3& toEnv) {
+                        const std::vector<sh::Light>& lights, const glm::mat3& toEnv, bool ownMaterials) {
     if (!mDirty) return;
     mDirty = false;
     mViews.clear();
@@ -126,9 +126,17 @@ void ShadowMaps::render(const ObjectMesh& object, const GroundReceiver& ground,
         mDepth.lightViewProj.set(mViews.back().viewProj);
         mDepth.model.set(object.model());
         glBindVertexArray(object.vertexArray());
-        for (const io::Primitive& prim : object.primitives()) ObjectMesh::drawPrimitive(prim);
+        glVertexAttrib4f(6, 1.0f, 1.0f, 1.0f, 1.0f);
+        for (const io::Primitive& prim : object.primitives()) {
+            // A cut-out casts the shadow its alpha leaves; an override makes every material opaque.
+            const GpuMaterial& mat = object.material(prim);
+            bindMaterial(mDepth.material, mat, ownMaterials);
+            mDepth.baseAlpha.set(mat.baseColor.a);
+            ObjectMesh::drawPrimitive(prim);
+        }
         if (ground.present()) {
             mDepth.model.set(groundMatrix);
+            bindMaterial(mDepth.material, GpuMaterial{}, false);
             ground.draw();
         }
     }

@@ -34,9 +34,10 @@ class ShadowMaps {
     void invalidate() { mDirty = true; }
     /// How many lights cast shadows with these casters.
     int count(std::size_t lights, const ObjectMesh& object) const;
-    /// Redraws the maps if invalidated (toEnv: world -> environment directions, the lights' frame).
+    /// Redraws the maps if invalidated (toEnv: world -> environment directions, the lights' frame;
+    /// ownMaterials: the object's materials cut its shadow by their alpha, false under an override).
     void render(const ObjectMesh& object, const GroundReceiver& ground, const std::vector<sh::Light>& lights,
-                const glm::mat3& toEnv);
+                const glm::mat3& toEnv, bool ownMaterials);
     /// Sets a shading program's shadow uniforms and binds the maps (no-op without shadowed lights).
     void bind(const MeshProgram& p) const;
     /// Unbinds the samplers bind() bound.

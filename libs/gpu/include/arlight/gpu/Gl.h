@@ -101,6 +101,7 @@ void setUniformAt(GLuint program, GLint location, const glm::vec4& v);
 void setUniformAt(GLuint program, GLint location, const glm::mat3& m);
 void setUniformAt(GLuint program, GLint location, const glm::mat4& m);
 void setUniformArrayAt(GLuint program, GLint location, const float* v, GLsizei count);
+void setUniformArrayAt(GLuint program, GLint location, const int* v, GLsizei count);
 void setUniformArrayAt(GLuint program, GLint location, const glm::vec2* v, GLsizei count);
 void setUniformArrayAt(GLuint program, GLint location, const glm::vec3* v, GLsizei count);
 void setUniformArrayAt(GLuint program, GLint location, const glm::vec4* v, GLsizei count);
