@@ -21,7 +21,8 @@ if(ARLIGHT_BUILD_TESTS)
   # Golden images of the demo scenes and the features (ARLIGHT_UPDATE_GOLDEN=1 rewrites them).
   add_test(NAME golden_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/golden_tests.sh $<TARGET_FILE:arlight>
                                      ${ARLIGHT_ASSET_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/tests/golden
-                                     ${CMAKE_BINARY_DIR}/test-output/golden)
+                                     ${CMAKE_BINARY_DIR}/test-output/golden
+                                     ${CMAKE_SOURCE_DIR}/libs/io/tests/data/corpus)
   set_tests_properties(golden_tests PROPERTIES LABELS "gpu;cli" TIMEOUT 1800)
   # The settings reference in the docs, generated from the declarations (ARLIGHT_UPDATE_DOCS=1 rewrites it).
   add_test(NAME docs_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/docs_tests.sh $<TARGET_FILE:arlight>

@@ -256,3 +256,32 @@ TEST(MeshIO, GltfImagesAreCheckedBeforeTheyAreDecoded) {
     expectMeshError(data / "zero-run.gltf", "glTF image 0: Radiance HDR has bad run-length data");
     expectMeshError(data / "huge-png.gltf", "glTF image 0: PNG claims 16384x16384 pixels");
 }
+
+// The Blender-made corpus (scripts/blender/material-corpus.py): each file's feature is read as glTF says.
+TEST(MeshIO, BlenderCorpusFeaturesAreRead) {
+    const fs::path dir = fs::path(ARLIGHT_IO_TEST_DATA) / "corpus";
+    const auto material = [&](const char* name) {
+        const io::Mesh m = io::readMesh(dir / (std::string(name) + ".glb"));
+        EXPECT_EQ(m.primitives.size(), 1u) << name;
+        return std::make_pair(m, m.materials.at(static_cast<std::size_t>(m.primitives.at(0).material)));
+    };
+    EXPECT_TRUE(material("base").second.baseColorTexture);
+    const auto [normalMesh, normal] = material("normal");
+    EXPECT_TRUE(normal.normalTexture);
+    EXPECT_EQ(normalMesh.tangents.size(), normalMesh.positions.size()) << "MikkTSpace tangents made at load";
+    EXPECT_GT(normalMesh.positions.size(), 0u);
+    EXPECT_TRUE(material("base").first.tangents.empty()) << "no normal map, no tangents";
+    EXPECT_TRUE(material("occlusion").second.occlusionTexture);
+    const io::Material emissive = material("emissive").second;
+    EXPECT_TRUE(emissive.emissiveTexture);
+    EXPECT_EQ(emissive.emissive, glm::vec3(4.0f)) << "emissiveFactor 1 times emissive_strength 4";
+    const io::Material mask = material("mask").second;
+    EXPECT_EQ(mask.alphaMode, io::AlphaMode::Mask);
+    EXPECT_FLOAT_EQ(mask.alphaCutoff, 0.5f);
+    const io::Material blend = material("blend").second;
+    EXPECT_EQ(blend.alphaMode, io::AlphaMode::Blend);
+    EXPECT_NEAR(blend.baseColor.a, 0.35f, 1e-6f);
+    const io::Material all = material("all").second;
+    EXPECT_TRUE(all.baseColorTexture && all.normalTexture && all.occlusionTexture && all.emissiveTexture);
+    EXPECT_TRUE(all.doubleSided);
+}

@@ -49,11 +49,14 @@ gpu::Texture uploadTexture2D(const ImageRGBA& img, bool mipmaps) {
 gpu::Texture uploadTexture2D(const io::TextureRef& ref) {
     gpu::Texture tex = uploadTexture2D(*ref.image, ref.mipmaps);
     const auto wrap = [](io::Wrap w) {
-        return w == io::Wrap::ClampToEdge ? GL_CLAMP_TO_EDGE : w == io::Wrap::MirroredRepeat ? GL_MIRRORED_REPEAT : GL_REPEAT;
+        return w == io::Wrap::ClampToEdge      ? GL_CLAMP_TO_EDGE
+               : w == io::Wrap::MirroredRepeat ? GL_MIRRORED_REPEAT
+                                               : GL_REPEAT;
     };
     glTextureParameteri(tex.id(), GL_TEXTURE_WRAP_S, wrap(ref.wrapS));
     glTextureParameteri(tex.id(), GL_TEXTURE_WRAP_T, wrap(ref.wrapT));
-    glTextureParameteri(tex.id(), GL_TEXTURE_MAG_FILTER, ref.magFilter == io::Filter::Nearest ? GL_NEAREST : GL_LINEAR);
+    glTextureParameteri(tex.id(), GL_TEXTURE_MAG_FILTER,
+                        ref.magFilter == io::Filter::Nearest ? GL_NEAREST : GL_LINEAR);
     const bool nearest = ref.minFilter == io::Filter::Nearest;
     glTextureParameteri(tex.id(), GL_TEXTURE_MIN_FILTER,
                         ref.mipmaps ? (nearest ? GL_NEAREST_MIPMAP_LINEAR : GL_LINEAR_MIPMAP_LINEAR)
@@ -65,8 +68,8 @@ StaticAttributes StaticAttributes::of(const io::Mesh& mesh) {
     return {mesh.uvs, mesh.uvs1, mesh.tangents, mesh.colors};
 }
 
-std::vector<float> interleaveVertices(std::span<const glm::vec3> positions, std::span<const glm::vec3> normals,
-                                      const StaticAttributes& a) {
+std::vector<float> interleaveVertices(std::span<const glm::vec3> positions,
+                                      std::span<const glm::vec3> normals, const StaticAttributes& a) {
     std::vector<float> out;
     out.reserve(positions.size() * kVertexFloats);
     for (std::size_t i = 0; i < positions.size(); ++i) {
@@ -75,8 +78,8 @@ std::vector<float> interleaveVertices(std::span<const glm::vec3> positions, std:
         const glm::vec2 uv1 = i < a.uvs1.size() ? a.uvs1[i] : uv;
         const glm::vec4 t = i < a.tangents.size() ? a.tangents[i] : glm::vec4(1, 0, 0, 1);
         const glm::vec4 c = i < a.colors.size() ? a.colors[i] : glm::vec4(1.0f);
-        out.insert(out.end(), {p.x, p.y, p.z, n.x, n.y, n.z, uv.x, uv.y, uv1.x, uv1.y, t.x, t.y, t.z, t.w, c.r, c.g,
-                               c.b, c.a});
+        out.insert(out.end(), {p.x, p.y, p.z, n.x, n.y, n.z, uv.x, uv.y, uv1.x, uv1.y, t.x, t.y, t.z, t.w,
+                               c.r, c.g, c.b, c.a});
     }
     return out;
 }

@@ -33,8 +33,8 @@ inline constexpr int kVertexFloats = 18;
 
 /// Interleaves the vertices as meshVertexArray reads them; a missing attribute gets its default (uv 0,
 /// uv1 = uv, tangent (1, 0, 0, 1), colour 1).
-std::vector<float> interleaveVertices(std::span<const glm::vec3> positions, std::span<const glm::vec3> normals,
-                                      const StaticAttributes& attributes);
+std::vector<float> interleaveVertices(std::span<const glm::vec3> positions,
+                                      std::span<const glm::vec3> normals, const StaticAttributes& attributes);
 
 /// A vertex array over interleaved vertices at binding 0 (attributes 0 position, 1 normal, 2 uv, 4 uv1,
 /// 5 tangent, 6 colour), and attribute 3, the per-vertex accessibility, at binding 1 (its buffer is bound

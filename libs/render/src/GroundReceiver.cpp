@@ -27,7 +27,8 @@ void GroundReceiver::set(std::optional<GroundPlane> ground) {
         mNormals.push_back(glm::length(n) > 0.0f ? glm::normalize(n) : glm::vec3(0.0f, 1.0f, 0.0f));
     mAo.assign(plane.positions.size(), 1.0f);
     mAoDirty = true;
-    const std::vector<float> interleaved = interleaveVertices(plane.positions, plane.normals, StaticAttributes::of(plane));
+    const std::vector<float> interleaved =
+        interleaveVertices(plane.positions, plane.normals, StaticAttributes::of(plane));
     mVertices = gpu::createBuffer(interleaved.size() * sizeof(float), interleaved.data());
     mIndices = gpu::createBuffer(plane.indices.size() * sizeof(std::uint32_t), plane.indices.data());
     mIndexCount = static_cast<GLsizei>(plane.indices.size());

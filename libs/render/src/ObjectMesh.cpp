@@ -39,8 +39,9 @@ GpuMaterial::GpuMaterial(const io::Material& m)
 void bindMaterial(const MaterialUniforms& u, const GpuMaterial& m, bool own) {
     static_assert(static_cast<int>(io::AlphaMode::Mask) == shader::ALPHA_MASK &&
                   static_cast<int>(io::AlphaMode::Blend) == shader::ALPHA_BLEND);
-    constexpr int units[shader::TEX_SLOTS] = {shader::UNIT_BASE_COLOR, shader::UNIT_METAL_ROUGH, shader::UNIT_NORMAL,
-                                              shader::UNIT_OCCLUSION, shader::UNIT_EMISSIVE};
+    constexpr int units[shader::TEX_SLOTS] = {shader::UNIT_BASE_COLOR, shader::UNIT_METAL_ROUGH,
+                                              shader::UNIT_NORMAL, shader::UNIT_OCCLUSION,
+                                              shader::UNIT_EMISSIVE};
     std::array<int, shader::TEX_SLOTS> on{}, set{};
     std::array<glm::mat3, shader::TEX_SLOTS> transform{};
     for (int k = 0; k < shader::TEX_SLOTS; ++k) {

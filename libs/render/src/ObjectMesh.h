@@ -9,9 +9,9 @@
 #include <span>
 #include <vector>
 
+#include "GlUpload.h"
 #include "arlight/ao/GpuOcclusion.h"
 #include "arlight/ao/Occlusion.h"
-#include "GlUpload.h"
 #include "arlight/ao/Surfels.h"
 #include "arlight/gpu/Gl.h"
 #include "arlight/io/Mesh.h"

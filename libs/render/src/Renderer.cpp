@@ -89,8 +89,9 @@ Renderer::Impl::Impl() {
          [this](const FrameContext& c) { environment.project(c.dt); });
     pass("ambient occlusion", {"object mesh", "ground"}, {"object ao", "ground ao"},
          [this](const FrameContext&) { computeAo(); });
-    pass("shadow maps", {"lights", "object mesh", "ground"}, {"shadow maps"},
-         [this](const FrameContext& c) { shadows.render(object, ground, environment.lights(), c.toEnv, !override_); });
+    pass("shadow maps", {"lights", "object mesh", "ground"}, {"shadow maps"}, [this](const FrameContext& c) {
+        shadows.render(object, ground, environment.lights(), c.toEnv, !override_);
+    });
     pass("background", {"environment", "plate"}, {"hdr msaa"},
          [this](const FrameContext& c) { drawBackground(c); });
     pass("object and ground",
@@ -204,8 +205,9 @@ void Renderer::Impl::setMaterial(const MeshProgram& p, const GpuMaterial& mat) c
 
 // The object's primitives: opaque and cut-out ones first, then see-through (BLEND) ones sorted back to
 // front by the distance of their centres from the camera, blended over what is drawn, without writing
-// depth (glTF's order is not a depth order). One-sided materials (glTF's default) cull their back faces;
-// the loader keeps faces counter-clockwise under mirroring transforms.
+// depth (glTF's order is not a depth order; within a primitive, triangles keep the file's order). One-sided
+// materials (glTF's default) cull their back faces; the loader keeps faces counter-clockwise under mirroring
+// transforms.
 void Renderer::Impl::drawObject(const MeshProgram& p, const glm::vec3& cameraPosition) const {
     p.model.set(object.model());
     p.normalMatrix.set(glm::mat3(glm::inverseTranspose(glm::mat3(object.model()))));
@@ -231,10 +233,17 @@ void Renderer::Impl::drawObject(const MeshProgram& p, const glm::vec3& cameraPos
         // Over: colour by alpha; the alpha channel (object.exr's coverage) accumulates 1 - prod(1 - a).
         glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
         glDepthMask(GL_FALSE);
+        // A double-sided one draws its back faces first, then its front faces (Filament's two passes), so
+        // that the near side is blended over the far side.
+        glEnable(GL_CULL_FACE);
         for (const auto& [distance, prim] : blended) {
             const GpuMaterial& mat = object.material(*prim);
             setMaterial(p, mat);
-            setCapability(GL_CULL_FACE, !mat.doubleSided);
+            if (mat.doubleSided) {
+                glCullFace(GL_FRONT);
+                ObjectMesh::drawPrimitive(*prim);
+            }
+            glCullFace(GL_BACK);
             ObjectMesh::drawPrimitive(*prim);
         }
         glDepthMask(GL_TRUE);

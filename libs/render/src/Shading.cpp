@@ -23,6 +23,18 @@ glm::vec2 sampleDfg(const Image<glm::vec2>& t, float NoV, float roughness) {
 }
 }  // namespace
 
+glm::vec3 perturbNormal(const glm::vec3& n, const glm::vec4& tangent, const glm::vec3& texel, float scale) {
+    glm::vec3 t = glm::vec3(tangent) - glm::dot(n, glm::vec3(tangent)) * n;
+    const float len = glm::length(t);
+    if (!(len > 1e-6f)) return n;
+    t /= len;
+    const glm::vec3 b = (tangent.w < 0.0f ? -1.0f : 1.0f) * glm::cross(n, t);
+    const glm::vec3 m = (2.0f * texel - 1.0f) * glm::vec3(scale, scale, 1.0f);
+    const glm::vec3 r = t * m.x + b * m.y + n * m.z;
+    const float lr = glm::length(r);
+    return lr > 1e-6f ? r / lr : n;
+}
+
 float specularOcclusion(float NoV, float ao, float roughness) {
     const float alpha = roughness * roughness;
     return std::clamp(std::pow(NoV + ao, std::exp2(-16.0f * alpha - 1.0f)) - 1.0f + ao, 0.0f, 1.0f);

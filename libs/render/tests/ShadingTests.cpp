@@ -83,3 +83,21 @@ TEST(Camera, IntrinsicsProjectLikeOpenCv) {
         EXPECT_LT(clip.z / clip.w, 1.0f);
     }
 }
+
+// perturbNormal against an explicit frame: a flat texel keeps n; a texel m lands on t m.x + b m.y + n m.z
+// with b the bitangent the sign picks; a tangent not orthogonal to n is made so first.
+TEST(Shading, PerturbNormalUsesTheTangentFrame) {
+    const glm::vec3 n(0, 0, 1);
+    EXPECT_NEAR(glm::length(render::perturbNormal(n, {1, 0, 0, 1}, {0.5f, 0.5f, 1.0f}, 1.0f) - n), 0.0f,
+                1e-6f);
+    const glm::vec3 texel(0.8f, 0.6f, 0.9f), m = 2.0f * texel - 1.0f;
+    for (const float w : {1.0f, -1.0f}) {
+        const glm::vec3 t(1, 0, 0), b = w * glm::cross(n, t);  // w = 1: b = +Y
+        const glm::vec3 want = glm::normalize(t * m.x + b * m.y + n * m.z);
+        EXPECT_NEAR(glm::length(render::perturbNormal(n, {1, 0, 0.7f, w}, texel, 1.0f) - want), 0.0f, 1e-6f);
+        // scale multiplies X and Y only.
+        const glm::vec3 half = glm::normalize(t * 0.5f * m.x + b * 0.5f * m.y + n * m.z);
+        EXPECT_NEAR(glm::length(render::perturbNormal(n, {1, 0, 0, w}, texel, 0.5f) - half), 0.0f, 1e-6f);
+    }
+    EXPECT_EQ(render::perturbNormal(n, {0, 0, 2, 1}, texel, 1.0f), n) << "a tangent along n";
+}

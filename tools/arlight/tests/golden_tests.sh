@@ -8,6 +8,7 @@ ARLIGHT=$1
 ASSETS=$2
 GOLDEN=$3
 OUT=$4
+CORPUS=$5  # glTF files made by Blender, one material feature each (scripts/blender/material-corpus.py)
 MIN_PSNR=${ARLIGHT_GOLDEN_MIN_PSNR:-50}
 rm -rf "$OUT" && mkdir -p "$OUT"
 failures=0
@@ -74,6 +75,11 @@ render glare-snow --post on --glare snow --key auto --white auto "${small[@]}"
 render glare-sunny --post on --glare sunny --operator neutral "${small[@]}"
 render lights-studio --env "$ASSETS/hdri/studio.exr" --lights auto --shadows 4 --ground on "${small[@]}"
 render lights-off --demo shadows --lights off "${small[@]}"
+# The glTF material corpus: each feature on its own sphere, the file's own materials and size.
+for feature in base normal occlusion emissive mask blend all; do
+    render "gltf-$feature" --model "$CORPUS/$feature.glb" --env "$ASSETS/hdri/sunset.exr" --orbit 30,15,0 \
+        --width 160 --height 160
+done
 
 # The EGL device platform (an NVIDIA machine's path; Mesa offers a software device) draws the same demo.
 if ARLIGHT_EGL_PLATFORM=device "$ARLIGHT" render "${small[@]}" -o "$OUT/demo-device.png" >/dev/null 2>&1 \

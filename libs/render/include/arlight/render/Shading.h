@@ -34,6 +34,11 @@ struct SurfacePoint {
     glm::vec3 emission{0.0f};  ///< emitted radiance, added to the reflected (io::Material::emissive)
 };
 
+/// glTF normal mapping (the CPU reference of material.glsl): the normal-map texel t (linear, in [0, 1]) as
+/// (2 t - 1) with X and Y times `scale`, in the frame of `tangent` made orthogonal to unit n, the bitangent
+/// sign(w) n x tangent, and n; normalised. A tangent along n leaves n unchanged.
+glm::vec3 perturbNormal(const glm::vec3& n, const glm::vec4& tangent, const glm::vec3& texel, float scale);
+
 /// Lagarde's specular occlusion for accessibility ao at NoV and perceptual roughness.
 float specularOcclusion(float NoV, float ao, float roughness);
 
