@@ -3,7 +3,7 @@
 set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
-  libopenexr-dev libstb-dev libtinygltf-dev libtinyobjloader-dev libglm-dev libcli11-dev nlohmann-json3-dev
+  libopenexr-dev libstb-dev libtinygltf-dev libdraco-dev libmeshoptimizer-dev libtinyobjloader-dev libglm-dev libcli11-dev nlohmann-json3-dev
   libepoxy-dev libegl-dev libgl-dev libegl1 libegl-mesa0 libgl1-mesa-dri
   libembree-dev pfstools pfstmo libopencv-dev libexif-dev libyaml-cpp-dev libtinyxml2-dev
   libglfw3-dev libimgui-dev xvfb xauth

@@ -79,6 +79,17 @@ void refuseInputAsOutput(const fs::path& output, std::span<const fs::path> input
     }
 }
 
+std::vector<unsigned char> readFileBytes(const fs::path& path) {
+    std::error_code ec;
+    if (!fs::exists(path, ec)) throw Error(path.string() + ": no such file");
+    if (fs::is_directory(path, ec)) throw Error(path.string() + ": is a folder, not a file");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw Error(path.string() + ": cannot open for reading");
+    std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (bytes.empty()) throw Error(path.string() + ": empty file");
+    return bytes;
+}
+
 void writeFileAtomically(const fs::path& path, const std::function<void(const fs::path&)>& writer) {
     const fs::path parent = path.has_parent_path() ? path.parent_path() : fs::path(".");
     std::error_code ec;

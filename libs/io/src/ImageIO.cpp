@@ -70,11 +70,7 @@ std::vector<unsigned char> readAll(const fs::path& path) {
     std::error_code ec;
     if (!fs::exists(path, ec)) fail(path.string(), "no such file");
     if (fs::is_directory(path, ec)) fail(path.string(), "is a folder, not an image file");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) fail(path.string(), "cannot open for reading");
-    std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (bytes.empty()) fail(path.string(), "empty file");
-    return bytes;
+    return readFileBytes(path);
 }
 
 std::string exrMessage(const std::exception& e) {

@@ -19,6 +19,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "GltfCompression.h"
 #include "arlight/core/AtomicFile.h"
 #include "arlight/core/Color.h"
 #include "arlight/core/Error.h"
@@ -276,10 +277,8 @@ AccessorView viewOf(const fs::path& path, const tinygltf::Model& model, int acce
     if (acc.sparse.isSparse) fail(path.string(), "sparse glTF accessors are not supported");
     if (acc.bufferView < 0 || acc.bufferView >= static_cast<int>(model.bufferViews.size()))
         fail(path.string(), "glTF accessor " + std::to_string(accessorIndex) + " has no buffer view");
+    const std::span<const unsigned char> view = bufferViewBytes(path, model, acc.bufferView);
     const tinygltf::BufferView& bv = model.bufferViews[static_cast<std::size_t>(acc.bufferView)];
-    if (bv.buffer < 0 || bv.buffer >= static_cast<int>(model.buffers.size()))
-        fail(path.string(), "glTF buffer view refers to a missing buffer");
-    const tinygltf::Buffer& buf = model.buffers[static_cast<std::size_t>(bv.buffer)];
     AccessorView v;
     v.componentType = acc.componentType;
     v.components = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(acc.type));
@@ -293,19 +292,16 @@ AccessorView viewOf(const fs::path& path, const tinygltf::Model& model, int acce
                                 std::to_string(components));
     const std::size_t elemSize = static_cast<std::size_t>(compSize * v.components);
     v.stride = bv.byteStride ? bv.byteStride : elemSize;
-    // The accessor's bytes must lie in its view and the view in its buffer; every sum and product is
-    // checked before it is formed, so a huge count or offset cannot wrap around the bound.
-    const std::size_t size = buf.data.size();
+    // The accessor's bytes must lie in its view (bufferViewBytes checked the view against its buffer);
+    // every sum and product is checked before it is formed, so a huge count or offset cannot wrap around.
     const auto past = [&] {
         fail(path.string(),
              "glTF accessor " + std::to_string(accessorIndex) + " reads past the end of its buffer");
     };
-    if (bv.byteOffset > size || bv.byteLength > size - bv.byteOffset) past();
-    const std::size_t limit = bv.byteOffset + bv.byteLength;
-    if (acc.byteOffset > limit - bv.byteOffset) past();
-    const std::size_t begin = bv.byteOffset + acc.byteOffset, available = limit - begin;
+    if (acc.byteOffset > view.size()) past();
+    const std::size_t available = view.size() - acc.byteOffset;
     if (v.count > 0 && (elemSize > available || (v.count - 1) > (available - elemSize) / v.stride)) past();
-    v.data = buf.data.data() + begin;
+    v.data = view.data() + acc.byteOffset;
     return v;
 }
 
@@ -544,19 +540,15 @@ Material gltfMaterial(const fs::path& path, const tinygltf::Model& model, const 
     return mat;
 }
 
-// An optional per-vertex attribute of a primitive appended to `out` (which other primitives may have left
-// empty): padded with `fallback` where earlier primitives had none, read with `read(view, i)` when the
-// primitive has it, and left to the next one's padding when not. `components` lists the element sizes the
-// attribute may have (COLOR_0: 3 or 4).
+// A primitive's optional attribute from its accessor (empty when it has none); `components` lists the
+// element sizes it may have (COLOR_0: 3 or 4), `read(view, i)` converts one element.
 template <class T, class Read>
-void appendOptional(const fs::path& path, const tinygltf::Model& model, const tinygltf::Primitive& prim,
-                    const char* name, std::initializer_list<int> components, std::size_t base,
-                    std::size_t count, const T& fallback, std::vector<T>& out, Read read) {
+std::vector<T> readAttribute(const fs::path& path, const tinygltf::Model& model,
+                             const tinygltf::Primitive& prim, const char* name,
+                             std::initializer_list<int> components, std::size_t count, Read read) {
+    std::vector<T> out;
     const auto it = prim.attributes.find(name);
-    if (it == prim.attributes.end()) {
-        if (!out.empty()) out.resize(base + count, fallback);
-        return;
-    }
+    if (it == prim.attributes.end()) return out;
     int n = *components.begin();
     if (it->second >= 0 && it->second < static_cast<int>(model.accessors.size())) {
         const int type = model.accessors[static_cast<std::size_t>(it->second)].type;
@@ -566,77 +558,104 @@ void appendOptional(const fs::path& path, const tinygltf::Model& model, const ti
     const AccessorView v = viewOf(path, model, it->second, name, n);
     if (v.count != count)
         fail(path.string(), std::string("glTF ") + name + " count differs from POSITION count");
-    out.resize(base, fallback);
+    out.reserve(v.count);
     for (std::size_t i = 0; i < v.count; ++i) out.push_back(read(v, i));
+    return out;
 }
 
-// Appends one triangle primitive under the node transform `world` (its attributes and indices);
-// `allHaveNormals` turns false when it has none, and `needsTangents` lists it when its material has a normal
-// map and the file gives no TANGENT.
+// A primitive's vertex data from its accessors.
+GltfPrimitiveData readAccessors(const fs::path& path, const tinygltf::Model& model,
+                                const tinygltf::Primitive& prim) {
+    GltfPrimitiveData d;
+    auto posIt = prim.attributes.find("POSITION");
+    if (posIt == prim.attributes.end()) fail(path.string(), "glTF primitive has no POSITION");
+    const AccessorView pos = viewOf(path, model, posIt->second, "POSITION", 3);
+    const auto vec3At = [](const AccessorView& v, std::size_t i) {
+        return glm::vec3(componentAsFloat(v, i, 0), componentAsFloat(v, i, 1), componentAsFloat(v, i, 2));
+    };
+    const auto uvAt = [](const AccessorView& v, std::size_t i) {
+        return glm::vec2(componentAsFloat(v, i, 0), componentAsFloat(v, i, 1));
+    };
+    const auto vec4At = [](const AccessorView& v, std::size_t i) {
+        return glm::vec4(componentAsFloat(v, i, 0), componentAsFloat(v, i, 1), componentAsFloat(v, i, 2),
+                         v.components == 4 ? componentAsFloat(v, i, 3) : 1.0f);
+    };
+    for (std::size_t i = 0; i < pos.count; ++i) d.positions.push_back(vec3At(pos, i));
+    d.normals = readAttribute<glm::vec3>(path, model, prim, "NORMAL", {3}, pos.count, vec3At);
+    d.uvs = readAttribute<glm::vec2>(path, model, prim, "TEXCOORD_0", {2}, pos.count, uvAt);
+    d.uvs1 = readAttribute<glm::vec2>(path, model, prim, "TEXCOORD_1", {2}, pos.count, uvAt);
+    d.colors = readAttribute<glm::vec4>(path, model, prim, "COLOR_0", {4, 3}, pos.count, vec4At);
+    d.tangents = readAttribute<glm::vec4>(path, model, prim, "TANGENT", {4}, pos.count, vec4At);
+    d.indexed = prim.indices >= 0;
+    if (d.indexed) {
+        const AccessorView iv = viewOf(path, model, prim.indices, "indices", 1);
+        d.indices.reserve(iv.count);
+        for (std::size_t i = 0; i < iv.count; ++i) d.indices.push_back(indexAt(iv, i));
+    }
+    return d;
+}
+
+// Appends an optional attribute of `count` vertices after `base` (other primitives may have left `out`
+// empty): padded with `fallback` where earlier primitives had none, and where this one has none but
+// others had.
+template <class T>
+void appendOptional(std::vector<T>& out, const std::vector<T>& values, std::size_t base, std::size_t count,
+                    const T& fallback) {
+    if (values.empty()) {
+        if (!out.empty()) out.resize(base + count, fallback);
+        return;
+    }
+    out.resize(base, fallback);
+    out.insert(out.end(), values.begin(), values.end());
+}
+
+// Appends one triangle primitive (from its accessors, or decoded from Draco) under the node transform
+// `world`; `allHaveNormals` turns false when it has none, and `needsTangents` lists it when its material has
+// a normal map and the file gives no TANGENT.
 void appendPrimitive(const fs::path& path, const tinygltf::Model& model, const tinygltf::Primitive& prim,
                      const glm::mat4& world, int defaultMaterial, Mesh& mesh, bool& allHaveNormals,
                      std::vector<std::size_t>& needsTangents) {
-    const glm::mat3 normalMatrix = glm::inverseTranspose(glm::mat3(world));
     if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) {
         log::warn(path.string() + ": skipping a primitive that is not made of triangles");
         return;
     }
-    auto posIt = prim.attributes.find("POSITION");
-    if (posIt == prim.attributes.end()) fail(path.string(), "glTF primitive has no POSITION");
-    const AccessorView pos = viewOf(path, model, posIt->second, "POSITION", 3);
-    const std::uint32_t base = static_cast<std::uint32_t>(mesh.positions.size());
-    const auto vec3At = [](const AccessorView& v, std::size_t i) {
-        return glm::vec3(componentAsFloat(v, i, 0), componentAsFloat(v, i, 1), componentAsFloat(v, i, 2));
-    };
-    for (std::size_t i = 0; i < pos.count; ++i)
-        mesh.positions.push_back(glm::vec3(world * glm::vec4(vec3At(pos, i), 1.0f)));
-    std::vector<glm::vec3> normals = std::move(mesh.normals);
-    normals.resize(base, glm::vec3(0.0f));
-    appendOptional(path, model, prim, "NORMAL", {3}, base, pos.count, glm::vec3(0.0f), normals,
-                   [&](const AccessorView& v, std::size_t i) { return normalMatrix * vec3At(v, i); });
-    if (normals.size() != mesh.positions.size()) allHaveNormals = false;
-    normals.resize(mesh.positions.size(), glm::vec3(0.0f));
-    mesh.normals = std::move(normals);
-    const auto uvAt = [](const AccessorView& v, std::size_t i) {
-        return glm::vec2(componentAsFloat(v, i, 0), componentAsFloat(v, i, 1));
-    };
-    appendOptional(path, model, prim, "TEXCOORD_0", {2}, base, pos.count, glm::vec2(0.0f), mesh.uvs, uvAt);
-    mesh.uvs.resize(mesh.positions.size(), glm::vec2(0.0f));
-    appendOptional(path, model, prim, "TEXCOORD_1", {2}, base, pos.count, glm::vec2(0.0f), mesh.uvs1, uvAt);
-    appendOptional(path, model, prim, "COLOR_0", {4, 3}, base, pos.count, glm::vec4(1.0f), mesh.colors,
-                   [](const AccessorView& v, std::size_t i) {
-                       return glm::vec4(componentAsFloat(v, i, 0), componentAsFloat(v, i, 1),
-                                        componentAsFloat(v, i, 2),
-                                        v.components == 4 ? componentAsFloat(v, i, 3) : 1.0f);
-                   });
+    GltfPrimitiveData d =
+        isDracoPrimitive(prim) ? decodeDracoPrimitive(path, model, prim) : readAccessors(path, model, prim);
+    const std::size_t base = mesh.positions.size(), count = d.positions.size();
+    const glm::mat3 linear(world), normalMatrix = glm::inverseTranspose(linear);
+    const bool mirrored = glm::determinant(linear) < 0.0f;
+    for (const glm::vec3& p : d.positions) mesh.positions.push_back(glm::vec3(world * glm::vec4(p, 1.0f)));
+    for (glm::vec3& n : d.normals) n = normalMatrix * n;
     // Tangents follow the surface (the model matrix, not the normal matrix); a mirror flips the bitangent.
+    for (glm::vec4& t : d.tangents)
+        t = glm::vec4(linear * glm::vec3(t), (t.w < 0.0f) != mirrored ? -1.0f : 1.0f);
+    if (d.normals.empty()) allHaveNormals = false;
+    appendOptional(mesh.normals, d.normals, base, count, glm::vec3(0.0f));
+    mesh.normals.resize(mesh.positions.size(), glm::vec3(0.0f));
+    appendOptional(mesh.uvs, d.uvs, base, count, glm::vec2(0.0f));
+    mesh.uvs.resize(mesh.positions.size(), glm::vec2(0.0f));
+    appendOptional(mesh.uvs1, d.uvs1, base, count, glm::vec2(0.0f));
+    appendOptional(mesh.colors, d.colors, base, count, glm::vec4(1.0f));
+    appendOptional(mesh.tangents, d.tangents, base, count, glm::vec4(1.0f, 0.0f, 0.0f, 1.0f));
     const int materialIndex =
         prim.material >= 0 && prim.material < defaultMaterial ? prim.material : defaultMaterial;
-    const float handedness = glm::determinant(glm::mat3(world)) < 0.0f ? -1.0f : 1.0f;
-    appendOptional(path, model, prim, "TANGENT", {4}, base, pos.count, glm::vec4(1.0f, 0.0f, 0.0f, 1.0f),
-                   mesh.tangents, [&](const AccessorView& v, std::size_t i) {
-                       const glm::vec3 t = glm::mat3(world) * vec3At(v, i);
-                       return glm::vec4(t, componentAsFloat(v, i, 3) < 0.0f ? -handedness : handedness);
-                   });
-    const bool generate = prim.attributes.count("TANGENT") == 0 &&
-                          mesh.materials[static_cast<std::size_t>(materialIndex)].normalTexture;
+    const bool generate =
+        d.tangents.empty() && mesh.materials[static_cast<std::size_t>(materialIndex)].normalTexture;
     Primitive out;
     out.firstIndex = static_cast<std::uint32_t>(mesh.indices.size());
     out.material = materialIndex;
-    if (prim.indices >= 0) {
-        const AccessorView iv = viewOf(path, model, prim.indices, "indices", 1);
-        for (std::size_t i = 0; i < iv.count; ++i) {
-            const std::uint32_t idx = indexAt(iv, i);
-            if (idx >= pos.count) fail(path.string(), "glTF index out of range of its primitive");
-            mesh.indices.push_back(base + idx);
+    if (d.indexed) {
+        for (const std::uint32_t idx : d.indices) {
+            if (idx >= count) fail(path.string(), "glTF index out of range of its primitive");
+            mesh.indices.push_back(static_cast<std::uint32_t>(base + idx));
         }
     } else {
-        for (std::uint32_t i = 0; i < pos.count; ++i) mesh.indices.push_back(base + i);
+        for (std::size_t i = 0; i < count; ++i) mesh.indices.push_back(static_cast<std::uint32_t>(base + i));
     }
     // A mirroring transform flips the winding; keep faces counter-clockwise.
     const std::size_t added = mesh.indices.size() - out.firstIndex;
     mesh.indices.resize(out.firstIndex + added / 3 * 3);
-    if (glm::determinant(glm::mat3(world)) < 0.0f)
+    if (mirrored)
         for (std::size_t t = out.firstIndex; t < mesh.indices.size(); t += 3)
             std::swap(mesh.indices[t + 1], mesh.indices[t + 2]);
     out.indexCount = static_cast<std::uint32_t>(mesh.indices.size() - out.firstIndex);
@@ -708,8 +727,16 @@ Mesh readGltf(const fs::path& path, bool binary, const fs::path& root,
     std::string err, warn;
     bool ok = false;
     try {
-        ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path.string())
-                    : loader.LoadASCIIFromFile(&model, &err, &warn, path.string());
+        // A Draco or meshopt file goes to tinygltf with what it cannot read neutralised (GltfCompression.h).
+        const std::vector<unsigned char> bytes = readFileBytes(path);
+        const std::optional<std::vector<unsigned char>> prepared = prepareForTinyGltf(bytes, binary);
+        const std::vector<unsigned char>& file = prepared ? *prepared : bytes;
+        const std::string dir = path.parent_path().string();
+        ok = binary
+                 ? loader.LoadBinaryFromMemory(&model, &err, &warn, file.data(),
+                                               static_cast<unsigned>(file.size()), dir)
+                 : loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(file.data()),
+                                              static_cast<unsigned>(file.size()), dir);
     } catch (const std::exception& e) {
         // tinygltf lets some malformed files throw (a GLB buffer of length 0: std::out_of_range; fuzz_glb).
         fail(path.string(), std::string("cannot read glTF: the file is malformed (") + e.what() + ")");
@@ -721,7 +748,8 @@ Mesh readGltf(const fs::path& path, bool binary, const fs::path& root,
     }
     // A required extension arlight does not read is named first: tinygltf fails on what it leaves out (a
     // Draco file's accessors have no buffer view) with a message that blames the accessor.
-    static const char* const read[] = {"KHR_texture_transform", "KHR_mesh_quantization",
+    static const char* const read[] = {"KHR_draco_mesh_compression",      "EXT_meshopt_compression",
+                                       "KHR_texture_transform",           "KHR_mesh_quantization",
                                        "KHR_materials_emissive_strength", "KHR_materials_ior",
                                        "KHR_materials_specular"};
     for (const std::string& ext : model.extensionsRequired)
@@ -732,6 +760,7 @@ Mesh readGltf(const fs::path& path, bool binary, const fs::path& root,
         fail(path.string(),
              "cannot read glTF: " + firstLine(err.empty() ? std::string("unknown error") : err));
     if (!warn.empty()) log::debug(path.string() + ": " + firstLine(warn));
+    decodeMeshoptViews(path, model);
 
     Mesh mesh;
     for (const tinygltf::Material& m : model.materials)

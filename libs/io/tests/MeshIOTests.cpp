@@ -285,3 +285,72 @@ TEST(MeshIO, BlenderCorpusFeaturesAreRead) {
     EXPECT_TRUE(all.baseColorTexture && all.normalTexture && all.occlusionTexture && all.emissiveTexture);
     EXPECT_TRUE(all.doubleSided);
 }
+
+namespace {
+// The largest distance from a vertex of `a` to the nearest vertex of `b` (brute force: small meshes).
+float farthestFromNearest(const std::vector<glm::vec3>& a, const std::vector<glm::vec3>& b) {
+    float worst = 0.0f;
+    for (const glm::vec3& p : a) {
+        float best = HUGE_VALF;
+        for (const glm::vec3& q : b) best = std::min(best, glm::length(p - q));
+        worst = std::max(worst, best);
+    }
+    return worst;
+}
+}  // namespace
+
+// Draco, meshopt and quantized twins of the same file (made by @gltf-transform/cli 4.5 from all.glb) read
+// as the uncompressed one: the same triangles, every vertex within the encoders' quantisation step (14
+// bits on a 1 m sphere, 6e-5 m; 16 bits for meshopt and quantize), and the same materials.
+TEST(MeshIO, CompressedTwinsMatchTheUncompressedFile) {
+    const fs::path dir = fs::path(ARLIGHT_IO_TEST_DATA) / "corpus";
+    const io::Mesh plain = io::readMesh(dir / "all.glb");
+    for (const char* twin : {"all-draco.glb", "all-meshopt.glb", "all-quantized.glb"}) {
+        const io::Mesh m = io::readMesh(dir / twin);
+        EXPECT_EQ(m.triangleCount(), plain.triangleCount()) << twin;
+        EXPECT_LT(farthestFromNearest(m.positions, plain.positions), 1e-4f) << twin;
+        EXPECT_LT(farthestFromNearest(plain.positions, m.positions), 1e-4f) << twin;
+        ASSERT_FALSE(m.materials.empty());
+        const io::Material& mat = m.materials.at(static_cast<std::size_t>(m.primitives.at(0).material));
+        EXPECT_TRUE(mat.baseColorTexture && mat.normalTexture && mat.occlusionTexture) << twin;
+        EXPECT_EQ(mat.alphaMode, io::AlphaMode::Mask) << twin;
+        EXPECT_EQ(m.tangents.size(), m.positions.size())
+            << twin << ": MikkTSpace tangents for the normal map";
+    }
+}
+
+// A compressed stream that is damaged is refused with its file named, not decoded into garbage or a crash.
+TEST(MeshIO, DamagedCompressedStreamsAreRefused) {
+    const fs::path dir = fs::path(ARLIGHT_IO_TEST_DATA) / "corpus";
+    for (const auto& [twin, fragment] :
+         {std::pair{"all-draco.glb", "Draco"}, std::pair{"all-meshopt.glb", "meshopt"}}) {
+        std::ifstream in(dir / twin, std::ios::binary);
+        std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        // The compressed geometry's bytes (the Draco stream's buffer view, the meshopt streams' ranges)
+        // overwritten with a pattern.
+        std::uint32_t jsonLength = 0;
+        std::memcpy(&jsonLength, bytes.data() + 12, 4);
+        const json j = json::parse(std::string(bytes.data() + 20, jsonLength));
+        const std::size_t bin = 20 + jsonLength + 8;
+        std::vector<std::pair<std::size_t, std::size_t>> ranges;  // (offset in the binary chunk, length)
+        for (const json& prim : j["meshes"][0]["primitives"])
+            if (prim.contains("extensions")) {
+                const json& view =
+                    j["bufferViews"]
+                     [prim["extensions"]["KHR_draco_mesh_compression"]["bufferView"].get<int>()];
+                ranges.emplace_back(view.value("byteOffset", 0), view["byteLength"].get<std::size_t>());
+            }
+        for (const json& view : j["bufferViews"])
+            if (view.contains("extensions")) {
+                const json& e = view["extensions"]["EXT_meshopt_compression"];
+                ranges.emplace_back(e.value("byteOffset", 0), e["byteLength"].get<std::size_t>());
+            }
+        ASSERT_FALSE(ranges.empty()) << twin;
+        for (const auto& [offset, length] : ranges)
+            for (std::size_t i = 0; i < length; ++i)
+                bytes[bin + offset + i] = static_cast<char>(0xA5 ^ (i * 7));
+        const fs::path bad = outDir() / (std::string("damaged-") + twin);
+        std::ofstream(bad, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+        expectMeshError(bad, fragment);
+    }
+}

@@ -1,13 +1,18 @@
 #pragma once
-// writeFileAtomically: output files appear complete or not at all (written beside the target under a
+// Whole files: read in one piece (readFileBytes), and written atomically (writeFileAtomically): output
+// files appear complete or not at all (written beside the target under a
 // temporary name, then renamed), so a failed or interrupted write never leaves a half-written file.
 
 #include <filesystem>
 #include <functional>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace arlight {
+
+/// A whole file's bytes; throws Error naming the path when it is missing, a folder, unreadable or empty.
+std::vector<unsigned char> readFileBytes(const std::filesystem::path& path);
 
 /// Writes bytes to path atomically; throws Error naming the path on failure.
 void writeFileAtomically(const std::filesystem::path& path, std::span<const unsigned char> bytes);
