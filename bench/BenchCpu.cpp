@@ -1,12 +1,18 @@
 // CPU benchmarks of the per-frame numeric paths (Google Benchmark). The GPU frame is `arlight bench ibl`,
 // the AO scaling table `arlight bench ao`.
 #include <benchmark/benchmark.h>
+#include <malloc.h>
 
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
 
 #include "arlight/ao/Occlusion.h"
 #include "arlight/ao/Surfels.h"
 #include "arlight/envmap/EnvMap.h"
+#include "arlight/io/MeshIO.h"
 #include "arlight/io/Shapes.h"
 #include "arlight/sh/Projection.h"
 
@@ -60,5 +66,119 @@ static void BM_AoTree(benchmark::State& state) {
 }
 BENCHMARK(BM_AoPairs)->Arg(32)->Arg(64)->Arg(128)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AoTree)->Arg(32)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond);
+
+// ---- Loading a large glTF ----
+
+namespace {
+// A GLB of a torus of about a million triangles (positions, normals, uvs, 32-bit indices), written once to
+// the temporary folder; `normalMap` adds a material with a 1x1 normal texture and no TANGENT, so that the
+// load generates MikkTSpace tangents. Returns the path and the decoded size of its geometry in bytes.
+std::pair<std::filesystem::path, std::size_t> millionTriangleGlb(bool normalMap) {
+    const io::Mesh torus = io::torus(1.0f, 0.4f, 708, 708);  // 2 * 708^2 = 1,002,528 triangles
+    std::string bin;
+    const auto put = [&](const void* data, std::size_t n) { bin.append(static_cast<const char*>(data), n); };
+    put(torus.positions.data(), torus.positions.size() * 12);
+    put(torus.normals.data(), torus.normals.size() * 12);
+    put(torus.uvs.data(), torus.uvs.size() * 8);
+    put(torus.indices.data(), torus.indices.size() * 4);
+    const std::size_t n = torus.positions.size(), p = n * 12, u = n * 8, i = torus.indices.size() * 4;
+    nlohmann::json j = {
+        {"asset", {{"version", "2.0"}}}, {"scenes", {{{"nodes", {0}}}}}, {"nodes", {{{"mesh", 0}}}}};
+    nlohmann::json prim = {{"attributes", {{"POSITION", 0}, {"NORMAL", 1}, {"TEXCOORD_0", 2}}},
+                           {"indices", 3}};
+    if (normalMap) {
+        // A 1x1 PNG of (128, 128, 255): a flat normal map.
+        static const unsigned char png[] = {
+            0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0x00, 0x00, 0x00, 0x0d, 0x49, 0x48,
+            0x44, 0x52, 0x00, 0x00, 0x00, 0x01, 0x00, 0x00, 0x00, 0x01, 0x08, 0x02, 0x00, 0x00,
+            0x00, 0x90, 0x77, 0x53, 0xde, 0x00, 0x00, 0x00, 0x0c, 0x49, 0x44, 0x41, 0x54, 0x08,
+            0xd7, 0x63, 0x68, 0x68, 0xf8, 0x0f, 0x00, 0x02, 0x83, 0x01, 0x80, 0xdc, 0x36, 0x23,
+            0x6b, 0x00, 0x00, 0x00, 0x00, 0x49, 0x45, 0x4e, 0x44, 0xae, 0x42, 0x60, 0x82};
+        j["images"] = {{{"bufferView", 4}, {"mimeType", "image/png"}}};
+        j["textures"] = {{{"source", 0}}};
+        j["materials"] = {{{"normalTexture", {{"index", 0}}}}};
+        prim["material"] = 0;
+        put(png, sizeof png);
+    }
+    j["meshes"] = {{{"primitives", {prim}}}};
+    j["buffers"] = {{{"byteLength", bin.size()}}};
+    j["bufferViews"] = {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", p}},
+                        {{"buffer", 0}, {"byteOffset", p}, {"byteLength", p}},
+                        {{"buffer", 0}, {"byteOffset", 2 * p}, {"byteLength", u}},
+                        {{"buffer", 0}, {"byteOffset", 2 * p + u}, {"byteLength", i}}};
+    if (normalMap)
+        j["bufferViews"].push_back(
+            {{"buffer", 0}, {"byteOffset", 2 * p + u + i}, {"byteLength", bin.size() - (2 * p + u + i)}});
+    j["accessors"] = {
+        {{"bufferView", 0},
+         {"componentType", 5126},
+         {"count", n},
+         {"type", "VEC3"},
+         {"min", {-1.4, -0.4, -1.4}},
+         {"max", {1.4, 0.4, 1.4}}},
+        {{"bufferView", 1}, {"componentType", 5126}, {"count", n}, {"type", "VEC3"}},
+        {{"bufferView", 2}, {"componentType", 5126}, {"count", n}, {"type", "VEC2"}},
+        {{"bufferView", 3}, {"componentType", 5125}, {"count", torus.indices.size()}, {"type", "SCALAR"}}};
+    std::string json = j.dump();
+    while (json.size() % 4) json.push_back(' ');
+    while (bin.size() % 4) bin.push_back('\0');
+    const std::filesystem::path path =
+        std::filesystem::temp_directory_path() /
+        (normalMap ? "arlight-bench-1m-normalmap.glb" : "arlight-bench-1m.glb");
+    std::ofstream out(path, std::ios::binary);
+    const auto u32 = [&](std::uint32_t v) { out.write(reinterpret_cast<const char*>(&v), 4); };
+    u32(0x46546C67u), u32(2), u32(static_cast<std::uint32_t>(12 + 8 + json.size() + 8 + bin.size()));
+    u32(static_cast<std::uint32_t>(json.size())), u32(0x4E4F534Au);
+    out.write(json.data(), static_cast<std::streamsize>(json.size()));
+    u32(static_cast<std::uint32_t>(bin.size())), u32(0x004E4942u);
+    out.write(bin.data(), static_cast<std::streamsize>(bin.size()));
+    return {path, 2 * p + u + i};
+}
+
+// The process's resident set now and its peak since resetPeak() (/proc/self/status VmRSS, VmHWM), bytes.
+std::size_t procStatus(const char* key) {
+    std::ifstream in("/proc/self/status");
+    for (std::string line; std::getline(in, line);)
+        if (line.rfind(key, 0) == 0) return std::stoull(line.substr(std::strlen(key))) * 1024;
+    return 0;
+}
+void resetPeak() {
+    malloc_trim(0);
+    std::ofstream("/proc/self/clear_refs") << "5";  // resets VmHWM to the current VmRSS (Linux 4.0+)
+}
+}  // namespace
+
+// io::readMesh of a 1M-triangle GLB (2 cores: the loader is single-threaded): the time per load, and the
+// load's peak memory above what the process held before, against the geometry's decoded size.
+static void loadGltf(benchmark::State& state, bool normalMap) {
+    const auto [path, decoded] = millionTriangleGlb(normalMap);
+    double peak = 0.0;
+    for (auto _ : state) {
+        state.PauseTiming();
+        resetPeak();
+        const std::size_t before = procStatus("VmRSS:");
+        state.ResumeTiming();
+        {
+            const io::Mesh m = io::readMesh(path);
+            benchmark::DoNotOptimize(m.indices.data());
+        }
+        state.PauseTiming();
+        peak = std::max(peak, static_cast<double>(procStatus("VmHWM:") - before));
+        state.ResumeTiming();
+    }
+    state.counters["triangles"] = 1002528;
+    state.counters["decoded_MB"] = static_cast<double>(decoded) / 1e6;
+    state.counters["peak_MB"] = peak / 1e6;
+    state.counters["peak_over_decoded"] = peak / static_cast<double>(decoded);
+    std::filesystem::remove(path);
+}
+static void BM_LoadGltf1M(benchmark::State& state) {
+    loadGltf(state, false);
+}
+static void BM_LoadGltf1MNormalMapped(benchmark::State& state) {
+    loadGltf(state, true);
+}
+BENCHMARK(BM_LoadGltf1M)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_LoadGltf1MNormalMapped)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 BENCHMARK_MAIN();

@@ -12,7 +12,7 @@ endif()
 
 if(ARLIGHT_BUILD_BENCH)
   add_executable(arlight_bench_cpu BenchCpu.cpp)
-  target_link_libraries(arlight_bench_cpu PRIVATE arlight::sh arlight::envmap arlight::io arlight::ao benchmark::benchmark)
+  target_link_libraries(arlight_bench_cpu PRIVATE arlight::sh arlight::envmap arlight::io arlight::ao benchmark::benchmark nlohmann_json::nlohmann_json)
   target_compile_definitions(arlight_bench_cpu PRIVATE ARLIGHT_ASSET_DIR="${ARLIGHT_ASSET_DIR}")
   arlight_target_defaults(arlight_bench_cpu)
 endif()

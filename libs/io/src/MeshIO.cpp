@@ -597,16 +597,22 @@ GltfPrimitiveData readAccessors(const fs::path& path, const tinygltf::Model& mod
 
 // Appends an optional attribute of `count` vertices after `base` (other primitives may have left `out`
 // empty): padded with `fallback` where earlier primitives had none, and where this one has none but
-// others had.
+// others had. The first primitive's values are moved, not copied (a large single-primitive file is not held
+// twice).
 template <class T>
-void appendOptional(std::vector<T>& out, const std::vector<T>& values, std::size_t base, std::size_t count,
+void appendOptional(std::vector<T>& out, std::vector<T>& values, std::size_t base, std::size_t count,
                     const T& fallback) {
     if (values.empty()) {
         if (!out.empty()) out.resize(base + count, fallback);
         return;
     }
+    if (base == 0 && out.empty()) {
+        out = std::move(values);
+        return;
+    }
     out.resize(base, fallback);
     out.insert(out.end(), values.begin(), values.end());
+    values = {};
 }
 
 // Appends one triangle primitive (from its accessors, or decoded from Draco) under the node transform
@@ -624,34 +630,40 @@ void appendPrimitive(const fs::path& path, const tinygltf::Model& model, const t
     const std::size_t base = mesh.positions.size(), count = d.positions.size();
     const glm::mat3 linear(world), normalMatrix = glm::inverseTranspose(linear);
     const bool mirrored = glm::determinant(linear) < 0.0f;
-    for (const glm::vec3& p : d.positions) mesh.positions.push_back(glm::vec3(world * glm::vec4(p, 1.0f)));
+    for (glm::vec3& p : d.positions) p = glm::vec3(world * glm::vec4(p, 1.0f));
     for (glm::vec3& n : d.normals) n = normalMatrix * n;
     // Tangents follow the surface (the model matrix, not the normal matrix); a mirror flips the bitangent.
     for (glm::vec4& t : d.tangents)
         t = glm::vec4(linear * glm::vec3(t), (t.w < 0.0f) != mirrored ? -1.0f : 1.0f);
     if (d.normals.empty()) allHaveNormals = false;
+    appendOptional(mesh.positions, d.positions, base, count, glm::vec3(0.0f));
     appendOptional(mesh.normals, d.normals, base, count, glm::vec3(0.0f));
     mesh.normals.resize(mesh.positions.size(), glm::vec3(0.0f));
     appendOptional(mesh.uvs, d.uvs, base, count, glm::vec2(0.0f));
     mesh.uvs.resize(mesh.positions.size(), glm::vec2(0.0f));
     appendOptional(mesh.uvs1, d.uvs1, base, count, glm::vec2(0.0f));
     appendOptional(mesh.colors, d.colors, base, count, glm::vec4(1.0f));
+    const bool fileTangents = !d.tangents.empty();
     appendOptional(mesh.tangents, d.tangents, base, count, glm::vec4(1.0f, 0.0f, 0.0f, 1.0f));
     const int materialIndex =
         prim.material >= 0 && prim.material < defaultMaterial ? prim.material : defaultMaterial;
     const bool generate =
-        d.tangents.empty() && mesh.materials[static_cast<std::size_t>(materialIndex)].normalTexture;
+        !fileTangents && mesh.materials[static_cast<std::size_t>(materialIndex)].normalTexture;
     Primitive out;
     out.firstIndex = static_cast<std::uint32_t>(mesh.indices.size());
     out.material = materialIndex;
-    if (d.indexed) {
-        for (const std::uint32_t idx : d.indices) {
-            if (idx >= count) fail(path.string(), "glTF index out of range of its primitive");
-            mesh.indices.push_back(static_cast<std::uint32_t>(base + idx));
-        }
-    } else {
-        for (std::size_t i = 0; i < count; ++i) mesh.indices.push_back(static_cast<std::uint32_t>(base + i));
+    if (!d.indexed) {
+        d.indices.resize(count);
+        for (std::size_t i = 0; i < count; ++i) d.indices[i] = static_cast<std::uint32_t>(i);
     }
+    for (std::uint32_t& idx : d.indices) {
+        if (idx >= count) fail(path.string(), "glTF index out of range of its primitive");
+        idx += static_cast<std::uint32_t>(base);
+    }
+    if (mesh.indices.empty())
+        mesh.indices = std::move(d.indices);
+    else
+        mesh.indices.insert(mesh.indices.end(), d.indices.begin(), d.indices.end());
     // A mirroring transform flips the winding; keep faces counter-clockwise.
     const std::size_t added = mesh.indices.size() - out.firstIndex;
     mesh.indices.resize(out.firstIndex + added / 3 * 3);

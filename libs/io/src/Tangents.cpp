@@ -61,55 +61,64 @@ struct Triangle {
 struct Group {
     int vertex = 0;  // the welded vertex it is at
     bool orientPreserving = false;
-    std::vector<int> triangles;
+    std::size_t begin = 0, end = 0;  // its triangles: Problem::groupTriangles[begin, end)
 };
 
-struct TSpace {
-    glm::vec3 os{1.0f, 0.0f, 0.0f};
-    bool orient = false;
-};
-
-// The problem: corners (welded), their attributes, the good triangles and their derivatives.
+// The problem: the vertices, the corners (welded), the good triangles and their derivatives.
 struct Problem {
-    std::span<const glm::vec3> positions, normals;
-    std::vector<glm::vec2> uvs;  // v up
-    std::vector<int> welded;     // corner -> representative corner
+    std::span<const glm::vec3> positions, normals;  // per vertex
+    std::vector<glm::vec2> uvs;                     // per vertex, v up
+    std::span<const std::uint32_t> indices;         // corner -> vertex
+    std::vector<int> welded;                        // corner -> representative corner
+    std::size_t corners() const { return indices.size(); }
+    const glm::vec3& P(int c) const { return positions[indices[static_cast<std::size_t>(c)]]; }
+    const glm::vec3& N(int c) const { return normals[indices[static_cast<std::size_t>(c)]]; }
+    const glm::vec2& U(int c) const { return uvs[indices[static_cast<std::size_t>(c)]]; }
     std::vector<int> good;       // the triangles with area in position, in order
     std::vector<Triangle> tris;  // per good triangle
     std::vector<Group> groups;
+    std::vector<int> groupTriangles;  // every group's triangles, one group after another
+    std::span<const int> trianglesOf(const Group& g) const {
+        return std::span<const int>(groupTriangles).subspan(g.begin, g.end - g.begin);
+    }
     int corner(int goodTri, int k) const { return welded[3 * good[static_cast<std::size_t>(goodTri)] + k]; }
 };
 
+// Step 1: corners with equal position, normal and uv are one vertex, represented by the first such corner
+// (the corners of one mesh vertex are equal by construction; distinct vertices may be too).
 void weld(Problem& p) {
-    std::unordered_map<CornerKey, int, CornerKeyHash> first;
-    p.welded.resize(p.positions.size());
-    for (std::size_t c = 0; c < p.positions.size(); ++c) {
-        const glm::vec3 &x = p.positions[c], &n = p.normals[c];
-        const glm::vec2& t = p.uvs[c];
+    std::unordered_map<CornerKey, int, CornerKeyHash> classOf;
+    std::vector<int> vertexClass(p.positions.size());
+    for (std::size_t v = 0; v < p.positions.size(); ++v) {
+        const glm::vec3 &x = p.positions[v], &n = p.normals[v];
+        const glm::vec2& t = p.uvs[v];
         const CornerKey key{
             {x.x + 0.0f, x.y + 0.0f, x.z + 0.0f, n.x + 0.0f, n.y + 0.0f, n.z + 0.0f, t.x + 0.0f, t.y + 0.0f}};
-        p.welded[c] = first.emplace(key, static_cast<int>(c)).first->second;
+        vertexClass[v] = classOf.emplace(key, static_cast<int>(classOf.size())).first->second;
+    }
+    std::vector<int> firstCorner(classOf.size(), -1);
+    p.welded.resize(p.corners());
+    for (std::size_t c = 0; c < p.corners(); ++c) {
+        int& first = firstCorner[static_cast<std::size_t>(vertexClass[p.indices[c]])];
+        if (first < 0) first = static_cast<int>(c);
+        p.welded[c] = first;
     }
 }
 
 // Step 2: each good triangle's derivatives (the reference's equations 18 and 19) and orientation.
 void initTriangles(Problem& p) {
-    const std::size_t triangles = p.positions.size() / 3;
+    const std::size_t triangles = p.corners() / 3;
     for (std::size_t t = 0; t < triangles; ++t) {
-        const glm::vec3 &a = p.positions[p.welded[3 * t]], &b = p.positions[p.welded[3 * t + 1]],
-                        &c = p.positions[p.welded[3 * t + 2]];
+        const glm::vec3 &a = p.P(p.welded[3 * t]), &b = p.P(p.welded[3 * t + 1]),
+                        &c = p.P(p.welded[3 * t + 2]);
         if (!(a == b || a == c || b == c)) p.good.push_back(static_cast<int>(t));
     }
     p.tris.resize(p.good.size());
     for (std::size_t f = 0; f < p.good.size(); ++f) {
         const int i0 = p.corner(static_cast<int>(f), 0), i1 = p.corner(static_cast<int>(f), 1),
                   i2 = p.corner(static_cast<int>(f), 2);
-        const glm::vec2 t21 = p.uvs[static_cast<std::size_t>(i1)] - p.uvs[static_cast<std::size_t>(i0)];
-        const glm::vec2 t31 = p.uvs[static_cast<std::size_t>(i2)] - p.uvs[static_cast<std::size_t>(i0)];
-        const glm::vec3 d1 =
-            p.positions[static_cast<std::size_t>(i1)] - p.positions[static_cast<std::size_t>(i0)];
-        const glm::vec3 d2 =
-            p.positions[static_cast<std::size_t>(i2)] - p.positions[static_cast<std::size_t>(i0)];
+        const glm::vec2 t21 = p.U(i1) - p.U(i0), t31 = p.U(i2) - p.U(i0);
+        const glm::vec3 d1 = p.P(i1) - p.P(i0), d2 = p.P(i2) - p.P(i0);
         const float signedArea = t21.x * t31.y - t21.y * t31.x;
         const glm::vec3 os = t31.y * d1 - t21.y * d2, ot = -t31.x * d1 + t21.x * d2;
         Triangle& tri = p.tris[f];
@@ -186,7 +195,7 @@ void growGroup(Problem& p, int g, int start) {
         if (tri.groupWithAny && tri.group[0] == -1 && tri.group[1] == -1 && tri.group[2] == -1)
             tri.orientPreserving = group.orientPreserving;
         if (tri.orientPreserving != group.orientPreserving) continue;
-        group.triangles.push_back(f);
+        p.groupTriangles.push_back(f);
         tri.group[static_cast<std::size_t>(k)] = g;
         const int left = tri.neighbour[static_cast<std::size_t>(k)],
                   right = tri.neighbour[static_cast<std::size_t>((k + 2) % 3)];
@@ -200,8 +209,9 @@ void buildGroups(Problem& p) {
         for (int k = 0; k < 3; ++k) {
             const Triangle& tri = p.tris[static_cast<std::size_t>(f)];
             if (tri.groupWithAny || tri.group[static_cast<std::size_t>(k)] != -1) continue;
-            p.groups.push_back(Group{p.corner(f, k), tri.orientPreserving, {}});
+            p.groups.push_back(Group{p.corner(f, k), tri.orientPreserving, p.groupTriangles.size(), 0});
             growGroup(p, static_cast<int>(p.groups.size()) - 1, f);
+            p.groups.back().end = p.groupTriangles.size();
         }
 }
 
@@ -213,11 +223,10 @@ glm::vec3 evalTangent(const Problem& p, const std::vector<int>& members, int ver
         const Triangle& tri = p.tris[static_cast<std::size_t>(f)];
         if (tri.groupWithAny) continue;
         const int k = cornerOfVertex(p, f, vertex);
-        const glm::vec3 n = p.normals[static_cast<std::size_t>(vertex)];
+        const glm::vec3 n = p.N(vertex);
         const glm::vec3 os = projectOnPlane(tri.os, n);
-        const glm::vec3 p0 = p.positions[static_cast<std::size_t>(p.corner(f, (k + 2) % 3))];
-        const glm::vec3 p1 = p.positions[static_cast<std::size_t>(vertex)];
-        const glm::vec3 p2 = p.positions[static_cast<std::size_t>(p.corner(f, (k + 1) % 3))];
+        const glm::vec3 p0 = p.P(p.corner(f, (k + 2) % 3)), p1 = p.P(vertex),
+                        p2 = p.P(p.corner(f, (k + 1) % 3));
         const glm::vec3 v1 = projectOnPlane(p0 - p1, n), v2 = projectOnPlane(p2 - p1, n);
         const float angle = std::acos(std::clamp(glm::dot(v1, v2), -1.0f, 1.0f));
         sum += angle * os;
@@ -227,17 +236,17 @@ glm::vec3 evalTangent(const Problem& p, const std::vector<int>& members, int ver
 
 // The tangents of each group's corners. A group splits into subgroups of triangles whose tangents lie
 // within the reference's default angular threshold (180 degrees: all of them, unless exactly opposite).
-void groupTangents(const Problem& p, std::vector<TSpace>& out) {
+void groupTangents(const Problem& p, std::vector<glm::vec4>& out) {
     const float thresholdCos = -1.0f;  // cos(180 degrees) in float, as the reference computes it
     for (std::size_t g = 0; g < p.groups.size(); ++g) {
         const Group& group = p.groups[g];
-        const glm::vec3 n = p.normals[static_cast<std::size_t>(group.vertex)];
+        const glm::vec3 n = p.N(group.vertex);
         std::vector<std::pair<std::vector<int>, glm::vec3>> subgroups;
-        for (const int f : group.triangles) {
+        for (const int f : p.trianglesOf(group)) {
             const Triangle& tf = p.tris[static_cast<std::size_t>(f)];
             const glm::vec3 os = projectOnPlane(tf.os, n), ot = projectOnPlane(tf.ot, n);
             std::vector<int> members;
-            for (const int t : group.triangles) {
+            for (const int t : p.trianglesOf(group)) {
                 const Triangle& tt = p.tris[static_cast<std::size_t>(t)];
                 const bool similar = glm::dot(os, projectOnPlane(tt.os, n)) > thresholdCos &&
                                      glm::dot(ot, projectOnPlane(tt.ot, n)) > thresholdCos;
@@ -253,20 +262,20 @@ void groupTangents(const Problem& p, std::vector<TSpace>& out) {
             }
             const int k = cornerOfVertex(p, f, group.vertex);
             out[static_cast<std::size_t>(3 * p.good[static_cast<std::size_t>(f)] + k)] =
-                TSpace{it->second, group.orientPreserving};
+                glm::vec4(it->second, group.orientPreserving ? 1.0f : -1.0f);
         }
     }
 }
 
 // Step 4: a corner of a triangle without area takes the tangent of the first good corner at its vertex.
-void degenerateCorners(const Problem& p, std::vector<TSpace>& out) {
+void degenerateCorners(const Problem& p, std::vector<glm::vec4>& out) {
     std::unordered_map<int, std::size_t> firstGood;
     for (std::size_t f = 0; f < p.good.size(); ++f)
         for (int k = 0; k < 3; ++k)
             firstGood.emplace(p.corner(static_cast<int>(f), k), 3 * static_cast<std::size_t>(p.good[f]) + k);
-    std::vector<bool> isGood(p.positions.size() / 3, false);
+    std::vector<bool> isGood(p.corners() / 3, false);
     for (const int t : p.good) isGood[static_cast<std::size_t>(t)] = true;
-    for (std::size_t c = 0; c < p.positions.size(); ++c) {
+    for (std::size_t c = 0; c < p.corners(); ++c) {
         if (isGood[c / 3]) continue;
         const auto it = firstGood.find(p.welded[c]);
         if (it != firstGood.end()) out[c] = out[it->second];
@@ -276,22 +285,22 @@ void degenerateCorners(const Problem& p, std::vector<TSpace>& out) {
 }  // namespace
 
 std::vector<glm::vec4> mikkTSpaceCorners(std::span<const glm::vec3> positions,
-                                         std::span<const glm::vec3> normals, std::span<const glm::vec2> uvs) {
+                                         std::span<const glm::vec3> normals, std::span<const glm::vec2> uvs,
+                                         std::span<const std::uint32_t> indices) {
     Problem p;
     p.positions = positions;
     p.normals = normals;
+    p.indices = indices;
     p.uvs.reserve(uvs.size());
     for (const glm::vec2& t : uvs) p.uvs.emplace_back(t.x, 1.0f - t.y);
     weld(p);
     initTriangles(p);
     findNeighbours(p);
     buildGroups(p);
-    std::vector<TSpace> spaces(positions.size());
-    groupTangents(p, spaces);
-    degenerateCorners(p, spaces);
-    std::vector<glm::vec4> out(spaces.size());
-    for (std::size_t c = 0; c < spaces.size(); ++c)
-        out[c] = glm::vec4(spaces[c].os, spaces[c].orient ? 1.0f : -1.0f);
+    // A corner no group reaches (a triangle without texture area, alone) keeps the reference's default.
+    std::vector<glm::vec4> out(indices.size(), glm::vec4(1.0f, 0.0f, 0.0f, -1.0f));
+    groupTangents(p, out);
+    degenerateCorners(p, out);
     return out;
 }
 
@@ -302,13 +311,9 @@ void generateTangents(Mesh& mesh, std::span<const std::size_t> primitives) {
         const Material& material = mesh.materials.at(static_cast<std::size_t>(prim.material));
         const bool second = material.normalTexture.texCoord == 1 && mesh.uvs1.size() == mesh.positions.size();
         const std::vector<glm::vec2>& set = second ? mesh.uvs1 : mesh.uvs;
-        std::vector<glm::vec3> pos(prim.indexCount), nrm(prim.indexCount);
-        std::vector<glm::vec2> uv(prim.indexCount);
-        for (std::uint32_t c = 0; c < prim.indexCount; ++c) {
-            const std::uint32_t v = mesh.indices[prim.firstIndex + c];
-            pos[c] = mesh.positions[v], nrm[c] = mesh.normals[v], uv[c] = set[v];
-        }
-        const std::vector<glm::vec4> corners = mikkTSpaceCorners(pos, nrm, uv);
+        const std::vector<glm::vec4> corners = mikkTSpaceCorners(
+            mesh.positions, mesh.normals, set,
+            std::span<const std::uint32_t>(mesh.indices).subspan(prim.firstIndex, prim.indexCount));
         // The first corner at a vertex sets its tangent; a corner with another tangent gets a copy of it.
         std::vector<char> seen(mesh.positions.size(), 0);
         std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> copies;

@@ -211,8 +211,11 @@ TEST(MeshIO, GltfOcclusionTextureIsLinearWithItsStrength) {
 
 // A required extension arlight does not read is named (a Draco file said "accessor[0] invalid bufferView").
 TEST(MeshIO, AnUnsupportedRequiredExtensionIsNamed) {
-    expectMeshError(fs::path(ARLIGHT_IO_TEST_DATA) / "draco-required.gltf",
-                    "requires the glTF extension KHR_draco_mesh_compression, which arlight does not read");
+    // KTX2 textures (KHR_texture_basisu): no Debian package decodes Basis Universal.
+    expectMeshError(fs::path(ARLIGHT_IO_TEST_DATA) / "basisu-required.gltf",
+                    "requires the glTF extension KHR_texture_basisu, which arlight does not read");
+    // A Draco primitive whose stream is not Draco (its buffer view holds plain indices).
+    expectMeshError(fs::path(ARLIGHT_IO_TEST_DATA) / "draco-required.gltf", "cannot decode Draco mesh");
 }
 
 // A model reads files in its own folder only: buffers, MTL files and textures outside it (by `..` or by a

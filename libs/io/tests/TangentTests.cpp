@@ -12,19 +12,8 @@ namespace fs = std::filesystem;
 using namespace arlight;
 
 namespace {
-// The corners of a mesh's triangles, as mikkTSpaceCorners takes them.
-struct Corners {
-    std::vector<glm::vec3> positions, normals;
-    std::vector<glm::vec2> uvs;
-};
-Corners cornersOf(const io::Mesh& m) {
-    Corners c;
-    for (const std::uint32_t i : m.indices) {
-        c.positions.push_back(m.positions[i]);
-        c.normals.push_back(m.normals[i]);
-        c.uvs.push_back(m.uvs[i]);
-    }
-    return c;
+std::vector<glm::vec4> cornerTangents(const io::Mesh& m) {
+    return io::mikkTSpaceCorners(m.positions, m.normals, m.uvs, m.indices);
 }
 
 // A unit quad in the z = 0 plane facing +Z, u along +X and v (glTF: down the image) along -Y.
@@ -46,8 +35,7 @@ io::Mesh quad(bool mirrorU) {
 TEST(Tangents, AFlatQuadHasTheAnalyticFrame) {
     for (const bool mirror : {false, true}) {
         const io::Mesh m = quad(mirror);
-        const Corners c = cornersOf(m);
-        const std::vector<glm::vec4> t = io::mikkTSpaceCorners(c.positions, c.normals, c.uvs);
+        const std::vector<glm::vec4> t = cornerTangents(m);
         ASSERT_EQ(t.size(), 6u);
         for (const glm::vec4& v : t) {
             const glm::vec3 expected = mirror ? glm::vec3(-1, 0, 0) : glm::vec3(1, 0, 0);
@@ -64,8 +52,7 @@ TEST(Tangents, AFlatQuadHasTheAnalyticFrame) {
 TEST(Tangents, MikkTSpaceMatchesBlender) {
     const io::Mesh m = io::readMesh(fs::path(ARLIGHT_IO_TEST_DATA) / "mikktspace-suzanne.gltf");
     ASSERT_EQ(m.tangents.size(), m.positions.size()) << "the file's TANGENT is read";
-    const Corners c = cornersOf(m);
-    const std::vector<glm::vec4> t = io::mikkTSpaceCorners(c.positions, c.normals, c.uvs);
+    const std::vector<glm::vec4> t = cornerTangents(m);
     int signs = 0, negative = 0, worse = 0;
     float worst = 0.0f;
     for (std::size_t k = 0; k < t.size(); ++k) {

@@ -17,7 +17,9 @@
 // them); the result is glTF's TANGENT: bitangent = w * cross(normal, tangent).
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
+#include <vector>
 
 #include "arlight/io/Mesh.h"
 
@@ -30,9 +32,11 @@ namespace arlight::io {
 /// get (1, 0, 0, 1).
 void generateTangents(Mesh& mesh, std::span<const std::size_t> primitives);
 
-/// The per-corner MikkTSpace tangents of a triangle list (3 corners per triangle; texture coordinates as
-/// stored, with v down), without any splitting: the core of generateTangents, exposed for tests.
+/// The MikkTSpace tangent of each corner of the triangles `indices` (3 per triangle) over per-vertex
+/// positions, unit normals and texture coordinates (as stored, v down), without any splitting: the core of
+/// generateTangents, exposed for tests.
 std::vector<glm::vec4> mikkTSpaceCorners(std::span<const glm::vec3> positions,
-                                         std::span<const glm::vec3> normals, std::span<const glm::vec2> uvs);
+                                         std::span<const glm::vec3> normals, std::span<const glm::vec2> uvs,
+                                         std::span<const std::uint32_t> indices);
 
 }  // namespace arlight::io
