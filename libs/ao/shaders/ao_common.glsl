@@ -14,7 +14,7 @@ layout(std430, binding = 3) writeonly buffer Result { float outAcc[]; };
 #if MODEL == 2
 layout(std430, binding = 4) readonly buffer AdjOffsets { uint adjOffsets[]; };
 layout(std430, binding = 5) readonly buffer AdjTriangles { uint adjTriangles[]; };
-layout(std430, binding = 6) readonly buffer Triangles { uvec4 triangles[]; };  // corner slots
+layout(std430, binding = 6) readonly buffer Triangles { uvec4 triangles[]; };  // corner slots, opacity bits
 #endif
 
 struct Node {
@@ -119,7 +119,7 @@ float nearEmitter(uint i, uint j, float w, vec3 p, vec3 lifted, vec3 n) {
         }
         if (!first) continue;
         uint b = uSide > 0.0 ? t.y : t.z, cc = uSide > 0.0 ? t.z : t.y;
-        sum += triangleFormFactor(lifted, n, posArea[t.x].xyz, posArea[b].xyz, posArea[cc].xyz) * weighted / 3.0;
+        sum += triangleFormFactor(lifted, n, posArea[t.x].xyz, posArea[b].xyz, posArea[cc].xyz) * weighted / 3.0 * uintBitsToFloat(t.w);
     }
     return sum;
 }

@@ -1,6 +1,7 @@
 #include "arlight/ao/GpuOcclusion.h"
 
 #include <chrono>
+#include <cstring>
 #include <numeric>
 #include <span>
 #include <string>
@@ -167,9 +168,13 @@ void GpuOcclusion::Impl::buildLayout(const Surfels& s) {
     }
     std::vector<std::uint32_t> tris;
     tris.reserve(s.triangles().size() / 3 * 4);
-    for (std::size_t t = 0; t < s.triangles().size(); t += 3)
+    // (corner slots, the triangle's opacity as float bits)
+    for (std::size_t t = 0; t < s.triangles().size(); t += 3) {
+        std::uint32_t opacity;
+        std::memcpy(&opacity, &s.triangleOpacity()[t / 3], 4);
         tris.insert(tris.end(), {surfelToSlot[s.triangles()[t]], surfelToSlot[s.triangles()[t + 1]],
-                                 surfelToSlot[s.triangles()[t + 2]], 0u});
+                                 surfelToSlot[s.triangles()[t + 2]], opacity});
+    }
     adjOffsets.set(offsets.data(), offsets.size() * 4);
     adjTriangles.set(adj.data(), adj.size() * 4);
     triangles.set(tris.data(), tris.size() * 4);

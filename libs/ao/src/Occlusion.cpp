@@ -79,7 +79,7 @@ float nearCorrection(const Surfels& s, const Receiver& r, const Settings& st, co
             // Front faces block when side = -1: the same triangle with the opposite winding.
             const glm::vec3 a = s.position(c[0]), b = s.position(r.side > 0.0f ? c[1] : c[2]),
                             cc = s.position(r.side > 0.0f ? c[2] : c[1]);
-            sum += triangleFormFactor(r.lifted, r.n, a, b, cc) * weighted / 3.0f;
+            sum += triangleFormFactor(r.lifted, r.n, a, b, cc) * weighted / 3.0f * s.triangleOpacity()[t / 3];
         }
     }
     return sum;

@@ -30,9 +30,13 @@ struct CellHash {
 
 }  // namespace
 
-Surfels::Surfels(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices) {
+Surfels::Surfels(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices,
+                 std::span<const float> triangleOpacity) {
     if (indices.size() % 3 != 0)
         throw Error("mesh: index count " + std::to_string(indices.size()) + " is not a multiple of 3");
+    if (!triangleOpacity.empty() && triangleOpacity.size() != indices.size() / 3)
+        throw Error("mesh: " + std::to_string(triangleOpacity.size()) + " triangle opacities for " +
+                    std::to_string(indices.size() / 3) + " triangles");
     for (std::uint32_t i : indices)
         if (i >= positions.size())
             throw Error("mesh: index " + std::to_string(i) + " is out of range (" +
@@ -84,6 +88,8 @@ Surfels::Surfels(std::span<const glm::vec3> positions, std::span<const std::uint
                       c = mVertexToSurfel[indices[t + 2]];
         if (a == b || b == c || a == c) continue;
         mTriangles.insert(mTriangles.end(), {a, b, c});
+        const float o = triangleOpacity.empty() ? 1.0f : triangleOpacity[t / 3];
+        mTriangleOpacity.push_back(std::isfinite(o) ? std::clamp(o, 0.0f, 1.0f) : 1.0f);
     }
 
     // Surfel -> adjacent triangles (CSR).
@@ -116,7 +122,7 @@ void Surfels::update(std::span<const glm::vec3> positions) {
         const float area = 0.5f * glm::length(cross);
         if (!(area > 0.0f) || !std::isfinite(area)) continue;
         for (std::uint32_t s : {a, b, c}) {
-            mArea[s] += area / 3.0f;
+            mArea[s] += mTriangleOpacity[t / 3] * area / 3.0f;
             normal[s] += 0.5f * cross;
         }
     }

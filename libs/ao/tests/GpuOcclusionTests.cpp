@@ -57,6 +57,24 @@ TEST_F(GpuOcclusionTest, MatchesTheCpuReference) {
             }
 }
 
+// Triangle opacities (see-through materials) weight the GPU's emitters as the CPU reference's.
+TEST_F(GpuOcclusionTest, TriangleOpacityMatchesTheCpuReference) {
+    const io::Mesh bunny = io::readMesh(ARLIGHT_ASSET_DIR "/models/bunny.obj");
+    std::vector<float> opacity(bunny.indices.size() / 3);
+    for (std::size_t t = 0; t < opacity.size(); ++t) opacity[t] = static_cast<float>(t % 5) / 4.0f;
+    const Surfels s(bunny.positions, bunny.indices, opacity);
+    GpuOcclusion gpuAo;
+    for (Method m : {Method::Pairs, Method::Tree}) {
+        Settings st;
+        st.method = m;
+        st.shadow = ShadowModel::Triangle;
+        Occlusion cpu(st);
+        gpuAo.setSettings(st);
+        gpuAo.compute(s);
+        compare(gpuAo.read(), cpu.compute(s), std::string("opacity ") + toString(m));
+    }
+}
+
 TEST_F(GpuOcclusionTest, PerVertexBufferFollowsTheWeld) {
     // A UV sphere has seam and pole duplicates: each vertex must get its surfel's value.
     const io::Mesh sphere = io::uvSphere(1.0f, 16, 32);

@@ -484,3 +484,36 @@ TEST(RayTraced, OtherReceiversSeeTheMeshAsACap) {
     EXPECT_EQ(ao::rayTracedAccessibilityAt(none, points, normals, st).accessibility,
               std::vector<float>(2, 1.0f));
 }
+
+// A see-through occluder occludes by its opacity (a MASK cut-out's holes, a BLEND surface's alpha): a
+// sphere above the middle of a floor takes from the floor's centre in proportion to its triangles'
+// opacity (exactly so for far discs and the exact triangles; the disc term is nearly linear in area at
+// this distance), nothing at opacity 0, and the CPU reference's triangle near field scales the same.
+TEST(Occlusion, SeeThroughTrianglesOccludeByTheirOpacity) {
+    io::Mesh scene = io::planeGrid(4.0f, 41);
+    const std::uint32_t floorTriangles = static_cast<std::uint32_t>(scene.indices.size() / 3);
+    io::Mesh ball = io::uvSphere(0.25f, 12, 24);
+    const auto base = static_cast<std::uint32_t>(scene.positions.size());
+    for (const glm::vec3& p : ball.positions) scene.positions.push_back(p + glm::vec3(0, 1.0f, 0));
+    for (const std::uint32_t i : ball.indices) scene.indices.push_back(base + i);
+    std::size_t centre = 0;
+    for (std::size_t v = 0; v < base; ++v)
+        if (glm::length(scene.positions[v]) < glm::length(scene.positions[centre])) centre = v;
+    for (const ShadowModel model : {ShadowModel::Disc, ShadowModel::Triangle}) {
+        const Settings st = settingsFor(Method::Pairs, model, 1);
+        std::vector<float> taken;
+        for (const float opacity : {0.0f, 0.5f, 1.0f}) {
+            std::vector<float> o(scene.indices.size() / 3, opacity);
+            std::fill(o.begin(), o.begin() + floorTriangles, 1.0f);
+            const Surfels s(scene.positions, scene.indices, o);
+            Occlusion occ(st);
+            taken.push_back(1.0f - s.toVertices(occ.compute(s))[centre]);
+        }
+        EXPECT_LT(taken[0], 1e-4f) << toString(model) << ": a fully transparent ball occludes nothing";
+        EXPECT_GT(taken[2], 0.02f) << toString(model);
+        EXPECT_NEAR(taken[1] / taken[2], 0.5f, 0.03f)
+            << toString(model) << ": half opaque, half the occlusion";
+    }
+    EXPECT_THROW(Surfels(scene.positions, scene.indices, std::vector<float>(3, 1.0f)), Error)
+        << "one opacity per triangle";
+}

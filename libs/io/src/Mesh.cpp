@@ -1,5 +1,7 @@
 #include "arlight/io/Mesh.h"
 
+#include <algorithm>
+#include <cmath>
 #include <glm/geometric.hpp>
 #include <limits>
 #include <unordered_map>
@@ -13,6 +15,59 @@ void Mesh::bounds(glm::vec3& min, glm::vec3& max) const {
         min = glm::min(min, p);
         max = glm::max(max, p);
     }
+}
+
+glm::vec4 TextureRef::nearest(const glm::vec2& uvIn) const {
+    const glm::vec2 uv = apply(uvIn);
+    const auto texel = [](float t, int size, Wrap wrap) {
+        const float x = t * static_cast<float>(size);
+        const float f = std::isfinite(x) ? std::floor(x) : 0.0f;
+        long i = static_cast<long>(std::clamp(f, -1e9f, 1e9f));
+        const long n = size;
+        switch (wrap) {
+            case Wrap::ClampToEdge:
+                return static_cast<int>(std::clamp(i, 0L, n - 1));
+            case Wrap::MirroredRepeat: {
+                const long m = ((i % (2 * n)) + 2 * n) % (2 * n);
+                return static_cast<int>(m < n ? m : 2 * n - 1 - m);
+            }
+            default:
+                return static_cast<int>(((i % n) + n) % n);
+        }
+    };
+    return image->at(texel(uv.x, image->width(), wrapS), texel(uv.y, image->height(), wrapT));
+}
+
+std::vector<float> triangleOpacity(const Mesh& mesh) {
+    std::vector<float> out(mesh.indices.size() / 3, 1.0f);
+    for (const Primitive& prim : mesh.primitives) {
+        const Material& m = mesh.materials.at(static_cast<std::size_t>(prim.material));
+        if (m.alphaMode == AlphaMode::Opaque) continue;
+        const TextureRef& tex = m.baseColorTexture;
+        const std::vector<glm::vec2>& set = tex.texCoord == 1 && !mesh.uvs1.empty() ? mesh.uvs1 : mesh.uvs;
+        for (std::uint32_t t = prim.firstIndex / 3; t < (prim.firstIndex + prim.indexCount) / 3; ++t) {
+            const std::uint32_t* v = &mesh.indices[3 * static_cast<std::size_t>(t)];
+            float sum = 0.0f;
+            // 16 points: the centroids of the triangle cut into 16 equal triangles (10 up, 6 down).
+            for (int k = 0; k < 16; ++k) {
+                const bool up = k < 10;
+                int i = 0, j = up ? k : k - 10;
+                for (int row = up ? 4 : 3; j >= row; j -= row--) ++i;  // (i, j) with i + j < rows
+                const float shift = up ? 1.0f / 3.0f : 2.0f / 3.0f;
+                const float w1 = (static_cast<float>(i) + shift) / 4.0f,
+                            w2 = (static_cast<float>(j) + shift) / 4.0f;
+                const float w0 = 1.0f - w1 - w2;
+                float alpha = m.baseColor.a;
+                if (tex && v[0] < set.size() && v[1] < set.size() && v[2] < set.size())
+                    alpha *= tex.nearest(w0 * set[v[0]] + w1 * set[v[1]] + w2 * set[v[2]]).a;
+                if (mesh.colors.size() == mesh.positions.size())
+                    alpha *= w0 * mesh.colors[v[0]].a + w1 * mesh.colors[v[1]].a + w2 * mesh.colors[v[2]].a;
+                sum += m.alphaMode == AlphaMode::Mask ? (alpha >= m.alphaCutoff ? 1.0f : 0.0f) : alpha;
+            }
+            out[t] = std::clamp(sum / 16.0f, 0.0f, 1.0f);
+        }
+    }
+    return out;
 }
 
 std::uint32_t Mesh::duplicateVertex(std::uint32_t v) {

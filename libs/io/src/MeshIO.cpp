@@ -720,22 +720,35 @@ Mesh readGltf(const fs::path& path, bool binary, const fs::path& root,
     GltfFiles files{root, path.parent_path().string(), {}};
     loader.SetFsCallbacks(gltfFiles(files));
     // tinygltf decodes images with stb: the same header checks as readImage first (a Radiance run of 0
-    // would hang it, a tiny PNG could claim 4 GB).
-    std::string imageError;
+    // would hang it, a tiny PNG could claim 4 GB). An image in a buffer view gets that view's bytes without
+    // tinygltf checking that they lie in the buffer (fuzz_glb): the callback checks, before reading them.
+    struct ImageCheck {
+        std::string error;
+        const tinygltf::Model* model;
+    } imageCheck{{}, &model};
     loader.SetImageLoader(
         [](tinygltf::Image* image, const int index, std::string* err, std::string* warn, int w, int h,
            const unsigned char* bytes, int size, void* user) {
+            auto& check = *static_cast<ImageCheck*>(user);
             try {
-                checkImageBytes("image " + std::to_string(index),
-                                std::vector<unsigned char>(bytes, bytes + size));
-            } catch (const Error& e) {
-                *static_cast<std::string*>(user) = e.what();
+                const std::string name = "image " + std::to_string(index);
+                if (image->bufferView >= 0) {
+                    const tinygltf::BufferView& bv =
+                        check.model->bufferViews.at(static_cast<std::size_t>(image->bufferView));
+                    const std::size_t buffer =
+                        check.model->buffers.at(static_cast<std::size_t>(bv.buffer)).data.size();
+                    if (bv.byteOffset > buffer || bv.byteLength > buffer - bv.byteOffset)
+                        throw Error(name + ": its buffer view reads past the end of its buffer");
+                }
+                checkImageBytes(name, std::vector<unsigned char>(bytes, bytes + size));
+            } catch (const std::exception& e) {
+                check.error = e.what();
                 if (err) *err += e.what();
                 return false;
             }
             return tinygltf::LoadImageData(image, index, err, warn, w, h, bytes, size, nullptr);
         },
-        &imageError);
+        &imageCheck);
     std::string err, warn;
     bool ok = false;
     try {
@@ -753,7 +766,7 @@ Mesh readGltf(const fs::path& path, bool binary, const fs::path& root,
         // tinygltf lets some malformed files throw (a GLB buffer of length 0: std::out_of_range; fuzz_glb).
         fail(path.string(), std::string("cannot read glTF: the file is malformed (") + e.what() + ")");
     }
-    if (!imageError.empty()) fail(path.string(), "glTF " + imageError);
+    if (!imageCheck.error.empty()) fail(path.string(), "glTF " + imageCheck.error);
     if (!files.refused.empty()) {
         const fs::path refused = fs::path(files.refused).lexically_relative(path.parent_path());
         requireInside(path, files.refused, refused.empty() ? files.refused : refused.string(), root);

@@ -322,6 +322,13 @@ TEST(MeshIO, CompressedTwinsMatchTheUncompressedFile) {
     }
 }
 
+// An image in a buffer view that extends past its buffer (fuzz_glb found tinygltf hands such bytes to the
+// image decoder unchecked) is refused before a byte of it is read.
+TEST(MeshIO, AnImageViewPastItsBufferIsRefused) {
+    expectMeshError(fs::path(ARLIGHT_IO_TEST_DATA) / "image-view-past-buffer.glb",
+                    "its buffer view reads past the end of its buffer");
+}
+
 // A compressed stream that is damaged is refused with its file named, not decoded into garbage or a crash.
 TEST(MeshIO, DamagedCompressedStreamsAreRefused) {
     const fs::path dir = fs::path(ARLIGHT_IO_TEST_DATA) / "corpus";
@@ -356,4 +363,29 @@ TEST(MeshIO, DamagedCompressedStreamsAreRefused) {
         std::ofstream(bad, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
         expectMeshError(bad, fragment);
     }
+}
+
+// triangleOpacity: what a material's alpha leaves of each triangle. A MASK texture opaque on its left half
+// over a quad cut along its diagonal leaves 3/4 of the triangle on the left and 1/4 of the other (areas of
+// the triangles' parts with u < 1/2), within the 1/16 of its 16 points; BLEND leaves its mean alpha.
+TEST(MeshIO, TriangleOpacityIsTheShareTheAlphaLeaves) {
+    io::Mesh q;
+    q.positions = {{0, 0, 0}, {0, 1, 0}, {1, 1, 0}, {1, 0, 0}};
+    q.uvs = {{0, 0}, {0, 1}, {1, 1}, {1, 0}};
+    q.indices = {0, 1, 2, 0, 2, 3};  // the first holds u <= v, the second u >= v
+    q.primitives = {{0, 6, 0}};
+    q.materials.resize(1);
+    auto img = std::make_shared<ImageRGBA>(8, 8, glm::vec4(1.0f));
+    for (int y = 0; y < 8; ++y)
+        for (int x = 4; x < 8; ++x) img->at(x, y).a = 0.0f;
+    q.materials[0].baseColorTexture.image = img;
+    EXPECT_EQ(io::triangleOpacity(q), std::vector<float>(2, 1.0f)) << "OPAQUE ignores alpha";
+    q.materials[0].alphaMode = io::AlphaMode::Mask;
+    const std::vector<float> mask = io::triangleOpacity(q);
+    EXPECT_NEAR(mask[0], 0.75f, 1.0f / 16.0f);
+    EXPECT_NEAR(mask[1], 0.25f, 1.0f / 16.0f);
+    q.materials[0].alphaMode = io::AlphaMode::Blend;
+    q.materials[0].baseColorTexture = io::TextureRef{};
+    q.materials[0].baseColor.a = 0.3f;
+    for (const float o : io::triangleOpacity(q)) EXPECT_NEAR(o, 0.3f, 1e-6f);
 }

@@ -104,13 +104,25 @@ void ObjectMesh::set(const io::Mesh& mesh, const glm::mat4& model) {
     mPrimitives = mesh.primitives;
     mIndexCopy = mesh.indices;
     placeInWorld(mesh.positions);
-    mSurfels.emplace(mWorld, mesh.indices);
-    mCpuAo.invalidateTopology();
-    if (mGpuAo) mGpuAo->invalidateTopology();
-    mAoDirty = true;
+    mOpacity = io::triangleOpacity(mesh);
+    buildSurfels();
     mMaterials.clear();
     for (const io::Material& src : mesh.materials) mMaterials.emplace_back(src);
     gpu::checkGlError("Renderer::setMesh");
+}
+
+void ObjectMesh::buildSurfels() {
+    mSurfels.emplace(mWorld, mIndexCopy,
+                     mOwnMaterials ? std::span<const float>(mOpacity) : std::span<const float>());
+    mCpuAo.invalidateTopology();
+    if (mGpuAo) mGpuAo->invalidateTopology();
+    mAoDirty = true;
+}
+
+void ObjectMesh::setOwnMaterials(bool own) {
+    if (own == mOwnMaterials) return;
+    mOwnMaterials = own;
+    if (present()) buildSurfels();
 }
 
 void ObjectMesh::updateVertices(std::span<const glm::vec3> positions, std::span<const glm::vec3> normals) {

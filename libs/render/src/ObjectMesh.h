@@ -55,6 +55,10 @@ class ObjectMesh {
     void updateVertices(std::span<const glm::vec3> positions, std::span<const glm::vec3> normals);
     bool present() const { return mVao.id() != 0; }
 
+    /// Whether the object's own materials are drawn (false under an override): the ambient occlusion
+    /// then weights its emitters by what their alpha leaves (io::triangleOpacity), or treats all as opaque.
+    void setOwnMaterials(bool own);
+
     void setAo(const AoOptions& options);
     const AoOptions& aoOptions() const { return mAo; }
     /// Whether AO runs on the GPU with the current options (Auto: not on a software rasteriser).
@@ -92,6 +96,9 @@ class ObjectMesh {
     std::vector<io::Primitive> mPrimitives;
     std::vector<glm::vec3> mPrimitiveCentres;
     std::vector<std::uint32_t> mIndexCopy;  // the primitives' centres follow a deforming mesh
+    std::vector<float> mOpacity;            // per triangle (io::triangleOpacity)
+    bool mOwnMaterials = true;
+    void buildSurfels();
     std::vector<GpuMaterial> mMaterials;
     glm::mat4 mModel{1.0f};
     glm::vec3 mCentre{0.0f};

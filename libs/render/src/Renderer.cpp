@@ -369,7 +369,9 @@ void Renderer::setAmbientOcclusion(const AoOptions& options) {
 
 void Renderer::setMaterialOverride(std::optional<MaterialOverride> o) {
     mImpl->override_ = o;
-    mImpl->shadows.invalidate();  // an override's materials are opaque: cut-outs cast whole shadows
+    // An override's materials are opaque: cut-outs cast whole shadows and occlude as a whole.
+    mImpl->shadows.invalidate();
+    mImpl->object.setOwnMaterials(!o);
 }
 
 void Renderer::setShadows(const ShadowSettings& settings) {

@@ -10,6 +10,9 @@
 //    area-weighted sum of the adjacent face normals, normalised. Degenerate (zero-area, or two equal
 //    welded corners) triangles contribute nothing; a surfel with no area has area 0 and normal +Y, so
 //    it neither casts shadow nor has NaN anywhere.
+//  - A triangle may be partly see-through (a cut-out leaf, glass): its opacity in [0, 1] (1 by default)
+//    scales the area it gives its corners and its exact form factor in the triangle near field, so that
+//    what a material's alpha removes casts no occlusion (render: ObjectMesh, io::triangleOpacity).
 //  - Topology (welding and triangle lists) is built once; `update` recomputes positions, normals and
 //    areas from new vertex positions of the same mesh (a deforming mesh), in O(n).
 
@@ -27,8 +30,10 @@ class Surfels {
   public:
     Surfels() = default;
     /// Welds the mesh's vertices by position and computes the surfels. `indices` are triangles (a
-    /// multiple of 3, each < positions.size()) and positions finite; throws Error otherwise.
-    Surfels(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices);
+    /// multiple of 3, each < positions.size()) and positions finite; `triangleOpacity` is empty (all
+    /// opaque) or one value in [0, 1] per triangle of `indices`; throws Error otherwise.
+    Surfels(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices,
+            std::span<const float> triangleOpacity = {});
 
     /// Recomputes positions, normals and areas for moved vertices (same count and topology).
     void update(std::span<const glm::vec3> positions);
@@ -58,6 +63,8 @@ class Surfels {
     const std::vector<std::uint32_t>& vertexToSurfel() const { return mVertexToSurfel; }
     /// Triangles over surfel indices, degenerate ones (two equal corners) removed.
     const std::vector<std::uint32_t>& triangles() const { return mTriangles; }
+    /// The opacity of each of triangles() (1: opaque).
+    const std::vector<float>& triangleOpacity() const { return mTriangleOpacity; }
     /// Triangles adjacent to surfel s: adjacentTriangles()[adjacencyOffsets()[s] .. [s+1]).
     const std::vector<std::uint32_t>& adjacencyOffsets() const { return mAdjOffsets; }
     const std::vector<std::uint32_t>& adjacentTriangles() const { return mAdjTriangles; }
@@ -66,7 +73,7 @@ class Surfels {
     std::vector<float> toVertices(std::span<const float> perSurfel) const;
 
   private:
-    std::vector<float> mPx, mPy, mPz, mNx, mNy, mNz, mArea;
+    std::vector<float> mPx, mPy, mPz, mNx, mNy, mNz, mArea, mTriangleOpacity;
     std::vector<std::uint32_t> mVertexToSurfel, mSurfelToVertex, mTriangles, mAdjOffsets, mAdjTriangles;
 };
 

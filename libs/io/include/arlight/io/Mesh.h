@@ -34,6 +34,9 @@ struct TextureRef {
     explicit operator bool() const { return image != nullptr; }
     /// The coordinates the image is read at for a vertex's (u, v) of set texCoord.
     glm::vec2 apply(const glm::vec2& uv) const { return glm::vec2(transform * glm::vec3(uv, 1.0f)); }
+    /// The nearest texel at (u, v) of its set (transform and wrap modes applied), for CPU estimates; the
+    /// GPU filters. Requires an image.
+    glm::vec4 nearest(const glm::vec2& uv) const;
 };
 
 /// How a material's alpha (base colour alpha times its texture's) is used (glTF alphaMode).
@@ -101,6 +104,11 @@ struct Mesh {
     /// Axis-aligned bounds; min > max for an empty mesh.
     void bounds(glm::vec3& min, glm::vec3& max) const;
 };
+
+/// How much of each triangle its material's alpha leaves (1 opaque): for MASK the share of 16 points
+/// spread over the triangle whose alpha (base colour times texture times vertex colour) reaches the
+/// cutoff, for BLEND their mean alpha. The ambient occlusion's emitters are weighted by it (ao::Surfels).
+std::vector<float> triangleOpacity(const Mesh& mesh);
 
 /// Sets area-weighted vertex normals; vertices at the same position share one normal, so UV seams do not
 /// show. Zero-area triangles contribute nothing; a vertex with no area gets +Y.
