@@ -713,42 +713,43 @@ tinygltf::FsCallbacks gltfFiles(GltfFiles& files) {
     return fsc;
 }
 
-Mesh readGltf(const fs::path& path, bool binary, const fs::path& root,
-              std::vector<std::size_t>& needsTangents) {
-    tinygltf::Model model;
+// tinygltf decodes images with stb: the same header checks as readImage first (a Radiance run of 0 would
+// hang it, a tiny PNG could claim 4 GB). An image in a buffer view gets that view's bytes without tinygltf
+// checking that they lie in the buffer (fuzz_glb): this checks, before reading them.
+struct ImageCheck {
+    std::string error;
+    const tinygltf::Model* model;
+};
+bool checkedImageLoader(tinygltf::Image* image, const int index, std::string* err, std::string* warn, int w,
+                        int h, const unsigned char* bytes, int size, void* user) {
+    auto& check = *static_cast<ImageCheck*>(user);
+    try {
+        const std::string name = "image " + std::to_string(index);
+        if (image->bufferView >= 0) {
+            const tinygltf::BufferView& bv =
+                check.model->bufferViews.at(static_cast<std::size_t>(image->bufferView));
+            const std::size_t buffer =
+                check.model->buffers.at(static_cast<std::size_t>(bv.buffer)).data.size();
+            if (bv.byteOffset > buffer || bv.byteLength > buffer - bv.byteOffset)
+                throw Error(name + ": its buffer view reads past the end of its buffer");
+        }
+        checkImageBytes(name, std::vector<unsigned char>(bytes, bytes + size));
+    } catch (const std::exception& e) {
+        check.error = e.what();
+        if (err) *err += e.what();
+        return false;
+    }
+    return tinygltf::LoadImageData(image, index, err, warn, w, h, bytes, size, nullptr);
+}
+
+// The file read by tinygltf, with its files kept inside the root, its images checked, the extensions it
+// requires checked against what arlight reads, and its meshopt views decoded.
+void loadGltfModel(const fs::path& path, bool binary, const fs::path& root, tinygltf::Model& model) {
     tinygltf::TinyGLTF loader;
     GltfFiles files{root, path.parent_path().string(), {}};
     loader.SetFsCallbacks(gltfFiles(files));
-    // tinygltf decodes images with stb: the same header checks as readImage first (a Radiance run of 0
-    // would hang it, a tiny PNG could claim 4 GB). An image in a buffer view gets that view's bytes without
-    // tinygltf checking that they lie in the buffer (fuzz_glb): the callback checks, before reading them.
-    struct ImageCheck {
-        std::string error;
-        const tinygltf::Model* model;
-    } imageCheck{{}, &model};
-    loader.SetImageLoader(
-        [](tinygltf::Image* image, const int index, std::string* err, std::string* warn, int w, int h,
-           const unsigned char* bytes, int size, void* user) {
-            auto& check = *static_cast<ImageCheck*>(user);
-            try {
-                const std::string name = "image " + std::to_string(index);
-                if (image->bufferView >= 0) {
-                    const tinygltf::BufferView& bv =
-                        check.model->bufferViews.at(static_cast<std::size_t>(image->bufferView));
-                    const std::size_t buffer =
-                        check.model->buffers.at(static_cast<std::size_t>(bv.buffer)).data.size();
-                    if (bv.byteOffset > buffer || bv.byteLength > buffer - bv.byteOffset)
-                        throw Error(name + ": its buffer view reads past the end of its buffer");
-                }
-                checkImageBytes(name, std::vector<unsigned char>(bytes, bytes + size));
-            } catch (const std::exception& e) {
-                check.error = e.what();
-                if (err) *err += e.what();
-                return false;
-            }
-            return tinygltf::LoadImageData(image, index, err, warn, w, h, bytes, size, nullptr);
-        },
-        &imageCheck);
+    ImageCheck imageCheck{{}, &model};
+    loader.SetImageLoader(checkedImageLoader, &imageCheck);
     std::string err, warn;
     bool ok = false;
     try {
@@ -771,8 +772,8 @@ Mesh readGltf(const fs::path& path, bool binary, const fs::path& root,
         const fs::path refused = fs::path(files.refused).lexically_relative(path.parent_path());
         requireInside(path, files.refused, refused.empty() ? files.refused : refused.string(), root);
     }
-    // A required extension arlight does not read is named first: tinygltf fails on what it leaves out (a
-    // Draco file's accessors have no buffer view) with a message that blames the accessor.
+    // A required extension arlight does not read is named first: tinygltf fails on what it leaves out with a
+    // message that blames something else.
     static const char* const read[] = {"KHR_draco_mesh_compression",      "EXT_meshopt_compression",
                                        "KHR_texture_transform",           "KHR_mesh_quantization",
                                        "KHR_materials_emissive_strength", "KHR_materials_ior",
@@ -786,7 +787,12 @@ Mesh readGltf(const fs::path& path, bool binary, const fs::path& root,
              "cannot read glTF: " + firstLine(err.empty() ? std::string("unknown error") : err));
     if (!warn.empty()) log::debug(path.string() + ": " + firstLine(warn));
     decodeMeshoptViews(path, model);
+}
 
+Mesh readGltf(const fs::path& path, bool binary, const fs::path& root,
+              std::vector<std::size_t>& needsTangents) {
+    tinygltf::Model model;
+    loadGltfModel(path, binary, root, model);
     Mesh mesh;
     for (const tinygltf::Material& m : model.materials)
         mesh.materials.push_back(gltfMaterial(path, model, m));

@@ -77,13 +77,10 @@ void expectColour(const glm::vec3& got, const glm::vec3& want, const char* what)
 // A normal map on a sphere (MikkTSpace tangents from its uvs) tilts every normal as the analytic frame
 // says: tangent along +u, bitangent up the image (v decreasing), compared with shadeCpu at that normal.
 TEST_F(RenderTest, NormalMapTiltsNormalsInTheTangentFrame) {
-    const int W = 128, H = 128;
     const Camera cam = frontCamera();
-    Renderer r;
-    r.resize(W, H, 1);
-    r.setEnvironment(park(), EnvironmentSettings{0.0f, 1.0f, 64, 6, 64, {}});
-    r.setShProjection(ShMethod::Exact, 1);
-    const sh::ShCoeffs E = sh::convolveCosine(sh::projectExact(render::RendererInspection(r).residual()));
+    ParkRenderer lit(128, 128);
+    Renderer& r = lit.r;
+    const sh::ShCoeffs& E = lit.irradiance;
     const glm::vec3 texel(0.8f, 0.6f, 0.9f), m = 2.0f * texel - 1.0f;
     io::Mesh sphere = io::uvSphere(1.0f, 96, 192);
     sphere.materials[0].baseColor = glm::vec4(0.7f, 0.6f, 0.5f, 1.0f);

@@ -45,6 +45,19 @@ inline Camera frontCamera() {
     return c;
 }
 
+// A w x h renderer (one sample) lit by park.exr with its lights and the exact SH projection, and the
+// irradiance coefficients of its residual probe, as the CPU reference (shadeCpu) takes them.
+struct ParkRenderer {
+    Renderer r;
+    sh::ShCoeffs irradiance;
+    ParkRenderer(int w, int h) {
+        r.resize(w, h, 1);
+        r.setEnvironment(park(), EnvironmentSettings{0.0f, 1.0f, 64, 6, 64, {}});
+        r.setShProjection(ShMethod::Exact, 1);
+        irradiance = sh::convolveCosine(sh::projectExact(RendererInspection(r).residual()));
+    }
+};
+
 // Ray through pixel (x, y) (row 0 at the top) hits the unit sphere? Gives the normal there.
 inline bool sphereNormalAt(const Camera& cam, int w, int h, int x, int y, glm::vec3& n) {
     const glm::mat4 inv =

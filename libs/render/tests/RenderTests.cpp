@@ -125,13 +125,10 @@ TEST_F(RenderTest, EmissionAddsAfterTheLighting) {
 // A baked occlusion texture (glTF occlusionTexture, with its strength) darkens the ambient light as the
 // CPU reference's occlusion does, and the smaller of it and the dynamic AO counts (here AO is off).
 TEST_F(RenderTest, BakedOcclusionDarkensLikeTheCpuReference) {
-    const int W = 96, H = 96;
     const Camera cam = frontCamera();
-    Renderer r;
-    r.resize(W, H, 1);
-    r.setEnvironment(park(), EnvironmentSettings{0.0f, 1.0f, 64, 6, 64, {}});
-    r.setShProjection(ShMethod::Exact, 1);
-    const sh::ShCoeffs E = sh::convolveCosine(sh::projectExact(render::RendererInspection(r).residual()));
+    ParkRenderer lit(96, 96);
+    Renderer& r = lit.r;
+    const sh::ShCoeffs& E = lit.irradiance;
     for (const float strength : {1.0f, 0.5f}) {
         io::Mesh sphere = io::uvSphere(1.0f);
         sphere.materials[0].baseColor = glm::vec4(0.7f, 0.7f, 0.7f, 1.0f);
