@@ -55,6 +55,21 @@ std::span<const unsigned char> bufferViewBytes(const fs::path& path, const tinyg
     return {data.data() + bv.byteOffset, bv.byteLength};
 }
 
+void checkGlbChunks(const fs::path& path, std::span<const unsigned char> file) {
+    if (file.size() < 20) return;
+    std::uint32_t length = 0, jsonLength = 0;
+    std::memcpy(&length, file.data() + 8, 4);
+    std::memcpy(&jsonLength, file.data() + 12, 4);
+    const std::uint64_t end = std::min<std::uint64_t>(length, file.size()), bin = 20ull + jsonLength;
+    if (bin + 8 > end) return;  // no binary chunk (or a JSON chunk tinygltf refuses itself)
+    std::uint32_t binLength = 0;
+    std::memcpy(&binLength, file.data() + bin, 4);
+    if (bin + 8 + binLength > end)
+        fail(path.string(), "the GLB's binary chunk claims " + std::to_string(binLength) +
+                                " bytes; the file holds " + std::to_string(end - bin - 8) +
+                                " after its header");
+}
+
 bool isDracoPrimitive(const tinygltf::Primitive& prim) {
     return prim.extensions.count(kDraco) != 0;
 }

@@ -45,6 +45,11 @@ GltfPrimitiveData decodeDracoPrimitive(const std::filesystem::path& path, const 
 std::optional<std::vector<unsigned char>> prepareForTinyGltf(std::span<const unsigned char> file,
                                                              bool binary);
 
+/// Refuses a GLB whose binary chunk claims more bytes than the file holds after its 8-byte chunk header:
+/// tinygltf 2.7 compares the chunk's length without that header and reads up to 8 bytes past the file
+/// (fuzz_glb). Other container errors are left to tinygltf's own messages.
+void checkGlbChunks(const std::filesystem::path& path, std::span<const unsigned char> file);
+
 /// The most bytes the meshopt buffer views of one file decode to (1 GiB): a few kilobytes of stream can
 /// claim gigabytes.
 inline constexpr std::size_t kMaxMeshoptBytes = std::size_t(1) << 30;

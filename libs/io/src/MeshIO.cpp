@@ -752,20 +752,24 @@ void loadGltfModel(const fs::path& path, bool binary, const fs::path& root, tiny
     loader.SetImageLoader(checkedImageLoader, &imageCheck);
     std::string err, warn;
     bool ok = false;
-    try {
+    {
         // A Draco or meshopt file goes to tinygltf with what it cannot read neutralised (GltfCompression.h).
         const std::vector<unsigned char> bytes = readFileBytes(path);
+        if (binary) checkGlbChunks(path, bytes);
         const std::optional<std::vector<unsigned char>> prepared = prepareForTinyGltf(bytes, binary);
         const std::vector<unsigned char>& file = prepared ? *prepared : bytes;
         const std::string dir = path.parent_path().string();
-        ok = binary
-                 ? loader.LoadBinaryFromMemory(&model, &err, &warn, file.data(),
-                                               static_cast<unsigned>(file.size()), dir)
-                 : loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(file.data()),
-                                              static_cast<unsigned>(file.size()), dir);
-    } catch (const std::exception& e) {
-        // tinygltf lets some malformed files throw (a GLB buffer of length 0: std::out_of_range; fuzz_glb).
-        fail(path.string(), std::string("cannot read glTF: the file is malformed (") + e.what() + ")");
+        try {
+            ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, file.data(),
+                                                      static_cast<unsigned>(file.size()), dir)
+                        : loader.LoadASCIIFromString(&model, &err, &warn,
+                                                     reinterpret_cast<const char*>(file.data()),
+                                                     static_cast<unsigned>(file.size()), dir);
+        } catch (const std::exception& e) {
+            // tinygltf lets some malformed files throw (a GLB buffer of length 0: std::out_of_range;
+            // fuzz_glb).
+            fail(path.string(), std::string("cannot read glTF: the file is malformed (") + e.what() + ")");
+        }
     }
     if (!imageCheck.error.empty()) fail(path.string(), "glTF " + imageCheck.error);
     if (!files.refused.empty()) {

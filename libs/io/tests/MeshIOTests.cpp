@@ -329,6 +329,13 @@ TEST(MeshIO, AnImageViewPastItsBufferIsRefused) {
                     "its buffer view reads past the end of its buffer");
 }
 
+// A GLB whose binary chunk claims more bytes than follow its header (tinygltf compares without the 8-byte
+// chunk header and read past the file: fuzz_glb) is refused by name.
+TEST(MeshIO, ABinaryChunkPastTheFileIsRefused) {
+    expectMeshError(fs::path(ARLIGHT_IO_TEST_DATA) / "bin-chunk-past-end.glb",
+                    "the GLB's binary chunk claims 20040 bytes; the file holds 20033");
+}
+
 // A compressed stream that is damaged is refused with its file named, not decoded into garbage or a crash.
 TEST(MeshIO, DamagedCompressedStreamsAreRefused) {
     const fs::path dir = fs::path(ARLIGHT_IO_TEST_DATA) / "corpus";

@@ -174,3 +174,70 @@ TEST_F(RenderTest, AlphaMaskCutsAndBlendCovers) {
     const ArPasses passes = f.r.renderPasses(Furnace::camera());
     EXPECT_NEAR(passes.object.at(Furnace::W / 2, Furnace::H / 2).a, 0.25f, 0.01f) << "object layer coverage";
 }
+
+// A MASK cut-out casts the shadow of what its alpha leaves: a leaf (a horizontal quad 0.5 m above the
+// ground, the sun 45 degrees up from +X) whose left half is cut away leaves the ground where that half's
+// shadow falls lit as if nothing were there; drawn opaque, or with its right half cut instead, it shades
+// it.
+TEST_F(RenderTest, AMaskCutOutCastsTheShadowOfWhatItLeaves) {
+    const glm::vec3 sun = glm::normalize(glm::vec3(1.0f, 1.0f, 0.0f));
+    const int size = 192;
+    Camera cam;
+    cam.position = {0.0f, 6.0f, 0.0f};
+    cam.up = {0.0f, 0.0f, -1.0f};
+    cam.fovY = 0.6f;
+    Renderer r;
+    r.resize(size, size, 1);
+    const double half = 0.02, omega = TWO_PI * (1.0 - std::cos(half));
+    r.setEnvironment(envmap::sunAndSky({512,
+                                        {{sun, half, glm::vec3(static_cast<float>(5.0 / omega))}},
+                                        glm::vec3(0.05f),
+                                        glm::vec3(0.0f),
+                                        8}),
+                     EnvironmentSettings{0.0f, 1.0f, 16, 2, 8, {}});
+    r.setGround(
+        GroundPlane{0.0f, 6.0f, MaterialOverride{glm::vec3(0.5f), 0.0f, 1.0f, 0.0f}, false, std::nullopt});
+    AoOptions ao;
+    ao.enabled = false;
+    r.setAmbientOcclusion(ao);
+    r.setShProjection(ShMethod::Exact, 1);
+    io::Mesh leaf;
+    leaf.positions = {{-0.5f, 0.5f, -0.5f}, {-0.5f, 0.5f, 0.5f}, {0.5f, 0.5f, 0.5f}, {0.5f, 0.5f, -0.5f}};
+    leaf.normals.assign(4, glm::vec3(0, 1, 0));
+    leaf.uvs = {{0, 0}, {0, 1}, {1, 1}, {1, 0}};  // u along +x
+    leaf.indices = {0, 1, 2, 0, 2, 3};
+    leaf.primitives = {{0, 6, 0}};
+    leaf.materials.resize(1);
+    leaf.materials[0].baseColor = glm::vec4(0.1f, 0.3f, 0.1f, 1.0f);
+    const auto cut = [](bool left) {
+        auto img = std::make_shared<ImageRGBA>(8, 8, glm::vec4(1.0f));
+        for (int y = 0; y < 8; ++y)
+            for (int x = left ? 0 : 4; x < (left ? 4 : 8); ++x) img->at(x, y).a = 0.0f;
+        io::TextureRef ref;
+        ref.image = img;
+        ref.magFilter = io::Filter::Nearest;
+        return ref;
+    };
+    // The ground where the left half's shadow falls (x from -1 to -0.5, outside the leaf's own footprint),
+    // and beside the shadow (z = 0.8): the ground's unshadowed brightness.
+    const glm::ivec2 px = pixelOfPoint(cam, size, glm::vec3(-0.8f, 0.0f, 0.0f));
+    const glm::ivec2 beside = pixelOfPoint(cam, size, glm::vec3(-0.8f, 0.0f, 0.8f));
+    float open = 0.0f;
+    const auto groundAt = [&](const io::Mesh& m) {
+        r.setMesh(m, glm::mat4(1.0f));
+        r.render(cam);
+        const ImageRGBA hdr = r.readHdr();
+        open = hdr.at(beside.x, beside.y).g;
+        return hdr.at(px.x, px.y).g;
+    };
+    leaf.materials[0].baseColorTexture = cut(true);
+    const float opaque = groundAt(leaf);  // OPAQUE ignores the alpha
+    leaf.materials[0].alphaMode = io::AlphaMode::Mask;
+    const float leftCut = groundAt(leaf);
+    leaf.materials[0].baseColorTexture = cut(false);
+    const float rightCut = groundAt(leaf);
+    EXPECT_GT(open, 0.3f);
+    EXPECT_LT(opaque, 0.3f * open) << "the opaque leaf shades the ground";
+    EXPECT_NEAR(leftCut, open, 0.05f * open) << "the cut half casts nothing";
+    EXPECT_LT(rightCut, 0.3f * open) << "the half that is left still shades";
+}

@@ -58,6 +58,14 @@ struct ParkRenderer {
     }
 };
 
+// The pixel (row 0 at the top) of a square w x w frame that shows world point p.
+inline glm::ivec2 pixelOfPoint(const Camera& cam, int w, const glm::vec3& p) {
+    const glm::vec4 c = cam.projection(1.0f) * cam.view() * glm::vec4(p, 1.0f);
+    const glm::vec2 ndc = glm::vec2(c) / c.w;
+    return {static_cast<int>(std::floor((ndc.x * 0.5f + 0.5f) * static_cast<float>(w))),
+            static_cast<int>(std::floor((0.5f - ndc.y * 0.5f) * static_cast<float>(w)))};
+}
+
 // Ray through pixel (x, y) (row 0 at the top) hits the unit sphere? Gives the normal there.
 inline bool sphereNormalAt(const Camera& cam, int w, int h, int x, int y, glm::vec3& n) {
     const glm::mat4 inv =

@@ -126,10 +126,7 @@ bool surfaceAt(const ShadowScene& s, int x, int y, glm::vec3& p, glm::vec3& n, b
 
 // The pixel that shows ground point (x, 0, z).
 glm::ivec2 pixelOf(const ShadowScene& s, const glm::vec3& p) {
-    const glm::vec4 c = s.camera.projection(1.0f) * s.camera.view() * glm::vec4(p, 1.0f);
-    const glm::vec2 ndc = glm::vec2(c) / c.w;
-    return {static_cast<int>(std::floor((ndc.x * 0.5f + 0.5f) * static_cast<float>(s.size))),
-            static_cast<int>(std::floor((0.5f - ndc.y * 0.5f) * static_cast<float>(s.size)))};
+    return pixelOfPoint(s.camera, s.size, p);
 }
 
 // The sun's visibility along the ground line z = 0 from the render: (I - sky) / full sun.
