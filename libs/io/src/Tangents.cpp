@@ -55,13 +55,13 @@ struct Triangle {
     bool orientPreserving = false;
     bool groupWithAny = true;                  // no area in texture space: joins a group, adds nothing to it
     std::array<int, 3> neighbour{-1, -1, -1};  // across edge k (corners k, k + 1)
-    std::array<int, 3> group{-1, -1, -1};      // the group of corner k
+    std::array<int, 3> group{-1, -1, -1};      // corner k's group: -1 none yet, 1 assigned
 };
 
 struct Group {
     int vertex = 0;  // the welded vertex it is at
     bool orientPreserving = false;
-    std::size_t begin = 0, end = 0;  // its triangles: Problem::groupTriangles[begin, end)
+    std::size_t begin = 0, end = 0;  // its triangles: Problem::groupTriangles[begin, end) while it is built
 };
 
 // The problem: the vertices, the corners (welded), the good triangles and their derivatives.
@@ -74,10 +74,9 @@ struct Problem {
     const glm::vec3& P(int c) const { return positions[indices[static_cast<std::size_t>(c)]]; }
     const glm::vec3& N(int c) const { return normals[indices[static_cast<std::size_t>(c)]]; }
     const glm::vec2& U(int c) const { return uvs[indices[static_cast<std::size_t>(c)]]; }
-    std::vector<int> good;       // the triangles with area in position, in order
-    std::vector<Triangle> tris;  // per good triangle
-    std::vector<Group> groups;
-    std::vector<int> groupTriangles;  // every group's triangles, one group after another
+    std::vector<int> good;            // the triangles with area in position, in order
+    std::vector<Triangle> tris;       // per good triangle
+    std::vector<int> groupTriangles;  // the triangles of the group being built
     std::span<const int> trianglesOf(const Group& g) const {
         return std::span<const int>(groupTriangles).subspan(g.begin, g.end - g.begin);
     }
@@ -179,16 +178,15 @@ int cornerOfVertex(const Problem& p, int f, int vertex) {
     return -1;
 }
 
-// Step 3: grows group g from triangle `start` through the two edges at the group's vertex, in the depth-
+// Step 3: grows a group from triangle `start` through the two edges at the group's vertex, in the depth-
 // first order of the reference's recursion (an explicit stack: a fan of a million triangles around one
 // vertex must not overflow the call stack). The first group to reach a triangle without texture area
 // decides its orientation, the one order dependency the reference has.
-void growGroup(Problem& p, int g, int start) {
+void growGroup(Problem& p, const Group& group, int start) {
     std::vector<int> stack{start};
     while (!stack.empty()) {
         const int f = stack.back();
         stack.pop_back();
-        Group& group = p.groups[static_cast<std::size_t>(g)];
         Triangle& tri = p.tris[static_cast<std::size_t>(f)];
         const int k = cornerOfVertex(p, f, group.vertex);
         if (k < 0 || tri.group[static_cast<std::size_t>(k)] != -1) continue;
@@ -196,23 +194,12 @@ void growGroup(Problem& p, int g, int start) {
             tri.orientPreserving = group.orientPreserving;
         if (tri.orientPreserving != group.orientPreserving) continue;
         p.groupTriangles.push_back(f);
-        tri.group[static_cast<std::size_t>(k)] = g;
+        tri.group[static_cast<std::size_t>(k)] = 1;
         const int left = tri.neighbour[static_cast<std::size_t>(k)],
                   right = tri.neighbour[static_cast<std::size_t>((k + 2) % 3)];
         if (right >= 0) stack.push_back(right);
         if (left >= 0) stack.push_back(left);
     }
-}
-
-void buildGroups(Problem& p) {
-    for (int f = 0; f < static_cast<int>(p.tris.size()); ++f)
-        for (int k = 0; k < 3; ++k) {
-            const Triangle& tri = p.tris[static_cast<std::size_t>(f)];
-            if (tri.groupWithAny || tri.group[static_cast<std::size_t>(k)] != -1) continue;
-            p.groups.push_back(Group{p.corner(f, k), tri.orientPreserving, p.groupTriangles.size(), 0});
-            growGroup(p, static_cast<int>(p.groups.size()) - 1, f);
-            p.groups.back().end = p.groupTriangles.size();
-        }
 }
 
 // A subgroup's tangent: its triangles' tangents on the vertex's tangent plane, weighted by their angle
@@ -236,10 +223,9 @@ glm::vec3 evalTangent(const Problem& p, const std::vector<int>& members, int ver
 
 // The tangents of each group's corners. A group splits into subgroups of triangles whose tangents lie
 // within the reference's default angular threshold (180 degrees: all of them, unless exactly opposite).
-void groupTangents(const Problem& p, std::vector<glm::vec4>& out) {
+void groupTangents(const Problem& p, const Group& group, std::vector<glm::vec4>& out) {
     const float thresholdCos = -1.0f;  // cos(180 degrees) in float, as the reference computes it
-    for (std::size_t g = 0; g < p.groups.size(); ++g) {
-        const Group& group = p.groups[g];
+    {
         const glm::vec3 n = p.N(group.vertex);
         std::vector<std::pair<std::vector<int>, glm::vec3>> subgroups;
         for (const int f : p.trianglesOf(group)) {
@@ -265,6 +251,22 @@ void groupTangents(const Problem& p, std::vector<glm::vec4>& out) {
                 glm::vec4(it->second, group.orientPreserving ? 1.0f : -1.0f);
         }
     }
+}
+
+// Step 3 for every corner: each group is grown and its tangents are set before the next (the same result
+// as building every group first, as the reference does: a group's tangents depend only on its own
+// triangles, and growing later groups changes none of theirs), so that only one group is held at a time.
+void buildGroups(Problem& p, std::vector<glm::vec4>& out) {
+    for (int f = 0; f < static_cast<int>(p.tris.size()); ++f)
+        for (int k = 0; k < 3; ++k) {
+            const Triangle& tri = p.tris[static_cast<std::size_t>(f)];
+            if (tri.groupWithAny || tri.group[static_cast<std::size_t>(k)] != -1) continue;
+            Group group{p.corner(f, k), tri.orientPreserving, 0, 0};
+            p.groupTriangles.clear();
+            growGroup(p, group, f);
+            group.end = p.groupTriangles.size();
+            groupTangents(p, group, out);
+        }
 }
 
 // Step 4: a corner of a triangle without area takes the tangent of the first good corner at its vertex.
@@ -296,10 +298,9 @@ std::vector<glm::vec4> mikkTSpaceCorners(std::span<const glm::vec3> positions,
     weld(p);
     initTriangles(p);
     findNeighbours(p);
-    buildGroups(p);
     // A corner no group reaches (a triangle without texture area, alone) keeps the reference's default.
     std::vector<glm::vec4> out(indices.size(), glm::vec4(1.0f, 0.0f, 0.0f, -1.0f));
-    groupTangents(p, out);
+    buildGroups(p, out);
     degenerateCorners(p, out);
     return out;
 }
