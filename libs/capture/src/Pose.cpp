@@ -201,6 +201,29 @@ Pose charucoPose(const ImageRGB& photo, const Calibration& c, int squaresX, int 
     return p;
 }
 
+glm::dvec2 boardExtent(const BoardTarget& t) {
+    switch (t.kind) {
+        case BoardTarget::Kind::Chessboard:
+            return {(t.cols + 1) * t.square, (t.rows + 1) * t.square};
+        case BoardTarget::Kind::Charuco:
+            return {t.cols * t.square, t.rows * t.square};
+        default:
+            return {t.markerLength, t.markerLength};
+    }
+}
+
+glm::dvec3 boardCentre(const BoardTarget& t) {
+    // A board point (x, y, 0) is at world (x, 0, y) for a chessboard and a ChArUco board (boardToWorld).
+    switch (t.kind) {
+        case BoardTarget::Kind::Chessboard:
+            return {0.5 * (t.cols - 1) * t.square, 0.0, 0.5 * (t.rows - 1) * t.square};
+        case BoardTarget::Kind::Charuco:
+            return {0.5 * t.cols * t.square, 0.0, 0.5 * t.rows * t.square};
+        default:
+            return glm::dvec3(0.0);
+    }
+}
+
 BoardTarget parseBoardTarget(const std::string& chessboard, double square, const std::string& aruco,
                              double markerLength, const std::string& charuco) {
     BoardTarget t;

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -10,6 +11,7 @@
 #include "../Progress.h"
 #include "../SettingFlags.h"
 #include "arlight/capture/Calibration.h"
+#include "arlight/capture/Pose.h"
 #include "arlight/capture/Video.h"
 #include "arlight/core/Assets.h"
 #include "arlight/core/AtomicFile.h"
@@ -37,6 +39,23 @@ fs::path framePath(const fs::path& out, int k) {
     std::snprintf(suffix, sizeof suffix, "_%04d", k);
     return out.parent_path() / (out.stem().string() + suffix + out.extension().string());
 }
+// The one-line AR command (a board given by flags over a shipped scene): unless --scale or --position say
+// otherwise, the model stands in the middle of the board, its largest side half the board's shorter side;
+// --scale sets that side in metres (the model is fitted, whatever its file's unit, unless --fit says
+// otherwise).
+void standOnBoard(const RenderOptions& o, render::SceneDesc& desc) {
+    constexpr double kShareOfBoard = 0.5;
+    const render::SceneDesc::Background::Board& b = desc.background.board;
+    const capture::BoardTarget target =
+        capture::parseBoardTarget(b.chessboard, b.square, b.aruco, b.markerLength, b.charuco);
+    if (!o.flags.given("--fit")) desc.model.fit = true;
+    if (!o.flags.given("--scale")) {
+        const glm::dvec2 extent = capture::boardExtent(target);
+        desc.model.scale = static_cast<float>(kShareOfBoard * std::min(extent.x, extent.y));
+    }
+    if (!o.flags.given("--position")) desc.model.position = glm::vec3(capture::boardCentre(target));
+}
+
 // The scene the options describe: the file or demo, the flags over it.
 render::SceneDesc describe(const RenderOptions& o) {
     const fs::path scenePath =
@@ -69,6 +88,7 @@ render::SceneDesc describe(const RenderOptions& o) {
         desc.background.board.charuco = o.charuco;
         desc.background.board.square = static_cast<float>(o.square),
         desc.background.board.markerLength = static_cast<float>(o.markerLength);
+        if (o.scene.empty()) standOnBoard(o, desc);
     }
     // The plate is display-referred: no tone curve or metering over it unless asked for.
     if (!desc.background.file.empty() && !o.flags.given("--post") && !desc.has("post"))
@@ -216,7 +236,9 @@ Action addRenderCommand(CLI::App& app) {
     auto* board = cmd->add_option(
         "--chessboard", o->chessboard,
         "AR: the camera's pose from a chessboard in the plate (every frame of a video):\n"
-        "COLSxROWS inner corners; the board is the ground, the model stands on it at model.position");
+        "COLSxROWS inner corners; the board is the ground, the model stands on it at model.position\n"
+        "(without a scene file: in the board's middle, half its shorter side across, unless --scale or\n"
+        "--position)");
     cmd->add_option("--square", o->square, "AR: the chessboard's square side, metres")
         ->check(CLI::PositiveNumber);
     cmd->add_option(

@@ -260,6 +260,19 @@ if "$ARLIGHT" render "$OUT/onboard.json" --background "$OUT/board.png" --intrins
     && [ "$(python3 "$(dirname "$0")/frames.py" pixeldiff "$OUT/onboard.png" "$OUT/boardonly.png" 320 240)" -gt 40 ] \
     && [ "$(python3 "$(dirname "$0")/frames.py" pixeldiff "$OUT/onboard.png" "$OUT/boardonly.png" 620 460)" -eq 0 ]; then
     pass "render: the pose from the plate puts the model on the board"; else fail "render: the pose from the plate puts the model on the board"; fi
+# The one-line AR command: without a scene, --scale or --position, the model stands in the middle of the
+# board at half its shorter side (7 squares of 4 cm: 0.14 m): the picture of those values given (to the
+# float rounding of the computed ones), and another with another size.
+onboard=(--model "$ASSETS/models/bunny.obj" --env "$ASSETS/hdri/apartment.exr" --background "$OUT/board.png"
+    --intrinsics "$OUT/cam640x480.yml" --chessboard 9x6 --square 0.04)
+if "$ARLIGHT" render "${onboard[@]}" -o "$OUT/oneline.png" >/dev/null 2>&1 \
+    && "$ARLIGHT" render "${onboard[@]}" --scale 0.14 --position 0.16,0,0.10 -o "$OUT/oneline-explicit.png" >/dev/null 2>&1 \
+    && "$ARLIGHT" render "${onboard[@]}" --scale 0.3 -o "$OUT/oneline-big.png" >/dev/null 2>&1 \
+    && "$ARLIGHT" diff "$OUT/oneline.png" "$OUT/oneline-explicit.png" --min-psnr 60 >/dev/null \
+    && [ "$(python3 "$(dirname "$0")/frames.py" pixeldiff "$OUT/oneline.png" "$OUT/boardonly.png" 320 240)" -gt 40 ] \
+    && ! "$ARLIGHT" diff "$OUT/oneline.png" "$OUT/oneline-big.png" | grep -q '"psnr_db": "inf"'; then
+    pass "render: the one-line AR command stands the model on the board's middle at half its size"
+else fail "render: the one-line AR command stands the model on the board's middle at half its size"; fi
 expect_error "render: no board in the plate" "$OUT/o42.png" "flat.png: no 9x6 chessboard found" -- "$ARLIGHT" render "$OUT/onboard.json" --background "$OUT/flat.png" --intrinsics "$OUT/cam640x480.yml" --chessboard 9x6 --square 0.04 -o "$OUT/o42.png"
 expect_error "render: a pose without intrinsics" "$OUT/o43.png" "needs its intrinsics" -- "$ARLIGHT" render "$OUT/onboard.json" --background "$OUT/board.png" --chessboard 9x6 --square 0.04 -o "$OUT/o43.png"
 expect_error "render: --match auto without a plate" "$OUT/o44.png" "needs a background plate" -- "$ARLIGHT" render --match auto -o "$OUT/o44.png"

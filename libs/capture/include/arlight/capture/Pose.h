@@ -9,6 +9,7 @@
 // (marker x, marker z, -marker y) for a marker, so that in both +Y is the board's up side.
 
 #include <glm/mat3x3.hpp>
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <string>
 #include <vector>
@@ -71,6 +72,14 @@ struct BoardTarget {
 /// `--square`, `--marker-length`, or "give ..." when no target or two are given).
 BoardTarget parseBoardTarget(const std::string& chessboard, double square, const std::string& aruco,
                              double markerLength, const std::string& charuco = {});
+
+/// The target's size on the ground, metres, along its x and y: a chessboard's (cols + 1) x (rows + 1)
+/// squares, a ChArUco board's cols x rows, a marker's side.
+glm::dvec2 boardExtent(const BoardTarget& t);
+/// The target's centre in arlight's world, where its pose puts the board's origin at the world origin (the
+/// frames above): the middle of a chessboard's inner corners or of a ChArUco board's squares, a marker's
+/// own centre (the origin).
+glm::dvec3 boardCentre(const BoardTarget& t);
 
 /// The pose from the target (chessboardPose or arucoPose).
 Pose findPose(const ImageRGB& photo, const Calibration& calibration, const BoardTarget& target);
