@@ -75,7 +75,7 @@ std::uint32_t Mesh::duplicateVertex(std::uint32_t v) {
         if (attribute.size() == positions.size()) attribute.push_back(attribute[v]);
     };
     const std::uint32_t index = static_cast<std::uint32_t>(positions.size());
-    copy(normals), copy(uvs), copy(tangents), copy(uvs1), copy(colors);
+    copy(normals), copy(uvs), copy(tangents), copy(uvs1), copy(colors), copy(sourceVertex);
     positions.push_back(positions[v]);
     return index;
 }

@@ -230,6 +230,7 @@ Mesh readObj(const fs::path& path, const fs::path& root) {
                 if (inserted) {
                     const float* v = &attrib.vertices[3 * static_cast<std::size_t>(ix.vertex_index)];
                     mesh.positions.emplace_back(v[0], v[1], v[2]);
+                    mesh.sourceVertex.push_back(static_cast<std::uint32_t>(ix.vertex_index));
                     if (ni >= 0 && 3 * std::size_t(ni) + 2 < attrib.normals.size()) {
                         const float* n = &attrib.normals[3 * static_cast<std::size_t>(ni)];
                         mesh.normals.emplace_back(n[0], n[1], n[2]);
@@ -830,6 +831,9 @@ Mesh readGltf(const fs::path& path, bool binary, const fs::path& root,
     }
     for (int r : roots) visit(r, glm::mat4(1.0f), 0);
     if (!allHaveNormals) mesh.normals.clear();
+    mesh.sourceVertex.resize(mesh.positions.size());
+    for (std::size_t i = 0; i < mesh.sourceVertex.size(); ++i)
+        mesh.sourceVertex[i] = static_cast<std::uint32_t>(i);
     return mesh;
 }
 

@@ -396,3 +396,17 @@ TEST(MeshIO, TriangleOpacityIsTheShareTheAlphaLeaves) {
     q.materials[0].baseColor.a = 0.3f;
     for (const float o : io::triangleOpacity(q)) EXPECT_NEAR(o, 0.3f, 1e-6f);
 }
+
+// sourceVertex: each loaded vertex's place in the file's own list. Suzanne's first face is `f 3//3 1//1
+// 2//2`, so the loader's first vertices are the file's third, first and second; a glTF's are in order.
+TEST(MeshIO, LoadedVerticesKnowTheirPlaceInTheFile) {
+    const io::Mesh obj = io::readMesh(fs::path(ARLIGHT_ASSET_DIR) / "models" / "suzanne.obj");
+    ASSERT_EQ(obj.sourceVertex.size(), obj.positions.size());
+    EXPECT_EQ(obj.sourceVertex[0], 2u);
+    EXPECT_EQ(obj.sourceVertex[1], 0u);
+    EXPECT_EQ(obj.sourceVertex[2], 1u);
+    EXPECT_NEAR(obj.positions[1].x, 0.232957f, 1e-6f) << "the file's first `v` line";
+    const io::Mesh gltf = io::readMesh(fs::path(ARLIGHT_IO_TEST_DATA) / "corpus" / "base.glb");
+    ASSERT_EQ(gltf.sourceVertex.size(), gltf.positions.size());
+    for (std::size_t i = 0; i < gltf.sourceVertex.size(); ++i) ASSERT_EQ(gltf.sourceVertex[i], i);
+}

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -112,6 +113,20 @@ void checkOutput(const AoOptions& o) {
     if (!fs::is_directory(dir)) fail(o.output, "cannot write: folder '" + dir.string() + "' does not exist");
 }
 
+// The values in the file's own vertex order (an OBJ's `v` lines, which the loader reorders and repeats per
+// normal and uv): a file vertex takes the value of a loaded vertex made from it (all such share one surfel,
+// so one value); one no face uses is null.
+nlohmann::json inFileOrder(const io::Mesh& mesh, const std::vector<float>& values) {
+    if (mesh.sourceVertex.size() != values.size()) return values;
+    std::uint32_t count = 0;
+    for (const std::uint32_t v : mesh.sourceVertex) count = std::max(count, v + 1);
+    nlohmann::json out = nlohmann::json::array();
+    std::vector<float> byFile(count, std::numeric_limits<float>::quiet_NaN());
+    for (std::size_t i = 0; i < values.size(); ++i) byFile[mesh.sourceVertex[i]] = values[i];
+    for (const float v : byFile) out.push_back(std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v));
+    return out;
+}
+
 int runAo(const AoOptions& o) {
     checkOutput(o);
     const io::Mesh mesh = io::readMesh(o.mesh);
@@ -176,16 +191,19 @@ int runAo(const AoOptions& o) {
             "%.1f ms (ray tracing %.0f ms)\n",
             o.method.c_str(), surfels.size(), e.mean, e.p95, e.max, ms, rtMs);
     }
+    // Standard output: the JSON object (--json), or else the written file's path, or the values alone.
     if (!o.output.empty()) {
         io::writeMeshWithValues(o.output, mesh, values, "accessibility");
-        std::printf("%s\n", fs::absolute(o.output).string().c_str());
-    } else if (o.json) {
-        j["accessibility"] = values;
-        std::printf("%s\n", j.dump(2).c_str());
-    } else {
-        std::printf("%s\n", nlohmann::json(values).dump().c_str());
+        j["output"] = fs::absolute(o.output).string();
     }
-    if (!o.output.empty() && o.json) std::fprintf(stderr, "%s\n", j.dump(2).c_str());
+    j["order"] = mesh.sourceVertex.size() == values.size() ? "file" : "loader";
+    j["accessibility"] = inFileOrder(mesh, values);
+    if (o.json)
+        std::printf("%s\n", j.dump(2).c_str());
+    else if (!o.output.empty())
+        std::printf("%s\n", j["output"].get<std::string>().c_str());
+    else
+        std::printf("%s\n", j["accessibility"].dump().c_str());
     return 0;
 }
 
@@ -197,7 +215,8 @@ Action addAoCommand(CLI::App& app) {
         "ao",
         "Per-vertex ambient accessibility of a mesh (1 = open, 0 = fully occluded): Bunnell's surfels,\n"
         "all pairs or the disc tree, on the CPU or the GPU, or ray traced with Embree. Prints a JSON\n"
-        "array in vertex order; -o writes the mesh with it as vertex colour.");
+        "array in the file's own vertex order (an OBJ's `v` lines; null for one no face uses); --json: an\n"
+        "object with the settings, timings and that array; -o writes the mesh with it as vertex colour.");
     cmd->add_option("mesh", o->mesh, "Mesh file: OBJ, glTF, GLB")->required();
     std::vector<std::string> methods = choicesOf("method");
     methods.push_back("raytrace");

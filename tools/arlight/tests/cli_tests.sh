@@ -65,6 +65,24 @@ j = json.load(sys.stdin)
 assert j['passes'] == 3 and j['compare']['meanAbsError'] < 0.05 and j['compare']['referenceMaxStandardError'] <= 0.005, j['compare']" 2>/dev/null; then
     pass "ao compare raytrace"; else fail "ao compare raytrace"; fi
 if "$ARLIGHT" ao "$ASSETS/models/bunny.obj" --gpu -o "$OUT/bunny_ao.ply" >/dev/null 2>&1 && head -c 3 "$OUT/bunny_ao.ply" | grep -q ply     && "$ARLIGHT" ao "$ASSETS/models/suzanne.obj" --method raytrace --rays 64 -o "$OUT/suzanne_ao.obj" >/dev/null 2>&1     && [ "$(grep -c '^v ' "$OUT/suzanne_ao.obj")" -eq 7503 ]; then pass "ao PLY and OBJ output"; else fail "ao PLY and OBJ output"; fi
+# The values come in the file's own vertex order: the i-th is the i-th `v` line's (Suzanne's faces use
+# them in another order than the file lists them), as the written OBJ's vertex colour at that position
+# says; with -o, --json still prints its object on standard output.
+if "$ARLIGHT" ao "$ASSETS/models/suzanne.obj" --method raytrace --rays 64 -o "$OUT/suzanne_ao2.obj" --json \
+    2>/dev/null >"$OUT/suzanne_ao.json" && python3 - "$ASSETS/models/suzanne.obj" "$OUT/suzanne_ao2.obj" "$OUT/suzanne_ao.json" <<'PY'
+import json, sys
+def verts(path):
+    return [l.split()[1:] for l in open(path) if l.startswith("v ")]
+key = lambda v: tuple(round(float(c), 4) for c in v[:3])
+written = {key(v): float(v[3]) for v in verts(sys.argv[2])}
+j = json.load(open(sys.argv[3]))
+values = j["accessibility"]
+src = verts(sys.argv[1])
+assert j["order"] == "file" and j["output"].endswith("suzanne_ao2.obj") and len(values) == len(src) == 7503
+assert all(abs(values[i] - written[key(v)]) < 2e-6 for i, v in enumerate(src))
+assert any(abs(values[i] - values[i + 1]) > 1e-3 for i in range(len(values) - 1))
+PY
+then pass "ao values in the file's vertex order"; else fail "ao values in the file's vertex order"; fi
 cat >"$OUT/twist.json" <<JSON
 {"environment": {"file": "$ASSETS/hdri/apartment.exr"}, "model": {"file": "$ASSETS/models/suzanne.obj"},
  "material": {"preset": "diffuse"}, "ao": {"method": "tree", "passes": 2, "device": "gpu"},

@@ -93,6 +93,10 @@ struct Mesh {
     std::vector<glm::vec4> tangents;  ///< xyz unit, orthogonal to the normal; w = +-1, bitangent = w n x t
     std::vector<glm::vec2> uvs1;      ///< the second texture-coordinate set (glTF TEXCOORD_1)
     std::vector<glm::vec4> colors;    ///< linear RGBA vertex colour multiplying the base colour (COLOR_0)
+    /// Each vertex's index in its file's own vertex list (OBJ: its `v` lines, which the loader reorders and
+    /// repeats per normal and uv; glTF: the primitives' vertices one after another), so that per-vertex
+    /// results can be given back in the file's order. Empty for a mesh not read from a file.
+    std::vector<std::uint32_t> sourceVertex;
     std::vector<std::uint32_t> indices;
     std::vector<Primitive> primitives;
     std::vector<Material> materials;  ///< at least one
