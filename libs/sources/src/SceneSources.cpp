@@ -112,6 +112,7 @@ void SceneSources::match(render::Renderer& renderer, const render::Scene& scene,
                   ": no pixel to match the probe to (all clipped or black)");
     const float factor = m.samples > 0 ? mMatch.update(m.factor, dt) : mMatch.scale();
     renderer.setEnvironmentIntensity(scene.environmentSettings.intensity * factor);
+    mReport = MatchReport{m, factor};
     if (k == 0) {
         char line[200];
         std::snprintf(line, sizeof line,

@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,7 @@ namespace {
 struct RenderOptions {
     std::string scene, output = "arlight-demo.png", demo, passes, chessboard, aruco, charuco, orbit;
     double square = 0.0, markerLength = 0.0;
+    bool json = false;
     SettingFlags flags;  // every scene setting with a flag (--env, --bloom, --ao-passes, ...)
 };
 
@@ -163,6 +165,51 @@ class WrittenFrames {
     std::vector<fs::path> mPaths;
 };
 
+nlohmann::json vec(const glm::vec3& v) {
+    return {v.x, v.y, v.z};
+}
+
+// What a pipeline needs of frame k (--json): the camera, the pose found in the plate, the intensity match,
+// and the files written.
+nlohmann::ordered_json frameReport(const render::SceneDesc& desc, const render::Scene& scene,
+                                   const sources::SceneSources& sources, int k,
+                                   const std::vector<fs::path>& files) {
+    nlohmann::ordered_json f;
+    f["frame"] = k;
+    f["time"] = static_cast<double>(k) / scene.fps;
+    const render::Camera& c = scene.camera;
+    f["camera"] = {{"position", vec(c.position)}, {"target", vec(c.target)}, {"up", vec(c.up)}};
+    if (c.intrinsics)
+        f["camera"]["intrinsics"] = {{"fx", c.intrinsics->fx},
+                                     {"fy", c.intrinsics->fy},
+                                     {"cx", c.intrinsics->cx},
+                                     {"cy", c.intrinsics->cy}};
+    else
+        f["camera"]["fovYDegrees"] = c.fovY * 180.0 / 3.14159265358979323846;
+    if (const std::optional<capture::Pose>& p = sources.pose()) {
+        const glm::dmat3 r = p->rotation;
+        f["pose"] = {
+            {"found", true},
+            {"target", p->target},
+            {"reprojectionErrorPx", p->reprojectionError},
+            {"points", p->points},
+            {"rotation",
+             {{r[0][0], r[1][0], r[2][0]}, {r[0][1], r[1][1], r[2][1]}, {r[0][2], r[1][2], r[2][2]}}},
+            {"translation", {p->translation.x, p->translation.y, p->translation.z}}};
+    } else if (desc.background.board.present()) {
+        f["pose"] = {{"found", false}};
+    }
+    if (const auto& m = sources.matchReport())
+        f["match"] = {{"measured", m->measured.factor},
+                      {"applied", m->applied},
+                      {"pixels", m->measured.samples},
+                      {"spreadStops", m->measured.spread}};
+    nlohmann::json paths = nlohmann::json::array();
+    for (const fs::path& file : files) paths.push_back(fs::absolute(file).string());
+    f["outputs"] = paths;
+    return f;
+}
+
 int runRender(const RenderOptions& o) {
     render::SceneDesc desc = describe(o);
     checkOutputs(o);
@@ -185,7 +232,10 @@ int runRender(const RenderOptions& o) {
     Progress progress(scene.frames, "frames");
     const float dt = 1.0f / scene.fps;
     WrittenFrames written;
+    nlohmann::ordered_json report = {
+        {"width", scene.width}, {"height", scene.height}, {"frames", nlohmann::json::array()}};
     for (int k = 0; k < scene.frames; ++k) {
+        std::vector<fs::path> files;
         render::applyFrame(renderer, scene, k);
         if (k > 0 && !sources.advance(renderer, scene, k)) break;
         sources.match(renderer, scene, k, k == 0 ? -1.0f : dt);
@@ -200,17 +250,22 @@ int runRender(const RenderOptions& o) {
             else
                 io::writePngRgba8(path, scene.width, scene.height, renderer.readDisplay(scene.exposure));
             written.add(path);
-            progress.print(fs::absolute(path).string());
+            files.push_back(path);
+            if (!o.json) progress.print(fs::absolute(path).string());
         }
         if (!o.passes.empty())
-            for (const fs::path& p : writePasses(renderer, scene, o.passes, k)) written.add(p);
+            for (const fs::path& p : writePasses(renderer, scene, o.passes, k))
+                written.add(p), files.push_back(p);
+        if (o.json) report["frames"].push_back(frameReport(desc, scene, sources, k, files));
         progress.step();
     }
     written.keep();
     if (writer) {
         writer->close();
-        progress.print(fs::absolute(out).string());
+        if (!o.json) progress.print(fs::absolute(out).string());
+        report["video"] = fs::absolute(out).string();
     }
+    if (o.json) progress.print(report.dump(2));
     return 0;
 }
 
@@ -260,6 +315,10 @@ Action addRenderCommand(CLI::App& app) {
         "AR: also write a compositor's layers: to a folder, object.exr (premultiplied RGBA), shadow.exr\n"
         "(the catcher's ratio), depth.exr (metres along the view axis); to FILE.exr, one multi-layer EXR\n"
         "(RGBA the composite, object.RGBA, shadow.RGB, depth.Z); frames get _0000, ...");
+    cmd->add_flag(
+        "--json", o->json,
+        "Print, instead of the paths, a JSON object: per frame the camera, the pose found in the plate,\n"
+        "the intensity match (measured and applied) and the files written (docs/ar.md)");
     render::SceneDesc defaults;
     o->flags.add(cmd, render::sceneSections(defaults));
     return [o]() { return runRender(*o); };

@@ -291,6 +291,23 @@ if "$ARLIGHT" render "${onboard[@]}" -o "$OUT/oneline.png" >/dev/null 2>&1 \
     && ! "$ARLIGHT" diff "$OUT/oneline.png" "$OUT/oneline-big.png" | grep -q '"psnr_db": "inf"'; then
     pass "render: the one-line AR command stands the model on the board's middle at half its size"
 else fail "render: the one-line AR command stands the model on the board's middle at half its size"; fi
+# --json: per frame the camera (0.5 m above the board's middle), the pose found (54 corners), the intensity
+# match (measured and applied) and every file written, on standard output instead of the paths.
+if "$ARLIGHT" render "${onboard[@]}" --match auto --passes "$OUT/jsonpasses" -o "$OUT/json.png" --json \
+    2>/dev/null >"$OUT/render.json" && python3 - "$OUT/render.json" "$OUT" <<'PY'
+import json, os, sys
+j = json.load(open(sys.argv[1]))
+f = j["frames"][0]
+assert j["width"] == 640 and j["height"] == 480 and len(j["frames"]) == 1
+assert all(abs(a - b) < 1e-3 for a, b in zip(f["camera"]["position"], [0.16, 0.5, 0.10])), f["camera"]
+assert f["camera"]["intrinsics"]["fx"] == 500
+assert f["pose"]["found"] and f["pose"]["points"] == 54 and f["pose"]["reprojectionErrorPx"] < 0.5
+assert f["match"]["pixels"] > 0 and f["match"]["measured"] > 0 and f["match"]["applied"] > 0
+out = set(f["outputs"])
+want = {os.path.abspath(os.path.join(sys.argv[2], p)) for p in ["json.png", "jsonpasses/object.exr", "jsonpasses/shadow.exr", "jsonpasses/depth.exr"]}
+assert want <= out, (want, out)
+PY
+then pass "render --json: camera, pose, match and outputs per frame"; else fail "render --json: camera, pose, match and outputs per frame"; fi
 expect_error "render: no board in the plate" "$OUT/o42.png" "flat.png: no 9x6 chessboard found" -- "$ARLIGHT" render "$OUT/onboard.json" --background "$OUT/flat.png" --intrinsics "$OUT/cam640x480.yml" --chessboard 9x6 --square 0.04 -o "$OUT/o42.png"
 expect_error "render: a pose without intrinsics" "$OUT/o43.png" "needs its intrinsics" -- "$ARLIGHT" render "$OUT/onboard.json" --background "$OUT/board.png" --chessboard 9x6 --square 0.04 -o "$OUT/o43.png"
 expect_error "render: --match auto without a plate" "$OUT/o44.png" "needs a background plate" -- "$ARLIGHT" render --match auto -o "$OUT/o44.png"

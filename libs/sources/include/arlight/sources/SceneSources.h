@@ -35,11 +35,23 @@ class SceneSources {
     /// the last frame, negative for the first).
     void match(render::Renderer& renderer, const render::Scene& scene, int k, float dt);
 
+    /// The pose found in the current frame's plate; none without a board, or when this frame's plate did
+    /// not show it (the camera keeps the last pose).
+    const std::optional<capture::Pose>& pose() const { return mPlate.pose; }
+    /// The current frame's automatic intensity match: the plate's measure and the factor applied after
+    /// smoothing over frames; none when the scene does not ask for the match.
+    struct MatchReport {
+        render::PlateMatch measured;
+        float applied = 1.0f;
+    };
+    const std::optional<MatchReport>& matchReport() const { return mReport; }
+
     /// Whether anything changes from frame to frame.
     bool changing() const { return mEnvironment != nullptr || (mPlates && mPlates->isVideo()); }
 
   private:
     void placeCamera(render::Scene& scene) const;
+    std::optional<MatchReport> mReport;
 
     render::SceneDesc mDesc;
     std::unique_ptr<capture::EnvironmentSource> mEnvironment;
