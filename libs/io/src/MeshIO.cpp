@@ -484,9 +484,9 @@ TextureRef gltfTexture(const fs::path& path, const tinygltf::Model& model, const
     return gltfTexture(path, model, info.index, info.texCoord, info.extensions, srgb);
 }
 
-// KHR_materials_ior and the scalar part of KHR_materials_specular: the dielectric's reflectance at normal
-// incidence, ((ior - 1) / (ior + 1))^2 times specularFactor (docs/gltf.md: the colour and textures are not
-// read).
+// KHR_materials_ior and KHR_materials_specular's factors: the dielectric's reflectance at normal incidence,
+// ((ior - 1) / (ior + 1))^2 times specularFactor, tinted by specularColorFactor (docs/gltf.md: the
+// specular textures are not read).
 void gltfSpecular(const fs::path& path, const tinygltf::Material& m, Material& mat) {
     const auto number = [&](const char* ext, const char* key, double lo, double hi, double fallback) {
         const auto it = m.extensions.find(ext);
@@ -501,6 +501,19 @@ void gltfSpecular(const fs::path& path, const tinygltf::Material& m, Material& m
     const double factor = number("KHR_materials_specular", "specularFactor", 0.0, 1.0, 1.0);
     const double f0 = (ior - 1.0) / (ior + 1.0);
     mat.specularF0 = static_cast<float>(f0 * f0 * factor);
+    const auto specular = m.extensions.find("KHR_materials_specular");
+    if (specular != m.extensions.end() && specular->second.Has("specularColorFactor")) {
+        const tinygltf::Value& c = specular->second.Get("specularColorFactor");
+        if (!c.IsArray() || c.ArrayLen() != 3)
+            fail(path.string(), "glTF KHR_materials_specular specularColorFactor must be 3 numbers");
+        for (int k = 0; k < 3; ++k) {
+            const double x = c.Get(k).GetNumberAsDouble();
+            if (!(x >= 0.0 && x <= 1e3))
+                fail(path.string(),
+                     "glTF KHR_materials_specular specularColorFactor must be numbers in [0, 1000]");
+            mat.specularColor[k] = static_cast<float>(x);
+        }
+    }
 }
 
 // A glTF metallic-roughness material with its textures.

@@ -410,3 +410,27 @@ TEST(MeshIO, LoadedVerticesKnowTheirPlaceInTheFile) {
     ASSERT_EQ(gltf.sourceVertex.size(), gltf.positions.size());
     for (std::size_t i = 0; i < gltf.sourceVertex.size(); ++i) ASSERT_EQ(gltf.sourceVertex[i], i);
 }
+
+// KHR_materials_ior and KHR_materials_specular: F0 = ((ior - 1) / (ior + 1))^2 times specularFactor, tinted
+// by specularColorFactor; the defaults give glTF's 0.04; a colour that is not 3 numbers is refused.
+TEST(MeshIO, GltfIorAndSpecularSetTheDielectricF0) {
+    const fs::path dir = outDir();
+    const auto buffer = quadBuffer();
+    std::ofstream(dir / "quad.bin", std::ios::binary)
+        .write(reinterpret_cast<const char*>(buffer.data()), static_cast<std::streamsize>(buffer.size()));
+    json j = makeGltf("quad.bin");
+    j["materials"][0]["extensions"] = {
+        {"KHR_materials_ior", {{"ior", 2.0}}},
+        {"KHR_materials_specular", {{"specularFactor", 0.5}, {"specularColorFactor", {1.0, 0.5, 0.25}}}}};
+    std::ofstream(dir / "specular.gltf") << j.dump();
+    const io::Mesh m = io::readMesh(dir / "specular.gltf");
+    const io::Material& tinted = m.materials[static_cast<std::size_t>(m.primitives[0].material)];
+    EXPECT_NEAR(tinted.specularF0, (1.0f / 9.0f) * 0.5f, 1e-6f);
+    EXPECT_EQ(tinted.specularColor, glm::vec3(1.0f, 0.5f, 0.25f));
+    const io::Material& plain = m.materials[static_cast<std::size_t>(m.primitives[1].material)];
+    EXPECT_NEAR(plain.specularF0, 0.04f, 1e-6f);
+    EXPECT_EQ(plain.specularColor, glm::vec3(1.0f));
+    j["materials"][0]["extensions"]["KHR_materials_specular"]["specularColorFactor"] = {1.0, 0.5};
+    std::ofstream(dir / "bad-specular.gltf") << j.dump();
+    expectMeshError(dir / "bad-specular.gltf", "specularColorFactor must be 3 numbers");
+}

@@ -22,6 +22,7 @@ uniform vec4 uBaseColor;
 uniform float uMetallic;
 uniform float uRoughness;
 uniform float uReflectance;
+uniform vec3 uSpecularColor;  // a dielectric's F0 tint (KHR_materials_specular's specularColorFactor)
 uniform float uMaxLod;
 uniform mat3 uToEnv;  // world direction -> environment map direction
 uniform float uIntensity;
@@ -57,7 +58,7 @@ void main() {
     // The ground as a shadow catcher: the shadow ratio, multiplied onto the plate by blending.
     oColor = vec4(shadowRatio(n, vAo, uToEnv, visibility), 1.0);
 #else
-    vec3 color = shadeIbl(n, v, base.rgb, metallic, roughness, uReflectance, ao, uPrefiltered, uMaxLod, uDfg, uToEnv, visibility);
+    vec3 color = shadeIbl(n, v, base.rgb, metallic, roughness, uReflectance, uSpecularColor, ao, uPrefiltered, uMaxLod, uDfg, uToEnv, visibility);
     vec3 emitted = uEmissive * materialTexel(uEmissiveTex, TEX_EMISSIVE).rgb;
     // BLEND: the surface covers alpha of what is behind it (blended by the renderer, back to front).
     oColor = vec4(color * uIntensity + emitted, uAlphaMode == ALPHA_BLEND ? base.a : 1.0);

@@ -64,10 +64,10 @@ vec3 lightSpecular(vec3 dir, float cosS, vec3 power, vec3 n, vec3 v, vec3 f0, fl
     return D * Vis * F * NoL * (a / ap) * (a / ap) * power;
 }
 
-vec3 shadeIbl(vec3 n, vec3 v, vec3 baseColor, float metallic, float roughness, float reflectance, float ao,
+vec3 shadeIbl(vec3 n, vec3 v, vec3 baseColor, float metallic, float roughness, float reflectance, vec3 specularColor, float ao,
               samplerCube prefiltered, float maxLod, sampler2D dfgLut, mat3 toEnv, float visibility[MAX_LIGHTS]) {
     float NoV = clamp(dot(n, v), 1e-4, 1.0);
-    vec3 f0 = mix(vec3(0.16 * reflectance * reflectance), baseColor, metallic);
+    vec3 f0 = mix(min(vec3(0.16 * reflectance * reflectance) * specularColor, vec3(1.0)), baseColor, metallic);
     float f90 = clamp(dot(f0, vec3(50.0 * 0.33)), 0.0, 1.0);
     vec2 dfg = textureLod(dfgLut, vec2(NoV, roughness), 0.0).rg;
     vec3 specAlbedo = f0 * dfg.x + f90 * dfg.y;

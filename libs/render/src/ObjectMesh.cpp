@@ -24,6 +24,7 @@ GpuMaterial::GpuMaterial(const io::Material& m)
       // Filament's reflectance parameter: f0 = 0.16 reflectance^2.
       reflectance(std::sqrt(std::max(m.specularF0, 0.0f) / 0.16f)),
       emissive(m.emissive),
+      specularColor(m.specularColor),
       occlusionStrength(m.occlusionStrength),
       normalScale(m.normalScale),
       doubleSided(m.doubleSided),

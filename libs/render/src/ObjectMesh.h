@@ -32,7 +32,7 @@ struct GpuTexture {
 struct GpuMaterial {
     glm::vec4 baseColor{1.0f};
     float metallic = 0.0f, roughness = 0.5f, reflectance = 0.5f;
-    glm::vec3 emissive{0.0f};
+    glm::vec3 emissive{0.0f}, specularColor{1.0f};
     float occlusionStrength = 1.0f, normalScale = 1.0f;
     bool doubleSided = true;
     io::AlphaMode alphaMode = io::AlphaMode::Opaque;

@@ -56,6 +56,7 @@ MeshProgram::MeshProgram(const gpu::ShaderLibrary& lib, bool catcher)
       baseColor(program.id(), "uBaseColor"),
       material(program.id()),
       emissive(program.id(), "uEmissive"),
+      specularColor(program.id(), "uSpecularColor"),
       occlusionStrength(program.id(), "uOcclusionStrength"),
       normalScale(program.id(), "uNormalScale"),
       lightCount(program.id(), "uLightCount"),

@@ -42,7 +42,7 @@ struct MeshProgram {
     gpu::Uniform<float> maxLod, intensity, metallic, roughness, reflectance;
     gpu::Uniform<glm::vec4> baseColor;
     MaterialUniforms material;
-    gpu::Uniform<glm::vec3> emissive;
+    gpu::Uniform<glm::vec3> emissive, specularColor;
     gpu::Uniform<float> occlusionStrength, normalScale;
     gpu::Uniform<int> lightCount;
     gpu::Uniform<glm::vec4> lightDir;

@@ -198,6 +198,7 @@ void Renderer::Impl::setMaterial(const MeshProgram& p, const GpuMaterial& mat) c
     p.roughness.set(override_ ? override_->roughness : mat.roughness);
     p.reflectance.set(override_ ? override_->reflectance : mat.reflectance);
     p.emissive.set(override_ ? glm::vec3(0.0f) : mat.emissive);  // an override replaces emission too
+    p.specularColor.set(override_ ? glm::vec3(1.0f) : mat.specularColor);
     p.occlusionStrength.set(mat.occlusionStrength);
     p.normalScale.set(mat.normalScale);
     bindMaterial(p.material, mat, !override_);
@@ -268,6 +269,7 @@ void Renderer::Impl::drawGround(const MeshProgram& p, const FrameContext& ctx) c
     q.roughness.set(g.material.roughness);
     q.reflectance.set(g.material.reflectance);
     q.emissive.set(glm::vec3(0.0f));
+    q.specularColor.set(glm::vec3(1.0f));
     bindMaterial(q.material, GpuMaterial{}, false);
     if (g.catcher) {
         // What is behind (the plate) times the share of light the object leaves the ground; the object,

@@ -74,7 +74,9 @@ glm::vec3 shadeCpu(const SurfacePoint& s, const glm::vec3& n, const glm::vec3& v
                    const envmap::PrefilteredCube* prefiltered, const Image<glm::vec2>* dfg,
                    const std::vector<sh::Light>& lights, std::span<const float> visibility) {
     const float NoV = std::clamp(glm::dot(n, v), 1e-4f, 1.0f);
-    const glm::vec3 f0 = glm::mix(glm::vec3(0.16f * s.reflectance * s.reflectance), s.baseColor, s.metallic);
+    const glm::vec3 f0 = glm::mix(
+        glm::min(glm::vec3(0.16f * s.reflectance * s.reflectance) * s.specularColor, glm::vec3(1.0f)),
+        s.baseColor, s.metallic);
     const float f90 = std::clamp((f0.r + f0.g + f0.b) * 50.0f * 0.33f, 0.0f, 1.0f);
     glm::vec3 specAlbedo(0.0f), spec(0.0f);
     if (prefiltered && dfg && (f90 > 0.0f)) {

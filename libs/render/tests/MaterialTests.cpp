@@ -241,3 +241,32 @@ TEST_F(RenderTest, AMaskCutOutCastsTheShadowOfWhatItLeaves) {
     EXPECT_NEAR(leftCut, open, 0.05f * open) << "the cut half casts nothing";
     EXPECT_LT(rightCut, 0.3f * open) << "the half that is left still shades";
 }
+
+// KHR_materials_specular's colour tints a dielectric's F0: a glossy sphere with an orange-tinted specular
+// matches the CPU reference with the same tint, and differs from the untinted one.
+TEST_F(RenderTest, SpecularColorTintsTheDielectricReflection) {
+    const Camera cam = frontCamera();
+    ParkRenderer lit(96, 96);
+    const glm::vec3 tint(1.0f, 0.4f, 0.1f);
+    io::Mesh sphere = io::uvSphere(1.0f);
+    sphere.materials[0].baseColor = glm::vec4(0.2f, 0.2f, 0.2f, 1.0f);
+    sphere.materials[0].roughness = 0.3f;
+    sphere.materials[0].specularF0 = 0.08f;
+    sphere.materials[0].specularColor = tint;
+    lit.r.setMesh(sphere, glm::mat4(1.0f));
+    lit.r.render(cam);
+    const ImageRGBA hdr = lit.r.readHdr();
+    const auto shade = [&](const glm::vec3& colour) {
+        return [&, colour](const glm::vec3& n, const glm::vec3& v) {
+            render::SurfacePoint sp{glm::vec3(0.2f), 0.0f, 0.3f, std::sqrt(0.08f / 0.16f)};
+            sp.specularColor = colour;
+            return shadeCpu(sp, n, v, lit.irradiance, &render::RendererInspection(lit.r).prefiltered(),
+                            &render::RendererInspection(lit.r).dfg(), lit.r.lights());
+        };
+    };
+    const SphereComparison c = compareOnSphere(hdr, cam, shade(tint));
+    ASSERT_GT(c.pixels, 100);
+    EXPECT_LT(c.mean, 0.01);
+    if (HasFailure()) writeDiff("specular-color", hdr, c.want);
+    EXPECT_GT(compareOnSphere(hdr, cam, shade(glm::vec3(1.0f))).mean, 0.03) << "the tint changes the picture";
+}

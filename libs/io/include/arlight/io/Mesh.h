@@ -55,6 +55,7 @@ struct Material {
     /// A dielectric's reflectance at normal incidence: 0.04 for glTF's default index of refraction 1.5
     /// (KHR_materials_ior and KHR_materials_specular's factor change it).
     float specularF0 = 0.04f;
+    glm::vec3 specularColor{1.0f};        ///< KHR_materials_specular's specularColorFactor: tints specularF0
     TextureRef baseColorTexture;          ///< linear (decoded from sRGB); multiplies baseColor
     TextureRef metallicRoughnessTexture;  ///< linear; G = roughness, B = metallic
     /// Tangent-space normal map (glTF normalTexture: linear, +X right, +Y up in the image, +Z out) and its

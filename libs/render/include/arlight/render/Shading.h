@@ -30,8 +30,9 @@ namespace arlight::render {
 struct SurfacePoint {
     glm::vec3 baseColor{0.8f};
     float metallic = 0.0f, roughness = 0.5f, reflectance = 0.5f;
-    float occlusion = 1.0f;    ///< ambient accessibility, 1 = unoccluded
-    glm::vec3 emission{0.0f};  ///< emitted radiance, added to the reflected (io::Material::emissive)
+    float occlusion = 1.0f;         ///< ambient accessibility, 1 = unoccluded
+    glm::vec3 specularColor{1.0f};  ///< a dielectric's F0 tint: F0 = min(0.16 reflectance^2 specularColor, 1)
+    glm::vec3 emission{0.0f};       ///< emitted radiance, added to the reflected (io::Material::emissive)
 };
 
 /// glTF normal mapping (the CPU reference of material.glsl): the normal-map texel t (linear, in [0, 1]) as
