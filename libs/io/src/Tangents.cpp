@@ -49,14 +49,15 @@ struct CornerKeyHash {
     }
 };
 
+// 40 bytes: a million-triangle mesh's table is 40 MB.
 struct Triangle {
-    glm::vec3 os{0.0f}, ot{0.0f};  // normalised derivatives along u and v, signed by orientation
-    float magS = 0.0f, magT = 0.0f;
-    bool orientPreserving = false;
-    bool groupWithAny = true;                  // no area in texture space: joins a group, adds nothing to it
+    glm::vec3 os{0.0f}, ot{0.0f};              // normalised derivatives along u and v, signed by orientation
     std::array<int, 3> neighbour{-1, -1, -1};  // across edge k (corners k, k + 1)
-    std::array<int, 3> group{-1, -1, -1};      // corner k's group: -1 none yet, 1 assigned
+    bool orientPreserving = false;
+    bool groupWithAny = true;   // no area in texture space: joins a group, adds nothing to it
+    std::uint8_t assigned = 0;  // bit k: corner k belongs to a group
 };
+static_assert(sizeof(Triangle) == 40);
 
 struct Group {
     int vertex = 0;  // the welded vertex it is at
@@ -127,9 +128,8 @@ void initTriangles(Problem& p) {
         const float sign = tri.orientPreserving ? 1.0f : -1.0f;
         if (notZero(lenOs)) tri.os = (sign / lenOs) * os;
         if (notZero(lenOt)) tri.ot = (sign / lenOt) * ot;
-        tri.magS = lenOs / absArea;
-        tri.magT = lenOt / absArea;
-        if (notZero(tri.magS) && notZero(tri.magT)) tri.groupWithAny = false;
+        // (The reference keeps these magnitudes for its full tangent space; only their being zero matters.)
+        if (notZero(lenOs / absArea) && notZero(lenOt / absArea)) tri.groupWithAny = false;
     }
 }
 
@@ -189,12 +189,11 @@ void growGroup(Problem& p, const Group& group, int start) {
         stack.pop_back();
         Triangle& tri = p.tris[static_cast<std::size_t>(f)];
         const int k = cornerOfVertex(p, f, group.vertex);
-        if (k < 0 || tri.group[static_cast<std::size_t>(k)] != -1) continue;
-        if (tri.groupWithAny && tri.group[0] == -1 && tri.group[1] == -1 && tri.group[2] == -1)
-            tri.orientPreserving = group.orientPreserving;
+        if (k < 0 || (tri.assigned >> k & 1)) continue;
+        if (tri.groupWithAny && tri.assigned == 0) tri.orientPreserving = group.orientPreserving;
         if (tri.orientPreserving != group.orientPreserving) continue;
         p.groupTriangles.push_back(f);
-        tri.group[static_cast<std::size_t>(k)] = 1;
+        tri.assigned = static_cast<std::uint8_t>(tri.assigned | 1 << k);
         const int left = tri.neighbour[static_cast<std::size_t>(k)],
                   right = tri.neighbour[static_cast<std::size_t>((k + 2) % 3)];
         if (right >= 0) stack.push_back(right);
@@ -260,7 +259,7 @@ void buildGroups(Problem& p, std::vector<glm::vec4>& out) {
     for (int f = 0; f < static_cast<int>(p.tris.size()); ++f)
         for (int k = 0; k < 3; ++k) {
             const Triangle& tri = p.tris[static_cast<std::size_t>(f)];
-            if (tri.groupWithAny || tri.group[static_cast<std::size_t>(k)] != -1) continue;
+            if (tri.groupWithAny || (tri.assigned >> k & 1)) continue;
             Group group{p.corner(f, k), tri.orientPreserving, 0, 0};
             p.groupTriangles.clear();
             growGroup(p, group, f);
