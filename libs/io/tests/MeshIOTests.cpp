@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "arlight/core/Error.h"
+#include "arlight/io/ImageIO.h"
 #include "arlight/io/MeshIO.h"
 
 namespace fs = std::filesystem;
@@ -433,4 +434,27 @@ TEST(MeshIO, GltfIorAndSpecularSetTheDielectricF0) {
     j["materials"][0]["extensions"]["KHR_materials_specular"]["specularColorFactor"] = {1.0, 0.5};
     std::ofstream(dir / "bad-specular.gltf") << j.dump();
     expectMeshError(dir / "bad-specular.gltf", "specularColorFactor must be 3 numbers");
+}
+
+// An OBJ's MTL: `norm` (a tangent-space normal map: MikkTSpace tangents are made for it), `Ke` emission, and
+// `d` below 1 (drawn see-through, as BLEND).
+TEST(MeshIO, ObjMaterialNormalMapEmissionAndDissolve) {
+    const fs::path dir = outDir() / "objmtl";
+    fs::create_directories(dir);
+    const std::vector<unsigned char> flat = {128, 128, 255, 255, 128, 128, 255, 255,
+                                             128, 128, 255, 255, 128, 128, 255, 255};
+    io::writePngRgba8(dir / "n.png", 2, 2, flat);
+    std::ofstream(dir / "quad.mtl") << "newmtl m\nKd 0.5 0.5 0.5\nKe 1 0.5 0\nd 0.5\nnorm n.png\n";
+    std::ofstream(dir / "quad.obj")
+        << "mtllib quad.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\n"
+           "vt 0 1\nvn 0 0 1\nusemtl m\nf 1/1/1 2/2/1 3/3/1\nf 1/1/1 3/3/1 4/4/1\n";
+    const io::Mesh m = io::readMesh(dir / "quad.obj");
+    const io::Material& mat = m.materials.at(static_cast<std::size_t>(m.primitives.at(0).material));
+    ASSERT_TRUE(mat.normalTexture);
+    EXPECT_EQ(mat.emissive, glm::vec3(1.0f, 0.5f, 0.0f));
+    EXPECT_EQ(mat.alphaMode, io::AlphaMode::Blend);
+    EXPECT_FLOAT_EQ(mat.baseColor.a, 0.5f);
+    ASSERT_EQ(m.tangents.size(), m.positions.size());
+    // u runs along +x (the OBJ's v is flipped on load, as images go down): the tangent is +x.
+    for (const glm::vec4& t : m.tangents) EXPECT_NEAR(t.x, 1.0f, 1e-5f);
 }
