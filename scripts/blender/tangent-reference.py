@@ -2,8 +2,8 @@
 #
 #   blender -b --factory-startup -P scripts/blender/tangent-reference.py -- OUT.gltf
 #
-# Needs Debian's blender and python3-numpy (its glTF exporter imports numpy). Writes a triangulated,
-# smooth-shaded Suzanne whose UVs are mirrored on the -X half (triangles of both orientations meet at the
+# Needs Debian's blender and python3-numpy (its glTF exporter imports numpy). Writes OUT.gltf with its
+# buffer beside it (OUT.bin): a triangulated, smooth-shaded Suzanne whose UVs are mirrored on the -X half (triangles of both orientations meet at the
 # mirror line) and whose ear has faces collapsed to one UV point (no texture area), exported with Blender's
 # TANGENT. Triangulated before the tangents are computed: Blender's MikkTSpace on quads averages the two
 # halves of a quad, which a glTF reader (always triangles) cannot reproduce. The test
@@ -32,5 +32,5 @@ for poly in me.polygons:
     if centre.x > 0.6 and centre.z > 0.1:
         collapsed += 1
 print("triangles", len(me.polygons), "collapsed in UV", collapsed)
-bpy.ops.export_scene.gltf(filepath=out, export_format="GLTF_EMBEDDED", export_tangents=True,
+bpy.ops.export_scene.gltf(filepath=out, export_format="GLTF_SEPARATE", export_tangents=True,
                           export_materials="NONE")
