@@ -10,6 +10,8 @@
 
 #include "BenchUtil.h"
 #include "Benchmarks.h"
+#include "arlight/capture/Lens.h"
+#include "arlight/capture/PlateLook.h"
 #include "arlight/core/Assets.h"
 #include "arlight/core/Parallel.h"
 #include "arlight/gpu/Context.h"
@@ -66,6 +68,60 @@ void printArTable(const gpu::HeadlessContext& context, const nlohmann::ordered_j
                     s["width"].get<int>(), s["height"].get<int>(), d["background"].get<double>(),
                     d["object_and_ground"].get<double>(), d["resolve"].get<double>());
     }
+    std::printf("\n  the AR output over the plate (post chain off, AO and shadow maps kept):\n");
+    for (const auto& s : sizes) {
+        const auto& o = s["output"];
+        std::printf(
+            "  %4dx%-5d the renderer's composite %.1f ms; layers + the plate's look %.1f ms (%.2fx; CPU "
+            "composite %.1f ms, with a lens %.1f ms)\n",
+            s["width"].get<int>(), s["height"].get<int>(), o["renderer_composite_ms"].get<double>(),
+            o["layers_and_plate_look_ms"].get<double>(), o["ratio"].get<double>(),
+            o["of_which_cpu_composite_ms"].get<double>(), o["lens_warp_and_composite_ms"].get<double>());
+    }
+}
+
+}  // namespace
+
+namespace {
+
+// The AR output of one frame, as `arlight render` writes it over a plate (the post chain off, the AR
+// default): before the plate's look and camera, the renderer's composite read as display bytes; now the
+// object and shadow layers composited over the plate on the CPU with the plate's look (blur, noise,
+// colour), and with a lens map (a distorted camera: the layers rendered larger and warped). Measured in
+// the same run, the ratio of each to the first.
+nlohmann::ordered_json outputTimes(render::Renderer& r, const render::Scene& scene, int frames) {
+    const capture::PlateLook look{glm::vec3(1.1f, 1.0f, 0.9f), 0.8f, capture::estimateBlur(*scene.plate),
+                                  capture::estimateNoise(*scene.plate)};
+    const double composite = timeMs(frames, [&] {
+        r.render(scene.camera);
+        (void)r.readDisplay(0.0f);
+    });
+    const double layered = timeMs(frames, [&] {
+        r.projectSh();
+        r.computeAo();
+        const render::ArPasses layers = r.renderLayers(scene.camera, false);
+        (void)capture::compositeOverPlate(layers.object, layers.shadow, *scene.plate, nullptr, look, 1.0f, 1);
+    });
+    // A lens: the warp and composite of layers of the lens map's render size (OpenCV's sample camera's
+    // distortion at this size).
+    const int w = scene.width, h = scene.height;
+    const capture::Calibration cal{
+        0.84 * w, 0.84 * w, 0.5 * w, 0.5 * h, w, h, {-0.27, -0.04, 0.0, 0.0, 0.24}};
+    const capture::LensMap lens = capture::lensMap(cal);
+    const render::ArPasses l = r.renderLayers(scene.camera, false);
+    const ImageRGBA object = resized(l.object, lens.renderWidth, lens.renderHeight);
+    const ImageRGBA shadow = resized(l.shadow, lens.renderWidth, lens.renderHeight);
+    const double warp = timeMs(frames, [&] {
+        (void)capture::compositeOverPlate(object, shadow, *scene.plate, &lens, look, 1.0f, 1);
+    });
+    const double cpu = timeMs(frames, [&] {
+        (void)capture::compositeOverPlate(l.object, l.shadow, *scene.plate, nullptr, look, 1.0f, 1);
+    });
+    return {{"renderer_composite_ms", composite},
+            {"layers_and_plate_look_ms", layered},
+            {"ratio", layered / composite},
+            {"of_which_cpu_composite_ms", cpu},
+            {"lens_warp_and_composite_ms", warp}};
 }
 
 }  // namespace
@@ -111,6 +167,9 @@ int runArBench(int frames, bool json) {
             r.render(scene.camera, static_cast<float>(dt));
         });
         const double maps = std::max(0.0, shadowMaps - draw);
+        // The output path over the plate, without the post chain.
+        r.setPost(std::nullopt);
+        const nlohmann::ordered_json output = outputTimes(r, scene, frames);
         sizes.push_back({{"width", w},
                          {"height", h},
                          {"still_frame_ms", still},
@@ -123,6 +182,7 @@ int runArBench(int frames, bool json) {
                            {"shadow_maps", maps},
                            {"draw", draw},
                            {"post", post}}},
+                         {"output", output},
                          {"draw_passes_ms",
                           {{"background", passes.ms("background")},
                            {"object_and_ground", passes.ms("object and ground")},

@@ -18,8 +18,11 @@ class Progress {
     ~Progress() { finish(); }
 
     /// One more step done.
-    void step() {
-        ++mDone;
+    void step() { advanceTo(mDone + 1); }
+
+    /// `done` steps done (a count polled from work running elsewhere).
+    void advanceTo(int done) {
+        mDone = done;
         if (!mShow) return;
         const Clock::time_point now = Clock::now();
         // At most ten redraws a second, and always the last.

@@ -191,6 +191,15 @@ void Occlusion::setSettings(const Settings& settings) {
     mSettings = settings;
 }
 
+// Receivers between two updates of the progress counter.
+constexpr std::int64_t kProgressStep = 256;
+
+double Occlusion::progress() const {
+    return mTotal > 0
+               ? static_cast<double>(mDone->load(std::memory_order_relaxed)) / static_cast<double>(mTotal)
+               : 0.0;
+}
+
 const std::vector<float>& Occlusion::compute(const Surfels& s) {
     const std::size_t n = s.size();
     // The tree: the hierarchy for Method::Tree, and the index of near emitters for the triangle model.
@@ -205,6 +214,8 @@ const std::vector<float>& Occlusion::compute(const Surfels& s) {
         }
     }
     mPasses.assign(mSettings.passes, std::vector<float>(n));
+    mDone->store(0, std::memory_order_relaxed);
+    mTotal = static_cast<std::int64_t>(n) * mSettings.passes;
     for (int k = 0; k < mSettings.passes; ++k) {
         if (mSettings.method == Method::Tree) {
             if (k == 0)
@@ -325,7 +336,10 @@ void Occlusion::pass(const Surfels& s, const std::vector<float>* previous, std::
                         sum += nearCorrection(s, r, st, acc, near);
                     }
                     out[i] = std::clamp(1.0f - sum, 0.0f, 1.0f);
+                    if ((i - b) % kProgressStep == kProgressStep - 1)
+                        mDone->fetch_add(kProgressStep, std::memory_order_relaxed);
                 }
+                mDone->fetch_add((e - b) % kProgressStep, std::memory_order_relaxed);
             },
             16);
         return;
@@ -345,7 +359,10 @@ void Occlusion::pass(const Surfels& s, const std::vector<float>* previous, std::
                     sum += nearCorrection(s, r, st, acc, near);
                 }
                 out[i] = std::clamp(1.0f - sum, 0.0f, 1.0f);
+                if ((slot - b) % kProgressStep == kProgressStep - 1)
+                    mDone->fetch_add(kProgressStep, std::memory_order_relaxed);
             }
+            mDone->fetch_add((e - b) % kProgressStep, std::memory_order_relaxed);
         },
         16);
 }

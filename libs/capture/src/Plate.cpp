@@ -9,9 +9,11 @@
 namespace arlight::capture {
 namespace fs = std::filesystem;
 
-PlateSource::PlateSource(const fs::path& file, const fs::path& intrinsics, std::optional<BoardTarget> target)
+PlateSource::PlateSource(const fs::path& file, const fs::path& intrinsics, std::optional<BoardTarget> target,
+                         bool originalCamera)
     : mFile(file), mIntrinsics(intrinsics), mTarget(std::move(target)) {
     if (!intrinsics.empty()) mCalibration = readCalibration(intrinsics);
+    if (originalCamera && mCalibration && mCalibration->distorted()) mLens = lensMap(*mCalibration);
     if (mTarget && !mCalibration)
         fail(file.string(), "finding the camera's pose in the plate needs its intrinsics (--intrinsics)");
     if (isVideoFile(file)) {
@@ -55,7 +57,13 @@ bool PlateSource::next(PlateFrame& frame) {
             if (frame.index == 0) fail(mFile.string(), std::string(e.what()) + where);
         }
     }
-    if (cal.distorted()) frame.image = undistortPlate(frame.image, cal);
+    frame.original = ImageRGBA();
+    if (mLens) {
+        frame.original = std::move(frame.image);
+        frame.image = undistortPlate(frame.original, cal, *mLens);
+    } else if (cal.distorted()) {
+        frame.image = undistortPlate(frame.image, cal);
+    }
     return true;
 }
 

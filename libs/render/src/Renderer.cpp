@@ -65,6 +65,8 @@ struct Renderer::Impl {
     // What drawFrame draws: the composite, or one of renderPasses' layers.
     enum class Layer { Composite, Object, Shadow };
     Layer layer = Layer::Composite;
+    // The shadow layer drawn on the object layer's depth (renderLayers): the object is not drawn again.
+    bool onObjectDepth = false;
     std::vector<FramePass> passes;
 
     Impl();
@@ -296,7 +298,7 @@ void Renderer::Impl::drawObjectAndGround(const FrameContext& ctx) {
                      environment.projection().coefficientBuffer());
     glBindTextureUnit(shader::UNIT_PREFILTERED, environment.prefilter().cube());
     glBindTextureUnit(shader::UNIT_DFG, dfgTex.id());
-    drawObject(mesh, ctx.cameraPosition);
+    if (!onObjectDepth) drawObject(mesh, ctx.cameraPosition);
     // The catcher belongs to the shadow layer and the composite; a drawn ground to the object layer too.
     if (ground.present() && (ground.plane().catcher ? layer != Layer::Object : layer != Layer::Shadow))
         drawGround(mesh, ctx);
@@ -429,12 +431,13 @@ void Renderer::drawFrame(const Camera& camera) {
     m.run("shadow maps", "shadow maps", ctx);
     glBindFramebuffer(GL_FRAMEBUFFER, m.targets.msaaFramebuffer());
     glViewport(0, 0, m.targets.width(), m.targets.height());
-    // The shadow layer multiplies white; the object layer draws over nothing.
+    // The shadow layer multiplies white; the object layer draws over nothing. On the object layer's
+    // depth, only the colour is cleared.
     const float clear = m.layer == Impl::Layer::Shadow ? 1.0f : 0.0f;
     glClearColor(clear, clear, clear, clear);
     glClearDepth(1.0);
     glDepthMask(GL_TRUE);  // glClear honours the depth mask, which the background pass leaves off
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glClear(m.onObjectDepth ? GL_COLOR_BUFFER_BIT : GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     m.run("background", "msaa resolve", ctx);
     gpu::checkGlError("Renderer::drawFrame");
 }
@@ -455,26 +458,33 @@ void Renderer::render(const Camera& camera, float dt) {
     applyPost(dt);
 }
 
-ArPasses Renderer::renderPasses(const Camera& camera) {
+ArPasses Renderer::renderLayers(const Camera& camera, bool depth) {
     Impl& m = *mImpl;
     ArPasses out;
-    const auto draw = [&](Impl::Layer layer) {
-        m.layer = layer;
+    const auto draw = [&](Impl::Layer layer, bool onObjectDepth) {
+        m.layer = layer, m.onObjectDepth = onObjectDepth;
         try {
             drawFrame(camera);
         } catch (...) {
-            m.layer = Impl::Layer::Composite;
+            m.layer = Impl::Layer::Composite, m.onObjectDepth = false;
             throw;
         }
-        m.layer = Impl::Layer::Composite;
+        m.layer = Impl::Layer::Composite, m.onObjectDepth = false;
     };
-    draw(Impl::Layer::Object);
+    draw(Impl::Layer::Object, false);
     out.object = readHdr();
     // Depth: the object layer's depth buffer, one sample, as distance along the view axis.
-    out.depth = m.targets.readDepth(camera);
-    draw(Impl::Layer::Shadow);
+    if (depth) out.depth = m.targets.readDepth(camera);
+    // The shadow layer on that depth: the object hides the catcher without being drawn again.
+    draw(Impl::Layer::Shadow, true);
     out.shadow = readHdr();
-    draw(Impl::Layer::Composite);
+    gpu::checkGlError("Renderer::renderLayers");
+    return out;
+}
+
+ArPasses Renderer::renderPasses(const Camera& camera) {
+    ArPasses out = renderLayers(camera, true);
+    drawFrame(camera);
     gpu::checkGlError("Renderer::renderPasses");
     return out;
 }

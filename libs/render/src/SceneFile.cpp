@@ -369,6 +369,23 @@ const Schema<D::Background>& backgroundSchema() {
             .flag = "--match";
         s.number("matchHalfLife", &D::Background::matchHalfLife, 1e-3, 1e4,
                  "How fast the automatic match follows a video, up and down", "s");
+        s.choice("camera", &D::Background::camera,
+                 std::vector<std::pair<std::string, std::string>>{{"original", "original"},
+                                                                  {"undistorted", "undistorted"}},
+                 "With a distorted calibration: `original` renders into the plate's own camera (the object "
+                 "and its shadow distorted, every other pixel the plate's own); `undistorted` undistorts the "
+                 "plate ([ar.md](ar.md#the-original-camera))")
+            .flag = "--plate-camera";
+        s.boolean("matchColor", &D::Background::matchColor,
+                  "The plate's white balance and saturation on the object (with `match auto`; "
+                  "[ar.md](ar.md#the-plates-look))")
+            .flag = "--match-color";
+        s.boolean("matchBlur", &D::Background::matchBlur,
+                  "The plate's blur, measured at its edges, on the object")
+            .flag = "--match-blur";
+        s.boolean("matchNoise", &D::Background::matchNoise,
+                  "The plate's sensor noise, by brightness and channel, on the object")
+            .flag = "--match-noise";
         s.child("board", &D::Background::board, board);
         s.example = R"("background": {"file": "clip.mp4", "intrinsics": "camera.yml", "match": "auto",
                "board": {"chessboard": "9x6", "square": 0.025}})";

@@ -42,8 +42,12 @@ SceneSources::SceneSources(render::SceneDesc& desc, int maxFrames, bool keepFps)
     }
     // The plate: a picture or a video, undistorted, with the pose found in it.
     if (!bg.file.empty()) {
-        mPlates = std::make_unique<capture::PlateSource>(bg.file, bg.intrinsics, mTarget);
+        mPlates =
+            std::make_unique<capture::PlateSource>(bg.file, bg.intrinsics, mTarget, bg.camera == "original");
         mPlates->next(mPlate);
+        // The plate's sharpness and noise, from its first frame.
+        if (bg.matchBlur) mLook.blurSigma = capture::estimateBlur(outputPlate());
+        if (bg.matchNoise) mLook.noise = capture::estimateNoise(outputPlate());
         if (mPlates->isVideo()) {
             const int count = std::max(1, mPlates->framesLeft() + 1);
             available = available ? std::min(*available, count) : count;
@@ -64,7 +68,11 @@ void SceneSources::placeCamera(render::Scene& scene) const {
 render::Scene SceneSources::load(const render::SceneDesc& desc) {
     render::Scene scene =
         render::loadScene(desc, mFirst, mPlates ? std::optional<ImageRGBA>(mPlate.image) : std::nullopt);
-    if (mPlates && mPlates->calibration()) {
+    if (const capture::LensMap* l = lens()) {
+        // A pinhole camera covering the whole distorted plate: the lens map's render.
+        scene.camera.intrinsics =
+            render::Intrinsics{l->fx, l->fy, l->cx, l->cy, l->renderWidth, l->renderHeight};
+    } else if (mPlates && mPlates->calibration()) {
         const capture::Calibration& cal = *mPlates->calibration();
         scene.camera.intrinsics = render::Intrinsics{cal.fx, cal.fy, cal.cx, cal.cy, cal.width, cal.height};
     }
@@ -113,6 +121,7 @@ void SceneSources::match(render::Renderer& renderer, const render::Scene& scene,
     const float factor = m.samples > 0 ? mMatch.update(m.factor, dt) : mMatch.scale();
     renderer.setEnvironmentIntensity(scene.environmentSettings.intensity * factor);
     mReport = MatchReport{m, factor};
+    if (mDesc.background.matchColor && m.samples > 0) mLook.gains = m.gains, mLook.saturation = m.saturation;
     if (k == 0) {
         char line[200];
         std::snprintf(line, sizeof line,
@@ -120,6 +129,12 @@ void SceneSources::match(render::Renderer& renderer, const render::Scene& scene,
                       m.factor, m.samples, m.spread);
         log::info(line);
     }
+}
+
+const ImageRGBA& SceneSources::composite(const render::ArPasses& layers, float objectScale, int frame) {
+    capture::compositeOverPlate(layers.object, layers.shadow, outputPlate(), lens(), mLook, objectScale,
+                                static_cast<std::uint32_t>(frame), mComposite);
+    return mComposite;
 }
 
 }  // namespace arlight::sources

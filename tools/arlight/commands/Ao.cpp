@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <future>
 #include <limits>
 #include <map>
 #include <memory>
@@ -11,6 +12,7 @@
 #include <string>
 
 #include "../Commands.h"
+#include "../Progress.h"
 #include "arlight/ao/GpuOcclusion.h"
 #include "arlight/ao/Occlusion.h"
 #include "arlight/ao/RayTraced.h"
@@ -97,7 +99,15 @@ std::vector<float> surfelAccessibility(const ao::Surfels& surfels, const ao::Set
     } else {
         ao::Occlusion occ(st);
         const auto t0 = Clock::now();
-        perSurfel = occ.compute(surfels);
+        // Computed on its own thread while this one draws the progress (receivers over all passes).
+        std::future<std::vector<float>> result =
+            std::async(std::launch::async, [&] { return occ.compute(surfels); });
+        const int total = static_cast<int>(std::min<std::size_t>(surfels.size() * st.passes, INT32_MAX));
+        Progress progress(total, "receivers");
+        while (result.wait_for(std::chrono::milliseconds(100)) != std::future_status::ready)
+            progress.advanceTo(static_cast<int>(occ.progress() * total));
+        perSurfel = result.get();
+        progress.finish();
         ms = msSince(t0);
     }
     return perSurfel;

@@ -12,10 +12,12 @@
 #include "../Progress.h"
 #include "../SettingFlags.h"
 #include "arlight/capture/Calibration.h"
+#include "arlight/capture/Lens.h"
 #include "arlight/capture/Pose.h"
 #include "arlight/capture/Video.h"
 #include "arlight/core/Assets.h"
 #include "arlight/core/AtomicFile.h"
+#include "arlight/core/Color.h"
 #include "arlight/core/Error.h"
 #include "arlight/core/Log.h"
 #include "arlight/gpu/Context.h"
@@ -44,7 +46,7 @@ fs::path framePath(const fs::path& out, int k) {
 // The one-line AR command (a board given by flags over a shipped scene): unless --scale or --position say
 // otherwise, the model stands in the middle of the board, its largest side half the board's shorter side;
 // --scale sets that side in metres (the model is fitted, whatever its file's unit, unless --fit says
-// otherwise).
+// otherwise), and the probe is matched to the photograph (--match auto).
 void standOnBoard(const RenderOptions& o, render::SceneDesc& desc) {
     constexpr double kShareOfBoard = 0.5;
     const render::SceneDesc::Background::Board& b = desc.background.board;
@@ -56,6 +58,8 @@ void standOnBoard(const RenderOptions& o, render::SceneDesc& desc) {
         desc.model.scale = static_cast<float>(kShareOfBoard * std::min(extent.x, extent.y));
     }
     if (!o.flags.given("--position")) desc.model.position = glm::vec3(capture::boardCentre(target));
+    // The probe's intensity and colour matched to the photograph, unless --match says otherwise.
+    if (!o.flags.given("--match")) desc.background.match = "auto";
 }
 
 // The scene the options describe: the file or demo, the flags over it.
@@ -63,7 +67,7 @@ render::SceneDesc describe(const RenderOptions& o) {
     const fs::path scenePath =
         !o.scene.empty()
             ? fs::path(o.scene)
-            : assetDirectory() / "scenes" / ((o.demo.empty() ? std::string("demo") : o.demo) + ".json");
+            : assetDirectory() / "scenes" / ((o.demo.empty() ? std::string("street") : o.demo) + ".json");
     render::SceneDesc desc = render::readSceneFile(scenePath);
     o.flags.apply(render::sceneSections(desc));
     // A model brought into a demo keeps its own materials (and a glTF its size), unless --material (--fit)
@@ -119,20 +123,26 @@ void checkOutputs(const RenderOptions& o) {
         fail(out.string(), "cannot write: folder '" + outDir.string() + "' does not exist");
 }
 
-// The compositor's layers of frame k: one multi-layer EXR, or object/shadow/depth.exr in a folder. Returns
-// the files written.
-std::vector<fs::path> writePasses(render::Renderer& renderer, const render::Scene& scene,
+// The compositor's layers of frame k, in the output's geometry: one multi-layer EXR (with the composite), or
+// object/shadow/depth.exr in a folder. Returns the files written.
+std::vector<fs::path> writePasses(const render::ArPasses& rendered, const ImageRGBA& composite,
+                                  const capture::LensMap* lens, const render::Scene& scene,
                                   const fs::path& passes, int k) {
-    const render::ArPasses layers = renderer.renderPasses(scene.camera);
-    ImageRGBA depth(layers.depth.width(), layers.depth.height());
+    render::ArPasses layers;
+    if (lens) {
+        layers.object = capture::redistort(rendered.object, *lens, glm::vec4(0.0f));
+        layers.shadow = capture::redistort(rendered.shadow, *lens, glm::vec4(1.0f));
+        layers.depth = capture::redistortNearest(rendered.depth, *lens, 1e10f);
+    }
+    const render::ArPasses& l = lens ? layers : rendered;
+    ImageRGBA depth(l.depth.width(), l.depth.height());
     for (std::size_t i = 0; i < depth.size(); ++i)
-        depth.data()[i] = glm::vec4(glm::vec3(layers.depth.data()[i]), 1.0f);
+        depth.data()[i] = glm::vec4(glm::vec3(l.depth.data()[i]), 1.0f);
     if (passes.extension() == ".exr") {
         // One multi-layer file: the composite as the default layer, then the compositor's layers.
-        const ImageRGBA composite = renderer.readHdr();
         const io::ExrLayer all[] = {{"", &composite, {"R", "G", "B", "A"}, io::ExrPixelType::Half},
-                                    {"object", &layers.object, {"R", "G", "B", "A"}, io::ExrPixelType::Half},
-                                    {"shadow", &layers.shadow, {"R", "G", "B"}, io::ExrPixelType::Half},
+                                    {"object", &l.object, {"R", "G", "B", "A"}, io::ExrPixelType::Half},
+                                    {"shadow", &l.shadow, {"R", "G", "B"}, io::ExrPixelType::Half},
                                     {"depth", &depth, {"Z"}, io::ExrPixelType::Float}};
         const fs::path file = scene.frames > 1 ? framePath(passes, k) : passes;
         io::writeExrLayers(file, all);
@@ -144,10 +154,47 @@ std::vector<fs::path> writePasses(render::Renderer& renderer, const render::Scen
     const std::vector<fs::path> files{passes / ("object" + suffix + ".exr"),
                                       passes / ("shadow" + suffix + ".exr"),
                                       passes / ("depth" + suffix + ".exr")};
-    io::writeImage(files[0], layers.object, io::ExrPixelType::Half);
-    io::writeImage(files[1], layers.shadow, io::ExrPixelType::Half);
+    io::writeImage(files[0], l.object, io::ExrPixelType::Half);
+    io::writeImage(files[1], l.shadow, io::ExrPixelType::Half);
     io::writeImage(files[2], depth, io::ExrPixelType::Float);
     return files;
+}
+
+// One frame's picture, linear, in the output's geometry, and the layers it was made of (with --passes).
+struct FramePicture {
+    const ImageRGBA* image = nullptr;  // the sources' composite, or `owned`
+    ImageRGBA owned;
+    render::ArPasses layers;
+};
+
+// Frame k: over a plate (without the post chain), the renderer's layers composited over the plate by the
+// sources (the plate's look, its own camera); else the renderer's frame, post chain included, warped into
+// the plate's camera when it has a lens map.
+void renderFrame(render::Renderer& renderer, const render::Scene& scene, sources::SceneSources& sources,
+                 bool passes, bool hdr, int k, float dt, FramePicture& out) {
+    out.image = &out.owned;
+    const bool plate = scene.plate.has_value();
+    if (plate && !scene.post) {
+        renderer.projectSh(dt);
+        renderer.computeAo();
+        out.layers = renderer.renderLayers(scene.camera, passes);
+        out.image = &sources.composite(out.layers, std::exp2(scene.exposure), k);
+        return;
+    }
+    renderer.render(scene.camera, dt);
+    if (passes) out.layers = renderer.renderPasses(scene.camera);
+    if (!plate) {
+        if (hdr) out.owned = renderer.readHdr();
+        return;
+    }
+    // A post chain over the plate: its display picture, in the plate's camera when it has a lens.
+    const std::vector<unsigned char> bytes = renderer.readDisplay(scene.exposure);
+    ImageRGBA display(renderer.width(), renderer.height());
+    for (std::size_t i = 0; i < display.size(); ++i)
+        display.data()[i] = glm::vec4(srgb8ToLinear(bytes[4 * i]), srgb8ToLinear(bytes[4 * i + 1]),
+                                      srgb8ToLinear(bytes[4 * i + 2]), 1.0f);
+    out.owned =
+        sources.lens() ? capture::redistort(display, *sources.lens(), glm::vec4(0, 0, 0, 1)) : display;
 }
 
 // The frames of a sequence written so far: removed if the render fails part-way (a corrupt plate video, a
@@ -204,6 +251,20 @@ nlohmann::ordered_json frameReport(const render::SceneDesc& desc, const render::
                       {"applied", m->applied},
                       {"pixels", m->measured.samples},
                       {"spreadStops", m->measured.spread}};
+    if (scene.plate) {
+        const capture::PlateLook& look = sources.look();
+        nlohmann::json noise = nlohmann::json::array();
+        for (const glm::vec3& n : look.noise.sigma) noise.push_back(vec(n));
+        f["look"] = {{"colorGains", vec(look.gains)},
+                     {"saturation", look.saturation},
+                     {"blurSigmaPx", look.blurSigma},
+                     {"noiseSigma", noise}};
+        if (const capture::LensMap* l = sources.lens())
+            f["lens"] = {{"renderWidth", l->renderWidth},
+                         {"renderHeight", l->renderHeight},
+                         {"cx", l->cx},
+                         {"cy", l->cy}};
+    }
     nlohmann::json paths = nlohmann::json::array();
     for (const fs::path& file : files) paths.push_back(fs::absolute(file).string());
     f["outputs"] = paths;
@@ -226,35 +287,44 @@ int runRender(const RenderOptions& o) {
               context->renderer() + " (EGL " + context->platform() + ")");
     render::Renderer renderer;
     render::applyScene(renderer, scene);
+    const int outWidth = sources.lens() ? sources.lens()->width : scene.width;
+    const int outHeight = sources.lens() ? sources.lens()->height : scene.height;
     std::unique_ptr<capture::VideoWriter> writer;
     if (capture::isVideoFile(out))
-        writer = std::make_unique<capture::VideoWriter>(out, scene.width, scene.height, scene.fps);
+        writer = std::make_unique<capture::VideoWriter>(out, outWidth, outHeight, scene.fps);
     Progress progress(scene.frames, "frames");
     const float dt = 1.0f / scene.fps;
     WrittenFrames written;
     nlohmann::ordered_json report = {
-        {"width", scene.width}, {"height", scene.height}, {"frames", nlohmann::json::array()}};
+        {"width", outWidth}, {"height", outHeight}, {"frames", nlohmann::json::array()}};
+    FramePicture picture;
     for (int k = 0; k < scene.frames; ++k) {
         std::vector<fs::path> files;
         render::applyFrame(renderer, scene, k);
         if (k > 0 && !sources.advance(renderer, scene, k)) break;
         sources.match(renderer, scene, k, k == 0 ? -1.0f : dt);
         // Eye adaptation runs over a sequence; a single frame uses its own exposure.
-        renderer.render(scene.camera, k == 0 ? -1.0f : dt);
+        renderFrame(renderer, scene, sources, !o.passes.empty(),
+                    out.extension() == ".exr" || !o.passes.empty(), k, k == 0 ? -1.0f : dt, picture);
+        // Without a plate the frame's exposure is applied at display encoding (the HDR output stays as is).
+        const bool exposed = !scene.plate;
         if (writer) {
-            writer->write(renderer.readDisplay(scene.exposure));
+            writer->write(exposed ? renderer.readDisplay(scene.exposure) : io::encodeSrgb8(*picture.image));
         } else {
             const fs::path path = scene.frames > 1 ? framePath(out, k) : out;
             if (out.extension() == ".exr")
-                io::writeImage(path, renderer.readHdr(), io::ExrPixelType::Half);
-            else
+                io::writeImage(path, *picture.image, io::ExrPixelType::Half);
+            else if (exposed)
                 io::writePngRgba8(path, scene.width, scene.height, renderer.readDisplay(scene.exposure));
+            else
+                io::writePngRgba8(path, outWidth, outHeight, io::encodeSrgb8(*picture.image));
             written.add(path);
             files.push_back(path);
             if (!o.json) progress.print(fs::absolute(path).string());
         }
         if (!o.passes.empty())
-            for (const fs::path& p : writePasses(renderer, scene, o.passes, k))
+            for (const fs::path& p :
+                 writePasses(picture.layers, *picture.image, sources.lens(), scene, o.passes, k))
                 written.add(p), files.push_back(p);
         if (o.json) report["frames"].push_back(frameReport(desc, scene, sources, k, files));
         progress.step();
@@ -273,16 +343,20 @@ int runRender(const RenderOptions& o) {
 
 Action addRenderCommand(CLI::App& app) {
     auto o = std::make_shared<RenderOptions>();
-    CLI::App* cmd = app.add_subcommand("render",
-                                       "Render a scene: the object lit by the environment, in front of it.\n"
-                                       "With no scene file, renders the shipped demo scene.");
+    CLI::App* cmd =
+        app.add_subcommand("render",
+                           "Render a scene: the object lit by the environment, in front of it.\n"
+                           "With no scene file, renders the shipped AR demo (a bunny on a rooftop car park\n"
+                           "photographed under the city probe, with its shadow).");
     auto* sceneOpt = cmd->add_option("scene", o->scene,
-                                     "Scene file (JSON, see docs/scene-format.md); default: the demo scene");
-    cmd->add_option("--demo", o->demo,
-                    "A shipped demo scene instead of a file: demo (Suzanne in the park), ar (the bunny on a "
-                    "table in a\n"
-                    "photograph, with its shadows), shadows, twist, dazzle")
-        ->check(CLI::IsMember({"demo", "ar", "shadows", "twist", "dazzle"}))
+                                     "Scene file (JSON, see docs/scene-format.md); default: the street demo");
+    cmd->add_option(
+           "--demo", o->demo,
+           "A shipped demo scene instead of a file: street (the default: the bunny standing on a "
+           "rooftop car park\n"
+           "in a photograph of the city probe), demo (Suzanne in the park), ar (the bunny on a table in a\n"
+           "photograph, with its shadows), shadows, twist, dazzle")
+        ->check(CLI::IsMember({"street", "demo", "ar", "shadows", "twist", "dazzle"}))
         ->excludes(sceneOpt);
     cmd->add_option("-o,--output", o->output,
                     "Output: .png (exposed, sRGB 8-bit) or .exr (linear HDR, half); a sequence is numbered\n"

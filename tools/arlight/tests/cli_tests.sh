@@ -30,9 +30,9 @@ expect_error() {
 }
 
 # The demo and the main subcommands on the shipped assets.
-if "$ARLIGHT" render -o "$OUT/demo.png" --width 320 --height 180 >"$OUT/render.txt" 2>/dev/null && [ -s "$OUT/demo.png" ] \
+if "$ARLIGHT" render --demo demo -o "$OUT/demo.png" --width 320 --height 180 >"$OUT/render.txt" 2>/dev/null && [ -s "$OUT/demo.png" ] \
     && grep -q "demo.png" "$OUT/render.txt"; then pass "render demo to PNG"; else fail "render demo to PNG"; fi
-if "$ARLIGHT" render -o "$OUT/demo.exr" --width 64 --height 48 >/dev/null 2>&1 && [ -s "$OUT/demo.exr" ]; then pass "render to EXR"; else fail "render to EXR"; fi
+if "$ARLIGHT" render --demo demo -o "$OUT/demo.exr" --width 64 --height 48 >/dev/null 2>&1 && [ -s "$OUT/demo.exr" ]; then pass "render to EXR"; else fail "render to EXR"; fi
 if "$ARLIGHT" sh "$ASSETS/hdri/studio.exr" --json 2>/dev/null | grep -q '"method": "exact"'; then pass "sh exact"; else fail "sh exact"; fi
 if "$ARLIGHT" sh "$ASSETS/hdri/studio.exr" --samples 32 --window auto 2>/dev/null | grep -q '"samples": 1024'; then pass "sh uniform"; else fail "sh uniform"; fi
 if "$ARLIGHT" sh "$ASSETS/hdri/studio.exr" 2>/dev/null | grep -q '"residual"'; then pass "sh reports the residual"; else fail "sh reports the residual"; fi
@@ -90,8 +90,8 @@ cat >"$OUT/twist.json" <<JSON
 JSON
 if "$ARLIGHT" render "$OUT/twist.json" --frames 3 -o "$OUT/seq.png" >/dev/null 2>&1 && [ -s "$OUT/seq_0000.png" ] && [ -s "$OUT/seq_0002.png" ] \
     && ! cmp -s "$OUT/seq_0000.png" "$OUT/seq_0001.png"; then pass "render a deforming sequence"; else fail "render a deforming sequence"; fi
-if "$ARLIGHT" render --ao off --width 64 --height 48 -o "$OUT/aooff.png" >/dev/null 2>&1 \
-    && "$ARLIGHT" render --ao-device cpu --ao-method pairs --ao-passes 1 --width 64 --height 48 -o "$OUT/aocpu.png" >/dev/null 2>&1 \
+if "$ARLIGHT" render --demo demo --ao off --width 64 --height 48 -o "$OUT/aooff.png" >/dev/null 2>&1 \
+    && "$ARLIGHT" render --demo demo --ao-device cpu --ao-method pairs --ao-passes 1 --width 64 --height 48 -o "$OUT/aocpu.png" >/dev/null 2>&1 \
     && ! cmp -s "$OUT/aooff.png" "$OUT/aocpu.png"; then pass "render AO flags"; else fail "render AO flags"; fi
 
 # The post chain on HDR images.
@@ -126,19 +126,19 @@ printf '{"ao": {"method": "octree"}}' >"$OUT/badao.json"
 printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n' >"$OUT/badindex.obj"
 printf '{"output": {"width": "wide"}}' >"$OUT/badvalue.json"
 
-expect_error "missing environment" "$OUT/o1.png" "no such file" -- "$ARLIGHT" render --env "$OUT/nothere.exr" -o "$OUT/o1.png"
-expect_error "garbage EXR" "$OUT/o2.png" "garbage.exr" -- "$ARLIGHT" render --env "$OUT/garbage.exr" -o "$OUT/o2.png"
-expect_error "truncated EXR" "$OUT/o3.png" "truncated.exr: cannot read OpenEXR" -- "$ARLIGHT" render --env "$OUT/truncated.exr" -o "$OUT/o3.png"
-expect_error "PNG renamed .exr" "$OUT/o4.png" "its content is PNG" -- "$ARLIGHT" render --env "$OUT/renamed.exr" -o "$OUT/o4.png"
-expect_error "zero-byte OBJ" "$OUT/o5.png" "empty.obj: empty file" -- "$ARLIGHT" render --model "$OUT/empty.obj" -o "$OUT/o5.png"
-expect_error "OBJ with NaN" "$OUT/o6.png" "nan.obj: line 2" -- "$ARLIGHT" render --model "$OUT/nan.obj" -o "$OUT/o6.png"
-expect_error "glTF without buffer" "$OUT/o7.png" "nobuffer.gltf" -- "$ARLIGHT" render --model "$OUT/nobuffer.gltf" -o "$OUT/o7.png"
-expect_error "zero size" "$OUT/o8.png" "width" -- "$ARLIGHT" render --width 0 --height 0 -o "$OUT/o8.png"
-expect_error "huge size" "$OUT/o9.png" "width" -- "$ARLIGHT" render --width 1000000 --height 1000000 -o "$OUT/o9.png"
+expect_error "missing environment" "$OUT/o1.png" "no such file" -- "$ARLIGHT" render --demo demo --env "$OUT/nothere.exr" -o "$OUT/o1.png"
+expect_error "garbage EXR" "$OUT/o2.png" "garbage.exr" -- "$ARLIGHT" render --demo demo --env "$OUT/garbage.exr" -o "$OUT/o2.png"
+expect_error "truncated EXR" "$OUT/o3.png" "truncated.exr: cannot read OpenEXR" -- "$ARLIGHT" render --demo demo --env "$OUT/truncated.exr" -o "$OUT/o3.png"
+expect_error "PNG renamed .exr" "$OUT/o4.png" "its content is PNG" -- "$ARLIGHT" render --demo demo --env "$OUT/renamed.exr" -o "$OUT/o4.png"
+expect_error "zero-byte OBJ" "$OUT/o5.png" "empty.obj: empty file" -- "$ARLIGHT" render --demo demo --model "$OUT/empty.obj" -o "$OUT/o5.png"
+expect_error "OBJ with NaN" "$OUT/o6.png" "nan.obj: line 2" -- "$ARLIGHT" render --demo demo --model "$OUT/nan.obj" -o "$OUT/o6.png"
+expect_error "glTF without buffer" "$OUT/o7.png" "nobuffer.gltf" -- "$ARLIGHT" render --demo demo --model "$OUT/nobuffer.gltf" -o "$OUT/o7.png"
+expect_error "zero size" "$OUT/o8.png" "width" -- "$ARLIGHT" render --demo demo --width 0 --height 0 -o "$OUT/o8.png"
+expect_error "huge size" "$OUT/o9.png" "width" -- "$ARLIGHT" render --demo demo --width 1000000 --height 1000000 -o "$OUT/o9.png"
 expect_error "unknown scene key" "$OUT/o10.png" "badkey.json: unknown key 'camera.fovv'" -- "$ARLIGHT" render "$OUT/badkey.json" -o "$OUT/o10.png"
 expect_error "wrong scene value" "$OUT/o11.png" "badvalue.json: key 'output.width' must be an integer" -- "$ARLIGHT" render "$OUT/badvalue.json" -o "$OUT/o11.png"
 expect_error "missing scene" "$OUT/o12.png" "nothere.json: no such file" -- "$ARLIGHT" render "$OUT/nothere.json" -o "$OUT/o12.png"
-expect_error "bad output type" "$OUT/o13.bmp" "o13.bmp" -- "$ARLIGHT" render -o "$OUT/o13.bmp"
+expect_error "bad output type" "$OUT/o13.bmp" "o13.bmp" -- "$ARLIGHT" render --demo demo -o "$OUT/o13.bmp"
 expect_error "sh on missing file" "" "nothere.hdr: no such file" -- "$ARLIGHT" sh "$OUT/nothere.hdr"
 expect_error "convert to unknown" "$OUT/o14.exr" "unknown projection" -- "$ARLIGHT" probe convert "$ASSETS/hdri/park.exr" "$OUT/o14.exr" --to sphere
 expect_error "ao on missing mesh" "" "nothere.obj: no such file" -- "$ARLIGHT" ao "$OUT/nothere.obj"
@@ -150,16 +150,16 @@ expect_error "bad ao scene key" "$OUT/o18.png" "badao.json: key 'ao.method' must
 expect_error "tonemap LDR input" "$OUT/o19.png" "needs an HDR image" -- "$ARLIGHT" tonemap "$OUT/demo.png" -o "$OUT/o19.png"
 expect_error "tonemap corrupt EXR" "$OUT/o20.png" "garbage.exr" -- "$ARLIGHT" tonemap "$OUT/garbage.exr" -o "$OUT/o20.png"
 expect_error "tonemap bad key" "$OUT/o21.png" "--key" -- "$ARLIGHT" tonemap "$ASSETS/hdri/park.exr" -o "$OUT/o21.png" --key -3
-expect_error "output folder missing" "" "does not exist" -- "$ARLIGHT" render -o "$OUT/no/such/dir/x.png" --width 16 --height 16
+expect_error "output folder missing" "" "does not exist" -- "$ARLIGHT" render --demo demo -o "$OUT/no/such/dir/x.png" --width 16 --height 16
 expect_error "probe irradiance: a normal of two numbers" "" "short.json: entry 1" -- "$ARLIGHT" probe irradiance "$ASSETS/hdri/park.exr" --normals "$OUT/short.json"
 expect_error "probe irradiance: truncated JSON" "" "broken.json: not valid JSON" -- "$ARLIGHT" probe irradiance "$ASSETS/hdri/park.exr" --normals "$OUT/broken.json"
 expect_error "probe irradiance: missing normals file" "" "nothere.json: cannot open" -- "$ARLIGHT" probe irradiance "$ASSETS/hdri/park.exr" --normals "$OUT/nothere.json"
 if "$ARLIGHT" render "$ASSETS/scenes/shadows.json" --width 96 --height 54 -o "$OUT/shadows.png" >/dev/null 2>&1 && [ -s "$OUT/shadows.png" ] \
-    && "$ARLIGHT" render --ground on --shadows 1 --width 64 --height 36 -o "$OUT/ground.exr" >/dev/null 2>&1 && [ -s "$OUT/ground.exr" ]; then
+    && "$ARLIGHT" render --demo demo --ground on --shadows 1 --width 64 --height 36 -o "$OUT/ground.exr" >/dev/null 2>&1 && [ -s "$OUT/ground.exr" ]; then
     pass "render with shadows on a ground"; else fail "render with shadows on a ground"; fi
 echo '{"ground": {"size": -2}}' >"$OUT/badground.json"
 expect_error "bad ground scene key" "$OUT/o22.png" "badground.json: key 'ground.size' must be between 0" -- "$ARLIGHT" render "$OUT/badground.json" -o "$OUT/o22.png"
-expect_error "render: bad --shadows" "$OUT/o23.png" "--shadows" -- "$ARLIGHT" render --shadows 5 -o "$OUT/o23.png"
+expect_error "render: bad --shadows" "$OUT/o23.png" "--shadows" -- "$ARLIGHT" render --demo demo --shadows 5 -o "$OUT/o23.png"
 # Brackets: five exposures of a shipped probe (linear tone curve, manual EV), merged back, the response saved
 # and reused.
 for ev in -4 -2 0 2 4; do "$ARLIGHT" tonemap "$ASSETS/hdri/apartment.exr" -o "$OUT/bracket$ev.png" --operator linear --exposure $ev >/dev/null 2>&1; done
@@ -196,11 +196,11 @@ expect_error "probe bake: size not a power of two" "$OUT/o32" "--size: must be a
 mkdir -p "$OUT/seq"
 for k in 000 001 002; do cp "$ASSETS/hdri/studio.exr" "$OUT/seq/probe_$k.exr"; done
 cp "$ASSETS/hdri/apartment.exr" "$OUT/seq/probe_002.exr"
-if "$ARLIGHT" render --env-sequence "$OUT/seq/probe_%03d.exr" --smoothing 0.1 --width 48 --height 32 -o "$OUT/seq/frame.png" >/dev/null 2>&1 \
+if "$ARLIGHT" render --demo demo --env-sequence "$OUT/seq/probe_%03d.exr" --smoothing 0.1 --width 48 --height 32 -o "$OUT/seq/frame.png" >/dev/null 2>&1 \
     && [ -s "$OUT/seq/frame_0000.png" ] && [ -s "$OUT/seq/frame_0002.png" ] && [ ! -e "$OUT/seq/frame_0003.png" ] \
     && ! cmp -s "$OUT/seq/frame_0001.png" "$OUT/seq/frame_0002.png"; then pass "render a probe sequence"; else fail "render a probe sequence"; fi
-expect_error "render: missing probe sequence" "$OUT/seq/none.png" "no first frame" -- "$ARLIGHT" render --env-sequence "$OUT/seq/none_%03d.exr" -o "$OUT/seq/none.png"
-expect_error "render: missing ball video" "$OUT/o33.png" "nothere.avi: cannot open" -- "$ARLIGHT" render --env-video "$OUT/nothere.avi" --ball 10,10,5 -o "$OUT/o33.png"
+expect_error "render: missing probe sequence" "$OUT/seq/none.png" "no first frame" -- "$ARLIGHT" render --demo demo --env-sequence "$OUT/seq/none_%03d.exr" -o "$OUT/seq/none.png"
+expect_error "render: missing ball video" "$OUT/o33.png" "nothere.avi: cannot open" -- "$ARLIGHT" render --demo demo --env-video "$OUT/nothere.avi" --ball 10,10,5 -o "$OUT/o33.png"
 # AR: the shipped demo (the bunny on a table in a photograph), a plate with intrinsics, and bad input.
 if "$ARLIGHT" render --demo ar -o "$OUT/ar.png" >/dev/null 2>&1 && [ -s "$OUT/ar.png" ] \
     && python3 -c "import struct; d = open('$OUT/ar.png', 'rb').read(24); assert struct.unpack('>II', d[16:24]) == (960, 540)" 2>/dev/null; then
@@ -230,7 +230,7 @@ if "$ARLIGHT" render --demo ar -o "$OUT/ar-l.png" --passes "$OUT/ar-layers.exr" 
     pass "render AR passes as one multi-layer EXR, with the automatic match"; else fail "render AR passes as one multi-layer EXR, with the automatic match"; fi
 sed 's/image_width: 960/image_width: 640/' "$OUT/cam.yml" >"$OUT/cam640.yml"
 expect_error "render: intrinsics for another size" "$OUT/o34.png" "table.png: is 960x540 but the intrinsics" -- "$ARLIGHT" render --demo ar --intrinsics "$OUT/cam640.yml" -o "$OUT/o34.png"
-expect_error "render: intrinsics without a plate" "$OUT/o35.png" "need a background plate" -- "$ARLIGHT" render --intrinsics "$OUT/cam.yml" -o "$OUT/o35.png"
+expect_error "render: intrinsics without a plate" "$OUT/o35.png" "need a background plate" -- "$ARLIGHT" render --demo demo --intrinsics "$OUT/cam.yml" -o "$OUT/o35.png"
 echo 'not: [yaml' >"$OUT/badcam.yml"
 expect_error "render: malformed intrinsics" "$OUT/o36.png" "badcam.yml: " -- "$ARLIGHT" render --demo ar --intrinsics "$OUT/badcam.yml" -o "$OUT/o36.png"
 expect_error "render: missing plate" "$OUT/o37.png" "noplate.jpg" -- "$ARLIGHT" render --background "$OUT/noplate.jpg" -o "$OUT/o37.png"
@@ -308,9 +308,36 @@ want = {os.path.abspath(os.path.join(sys.argv[2], p)) for p in ["json.png", "jso
 assert want <= out, (want, out)
 PY
 then pass "render --json: camera, pose, match and outputs per frame"; else fail "render --json: camera, pose, match and outputs per frame"; fi
+# The original camera, on OpenCV's own photographs with their own calibration (strong barrel distortion):
+# with the model out of view the output is the photograph bit for bit; with it on the board, the picture
+# has the photograph's geometry and colour (greyscale: saturation 0), and --plate-camera undistorted
+# gives the undistorted picture instead.
+CV="$(cd "$(dirname "$0")/data/opencv" && pwd)"
+real=(--model "$ASSETS/models/bunny.obj" --env "$ASSETS/hdri/apartment.exr" --intrinsics "$CV/left_intrinsics.yml"
+    --chessboard 9x6 --square 0.025)
+if "$ARLIGHT" render "${real[@]}" --background "$CV/left12.jpg" --position 40,0,40 -o "$OUT/cv-none.png" >/dev/null 2>&1 \
+    && "$ARLIGHT" diff "$CV/left12.jpg" "$OUT/cv-none.png" | grep -q '"psnr_db": "inf"' \
+    && "$ARLIGHT" render "${real[@]}" --background "$CV/left12.jpg" --position 40,0,40 --plate-camera undistorted \
+        -o "$OUT/cv-undistorted.png" >/dev/null 2>&1 \
+    && ! "$ARLIGHT" diff "$CV/left12.jpg" "$OUT/cv-undistorted.png" --min-psnr 30 >/dev/null 2>&1; then
+    pass "render: the original camera keeps the photograph's pixels bit for bit"
+else fail "render: the original camera keeps the photograph's pixels bit for bit"; fi
+if "$ARLIGHT" render "${real[@]}" --background "$CV/left12.jpg" -o "$OUT/cv-bunny.png" --json 2>/dev/null >"$OUT/cv.json" \
+    && [ "$(python3 "$(dirname "$0")/frames.py" pixeldiff "$OUT/cv-bunny.png" "$OUT/cv-none.png" 330 200)" -gt 20 ] \
+    && [ "$(python3 "$(dirname "$0")/frames.py" pixeldiff "$OUT/cv-bunny.png" "$OUT/cv-none.png" 600 40)" -eq 0 ] \
+    && python3 - "$OUT/cv.json" <<'PY'
+import json, sys
+f = json.load(open(sys.argv[1]))["frames"][0]
+assert f["lens"]["renderWidth"] > 640 and f["lens"]["renderHeight"] > 480, f["lens"]
+assert f["look"]["saturation"] < 0.01, f["look"]
+assert 0.3 < f["look"]["blurSigmaPx"] < 1.5, f["look"]
+assert f["pose"]["found"] and f["pose"]["reprojectionErrorPx"] < 0.5, f["pose"]
+PY
+then pass "render: the one-line command on a real photograph (its lens, its grey, its blur)"
+else fail "render: the one-line command on a real photograph (its lens, its grey, its blur)"; fi
 expect_error "render: no board in the plate" "$OUT/o42.png" "flat.png: no 9x6 chessboard found" -- "$ARLIGHT" render "$OUT/onboard.json" --background "$OUT/flat.png" --intrinsics "$OUT/cam640x480.yml" --chessboard 9x6 --square 0.04 -o "$OUT/o42.png"
 expect_error "render: a pose without intrinsics" "$OUT/o43.png" "needs its intrinsics" -- "$ARLIGHT" render "$OUT/onboard.json" --background "$OUT/board.png" --chessboard 9x6 --square 0.04 -o "$OUT/o43.png"
-expect_error "render: --match auto without a plate" "$OUT/o44.png" "needs a background plate" -- "$ARLIGHT" render --match auto -o "$OUT/o44.png"
+expect_error "render: --match auto without a plate" "$OUT/o44.png" "needs a background plate" -- "$ARLIGHT" render --demo demo --match auto -o "$OUT/o44.png"
 expect_error "pose: no board" "" "flat.png: no 9x6 chessboard found" -- "$ARLIGHT" pose "$OUT/flat.png" --intrinsics "$OUT/cam640x480.yml" --chessboard 9x6 --square 0.04
 expect_error "pose: no marker" "" "flat.png: no ArUco marker of DICT_4X4_50 found" -- "$ARLIGHT" pose "$OUT/flat.png" --intrinsics "$OUT/cam640x480.yml" --aruco DICT_4X4_50 --marker-length 0.1
 expect_error "pose: picture of another size" "" "board.png: the picture is 640x480 but the calibration is for 960x540" -- "$ARLIGHT" pose "$OUT/board.png" --intrinsics "$OUT/cam.yml" --chessboard 9x6 --square 0.04
@@ -340,7 +367,7 @@ expect_error "render: frames from a plate video with a corrupt packet" "$OUT/vid
 expect_error "render: a plate video that cannot be opened" "$OUT/vid/o40.mp4" "junk.mp4: " -- "$ARLIGHT" render "$OUT/vid/plate-only.json" --background "$OUT/vid/junk.mp4" -o "$OUT/vid/o40.mp4"
 expect_error "render: a missing plate video" "$OUT/vid/o41.png" "gone.mp4: cannot open: no such file" -- "$ARLIGHT" render "$OUT/vid/plate-only.json" --background "$OUT/vid/gone.mp4" -o "$OUT/vid/o41.png"
 expect_error "render: video to a missing folder" "" "cannot write: folder" -- "$ARLIGHT" render --demo twist --frames 2 -o "$OUT/vid/nowhere/x.mp4"
-expect_error "render: bad --lights" "$OUT/badlights.png" "--lights" -- "$ARLIGHT" render --lights many -o "$OUT/badlights.png"
+expect_error "render: bad --lights" "$OUT/badlights.png" "--lights" -- "$ARLIGHT" render --demo demo --lights many -o "$OUT/badlights.png"
 
 # Outputs that would destroy an input, or that cannot be written, are refused before anything is rendered.
 mkdir -p "$OUT/inout"
@@ -354,7 +381,7 @@ expect_error "tonemap: the output is the input" "" "frame.exr: is also an input"
 touch "$OUT/inout/afile"
 expect_error "render: --passes names a file" "$OUT/inout/main.png" "afile: cannot write the passes there: it is a file" -- "$ARLIGHT" render --demo ar --passes "$OUT/inout/afile" -o "$OUT/inout/main.png"
 # A frame the GPU cannot hold (here: llvmpipe in 6 GB of address space) is named with what it asked for.
-expect_error "render: a frame beyond the GPU's memory" "$OUT/inout/huge.png" "frame size 16384x16384 with 4 samples (about 17.2 GB of GPU memory)" -- bash -c "ulimit -v 6000000; exec \"\$0\" \"\$@\"" "$ARLIGHT" render --width 16384 --height 16384 -o "$OUT/inout/huge.png"
+expect_error "render: a frame beyond the GPU's memory" "$OUT/inout/huge.png" "frame size 16384x16384 with 4 samples (about 17.2 GB of GPU memory)" -- bash -c "ulimit -v 6000000; exec \"\$0\" \"\$@\"" "$ARLIGHT" render --demo demo --width 16384 --height 16384 -o "$OUT/inout/huge.png"
 # Ctrl-C (INT) and TERM while a video is written remove its hidden partial file.
 for sig in INT TERM; do
     rm -rf "$OUT/sig" && mkdir -p "$OUT/sig"
@@ -370,8 +397,8 @@ for sig in INT TERM; do
 done
 
 # arlight diff: equal pictures, a threshold missed, and malformed input.
-"$ARLIGHT" render --width 64 --height 48 -o "$OUT/diff-a.png" >/dev/null 2>&1
-"$ARLIGHT" render --width 64 --height 48 --ao off -o "$OUT/diff-b.png" >/dev/null 2>&1
+"$ARLIGHT" render --demo demo --width 64 --height 48 -o "$OUT/diff-a.png" >/dev/null 2>&1
+"$ARLIGHT" render --demo demo --width 64 --height 48 --ao off -o "$OUT/diff-b.png" >/dev/null 2>&1
 if "$ARLIGHT" diff "$OUT/diff-a.png" "$OUT/diff-a.png" --min-psnr 99 2>/dev/null | grep -q '"psnr_db": "inf"'; then pass "diff: equal pictures"; else fail "diff: equal pictures"; fi
 expect_error "diff: below the threshold" "" "is below 99" -- "$ARLIGHT" diff "$OUT/diff-a.png" "$OUT/diff-b.png" --min-psnr 99 -o "$OUT/diff-ab.png"
 if [ -s "$OUT/diff-ab.png" ]; then pass "diff: difference picture written"; else fail "diff: difference picture written"; fi
@@ -384,9 +411,9 @@ DATA="$(cd "$(dirname "$0")/../../../libs/io/tests/data" && pwd)"
 # A model brought into the demo shows its own materials, as with a scene file that has no `material`
 # (the demo's material was applied to every model: all came out white); --material overrides them.
 sed -e '/"material"/d' -e "s|\.\./hdri/|$ASSETS/hdri/|" -e 's|"scale": 1.0}|"scale": 1.0, "fit": false}|' "$ASSETS/scenes/demo.json" >"$OUT/nomaterial.json"
-"$ARLIGHT" render --model "$DATA/triangle.gltf" --width 96 --height 54 -o "$OUT/own-demo.png" >/dev/null 2>&1
+"$ARLIGHT" render --demo demo --model "$DATA/triangle.gltf" --width 96 --height 54 -o "$OUT/own-demo.png" >/dev/null 2>&1
 "$ARLIGHT" render "$OUT/nomaterial.json" --model "$DATA/triangle.gltf" --width 96 --height 54 -o "$OUT/own-scene.png" >/dev/null 2>&1
-"$ARLIGHT" render --model "$DATA/triangle.gltf" --material diffuse --width 96 --height 54 -o "$OUT/own-diffuse.png" >/dev/null 2>&1
+"$ARLIGHT" render --demo demo --model "$DATA/triangle.gltf" --material diffuse --width 96 --height 54 -o "$OUT/own-diffuse.png" >/dev/null 2>&1
 if "$ARLIGHT" diff "$OUT/own-demo.png" "$OUT/own-scene.png" --min-psnr 99 >/dev/null 2>&1 \
     && ! "$ARLIGHT" diff "$OUT/own-demo.png" "$OUT/own-diffuse.png" --min-psnr 40 >/dev/null 2>&1; then
     pass "render --model: the file's materials, --material overrides"; else fail "render --model: the file's materials, --material overrides"; fi
@@ -395,26 +422,26 @@ sed -e "s|\.\./|$ASSETS/|g" -e 's|"camera": {[^}]*}|"camera": {"fov": 30, "yaw":
     -e 's|"rotation": 0, "scale": 1.0}|"rotation": 45, "scale": 0.5, "position": [0, 0.1, 0]}|' \
     -e 's|park.exr", "rotation": 0|park.exr", "rotation": 90|' "$ASSETS/scenes/demo.json" >"$OUT/placed.json"
 "$ARLIGHT" render "$OUT/placed.json" --width 96 --height 54 -o "$OUT/placed-scene.png" >/dev/null 2>&1
-"$ARLIGHT" render --width 96 --height 54 -o "$OUT/placed-default.png" >/dev/null 2>&1
-"$ARLIGHT" render --scale 0.5 --rotation 45 --position 0,0.1,0 --env-rotation 90 --fov 30 --orbit 60,15,0 --width 96 --height 54 -o "$OUT/placed-flags.png" >/dev/null 2>&1
+"$ARLIGHT" render --demo demo --width 96 --height 54 -o "$OUT/placed-default.png" >/dev/null 2>&1
+"$ARLIGHT" render --demo demo --scale 0.5 --rotation 45 --position 0,0.1,0 --env-rotation 90 --fov 30 --orbit 60,15,0 --width 96 --height 54 -o "$OUT/placed-flags.png" >/dev/null 2>&1
 if "$ARLIGHT" diff "$OUT/placed-scene.png" "$OUT/placed-flags.png" --min-psnr 99 >/dev/null 2>&1 \
     && ! "$ARLIGHT" diff "$OUT/placed-scene.png" "$OUT/placed-default.png" --min-psnr 40 >/dev/null 2>&1; then
     pass "render: --scale --rotation --position --env-rotation --fov --orbit set their scene keys"; else fail "render: placement flags"; fi
-expect_error "render: a malformed --orbit" "$OUT/orbit.png" "--orbit: expected YAW,PITCH,DIST, got '10,20'" -- "$ARLIGHT" render --orbit 10,20 -o "$OUT/orbit.png"
+expect_error "render: a malformed --orbit" "$OUT/orbit.png" "--orbit: expected YAW,PITCH,DIST, got '10,20'" -- "$ARLIGHT" render --demo demo --orbit 10,20 -o "$OUT/orbit.png"
 expect_error "ao: a glTF accessor count that wraps" "$OUT/wrap.ply" "reads past the end of its buffer" -- timeout 60 "$ARLIGHT" ao "$DATA/huge-count.gltf" -o "$OUT/wrap.ply"
-expect_error "render: a glTF accessor offset that wraps" "$OUT/wrap.png" "reads past the end of its buffer" -- timeout 60 "$ARLIGHT" render --model "$DATA/huge-offset.gltf" -o "$OUT/wrap.png"
+expect_error "render: a glTF accessor offset that wraps" "$OUT/wrap.png" "reads past the end of its buffer" -- timeout 60 "$ARLIGHT" render --demo demo --model "$DATA/huge-offset.gltf" -o "$OUT/wrap.png"
 expect_error "ao: a glTF buffer outside the model's folder" "$OUT/escape.ply" "outside the model's folder" -- "$ARLIGHT" ao "$DATA/outside/escape.gltf" -o "$OUT/escape.ply"
-expect_error "render: an MTL texture outside the model's folder" "$OUT/escape.png" "outside the model's folder" -- "$ARLIGHT" render --model "$DATA/outside/texture.obj" -o "$OUT/escape.png"
+expect_error "render: an MTL texture outside the model's folder" "$OUT/escape.png" "outside the model's folder" -- "$ARLIGHT" render --demo demo --model "$DATA/outside/texture.obj" -o "$OUT/escape.png"
 echo '[[0, 1e999, 0]]' >"$OUT/huge-number.json"
 expect_error "probe irradiance: a number that does not fit" "" "huge-number.json: not valid JSON" -- "$ARLIGHT" probe irradiance "$ASSETS/hdri/studio.exr" --normals "$OUT/huge-number.json"
 echo '{"camera": {"fov": 1e999}}' >"$OUT/huge-number-scene.json"
 expect_error "render: a scene number that does not fit" "$OUT/hn.png" "huge-number-scene.json: not valid JSON" -- "$ARLIGHT" render "$OUT/huge-number-scene.json" -o "$OUT/hn.png"
-expect_error "render: a sequence field a billion digits wide" "$OUT/wide.png" "wider than 12 digits" -- timeout 60 "$ARLIGHT" render --env-sequence "$OUT/p_%0999999999d.exr" -o "$OUT/wide.png"
+expect_error "render: a sequence field a billion digits wide" "$OUT/wide.png" "wider than 12 digits" -- timeout 60 "$ARLIGHT" render --demo demo --env-sequence "$OUT/p_%0999999999d.exr" -o "$OUT/wide.png"
 echo '{"environment": {"file": "'"$ASSETS"'/hdri/studio.exr"}, "camera": {"position": [0, 1, 0], "target": [0, 1, 0]}}' >"$OUT/cam-same.json"
 expect_error "render: a camera at its target" "$OUT/cam.png" "looks nowhere" -- "$ARLIGHT" render "$OUT/cam-same.json" -o "$OUT/cam.png"
 echo '{"environment": {"file": "'"$ASSETS"'/hdri/studio.exr"}, "camera": {"position": [0, 2, 0], "target": [0, 0, 0]}}' >"$OUT/cam-up.json"
 expect_error "render: a camera looking along its up" "$OUT/cam2.png" "parallel to the view" -- "$ARLIGHT" render "$OUT/cam-up.json" -o "$OUT/cam2.png"
-expect_error "render: a Radiance run of 0" "$OUT/rle0.png" "bad run-length data" -- timeout 60 "$ARLIGHT" render --env "$DATA/rle-zero-run.hdr" -o "$OUT/rle0.png"
+expect_error "render: a Radiance run of 0" "$OUT/rle0.png" "bad run-length data" -- timeout 60 "$ARLIGHT" render --demo demo --env "$DATA/rle-zero-run.hdr" -o "$OUT/rle0.png"
 expect_error "tonemap: a header-only Radiance file" "$OUT/hdronly.png" "no pixel data" -- timeout 60 "$ARLIGHT" tonemap "$DATA/header-only.hdr" -o "$OUT/hdronly.png"
 
 if [ $failures -ne 0 ]; then echo "$failures CLI test(s) failed"; exit 1; fi

@@ -52,7 +52,7 @@ render() {
 }
 
 # The shipped demo scenes.
-render demo "${small[@]}"
+render demo --demo demo "${small[@]}"
 render shadows --demo shadows "${small[@]}"
 render dazzle --demo dazzle "${small[@]}"
 render twist --demo twist --frames 1 "${small[@]}"
@@ -64,25 +64,27 @@ for layer in object shadow; do
     if [ -f "$OUT/ar-$layer.exr" ]; then check "ar pass $layer" "ar-$layer.exr"; else
         echo "FAIL ar pass $layer: not written"; failures=$((failures + 1)); fi
 done
-# Features, one at a time, on the default scene.
-render ao-off --ao off "${small[@]}"
-render ao-gpu-tree --ao-device gpu --ao-method tree --ao-passes 2 "${small[@]}"
-render ao-cpu-pairs --ao-device cpu --ao-method pairs --ao-passes 3 "${small[@]}"
-render post-off --post off "${small[@]}"
-render bloom-paper --post on --bloom paper "${small[@]}"
-render bloom-modern --post on --bloom modern --operator aces "${small[@]}"
-render glare-snow --post on --glare snow --key auto --white auto "${small[@]}"
-render glare-sunny --post on --glare sunny --operator neutral "${small[@]}"
-render lights-studio --env "$ASSETS/hdri/studio.exr" --lights auto --shadows 4 --ground on "${small[@]}"
+# The default render (no scene): the street AR demo, at its plate's size.
+render street
+# Features, one at a time, on the IBL demo.
+render ao-off --demo demo --ao off "${small[@]}"
+render ao-gpu-tree --demo demo --ao-device gpu --ao-method tree --ao-passes 2 "${small[@]}"
+render ao-cpu-pairs --demo demo --ao-device cpu --ao-method pairs --ao-passes 3 "${small[@]}"
+render post-off --demo demo --post off "${small[@]}"
+render bloom-paper --demo demo --post on --bloom paper "${small[@]}"
+render bloom-modern --demo demo --post on --bloom modern --operator aces "${small[@]}"
+render glare-snow --demo demo --post on --glare snow --key auto --white auto "${small[@]}"
+render glare-sunny --demo demo --post on --glare sunny --operator neutral "${small[@]}"
+render lights-studio --demo demo --env "$ASSETS/hdri/studio.exr" --lights auto --shadows 4 --ground on "${small[@]}"
 render lights-off --demo shadows --lights off "${small[@]}"
 # The glTF material corpus: each feature on its own sphere, the file's own materials and size.
 for feature in base normal occlusion emissive mask blend all; do
-    render "gltf-$feature" --model "$CORPUS/$feature.glb" --env "$ASSETS/hdri/sunset.exr" --orbit 30,15,0 \
+    render "gltf-$feature" --demo demo --model "$CORPUS/$feature.glb" --env "$ASSETS/hdri/sunset.exr" --orbit 30,15,0 \
         --width 160 --height 160
 done
 
 # The EGL device platform (an NVIDIA machine's path; Mesa offers a software device) draws the same demo.
-if ARLIGHT_EGL_PLATFORM=device "$ARLIGHT" render "${small[@]}" -o "$OUT/demo-device.png" >/dev/null 2>&1 \
+if ARLIGHT_EGL_PLATFORM=device "$ARLIGHT" render --demo demo "${small[@]}" -o "$OUT/demo-device.png" >/dev/null 2>&1 \
     && report=$("$ARLIGHT" diff "$GOLDEN/demo.png" "$OUT/demo-device.png" --min-psnr "$MIN_PSNR" 2>&1); then
     echo "ok   demo on the EGL device platform: $report"
 elif [ "${ARLIGHT_UPDATE_GOLDEN:-0}" != 1 ]; then

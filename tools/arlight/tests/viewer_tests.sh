@@ -18,7 +18,7 @@ over() { python3 -c "import sys; sys.exit(0 if float('$1') > float('$2') else 1)
 
 # Starts, renders 30 frames, saves a picture that is not blank and is what `arlight render` draws.
 if view --width 320 --height 180 --frames 30 --screenshot "$OUT/view.png" >/dev/null 2>"$OUT/view.err" \
-    && "$ARLIGHT" render --width 320 --height 180 -o "$OUT/render.png" >/dev/null 2>&1; then
+    && "$ARLIGHT" render --demo demo --width 320 --height 180 -o "$OUT/render.png" >/dev/null 2>&1; then
     read -r mean sd < <(python3 "$FRAMES" stats "$OUT/view.png")
     diff=$(python3 "$FRAMES" meandiff "$OUT/view.png" "$OUT/render.png")
     if over "$sd" 10 && over 1.0 "$diff"; then pass "view: 30 frames, screenshot = render (mean difference $diff codes)"
@@ -31,11 +31,12 @@ if view "$ASSETS/scenes/twist.json" --width 320 --height 180 --frames 8 --screen
     && over 1.0 "$(python3 "$FRAMES" meandiff "$OUT/twist-view.png" "$OUT/twist_0007.png")"; then
     pass "view: the deforming demo's frame 7 = render's"; else fail "view: the deforming demo's frame 7 = render's"; fi
 
-# A video plate plays in the viewer frame by frame as in `arlight render` (the composite of frame 9).
+# A video plate plays in the viewer frame by frame as in `arlight render` (the composite of frame 9; the
+# viewer does not give the object the plate's blur and noise).
 echo "{\"environment\": {\"file\": \"$ASSETS/hdri/park.exr\"}, \"model\": {\"file\": \"$ASSETS/models/bunny.obj\", \"scale\": 0.3}}" >"$OUT/onplate.json"
 if "$ARLIGHT" render --demo twist --frames 10 --width 320 --height 180 -o "$OUT/plate.avi" >/dev/null 2>&1 \
     && view "$OUT/onplate.json" --background "$OUT/plate.avi" --frames 10 --screenshot "$OUT/plate-view.png" >/dev/null 2>&1 \
-    && "$ARLIGHT" render "$OUT/onplate.json" --background "$OUT/plate.avi" -o "$OUT/plate-render.png" >/dev/null 2>&1 \
+    && "$ARLIGHT" render "$OUT/onplate.json" --background "$OUT/plate.avi" --match-blur off --match-noise off -o "$OUT/plate-render.png" >/dev/null 2>&1 \
     && over 1.0 "$(python3 "$FRAMES" meandiff "$OUT/plate-view.png" "$OUT/plate-render_0009.png")" \
     && over "$(python3 "$FRAMES" meandiff "$OUT/plate-view.png" "$OUT/plate-render_0000.png")" 0.4; then
     pass "view: a video plate plays as render composites it"; else fail "view: a video plate plays as render composites it"; fi

@@ -79,6 +79,8 @@ void Viewer::load(const render::SceneDesc& desc, bool keepControls, const std::s
     render::Scene scene;
     std::unique_ptr<sources::SceneSources> frameSources;
     render::SceneDesc d = desc;
+    // The viewer draws the renderer's own composite: a distorted plate undistorted (docs/ar.md).
+    d.background.camera = "undistorted";
     try {
         // The same sources and loading as `arlight render`: video plates, calibrations, poses, matches.
         frameSources = std::make_unique<sources::SceneSources>(d, 0, false);

@@ -9,6 +9,7 @@
 
 #include "../../Commands.h"
 #include "../../LightJson.h"
+#include "../../Progress.h"
 #include "arlight/core/Error.h"
 #include "arlight/envmap/EnvMap.h"
 #include "arlight/envmap/Prefilter.h"
@@ -39,7 +40,10 @@ void bakeProbe(const envmap::EnvMap& env, const BakeOptions& o) {
     fs::remove_all(scratch);
     fs::create_directories(scratch);
     try {
+        // The steps: the lights, the irradiance map, the prefiltered chain, each of its files, the index.
+        Progress progress(3 + 6 * o.levels + 1, "steps");
         const sh::LightExtraction x = sh::extractLights(env, sh::parseLights(o.lights));
+        progress.step();
         const sh::ShCoeffs L = sh::projectExact(x.residual), E = sh::convolveCosine(L);
         // The diffuse irradiance the renderer uses at every normal (residual SH9 + the lights' caps).
         const glm::ivec2 dims = envmap::imageSizeFor(envmap::Projection::LatLong, o.diemWidth);
@@ -52,8 +56,10 @@ void bakeProbe(const envmap::EnvMap& env, const BakeOptions& o) {
                 diem.at(xx, y) = glm::vec4(sh::irradianceWithLights(E, x.lights, d), 1.0f);
             }
         io::writeImage(scratch / "irradiance.exr", diem, io::ExrPixelType::Float);
+        progress.step();
         // The prefiltered specular chain of the residual, one file per level and face.
         const envmap::PrefilteredCube cube = envmap::prefilterGgx(x.residual, o.size, o.levels, o.samples);
+        progress.step();
         nlohmann::ordered_json levels = nlohmann::ordered_json::array();
         for (std::size_t l = 0; l < cube.levels.size(); ++l) {
             const std::string pattern = "specular_" + std::to_string(l) + "_{face}.exr";
@@ -66,6 +72,7 @@ void bakeProbe(const envmap::EnvMap& env, const BakeOptions& o) {
                 name.replace(name.find("{face}"), 6,
                              std::string(envmap::cubeFaceTag(static_cast<envmap::CubeFace>(f))));
                 io::writeImage(scratch / name, rgba, io::ExrPixelType::Half);
+                progress.step();
             }
             levels.push_back({{"files", pattern},
                               {"roughness", cube.roughnessOf(static_cast<int>(l))},
@@ -97,6 +104,7 @@ void bakeProbe(const envmap::EnvMap& env, const BakeOptions& o) {
         for (const sh::Light& l : x.lights) j["lights"].push_back(lightJson(l));
         const std::string text = j.dump(2) + "\n";
         std::ofstream(scratch / "probe.json") << text;
+        progress.step();
         fs::create_directories(dir);
         for (const fs::directory_entry& e : fs::directory_iterator(scratch))
             fs::rename(e.path(), dir / e.path().filename());

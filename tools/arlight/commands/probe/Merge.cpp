@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "../../Commands.h"
+#include "../../Progress.h"
 #include "arlight/capture/Brackets.h"
 #include "arlight/core/AtomicFile.h"
 #include "arlight/core/Error.h"
@@ -66,7 +67,10 @@ Action addProbeMergeCommand(CLI::App& probe) {
                         std::to_string(mo->images.size()) + " images");
         std::vector<capture::LdrImage> brackets;
         std::vector<double> times = mo->times;
+        // The steps: each image read, the alignment, the response, the merge, the file written.
+        Progress progress(static_cast<int>(mo->images.size()) + 4, "steps");
         for (const std::string& path : mo->images) {
+            progress.step();
             brackets.push_back(capture::readLdr(path));
             if (mo->times.empty()) {
                 const std::optional<double> t = capture::exifExposureTime(path);
@@ -74,16 +78,20 @@ Action addProbeMergeCommand(CLI::App& probe) {
                 times.push_back(*t);
             }
         }
+        progress.step();
         if (mo->align) capture::alignBrackets(brackets);
+        progress.step();
         const capture::ResponseCurve response =
             mo->responseIn.empty() ? capture::calibrateResponse(brackets, times, mo->samples, mo->lambda)
                                    : capture::loadResponse(mo->responseIn);
+        progress.step();
         const ImageRGB hdr = capture::mergeBrackets(brackets, times, response);
+        progress.step();
         ImageRGBA rgba(hdr.width(), hdr.height());
         for (std::size_t i = 0; i < rgba.size(); ++i) rgba.data()[i] = glm::vec4(hdr.data()[i], 1.0f);
         if (!mo->responseOut.empty()) capture::saveResponse(mo->responseOut, response);
         io::writeImage(out, rgba, io::ExrPixelType::Float);
-        std::printf("%s\n", out.string().c_str());
+        progress.print(out.string());
         return 0;
     };
 }

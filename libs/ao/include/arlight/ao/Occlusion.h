@@ -11,6 +11,8 @@
 // that it is opened. Between opening * r and opening * r * (1 + blendBand) the node's term and its
 // children's are mixed by a smoothstep, so moving geometry never pops when a node switches.
 
+#include <atomic>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -80,6 +82,9 @@ class Occlusion {
     /// Per-surfel accessibility in [0, 1] (1 = unoccluded). Builds the tree the first time or when the
     /// surfel count changes (a new topology), refits it otherwise.
     const std::vector<float>& compute(const Surfels& surfels);
+    /// How far the running (or last) compute is: receivers done over all its passes' receivers, in [0, 1].
+    /// Safe to read from another thread while compute runs (a progress bar).
+    double progress() const;
     /// Forces a rebuild of the tree on the next compute (call when the topology changes at equal size).
     void invalidateTopology() { mTreeBuiltFor = 0; }
 
@@ -96,6 +101,9 @@ class Occlusion {
     int mTreeLeafSize = 0;
     std::vector<std::vector<float>> mPasses;
     std::vector<float> mResult;
+    // Receivers done by the running compute, and their total (shared by copies: a counter, not state).
+    std::shared_ptr<std::atomic<std::int64_t>> mDone = std::make_shared<std::atomic<std::int64_t>>(0);
+    std::int64_t mTotal = 0;
 };
 
 /// One-shot convenience: per-vertex accessibility (mesh vertex order) of a triangle mesh.

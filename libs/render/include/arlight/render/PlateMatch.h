@@ -14,6 +14,13 @@
 //
 // Near surfaces break the assumption by parallax (a table the camera looks down on is, from the probe,
 // the floor under it), so the factor is only as good as the plate's share of distant, or similar, surfaces.
+//
+// The colour match: over the same pixels, the 3 x 3 linear map M from the probe's colour to the plate's
+// (least squares, each pixel weighted by 1 / its luminance^2, so that every pixel counts by its relative
+// error) is read as the camera's white balance and saturation, the form
+//   C(x) = (1 - s) lum(G x) (1, 1, 1) + s G x,   G = diag(gains), lum(gains) = 1,
+// whose columns are M's: M_ij = k g_j ((1 - s) l_j + s [i = j]), l the Rec.709 luminance weights. A
+// greyscale plate gives s = 0 (a grey object); a plate in the probe's colours gives G = 1, s = 1.
 
 #include "arlight/core/Image.h"
 #include "arlight/envmap/EnvMap.h"
@@ -22,9 +29,11 @@
 namespace arlight::render {
 
 struct PlateMatch {
-    float factor = 1.0f;  ///< k: multiply the probe's radiance by it (1 when no pixel counted)
-    int samples = 0;      ///< pixels that counted
-    float spread = 0.0f;  ///< standard deviation of log2 of the per-pixel ratios, in stops
+    float factor = 1.0f;      ///< k: multiply the probe's radiance by it (1 when no pixel counted)
+    int samples = 0;          ///< pixels that counted
+    float spread = 0.0f;      ///< standard deviation of log2 of the per-pixel ratios, in stops
+    glm::vec3 gains{1.0f};    ///< white balance: the camera's gain per channel, luminance 1
+    float saturation = 1.0f;  ///< the camera's saturation against the probe's (0: greyscale)
 };
 
 /// k for a plate (linear RGBA, the camera's frame) seen by `camera`, the probe `env` rotated by

@@ -204,8 +204,12 @@ class Renderer {
     void projectSh(float dt = -1.0f);
     /// Draws background and object into the HDR target and resolves it (steps 2, 3).
     void drawFrame(const Camera& camera);
-    /// The compositor's passes of the frame drawFrame(camera) draws (three more draws; the resolved frame
-    /// is the composite again afterwards).
+    /// The compositor's layers of the frame drawFrame(camera) would draw, without the composite: the
+    /// object layer, then the shadow layer on the object layer's depth (the object is drawn once), and the
+    /// depth when asked. What the AR output composites over the plate itself (capture/PlateLook.h). The
+    /// resolved frame holds the shadow layer afterwards.
+    ArPasses renderLayers(const Camera& camera, bool depth);
+    /// renderLayers(camera, true), then the composite drawn again (the resolved frame holds it afterwards).
     ArPasses renderPasses(const Camera& camera);
     /// projectSh(dt), computeAo(), drawFrame(), then applyPost(dt).
     void render(const Camera& camera, float dt = -1.0f);

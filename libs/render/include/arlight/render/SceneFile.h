@@ -82,6 +82,12 @@ struct SceneDesc {
         std::string match =
             "off";  ///< off | auto: the probe's intensity matched to the plate (render/PlateMatch.h)
         float matchHalfLife = 0.5f;  ///< seconds: how fast the automatic match follows a video
+        /// The output's geometry with a distorted calibration: "original" (the plate's own pixels, the
+        /// object distorted into them, capture/Lens.h) or "undistorted" (the plate undistorted).
+        std::string camera = "original";
+        /// The plate's look on the object (capture/PlateLook.h): its colour (white balance and saturation,
+        /// with the automatic match), its blur, its noise.
+        bool matchColor = true, matchBlur = true, matchNoise = true;
         /// The camera's pose found in the plate (capture::BoardTarget): a chessboard "COLSxROWS" with its
         /// square side; an ArUco dictionary with its marker side; or a ChArUco board "COLSxROWS" with both
         /// sides (and `aruco` its dictionary). The board is the world's ground.

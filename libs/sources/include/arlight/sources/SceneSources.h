@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "arlight/capture/Plate.h"
+#include "arlight/capture/PlateLook.h"
 #include "arlight/capture/Sequence.h"
 #include "arlight/post/Adaptation.h"
 #include "arlight/render/PlateMatch.h"
@@ -46,6 +47,19 @@ class SceneSources {
     };
     const std::optional<MatchReport>& matchReport() const { return mReport; }
 
+    /// The plate's look measured for the object (capture/PlateLook.h): its noise and blur measured in the
+    /// first frame (as the scene's keys ask), its colour from the current frame's match.
+    const capture::PlateLook& look() const { return mLook; }
+    /// The lens map when the output keeps the plate's own, distorted, camera (background.camera original);
+    /// none otherwise (the render's geometry is the output's).
+    const capture::LensMap* lens() const { return mPlates && mPlates->lens() ? &*mPlates->lens() : nullptr; }
+    /// The current frame's plate in the output's geometry (as read, or undistorted).
+    const ImageRGBA& outputPlate() const { return mPlate.original.empty() ? mPlate.image : mPlate.original; }
+    /// The AR picture of the current frame: the renderer's layers (Renderer::renderLayers) with the plate's
+    /// look, over the plate, in the output's geometry (capture::compositeOverPlate); `objectScale`
+    /// multiplies the object (2^exposure), `frame` seeds the noise. Valid until the next call.
+    const ImageRGBA& composite(const render::ArPasses& layers, float objectScale, int frame);
+
     /// Whether anything changes from frame to frame.
     bool changing() const { return mEnvironment != nullptr || (mPlates && mPlates->isVideo()); }
 
@@ -61,6 +75,8 @@ class SceneSources {
     std::optional<capture::BoardTarget> mTarget;
     std::unique_ptr<capture::PlateSource> mPlates;
     capture::PlateFrame mPlate;
+    capture::PlateLook mLook;
+    ImageRGBA mComposite;
     post::EyeAdaptation mMatch;
     // The last measurement, and what it was measured for.
     render::PlateMatch mLastMatch;

@@ -1,0 +1,151 @@
+// arlight's AR shadow against Cycles: the same probe, model, camera and a shadow-catching ground, path traced
+// by scripts/blender/shadow-reference.py (its shadow catcher pass and the object's coverage, in
+// tests/data/cycles/NAME/reference.exr). The measures (docs/ar.md#contact-shadows-against-a-path-tracer),
+// over the pixels neither render covers with the object, on the ratios' luminance:
+//   taken     the light the shadow takes from the plate, sum of (1 - ratio), where Cycles' shadow takes more
+//             than 3% (its 5 x 5 box mean under 0.97): arlight's over Cycles'
+//   spill     the light arlight takes outside Cycles' shadow, over what Cycles' shadow takes
+//   offset    the distance between the two shadows' centroids (weights 0.97 - box mean), pixels
+//   darkest   the lowest ratio (5 x 5 box mean, so that Cycles' noise does not pick it), each
+//   error     the mean |difference| of the box means where either shadow takes more than 3%
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <vector>
+
+#include "RenderTestUtil.h"
+#include "arlight/core/Color.h"
+#include "arlight/io/ImageIO.h"
+#include "arlight/render/Scene.h"
+#include "arlight/render/SceneFile.h"
+
+namespace fs = std::filesystem;
+using namespace arlight;
+using namespace arlight::render;
+using arlight::render::testing::RenderTest;
+
+namespace {
+
+struct ShadowFigures {
+    double taken = 0.0, spill = 0.0, offset = 0.0, darkest = 1.0, darkestTruth = 1.0, error = 0.0;
+};
+
+// The 5 x 5 box mean of a ratio image.
+Image<float> boxMean(const Image<float>& r) {
+    Image<float> out(r.width(), r.height(), 1.0f);
+    for (int y = 2; y < r.height() - 2; ++y)
+        for (int x = 2; x < r.width() - 2; ++x) {
+            float s = 0.0f;
+            for (int j = -2; j <= 2; ++j)
+                for (int i = -2; i <= 2; ++i) s += r.at(x + i, y + j);
+            out.at(x, y) = s / 25.0f;
+        }
+    return out;
+}
+
+ShadowFigures compare(const ImageRGBA& truth, const ArPasses& got) {
+    const int w = truth.width(), h = truth.height();
+    Image<float> rc(w, h, 1.0f), ra(w, h, 1.0f);
+    Image<unsigned char> ground(w, h, 0);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            if (truth.at(x, y).a > 0.01f || got.object.at(x, y).a > 0.01f) continue;
+            ground.at(x, y) = 1;
+            rc.at(x, y) = luminance(glm::vec3(truth.at(x, y)));
+            ra.at(x, y) = luminance(glm::vec3(got.shadow.at(x, y)));
+        }
+    const Image<float> bc = boxMean(rc), ba = boxMean(ra);
+    ShadowFigures f;
+    double inTruth = 0.0, within = 0.0, spill = 0.0, err = 0.0;
+    glm::dvec2 cc(0.0), ca(0.0);
+    double wc = 0.0, wa = 0.0;
+    int n = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            if (!ground.at(x, y)) continue;
+            const double c = bc.at(x, y), a = ba.at(x, y);
+            f.darkest = std::min(f.darkest, a);
+            f.darkestTruth = std::min(f.darkestTruth, c);
+            // The shadows: where each takes more than 3% (Cycles' noise is well under that after the box).
+            const double wt = std::max(0.0, 0.97 - c), wg = std::max(0.0, 0.97 - a);
+            cc += wt * glm::dvec2(x, y), wc += wt, ca += wg * glm::dvec2(x, y), wa += wg;
+            if (c < 0.97) {
+                inTruth += 1.0 - rc.at(x, y), within += 1.0 - ra.at(x, y);
+            } else {
+                spill += std::max(0.0, 1.0 - a);
+            }
+            if (c < 0.97 || a < 0.97) err += std::abs(c - a), ++n;
+        }
+    f.taken = inTruth > 0.0 ? within / inTruth : 0.0;
+    f.spill = inTruth > 0.0 ? spill / inTruth : 0.0;
+    f.offset = wc > 0.0 && wa > 0.0 ? glm::length(ca / wa - cc / wc) : 1e9;
+    f.error = n ? err / n : 0.0;
+    return f;
+}
+
+// Today's figures (llvmpipe; docs/ar.md): the test fails when a change takes a scene further from Cycles
+// than this by more than a margin. Tighten them as the shadows improve (issue: light transport held
+// against a path tracer).
+struct Recorded {
+    const char* scene;
+    ShadowFigures f;
+};
+const Recorded kRecorded[] = {
+    {"apartment-suzanne", {1.56, 6.58, 23.4, 0.592, 0.808, 0.0897}},
+    {"city-bunny", {0.94, 6.90, 18.0, 0.559, 0.498, 0.0974}},
+    {"studio-suzanne", {0.34, 0.87, 26.5, 0.026, 0.069, 0.6107}},
+    {"sunset-bunny", {0.23, 2.84, 51.7, 0.448, 0.706, 0.0889}},
+};
+
+void expectNoWorse(const std::string& name, const ShadowFigures& f) {
+    for (const Recorded& r : kRecorded) {
+        if (name != r.scene) continue;
+        EXPECT_LE(std::abs(f.taken - 1.0), std::abs(r.f.taken - 1.0) + 0.1) << name << ": the light taken";
+        EXPECT_LE(f.spill, 1.1 * r.f.spill + 0.1) << name << ": the light taken outside the true shadow";
+        EXPECT_LE(f.offset, r.f.offset + 3.0) << name << ": the shadow's position";
+        EXPECT_LE(std::abs(f.darkest - f.darkestTruth), std::abs(r.f.darkest - r.f.darkestTruth) + 0.03)
+            << name << ": the darkest value";
+        EXPECT_LE(f.error, 1.1 * r.f.error) << name << ": the mean error";
+        return;
+    }
+    ADD_FAILURE() << name << ": no recorded figures for this scene";
+}
+
+}  // namespace
+
+TEST_F(RenderTest, ArShadowAgainstCycles) {
+    const fs::path root = fs::path(ARLIGHT_RENDER_TEST_DATA) / "cycles";
+    int scenes = 0;
+    std::printf("%-20s %8s %8s %8s %9s %9s %8s\n", "scene", "taken", "spill", "offset", "darkest", "(Cycles)",
+                "error");
+    for (const auto& entry : fs::directory_iterator(root)) {
+        if (!fs::exists(entry.path() / "reference.exr")) continue;
+        const SceneDesc desc = readSceneFile(entry.path() / "scene.json");
+        const Scene scene = loadScene(desc);
+        Renderer r;
+        applyScene(r, scene);
+        r.projectSh();
+        r.computeAo();
+        const ArPasses got = r.renderLayers(scene.camera, false);
+        const ImageRGBA truth = io::readImage(entry.path() / "reference.exr");
+        ASSERT_EQ(truth.width(), got.shadow.width());
+        const ShadowFigures f = compare(truth, got);
+        // Both ratios side by side (Cycles left, arlight right) for a look.
+        const fs::path dir = fs::path(ARLIGHT_TEST_OUTPUT_DIR) / "render" / "cycles";
+        fs::create_directories(dir);
+        ImageRGBA both(2 * truth.width(), truth.height());
+        for (int y = 0; y < truth.height(); ++y)
+            for (int x = 0; x < truth.width(); ++x) {
+                both.at(x, y) = glm::vec4(glm::vec3(truth.at(x, y)), 1.0f);
+                both.at(x + truth.width(), y) = glm::vec4(glm::vec3(got.shadow.at(x, y)), 1.0f);
+            }
+        io::writeImage(dir / (entry.path().filename().string() + ".png"), both);
+        std::printf("%-20s %7.2fx %7.2fx %6.1fpx %9.3f %9.3f %8.4f\n", entry.path().filename().c_str(),
+                    f.taken, f.spill, f.offset, f.darkest, f.darkestTruth, f.error);
+        expectNoWorse(entry.path().filename().string(), f);
+        ++scenes;
+    }
+    EXPECT_EQ(scenes, 4);
+}
