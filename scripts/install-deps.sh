@@ -6,6 +6,7 @@ packages=(
   libopenexr-dev libstb-dev libtinygltf-dev libdraco-dev libmeshoptimizer-dev libtinyobjloader-dev libglm-dev libcli11-dev nlohmann-json3-dev
   libepoxy-dev libegl-dev libgl-dev libegl1 libegl-mesa0 libgl1-mesa-dri
   libembree-dev pfstools pfstmo libopencv-dev libexif-dev libyaml-cpp-dev libtinyxml2-dev
+  libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
   libglfw3-dev libimgui-dev xvfb xauth
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-format glslang-tools git

@@ -1,8 +1,8 @@
 arlight_add_module(capture
-  SOURCES src/Brackets.cpp src/MirrorBall.cpp src/Sequence.cpp src/Video.cpp src/Plate.cpp src/Calibration.cpp src/CalibrationFile.cpp src/Pose.cpp src/Lens.cpp src/PlateLook.cpp
+  SOURCES src/Brackets.cpp src/MirrorBall.cpp src/Sequence.cpp src/Video.cpp src/Plate.cpp src/Calibration.cpp src/CalibrationFile.cpp src/Pose.cpp src/Lens.cpp src/PlateLook.cpp src/H264Writer.cpp
   PUBLIC_DEPS arlight::core arlight::envmap arlight::io
-  PRIVATE_DEPS opencv_core opencv_imgproc opencv_imgcodecs opencv_photo opencv_videoio opencv_calib3d opencv_aruco PkgConfig::EXIF nlohmann_json::nlohmann_json yaml-cpp tinyxml2::tinyxml2
-  PACKAGES "OpenCV 4 COMPONENTS core imgproc imgcodecs photo videoio calib3d aruco" "PKG EXIF libexif" "nlohmann_json 3" "yaml-cpp" "tinyxml2")
+  PRIVATE_DEPS opencv_core opencv_imgproc opencv_imgcodecs opencv_photo opencv_videoio opencv_calib3d opencv_aruco PkgConfig::EXIF PkgConfig::LIBAV nlohmann_json::nlohmann_json yaml-cpp tinyxml2::tinyxml2
+  PACKAGES "OpenCV 4 COMPONENTS core imgproc imgcodecs photo videoio calib3d aruco" "PKG EXIF libexif" "PKG LIBAV libavcodec libavformat libavutil libswscale" "nlohmann_json 3" "yaml-cpp" "tinyxml2")
 arlight_add_test(capture_tests SOURCES tests/BracketsTests.cpp tests/SequenceTests.cpp tests/CalibrationTests.cpp tests/PoseTests.cpp tests/VideoTests.cpp tests/LensTests.cpp tests/PlateLookTests.cpp DEPS arlight::capture arlight::io arlight::core_testing opencv_core opencv_imgproc opencv_calib3d opencv_imgcodecs opencv_videoio opencv_aruco PkgConfig::EXIF LABELS cpu)
 if(ARLIGHT_BUILD_TESTS)
   # Real malformed files the readers must refuse (small; kept as regression inputs).

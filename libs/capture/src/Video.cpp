@@ -8,6 +8,7 @@
 #include <string>
 #include <system_error>
 
+#include "H264Writer.h"
 #include "arlight/core/AtomicFile.h"
 #include "arlight/core/Color.h"
 #include "arlight/core/Error.h"
@@ -95,15 +96,38 @@ const fs::path& VideoReader::path() const {
     return mImpl->path;
 }
 
+VideoCodec parseVideoCodec(const std::string& name) {
+    if (name == "auto") return VideoCodec::Auto;
+    if (name == "h264") return VideoCodec::H264;
+    if (name == "mpeg4") return VideoCodec::Mpeg4;
+    if (name == "mjpeg") return VideoCodec::Mjpeg;
+    throw Error("video codec '" + name + "': expected auto, h264, mpeg4 or mjpeg");
+}
+
 struct VideoWriter::Impl {
     fs::path path, temp;
     std::unique_ptr<PartialFile> partial;  // removed by Ctrl-C or TERM while it is written
     int width = 0, height = 0;
+    std::unique_ptr<H264Writer> h264;  // H.264; else OpenCV's writer
     cv::VideoWriter writer;
     cv::Mat bgr;
 };
 
-VideoWriter::VideoWriter(const fs::path& path, int width, int height, double fps)
+namespace {
+
+// The codec for a file: Auto by the extension; checked against the container.
+VideoCodec codecFor(const fs::path& path, VideoCodec asked) {
+    const bool avi = lowerExtension(path) == ".avi";
+    if (asked == VideoCodec::Auto) return avi ? VideoCodec::Mjpeg : VideoCodec::H264;
+    if (asked == VideoCodec::H264 && avi)
+        fail(path.string(), "H.264 is written in .mp4, .m4v, .mov or .mkv, not .avi");
+    if (asked == VideoCodec::Mjpeg && !avi) fail(path.string(), "Motion JPEG is written in .avi");
+    return asked;
+}
+
+}  // namespace
+
+VideoWriter::VideoWriter(const fs::path& path, int width, int height, double fps, const VideoOptions& options)
     : mImpl(std::make_unique<Impl>()) {
     Impl& m = *mImpl;
     m.path = path, m.width = width, m.height = height;
@@ -119,8 +143,24 @@ VideoWriter::VideoWriter(const fs::path& path, int width, int height, double fps
     name += ".partial-" + std::to_string(::getpid()) + path.extension().string();
     m.temp = dir / name;
     m.partial = std::make_unique<PartialFile>(m.temp);
-    const int fourcc = lowerExtension(path) == ".avi" ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G')
-                                                      : cv::VideoWriter::fourcc('m', 'p', '4', 'v');
+    if (!(options.quality >= 0 && options.quality <= 51))
+        fail(path.string(), "the video quality must be 0 .. 51");
+    const VideoCodec codec = codecFor(path, options.codec);
+    if (codec == VideoCodec::H264) {
+        const std::string ext = lowerExtension(path);
+        const std::string container = ext == ".mkv" ? "matroska" : ext == ".mov" ? "mov" : "mp4";
+        try {
+            m.h264 = std::make_unique<H264Writer>(m.temp, container, width, height, fps, options.quality,
+                                                  path.string());
+        } catch (...) {
+            std::error_code ec;
+            fs::remove(m.temp, ec);
+            throw;
+        }
+        return;
+    }
+    const int fourcc = codec == VideoCodec::Mjpeg ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G')
+                                                  : cv::VideoWriter::fourcc('m', 'p', '4', 'v');
     if (!m.writer.open(m.temp.string(), cv::CAP_FFMPEG, fourcc, fps, cv::Size(width, height)) ||
         !m.writer.isOpened()) {
         std::error_code ec;
@@ -132,6 +172,7 @@ VideoWriter::VideoWriter(const fs::path& path, int width, int height, double fps
 
 VideoWriter::~VideoWriter() {
     if (!mImpl->temp.empty()) {
+        mImpl->h264.reset();
         mImpl->writer.release();
         std::error_code ec;
         fs::remove(mImpl->temp, ec);
@@ -144,6 +185,11 @@ void VideoWriter::write(const std::vector<unsigned char>& rgba) {
     if (rgba.size() != static_cast<std::size_t>(m.width) * static_cast<std::size_t>(m.height) * 4u)
         fail(m.path.string(), "frame " + std::to_string(mFrames) + " is not " + std::to_string(m.width) +
                                   "x" + std::to_string(m.height));
+    if (m.h264) {
+        m.h264->write(rgba.data());
+        ++mFrames;
+        return;
+    }
     for (int y = 0; y < m.height; ++y) {
         const unsigned char* s =
             rgba.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(m.width) * 4u;
@@ -157,6 +203,10 @@ void VideoWriter::write(const std::vector<unsigned char>& rgba) {
 void VideoWriter::close() {
     Impl& m = *mImpl;
     if (m.temp.empty()) return;
+    if (m.h264) {
+        m.h264->finish();
+        m.h264.reset();
+    }
     m.writer.release();
     std::error_code ec;
     if (mFrames == 0) {

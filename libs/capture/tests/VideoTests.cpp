@@ -60,9 +60,9 @@ TEST(Video, RecognisesVideoFileNames) {
     EXPECT_FALSE(capture::isVideoFile("mp4"));
 }
 
-// 30 frames out, 30 frames in: same size, same order, in both containers.
+// 30 frames out, 30 frames in: same size, same order, in every container (H.264 in .mp4, .mov and .mkv).
 TEST(Video, RoundTripKeepsCountSizeAndOrder) {
-    for (const char* name : {"roundtrip.avi", "roundtrip.mp4"}) {
+    for (const char* name : {"roundtrip.avi", "roundtrip.mp4", "roundtrip.mov", "roundtrip.mkv"}) {
         SCOPED_TRACE(name);
         const fs::path path = outDir() / name;
         fs::remove(path);
@@ -92,6 +92,49 @@ TEST(Video, RoundTripKeepsCountSizeAndOrder) {
         EXPECT_EQ(k, kFrames);
         EXPECT_FALSE(leftovers(outDir(), std::string(".roundtrip.partial")));
     }
+}
+
+namespace {
+
+std::string fileText(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+}  // namespace
+
+// .mp4 is H.264 (the "avc1" sample entry browsers and QuickTime play), its quality set by the constant rate
+// factor: a higher one gives a smaller file; MPEG-4 part 2 ("mp4v") when asked for.
+TEST(Video, Mp4IsH264WithAQualitySetting) {
+    std::uintmax_t sizes[2] = {};
+    for (int q = 0; q < 2; ++q) {
+        const fs::path path = outDir() / ("quality" + std::to_string(q) + ".mp4");
+        capture::VideoWriter writer(path, kWidth, kHeight, 25.0,
+                                    capture::VideoOptions{capture::VideoCodec::Auto, q == 0 ? 8 : 40});
+        for (int k = 0; k < kFrames; ++k) {
+            std::vector<unsigned char> f = numberedFrame(k);
+            for (std::size_t i = 0; i < f.size(); ++i)
+                f[i] = static_cast<unsigned char>(f[i] ^ ((i * 2654435761u) >> 29));
+            writer.write(f);
+        }
+        writer.close();
+        const std::string bytes = fileText(path);
+        EXPECT_NE(bytes.find("avc1"), std::string::npos);
+        EXPECT_EQ(bytes.find("mp4v"), std::string::npos);
+        sizes[q] = fs::file_size(path);
+    }
+    EXPECT_LT(2 * sizes[1], sizes[0]) << "CRF 40 against CRF 8";
+    const fs::path part2 = outDir() / "part2.mp4";
+    capture::VideoWriter writer(part2, kWidth, kHeight, 25.0,
+                                capture::VideoOptions{capture::VideoCodec::Mpeg4});
+    writer.write(numberedFrame(0));
+    writer.close();
+    EXPECT_NE(fileText(part2).find("mp4v"), std::string::npos);
+    EXPECT_NE(errorOf([] {
+                  capture::VideoWriter w(outDir() / "x.avi", kWidth, kHeight, 25.0,
+                                         {capture::VideoCodec::H264});
+              }).find("x.avi: H.264 is written in .mp4, .m4v, .mov or .mkv"),
+              std::string::npos);
 }
 
 TEST(Video, AnUnclosedVideoLeavesNothing) {
@@ -136,12 +179,13 @@ TEST(Video, BadFilesGiveErrorsNamingThem) {
 
 TEST(Video, ACorruptPacketIsAnErrorNotTheEnd) {
     // FFmpeg stops at a damaged packet; the reader used to end the video there, so a render of 10 frames
-    // made 7 and exited 0.
+    // made 7 and exited 0. (MPEG-4 part 2: H.264's decoder conceals damage instead, docs/limits.md.)
     for (const char* name : {"corrupt.mp4", "corrupt.mkv"}) {
         SCOPED_TRACE(name);
         const fs::path path = outDir() / name;
         {
-            capture::VideoWriter writer(path, kWidth, kHeight, 25.0);
+            capture::VideoWriter writer(path, kWidth, kHeight, 25.0,
+                                        capture::VideoOptions{capture::VideoCodec::Mpeg4});
             for (int k = 0; k < kFrames; ++k) writer.write(numberedFrame(k));
             writer.close();
         }

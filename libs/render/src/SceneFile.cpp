@@ -220,6 +220,17 @@ const Schema<D::Output>& outputSchema() {
                             "linear); with the post chain metering, a compensation",
                             "EV");
         ev.flag = "--exposure", ev.control = "ev", ev.uiLo = -8, ev.uiHi = 8;
+        s.choice(
+             "videoCodec", &D::Output::videoCodec,
+             std::vector<std::pair<std::string, std::string>>{
+                 {"auto", "auto"}, {"h264", "h264"}, {"mpeg4", "mpeg4"}, {"mjpeg", "mjpeg"}},
+             "A video's codec: `auto` is H.264 in .mp4, .m4v, .mov and .mkv (plays anywhere), Motion JPEG "
+             "in .avi; `mpeg4` is MPEG-4 part 2 ([ar.md](ar.md#video-out))")
+            .flag = "--video-codec";
+        s.integer("videoQuality", &D::Output::videoQuality, 0, 51,
+                  "H.264's constant rate factor: 0 lossless, 18 visually lossless, 23 x264's default, 51 the "
+                  "smallest")
+            .flag = "--video-quality";
         s.onValidate([](D::Output& o) {
             if (o.samples & (o.samples - 1)) throw Invalid("key 'output.samples' must be 1, 2, 4 or 8");
         });

@@ -291,7 +291,10 @@ int runRender(const RenderOptions& o) {
     const int outHeight = sources.lens() ? sources.lens()->height : scene.height;
     std::unique_ptr<capture::VideoWriter> writer;
     if (capture::isVideoFile(out))
-        writer = std::make_unique<capture::VideoWriter>(out, outWidth, outHeight, scene.fps);
+        writer = std::make_unique<capture::VideoWriter>(
+            out, outWidth, outHeight, scene.fps,
+            capture::VideoOptions{capture::parseVideoCodec(desc.output.videoCodec),
+                                  desc.output.videoQuality});
     Progress progress(scene.frames, "frames");
     const float dt = 1.0f / scene.fps;
     WrittenFrames written;

@@ -346,22 +346,25 @@ expect_error "pose: a chessboard beyond the corner bound" "" "--chessboard 10000
 expect_error "pose: no target" "" "give --chessboard" -- "$ARLIGHT" pose "$OUT/board.png" --intrinsics "$OUT/cam640x480.yml"
 # Video round trip: a 30-frame plate video made by arlight (the twisting demo over its first quarter
 # period, so every frame differs from the others; Motion JPEG), composited
-# into an MPEG-4 video (no model: the composite is the plate), read back as numbered frames: 30 frames,
-# the same size, in the same order as the demo's own PNG frames.
+# into an H.264 video (no model: the composite is the plate), read back as numbered frames: 30 frames,
+# the same size, in the same order as the demo's own PNG frames (at 120 fps neighbouring frames differ by
+# less than H.264's default quality keeps: CRF 8).
 mkdir -p "$OUT/vid"
 echo "{\"environment\": {\"file\": \"$ASSETS/hdri/park.exr\"}}" >"$OUT/vid/plate-only.json"
 FRAMES="$(dirname "$0")/frames.py"
 if "$ARLIGHT" render --demo twist --frames 30 --fps 120 --width 192 --height 108 -o "$OUT/vid/twist.png" >/dev/null 2>&1 \
     && "$ARLIGHT" render --demo twist --frames 30 --fps 120 --width 192 --height 108 -o "$OUT/vid/plate.avi" >/dev/null 2>&1 \
-    && "$ARLIGHT" render "$OUT/vid/plate-only.json" --background "$OUT/vid/plate.avi" -o "$OUT/vid/comp.mp4" >"$OUT/vid/comp.txt" 2>/dev/null \
-    && [ "$(cat "$OUT/vid/comp.txt")" = "$OUT/vid/comp.mp4" ] \
+    && "$ARLIGHT" render "$OUT/vid/plate-only.json" --background "$OUT/vid/plate.avi" --video-quality 8 -o "$OUT/vid/comp.mp4" >"$OUT/vid/comp.txt" 2>/dev/null \
+    && [ "$(cat "$OUT/vid/comp.txt")" = "$OUT/vid/comp.mp4" ] && grep -aq avc1 "$OUT/vid/comp.mp4" \
     && "$ARLIGHT" render "$OUT/vid/plate-only.json" --background "$OUT/vid/comp.mp4" -o "$OUT/vid/back.png" >/dev/null 2>&1 \
     && python3 "$FRAMES" order "$OUT/vid/back_%04d.png" "$OUT/vid/twist_%04d.png" 30 192 108 >/dev/null; then
-    pass "video round trip: 30 frames in, 30 out, same size and order"; else fail "video round trip: 30 frames in, 30 out, same size and order"; fi
+    pass "video round trip (H.264): 30 frames in, 30 out, same size and order"; else fail "video round trip (H.264): 30 frames in, 30 out, same size and order"; fi
 echo "not a video" >"$OUT/vid/junk.mp4"
 # Damaged packets: FFmpeg stops there; the render used to end early with exit 0. Neither a video nor the
 # frames of a sequence written before the damage are left.
-python3 -c "import sys; b = bytearray(open(sys.argv[1], 'rb').read()); n = len(b) * 45 // 100; b[n:n + 2000] = b'\xab' * 2000; open(sys.argv[2], 'wb').write(b)" "$OUT/vid/comp.mp4" "$OUT/vid/damaged.mp4"
+# (MPEG-4 part 2: H.264's decoder conceals damaged packets instead, docs/limits.md.)
+"$ARLIGHT" render "$OUT/vid/plate-only.json" --background "$OUT/vid/plate.avi" --video-codec mpeg4 -o "$OUT/vid/part2.mp4" >/dev/null 2>&1
+python3 -c "import sys; b = bytearray(open(sys.argv[1], 'rb').read()); n = len(b) * 45 // 100; b[n:n + 2000] = b'\xab' * 2000; open(sys.argv[2], 'wb').write(b)" "$OUT/vid/part2.mp4" "$OUT/vid/damaged.mp4"
 expect_error "render: a plate video with a corrupt packet" "$OUT/vid/o45.mp4" "damaged.mp4: frame 14 of 30 cannot be decoded (corrupt or truncated video)" -- "$ARLIGHT" render "$OUT/vid/plate-only.json" --background "$OUT/vid/damaged.mp4" -o "$OUT/vid/o45.mp4"
 expect_error "render: frames from a plate video with a corrupt packet" "$OUT/vid/o46" "damaged.mp4: frame 14 of 30" -- "$ARLIGHT" render "$OUT/vid/plate-only.json" --background "$OUT/vid/damaged.mp4" -o "$OUT/vid/o46.png"
 expect_error "render: a plate video that cannot be opened" "$OUT/vid/o40.mp4" "junk.mp4: " -- "$ARLIGHT" render "$OUT/vid/plate-only.json" --background "$OUT/vid/junk.mp4" -o "$OUT/vid/o40.mp4"

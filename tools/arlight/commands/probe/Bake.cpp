@@ -27,6 +27,29 @@ struct BakeOptions {
     int size = 128, levels = 6, samples = 128, diemWidth = 128, width = 256;
 };
 
+// The prefiltered chain, one file per level and face, into `dir`; returns the index's entries.
+nlohmann::ordered_json writeSpecularChain(const envmap::PrefilteredCube& cube,
+                                          const std::filesystem::path& dir, Progress& progress) {
+    nlohmann::ordered_json levels = nlohmann::ordered_json::array();
+    for (std::size_t l = 0; l < cube.levels.size(); ++l) {
+        const std::string pattern = "specular_" + std::to_string(l) + "_{face}.exr";
+        for (int f = 0; f < 6; ++f) {
+            const ImageRGB& face = cube.levels[l][static_cast<std::size_t>(f)];
+            ImageRGBA rgba(face.width(), face.height());
+            for (std::size_t k = 0; k < rgba.size(); ++k) rgba.data()[k] = glm::vec4(face.data()[k], 1.0f);
+            std::string name = pattern;
+            name.replace(name.find("{face}"), 6,
+                         std::string(envmap::cubeFaceTag(static_cast<envmap::CubeFace>(f))));
+            io::writeImage(dir / name, rgba, io::ExrPixelType::Half);
+            progress.step();
+        }
+        levels.push_back({{"files", pattern},
+                          {"roughness", cube.roughnessOf(static_cast<int>(l))},
+                          {"size", cube.levels[l][0].width()}});
+    }
+    return levels;
+}
+
 // Bakes what the renderer lights with into `dir`: written in a scratch folder beside it, then moved in,
 // so a failure leaves `dir` as it was.
 void bakeProbe(const envmap::EnvMap& env, const BakeOptions& o) {
@@ -60,24 +83,7 @@ void bakeProbe(const envmap::EnvMap& env, const BakeOptions& o) {
         // The prefiltered specular chain of the residual, one file per level and face.
         const envmap::PrefilteredCube cube = envmap::prefilterGgx(x.residual, o.size, o.levels, o.samples);
         progress.step();
-        nlohmann::ordered_json levels = nlohmann::ordered_json::array();
-        for (std::size_t l = 0; l < cube.levels.size(); ++l) {
-            const std::string pattern = "specular_" + std::to_string(l) + "_{face}.exr";
-            for (int f = 0; f < 6; ++f) {
-                const ImageRGB& face = cube.levels[l][static_cast<std::size_t>(f)];
-                ImageRGBA rgba(face.width(), face.height());
-                for (std::size_t k = 0; k < rgba.size(); ++k)
-                    rgba.data()[k] = glm::vec4(face.data()[k], 1.0f);
-                std::string name = pattern;
-                name.replace(name.find("{face}"), 6,
-                             std::string(envmap::cubeFaceTag(static_cast<envmap::CubeFace>(f))));
-                io::writeImage(scratch / name, rgba, io::ExrPixelType::Half);
-                progress.step();
-            }
-            levels.push_back({{"files", pattern},
-                              {"roughness", cube.roughnessOf(static_cast<int>(l))},
-                              {"size", cube.levels[l][0].width()}});
-        }
+        const nlohmann::ordered_json levels = writeSpecularChain(cube, scratch, progress);
         nlohmann::ordered_json j;
         j["source"] = o.env;
         j["conventions"] =

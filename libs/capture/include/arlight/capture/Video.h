@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "arlight/core/Image.h"
@@ -41,12 +42,28 @@ class VideoReader {
     std::unique_ptr<Impl> mImpl;
 };
 
-/// Writes a video: MPEG-4 part 2 in .mp4, .m4v, .mov and .mkv, Motion JPEG in .avi.
+/// A video's codec: by the extension (Auto: H.264 in .mp4, .m4v, .mov and .mkv, Motion JPEG in .avi), or
+/// asked for. MPEG-4 part 2 (OpenCV's writer) decodes with errors where a file is damaged, where H.264's
+/// decoder conceals the damage (docs/limits.md).
+enum class VideoCodec { Auto, H264, Mpeg4, Mjpeg };
+
+/// Parses "auto", "h264", "mpeg4" or "mjpeg"; throws Error otherwise.
+VideoCodec parseVideoCodec(const std::string& name);
+
+struct VideoOptions {
+    VideoCodec codec = VideoCodec::Auto;
+    int quality = 18;  ///< H.264's constant rate factor: 0 lossless .. 51 (18: visually lossless)
+};
+
+/// Writes a video (VideoOptions: the codec, H.264 through libavcodec and libx264 with a quality; MPEG-4
+/// part 2 and Motion JPEG through OpenCV's FFmpeg writer, which has no quality setting).
 class VideoWriter {
   public:
     /// Starts a video of width x height frames at `fps`; throws Error naming the path when the folder
-    /// does not exist, the extension is not a video's, or the encoder cannot start.
-    VideoWriter(const std::filesystem::path& path, int width, int height, double fps);
+    /// does not exist, the extension is not a video's, the codec does not go in that container, or the
+    /// encoder cannot start.
+    VideoWriter(const std::filesystem::path& path, int width, int height, double fps,
+                const VideoOptions& options = {});
     /// Without close(): the temporary file is removed and `path` is left as it was.
     ~VideoWriter();
     VideoWriter(const VideoWriter&) = delete;
