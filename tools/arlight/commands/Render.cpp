@@ -363,7 +363,8 @@ Action addRenderCommand(CLI::App& app) {
         ->excludes(sceneOpt);
     cmd->add_option("-o,--output", o->output,
                     "Output: .png (exposed, sRGB 8-bit) or .exr (linear HDR, half); a sequence is numbered\n"
-                    "(OUT_0000.png, ...), or one video: .mp4, .m4v, .mov, .mkv (MPEG-4), .avi (Motion JPEG)")
+                    "(OUT_0000.png, ...), or one video: .mp4, .m4v, .mov, .mkv (H.264, --video-quality), "
+                    ".avi (Motion JPEG)")
         ->capture_default_str();
     auto* board = cmd->add_option(
         "--chessboard", o->chessboard,
