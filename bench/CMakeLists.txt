@@ -4,7 +4,7 @@ if(ARLIGHT_WITH_GPU)
   add_library(arlight_benchmarks STATIC frame/Ibl.cpp frame/Ao.cpp frame/Post.cpp frame/Lights.cpp frame/Probe.cpp
                                         frame/Ar.cpp frame/Frame.cpp)
   target_include_directories(arlight_benchmarks PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/frame)
-  target_link_libraries(arlight_benchmarks PRIVATE arlight::render arlight::capture arlight::ao_gpu arlight::post_gpu arlight::gpu
+  target_link_libraries(arlight_benchmarks PRIVATE arlight::render arlight::capture arlight::capture_gpu arlight::ao_gpu arlight::post_gpu arlight::gpu
                                                    arlight::sh arlight::envmap arlight::io arlight::ao
                                                    nlohmann_json::nlohmann_json PkgConfig::EPOXY)
   arlight_target_defaults(arlight_benchmarks)

@@ -7,14 +7,18 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "BenchUtil.h"
 #include "Benchmarks.h"
+#include "arlight/capture/GpuPlateComposite.h"
 #include "arlight/capture/Lens.h"
 #include "arlight/capture/PlateLook.h"
 #include "arlight/core/Assets.h"
 #include "arlight/core/Parallel.h"
 #include "arlight/gpu/Context.h"
+#include "arlight/gpu/Gl.h"
+#include "arlight/io/ImageIO.h"
 #include "arlight/render/Scene.h"
 #include "arlight/render/SceneFile.h"
 
@@ -37,6 +41,18 @@ ImageRGBA resized(const ImageRGBA& src, int w, int h) {
         }
     return out;
 }
+// A layer as the renderer leaves it: an RGBA16F texture, row 0 at the bottom.
+gpu::Texture layerTexture(const ImageRGBA& img) {
+    std::vector<glm::vec4> flipped(img.size());
+    for (int y = 0; y < img.height(); ++y)
+        std::copy(&img.at(0, y), &img.at(0, y) + img.width(),
+                  &flipped[static_cast<std::size_t>(img.height() - 1 - y) * img.width()]);
+    gpu::Texture t = gpu::createTexture(GL_TEXTURE_2D);
+    glTextureStorage2D(t.id(), 1, GL_RGBA16F, img.width(), img.height());
+    glTextureSubImage2D(t.id(), 0, 0, 0, img.width(), img.height(), GL_RGBA, GL_FLOAT, flipped.data());
+    return t;
+}
+
 }  // namespace
 
 namespace {
@@ -68,15 +84,20 @@ void printArTable(const gpu::HeadlessContext& context, const nlohmann::ordered_j
                     s["width"].get<int>(), s["height"].get<int>(), d["background"].get<double>(),
                     d["object_and_ground"].get<double>(), d["resolve"].get<double>());
     }
-    std::printf("\n  the AR output over the plate (post chain off, AO and shadow maps kept):\n");
+    std::printf(
+        "\n  the AR output over the plate (post chain off, AO and shadow maps kept): the renderer's "
+        "composite "
+        "(before the plate's look), then the layers with the plate's look composited on the GPU (8-bit "
+        "output) and on the CPU (EXR, --passes); the composite alone with a lens\n");
     for (const auto& s : sizes) {
         const auto& o = s["output"];
         std::printf(
-            "  %4dx%-5d the renderer's composite %.1f ms; layers + the plate's look %.1f ms (%.2fx; CPU "
-            "composite %.1f ms, with a lens %.1f ms)\n",
+            "  %4dx%-5d renderer %.1f ms; GPU composite %.1f ms (%.2fx); CPU composite %.1f ms (%.2fx); "
+            "with a lens: GPU %.1f ms, CPU %.1f ms\n",
             s["width"].get<int>(), s["height"].get<int>(), o["renderer_composite_ms"].get<double>(),
-            o["layers_and_plate_look_ms"].get<double>(), o["ratio"].get<double>(),
-            o["of_which_cpu_composite_ms"].get<double>(), o["lens_warp_and_composite_ms"].get<double>());
+            o["layers_and_plate_look_gpu_ms"].get<double>(), o["ratio"].get<double>(),
+            o["layers_and_plate_look_cpu_ms"].get<double>(), o["cpu_ratio"].get<double>(),
+            o["lens_composite_gpu_ms"].get<double>(), o["lens_composite_cpu_ms"].get<double>());
     }
 }
 
@@ -86,9 +107,11 @@ namespace {
 
 // The AR output of one frame, as `arlight render` writes it over a plate (the post chain off, the AR
 // default): before the plate's look and camera, the renderer's composite read as display bytes; now the
-// object and shadow layers composited over the plate on the CPU with the plate's look (blur, noise,
-// colour), and with a lens map (a distorted camera: the layers rendered larger and warped). Measured in
-// the same run, the ratio of each to the first.
+// object and shadow layers composited over the plate with the plate's look (blur, noise, colour) on the
+// GPU, read as 8-bit (what a PNG or a video gets), or read back as linear layers, composited on the CPU and
+// encoded (the reference; what `auto` picks on a software rasteriser). Then the composite alone with a lens
+// map (a distorted camera: the layers rendered larger and warped), on the GPU and on the CPU. Measured in the
+// same run, the ratio of each frame to the first.
 nlohmann::ordered_json outputTimes(render::Renderer& r, const render::Scene& scene, int frames) {
     const capture::PlateLook look{glm::vec3(1.1f, 1.0f, 0.9f), 0.8f, capture::estimateBlur(*scene.plate),
                                   capture::estimateNoise(*scene.plate)};
@@ -96,14 +119,25 @@ nlohmann::ordered_json outputTimes(render::Renderer& r, const render::Scene& sce
         r.render(scene.camera);
         (void)r.readDisplay(0.0f);
     });
-    const double layered = timeMs(frames, [&] {
+    capture::GpuPlateComposite gpu;
+    gpu.setPlate(*scene.plate);
+    gpu.setLens(nullptr);
+    const double onGpu = timeMs(frames, [&] {
+        r.projectSh();
+        r.computeAo();
+        r.drawLayers(scene.camera);
+        const render::LayerTextures t = r.layerTextures();
+        (void)gpu.composite(t.object, t.shadow, t.width, t.height, look, 1.0f, 1);
+    });
+    const double onCpu = timeMs(frames, [&] {
         r.projectSh();
         r.computeAo();
         const render::ArPasses layers = r.renderLayers(scene.camera, false);
-        (void)capture::compositeOverPlate(layers.object, layers.shadow, *scene.plate, nullptr, look, 1.0f, 1);
+        (void)io::encodeSrgb8(
+            capture::compositeOverPlate(layers.object, layers.shadow, *scene.plate, nullptr, look, 1.0f, 1));
     });
-    // A lens: the warp and composite of layers of the lens map's render size (OpenCV's sample camera's
-    // distortion at this size).
+    // A lens: OpenCV's sample camera's distortion at this size; its layers, of the lens map's render
+    // size, resampled from this frame's.
     const int w = scene.width, h = scene.height;
     const capture::Calibration cal{
         0.84 * w, 0.84 * w, 0.5 * w, 0.5 * h, w, h, {-0.27, -0.04, 0.0, 0.0, 0.24}};
@@ -111,17 +145,19 @@ nlohmann::ordered_json outputTimes(render::Renderer& r, const render::Scene& sce
     const render::ArPasses l = r.renderLayers(scene.camera, false);
     const ImageRGBA object = resized(l.object, lens.renderWidth, lens.renderHeight);
     const ImageRGBA shadow = resized(l.shadow, lens.renderWidth, lens.renderHeight);
-    const double warp = timeMs(frames, [&] {
+    const gpu::Texture objectTex = layerTexture(object), shadowTex = layerTexture(shadow);
+    gpu.setLens(&lens);
+    const double lensGpu = timeMs(frames, [&] {
+        (void)gpu.composite(objectTex.id(), shadowTex.id(), lens.renderWidth, lens.renderHeight, look, 1.0f,
+                            1);
+    });
+    const double lensCpu = timeMs(frames, [&] {
         (void)capture::compositeOverPlate(object, shadow, *scene.plate, &lens, look, 1.0f, 1);
     });
-    const double cpu = timeMs(frames, [&] {
-        (void)capture::compositeOverPlate(l.object, l.shadow, *scene.plate, nullptr, look, 1.0f, 1);
-    });
-    return {{"renderer_composite_ms", composite},
-            {"layers_and_plate_look_ms", layered},
-            {"ratio", layered / composite},
-            {"of_which_cpu_composite_ms", cpu},
-            {"lens_warp_and_composite_ms", warp}};
+    return {{"renderer_composite_ms", composite}, {"layers_and_plate_look_gpu_ms", onGpu},
+            {"ratio", onGpu / composite},         {"layers_and_plate_look_cpu_ms", onCpu},
+            {"cpu_ratio", onCpu / composite},     {"lens_composite_gpu_ms", lensGpu},
+            {"lens_composite_cpu_ms", lensCpu}};
 }
 
 }  // namespace

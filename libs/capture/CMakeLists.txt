@@ -9,5 +9,12 @@ if(ARLIGHT_BUILD_TESTS)
   target_compile_definitions(capture_tests PRIVATE ARLIGHT_CAPTURE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/tests/data")
 endif()
 if(ARLIGHT_WITH_GPU)
-  arlight_add_test(capture_gpu_tests SOURCES tests/MirrorBallTests.cpp tests/LensRenderTests.cpp DEPS arlight::capture arlight::render arlight::gpu_testing opencv_calib3d LABELS gpu)
+  # The plate's composite on the GPU (its CPU reference: PlateLook.cpp).
+  arlight_add_module(capture_gpu
+    SOURCES src/GpuPlateComposite.cpp
+    PUBLIC_DEPS arlight::capture
+    PRIVATE_DEPS arlight::gpu)
+  arlight_embed_shaders(arlight_capture_gpu FILES shaders/plate_look.glsl shaders/plate_touched.comp shaders/plate_encode.frag
+    shaders/plate_blur.frag shaders/plate_composite.frag)
+  arlight_add_test(capture_gpu_tests SOURCES tests/MirrorBallTests.cpp tests/LensRenderTests.cpp tests/GpuPlateCompositeTests.cpp DEPS arlight::capture arlight::capture_gpu arlight::render arlight::io arlight::gpu_testing opencv_calib3d LABELS gpu)
 endif()

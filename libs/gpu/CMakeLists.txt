@@ -3,7 +3,7 @@ arlight_add_module(gpu
   PUBLIC_DEPS arlight::core PkgConfig::EPOXY PkgConfig::EGL
   PACKAGES "PKG EPOXY epoxy" "PKG EGL egl")
 # Shader files every GPU module may build with (a ShaderLibrary starts with them).
-arlight_embed_shaders(arlight_gpu FILES shaders/fullscreen.vert)
+arlight_embed_shaders(arlight_gpu FILES shaders/fullscreen.vert shaders/srgb.glsl)
 arlight_add_test(gpu_tests SOURCES tests/GpuTests.cpp DEPS arlight::gpu LABELS gpu)
 
 # The GoogleTest fixture shared by the GPU tests of every module.

@@ -58,6 +58,8 @@ void checkSettings(const RayTraceSettings& st) {
     if (st.rays < 0 || (st.rays == 0 && !(st.targetError > 0.0f)) || st.minRays < 1 ||
         st.maxRays < st.minRays)
         throw Error("ao: ray count must be positive (or 0 with a positive target error)");
+    if ((st.bins > 0) != static_cast<bool>(st.binOf) || st.bins < 0)
+        throw Error("ao: binning the rays needs both the number of regions and the region of a direction");
 }
 
 // The scene: the surfels' own welded triangles (null when there are none).
@@ -91,6 +93,29 @@ EmbreeScene buildScene(const Surfels& s) {
     return e;
 }
 
+// Malley's method: (u1, u2) uniform on the disc, projected up to the hemisphere about n (cosine-weighted).
+glm::vec3 cosineDirection(float u1, float u2, const glm::vec3& t, const glm::vec3& b, const glm::vec3& n) {
+    const float rad = std::sqrt(u1), phi = 2.0f * static_cast<float>(PI_D) * u2;
+    const float x = rad * std::cos(phi), y = rad * std::sin(phi);
+    const float z = std::sqrt(std::max(0.0f, 1.0f - u1));
+    return x * t + y * b + z * n;
+}
+
+// Whether the ray from `origin` along `dir` meets a triangle within `maxDistance`.
+bool occluded(const EmbreeScene& e, RTCIntersectContext& ctx, const glm::vec3& origin, const glm::vec3& dir,
+              float maxDistance) {
+    RTCRay ray{};
+    ray.org_x = origin.x, ray.org_y = origin.y, ray.org_z = origin.z;
+    ray.dir_x = dir.x, ray.dir_y = dir.y, ray.dir_z = dir.z;
+    ray.tnear = 0.0f;
+    ray.tfar = maxDistance;
+    ray.mask = 0xFFFFFFFFu;
+    ray.time = 0.0f;
+    ray.flags = 0;
+    rtcOccluded1(e.scene.get(), &ctx, &ray);
+    return ray.tfar == -std::numeric_limits<float>::infinity();
+}
+
 // Cosine-weighted rays from `count` receivers; receiver(i, origin, normal) gives each one's ray origin
 // (already lifted off its surface) and unit normal.
 template <class Receiver>
@@ -99,6 +124,8 @@ RayTraceResult trace(const EmbreeScene& e, std::size_t count, Receiver&& receive
     RayTraceResult result;
     result.accessibility.assign(count, 1.0f);
     result.rays.assign(count, 0);
+    result.binned.assign(count * static_cast<std::size_t>(st.bins), 0.0f);
+    result.binnedBlocked = result.binned;
     if (count == 0 || !e.scene) return result;
     std::atomic<double> totalRays{0.0};
     std::vector<float> stdError(count, 0.0f);
@@ -111,11 +138,16 @@ RayTraceResult trace(const EmbreeScene& e, std::size_t count, Receiver&& receive
             receiver(static_cast<std::size_t>(i), origin, nrm);
             glm::vec3 t, b;
             basis(nrm, t, b);
-            const float shift1 = hashUnit(static_cast<std::uint32_t>(i) * 2 + st.seed * 7919u);
-            const float shift2 = hashUnit(static_cast<std::uint32_t>(i) * 2 + 1 + st.seed * 7919u);
+            // With bins, every receiver shares one set of directions about its normal: neighbours' counts in
+            // a region then change smoothly as the blocker moves across it, not by each one's own noise.
+            const std::uint32_t which = st.bins > 0 ? 0u : static_cast<std::uint32_t>(i);
+            const float shift1 = hashUnit(which * 2 + st.seed * 7919u);
+            const float shift2 = hashUnit(which * 2 + 1 + st.seed * 7919u);
             RTCIntersectContext ctx;
             rtcInitIntersectContext(&ctx);
             int cast = 0, hits = 0;
+            const std::size_t k = static_cast<std::size_t>(st.bins);
+            std::vector<int> all(k, 0), blocked(k, 0);
             const int fixed = st.rays;
             const int batch = 256;
             while (true) {
@@ -125,27 +157,28 @@ RayTraceResult trace(const EmbreeScene& e, std::size_t count, Receiver&& receive
                     float u2 = shift2 + a2 * static_cast<float>(cast + 1);
                     u1 -= std::floor(u1);
                     u2 -= std::floor(u2);
-                    // Malley: uniform disc, projected up to the hemisphere (cosine-weighted).
-                    const float rad = std::sqrt(u1), phi = 2.0f * static_cast<float>(PI_D) * u2;
-                    const float x = rad * std::cos(phi), y = rad * std::sin(phi);
-                    const float z = std::sqrt(std::max(0.0f, 1.0f - u1));
-                    const glm::vec3 dir = x * t + y * b + z * nrm;
-                    RTCRay ray{};
-                    ray.org_x = origin.x, ray.org_y = origin.y, ray.org_z = origin.z;
-                    ray.dir_x = dir.x, ray.dir_y = dir.y, ray.dir_z = dir.z;
-                    ray.tnear = 0.0f;
-                    ray.tfar = st.maxDistance;
-                    ray.mask = 0xFFFFFFFFu;
-                    ray.time = 0.0f;
-                    ray.flags = 0;
-                    rtcOccluded1(e.scene.get(), &ctx, &ray);
-                    if (ray.tfar == -std::numeric_limits<float>::infinity()) ++hits;
+                    const glm::vec3 dir = cosineDirection(u1, u2, t, b, nrm);
+                    const bool hit = occluded(e, ctx, origin, dir, st.maxDistance);
+                    hits += hit ? 1 : 0;
+                    if (k > 0) {
+                        const int bin = st.binOf(dir);
+                        if (bin >= 0 && static_cast<std::size_t>(bin) < k) {
+                            ++all[static_cast<std::size_t>(bin)];
+                            blocked[static_cast<std::size_t>(bin)] += hit ? 1 : 0;
+                        }
+                    }
                 }
                 const double pHit = static_cast<double>(hits) / cast;
                 const double se = std::sqrt(pHit * (1.0 - pHit) / cast);
                 if (fixed > 0 || cast >= st.maxRays || (cast >= st.minRays && se < st.targetError)) {
                     result.accessibility[static_cast<std::size_t>(i)] = static_cast<float>(1.0 - pHit);
                     stdError[static_cast<std::size_t>(i)] = static_cast<float>(se);
+                    for (std::size_t c = 0; c < k; ++c) {
+                        result.binned[static_cast<std::size_t>(i) * k + c] =
+                            static_cast<float>(all[c]) / cast;
+                        result.binnedBlocked[static_cast<std::size_t>(i) * k + c] =
+                            static_cast<float>(blocked[c]) / cast;
+                    }
                     break;
                 }
             }
@@ -188,6 +221,8 @@ RayTraceResult rayTracedAccessibilityAt(const Surfels& occluders, std::span<cons
     if (!scene.scene) {
         r.accessibility.assign(points.size(), 1.0f);
         r.rays.assign(points.size(), 0);
+        r.binned.assign(points.size() * static_cast<std::size_t>(st.bins), 0.0f);
+        r.binnedBlocked = r.binned;
     }
     return r;
 }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
 #include <numeric>
 
 #include "arlight/ao/Occlusion.h"
@@ -483,6 +484,32 @@ TEST(RayTraced, OtherReceiversSeeTheMeshAsACap) {
     const ao::Surfels none;
     EXPECT_EQ(ao::rayTracedAccessibilityAt(none, points, normals, st).accessibility,
               std::vector<float>(2, 1.0f));
+}
+
+TEST(RayTraced, BinnedRaysCountTheCapWhereItIs) {
+    // The same ball over a ground point, the rays counted in two regions: the cap around the zenith
+    // (directions within 30 degrees of it, where the ball's whole cap of 14.5 degrees lies) and the rest.
+    // The shares of the rays are the regions' cosine-weighted shares (sin^2 30 = 0.25 and 0.75), all the
+    // blocked rays fall in the cap, and their share is the cap's (R / h)^2 = 1/16.
+    const io::Mesh ball = io::uvSphere(0.5f, 64, 128);
+    std::vector<glm::vec3> moved;
+    for (const glm::vec3& p : ball.positions) moved.push_back(p + glm::vec3(0.0f, 2.0f, 0.0f));
+    const ao::Surfels s(moved, ball.indices);
+    const glm::vec3 point(0.0f), up(0.0f, 1.0f, 0.0f);
+    ao::RayTraceSettings st;
+    st.rays = 1 << 14;
+    st.bins = 2;
+    st.binOf = [](const glm::vec3& d) { return d.y > std::cos(glm::radians(30.0f)) ? 0 : 1; };
+    const ao::RayTraceResult r = ao::rayTracedAccessibilityAt(s, std::span(&point, 1), std::span(&up, 1), st);
+    ASSERT_EQ(r.binned.size(), 2u);
+    EXPECT_NEAR(r.binned[0], 0.25, 0.005);
+    EXPECT_NEAR(r.binned[1], 0.75, 0.005);
+    EXPECT_NEAR(r.binnedBlocked[0], 1.0 / 16.0, 0.003);
+    EXPECT_EQ(r.binnedBlocked[1], 0.0f);
+    EXPECT_NEAR(r.binnedBlocked[0], 1.0f - r.accessibility[0], 1e-6);
+    ao::RayTraceSettings half = st;
+    half.binOf = nullptr;
+    EXPECT_THROW(ao::rayTracedAccessibilityAt(s, std::span(&point, 1), std::span(&up, 1), half), Error);
 }
 
 // A see-through occluder occludes by its opacity (a MASK cut-out's holes, a BLEND surface's alpha): a

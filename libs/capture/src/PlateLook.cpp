@@ -198,6 +198,19 @@ float blurToApply(float plateSigma) {
     return std::sqrt(std::max(0.0f, plateSigma * plateSigma - kRenderVariance));
 }
 
+std::vector<float> blurKernel(float sigma) {
+    if (!(sigma >= 0.05f)) return {};
+    const int r = std::min(kMaxBlurRadius, (static_cast<int>(std::lround(8.0 * sigma + 1.0)) | 1) / 2);
+    std::vector<float> w(static_cast<std::size_t>(r) + 1);
+    double sum = 0.0;
+    for (int i = 0; i <= r; ++i) {
+        w[static_cast<std::size_t>(i)] = static_cast<float>(std::exp(-0.5 * i * i / (double(sigma) * sigma)));
+        sum += (i == 0 ? 1.0 : 2.0) * w[static_cast<std::size_t>(i)];
+    }
+    for (float& v : w) v = static_cast<float>(v / sum);
+    return w;
+}
+
 namespace {
 
 // A standard normal number from a pixel, a channel and a seed (a hash, Box-Muller): the same noise for
@@ -222,10 +235,13 @@ glm::vec3 applyColor(const PlateLook& look, const glm::vec3& c) {
     return glm::vec3(l) + look.saturation * (g - glm::vec3(l));
 }
 
-void blurLayer(ImageRGBA& layer, float sigma) {
-    if (sigma < 0.05f || layer.empty()) return;
+void blurLayer(ImageRGBA& layer, const std::vector<float>& half) {
+    if (half.empty() || layer.empty()) return;
+    const int r = static_cast<int>(half.size()) - 1;
+    cv::Mat kernel(2 * r + 1, 1, CV_32F);
+    for (int i = -r; i <= r; ++i) kernel.at<float>(i + r) = half[static_cast<std::size_t>(std::abs(i))];
     cv::Mat m(layer.height(), layer.width(), CV_32FC4, layer.data());
-    cv::GaussianBlur(m, m, cv::Size(0, 0), sigma, sigma, cv::BORDER_REPLICATE);
+    cv::sepFilter2D(m, m, CV_32F, kernel, kernel, cv::Point(-1, -1), 0.0, cv::BORDER_REPLICATE);
 }
 
 }  // namespace
@@ -308,8 +324,8 @@ void compositeOverPlate(const ImageRGBA& object, const ImageRGBA& shadow, const 
         throw Error("composite: the plate's size is not the lens map's");
     // Only what the object and its shadow touch is worked on (grown by the blur's reach and a pixel for
     // the bilinear warp); the rest is the plate as it is.
-    const float sigma = blurToApply(look.blurSigma);
-    const cv::Rect rect = touchedRect(object, shadow, static_cast<int>(std::ceil(4.0f * sigma)) + 2);
+    const std::vector<float> kernel = blurKernel(blurToApply(look.blurSigma));
+    const cv::Rect rect = touchedRect(object, shadow, static_cast<int>(kernel.size()) + 2);
     if (out.width() != plate.width() || out.height() != plate.height())
         out = ImageRGBA(plate.width(), plate.height());
     std::copy(plate.data(), plate.data() + plate.size(), out.data());  // (into the last frame's memory)
@@ -322,8 +338,8 @@ void compositeOverPlate(const ImageRGBA& object, const ImageRGBA& shadow, const 
         const float l = luminance(glm::vec3(r));
         r = glm::vec4(glm::vec3(l) + look.saturation * (glm::vec3(r) - glm::vec3(l)), 1.0f);
     }
-    blurLayer(obj, sigma);
-    blurLayer(ratio, sigma);
+    blurLayer(obj, kernel);
+    blurLayer(ratio, kernel);
     const glm::vec2 origin(static_cast<float>(rect.x), static_cast<float>(rect.y));
     const glm::vec2 last(static_cast<float>(rect.width - 1), static_cast<float>(rect.height - 1));
     // Without a lens the render is the plate's geometry: only the rectangle's pixels can change.

@@ -170,6 +170,13 @@ std::string glEnumName(unsigned int value) {
     }
 }
 
+bool softwareRenderer() {
+    const char* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    const std::string name = r ? r : "";
+    return name.find("llvmpipe") != std::string::npos || name.find("softpipe") != std::string::npos ||
+           name.find("SwiftShader") != std::string::npos;
+}
+
 void checkGlError(const char* what) {
     const GLenum e = glGetError();
     if (e != GL_NO_ERROR) throw Error(std::string("OpenGL error ") + glEnumName(e) + " in " + what);

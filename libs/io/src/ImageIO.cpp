@@ -22,6 +22,7 @@
 #include "arlight/core/Color.h"
 #include "arlight/core/Error.h"
 #include "arlight/core/Log.h"
+#include "arlight/core/Parallel.h"
 
 namespace arlight::io {
 namespace fs = std::filesystem;
@@ -309,13 +310,17 @@ ImageRGBA readImage(const fs::path& path, ImageInfo* infoOut) {
 
 std::vector<unsigned char> encodeSrgb8(const ImageRGBA& image) {
     std::vector<unsigned char> out(image.size() * 4);
-    for (std::size_t i = 0; i < image.size(); ++i) {
-        const glm::vec4& p = image.data()[i];
-        out[4 * i + 0] = linearToSrgb8(p.r);
-        out[4 * i + 1] = linearToSrgb8(p.g);
-        out[4 * i + 2] = linearToSrgb8(p.b);
-        out[4 * i + 3] = static_cast<unsigned char>(std::clamp(std::lround(p.a * 255.0f), 0L, 255L));
-    }
+    const std::int64_t w = image.width();
+    parallelFor(image.height(), [&](std::int64_t y) {
+        for (std::size_t i = static_cast<std::size_t>(y * w); i < static_cast<std::size_t>((y + 1) * w);
+             ++i) {
+            const glm::vec4& p = image.data()[i];
+            out[4 * i + 0] = linearToSrgb8(p.r);
+            out[4 * i + 1] = linearToSrgb8(p.g);
+            out[4 * i + 2] = linearToSrgb8(p.b);
+            out[4 * i + 3] = static_cast<unsigned char>(std::clamp(std::lround(p.a * 255.0f), 0L, 255L));
+        }
+    });
     return out;
 }
 

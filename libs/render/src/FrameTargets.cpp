@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "arlight/core/Error.h"
@@ -56,8 +57,9 @@ void FrameTargets::resize(int width, int height, int samples) {
     try {
         allocate(width, height, samples);
     } catch (const Error& e) {
-        // What the frame asks of the GPU: half-float colour and depth per sample, then the resolved copies.
-        const double gb = static_cast<double>(width) * height * (12.0 * samples + 16.0) / 1e9;
+        // What the frame asks of the GPU: half-float colour and depth per sample, then the resolved copies
+        // (two half-float colours, a depth, the 8-bit display).
+        const double gb = static_cast<double>(width) * height * (12.0 * samples + 24.0) / 1e9;
         char need[32];
         std::snprintf(need, sizeof need, "%.1f GB", gb);
         mWidth = mHeight = mSamples = 0;
@@ -74,6 +76,7 @@ void FrameTargets::allocate(int width, int height, int samples) {
     glNamedFramebufferRenderbuffer(mMsaaFbo.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, mMsaaDepth.id());
     gpu::checkFramebuffer(mMsaaFbo.id(), "multisampled HDR");
     makeTarget(GL_RGBA16F, width, height, mResolveTex, mResolveFbo, "resolved HDR");
+    makeTarget(GL_RGBA16F, width, height, mKeptTex, mKeptFbo, "kept HDR");
     // One-sample depth for the depth pass.
     mDepthResolved = makeRenderbuffer(GL_DEPTH_COMPONENT24, width, height, 0);
     mDepthFbo = gpu::createFramebuffer();
@@ -90,11 +93,16 @@ void FrameTargets::resolve() const {
                            GL_COLOR_BUFFER_BIT, GL_NEAREST);
 }
 
-ImageRGBA FrameTargets::readHdr() const {
+void FrameTargets::keepResolved() {
+    std::swap(mResolveTex, mKeptTex);
+    std::swap(mResolveFbo, mKeptFbo);
+}
+
+ImageRGBA FrameTargets::read(GLuint texture) const {
     ImageRGBA img(mWidth, mHeight);
     std::vector<glm::vec4> raw(img.size());
-    glGetTextureImage(mResolveTex.id(), 0, GL_RGBA, GL_FLOAT,
-                      static_cast<GLsizei>(raw.size() * sizeof(glm::vec4)), raw.data());
+    glGetTextureImage(texture, 0, GL_RGBA, GL_FLOAT, static_cast<GLsizei>(raw.size() * sizeof(glm::vec4)),
+                      raw.data());
     for (int y = 0; y < mHeight; ++y)
         std::memcpy(&img.at(0, y), &raw[static_cast<std::size_t>((mHeight - 1 - y) * mWidth)],
                     sizeof(glm::vec4) * static_cast<std::size_t>(mWidth));

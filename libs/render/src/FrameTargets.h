@@ -1,7 +1,8 @@
 #pragma once
 // FrameTargets: the frame's render targets - the multisampled HDR colour and depth the passes draw into,
-// the resolved HDR frame (RGBA16F; the post chain's input, readHdr), a one-sample depth for the
-// compositor's depth layer, and the 8-bit sRGB display image.
+// the resolved HDR frame (RGBA16F; the post chain's input, readHdr), a second resolved frame that keeps a
+// resolve while the next frame is drawn (the object layer while the shadow layer is), a one-sample depth for
+// the compositor's depth layer, and the 8-bit sRGB display image.
 
 #include "arlight/core/Image.h"
 #include "arlight/gpu/Gl.h"
@@ -24,8 +25,15 @@ class FrameTargets {
     GLuint display() const { return mDisplayTex.id(); }
     /// The multisampled colour resolved into resolved().
     void resolve() const;
+    /// Keeps the last resolve: it becomes kept() and the next resolve goes to the other texture (a swap,
+    /// nothing is copied).
+    void keepResolved();
+    /// The resolve kept by keepResolved().
+    GLuint kept() const { return mKeptTex.id(); }
     /// The resolved HDR frame (RGBA, row 0 at the top).
-    ImageRGBA readHdr() const;
+    ImageRGBA readHdr() const { return read(mResolveTex.id()); }
+    /// The kept resolve (RGBA, row 0 at the top).
+    ImageRGBA readKept() const { return read(mKeptTex.id()); }
     /// The multisampled depth as distance along the camera's view axis (1e10 where nothing was drawn).
     Image<float> readDepth(const Camera& camera) const;
     /// The display image as 8-bit sRGB RGBA bytes, row 0 at the top.
@@ -33,10 +41,11 @@ class FrameTargets {
 
   private:
     void allocate(int width, int height, int samples);
+    ImageRGBA read(GLuint texture) const;
     int mWidth = 0, mHeight = 0, mSamples = 1;
-    gpu::Framebuffer mMsaaFbo, mResolveFbo, mDisplayFbo, mDepthFbo;
+    gpu::Framebuffer mMsaaFbo, mResolveFbo, mKeptFbo, mDisplayFbo, mDepthFbo;
     gpu::Renderbuffer mDepthResolved, mMsaaColor, mMsaaDepth;
-    gpu::Texture mResolveTex, mDisplayTex;
+    gpu::Texture mResolveTex, mKeptTex, mDisplayTex;
 };
 
 }  // namespace arlight::render

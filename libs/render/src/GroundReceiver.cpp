@@ -1,10 +1,13 @@
 #include "GroundReceiver.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "GlUpload.h"
 #include "arlight/ao/RayTraced.h"
+#include "arlight/core/Color.h"
 #include "arlight/core/Error.h"
 #include "arlight/gpu/Context.h"
 #include "arlight/io/Shapes.h"
@@ -26,6 +29,9 @@ void GroundReceiver::set(std::optional<GroundPlane> ground) {
     for (const glm::vec3& n : plane.normals)
         mNormals.push_back(glm::length(n) > 0.0f ? glm::normalize(n) : glm::vec3(0.0f, 1.0f, 0.0f));
     mAo.assign(plane.positions.size(), 1.0f);
+    mUniformAo = mAo;
+    mSeen.assign(static_cast<std::size_t>(kSkyBins) * mAo.size(), 0.0f);
+    mBlocked = mSeen;
     mAoDirty = true;
     const std::vector<float> interleaved =
         interleaveVertices(plane.positions, plane.normals, StaticAttributes::of(plane));
@@ -59,26 +65,87 @@ float GroundReceiver::castingRadius(glm::vec3 centre, float objectRadius) const 
 void GroundReceiver::computeAo(const ao::Surfels* surfels, glm::vec3 centre, float radius) {
     if (!mGround || !mAoDirty) return;
     mAoDirty = false;
-    mAo.assign(mLocal.size(), 1.0f);
+    constexpr auto kBins = static_cast<std::size_t>(kSkyBins);
+    mUniformAo.assign(mLocal.size(), 1.0f);
+    mSeen.assign(kBins * mLocal.size(), 0.0f);
+    mBlocked = mSeen;
     if (surfels && !surfels->empty()) {
         // Rays from the grid vertices against the object (cosine-weighted, 256 each: a ray is 0.4%), for
         // the vertices within 10 bounding radii of the object's centre; beyond, a sphere of that radius
-        // hides at most (1/10)^3 = 0.1% of the sky, and they keep 1.
+        // hides at most (1/10)^3 = 0.1% of the sky, and they keep 1. The rays are counted per sky region
+        // for the sky's weights (weigh), which can weigh a region 8 times the sky's mean: then within 30
+        // radii (8 (1/30)^3 = 0.03%).
         const glm::mat4 toWorld = model(centre);
         std::vector<glm::vec3> points, normals;
         std::vector<std::size_t> which;
         for (std::size_t i = 0; i < mLocal.size(); ++i) {
             const glm::vec3 p = glm::vec3(toWorld * glm::vec4(mLocal[i], 1.0f));
-            if (glm::length(p - centre) > 10.0f * radius) continue;
+            if (glm::length(p - centre) > (mGround->environmentShadow ? 30.0f : 10.0f) * radius) continue;
             points.push_back(p);
             normals.push_back(mNormals[i]);
             which.push_back(i);
         }
         ao::RayTraceSettings st;
         st.rays = 256;
-        const std::vector<float> near =
-            ao::rayTracedAccessibilityAt(*surfels, points, normals, st).accessibility;
-        for (std::size_t k = 0; k < which.size(); ++k) mAo[which[k]] = near[k];
+        st.bins = kSkyBins;
+        st.binOf = skyBin;
+        const ao::RayTraceResult near = ao::rayTracedAccessibilityAt(*surfels, points, normals, st);
+        for (std::size_t k = 0; k < which.size(); ++k) {
+            mUniformAo[which[k]] = near.accessibility[k];
+            std::copy_n(&near.binned[kBins * k], kBins, &mSeen[kBins * which[k]]);
+            std::copy_n(&near.binnedBlocked[kBins * k], kBins, &mBlocked[kBins * which[k]]);
+        }
+    }
+    weigh();
+}
+
+int GroundReceiver::skyBin(const glm::vec3& d) {
+    constexpr float kTwoPi = 6.28318531f;
+    float phi = std::atan2(d.z, d.x);
+    if (phi < 0.0f) phi += kTwoPi;
+    const int column = std::min(kSkyColumns - 1, static_cast<int>(phi / kTwoPi * kSkyColumns));
+    const int row = std::clamp(static_cast<int>((d.y + 1.0f) * 0.5f * kSkyRows), 0, kSkyRows - 1);
+    return row * kSkyColumns + column;
+}
+
+void GroundReceiver::setSky(const envmap::EnvMap* residual, const glm::mat3& toEnv) {
+    mSky.clear();
+    if (residual) {
+        // Each region's mean luminance: 8 x 8 equal-area samples (its cells in azimuth and height).
+        constexpr int kSub = 8;
+        mSky.assign(static_cast<std::size_t>(kSkyBins), 0.0f);
+        for (int row = 0; row < kSkyRows; ++row)
+            for (int column = 0; column < kSkyColumns; ++column) {
+                double sum = 0.0;
+                for (int a = 0; a < kSub; ++a)
+                    for (int b = 0; b < kSub; ++b) {
+                        const float y = -1.0f + 2.0f * (row + (b + 0.5f) / kSub) / kSkyRows;
+                        const float phi = 6.28318531f * (column + (a + 0.5f) / kSub) / kSkyColumns;
+                        const float r = std::sqrt(std::max(0.0f, 1.0f - y * y));
+                        sum += luminance(
+                            residual->sample(toEnv * glm::vec3(r * std::cos(phi), y, r * std::sin(phi))));
+                    }
+                mSky[static_cast<std::size_t>(row * kSkyColumns + column)] =
+                    static_cast<float>(sum / (kSub * kSub));
+            }
+    }
+    if (mGround && !mAoDirty) weigh();
+}
+
+void GroundReceiver::weigh() {
+    mAo = mUniformAo;
+    if (!mSky.empty()) {
+        // Per vertex: the sky's light it would see, and what the object hides of it, region by region.
+        constexpr auto kBins = static_cast<std::size_t>(kSkyBins);
+        for (std::size_t i = 0; i < mAo.size(); ++i) {
+            if (mUniformAo[i] >= 1.0f) continue;
+            double seen = 0.0, hidden = 0.0;
+            for (std::size_t b = 0; b < kBins; ++b) {
+                seen += static_cast<double>(mSeen[kBins * i + b]) * mSky[b];
+                hidden += static_cast<double>(mBlocked[kBins * i + b]) * mSky[b];
+            }
+            if (seen > 0.0) mAo[i] = static_cast<float>(std::clamp(1.0 - hidden / seen, 0.0, 1.0));
+        }
     }
     glNamedBufferSubData(mAoBuffer.id(), 0, static_cast<GLsizeiptr>(mAo.size() * sizeof(float)), mAo.data());
 }

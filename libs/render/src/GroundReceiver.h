@@ -1,12 +1,17 @@
 #pragma once
 // GroundReceiver: the ground under the object (render::GroundPlane) on the GPU - a grid (or a proxy mesh
 // of the real surroundings) that is drawn shaded or, as a shadow catcher, multiplies what is behind it -
-// and its per-vertex accessibility, ray traced against the object's surfels (ao::rayTracedAccessibilityAt).
+// and its per-vertex accessibility, ray traced against the object's surfels (ao::rayTracedAccessibilityAt):
+// with the sky's light (the residual environment), the share of the vertex's irradiance from it that the
+// object leaves: the rays are counted per region of directions (kSkyBins), seen and blocked, and weighed by
+// the sky's mean light in each region, so that a new sky or rotation costs no rays; without a sky, the
+// uniform (cosine-weighted) accessibility.
 
 #include <optional>
 #include <vector>
 
 #include "arlight/ao/Surfels.h"
+#include "arlight/envmap/EnvMap.h"
 #include "arlight/gpu/Gl.h"
 #include "arlight/render/Renderer.h"
 
@@ -26,6 +31,12 @@ class GroundReceiver {
     void invalidateAo() { mAoDirty = true; }
     /// Recomputes the accessibility if invalidated (1 everywhere without `surfels`).
     void computeAo(const ao::Surfels* surfels, glm::vec3 centre, float radius);
+    /// The light the occlusion is weighed by: the residual environment (`toEnv`: world direction ->
+    /// its direction), or none (nullptr: uniform). Weighs the last rays again (no rays are cast).
+    void setSky(const envmap::EnvMap* residual, const glm::mat3& toEnv);
+    /// The regions the sky is weighed in: equal-area cells, kSkyColumns in azimuth by kSkyRows in height.
+    static constexpr int kSkyColumns = 16, kSkyRows = 8, kSkyBins = kSkyColumns * kSkyRows;
+    static int skyBin(const glm::vec3& worldDirection);
     /// The per-vertex accessibility (grid or proxy order).
     const std::vector<float>& ao() const { return mAo; }
     /// Draws the ground's triangles with the bound program.
@@ -36,8 +47,12 @@ class GroundReceiver {
     gpu::VertexArray mVao;
     gpu::Buffer mVertices, mIndices, mAoBuffer;
     GLsizei mIndexCount = 0;
+    void weigh();
     std::vector<glm::vec3> mLocal, mNormals;  // grid (or proxy) vertices and normals, ground space
     std::vector<float> mAo;
+    std::vector<float> mUniformAo;       // the rays' uniform accessibility
+    std::vector<float> mSeen, mBlocked;  // per vertex and sky region, the share of its rays, and blocked
+    std::vector<float> mSky;             // per sky region, its mean luminance (empty: uniform)
     bool mAoDirty = true;
 };
 

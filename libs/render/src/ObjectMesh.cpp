@@ -144,12 +144,7 @@ void ObjectMesh::setAo(const AoOptions& options) {
 
 bool ObjectMesh::aoOnGpu() const {
     if (mAo.device != AoDevice::Auto) return mAo.device == AoDevice::Gpu;
-    static const bool software = [] {
-        const char* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
-        const std::string name = r ? r : "";
-        return name.find("llvmpipe") != std::string::npos || name.find("softpipe") != std::string::npos ||
-               name.find("SwiftShader") != std::string::npos;
-    }();
+    static const bool software = gpu::softwareRenderer();
     return !software;
 }
 

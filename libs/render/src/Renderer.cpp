@@ -67,6 +67,10 @@ struct Renderer::Impl {
     Layer layer = Layer::Composite;
     // The shadow layer drawn on the object layer's depth (renderLayers): the object is not drawn again.
     bool onObjectDepth = false;
+    // Whether the targets hold the layers of drawLayers (until the next draw or resize).
+    bool layersDrawn = false;
+    // Whether the ground's occlusion needs weighing by the sky again (a new probe, rotation or ground).
+    bool skyChanged = true;
     std::vector<FramePass> passes;
 
     Impl();
@@ -80,6 +84,8 @@ struct Renderer::Impl {
     void drawObject(const MeshProgram& p, const glm::vec3& cameraPosition) const;
     void drawGround(const MeshProgram& p, const FrameContext& ctx) const;
     void encodeDisplay(float exposureEv);
+    // The object layer (kept, with its depth when asked), then the shadow layer on its depth.
+    void drawLayers(Renderer& self, const Camera& camera, Image<float>* depth);
 };
 
 Renderer::Impl::Impl() {
@@ -136,6 +142,11 @@ void Renderer::Impl::computeAo() {
     if (object.aoDirty()) {
         object.computeAo();
         ground.invalidateAo();
+    }
+    if (skyChanged && ground.present() && environment.ready()) {
+        skyChanged = false;
+        ground.setSky(ground.plane().environmentShadow ? &environment.residual() : nullptr,
+                      environment.toEnv());
     }
     // (Also a ground set after the object's AO.)
     ground.computeAo(object.aoOptions().enabled ? object.surfels() : nullptr, object.centre(),
@@ -323,22 +334,26 @@ Renderer::~Renderer() = default;
 
 void Renderer::resize(int width, int height, int samples) {
     mImpl->targets.resize(width, height, samples);
+    mImpl->layersDrawn = false;
 }
 
 void Renderer::setEnvironment(const envmap::EnvMap& env, const EnvironmentSettings& settings) {
     mImpl->environment.set(env, settings);
     mImpl->shadows.invalidate();
+    mImpl->skyChanged = true;
 }
 
 void Renderer::updateEnvironment(const envmap::EnvMap& env) {
     mImpl->environment.update(env);
     mImpl->shadows.invalidate();
+    mImpl->skyChanged = true;
 }
 
 void Renderer::setEnvironmentRotation(float radians) {
     if (!std::isfinite(radians)) throw Error("the environment's rotation must be finite");
     mImpl->environment.setRotation(radians);
     mImpl->shadows.invalidate();  // the lights turn with the probe
+    mImpl->skyChanged = true;
 }
 
 void Renderer::setEnvironmentIntensity(float intensity) {
@@ -385,6 +400,7 @@ void Renderer::setShadows(const ShadowSettings& settings) {
 void Renderer::setGround(std::optional<GroundPlane> ground) {
     mImpl->ground.set(std::move(ground));
     mImpl->shadows.invalidate();
+    mImpl->skyChanged = true;
 }
 
 void Renderer::setPlate(std::optional<ImageRGBA> plate) {
@@ -421,6 +437,7 @@ void Renderer::computeAo() {
 void Renderer::drawFrame(const Camera& camera) {
     Impl& m = *mImpl;
     m.postDone = false;
+    m.layersDrawn = false;
     if (!m.targets.ready()) throw Error("Renderer: resize() was not called");
     FrameContext ctx;
     ctx.cameraPosition = camera.position;
@@ -458,28 +475,43 @@ void Renderer::render(const Camera& camera, float dt) {
     applyPost(dt);
 }
 
-ArPasses Renderer::renderLayers(const Camera& camera, bool depth) {
-    Impl& m = *mImpl;
-    ArPasses out;
-    const auto draw = [&](Impl::Layer layer, bool onObjectDepth) {
-        m.layer = layer, m.onObjectDepth = onObjectDepth;
+void Renderer::Impl::drawLayers(Renderer& self, const Camera& camera, Image<float>* depth) {
+    const auto draw = [&](Layer l, bool onDepth) {
+        layer = l, onObjectDepth = onDepth;
         try {
-            drawFrame(camera);
+            self.drawFrame(camera);
         } catch (...) {
-            m.layer = Impl::Layer::Composite, m.onObjectDepth = false;
+            layer = Layer::Composite, onObjectDepth = false;
             throw;
         }
-        m.layer = Impl::Layer::Composite, m.onObjectDepth = false;
+        layer = Layer::Composite, onObjectDepth = false;
     };
-    draw(Impl::Layer::Object, false);
-    out.object = readHdr();
+    draw(Layer::Object, false);
+    targets.keepResolved();
     // Depth: the object layer's depth buffer, one sample, as distance along the view axis.
-    if (depth) out.depth = m.targets.readDepth(camera);
+    if (depth) *depth = targets.readDepth(camera);
     // The shadow layer on that depth: the object hides the catcher without being drawn again.
-    draw(Impl::Layer::Shadow, true);
+    draw(Layer::Shadow, true);
+    layersDrawn = true;
+    gpu::checkGlError("Renderer::drawLayers");
+}
+
+ArPasses Renderer::renderLayers(const Camera& camera, bool depth) {
+    ArPasses out;
+    mImpl->drawLayers(*this, camera, depth ? &out.depth : nullptr);
+    out.object = mImpl->targets.readKept();
     out.shadow = readHdr();
-    gpu::checkGlError("Renderer::renderLayers");
     return out;
+}
+
+void Renderer::drawLayers(const Camera& camera) {
+    mImpl->drawLayers(*this, camera, nullptr);
+}
+
+LayerTextures Renderer::layerTextures() const {
+    const Impl& m = *mImpl;
+    if (!m.layersDrawn) throw Error("Renderer: no layers drawn (drawLayers or renderLayers first)");
+    return {m.targets.kept(), m.targets.resolved(), m.targets.width(), m.targets.height()};
 }
 
 ArPasses Renderer::renderPasses(const Camera& camera) {

@@ -93,6 +93,7 @@ void loadPlateAndGround(const SceneDesc& d, std::optional<ImageRGBA> plate, floa
     ground.size = g.size > 0.0f ? g.size : 8.0f * std::max(radius, 1e-3f);
     ground.material = MaterialOverride{g.baseColor, g.metallic, g.roughness, g.reflectance};
     ground.catcher = g.catcher.value_or(s.plate.has_value());
+    ground.environmentShadow = g.environmentShadow;
     if (!g.proxy.empty()) ground.proxy = io::readMesh(g.proxy);
     s.ground = ground;
 }

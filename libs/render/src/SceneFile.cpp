@@ -397,6 +397,15 @@ const Schema<D::Background>& backgroundSchema() {
         s.boolean("matchNoise", &D::Background::matchNoise,
                   "The plate's sensor noise, by brightness and channel, on the object")
             .flag = "--match-noise";
+        s.choice(
+             "composite", &D::Background::composite,
+             std::vector<std::pair<std::string, std::string>>{
+                 {"auto", "auto"}, {"gpu", "gpu"}, {"cpu", "cpu"}},
+             "Where the picture is composited over the plate for a PNG or a video: `gpu`, `cpu` (the "
+             "reference, always used for EXR and --passes), or `auto`: the GPU unless the GL renderer is a "
+             "software rasteriser, where the CPU's filters are faster "
+             "([ar.md](ar.md#where-the-composite-runs))")
+            .flag = "--composite-device";
         s.child("board", &D::Background::board, board);
         s.example = R"("background": {"file": "clip.mp4", "intrinsics": "camera.yml", "match": "auto",
                "board": {"chessboard": "9x6", "square": 0.025}})";
@@ -427,6 +436,11 @@ const Schema<D::Ground>& groundSchema() {
                 return g.catcher ? std::string(*g.catcher ? "true" : "false") : std::string("auto");
             });
         s.boolean("enabled", &D::Ground::enabled, "The ground on").flag = "--ground";
+        s.boolean("environmentShadow", &D::Ground::environmentShadow,
+                  "The model's occlusion of the ground weighed by the environment's light in each direction "
+                  "(it takes more where it hides a brighter sky; [ar.md](ar.md#shadows-from-the-whole-sky)); "
+                  "off: uniform")
+            .flag = "--environment-shadow";
         s.autoNumber("height", &D::Ground::height, -1e6, 1e6, "World Y; auto: the model's lowest point",
                      "must be a number or \"auto\"", "m");
         s.number("size", &D::Ground::size, 0, 1e6,

@@ -1,5 +1,7 @@
 // AR compositing: the plate, the shadow catcher, the compositor's passes, the proxy, the plate match.
 #include "RenderTestUtil.h"
+#include "arlight/ao/RayTraced.h"
+#include "arlight/envmap/Projection.h"
 
 using namespace arlight;
 using namespace arlight::render;
@@ -318,4 +320,95 @@ TEST_F(RenderTest, PlateMatchRecoversThePlatesExposure) {
         // The wrong rotation pairs pixels with other directions: the ratios scatter.
         EXPECT_GT(matchPlate(plate, cam, probe, rotation + 1.5f).spread, 0.5f);
     }
+}
+
+namespace {
+
+// The ground's accessibility at the grid vertex nearest (x, z), a ball of radius 0.3 standing at the
+// origin on a catcher of side 6, under `probe` (kept whole: no lights), rotated by `rotation`.
+float groundAoNear(const envmap::EnvMap& probe, float rotation, bool weighted, float x, float z) {
+    Renderer r;
+    r.resize(32, 32, 1);
+    EnvironmentSettings settings{rotation, 1.0f, 16, 2, 8, {}};
+    settings.lights.maxLights = 0;
+    r.setEnvironment(probe, settings);
+    r.setMesh(io::uvSphere(0.3f, 48, 96), glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 0.3f, 0.0f)));
+    GroundPlane g;
+    g.size = 6.0f;
+    g.catcher = true;
+    g.environmentShadow = weighted;
+    r.setGround(g);
+    r.computeAo();
+    const std::vector<float> ao = RendererInspection(r).readGroundAo();
+    const io::Mesh grid = io::planeGrid(6.0f, kGroundGrid);
+    std::size_t best = 0;
+    for (std::size_t i = 0; i < grid.positions.size(); ++i)
+        if (glm::length(glm::vec2(grid.positions[i].x - x, grid.positions[i].z - z)) <
+            glm::length(glm::vec2(grid.positions[best].x - x, grid.positions[best].z - z)))
+            best = i;
+    return ao[best];
+}
+
+// The same from first principles, by the map itself: 1 - (the light of the blocked directions) / (all the
+// light), both cosine-weighted, the visibility ray traced against the ball (independent of the SH).
+float groundAoByTheMap(const envmap::EnvMap& probe, glm::vec3 p) {
+    const io::Mesh ball = io::uvSphere(0.3f, 48, 96);
+    std::vector<glm::vec3> positions;
+    for (const glm::vec3& q : ball.positions) positions.push_back(q + glm::vec3(0.0f, 0.3f, 0.0f));
+    const ao::Surfels surfels(positions, ball.indices);
+    // Every texel of the probe its own region: the light of the blocked rays, texel by texel.
+    const int w = probe.width(), h = probe.height();
+    ao::RayTraceSettings st;
+    st.rays = 1 << 16;
+    st.bins = w * h;
+    st.binOf = [&](const glm::vec3& d) {
+        const glm::vec2 uv = envmap::directionToUv(envmap::Projection::LatLong, d);
+        return std::min(h - 1, static_cast<int>(uv.y * h)) * w + std::min(w - 1, static_cast<int>(uv.x * w));
+    };
+    const glm::vec3 up(0.0f, 1.0f, 0.0f);
+    const ao::RayTraceResult rt =
+        ao::rayTracedAccessibilityAt(surfels, std::span(&p, 1), std::span(&up, 1), st);
+    double seen = 0.0, hidden = 0.0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const double l = luminance(probe.image().at(x, y));
+            seen += rt.binned[static_cast<std::size_t>(y * w + x)] * l;
+            hidden += rt.binnedBlocked[static_cast<std::size_t>(y * w + x)] * l;
+        }
+    return static_cast<float>(1.0 - hidden / seen);
+}
+
+}  // namespace
+
+TEST_F(RenderTest, ArShadowOfTheWholeSkyLeansAwayFromItsBrightSide) {
+    // A sky bright towards +X (a wide disc, not a light: the probe is kept whole), dim elsewhere.
+    const envmap::EnvMap probe =
+        envmap::sunAndSky({128,
+                           {{glm::normalize(glm::vec3(1.0f, 0.7f, 0.0f)), 0.8, glm::vec3(6.0f)}},
+                           glm::vec3(0.3f),
+                           glm::vec3(0.2f),
+                           4});
+    const float d = 0.45f;
+    // Uniform: the same on both sides of the ball. Weighed by the sky: darker where the ball hides the
+    // bright side (at -X), lighter on the bright side (at +X), as the map itself says.
+    const float uniformWest = groundAoNear(probe, 0.0f, false, -d, 0.0f);
+    const float uniformEast = groundAoNear(probe, 0.0f, false, d, 0.0f);
+    const float west = groundAoNear(probe, 0.0f, true, -d, 0.0f),
+                east = groundAoNear(probe, 0.0f, true, d, 0.0f);
+    const float step = 6.0f / (kGroundGrid - 1);
+    const float gx = std::round(d / step) * step;  // the vertex groundAoNear reads
+    const float truthWest = groundAoByTheMap(probe, glm::vec3(-gx, 0.0f, 0.0f));
+    const float truthEast = groundAoByTheMap(probe, glm::vec3(gx, 0.0f, 0.0f));
+    std::printf(
+        "ground accessibility beside the ball, west / east: uniform %.3f / %.3f, weighed by the sky "
+        "%.3f / %.3f, by the map itself %.3f / %.3f\n",
+        uniformWest, uniformEast, west, east, truthWest, truthEast);
+    EXPECT_NEAR(uniformWest, uniformEast, 0.02f);
+    EXPECT_LT(west, uniformWest - 0.05f) << "the ball hides the bright side from the west";
+    EXPECT_GT(east, uniformEast + 0.02f);
+    EXPECT_NEAR(west, truthWest, 0.04f);
+    EXPECT_NEAR(east, truthEast, 0.04f);
+    // The probe turned half a turn: the bright side is at -X, the shadow leans the other way (the east
+    // now as the west was; the regions fall differently on the bright disc, hence the truth's margin).
+    EXPECT_NEAR(groundAoNear(probe, static_cast<float>(PI), true, d, 0.0f), truthWest, 0.04f);
 }

@@ -92,11 +92,15 @@ struct Recorded {
     const char* scene;
     ShadowFigures f;
 };
+// With the ground's occlusion weighed by the sky (ground.environmentShadow, the default since
+// 2026-12-17; the uniform occlusion before it gave 1.56x / 6.58x / 23.4 px / 0.592 / 0.0897,
+// 0.94x / 6.90x / 18.0 px / 0.559 / 0.0974, 0.34x / 0.87x / 26.5 px / 0.026 / 0.6107 and
+// 0.23x / 2.84x / 51.7 px / 0.448 / 0.0889).
 const Recorded kRecorded[] = {
-    {"apartment-suzanne", {1.56, 6.58, 23.4, 0.592, 0.808, 0.0897}},
-    {"city-bunny", {0.94, 6.90, 18.0, 0.559, 0.498, 0.0974}},
-    {"studio-suzanne", {0.34, 0.87, 26.5, 0.026, 0.069, 0.6107}},
-    {"sunset-bunny", {0.23, 2.84, 51.7, 0.448, 0.706, 0.0889}},
+    {"apartment-suzanne", {1.63, 5.46, 18.8, 0.570, 0.808, 0.0800}},
+    {"city-bunny", {0.64, 3.63, 13.1, 0.599, 0.498, 0.1002}},
+    {"studio-suzanne", {0.33, 0.89, 26.5, 0.030, 0.069, 0.6116}},
+    {"sunset-bunny", {0.41, 2.90, 36.5, 0.472, 0.706, 0.0903}},
 };
 
 void expectNoWorse(const std::string& name, const ShadowFigures& f) {

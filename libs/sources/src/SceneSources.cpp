@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <string>
 
+#include "arlight/capture/GpuPlateComposite.h"
 #include "arlight/core/Error.h"
 #include "arlight/core/Log.h"
 
@@ -88,7 +89,7 @@ bool SceneSources::advance(render::Renderer& renderer, render::Scene& scene, int
     }
     if (mPlates && mPlates->isVideo()) {
         if (!mPlates->next(mPlate)) return false;
-        renderer.setPlate(mPlate.image);
+        if (!mLayersOnly) renderer.setPlate(mPlate.image);
         if (mPlate.pose) {
             placeCamera(scene);
         } else if (mTarget) {
@@ -129,6 +130,23 @@ void SceneSources::match(render::Renderer& renderer, const render::Scene& scene,
                       m.factor, m.samples, m.spread);
         log::info(line);
     }
+}
+
+SceneSources::~SceneSources() = default;
+
+const std::vector<unsigned char>& SceneSources::compositeOnGpu(const render::Renderer& renderer,
+                                                               float objectScale, int frame) {
+    if (!mGpuComposite) {
+        mGpuComposite = std::make_unique<capture::GpuPlateComposite>();
+        mGpuComposite->setLens(lens());
+    }
+    if (mGpuPlate != mPlate.index) {
+        mGpuComposite->setPlate(outputPlate());
+        mGpuPlate = mPlate.index;
+    }
+    const render::LayerTextures t = renderer.layerTextures();
+    return mGpuComposite->composite(t.object, t.shadow, t.width, t.height, mLook, objectScale,
+                                    static_cast<std::uint32_t>(frame));
 }
 
 const ImageRGBA& SceneSources::composite(const render::ArPasses& layers, float objectScale, int frame) {

@@ -160,23 +160,39 @@ std::vector<fs::path> writePasses(const render::ArPasses& rendered, const ImageR
     return files;
 }
 
-// One frame's picture, linear, in the output's geometry, and the layers it was made of (with --passes).
+// One frame's picture in the output's geometry: linear, or (the AR picture composited on the GPU) only
+// as 8-bit sRGB; and the layers it was made of (with --passes).
 struct FramePicture {
     const ImageRGBA* image = nullptr;  // the sources' composite, or `owned`
     ImageRGBA owned;
+    const std::vector<unsigned char>* bytes = nullptr;  // the GPU composite, when it made the picture
     render::ArPasses layers;
+    // The picture as 8-bit sRGB RGBA (encoded into `scratch` unless the GPU made it so).
+    const std::vector<unsigned char>& encoded(std::vector<unsigned char>& scratch) const {
+        if (bytes) return *bytes;
+        scratch = io::encodeSrgb8(*image);
+        return scratch;
+    }
 };
 
 // Frame k: over a plate (without the post chain), the renderer's layers composited over the plate by the
-// sources (the plate's look, its own camera); else the renderer's frame, post chain included, warped into
-// the plate's camera when it has a lens map.
+// sources (the plate's look, its own camera): on the GPU for an 8-bit output, on the CPU (the reference)
+// when the linear picture or the layers are written; else the renderer's frame, post chain included,
+// warped into the plate's camera when it has a lens map.
 void renderFrame(render::Renderer& renderer, const render::Scene& scene, sources::SceneSources& sources,
-                 bool passes, bool hdr, int k, float dt, FramePicture& out) {
+                 bool passes, bool hdr, bool gpuComposite, int k, float dt, FramePicture& out) {
     out.image = &out.owned;
+    out.bytes = nullptr;
     const bool plate = scene.plate.has_value();
     if (plate && !scene.post) {
         renderer.projectSh(dt);
         renderer.computeAo();
+        if (gpuComposite && !passes && !hdr) {
+            renderer.drawLayers(scene.camera);
+            out.image = nullptr;
+            out.bytes = &sources.compositeOnGpu(renderer, std::exp2(scene.exposure), k);
+            return;
+        }
         out.layers = renderer.renderLayers(scene.camera, passes);
         out.image = &sources.composite(out.layers, std::exp2(scene.exposure), k);
         return;
@@ -287,6 +303,14 @@ int runRender(const RenderOptions& o) {
               context->renderer() + " (EGL " + context->platform() + ")");
     render::Renderer renderer;
     render::applyScene(renderer, scene);
+    // Over a plate without the post chain the renderer draws only the layers (renderFrame), composited
+    // on the GPU or the CPU (background.composite).
+    sources.setLayersOnly(scene.plate.has_value() && !scene.post);
+    const std::string& device = desc.background.composite;
+    const bool gpuComposite = device == "gpu" || (device == "auto" && !gpu::softwareRenderer());
+    if (scene.plate && !scene.post)
+        log::info(std::string("the picture is composited over the plate on the ") +
+                  (gpuComposite ? "GPU" : "CPU") + (device == "auto" ? " (background.composite auto)" : ""));
     const int outWidth = sources.lens() ? sources.lens()->width : scene.width;
     const int outHeight = sources.lens() ? sources.lens()->height : scene.height;
     std::unique_ptr<capture::VideoWriter> writer;
@@ -301,6 +325,7 @@ int runRender(const RenderOptions& o) {
     nlohmann::ordered_json report = {
         {"width", outWidth}, {"height", outHeight}, {"frames", nlohmann::json::array()}};
     FramePicture picture;
+    std::vector<unsigned char> scratch;
     for (int k = 0; k < scene.frames; ++k) {
         std::vector<fs::path> files;
         render::applyFrame(renderer, scene, k);
@@ -308,11 +333,12 @@ int runRender(const RenderOptions& o) {
         sources.match(renderer, scene, k, k == 0 ? -1.0f : dt);
         // Eye adaptation runs over a sequence; a single frame uses its own exposure.
         renderFrame(renderer, scene, sources, !o.passes.empty(),
-                    out.extension() == ".exr" || !o.passes.empty(), k, k == 0 ? -1.0f : dt, picture);
+                    out.extension() == ".exr" || !o.passes.empty(), gpuComposite, k, k == 0 ? -1.0f : dt,
+                    picture);
         // Without a plate the frame's exposure is applied at display encoding (the HDR output stays as is).
         const bool exposed = !scene.plate;
         if (writer) {
-            writer->write(exposed ? renderer.readDisplay(scene.exposure) : io::encodeSrgb8(*picture.image));
+            writer->write(exposed ? renderer.readDisplay(scene.exposure) : picture.encoded(scratch));
         } else {
             const fs::path path = scene.frames > 1 ? framePath(out, k) : out;
             if (out.extension() == ".exr")
@@ -320,7 +346,7 @@ int runRender(const RenderOptions& o) {
             else if (exposed)
                 io::writePngRgba8(path, scene.width, scene.height, renderer.readDisplay(scene.exposure));
             else
-                io::writePngRgba8(path, outWidth, outHeight, io::encodeSrgb8(*picture.image));
+                io::writePngRgba8(path, outWidth, outHeight, picture.encoded(scratch));
             written.add(path);
             files.push_back(path);
             if (!o.json) progress.print(fs::absolute(path).string());

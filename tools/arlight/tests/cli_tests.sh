@@ -21,7 +21,7 @@ expect_error() {
     if [ $rc -eq 0 ]; then fail "$name: exit 0"; return; fi
     if [ $rc -ge 128 ]; then fail "$name: crashed (exit $rc)"; return; fi
     if ! grep -q -- "$fragment" <<<"$err"; then fail "$name: message lacks '$fragment': $err"; return; fi
-    if [ "$(grep -v '^arlight: warning:\|^arlight: rendering' <<<"$err" | grep -c '^arlight: ')" -ne 1 ]; then fail "$name: not exactly one error line: $err"; return; fi
+    if [ "$(grep -v '^arlight: warning:\|^arlight: rendering\|^arlight: the picture is composited' <<<"$err" | grep -c '^arlight: ')" -ne 1 ]; then fail "$name: not exactly one error line: $err"; return; fi
     if [ -n "$outfile" ] && ls "$outfile"* >/dev/null 2>&1; then fail "$name: left $(ls "$outfile"*)"; return; fi
     local partial
     partial="$(dirname "$outfile")/.$(basename "${outfile%.*}")"
@@ -310,7 +310,8 @@ PY
 then pass "render --json: camera, pose, match and outputs per frame"; else fail "render --json: camera, pose, match and outputs per frame"; fi
 # The original camera, on OpenCV's own photographs with their own calibration (strong barrel distortion):
 # with the model out of view the output is the photograph bit for bit; with it on the board, the picture
-# has the photograph's geometry and colour (greyscale: saturation 0), and --plate-camera undistorted
+# has the photograph's geometry and colour (greyscale: saturation 0; far from the model the board's plane
+# is within a code: the soft shadow of the room's bright window reaches there), and --plate-camera undistorted
 # gives the undistorted picture instead.
 CV="$(cd "$(dirname "$0")/data/opencv" && pwd)"
 real=(--model "$ASSETS/models/bunny.obj" --env "$ASSETS/hdri/apartment.exr" --intrinsics "$CV/left_intrinsics.yml"
@@ -324,7 +325,7 @@ if "$ARLIGHT" render "${real[@]}" --background "$CV/left12.jpg" --position 40,0,
 else fail "render: the original camera keeps the photograph's pixels bit for bit"; fi
 if "$ARLIGHT" render "${real[@]}" --background "$CV/left12.jpg" -o "$OUT/cv-bunny.png" --json 2>/dev/null >"$OUT/cv.json" \
     && [ "$(python3 "$(dirname "$0")/frames.py" pixeldiff "$OUT/cv-bunny.png" "$OUT/cv-none.png" 330 200)" -gt 20 ] \
-    && [ "$(python3 "$(dirname "$0")/frames.py" pixeldiff "$OUT/cv-bunny.png" "$OUT/cv-none.png" 600 40)" -eq 0 ] \
+    && [ "$(python3 "$(dirname "$0")/frames.py" pixeldiff "$OUT/cv-bunny.png" "$OUT/cv-none.png" 600 40)" -le 1 ] \
     && python3 - "$OUT/cv.json" <<'PY'
 import json, sys
 f = json.load(open(sys.argv[1]))["frames"][0]
@@ -384,7 +385,7 @@ expect_error "tonemap: the output is the input" "" "frame.exr: is also an input"
 touch "$OUT/inout/afile"
 expect_error "render: --passes names a file" "$OUT/inout/main.png" "afile: cannot write the passes there: it is a file" -- "$ARLIGHT" render --demo ar --passes "$OUT/inout/afile" -o "$OUT/inout/main.png"
 # A frame the GPU cannot hold (here: llvmpipe in 6 GB of address space) is named with what it asked for.
-expect_error "render: a frame beyond the GPU's memory" "$OUT/inout/huge.png" "frame size 16384x16384 with 4 samples (about 17.2 GB of GPU memory)" -- bash -c "ulimit -v 6000000; exec \"\$0\" \"\$@\"" "$ARLIGHT" render --demo demo --width 16384 --height 16384 -o "$OUT/inout/huge.png"
+expect_error "render: a frame beyond the GPU's memory" "$OUT/inout/huge.png" "frame size 16384x16384 with 4 samples (about 19.3 GB of GPU memory)" -- bash -c "ulimit -v 6000000; exec \"\$0\" \"\$@\"" "$ARLIGHT" render --demo demo --width 16384 --height 16384 -o "$OUT/inout/huge.png"
 # Ctrl-C (INT) and TERM while a video is written remove its hidden partial file.
 for sig in INT TERM; do
     rm -rf "$OUT/sig" && mkdir -p "$OUT/sig"

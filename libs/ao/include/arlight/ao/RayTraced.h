@@ -10,6 +10,7 @@
 // count when `rays` is set.
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <span>
 #include <vector>
@@ -24,6 +25,13 @@ struct RayTraceSettings {
     int minRays = 1024, maxRays = 16384;
     float maxDistance = std::numeric_limits<float>::infinity();  ///< occluders beyond this do not count
     std::uint32_t seed = 1;
+    /// Optional: `bins` regions of directions and the region of each direction (world, unit: an index in
+    /// [0, bins)). The result then counts, per receiver, the share of its rays that fall in each region and
+    /// the share that fall in it blocked: with cosine-weighted rays, the region's part of the receiver's
+    /// cosine-weighted sky, seen and hidden, so that the occlusion can be weighed by any environment's
+    /// light afterwards without casting again (render's ground).
+    int bins = 0;
+    std::function<int(const glm::vec3&)> binOf;
 };
 
 struct RayTraceResult {
@@ -31,6 +39,9 @@ struct RayTraceResult {
     std::vector<int> rays;             ///< rays cast per surfel
     float maxStandardError = 0.0f;     ///< largest binomial standard error over the surfels
     double totalRays = 0.0;
+    /// With RayTraceSettings::bins: per receiver (receiver-major), the share of its rays in each region,
+    /// and the share in each region that was blocked.
+    std::vector<float> binned, binnedBlocked;
 };
 
 /// Ray-traced accessibility of every surfel against the surfels' own triangles.

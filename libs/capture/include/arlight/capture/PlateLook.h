@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 #include <glm/vec3.hpp>
+#include <vector>
 
 #include "arlight/capture/Lens.h"
 #include "arlight/core/Image.h"
@@ -51,6 +52,12 @@ struct PlateLook {
 /// The blur a render still needs to look like a plate of blur `plateSigma`: the render's own pixel filter
 /// (4x MSAA's box, sigma 1/sqrt(12)) taken out in quadrature.
 float blurToApply(float plateSigma);
+
+/// The Gaussian of `sigma` pixels the object's blur uses, on the CPU and the GPU alike: the normalised
+/// weights of offsets 0..radius (symmetric), with OpenCV's radius for float images (round(8 sigma + 1) / 2),
+/// at most kMaxBlurRadius. Empty below 0.05 px (no blur).
+inline constexpr int kMaxBlurRadius = 64;
+std::vector<float> blurKernel(float sigma);
 
 /// The final picture, linear RGBA in the plate's geometry:
 ///   object' = C(blur(object)), ratio' = desaturated(blur(shadow)), out = object' + (1 - a') ratio' plate,

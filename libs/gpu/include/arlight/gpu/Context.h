@@ -39,6 +39,10 @@ class HeadlessContext {
     std::string mPlatform, mRenderer, mVersion;
 };
 
+/// Whether the current context's GL renderer is a software rasteriser (llvmpipe, softpipe, SwiftShader),
+/// where a pass that is cheap on a GPU can cost more than the same work in C++ on the same cores.
+bool softwareRenderer();
+
 /// Throws Error if glGetError reports anything, naming `what`.
 void checkGlError(const char* what);
 /// An OpenGL error or status by name (GL_OUT_OF_MEMORY, ...), or in hex when it has none here.

@@ -34,7 +34,8 @@ struct EmbeddedShader {
 
 class ShaderLibrary {
   public:
-    /// A library holding the gpu module's shared files (fullscreen.vert: one triangle over the viewport).
+    /// A library holding the gpu module's shared files (fullscreen.vert: one triangle over the viewport;
+    /// srgb.glsl: the sRGB transfer function).
     ShaderLibrary();
     /// Adds embedded files (later files with the same name replace earlier ones).
     void add(std::span<const EmbeddedShader> files);

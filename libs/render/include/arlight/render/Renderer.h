@@ -102,6 +102,9 @@ struct GroundPlane {
     /// plane (height and size unused). Its ambient occlusion is computed at its vertices, so tessellate
     /// it where the object is near.
     std::optional<io::Mesh> proxy;
+    /// The object's occlusion of the ground weighed by the light of each direction (the residual
+    /// environment's SH: the object takes more where it hides a brighter sky), not uniform.
+    bool environmentShadow = true;
 };
 
 /// Vertices per side of the ground's grid (its ambient occlusion is computed at them).
@@ -113,6 +116,15 @@ struct ArPasses {
         object;  ///< the object (and a drawn ground) over nothing: linear, premultiplied alpha (coverage)
     ImageRGBA shadow;    ///< the shadow catcher's ratio (1 where nothing is taken; multiply the plate by it)
     Image<float> depth;  ///< camera distance along the view axis, metres, of the object (1e10 where none)
+};
+
+/// The two layers of Renderer::drawLayers, left on the GPU for a compositor that works there
+/// (capture::GpuPlateComposite): GL texture names (RGBA16F, row 0 at the bottom, GL's order) of the
+/// renderer's context, valid until the next draw or resize.
+struct LayerTextures {
+    unsigned object = 0;  ///< as ArPasses::object
+    unsigned shadow = 0;  ///< as ArPasses::shadow
+    int width = 0, height = 0;
 };
 
 /// One pass's time.
@@ -209,6 +221,10 @@ class Renderer {
     /// depth when asked. What the AR output composites over the plate itself (capture/PlateLook.h). The
     /// resolved frame holds the shadow layer afterwards.
     ArPasses renderLayers(const Camera& camera, bool depth);
+    /// The layers of renderLayers drawn and left on the GPU (layerTextures()), nothing read back.
+    void drawLayers(const Camera& camera);
+    /// The layers of the last drawLayers or renderLayers.
+    LayerTextures layerTextures() const;
     /// renderLayers(camera, true), then the composite drawn again (the resolved frame holds it afterwards).
     ArPasses renderPasses(const Camera& camera);
     /// projectSh(dt), computeAo(), drawFrame(), then applyPost(dt).

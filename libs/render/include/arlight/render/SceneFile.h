@@ -90,6 +90,10 @@ struct SceneDesc {
         /// The plate's look on the object (capture/PlateLook.h): its colour (white balance and saturation,
         /// with the automatic match), its blur, its noise.
         bool matchColor = true, matchBlur = true, matchNoise = true;
+        /// Where the AR picture is composited over the plate for an 8-bit output: "gpu"
+        /// (capture::GpuPlateComposite), "cpu" (capture::compositeOverPlate), or "auto": the GPU unless the
+        /// GL renderer is a software rasteriser.
+        std::string composite = "auto";
         /// The camera's pose found in the plate (capture::BoardTarget): a chessboard "COLSxROWS" with its
         /// square side; an ArUco dictionary with its marker side; or a ChArUco board "COLSxROWS" with both
         /// sides (and `aruco` its dictionary). The board is the world's ground.
@@ -108,6 +112,7 @@ struct SceneDesc {
         glm::vec3 baseColor{0.5f};
         float metallic = 0.0f, roughness = 1.0f, reflectance = 0.0f;
         std::filesystem::path proxy;  ///< a mesh of the real surroundings, world metres, instead of the plane
+        bool environmentShadow = true;  ///< the occlusion weighed by the sky's light (GroundPlane)
     } ground;
     struct Animation {
         DeformKind deform = DeformKind::None;

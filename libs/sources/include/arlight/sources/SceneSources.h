@@ -15,6 +15,10 @@
 #include "arlight/render/Scene.h"
 #include "arlight/render/SceneFile.h"
 
+namespace arlight::capture {
+class GpuPlateComposite;
+}
+
 namespace arlight::sources {
 
 class SceneSources {
@@ -23,13 +27,20 @@ class SceneSources {
     /// source's frames (at most `maxFrames` when > 0), and a video plate's frame rate unless `keepFps`.
     /// Throws Error naming the file or key.
     SceneSources(render::SceneDesc& desc, int maxFrames, bool keepFps);
+    ~SceneSources();
 
     /// The scene with the first frames: the plate undistorted, the camera given the plate's intrinsics
     /// and the pose found in it.
     render::Scene load(const render::SceneDesc& desc);
 
-    /// Moves to frame k (> 0): the next environment and plate into the renderer, the camera to the pose
-    /// found in the plate (the last one where the board is not found). False when a source has ended.
+    /// Whether the renderer only draws the layers, which composite() or compositeOnGpu() put over the
+    /// plate (the AR output without a post chain): then a video plate's frames are not uploaded to the
+    /// renderer, which does not draw them. Off by default (the renderer draws the plate behind the object).
+    void setLayersOnly(bool on) { mLayersOnly = on; }
+
+    /// Moves to frame k (> 0): the next environment and plate into the renderer (unless setLayersOnly), the
+    /// camera to the pose found in the plate (the last one where the board is not found). False when a source
+    /// has ended.
     bool advance(render::Renderer& renderer, render::Scene& scene, int k);
 
     /// The automatic intensity match for the current frame when the scene asks for it (dt: seconds since
@@ -59,6 +70,11 @@ class SceneSources {
     /// look, over the plate, in the output's geometry (capture::compositeOverPlate); `objectScale`
     /// multiplies the object (2^exposure), `frame` seeds the noise. Valid until the next call.
     const ImageRGBA& composite(const render::ArPasses& layers, float objectScale, int frame);
+    /// The same picture as 8-bit sRGB RGBA (io::encodeSrgb8's, within a code), made on the GPU from the
+    /// layers `renderer` drew last (Renderer::drawLayers) without reading them back
+    /// (capture::GpuPlateComposite), in the renderer's context. Valid until the next call.
+    const std::vector<unsigned char>& compositeOnGpu(const render::Renderer& renderer, float objectScale,
+                                                     int frame);
 
     /// Whether anything changes from frame to frame.
     bool changing() const { return mEnvironment != nullptr || (mPlates && mPlates->isVideo()); }
@@ -77,6 +93,9 @@ class SceneSources {
     capture::PlateFrame mPlate;
     capture::PlateLook mLook;
     ImageRGBA mComposite;
+    std::unique_ptr<capture::GpuPlateComposite> mGpuComposite;
+    int mGpuPlate = -1;  // the plate frame the GPU composite holds
+    bool mLayersOnly = false;
     post::EyeAdaptation mMatch;
     // The last measurement, and what it was measured for.
     render::PlateMatch mLastMatch;
