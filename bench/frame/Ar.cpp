@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -111,31 +112,34 @@ namespace {
 // GPU, read as 8-bit (what a PNG or a video gets), or read back as linear layers, composited on the CPU and
 // encoded (the reference; what `auto` picks on a software rasteriser). Then the composite alone with a lens
 // map (a distorted camera: the layers rendered larger and warped), on the GPU and on the CPU. Measured in the
-// same run, the ratio of each frame to the first.
+// same run, the three frames taken in turn (timeInterleavedMs); the ratio of each to the first.
 nlohmann::ordered_json outputTimes(render::Renderer& r, const render::Scene& scene, int frames) {
     const capture::PlateLook look{glm::vec3(1.1f, 1.0f, 0.9f), 0.8f, capture::estimateBlur(*scene.plate),
                                   capture::estimateNoise(*scene.plate)};
-    const double composite = timeMs(frames, [&] {
-        r.render(scene.camera);
-        (void)r.readDisplay(0.0f);
-    });
     capture::GpuPlateComposite gpu;
     gpu.setPlate(*scene.plate);
     gpu.setLens(nullptr);
-    const double onGpu = timeMs(frames, [&] {
-        r.projectSh();
-        r.computeAo();
-        r.drawLayers(scene.camera);
-        const render::LayerTextures t = r.layerTextures();
-        (void)gpu.composite(t.object, t.shadow, t.width, t.height, look, 1.0f, 1);
-    });
-    const double onCpu = timeMs(frames, [&] {
-        r.projectSh();
-        r.computeAo();
-        const render::ArPasses layers = r.renderLayers(scene.camera, false);
-        (void)io::encodeSrgb8(
-            capture::compositeOverPlate(layers.object, layers.shadow, *scene.plate, nullptr, look, 1.0f, 1));
-    });
+    const std::vector<std::function<void()>> paths = {
+        [&] {
+            r.render(scene.camera);
+            (void)r.readDisplay(0.0f);
+        },
+        [&] {
+            r.projectSh();
+            r.computeAo();
+            r.drawLayers(scene.camera);
+            const render::LayerTextures t = r.layerTextures();
+            (void)gpu.composite(t.object, t.shadow, t.width, t.height, look, 1.0f, 1);
+        },
+        [&] {
+            r.projectSh();
+            r.computeAo();
+            const render::ArPasses layers = r.renderLayers(scene.camera, false);
+            (void)io::encodeSrgb8(capture::compositeOverPlate(layers.object, layers.shadow, *scene.plate,
+                                                              nullptr, look, 1.0f, 1));
+        }};
+    const std::vector<double> t = timeInterleavedMs(frames, paths);
+    const double composite = t[0], onGpu = t[1], onCpu = t[2];
     // A lens: OpenCV's sample camera's distortion at this size; its layers, of the lens map's render
     // size, resampled from this frame's.
     const int w = scene.width, h = scene.height;

@@ -34,4 +34,28 @@ double timeMs(int runs, F&& f, int warmup = 2) {
     return times[times.size() / 2];
 }
 
+/// Median wall-clock milliseconds of each of `fs` over `runs` rounds after `warmup` rounds, the variants
+/// taken in turn within each round (a, b, c, a, b, c, ...): a machine whose speed drifts over seconds
+/// slows every variant alike, so their ratios hold where back-to-back medians would not.
+template <class F>
+std::vector<double> timeInterleavedMs(int runs, const std::vector<F>& fs, int warmup = 2) {
+    for (int i = 0; i < warmup; ++i)
+        for (const F& f : fs) f();
+    glFinish();
+    std::vector<std::vector<double>> times(fs.size());
+    for (int i = 0; i < std::max(runs, 1); ++i)
+        for (std::size_t k = 0; k < fs.size(); ++k) {
+            const auto t0 = Clock::now();
+            fs[k]();
+            glFinish();
+            times[k].push_back(msSince(t0));
+        }
+    std::vector<double> medians;
+    for (std::vector<double>& t : times) {
+        std::nth_element(t.begin(), t.begin() + static_cast<std::ptrdiff_t>(t.size() / 2), t.end());
+        medians.push_back(t[t.size() / 2]);
+    }
+    return medians;
+}
+
 }  // namespace arlight::bench

@@ -266,7 +266,7 @@ LightExtraction extractLights(const envmap::EnvMap& input, const LightOptions& o
     const envmap::EnvMap small =
         search.width() > 256 ? search.convert(envmap::Projection::LatLong, 256) : search;
     std::vector<glm::vec3> normals;
-    for (int i = 0; i < 144; ++i) normals.push_back(uniformSampleDirection(i, 12));
+    for (int i = 0; i < 576; ++i) normals.push_back(uniformSampleDirection(i, 24));
     std::vector<glm::dvec3> reference(normals.size(), glm::dvec3(0.0));
     for (int y = 0; y < small.height(); ++y)
         for (int x = 0; x < small.width(); ++x) {
@@ -277,25 +277,32 @@ LightExtraction extractLights(const envmap::EnvMap& input, const LightOptions& o
                 reference[i] += v * std::max(0.0, static_cast<double>(glm::dot(normals[i], d)));
         }
     const ShCoeffs whole = projectExact(search);
-    float bestFactor = 8.0f;
-    LightExtraction best;
-    double bestError = 1e300;
+    const auto error = [&](const ShCoeffs& residual, const std::vector<Light>& lights) {
+        const ShCoeffs e = convolveCosine(residual);
+        double err = 0.0;
+        for (std::size_t i = 0; i < normals.size(); ++i)
+            err += glm::length(glm::dvec3(irradianceWithLights(e, lights, normals[i])) - reference[i]) /
+                   std::max(glm::length(reference[i]), 1e-30);
+        return err;
+    };
+    // No lights is a candidate too: the choice never does worse than SH9 of the probe alone (a bright
+    // region that is not a small source, a sky's bright zenith, is better left to the residual).
+    float bestFactor = 0.0f;
+    LightExtraction best{{}, env};
+    double bestError = error(whole, {});
     for (float factor : {2.0f, 3.0f, 4.0f, 6.0f, 8.0f, 12.0f, 16.0f, 32.0f}) {
         ShCoeffs removed{};
         LightExtraction x = extractAt(search, factor, o, &removed);
         ShCoeffs residual = whole;
         for (std::size_t k = 0; k < 9; ++k) residual[k] -= removed[k];
-        const ShCoeffs e = convolveCosine(residual);
-        double err = 0.0;
-        for (std::size_t i = 0; i < normals.size(); ++i)
-            err += glm::length(glm::dvec3(irradianceWithLights(e, x.lights, normals[i])) - reference[i]) /
-                   std::max(glm::length(reference[i]), 1e-30);
+        const double err = error(residual, x.lights);
         if (err < bestError) {
             bestError = err;
             bestFactor = factor;
             best = std::move(x);
         }
     }
+    if (bestFactor == 0.0f) return best;
     return search.width() == env.width() ? best : extractAt(env, bestFactor, o);
 }
 

@@ -22,6 +22,8 @@ using namespace arlight::sh;
 
 namespace {
 const char* kProbes[] = {"apartment", "park", "sunset", "studio"};
+// Probes the extraction was not tuned on (reported and held to the same bound).
+const char* kHeldOut[] = {"city", "sunrise"};
 
 envmap::EnvMap load(const char* name) {
     return envmap::loadEnvMap(fs::path(ARLIGHT_ASSET_DIR) / "hdri" / (std::string(name) + ".exr"));
@@ -73,7 +75,9 @@ TEST(Lights, ReportIrradianceAccuracyOnShippedProbes) {
         "\n  diffuse irradiance vs brute-force cosine integral, 1024 normals (mean relative error):\n");
     std::printf("  %-10s %10s %14s %8s\n", "probe", "SH9 only", "SH9 + lights", "lights");
     const auto normals = sphereNormals(32);
-    for (const char* name : kProbes) {
+    std::vector<const char*> all(std::begin(kProbes), std::end(kProbes));
+    all.insert(all.end(), std::begin(kHeldOut), std::end(kHeldOut));
+    for (const char* name : all) {
         const envmap::EnvMap env = load(name);
         const std::vector<glm::dvec3> ref = bruteForce(env, normals);
         const ShCoeffs before = convolveCosine(projectExact(env));
@@ -88,6 +92,7 @@ TEST(Lights, ReportIrradianceAccuracyOnShippedProbes) {
         std::printf("  %-10s %9.2f%% %13.2f%% %8zu\n", name, 100 * ea, 100 * eb, x.lights.size());
         RecordProperty(std::string(name) + "_mean_rel_error_with_lights", std::to_string(eb));
         EXPECT_LE(eb, 0.02) << name;
+        EXPECT_LE(eb, ea + 0.001) << name << ": the lights do worse than none";
     }
 }
 
@@ -180,4 +185,35 @@ TEST(Lights, OptionsAreHonoured) {
     LightOptions bad;
     bad.maxLights = -1;
     EXPECT_THROW(extractLights(env, bad), Error);
+}
+
+TEST(Lights, NeverWorseThanNoLightsOnABrightZenith) {
+    // A clear sky brightening smoothly towards the zenith (no disc: no small source), over a dim ground.
+    // SH9 carries it well; lights cut out of its top would be caps of the wrong shape. The automatic
+    // choice must do no worse than no lights at all.
+    const envmap::EnvMap grid(ImageRGB(256, 128), envmap::Projection::LatLong);
+    ImageRGB sky(256, 128);
+    for (int y = 0; y < sky.height(); ++y)
+        for (int x = 0; x < sky.width(); ++x) {
+            glm::vec3 d;
+            grid.texelDirection(x, y, d);
+            const float up = std::max(0.0f, d.y);
+            sky.at(x, y) = d.y > 0.0f ? glm::vec3(0.6f, 0.8f, 1.0f) * (1.0f + 30.0f * std::pow(up, 14.0f))
+                                      : glm::vec3(0.1f);
+        }
+    const envmap::EnvMap env(sky, envmap::Projection::LatLong);
+    const auto normals = sphereNormals(32);
+    const std::vector<glm::dvec3> ref = bruteForce(env, normals);
+    const ShCoeffs none = convolveCosine(projectExact(env));
+    const LightExtraction x = extractLights(env);
+    const ShCoeffs after = convolveCosine(projectExact(x.residual));
+    std::vector<glm::vec3> a, b;
+    for (const glm::vec3& n : normals) {
+        a.push_back(glm::max(irradiance(none, n), glm::vec3(0.0f)));
+        b.push_back(irradianceWithLights(after, x.lights, n));
+    }
+    const double ea = meanRelative(ref, a), eb = meanRelative(ref, b);
+    std::printf("bright zenith: SH9 alone %.2f%%, the automatic choice %.2f%% (%zu lights)\n", 100 * ea,
+                100 * eb, x.lights.size());
+    EXPECT_LE(eb, ea + 0.001);
 }

@@ -4,8 +4,8 @@
 //
 // Extraction (lat-long; other projections are converted first):
 //   1. Threshold: texels whose luminance exceeds `threshold` times the probe's mean luminance (solid-angle
-//      weighted; automatic: of 2, 3, 4, 6, 8, 12, 16 and 32, the factor whose irradiance is closest to the
-//      probe's cosine integral, searched on a copy at most 512 texels wide).
+//      weighted; automatic: of 2, 3, 4, 6, 8, 12, 16 and 32, and no lights at all, the one whose irradiance
+//      is closest to the probe's cosine integral at 576 normals, searched on a copy at most 512 texels wide).
 //   2. Connected regions on the sphere (8-neighbourhood; the lat-long seam wraps; every texel of the top
 //      and bottom rows touches the texel half a turn away on the same row, across the pole).
 //   3. Each region's fill: the mean radiance of the ring of texels around it. The residual keeps, inside
