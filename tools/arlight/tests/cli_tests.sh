@@ -323,6 +323,18 @@ if "$ARLIGHT" render "${real[@]}" --background "$CV/left12.jpg" --position 40,0,
     && ! "$ARLIGHT" diff "$CV/left12.jpg" "$OUT/cv-undistorted.png" --min-psnr 30 >/dev/null 2>&1; then
     pass "render: the original camera keeps the photograph's pixels bit for bit"
 else fail "render: the original camera keeps the photograph's pixels bit for bit"; fi
+# The composite on the GPU and on the CPU (its reference) give the same picture, within a code, on a real
+# photograph through its lens, with its blur and noise; the log names the device.
+if "$ARLIGHT" render "${real[@]}" --background "$CV/left12.jpg" --composite-device gpu -o "$OUT/cv-gpu.png" \
+        2>"$OUT/cv-gpu.log" >/dev/null \
+    && grep -q "composited over the plate on the GPU" "$OUT/cv-gpu.log" \
+    && "$ARLIGHT" render "${real[@]}" --background "$CV/left12.jpg" --composite-device cpu -o "$OUT/cv-cpu.png" \
+        2>"$OUT/cv-cpu.log" >/dev/null \
+    && grep -q "composited over the plate on the CPU" "$OUT/cv-cpu.log" \
+    && [ "$(python3 "$(dirname "$0")/frames.py" pixeldiff "$OUT/cv-gpu.png" "$OUT/cv-cpu.png" 330 200)" -le 1 ] \
+    && "$ARLIGHT" diff "$OUT/cv-cpu.png" "$OUT/cv-gpu.png" --min-psnr 50 >/dev/null; then
+    pass "render: the composite on the GPU and on the CPU agree on a real photograph"
+else fail "render: the composite on the GPU and on the CPU agree on a real photograph"; fi
 if "$ARLIGHT" render "${real[@]}" --background "$CV/left12.jpg" -o "$OUT/cv-bunny.png" --json 2>/dev/null >"$OUT/cv.json" \
     && [ "$(python3 "$(dirname "$0")/frames.py" pixeldiff "$OUT/cv-bunny.png" "$OUT/cv-none.png" 330 200)" -gt 20 ] \
     && [ "$(python3 "$(dirname "$0")/frames.py" pixeldiff "$OUT/cv-bunny.png" "$OUT/cv-none.png" 600 40)" -le 1 ] \
