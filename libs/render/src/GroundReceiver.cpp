@@ -71,16 +71,17 @@ void GroundReceiver::computeAo(const ao::Surfels* surfels, glm::vec3 centre, flo
     mBlocked = mSeen;
     if (surfels && !surfels->empty()) {
         // Rays from the grid vertices against the object (cosine-weighted, 256 each: a ray is 0.4%), for
-        // the vertices within 10 bounding radii of the object's centre; beyond, a sphere of that radius
-        // hides at most (1/10)^3 = 0.1% of the sky, and they keep 1. The rays are counted per sky region
-        // for the sky's weights (weigh), which can weigh a region 8 times the sky's mean: then within 30
-        // radii (8 (1/30)^3 = 0.03%).
+        // the vertices near the object's centre; beyond 10 bounding radii a sphere of that radius hides at
+        // most (1/10)^3 = 0.1% of the sky, and the vertices beyond the reach keep 1. The rays are counted per
+        // sky region for the sky's weights (weigh), which can weigh a region 8 times the sky's mean: so
+        // within 30 radii (8 (1/30)^3 = 0.03%), weighed or not (the weights can be turned on without new
+        // rays).
         const glm::mat4 toWorld = model(centre);
         std::vector<glm::vec3> points, normals;
         std::vector<std::size_t> which;
         for (std::size_t i = 0; i < mLocal.size(); ++i) {
             const glm::vec3 p = glm::vec3(toWorld * glm::vec4(mLocal[i], 1.0f));
-            if (glm::length(p - centre) > (mGround->environmentShadow ? 30.0f : 10.0f) * radius) continue;
+            if (glm::length(p - centre) > 30.0f * radius) continue;
             points.push_back(p);
             normals.push_back(mNormals[i]);
             which.push_back(i);

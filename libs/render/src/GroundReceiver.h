@@ -22,6 +22,10 @@ class GroundReceiver {
     /// Sets the ground or none; throws Error on a bad plane or proxy.
     void set(std::optional<GroundPlane> ground);
     bool present() const { return mGround.has_value(); }
+    /// Sets GroundPlane::environmentShadow (the caller weighs the rays again with setSky).
+    void setEnvironmentShadow(bool on) {
+        if (mGround) mGround->environmentShadow = on;
+    }
     const GroundPlane& plane() const { return *mGround; }
     /// Ground -> world: under the object's centre at the plane's height (a proxy is in world coordinates).
     glm::mat4 model(glm::vec3 objectCentre) const;

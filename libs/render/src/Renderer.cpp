@@ -403,6 +403,13 @@ void Renderer::setGround(std::optional<GroundPlane> ground) {
     mImpl->skyChanged = true;
 }
 
+void Renderer::setGroundEnvironmentShadow(bool on) {
+    Impl& m = *mImpl;
+    if (!m.ground.present() || m.ground.plane().environmentShadow == on) return;
+    m.ground.setEnvironmentShadow(on);
+    m.skyChanged = true;
+}
+
 void Renderer::setPlate(std::optional<ImageRGBA> plate) {
     if (plate)
         mImpl->plate.set(*plate);

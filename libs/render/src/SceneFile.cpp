@@ -436,11 +436,12 @@ const Schema<D::Ground>& groundSchema() {
                 return g.catcher ? std::string(*g.catcher ? "true" : "false") : std::string("auto");
             });
         s.boolean("enabled", &D::Ground::enabled, "The ground on").flag = "--ground";
-        s.boolean("environmentShadow", &D::Ground::environmentShadow,
-                  "The model's occlusion of the ground weighed by the environment's light in each direction "
-                  "(it takes more where it hides a brighter sky; [ar.md](ar.md#shadows-from-the-whole-sky)); "
-                  "off: uniform")
-            .flag = "--environment-shadow";
+        auto& sky =
+            s.boolean("environmentShadow", &D::Ground::environmentShadow,
+                      "The model's occlusion of the ground weighed by the environment's light in each "
+                      "direction (it takes more where it hides a brighter sky; "
+                      "[ar.md](ar.md#shadows-from-the-whole-sky)); off: uniform");
+        sky.flag = "--environment-shadow", sky.control = "ground.sky";
         s.autoNumber("height", &D::Ground::height, -1e6, 1e6, "World Y; auto: the model's lowest point",
                      "must be a number or \"auto\"", "m");
         s.number("size", &D::Ground::size, 0, 1e6,

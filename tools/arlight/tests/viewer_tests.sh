@@ -56,6 +56,16 @@ if view "$ASSETS/scenes/dazzle.json" --width 320 --height 180 --frames 2 --scree
     if over "$brighter" 0.05 && over 0.01 "$darker"; then pass "view: bloom on glows over $brighter of the picture (darker: $darker)"
     else fail "view: bloom on brightens $brighter, darkens $darker"; fi
 else fail "view: bloom on/off"; fi
+# The ground's occlusion weighed by the sky (on by default) against the uniform one: the AR demo's table
+# changes around the bunny, and the switch agrees with render's flag, byte for byte.
+if view "$ASSETS/scenes/ar.json" --width 320 --height 180 --frames 2 --set ground.sky=off --screenshot "$OUT/sky-off.png" >/dev/null 2>&1 \
+    && view "$ASSETS/scenes/ar.json" --width 320 --height 180 --frames 2 --screenshot "$OUT/sky-on.png" >/dev/null 2>&1 \
+    && "$ARLIGHT" render "$ASSETS/scenes/ar.json" --width 320 --height 180 --environment-shadow off -o "$OUT/sky-off-render.png" >/dev/null 2>&1; then
+    changed=$(python3 "$FRAMES" meandiff "$OUT/sky-on.png" "$OUT/sky-off.png")
+    if over "$changed" 0.01 && "$ARLIGHT" diff "$OUT/sky-off-render.png" "$OUT/sky-off.png" --min-psnr 50 >/dev/null 2>&1; then
+        pass "view: --set ground.sky=off gives the uniform ground occlusion (mean change $changed), as render does"
+    else fail "view: ground.sky=off changed the picture by $changed, or differs from render's"; fi
+else fail "view: ground.sky on/off"; fi
 
 # A resize keeps rendering, at the new size.
 if view --width 320 --height 180 --frames 12 --at 4:resize=480x270 --screenshot "$OUT/resized.png" >/dev/null 2>&1 \

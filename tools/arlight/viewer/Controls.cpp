@@ -66,6 +66,7 @@ void Viewer::applyControls() {
     r.setShProjection(d.sh.method, std::max(1, d.sh.samples), mScene.shWindow);
     r.setAmbientOcclusion(d.ao);
     r.setShadows(d.shadows);
+    r.setGroundEnvironmentShadow(d.ground.environmentShadow);
     r.setMaterialOverride(d.material.enabled ? std::optional(render::materialOverride(d.material))
                                              : std::nullopt);
     r.setPost(render::postSettings(d), d.post.brighten, d.post.darken);

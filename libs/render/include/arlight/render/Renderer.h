@@ -200,6 +200,9 @@ class Renderer {
     void setShadows(const ShadowSettings& settings);
     /// Sets the ground receiver, or none (nullopt, the default).
     void setGround(std::optional<GroundPlane> ground);
+    /// The ground's GroundPlane::environmentShadow: its occlusion weighed by the sky or uniform (no rays
+    /// are cast again: the counts are weighed anew). Nothing without a ground.
+    void setGroundEnvironmentShadow(bool on);
     /// A background plate (a photograph, linear RGBA, row 0 at the top) drawn instead of the environment,
     /// texel for pixel, or none (nullopt). The frame must then be the plate's size (drawFrame throws
     /// otherwise). With a catcher ground, the frame is the AR composite.
