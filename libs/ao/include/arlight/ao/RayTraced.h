@@ -29,7 +29,9 @@ struct RayTraceSettings {
     /// [0, bins)). The result then counts, per receiver, the share of its rays that fall in each region and
     /// the share that fall in it blocked: with cosine-weighted rays, the region's part of the receiver's
     /// cosine-weighted sky, seen and hidden, so that the occlusion can be weighed by any environment's
-    /// light afterwards without casting again (render's ground).
+    /// light afterwards without casting again (render's ground). With bins, every receiver casts the same
+    /// directions about its normal (one sequence shift), so that neighbouring receivers' counts change
+    /// smoothly as an occluder's outline crosses a region.
     int bins = 0;
     std::function<int(const glm::vec3&)> binOf;
 };
