@@ -1,6 +1,7 @@
 #include "arlight/capture/GpuPlateComposite.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <span>
 #include <string>
@@ -102,27 +103,35 @@ struct Rect {
     }
 };
 
-// The caller's framebuffer, vertex array and viewport, kept while the passes run (restored when it goes),
-// and the passes' state: no blending, depth test, culling or scissor.
+// The passes' state: no blending, depth test, culling or scissor, and their vertex array. The caller's
+// framebuffer, vertex array, viewport and those switches are kept and restored when it goes.
 class PassState {
   public:
     explicit PassState(GLuint vao) {
         glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &mFbo);
         glGetIntegerv(GL_VERTEX_ARRAY_BINDING, &mVao);
         glGetIntegerv(GL_VIEWPORT, mViewport);
-        glDisable(GL_BLEND), glDisable(GL_DEPTH_TEST), glDisable(GL_CULL_FACE), glDisable(GL_SCISSOR_TEST);
+        for (std::size_t i = 0; i < kSwitches.size(); ++i) {
+            mOn[i] = glIsEnabled(kSwitches[i]) == GL_TRUE;
+            glDisable(kSwitches[i]);
+        }
         glBindVertexArray(vao);
     }
     ~PassState() {
         glBindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(mFbo));
         glBindVertexArray(static_cast<GLuint>(mVao));
         glViewport(mViewport[0], mViewport[1], mViewport[2], mViewport[3]);
+        for (std::size_t i = 0; i < kSwitches.size(); ++i)
+            if (mOn[i]) glEnable(kSwitches[i]);
     }
     PassState(const PassState&) = delete;
     PassState& operator=(const PassState&) = delete;
 
   private:
+    static constexpr std::array<GLenum, 4> kSwitches = {GL_BLEND, GL_DEPTH_TEST, GL_CULL_FACE,
+                                                        GL_SCISSOR_TEST};
     GLint mFbo = 0, mVao = 0, mViewport[4] = {};
+    std::array<bool, 4> mOn{};
 };
 
 void scissor(const Rect& r) {

@@ -351,6 +351,7 @@ void Renderer::updateEnvironment(const envmap::EnvMap& env) {
 
 void Renderer::setEnvironmentRotation(float radians) {
     if (!std::isfinite(radians)) throw Error("the environment's rotation must be finite");
+    if (mImpl->environment.settings().rotation == radians) return;  // (the viewer sets it with every control)
     mImpl->environment.setRotation(radians);
     mImpl->shadows.invalidate();  // the lights turn with the probe
     mImpl->skyChanged = true;

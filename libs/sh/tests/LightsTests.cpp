@@ -68,28 +68,37 @@ double meanRelative(const std::vector<glm::dvec3>& ref, const std::vector<glm::v
         e += glm::length(glm::dvec3(got[i]) - ref[i]) / glm::length(ref[i]);
     return e / static_cast<double>(ref.size());
 }
+// The mean relative irradiance error at 1024 normals of SH9 of the probe alone, and of SH9 of the residual
+// plus the automatic lights; and the number of lights.
+struct ProbeErrors {
+    double alone = 0.0, withLights = 0.0;
+    std::size_t lights = 0;
+};
+ProbeErrors probeErrors(const envmap::EnvMap& env) {
+    const auto normals = sphereNormals(32);
+    const std::vector<glm::dvec3> ref = bruteForce(env, normals);
+    const ShCoeffs before = convolveCosine(projectExact(env));
+    const LightExtraction x = extractLights(env);
+    const ShCoeffs after = convolveCosine(projectExact(x.residual));
+    std::vector<glm::vec3> a, b;
+    for (const glm::vec3& n : normals) {
+        a.push_back(glm::max(irradiance(before, n), glm::vec3(0.0f)));
+        b.push_back(irradianceWithLights(after, x.lights, n));
+    }
+    return {meanRelative(ref, a), meanRelative(ref, b), x.lights.size()};
+}
 }  // namespace
 
 TEST(Lights, ReportIrradianceAccuracyOnShippedProbes) {
     std::printf(
         "\n  diffuse irradiance vs brute-force cosine integral, 1024 normals (mean relative error):\n");
     std::printf("  %-10s %10s %14s %8s\n", "probe", "SH9 only", "SH9 + lights", "lights");
-    const auto normals = sphereNormals(32);
     std::vector<const char*> all(std::begin(kProbes), std::end(kProbes));
     all.insert(all.end(), std::begin(kHeldOut), std::end(kHeldOut));
     for (const char* name : all) {
-        const envmap::EnvMap env = load(name);
-        const std::vector<glm::dvec3> ref = bruteForce(env, normals);
-        const ShCoeffs before = convolveCosine(projectExact(env));
-        const LightExtraction x = extractLights(env);
-        const ShCoeffs after = convolveCosine(projectExact(x.residual));
-        std::vector<glm::vec3> a, b;
-        for (const glm::vec3& n : normals) {
-            a.push_back(glm::max(irradiance(before, n), glm::vec3(0.0f)));
-            b.push_back(irradianceWithLights(after, x.lights, n));
-        }
-        const double ea = meanRelative(ref, a), eb = meanRelative(ref, b);
-        std::printf("  %-10s %9.2f%% %13.2f%% %8zu\n", name, 100 * ea, 100 * eb, x.lights.size());
+        const ProbeErrors e = probeErrors(load(name));
+        const double ea = e.alone, eb = e.withLights;
+        std::printf("  %-10s %9.2f%% %13.2f%% %8zu\n", name, 100 * ea, 100 * eb, e.lights);
         RecordProperty(std::string(name) + "_mean_rel_error_with_lights", std::to_string(eb));
         EXPECT_LE(eb, 0.02) << name;
         EXPECT_LE(eb, ea + 0.001) << name << ": the lights do worse than none";
@@ -201,19 +210,8 @@ TEST(Lights, NeverWorseThanNoLightsOnABrightZenith) {
             sky.at(x, y) = d.y > 0.0f ? glm::vec3(0.6f, 0.8f, 1.0f) * (1.0f + 30.0f * std::pow(up, 14.0f))
                                       : glm::vec3(0.1f);
         }
-    const envmap::EnvMap env(sky, envmap::Projection::LatLong);
-    const auto normals = sphereNormals(32);
-    const std::vector<glm::dvec3> ref = bruteForce(env, normals);
-    const ShCoeffs none = convolveCosine(projectExact(env));
-    const LightExtraction x = extractLights(env);
-    const ShCoeffs after = convolveCosine(projectExact(x.residual));
-    std::vector<glm::vec3> a, b;
-    for (const glm::vec3& n : normals) {
-        a.push_back(glm::max(irradiance(none, n), glm::vec3(0.0f)));
-        b.push_back(irradianceWithLights(after, x.lights, n));
-    }
-    const double ea = meanRelative(ref, a), eb = meanRelative(ref, b);
-    std::printf("bright zenith: SH9 alone %.2f%%, the automatic choice %.2f%% (%zu lights)\n", 100 * ea,
-                100 * eb, x.lights.size());
-    EXPECT_LE(eb, ea + 0.001);
+    const ProbeErrors e = probeErrors(envmap::EnvMap(sky, envmap::Projection::LatLong));
+    std::printf("bright zenith: SH9 alone %.2f%%, the automatic choice %.2f%% (%zu lights)\n", 100 * e.alone,
+                100 * e.withLights, e.lights);
+    EXPECT_LE(e.withLights, e.alone + 0.001);
 }
