@@ -4,6 +4,9 @@ arlight_add_module(sh
   PRIVATE_DEPS nlohmann_json::nlohmann_json
   PACKAGES "nlohmann_json 3")
 arlight_add_test(sh_tests SOURCES tests/ShTests.cpp tests/GroundTruthTests.cpp tests/LightsTests.cpp tests/InterchangeTests.cpp DEPS arlight::sh LABELS cpu)
+if(TARGET sh_tests)
+  target_compile_definitions(sh_tests PRIVATE ARLIGHT_SH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/tests/data")
+endif()
 
 # The GPU projection (OpenGL 4.5 compute), a separate target so that the CPU module needs no GL.
 if(ARLIGHT_WITH_GPU)

@@ -15,9 +15,11 @@ void IblEnvironment::extract(const envmap::EnvMap& env, bool lightsWanted) {
         sh::LightExtraction extraction = sh::extractLights(mEnv, mSettings.lights);
         mLights = std::move(extraction.lights);
         mResidual = mLights.empty() ? mEnv : std::move(extraction.residual);
+        mCapMismatch = extraction.capMismatch;
     } else {
         mLights.clear();
         mResidual = mEnv;
+        mCapMismatch = {};
     }
     uploadEnvironment(mEnv, mEnvTex);
     if (mLights.empty())
@@ -56,7 +58,8 @@ void IblEnvironment::project(float dt) {
     const bool smooth = mTimeConstant > 0.0f && dt >= 0.0f && mProjected;
     mProjection.project(residualTexture(), mResidual.width(), mResidual.height(),
                         mMethod == ShMethod::Uniform ? sh::GpuMethod::Uniform : sh::GpuMethod::Exact,
-                        mUniformN, mWindow, smooth ? 1.0f - std::exp(-dt / mTimeConstant) : 1.0f);
+                        mUniformN, mCapMismatch, mWindow,
+                        smooth ? 1.0f - std::exp(-dt / mTimeConstant) : 1.0f);
     mProjected = true;
 }
 

@@ -37,6 +37,8 @@ class IblEnvironment {
     const envmap::EnvMap& env() const { return mEnv; }
     const envmap::EnvMap& residual() const { return mResidual; }
     const std::vector<sh::Light>& lights() const { return mLights; }
+    /// Added to the residual's projection (Lights.h, step 6; zero without lights).
+    const sh::ShCoeffs& capMismatch() const { return mCapMismatch; }
     /// The CPU-built cube (empty after update()).
     const envmap::PrefilteredCube& cpuCube() const { return mCube; }
 
@@ -51,6 +53,7 @@ class IblEnvironment {
     EnvironmentSettings mSettings;
     envmap::EnvMap mEnv, mResidual;
     std::vector<sh::Light> mLights;
+    sh::ShCoeffs mCapMismatch{};
     envmap::PrefilteredCube mCube;
     gpu::Texture mEnvTex, mResidualTex;
     envmap::GpuPrefilter mPrefilter;

@@ -626,6 +626,10 @@ const envmap::EnvMap& RendererInspection::residual() const {
     return mRenderer.mImpl->environment.residual();
 }
 
+const sh::ShCoeffs& RendererInspection::capMismatch() const {
+    return mRenderer.mImpl->environment.capMismatch();
+}
+
 const envmap::PrefilteredCube& RendererInspection::prefiltered() const {
     return mRenderer.mImpl->environment.cpuCube();
 }

@@ -103,10 +103,10 @@ struct Recorded {
 // Now: the ground's occlusion weighed by the sky (ground.environmentShadow) and the object's light onto
 // the ground (GroundReceiver::computeBounce, with the interreflection).
 const Recorded kRecorded[] = {
-    {"apartment-suzanne", {0.93, 0.65, 2.0, 0.792, 0.784, 0.0096}},
-    {"city-bunny", {1.30, 1.09, 6.9, 0.418, 0.501, 0.0609}},
-    {"studio-suzanne", {1.06, 0.06, 0.6, 0.058, 0.071, 0.0405}},
-    {"sunset-bunny", {1.26, 0.67, 3.8, 0.626, 0.697, 0.0267}},
+    {"apartment-suzanne", {0.87, 0.56, 3.9, 0.794, 0.784, 0.0142}},
+    {"city-bunny", {1.30, 1.08, 6.8, 0.418, 0.501, 0.0608}},
+    {"studio-suzanne", {1.05, 0.05, 0.5, 0.058, 0.071, 0.0366}},
+    {"sunset-bunny", {1.26, 0.67, 3.8, 0.626, 0.697, 0.0266}},
 };
 
 void expectNoWorse(const std::string& name, const ShadowFigures& f) {

@@ -25,6 +25,7 @@
 #include "arlight/render/Renderer.h"
 #include "arlight/render/Shading.h"
 #include "arlight/sh/Irradiance.h"
+#include "arlight/sh/Lights.h"
 #include "arlight/sh/Projection.h"
 
 namespace arlight::render::testing {
@@ -58,8 +59,16 @@ inline Camera frontCamera() {
     return c;
 }
 
+// The radiance coefficients the renderer's GPU projection computes, on the CPU: the residual's exact
+// projection plus the lights' cap mismatch.
+inline sh::ShCoeffs residualCoefficients(const Renderer& r) {
+    return sh::withCapMismatch(sh::projectExact(RendererInspection(r).residual()),
+                               RendererInspection(r).capMismatch());
+}
+
 // A w x h renderer (one sample) lit by park.exr with its lights and the exact SH projection, and the
 // irradiance coefficients of its residual probe, as the CPU reference (shadeCpu) takes them.
+
 struct ParkRenderer {
     Renderer r;
     sh::ShCoeffs irradiance;
@@ -67,7 +76,7 @@ struct ParkRenderer {
         r.resize(w, h, 1);
         r.setEnvironment(park(), EnvironmentSettings{0.0f, 1.0f, 64, 6, 64, {}});
         r.setShProjection(ShMethod::Exact, 1);
-        irradiance = sh::convolveCosine(sh::projectExact(RendererInspection(r).residual()));
+        irradiance = sh::convolveCosine(residualCoefficients(r));
     }
 };
 

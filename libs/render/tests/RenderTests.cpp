@@ -17,9 +17,11 @@ TEST_F(RenderTest, GpuShProjectionMatchesCpu) {
         r.projectSh();
         sh::ShCoeffs gpuL, gpuE;
         render::RendererInspection(r).readShCoefficients(gpuL, gpuE);
-        const sh::ShCoeffs cpuL = method == ShMethod::Exact
-                                      ? sh::projectExact(render::RendererInspection(r).residual())
-                                      : sh::projectUniform(render::RendererInspection(r).residual(), n);
+        const sh::ShCoeffs cpuL =
+            method == ShMethod::Exact
+                ? residualCoefficients(r)
+                : sh::withCapMismatch(sh::projectUniform(RendererInspection(r).residual(), n),
+                                      RendererInspection(r).capMismatch());
         const sh::ShCoeffs cpuE = sh::convolveCosine(cpuL);
         // Exact: float against double sums. Uniform: GPU bilinear filtering has coarse fixed-point weights
         // (8 bits on llvmpipe), which matters when a few samples land next to the sun.
@@ -56,7 +58,7 @@ TEST_F(RenderTest, DiffuseAndGlossySphereMatchCpuShading) {
     r.setShProjection(ShMethod::Exact, 1);
     ASSERT_FALSE(r.lights().empty())
         << "park.exr's sun is extracted, and its light is held against the CPU shading too";
-    const sh::ShCoeffs E = sh::convolveCosine(sh::projectExact(render::RendererInspection(r).residual()));
+    const sh::ShCoeffs E = sh::convolveCosine(residualCoefficients(r));
     const Camera cam = frontCamera();
     for (const MaterialOverride& m : {MaterialOverride{glm::vec3(0.8f, 0.5f, 0.3f), 0.0f, 1.0f, 0.0f},
                                       MaterialOverride{glm::vec3(0.6f), 0.0f, 0.4f, 0.5f},
@@ -111,7 +113,7 @@ TEST_F(RenderTest, EmissionAddsAfterTheLighting) {
     r.setEnvironment(park(), EnvironmentSettings{0.0f, 0.5f, 64, 6, 64, {}});
     r.render(cam);
     const ImageRGBA hdr = r.readHdr();
-    const sh::ShCoeffs E = sh::convolveCosine(sh::projectExact(render::RendererInspection(r).residual()));
+    const sh::ShCoeffs E = sh::convolveCosine(residualCoefficients(r));
     const SphereComparison c = compareOnSphere(hdr, cam, [&](const glm::vec3& normal, const glm::vec3& v) {
         const glm::vec3 reflected = shadeCpu({glm::vec3(0.8f, 0.5f, 0.3f), 0.0f, 1.0f, 0.5f}, normal, v, E,
                                              &render::RendererInspection(r).prefiltered(),

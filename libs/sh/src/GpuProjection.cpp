@@ -36,11 +36,13 @@ struct ReduceProgram {
     gpu::Program program;
     gpu::Uniform<int> groups;
     gpu::Uniform<float> window, blend;
+    gpu::Uniform<glm::vec3> offset;
     explicit ReduceProgram(const gpu::ShaderLibrary& lib)
         : program(lib.build({"sh_reduce.comp"})),
           groups(program.id(), "uGroups"),
           window(program.id(), "uWindow"),
-          blend(program.id(), "uBlend") {}
+          blend(program.id(), "uBlend"),
+          offset(program.id(), "uOffset") {}
 };
 
 gpu::ShaderLibrary library() {
@@ -69,7 +71,7 @@ GpuProjection::GpuProjection() : mImpl(std::make_unique<Impl>()) {
 GpuProjection::~GpuProjection() = default;
 
 void GpuProjection::project(unsigned texture, int width, int height, GpuMethod method, int uniformN,
-                            glm::vec3 window, float blend) {
+                            const ShCoeffs& offset, glm::vec3 window, float blend) {
     Impl& m = *mImpl;
     if (uniformN < 1) throw Error("SH uniform sampling needs N >= 1");
     const bool isUniform = method == GpuMethod::Uniform;
@@ -89,6 +91,7 @@ void GpuProjection::project(unsigned texture, int width, int height, GpuMethod m
     const float w[3] = {window.x, window.y, window.z};
     m.reduce.window.set(std::span<const float>(w));
     m.reduce.blend.set(blend);
+    m.reduce.offset.set(std::span<const glm::vec3>(offset));
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, SSBO_COEFFS, m.coeffs.id());
     glDispatchCompute(1, 1, 1);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);

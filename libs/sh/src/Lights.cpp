@@ -10,6 +10,7 @@
 #include "arlight/core/Color.h"
 #include "arlight/core/Error.h"
 #include "arlight/core/Math.h"
+#include "arlight/envmap/Projection.h"
 #include "arlight/sh/Irradiance.h"
 #include "arlight/sh/Projection.h"
 
@@ -67,9 +68,6 @@ double Light::halfAngle() const {
 
 namespace {
 
-// Extraction at one threshold factor (times the mean luminance), steps 1-5.
-// `removed` (optional): the SH projection of original - residual, so that the residual's coefficients are
-// the original's minus it (projection is linear) without projecting the whole residual again.
 // A connected region of texels brighter than the threshold, and the radiance of the non-bright ring
 // around it (weighted by solid angle).
 struct Region {
@@ -96,7 +94,9 @@ std::vector<Region> brightRegions(const envmap::EnvMap& env, const std::vector<d
             // Right neighbour (wrapping the seam) and the three below.
             const int xr = (x + 1) % w;
             if (isBright(xr, y)) sets.unite(index(x, y), index(xr, y));
-            if (y + 1 < h)
+            // Not across the horizon: light from above it and from below it reaches different surfaces
+            // (a ground sees only the upper), so a window and the floor it lights are two regions.
+            if (y + 1 < h && y + 1 != h / 2)
                 for (int dx = -1; dx <= 1; ++dx) {
                     const int xn = (x + dx + w) % w;
                     if (isBright(xn, y + 1)) sets.unite(index(x, y), index(xn, y + 1));
@@ -147,16 +147,15 @@ std::vector<Region> brightRegions(const envmap::EnvMap& env, const std::vector<d
     return regions;
 }
 
-// The light a region holds above its ring's radiance `fill`; `lumSum` its luminance power and `area` its
-// solid angle. Nothing when the region holds no light.
+// The light a region holds above its ring's radiance `fill`; `lumSum` its luminance power. Nothing when
+// the region holds no light or is not disc-like.
 std::optional<Light> regionLight(const envmap::EnvMap& env, const Region& region,
-                                 const std::vector<double>& solid, glm::vec3 fill, double& lumSum,
-                                 double& area) {
+                                 const std::vector<double>& solid, glm::vec3 fill, double& lumSum) {
     const int w = env.width();
     Light l;
     glm::dvec3 dirSum(0.0);
     double lumSq = 0.0;
-    lumSum = 0.0, area = 0.0;
+    lumSum = 0.0;
     for (int t : region.texels) {
         const int x = t % w, y = t / w;
         const double sa = solid[static_cast<std::size_t>(y)];
@@ -169,18 +168,33 @@ std::optional<Light> regionLight(const envmap::EnvMap& env, const Region& region
         dirSum += glm::dvec3(d) * (dl * sa);
         lumSum += dl * sa;
         lumSq += dl * dl * sa;
-        area += sa;
     }
     if (!(lumSum > 0.0) || glm::length(dirSum) == 0.0) return std::nullopt;
     l.direction = glm::vec3(glm::normalize(dirSum));
     l.solidAngle = lumSum * lumSum / lumSq;
     l.radiance = glm::vec3(l.power / l.solidAngle);
     l.texels = static_cast<int>(region.texels.size());
+    // Disc-like: the region's light is centred on the region. Two sources joined by a thin bright bridge,
+    // or a crescent, would be a cap between them, lighting from where there is no light; so the texel at
+    // the light's direction (or one of its 8 neighbours) must belong to the region (texels are sorted).
+    const glm::vec2 uv = envmap::directionToUv(envmap::Projection::LatLong, l.direction);
+    const int h = env.height();
+    const int cx = std::clamp(static_cast<int>(uv.x * static_cast<float>(w)), 0, w - 1);
+    const int cy = std::clamp(static_cast<int>(uv.y * static_cast<float>(h)), 0, h - 1);
+    bool centred = false;
+    for (int dy = -1; dy <= 1 && !centred; ++dy)
+        for (int dx = -1; dx <= 1 && !centred; ++dx) {
+            const int y = cy + dy;
+            if (y < 0 || y >= h) continue;
+            centred =
+                std::binary_search(region.texels.begin(), region.texels.end(), y * w + (cx + dx + w) % w);
+        }
+    if (!centred) return std::nullopt;
     return l;
 }
 
-LightExtraction extractAt(const envmap::EnvMap& env, float factor, const LightOptions& o,
-                          ShCoeffs* removed = nullptr) {
+// Extraction at one threshold factor (times the mean luminance), steps 1-6.
+LightExtraction extractAt(const envmap::EnvMap& env, float factor, const LightOptions& o) {
     LightExtraction out;
     const int w = env.width(), h = env.height();
     const ImageRGB& img = env.image();
@@ -212,10 +226,10 @@ LightExtraction extractAt(const envmap::EnvMap& env, float factor, const LightOp
         const Region& region = regions[r];
         const glm::vec3 fill =
             region.ringWeight > 0.0 ? glm::vec3(region.ring / region.ringWeight) : glm::vec3(out.threshold);
-        double lumSum = 0.0, area = 0.0;
-        const std::optional<Light> l = regionLight(env, region, solid, fill, lumSum, area);
+        double lumSum = 0.0;
+        const std::optional<Light> l = regionLight(env, region, solid, fill, lumSum);
         if (!l) continue;
-        if (area > o.maxSolidAngle || lumSum < o.minShare * total) continue;
+        if (l->solidAngle > o.maxSolidAngle || lumSum < o.minShare * total) continue;
         candidates.push_back({*l, static_cast<int>(r), lumSum});
     }
 
@@ -228,16 +242,18 @@ LightExtraction extractAt(const envmap::EnvMap& env, float factor, const LightOp
         const Region& region = regions[static_cast<std::size_t>(c.region)];
         const glm::vec3 fill =
             region.ringWeight > 0.0 ? glm::vec3(region.ring / region.ringWeight) : glm::vec3(out.threshold);
-        for (int t : region.texels) residual.data()[t] = glm::min(img.data()[t], fill);
-        if (removed)
-            for (int t : region.texels) {
-                glm::vec3 d;
-                env.texelDirection(t % w, t / w, d);
-                const std::array<float, 9> b = basis(d);
-                const glm::vec3 delta = (img.data()[t] - residual.data()[t]) *
-                                        static_cast<float>(solid[static_cast<std::size_t>(t / w)]);
-                for (std::size_t k = 0; k < 9; ++k) (*removed)[k] += delta * b[k];
-            }
+        // 6. What the region gives up, projected, less the cap that replaces it.
+        for (int t : region.texels) {
+            residual.data()[t] = glm::min(img.data()[t], fill);
+            glm::vec3 d;
+            env.texelDirection(t % w, t / w, d);
+            const std::array<float, 9> b = basis(d);
+            const glm::vec3 delta = (img.data()[t] - residual.data()[t]) *
+                                    static_cast<float>(solid[static_cast<std::size_t>(t / w)]);
+            for (std::size_t k = 0; k < 9; ++k) out.capMismatch[k] += delta * b[k];
+        }
+        const ShCoeffs cap = capProjection(c.light);
+        for (std::size_t k = 0; k < 9; ++k) out.capMismatch[k] -= cap[k];
         out.lights.push_back(c.light);
     }
     out.residual = envmap::EnvMap(residual, envmap::Projection::LatLong);
@@ -257,11 +273,11 @@ LightExtraction extractLights(const envmap::EnvMap& input, const LightOptions& o
     if (o.threshold > 0.0f || o.maxLights == 0)
         return extractAt(env, o.threshold > 0.0f ? o.threshold : 8.0f, o);
 
-    // Automatic threshold: the candidate whose SH9(residual) + lights irradiance is closest to the cosine
-    // integral of the probe, at 144 normals. The search runs on a copy at most 512 texels wide, the
-    // reference integral on one at most 256 wide (irradiance is smooth: the copies change it by far less
-    // than the errors compared); each candidate's residual coefficients are the copy's minus what its
-    // lights took. Then the chosen factor is applied to the probe itself.
+    // Automatic threshold: the candidate whose SH9(residual + mismatch) + lights irradiance is closest to
+    // the cosine integral of the probe, at 576 normals. The search runs on a copy at most 512 texels wide,
+    // the reference integral on one at most 256 wide (irradiance is smooth: the copies change it by far less
+    // than the errors compared); each candidate's residual coefficients (with the mismatch) are the copy's
+    // minus its caps' projections. Then the chosen factor is applied to the probe itself.
     const envmap::EnvMap search = env.width() > 512 ? env.convert(envmap::Projection::LatLong, 512) : env;
     const envmap::EnvMap small =
         search.width() > 256 ? search.convert(envmap::Projection::LatLong, 256) : search;
@@ -285,25 +301,60 @@ LightExtraction extractLights(const envmap::EnvMap& input, const LightOptions& o
                    std::max(glm::length(reference[i]), 1e-30);
         return err;
     };
-    // No lights is a candidate too: the choice never does worse than SH9 of the probe alone (a bright
-    // region that is not a small source, a sky's bright zenith, is better left to the residual).
-    float bestFactor = 0.0f;
-    LightExtraction best{{}, env};
-    double bestError = error(whole, {});
+    // No lights is a candidate too: the choice never does worse than SH9 of the probe alone. Among the
+    // candidates within `kMargin` of the best error, the highest threshold wins (no lights the highest):
+    // fewer and smaller lights, for sharper and cheaper shadows, at an irradiance error that is the same.
+    // 10% is about how far the search's estimate (576 normals, a reduced copy) is from the full one's.
+    constexpr double kMargin = 0.1;
+    struct Tried {
+        float factor;
+        double error;
+        LightExtraction extraction;
+    };
+    std::vector<Tried> tried;
     for (float factor : {2.0f, 3.0f, 4.0f, 6.0f, 8.0f, 12.0f, 16.0f, 32.0f}) {
-        ShCoeffs removed{};
-        LightExtraction x = extractAt(search, factor, o, &removed);
+        LightExtraction x = extractAt(search, factor, o);
         ShCoeffs residual = whole;
-        for (std::size_t k = 0; k < 9; ++k) residual[k] -= removed[k];
-        const double err = error(residual, x.lights);
-        if (err < bestError) {
-            bestError = err;
-            bestFactor = factor;
-            best = std::move(x);
+        for (const Light& l : x.lights) {
+            const ShCoeffs cap = capProjection(l);
+            for (std::size_t k = 0; k < 9; ++k) residual[k] -= cap[k];
         }
+        const double err = error(residual, x.lights);
+        tried.push_back({factor, err, std::move(x)});
     }
+    tried.push_back({0.0f, error(whole, {}), LightExtraction{{}, env}});
+    double least = tried.back().error;
+    for (const Tried& t : tried) least = std::min(least, t.error);
+    std::size_t chosen = tried.size() - 1;
+    while (tried[chosen].error > least * (1.0 + kMargin)) --chosen;
+    const float bestFactor = tried[chosen].factor;
+    LightExtraction& best = tried[chosen].extraction;
     if (bestFactor == 0.0f) return best;
     return search.width() == env.width() ? best : extractAt(env, bestFactor, o);
+}
+
+ShCoeffs withCapMismatch(const ShCoeffs& residualProjection, const ShCoeffs& capMismatch) {
+    ShCoeffs out = residualProjection;
+    for (std::size_t k = 0; k < 9; ++k) out[k] += capMismatch[k];
+    return out;
+}
+
+ShCoeffs capProjection(const Light& light) {
+    // The cap's zonal coefficients about its axis (c = cos half-angle), per unit radiance:
+    // z_l = 2 pi Y_l0-norm * integral from c to 1 of P_l(x) dx.
+    const double c = std::clamp(1.0 - light.solidAngle / TWO_PI, -1.0, 1.0);
+    const std::array<double, 3> zonal = {0.28209479177 * TWO_PI * (1.0 - c),
+                                         0.48860251190 * PI * (1.0 - c * c),
+                                         0.31539156525 * TWO_PI * c * (1.0 - c * c)};
+    // Rotated to the light's direction: f_lm = sqrt(4 pi / (2l + 1)) z_l Y_lm(direction).
+    const std::array<float, 9> b = basis(light.direction);
+    ShCoeffs out{};
+    for (std::size_t k = 0; k < 9; ++k) {
+        const int l = bandOf(static_cast<int>(k));
+        const double scale = zonal[static_cast<std::size_t>(l)] * std::sqrt(FOUR_PI / (2.0 * l + 1.0));
+        out[k] = light.radiance * static_cast<float>(scale * b[k]);
+    }
+    return out;
 }
 
 glm::vec3 capIrradiance(const Light& light, const glm::vec3& n) {

@@ -83,8 +83,9 @@ Action addShCommand(CLI::App& app) {
         if (lightOptions.maxLights > 0) {
             // The probe without its lights, projected the same way (what the renderer lights with).
             const sh::LightExtraction x = sh::extractLights(env, lightOptions);
-            sh::ShCoeffs R =
-                uniform ? sh::projectUniform(x.residual, o->samples) : sh::projectExact(x.residual);
+            sh::ShCoeffs R = sh::withCapMismatch(
+                uniform ? sh::projectUniform(x.residual, o->samples) : sh::projectExact(x.residual),
+                x.capMismatch);
             if (w > 0) R = sh::windowed(R, w);
             j["residual"] = {{"radiance", toJson(R)}, {"irradiance", toJson(sh::convolveCosine(R))}};
             nlohmann::json ls = nlohmann::json::array();

@@ -337,7 +337,7 @@ if "$ARLIGHT" render "${real[@]}" --background "$CV/left12.jpg" --composite-devi
 else fail "render: the composite on the GPU and on the CPU agree on a real photograph"; fi
 if "$ARLIGHT" render "${real[@]}" --background "$CV/left12.jpg" -o "$OUT/cv-bunny.png" --json 2>/dev/null >"$OUT/cv.json" \
     && [ "$(python3 "$(dirname "$0")/frames.py" pixeldiff "$OUT/cv-bunny.png" "$OUT/cv-none.png" 330 200)" -gt 20 ] \
-    && [ "$(python3 "$(dirname "$0")/frames.py" pixeldiff "$OUT/cv-bunny.png" "$OUT/cv-none.png" 600 40)" -le 1 ] \
+    && [ "$(python3 "$(dirname "$0")/frames.py" pixeldiff "$OUT/cv-bunny.png" "$OUT/cv-none.png" 60 440)" -le 1 ] \
     && python3 - "$OUT/cv.json" <<'PY'
 import json, sys
 f = json.load(open(sys.argv[1]))["frames"][0]

@@ -67,7 +67,8 @@ void bakeProbe(const envmap::EnvMap& env, const BakeOptions& o) {
         Progress progress(3 + 6 * o.levels + 1, "steps");
         const sh::LightExtraction x = sh::extractLights(env, sh::parseLights(o.lights));
         progress.step();
-        const sh::ShCoeffs L = sh::projectExact(x.residual), E = sh::convolveCosine(L);
+        const sh::ShCoeffs L = sh::withCapMismatch(sh::projectExact(x.residual), x.capMismatch),
+                           E = sh::convolveCosine(L);
         // The diffuse irradiance the renderer uses at every normal (residual SH9 + the lights' caps).
         const glm::ivec2 dims = envmap::imageSizeFor(envmap::Projection::LatLong, o.diemWidth);
         ImageRGBA diem(dims.x, dims.y);

@@ -21,6 +21,8 @@ class RendererInspection {
     /// The residual environment the GPU projection and the prefiltered cube read (the environment itself
     /// when no lights were extracted).
     const envmap::EnvMap& residual() const;
+    /// What the GPU projection adds to the residual's (the lights' cap mismatch, sh/Lights.h).
+    const sh::ShCoeffs& capMismatch() const;
     /// The prefiltered cube as uploaded by setEnvironment (CPU-built; empty after updateEnvironment).
     const envmap::PrefilteredCube& prefiltered() const;
     /// The prefiltered cube the shading reads, read back from the GPU (arlight's face layout).

@@ -2,7 +2,8 @@
 // Renderer: the image-based-lighting frame on OpenGL 4.5, an explicit list of named passes (framePasses(),
 // each with the resources it reads and writes; the names are the timing's):
 //   sh projection      the residual probe onto 9 SH coefficients on the GPU (sh::GpuProjection: the
-//                      paper's uniform N x N sampling or the exact per-texel sum, clamped-cosine factors,
+//                      paper's uniform N x N sampling or the exact per-texel sum, plus the lights' cap
+//                      mismatch (sh/Lights.h), clamped-cosine factors,
 //                      optional window and temporal smoothing). A changing environment (updateEnvironment)
 //                      also has its prefiltered cube rebuilt on the GPU (envmap::GpuPrefilter).
 //   ambient occlusion  the object's per-vertex AO (ao module, GPU or CPU), when the mesh moved, and the

@@ -25,10 +25,11 @@ class GpuProjection {
     GpuProjection& operator=(const GpuProjection&) = delete;
 
     /// Projects the lat-long radiance texture `texture` (GL name, width x height texels) onto SH:
-    /// `uniformN` samples per axis for Uniform; `window` scales bands 0, 1, 2; `blend` in (0, 1] moves the
-    /// stored coefficients that far toward the new ones (1: replaced; temporal smoothing below 1).
-    void project(unsigned texture, int width, int height, GpuMethod method, int uniformN, glm::vec3 window,
-                 float blend);
+    /// `uniformN` samples per axis for Uniform; `offset` is added to the projection (the lights' cap
+    /// mismatch, Lights.h); `window` scales bands 0, 1, 2; `blend` in (0, 1] moves the stored coefficients
+    /// that far toward the new ones (1: replaced; temporal smoothing below 1).
+    void project(unsigned texture, int width, int height, GpuMethod method, int uniformN,
+                 const ShCoeffs& offset, glm::vec3 window, float blend);
     /// GL name of the coefficient buffer: vec4 radiance[9], then vec4 irradiance[9] (std430).
     unsigned coefficientBuffer() const;
     /// The coefficients of the last projection, read back (tests and tools).

@@ -4,10 +4,13 @@
 //
 // Extraction (lat-long; other projections are converted first):
 //   1. Threshold: texels whose luminance exceeds `threshold` times the probe's mean luminance (solid-angle
-//      weighted; automatic: of 2, 3, 4, 6, 8, 12, 16 and 32, and no lights at all, the one whose irradiance
-//      is closest to the probe's cosine integral at 576 normals, searched on a copy at most 512 texels wide).
+//      weighted). Automatic: of 2, 3, 4, 6, 8, 12, 16 and 32, and no lights at all, each scored by how close
+//      its irradiance (below) is to the probe's cosine integral at 576 normals, searched on a copy at most
+//      512 texels wide; the highest threshold within 10% of the best score wins (fewer, smaller lights for
+//      the same irradiance: sharper and cheaper shadows).
 //   2. Connected regions on the sphere (8-neighbourhood; the lat-long seam wraps; every texel of the top
-//      and bottom rows touches the texel half a turn away on the same row, across the pole).
+//      and bottom rows touches the texel half a turn away on the same row, across the pole). Regions do
+//      not cross the horizon: a window and the floor it lights reach different surfaces.
 //   3. Each region's fill: the mean radiance of the ring of texels around it. The residual keeps, inside
 //      the region, min(original, fill) per channel, and the light takes the rest, so residual + lights
 //      integrate to the original exactly (up to rounding).
@@ -16,8 +19,18 @@
 //      Omega = (sum dL dw)^2 / sum dL^2 dw over the luminance excess dL (the "participation ratio": the
 //      exact area of a uniform source, robust to antialiased or blurred edges), radiance P / Omega,
 //      half-angle from Omega = 2 pi (1 - cos half-angle).
+//      A region is a light only if it is centred on itself: the texel at the light's direction, or one of
+//      its 8 neighbours, belongs to the region (two sources joined by a thin bright bridge, or a crescent,
+//      are not a cap between them; they stay in the residual).
 //   5. Regions are kept brightest first (by luminance power), up to `maxLights`, while a region holds at
-//      least `minShare` of the probe's total luminance power and subtends at most `maxSolidAngle`.
+//      least `minShare` of the probe's total luminance power and its cap subtends at most `maxSolidAngle`.
+//   6. The caps' mismatch: the SH projection of the light the regions gave up minus the projection of the
+//      caps that replace it (`capMismatch`, bands 0 to 2). Added to the residual's projection, SH9 keeps the
+//      probe's own bands 0 to 2 exactly, and a cap changes only the bands above them: a bright region that
+//      is not a uniform disc (a sky's bright zenith) is not forced into a cap's shape.
+// Diffuse irradiance is then SH9(residual + mismatch) + the caps' exact irradiance: the error is the
+// residual's truncation above band 2 plus the difference between the region's and the cap's bands 4 and up
+// (the clamped cosine has no band 3).
 // Irradiance from a cap of half-angle s centred at angle t from the normal (Snyder 1996; the form of
 // Lagarde & de Rousiers, "Moving Frostbite to PBR", 2014, eq. 38): pi sin^2 s cos t * L while the cap is
 // above the horizon (t <= pi/2 - s), 0 below (t >= pi/2 + s), and the horizon-clipped closed form between.
@@ -47,7 +60,7 @@ struct LightOptions {
     int maxLights = 8;           ///< at most this many lights (0: none)
     float threshold = 0.0f;      ///< times the mean luminance; <= 0: automatic (the best of 2 .. 32)
     float minShare = 0.01f;      ///< a light holds at least this share of the total luminance power
-    float maxSolidAngle = 0.5f;  ///< steradians; larger bright regions stay in the residual
+    float maxSolidAngle = 1.0f;  ///< steradians (a half-angle of 33 degrees); wider caps stay in the residual
 };
 
 /// Parses the --lights / scene "lights" setting: "off" (none), "auto" (the defaults) or a count N >= 0;
@@ -58,17 +71,27 @@ LightOptions parseLights(const std::string& text, const std::string& what = "--l
 struct LightExtraction {
     std::vector<Light> lights;  ///< brightest first
     envmap::EnvMap residual;    ///< lat-long, the probe's size (converted if it was not lat-long)
-    float threshold = 0.0f;     ///< luminance threshold used (probe units)
+    /// Step 6: add it to the residual's SH projection (zero without lights).
+    ShCoeffs capMismatch{};
+    float threshold = 0.0f;  ///< luminance threshold used (probe units)
 };
 
 /// Finds the probe's small bright sources; throws Error on bad options.
 LightExtraction extractLights(const envmap::EnvMap& env, const LightOptions& options = {});
 
+/// The residual's radiance coefficients as the lights' irradiance expects them: `residualProjection` (the
+/// residual's SH projection, any method) plus an extraction's `capMismatch`.
+ShCoeffs withCapMismatch(const ShCoeffs& residualProjection, const ShCoeffs& capMismatch);
+
+/// The SH projection of one light (a cap of uniform radiance), bands 0 to 2, in closed form: the cap's
+/// zonal coefficients rotated to its direction.
+ShCoeffs capProjection(const Light& light);
+
 /// Irradiance (probe units) at unit normal n from one light (a cap; horizon-clipped).
 glm::vec3 capIrradiance(const Light& light, const glm::vec3& n);
 
-/// The diffuse irradiance the renderer uses: the residual's nine irradiance coefficients (clamped at 0)
-/// plus each light's cap irradiance.
+/// The diffuse irradiance the renderer uses: the residual's nine irradiance coefficients (with the caps'
+/// mismatch, clamped at 0) plus each light's cap irradiance.
 glm::vec3 irradianceWithLights(const ShCoeffs& residualIrradiance, const std::vector<Light>& lights,
                                const glm::vec3& n);
 
