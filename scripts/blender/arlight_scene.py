@@ -82,6 +82,43 @@ def set_probe(scene, path):
     nodes["Background"].inputs["Strength"].default_value = 1.0
 
 
+def lambert(name, rgb):
+    """A Lambertian material (a Diffuse BSDF, roughness 0) of albedo `rgb`: what arlight's interreflection
+    and ground bounce assume."""
+    mat = bpy.data.materials.new(name)
+    mat.use_nodes = True
+    nodes = mat.node_tree.nodes
+    for n in list(nodes):
+        nodes.remove(n)
+    bsdf = nodes.new("ShaderNodeBsdfDiffuse")
+    bsdf.inputs["Color"].default_value = (rgb[0], rgb[1], rgb[2], 1.0)
+    bsdf.inputs["Roughness"].default_value = 0.0
+    out = nodes.new("ShaderNodeOutputMaterial")
+    mat.node_tree.links.new(bsdf.outputs["BSDF"], out.inputs["Surface"])
+    return mat
+
+
+def ground_albedo(path):
+    """The real ground's albedo as the probe shows it, per channel: the irradiance a downward normal takes
+    from the lower hemisphere over the irradiance an upward one takes from the upper (cosine integrals over
+    the lat-long's texels), what a Lambertian ground lit by the sky must reflect to look as it does in the
+    probe; clamped to [0, 1]."""
+    import numpy as np
+
+    img = bpy.data.images.load(path)
+    w, h = img.size
+    px = np.empty(w * h * 4, dtype=np.float32)
+    img.pixels.foreach_get(px)
+    rgb = px.reshape(h, w, 4)[:, :, :3].astype(np.float64)
+    # Blender's rows run from the bottom (straight down) to the top (straight up).
+    elevation = (np.arange(h) + 0.5) / h * np.pi - 0.5 * np.pi
+    weight = np.abs(np.sin(elevation)) * np.cos(elevation)  # cosine to the vertical times the texel's area
+    per_row = rgb.sum(axis=1) * weight[:, None]
+    up = per_row[elevation > 0].sum(axis=0)
+    down = per_row[elevation < 0].sum(axis=0)
+    return tuple(float(min(1.0, max(0.0, d / u))) if u > 0 else 0.0 for d, u in zip(down, up))
+
+
 def add_model(scene, s, name, model_path, material):
     """The model placed as arlight places it (smooth shaded) with `material`; returns its position."""
     verts, faces = read_obj(model_path)

@@ -16,7 +16,7 @@ import sys
 import bpy
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from arlight_scene import ASSETS, add_camera, add_model, set_probe, start_scene, write_outputs  # noqa: E402
+from arlight_scene import ASSETS, add_camera, add_model, lambert, set_probe, start_scene, write_outputs  # noqa: E402
 
 W, H = 320, 180
 
@@ -38,16 +38,7 @@ SCENES = {
 def build(name, s, out_dir, samples):
     scene = start_scene(W, H, samples)
     set_probe(scene, os.path.join(ASSETS, "hdri", s["probe"]))
-    mat = bpy.data.materials.new("lambert")
-    mat.use_nodes = True
-    nodes = mat.node_tree.nodes
-    for n in list(nodes):
-        nodes.remove(n)
-    bsdf = nodes.new("ShaderNodeBsdfDiffuse")
-    bsdf.inputs["Color"].default_value = (0.8, 0.8, 0.8, 1.0)
-    bsdf.inputs["Roughness"].default_value = 0.0
-    out = nodes.new("ShaderNodeOutputMaterial")
-    mat.node_tree.links.new(bsdf.outputs["BSDF"], out.inputs["Surface"])
+    mat = lambert("lambert", (0.8, 0.8, 0.8))
     position = add_model(scene, s, name, os.path.join(ASSETS, "models", s["model"]), mat)
     add_camera(scene, s)
 

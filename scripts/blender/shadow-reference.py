@@ -6,8 +6,11 @@
 # For each scene: OUT_DIR/NAME/scene.json (arlight's scene: the probe, the model placed with fit off, the
 # camera, a catcher ground) and OUT_DIR/NAME/reference.exr, 320 x 180, half float, whose RGB is Cycles' shadow
 # catcher pass (what multiplies the plate: 1 where the object takes no light from the ground) and whose alpha is
-# the object's coverage. Cycles: 512 samples, 8 bounces, no denoising, the film transparent; the object a
-# diffuse albedo of 0.8; the probe the world at strength 1 (arlight's lat-long: the image centre faces +X,
+# the object's coverage, and OUT_DIR/NAME/object.exr, the object's radiance over nothing (the combined pass:
+# lit by the probe and by the ground under it, shadowed by the object, as arlight's object in AR is). Cycles:
+# 512 samples, 8 bounces, no denoising, the film transparent; the object Lambertian, albedo 0.8; the ground
+# Lambertian with the real ground's albedo as the probe shows it (arlight_scene.ground_albedo: a catcher
+# still lights the objects by its material); the probe the world at strength 1 (arlight's lat-long: the image centre faces +X,
 # +Y up; Blender is +Z up, arlight (x, y, z) is Blender (x, -z, y), and Cycles' lat-long then agrees).
 import os
 import sys
@@ -15,7 +18,8 @@ import sys
 import bpy
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from arlight_scene import ASSETS, add_camera, add_model, set_probe, start_scene, write_outputs  # noqa: E402
+from arlight_scene import (  # noqa: E402
+    ASSETS, add_camera, add_model, ground_albedo, lambert, set_probe, start_scene, write_outputs)  # noqa: E402
 
 W, H = 320, 180
 
@@ -34,18 +38,16 @@ SCENES = {
 
 def build(name, s, out_dir):
     scene = start_scene(W, H, 512)
-    set_probe(scene, os.path.join(ASSETS, "hdri", s["probe"]))
-    mat = bpy.data.materials.new("diffuse")
-    mat.use_nodes = True
-    bsdf = mat.node_tree.nodes["Principled BSDF"]
-    bsdf.inputs["Base Color"].default_value = (0.8, 0.8, 0.8, 1.0)
-    bsdf.inputs["Specular"].default_value = 0.0
-    bsdf.inputs["Roughness"].default_value = 1.0
-    position = add_model(scene, s, name, os.path.join(ASSETS, "models", s["model"]), mat)
+    probe = os.path.join(ASSETS, "hdri", s["probe"])
+    set_probe(scene, probe)
+    position = add_model(scene, s, name, os.path.join(ASSETS, "models", s["model"]), lambert("object", (0.8,) * 3))
 
     bpy.ops.mesh.primitive_plane_add(size=40.0, location=(0.0, 0.0, 0.0))
     ground = bpy.context.active_object
     ground.is_shadow_catcher = True
+    albedo = ground_albedo(probe)
+    print(f"{name}: the ground's albedo {albedo[0]:.3f} {albedo[1]:.3f} {albedo[2]:.3f}")
+    ground.data.materials.append(lambert("ground", albedo))
 
     add_camera(scene, s)
 
@@ -59,8 +61,20 @@ def build(name, s, out_dir):
     comp.use_alpha = True
     tree.links.new(layers.outputs["Shadow Catcher"], comp.inputs["Image"])
     tree.links.new(layers.outputs["Alpha"], comp.inputs["Alpha"])
+    # The object's own radiance beside it (the file output node names it object0001.exr).
+    d = os.path.join(out_dir, name)
+    os.makedirs(d, exist_ok=True)
+    out = tree.nodes.new("CompositorNodeOutputFile")
+    out.base_path = d
+    out.file_slots[0].path = "object"
+    out.format.file_format = "OPEN_EXR"
+    out.format.color_mode = "RGBA"
+    out.format.color_depth = "16"
+    out.format.exr_codec = "ZIP"
+    tree.links.new(layers.outputs["Image"], out.inputs[0])
 
     write_outputs(scene, out_dir, name, s, position, (W, H), {"height": 0, "catcher": True, "size": 3.0})
+    os.replace(os.path.join(d, f"object{scene.frame_current:04d}.exr"), os.path.join(d, "object.exr"))
 
 
 args = sys.argv[sys.argv.index("--") + 1:]

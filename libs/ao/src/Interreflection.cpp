@@ -132,12 +132,9 @@ std::vector<glm::vec3> bounceAt(const Surfels& s, const SurfelTree& tree,
     return out;
 }
 
-float discVisibility(const Surfels& s, const SurfelTree& tree, std::uint32_t i, glm::vec3 dir) {
-    const glm::vec3 n = s.normal(i);
-    if (!(glm::dot(n, dir) > 0.0f)) return 0.0f;
+float discVisibilityFrom(const Surfels& s, const SurfelTree& tree, glm::vec3 o, glm::vec3 dir,
+                         std::uint32_t skip) {
     constexpr float kGrow = 1.41421356f;
-    const float ownRadius = std::sqrt(s.area()[i] / PI_F);
-    const glm::vec3 o = s.position(i) + 0.5f * ownRadius * n;
     const auto& nodes = tree.nodes();
     const auto& order = tree.order();
     std::uint32_t stack[128];
@@ -156,7 +153,7 @@ float discVisibility(const Surfels& s, const SurfelTree& tree, std::uint32_t i, 
         }
         for (std::uint32_t q = nd.first; q < nd.first + nd.count; ++q) {
             const std::uint32_t j = order[q];
-            if (j == i) continue;
+            if (j == skip) continue;
             const glm::vec3 nj = s.normal(j), d = s.position(j) - o;
             const float den = glm::dot(nj, dir);
             if (std::fabs(den) < 1e-8f) continue;
@@ -168,6 +165,41 @@ float discVisibility(const Surfels& s, const SurfelTree& tree, std::uint32_t i, 
         }
     }
     return 1.0f;
+}
+
+float discVisibility(const Surfels& s, const SurfelTree& tree, std::uint32_t i, glm::vec3 dir) {
+    const glm::vec3 n = s.normal(i);
+    if (!(glm::dot(n, dir) > 0.0f)) return 0.0f;
+    const float ownRadius = std::sqrt(s.area()[i] / PI_F);
+    return discVisibilityFrom(s, tree, s.position(i) + 0.5f * ownRadius * n, dir, i);
+}
+
+std::vector<glm::vec3> irradianceFromDiscs(const Surfels& s, std::span<const float> accessibility,
+                                           const DiscEmitters& e) {
+    if (accessibility.size() != s.size()) throw Error("interreflection: one accessibility per surfel");
+    const std::size_t m = e.positions.size();
+    if (e.normals.size() != m || e.areas.size() != m || e.radiosity.size() != m)
+        throw Error("interreflection: one normal, area and radiosity per emitter disc");
+    std::vector<glm::vec3> out(s.size(), glm::vec3(0.0f));
+    if (m == 0) return out;
+    parallelFor(
+        static_cast<std::int64_t>(s.size()),
+        [&](std::int64_t k) {
+            const auto i = static_cast<std::uint32_t>(k);
+            const glm::vec3 p = s.position(i), n = s.normal(i);
+            glm::vec3 sum(0.0f);
+            for (std::size_t j = 0; j < m; ++j) {
+                const glm::vec3 d = p - e.positions[j];  // emitter -> receiver
+                const float r2 = glm::dot(d, d);
+                const float cosE = glm::dot(e.normals[j], d), cosR = -glm::dot(n, d);
+                if (!(cosE > 0.0f) || !(cosR > 0.0f) || !(r2 > 0.0f)) continue;
+                // F = A cos_e cos_r / (pi r^2 + A), the cosines as dot products over r.
+                sum += e.radiosity[j] * (e.areas[j] * cosE * cosR / (r2 * (PI_F * r2 + e.areas[j])));
+            }
+            out[i] = accessibility[i] * sum;
+        },
+        16);
+    return out;
 }
 
 }  // namespace arlight::ao

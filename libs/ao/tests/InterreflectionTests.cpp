@@ -219,3 +219,35 @@ TEST(Interreflection, OtherReceiversGatherAsTheSurfelsDo) {
     EXPECT_THROW(bounceAt(inside, closed.occlusion.tree(), b, std::span(&centre, 1), std::span(&up, 1), {}),
                  Error);
 }
+
+TEST(Interreflection, DiscEmittersGiveTheFormFactorOfADisc) {
+    // A small receiver facing down at height h over the axis of a disc of radius R that emits B from its
+    // upper face, cut into square cells: the irradiance on the axis is B R^2 / (R^2 + h^2).
+    constexpr float e = 0.002f, h = 0.3f, R = 0.5f, cell = 0.01f;
+    const std::vector<glm::vec3> positions = {{-e, h, -e}, {e, h, -e}, {e, h, e}, {-e, h, e}};
+    const std::vector<std::uint32_t> indices = {0, 1, 2, 0, 2, 3};
+    const Surfels s(positions, indices);
+    ASSERT_LT(s.normal(0).y, -0.99f);
+    DiscEmitters d;
+    for (float x = -R + 0.5f * cell; x < R; x += cell)
+        for (float z = -R + 0.5f * cell; z < R; z += cell) {
+            if (x * x + z * z > R * R) continue;
+            d.positions.emplace_back(x, 0.0f, z);
+            d.normals.emplace_back(0.0f, 1.0f, 0.0f);
+            d.areas.push_back(cell * cell);
+            d.radiosity.emplace_back(2.0f, 1.0f, -0.5f);
+        }
+    const std::vector<float> open(s.size(), 1.0f), half(s.size(), 0.5f);
+    const std::vector<glm::vec3> got = irradianceFromDiscs(s, open, d);
+    const float want = R * R / (R * R + h * h);
+    for (const glm::vec3& g : got) {
+        EXPECT_NEAR(g.x, 2.0f * want, 0.01f * 2.0f * want);
+        EXPECT_NEAR(g.z, -0.5f * want, 0.01f * 0.5f * want);
+    }
+    // The accessibility scales it; a receiver facing away takes nothing.
+    EXPECT_NEAR(irradianceFromDiscs(s, half, d)[0].y, 0.5f * got[0].y, 1e-6f);
+    for (glm::vec3& n : d.normals) n = -n;
+    EXPECT_EQ(irradianceFromDiscs(s, open, d)[0], glm::vec3(0.0f));
+    d.areas.pop_back();
+    EXPECT_THROW(irradianceFromDiscs(s, open, d), Error);
+}

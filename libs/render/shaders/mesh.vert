@@ -6,6 +6,7 @@ layout(location = 4) in vec2 aUv1;
 layout(location = 5) in vec4 aTangent;  // xyz along +u, w: bitangent = w n x t (io/Mesh.h)
 layout(location = 6) in vec4 aColor;    // vertex colour (1 when the mesh has none)
 layout(location = 7) in vec3 aBounce;   // irradiance the object bounces onto itself (0 when off)
+layout(location = 8) in vec3 aGroundLight;  // what the ground under it changes of its light (0 when none)
 uniform mat4 uModel;
 uniform mat3 uNormalMatrix;
 uniform mat4 uViewProj;
@@ -27,6 +28,6 @@ void main() {
     vTangent = vec4(mat3(uModel) * aTangent.xyz, aTangent.w * sign(determinant(mat3(uModel))));
     vColor = aColor;
     vAo = aAo;
-    vBounce = aBounce;
+    vBounce = aBounce + aGroundLight;
     gl_Position = uViewProj * w;
 }

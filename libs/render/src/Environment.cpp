@@ -1,5 +1,7 @@
 #include "Environment.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "GlUpload.h"
@@ -13,16 +15,18 @@ void IblEnvironment::extract(const envmap::EnvMap& env, bool lightsWanted) {
     mEnv = toLatLong(env);
     if (lightsWanted) {
         sh::LightExtraction extraction = sh::extractLights(mEnv, mSettings.lights);
-        mLights = std::move(extraction.lights);
-        mResidual = mLights.empty() ? mEnv : std::move(extraction.residual);
+        mAllLights = std::move(extraction.lights);
+        mResidual = mAllLights.empty() ? mEnv : std::move(extraction.residual);
         mCapMismatch = extraction.capMismatch;
     } else {
-        mLights.clear();
+        mAllLights.clear();
         mResidual = mEnv;
         mCapMismatch = {};
     }
+    measureHemispheres();
+    applyGround();
     uploadEnvironment(mEnv, mEnvTex);
-    if (mLights.empty())
+    if (mAllLights.empty())
         mResidualTex.reset();
     else
         uploadEnvironment(mResidual, mResidualTex);
@@ -58,14 +62,70 @@ void IblEnvironment::project(float dt) {
     const bool smooth = mTimeConstant > 0.0f && dt >= 0.0f && mProjected;
     mProjection.project(residualTexture(), mResidual.width(), mResidual.height(),
                         mMethod == ShMethod::Uniform ? sh::GpuMethod::Uniform : sh::GpuMethod::Exact,
-                        mUniformN, mCapMismatch, mWindow,
-                        smooth ? 1.0f - std::exp(-dt / mTimeConstant) : 1.0f);
+                        mUniformN, mOffset, mWindow, smooth ? 1.0f - std::exp(-dt / mTimeConstant) : 1.0f);
     mProjected = true;
+}
+
+void IblEnvironment::measureHemispheres() {
+    // Every texel, or every k-th in each direction for a probe wider than 1024 (bands 0 to 2 and cosine
+    // integrals are smooth: a 1024-wide grid is well within 0.1% of them).
+    const int step = std::max(1, mEnv.width() / 1024);
+    glm::dvec3 above(0.0), below(0.0);
+    std::array<glm::dvec3, 9> lower{}, unit{};
+    for (int y = step / 2; y < mEnv.height(); y += step)
+        for (int x = step / 2; x < mEnv.width(); x += step) {
+            glm::vec3 d;
+            if (!mEnv.texelDirection(x, y, d)) continue;
+            const double w = mEnv.texelSolidAngle(x, y) * step * step;
+            const glm::dvec3 l = glm::dvec3(mEnv.image().at(x, y)) * w;
+            if (d.y >= 0.0f) {
+                above += l * static_cast<double>(d.y);
+                continue;
+            }
+            below -= l * static_cast<double>(d.y);
+            const std::array<double, 9> b = sh::basisD(d.x, d.y, d.z);
+            for (int i = 0; i < 9; ++i) lower[i] += b[i] * l, unit[i] += glm::dvec3(b[i] * w);
+        }
+    mAbove = glm::vec3(above), mBelow = glm::vec3(below);
+    for (int i = 0; i < 9; ++i) mLowerProjection[i] = glm::vec3(lower[i]), mLowerUnit[i] = glm::vec3(unit[i]);
+}
+
+void IblEnvironment::applyGround() {
+    mLights.clear();
+    mOffset = mCapMismatch;
+    for (const sh::Light& l : mAllLights) {
+        if (!mGroundRadiance || l.direction.y >= 0.0f) {
+            mLights.push_back(l);
+            continue;
+        }
+        // A light below the horizon leaves: its cap is no longer taken from the SH either.
+        const sh::ShCoeffs cap = sh::capProjection(l);
+        for (int i = 0; i < 9; ++i) mOffset[i] += cap[i];
+    }
+    if (mGroundRadiance)
+        for (int i = 0; i < 9; ++i) mOffset[i] += *mGroundRadiance * mLowerUnit[i] - mLowerProjection[i];
+}
+
+bool IblEnvironment::setGroundRadiance(std::optional<glm::vec3> radiance) {
+    if (radiance == mGroundRadiance) return false;
+    mGroundRadiance = radiance;
+    applyGround();
+    return true;
 }
 
 glm::mat3 IblEnvironment::toEnv() const {
     const float c = std::cos(-mSettings.rotation), s = std::sin(-mSettings.rotation);
     return glm::mat3(glm::vec3(c, 0.0f, -s), glm::vec3(0.0f, 1.0f, 0.0f), glm::vec3(s, 0.0f, c));
+}
+
+SkyLight IblEnvironment::skyLight() const {
+    SkyLight light;
+    sh::ShCoeffs radiance;
+    mProjection.read(radiance, light.irradiance);
+    light.lights = mLights;
+    light.toEnv = toEnv();
+    light.above = mAbove, light.below = mBelow;
+    return light;
 }
 
 }  // namespace arlight::render

@@ -4,6 +4,7 @@
 // GGX-prefiltered cube (envmap::GpuPrefilter: built on the CPU for a still probe, on the GPU for one that
 // changes every frame) and its SH coefficients (sh::GpuProjection, smoothed over time).
 
+#include <optional>
 #include <vector>
 
 #include "arlight/envmap/EnvMap.h"
@@ -14,6 +15,17 @@
 #include "arlight/sh/Lights.h"
 
 namespace arlight::render {
+
+/// The diffuse light the environment gives a surface, on the CPU (the interreflection's and the ground's
+/// light): the residual's irradiance coefficients (with the caps' mismatch), its lights, and world ->
+/// probe axes.
+struct SkyLight {
+    sh::ShCoeffs irradiance{};
+    std::vector<sh::Light> lights;
+    glm::mat3 toEnv{1.0f};
+    /// The probe's own irradiance on an upward and a downward normal (IblEnvironment::above, below).
+    glm::vec3 above{0.0f}, below{0.0f};
+};
 
 class IblEnvironment {
   public:
@@ -31,14 +43,28 @@ class IblEnvironment {
     /// The SH projection of the residual (dt: seconds since the last one, for the smoothing; < 0: none).
     void project(float dt);
 
+    /// The last projection's light (its coefficients read back from the GPU), the lights and the axes.
+    SkyLight skyLight() const;
     /// World direction -> environment direction: rotateY(d, -rotation).
     glm::mat3 toEnv() const;
     const EnvironmentSettings& settings() const { return mSettings; }
     const envmap::EnvMap& env() const { return mEnv; }
     const envmap::EnvMap& residual() const { return mResidual; }
+    /// The lights the surfaces take: the probe's, but those below the horizon under a ground.
     const std::vector<sh::Light>& lights() const { return mLights; }
-    /// Added to the residual's projection (Lights.h, step 6; zero without lights).
-    const sh::ShCoeffs& capMismatch() const { return mCapMismatch; }
+    /// Added to the residual's projection: the caps' mismatch (Lights.h, step 6; zero without lights), and
+    /// under a ground the probe's lower hemisphere replaced by the ground's radiance.
+    const sh::ShCoeffs& shOffset() const { return mOffset; }
+    /// The irradiance the whole probe (lights and all) gives an upward normal and a downward one: cosine
+    /// integrals over its texels.
+    glm::vec3 above() const { return mAbove; }
+    glm::vec3 below() const { return mBelow; }
+    /// An object standing on a ground sees the ground below its horizon, not the probe's lower hemisphere
+    /// (taken from the probe's height, it holds walls, windows and lamps below that height): under a ground
+    /// of uniform `radiance` the residual's SH takes it instead of the probe's lower hemisphere, and the
+    /// lights below the horizon are dropped (their light is in the ground's). Nullopt: the probe as it is.
+    /// Returns whether anything changed.
+    bool setGroundRadiance(std::optional<glm::vec3> radiance);
     /// The CPU-built cube (empty after update()).
     const envmap::PrefilteredCube& cpuCube() const { return mCube; }
 
@@ -50,10 +76,16 @@ class IblEnvironment {
 
   private:
     void extract(const envmap::EnvMap& env, bool lightsWanted);
+    void measureHemispheres();
+    void applyGround();
     EnvironmentSettings mSettings;
     envmap::EnvMap mEnv, mResidual;
-    std::vector<sh::Light> mLights;
-    sh::ShCoeffs mCapMismatch{};
+    std::vector<sh::Light> mAllLights, mLights;
+    sh::ShCoeffs mCapMismatch{}, mOffset{};
+    glm::vec3 mAbove{0.0f}, mBelow{0.0f};
+    // The radiance SH projection of the probe's lower hemisphere, and of a unit radiance over it.
+    sh::ShCoeffs mLowerProjection{}, mLowerUnit{};
+    std::optional<glm::vec3> mGroundRadiance;
     envmap::PrefilteredCube mCube;
     gpu::Texture mEnvTex, mResidualTex;
     envmap::GpuPrefilter mPrefilter;

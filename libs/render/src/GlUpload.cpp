@@ -102,6 +102,8 @@ gpu::VertexArray meshVertexArray(GLuint vertices, GLuint indices) {
     glVertexArrayAttribBinding(id, 3, 1);
     glVertexArrayAttribFormat(id, 7, 3, GL_FLOAT, GL_FALSE, 0);
     glVertexArrayAttribBinding(id, 7, 2);
+    glVertexArrayAttribFormat(id, 8, 3, GL_FLOAT, GL_FALSE, 0);
+    glVertexArrayAttribBinding(id, 8, 3);
     return vao;
 }
 

@@ -10,6 +10,7 @@
 #include "arlight/ao/RayTraced.h"
 #include "arlight/core/Color.h"
 #include "arlight/core/Error.h"
+#include "arlight/core/Parallel.h"
 #include "arlight/gpu/Context.h"
 #include "arlight/io/Shapes.h"
 
@@ -29,6 +30,13 @@ void GroundReceiver::set(std::optional<GroundPlane> ground) {
     mNormals.clear();
     for (const glm::vec3& n : plane.normals)
         mNormals.push_back(glm::length(n) > 0.0f ? glm::normalize(n) : glm::vec3(0.0f, 1.0f, 0.0f));
+    mArea.assign(plane.positions.size(), 0.0f);
+    for (std::size_t t = 0; t + 2 < plane.indices.size(); t += 3) {
+        const glm::vec3 &a = mLocal[plane.indices[t]], &b = mLocal[plane.indices[t + 1]],
+                        &c = mLocal[plane.indices[t + 2]];
+        const float third = glm::length(glm::cross(b - a, c - a)) / 6.0f;
+        for (int k = 0; k < 3; ++k) mArea[plane.indices[t + static_cast<std::size_t>(k)]] += third;
+    }
     mAo.assign(plane.positions.size(), 1.0f);
     mUniformAo = mAo;
     mSeen.assign(static_cast<std::size_t>(kSkyBins) * mAo.size(), 0.0f);
@@ -134,6 +142,79 @@ void GroundReceiver::computeBounce(const ao::Surfels* surfels, const ao::SurfelT
     glVertexArrayVertexBuffer(mVao.id(), 2, mBounceBuffer.id(), 0, sizeof(glm::vec3));
     glEnableVertexArrayAttrib(mVao.id(), 7);
     gpu::checkGlError("Renderer::groundBounce");
+}
+
+glm::vec3 GroundReceiver::albedo(glm::vec3 above, glm::vec3 below) const {
+    if (!mGround) return glm::vec3(0.0f);
+    if (!mGround->catcher) return mGround->material.baseColor * (1.0f - mGround->material.metallic);
+    return glm::clamp(below / glm::max(above, glm::vec3(1e-20f)), glm::vec3(0.0f), glm::vec3(1.0f));
+}
+
+namespace {
+
+// The share of a light's cap a ground point sees past the object: 16 rays over the cap (equal solid
+// angles: a Fibonacci spiral in cos theta and phi about its axis) against the surfels' discs.
+float capVisibility(const ao::Surfels& surfels, const ao::SurfelTree& tree, glm::vec3 origin, glm::vec3 axis,
+                    float cosHalfAngle) {
+    constexpr int kRays = 16;
+    const glm::vec3 helper =
+        std::abs(axis.y) < 0.9f ? glm::vec3(0.0f, 1.0f, 0.0f) : glm::vec3(1.0f, 0.0f, 0.0f);
+    const glm::vec3 t = glm::normalize(glm::cross(helper, axis)), b = glm::cross(axis, t);
+    int seen = 0;
+    for (int k = 0; k < kRays; ++k) {
+        const float c = 1.0f - (k + 0.5f) / kRays * (1.0f - cosHalfAngle);
+        const float sn = std::sqrt(std::max(0.0f, 1.0f - c * c)), phi = 2.39996323f * static_cast<float>(k);
+        const glm::vec3 d = c * axis + sn * (std::cos(phi) * t + std::sin(phi) * b);
+        seen += ao::discVisibilityFrom(surfels, tree, origin, d) > 0.0f ? 1 : 0;
+    }
+    return static_cast<float>(seen) / kRays;
+}
+
+}  // namespace
+
+std::vector<glm::vec3> GroundReceiver::lightOnObject(const ao::Surfels& surfels, const ao::SurfelTree& tree,
+                                                     std::span<const float> accessibility,
+                                                     const SkyLight& sky, glm::vec3 centre,
+                                                     float radius) const {
+    if (!mGround || !mGround->lightsObject || surfels.empty()) return std::vector<glm::vec3>(surfels.size());
+    const glm::vec3 rho = albedo(sky.above, sky.below);
+    const glm::mat3 toWorld = glm::transpose(sky.toEnv);
+    std::vector<glm::vec3> points, normals;
+    const std::vector<std::size_t> which = nearVertices(centre, radius, points, normals);
+    // Each near vertex's change of radiosity; the ones that change by less than 0.1% of their own are left.
+    std::vector<glm::vec3> change(which.size(), glm::vec3(0.0f));
+    std::vector<unsigned char> keep(which.size(), 0);
+    parallelFor(
+        static_cast<std::int64_t>(which.size()),
+        [&](std::int64_t kk) {
+            const auto k = static_cast<std::size_t>(kk);
+            const std::size_t v = which[k];
+            const glm::vec3 nEnv = sky.toEnv * normals[k];
+            const glm::vec3 ambient = glm::max(sh::evaluate(sky.irradiance, nEnv), glm::vec3(0.0f));
+            glm::vec3 full = ambient, taken = ambient * (1.0f - mAo[v]);
+            const glm::vec3 origin = points[k] + 1e-4f * radius * normals[k];
+            for (const sh::Light& l : sky.lights) {
+                const glm::vec3 cap = sh::capIrradiance(l, nEnv);
+                if (!(luminance(cap) > 0.0f)) continue;
+                full += cap;
+                if (tree.nodes().empty()) continue;
+                const auto cosHalf = static_cast<float>(std::cos(l.halfAngle()));
+                taken += cap * (1.0f - capVisibility(surfels, tree, origin, toWorld * l.direction, cosHalf));
+            }
+            const glm::vec3 bounce = mBounce.empty() ? glm::vec3(0.0f) : mBounce[v];
+            change[k] = rho * (bounce - taken);
+            keep[k] = std::abs(luminance(change[k])) > 1e-3f * luminance(rho * full);
+        },
+        16);
+    ao::DiscEmitters e;
+    for (std::size_t k = 0; k < which.size(); ++k) {
+        if (!keep[k]) continue;
+        e.positions.push_back(points[k]);
+        e.normals.push_back(normals[k]);
+        e.areas.push_back(mArea[which[k]]);
+        e.radiosity.push_back(change[k]);
+    }
+    return ao::irradianceFromDiscs(surfels, accessibility, e);
 }
 
 int GroundReceiver::skyBin(const glm::vec3& d) {

@@ -11,12 +11,15 @@
 #include <span>
 #include <vector>
 
+#include "Environment.h"
 #include "arlight/ao/Interreflection.h"
 #include "arlight/ao/SurfelTree.h"
 #include "arlight/ao/Surfels.h"
 #include "arlight/envmap/EnvMap.h"
 #include "arlight/gpu/Gl.h"
 #include "arlight/render/Renderer.h"
+#include "arlight/sh/Basis.h"
+#include "arlight/sh/Lights.h"
 
 namespace arlight::render {
 
@@ -28,6 +31,10 @@ class GroundReceiver {
     /// Sets GroundPlane::environmentShadow (the caller weighs the rays again with setSky).
     void setEnvironmentShadow(bool on) {
         if (mGround) mGround->environmentShadow = on;
+    }
+    /// Sets GroundPlane::lightsObject (the light onto the object is redone at the next computeBounce).
+    void setLightsObject(bool on) {
+        if (mGround) mGround->lightsObject = on, mBounceDirty = true;
     }
     const GroundPlane& plane() const { return *mGround; }
     /// Ground -> world: under the object's centre at the plane's height (a proxy is in world coordinates).
@@ -55,6 +62,20 @@ class GroundReceiver {
     void computeBounce(const ao::Surfels* surfels, const ao::SurfelTree* tree,
                        std::span<const glm::vec3> radiosity, glm::vec3 centre, float radius,
                        const ao::InterreflectionSettings& settings);
+    /// The ground's diffuse albedo: a drawn ground's material; a catcher's, the real ground's as the probe
+    /// shows it: the irradiance the probe gives a downward normal over an upward one's (`below`, `above`:
+    /// the ground under the probe, lit by the sky above it), per channel, clamped to [0, 1].
+    glm::vec3 albedo(glm::vec3 above, glm::vec3 below) const;
+    /// What the object changes in the ground's light onto the object (GroundPlane::lightsObject), per
+    /// surfel of `surfels`: the probe's ground already lights the object from below, as the ground is
+    /// without it; here the ground reflects, albedo times, what the object takes from its irradiance
+    /// (the sky it hides, 1 - the vertex's accessibility, and each light's cap where 16 rays within the cap
+    /// meet the surfels) less what the object's light adds (computeBounce's), each ground vertex a disc
+    /// of its area (ao::irradianceFromDiscs; `accessibility` is the surfels'). Negative under the object.
+    /// Zero without a ground or with lightsObject off. Call after computeAo and computeBounce.
+    std::vector<glm::vec3> lightOnObject(const ao::Surfels& surfels, const ao::SurfelTree& tree,
+                                         std::span<const float> accessibility, const SkyLight& sky,
+                                         glm::vec3 centre, float radius) const;
     /// The per-vertex light from the object (grid or proxy order; empty until computed, or none).
     const std::vector<glm::vec3>& bounce() const { return mBounce; }
     /// The per-vertex accessibility (grid or proxy order).
@@ -74,6 +95,7 @@ class GroundReceiver {
     GLsizei mIndexCount = 0;
     void weigh();
     std::vector<glm::vec3> mLocal, mNormals;  // grid (or proxy) vertices and normals, ground space
+    std::vector<float> mArea;                 // per vertex, a third of its triangles' area
     std::vector<float> mAo;
     std::vector<float> mUniformAo;       // the rays' uniform accessibility
     std::vector<float> mSeen, mBlocked;  // per vertex and sky region, the share of its rays, and blocked

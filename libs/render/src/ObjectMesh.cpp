@@ -98,6 +98,7 @@ void ObjectMesh::set(const io::Mesh& mesh, const glm::mat4& model) {
     mModel = model;
     mAttributes = StaticAttributes::of(mesh);
     mVertexCount = mesh.positions.size();
+    mGroundLight.clear();
     mVertices.reset();
     upload(mesh.positions, mesh.normals);
     mIndices = gpu::createBuffer(std::max<std::size_t>(mesh.indices.size(), 1) * sizeof(std::uint32_t),
@@ -229,7 +230,7 @@ std::vector<glm::vec3> ObjectMesh::surfelAlbedo(const std::optional<glm::vec3>& 
     return sum;
 }
 
-void ObjectMesh::computeBounce(const BounceLight& light, const std::optional<glm::vec3>& overrideAlbedo) {
+void ObjectMesh::computeBounce(const SkyLight& light, const std::optional<glm::vec3>& overrideAlbedo) {
     const GLuint vao = mVao.id();
     mBounceValues.clear();
     mBounceAlbedo.clear();
@@ -297,6 +298,32 @@ std::vector<glm::vec3> ObjectMesh::surfelRadiosity() const {
     for (std::size_t i = 0; i < out.size(); ++i)
         out[i] = mBounceAlbedo[i] * (acc[i] * mBounceEnv[i] + mBounceLights[i] + bounce[i]);
     return out;
+}
+
+std::vector<float> ObjectMesh::surfelAccessibility() const {
+    if (!mAo.enabled || !mSurfels || mSurfels->empty()) return {};
+    return aoOnGpu() ? mGpuAo->read() : mCpuAoSurfels;
+}
+
+void ObjectMesh::setGroundLight(std::span<const glm::vec3> perSurfel) {
+    const GLuint vao = mVao.id();
+    mGroundLight.clear();
+    if (!present()) return;
+    if (perSurfel.empty() || !mSurfels || perSurfel.size() != mSurfels->size()) {
+        glDisableVertexArrayAttrib(vao, 8);
+        return;
+    }
+    const auto& v2s = mSurfels->vertexToSurfel();
+    mGroundLight.resize(v2s.size());
+    for (std::size_t v = 0; v < v2s.size(); ++v) mGroundLight[v] = perSurfel[v2s[v]];
+    mGroundLightBuffer = gpu::createBuffer(mGroundLight.size() * sizeof(glm::vec3), mGroundLight.data());
+    glVertexArrayVertexBuffer(vao, 3, mGroundLightBuffer.id(), 0, sizeof(glm::vec3));
+    glEnableVertexArrayAttrib(vao, 8);
+    gpu::checkGlError("Renderer::groundLight");
+}
+
+std::vector<glm::vec3> ObjectMesh::readGroundLight() const {
+    return mGroundLight.empty() ? std::vector<glm::vec3>(mVertexCount, glm::vec3(0.0f)) : mGroundLight;
 }
 
 std::vector<glm::vec3> ObjectMesh::readBounce() const {

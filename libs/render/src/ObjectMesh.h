@@ -9,6 +9,7 @@
 #include <span>
 #include <vector>
 
+#include "Environment.h"
 #include "GlUpload.h"
 #include "arlight/ao/GpuOcclusion.h"
 #include "arlight/ao/Interreflection.h"
@@ -73,21 +74,14 @@ class ObjectMesh {
     /// The per-vertex accessibility (all 1 when AO is off).
     std::vector<float> readAo() const;
 
-    /// The light the environment gives the surfels, for the interreflection: the residual's irradiance
-    /// coefficients, its lights, and world to probe axes.
-    struct BounceLight {
-        sh::ShCoeffs irradiance{};
-        std::vector<sh::Light> lights;
-        glm::mat3 toEnv{1.0f};
-    };
     /// The irradiance the object bounces onto itself (ao::bounceIrradiance, or GpuOcclusion::computeBounce
     /// where the AO runs on the GPU; AoOptions::interreflection bounces, none when 0 or AO is off) into the
-    /// vertex array (attribute 7), from the AO of the last computeAo, `light`, and the materials' diffuse
-    /// albedo at each vertex (base colour factor and texture, 1 - metallic, vertex colour), or `override`'s.
-    /// Each surfel's direct light is its accessibility times the residual's irradiance,
-    /// plus each light's cap irradiance where a ray toward it meets none of the other surfels
+    /// vertex array (attribute 7), from the AO of the last computeAo, `light` (the environment's), and the
+    /// materials' diffuse albedo at each vertex (base colour factor and texture, 1 - metallic, vertex
+    /// colour), or `override`'s. Each surfel's direct light is its accessibility times the residual's
+    /// irradiance, plus each light's cap irradiance where a ray toward it meets none of the other surfels
     /// (ao::discVisibility).
-    void computeBounce(const BounceLight& light, const std::optional<glm::vec3>& overrideAlbedo);
+    void computeBounce(const SkyLight& light, const std::optional<glm::vec3>& overrideAlbedo);
     /// The per-vertex interreflection of the last computeBounce (probe units; all 0 when off).
     std::vector<glm::vec3> readBounce() const;
     /// Whether the last computeBounce computed one (interreflection and AO on, a mesh).
@@ -95,6 +89,14 @@ class ObjectMesh {
     /// Per surfel, the light the object's surfaces leave after the last computeBounce: albedo times
     /// (the occluded environment + the visible lights + the bounce); what lights a ground under it.
     std::vector<glm::vec3> surfelRadiosity() const;
+    /// Per surfel, the accessibility of the last computeAo (read back where the AO runs on the GPU; empty
+    /// without surfels or with AO off).
+    std::vector<float> surfelAccessibility() const;
+    /// The light the ground under the object changes, per surfel (GroundReceiver::lightOnObject), into the
+    /// vertex array (attribute 8, added to the interreflection's); empty: none.
+    void setGroundLight(std::span<const glm::vec3> perSurfel);
+    /// The per-vertex ground light of the last setGroundLight (all 0 when none).
+    std::vector<glm::vec3> readGroundLight() const;
     /// The tree the last computeBounce gathered on (that of the AO's device).
     const ao::SurfelTree& bounceTree() const { return aoOnGpu() ? mGpuAo->tree() : mCpuAo.tree(); }
     /// The interreflection settings of the AO options.
@@ -150,6 +152,8 @@ class ObjectMesh {
     std::vector<glm::vec3> mBounceAlbedo, mBounceEnv, mBounceLights, mBounceSurfels;  // per surfel
     gpu::Buffer mBounceBuffer;
     std::vector<glm::vec3> mBounceValues;
+    gpu::Buffer mGroundLightBuffer;
+    std::vector<glm::vec3> mGroundLight;  // per vertex (setGroundLight)
 };
 
 }  // namespace arlight::render

@@ -19,6 +19,7 @@
 #include "ShaderInterface.h"
 #include "ShadowMaps.h"
 #include "arlight/core/Error.h"
+#include "arlight/core/Math.h"
 #include "arlight/gpu/Context.h"
 #include "arlight/post/GpuPost.h"
 #include "arlight/render/Inspection.h"
@@ -80,6 +81,8 @@ struct Renderer::Impl {
     // Runs the passes from `first` to `last` (by name) in order, each timed.
     void run(const std::string& first, const std::string& last, const FrameContext& ctx);
     void computeAo();
+    // The ground below the object's horizon in its light (GroundPlane::lightsObject), or the probe's own.
+    void placeGround();
     void drawBackground(const FrameContext& ctx);
     void drawObjectAndGround(const FrameContext& ctx);
     void setFrameUniforms(const MeshProgram& p, const FrameContext& ctx) const;
@@ -96,8 +99,11 @@ Renderer::Impl::Impl() {
                           std::function<void(const FrameContext&)> run) {
         passes.push_back({{std::move(name), std::move(reads), std::move(writes)}, std::move(run)});
     };
-    pass("sh projection", {"residual environment"}, {"sh coefficients"},
-         [this](const FrameContext& c) { environment.project(c.dt); });
+    pass("sh projection", {"residual environment", "ground"}, {"sh coefficients", "lights"},
+         [this](const FrameContext& c) {
+             placeGround();
+             environment.project(c.dt);
+         });
     pass("ambient occlusion", {"object mesh", "ground", "sh coefficients", "lights"},
          {"object ao", "object bounce", "ground ao"}, [this](const FrameContext&) { computeAo(); });
     pass("shadow maps", {"lights", "object mesh", "ground"}, {"shadow maps"}, [this](const FrameContext& c) {
@@ -149,11 +155,7 @@ void Renderer::Impl::computeAo() {
     }
     if (bounceChanged && object.present() && environment.ready()) {
         bounceChanged = false;
-        ObjectMesh::BounceLight light;
-        sh::ShCoeffs radiance;
-        environment.projection().read(radiance, light.irradiance);
-        light.lights = environment.lights();
-        light.toEnv = environment.toEnv();
+        const SkyLight light = environment.skyLight();
         std::optional<glm::vec3> albedo;
         if (override_) albedo = override_->baseColor * (1.0f - override_->metallic);
         object.computeBounce(light, albedo);
@@ -173,7 +175,26 @@ void Renderer::Impl::computeAo() {
         ground.computeBounce(lit ? object.surfels() : nullptr, lit ? &object.bounceTree() : nullptr,
                              lit ? object.surfelRadiosity() : std::vector<glm::vec3>{}, object.centre(),
                              object.radius(), object.bounceSettings());
+        // The ground's light onto the object, as the object leaves the ground (with its AO on).
+        const std::vector<float> acc = object.surfelAccessibility();
+        if (!acc.empty() && environment.ready())
+            object.setGroundLight(ground.lightOnObject(*object.surfels(), object.bounceTree(), acc,
+                                                       environment.skyLight(), object.centre(),
+                                                       object.radius()));
+        else
+            object.setGroundLight({});
     }
+}
+
+void Renderer::Impl::placeGround() {
+    std::optional<glm::vec3> radiance;
+    if (ground.present() && ground.plane().lightsObject && environment.ready()) {
+        const glm::vec3 above = environment.above();
+        radiance = ground.albedo(above, environment.below()) * above / PI_F;
+    }
+    if (!environment.setGroundRadiance(radiance)) return;
+    shadows.invalidate();  // (the lights below the horizon leave or come back)
+    bounceChanged = true;
 }
 
 void Renderer::Impl::drawBackground(const FrameContext& ctx) {
@@ -251,6 +272,7 @@ void Renderer::Impl::drawObject(const MeshProgram& p, const glm::vec3& cameraPos
     glBindVertexArray(object.vertexArray());
     glVertexAttrib1f(3, 1.0f);              // the accessibility when AO is off (attribute 3 disabled)
     glVertexAttrib3f(7, 0.0f, 0.0f, 0.0f);  // no interreflection (attribute 7 disabled)
+    glVertexAttrib3f(8, 0.0f, 0.0f, 0.0f);  // no ground light (attribute 8 disabled)
     if (layer == Layer::Shadow)
         glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);  // the object only hides the ground
     std::vector<std::pair<float, const io::Primitive*>> blended;
@@ -429,6 +451,7 @@ void Renderer::setShadows(const ShadowSettings& settings) {
 }
 
 void Renderer::setGround(std::optional<GroundPlane> ground) {
+    if (!ground) mImpl->object.setGroundLight({});
     mImpl->ground.set(std::move(ground));
     mImpl->shadows.invalidate();
     mImpl->skyChanged = true;
@@ -439,6 +462,12 @@ void Renderer::setGroundEnvironmentShadow(bool on) {
     if (!m.ground.present() || m.ground.plane().environmentShadow == on) return;
     m.ground.setEnvironmentShadow(on);
     m.skyChanged = true;
+}
+
+void Renderer::setGroundLightsObject(bool on) {
+    Impl& m = *mImpl;
+    if (!m.ground.present() || m.ground.plane().lightsObject == on) return;
+    m.ground.setLightsObject(on);
 }
 
 void Renderer::setPlate(std::optional<ImageRGBA> plate) {
@@ -626,8 +655,8 @@ const envmap::EnvMap& RendererInspection::residual() const {
     return mRenderer.mImpl->environment.residual();
 }
 
-const sh::ShCoeffs& RendererInspection::capMismatch() const {
-    return mRenderer.mImpl->environment.capMismatch();
+const sh::ShCoeffs& RendererInspection::shOffset() const {
+    return mRenderer.mImpl->environment.shOffset();
 }
 
 const envmap::PrefilteredCube& RendererInspection::prefiltered() const {
@@ -652,6 +681,17 @@ std::vector<float> RendererInspection::readAo() const {
 
 std::vector<glm::vec3> RendererInspection::readBounce() const {
     return mRenderer.mImpl->object.readBounce();
+}
+
+std::vector<glm::vec3> RendererInspection::readGroundLight() const {
+    return mRenderer.mImpl->object.readGroundLight();
+}
+
+glm::vec3 RendererInspection::groundAlbedo() const {
+    const Renderer::Impl& m = *mRenderer.mImpl;
+    return m.ground.present() && m.environment.ready()
+               ? m.ground.albedo(m.environment.above(), m.environment.below())
+               : glm::vec3(0.0f);
 }
 
 bool RendererInspection::aoOnGpu() const {

@@ -94,6 +94,7 @@ void loadPlateAndGround(const SceneDesc& d, std::optional<ImageRGBA> plate, floa
     ground.material = MaterialOverride{g.baseColor, g.metallic, g.roughness, g.reflectance};
     ground.catcher = g.catcher.value_or(s.plate.has_value());
     ground.environmentShadow = g.environmentShadow;
+    ground.lightsObject = g.lightsObject;
     if (!g.proxy.empty()) ground.proxy = io::readMesh(g.proxy);
     s.ground = ground;
 }

@@ -447,6 +447,13 @@ const Schema<D::Ground>& groundSchema() {
                       "direction (it takes more where it hides a brighter sky; "
                       "[ar.md](ar.md#shadows-from-the-whole-sky)); off: uniform");
         sky.flag = "--environment-shadow", sky.control = "ground.sky";
+        auto& light =
+            s.boolean("lightsObject", &D::Ground::lightsObject,
+                      "The model sees the ground below its horizon, not the probe's lower hemisphere: "
+                      "a uniform ground of the ground's albedo (a catcher's estimated from the probe), "
+                      "less what the model's shadow takes from it "
+                      "([ar.md](ar.md#the-grounds-light-onto-the-object)); off: the probe as it is");
+        light.flag = "--ground-light", light.control = "ground.light";
         s.autoNumber("height", &D::Ground::height, -1e6, 1e6, "World Y; auto: the model's lowest point",
                      "must be a number or \"auto\"", "m");
         s.number("size", &D::Ground::size, 0, 1e6,

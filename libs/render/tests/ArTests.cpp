@@ -425,3 +425,71 @@ TEST_F(RenderTest, ArShadowOfTheWholeSkyLeansAwayFromItsBrightSide) {
     // now as the west was; the regions fall differently on the bright disc, hence the truth's margin).
     EXPECT_NEAR(groundAoNear(probe, static_cast<float>(PI), true, d, 0.0f), truthWest, 0.04f);
 }
+
+namespace {
+
+// The irradiance coefficients the renderer shades with, and its lights, for a ball on `ground` (none:
+// no ground) under `probe` with its lights.
+struct GroundLit {
+    sh::ShCoeffs irradiance{};
+    std::vector<sh::Light> lights;
+};
+GroundLit litOver(const envmap::EnvMap& probe, std::optional<GroundPlane> ground) {
+    Renderer r;
+    r.resize(32, 32, 1);
+    r.setEnvironment(probe, EnvironmentSettings{0.0f, 1.0f, 16, 2, 8, {}});
+    r.setMesh(io::uvSphere(0.3f, 24, 48), glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 0.3f, 0.0f)));
+    r.setGround(ground);
+    r.projectSh();
+    GroundLit out;
+    sh::ShCoeffs radiance;
+    RendererInspection(r).readShCoefficients(radiance, out.irradiance);
+    out.lights = r.lights();
+    return out;
+}
+
+}  // namespace
+
+TEST_F(RenderTest, AnObjectOnTheGroundSeesTheGroundBelowItsHorizon) {
+    // A sky of 1 above, a ground of 0.2 below, and a lamp below the horizon (the probe was taken higher
+    // than the object stands: a lamp on a table, say).
+    const glm::vec3 lamp = glm::normalize(glm::vec3(1.0f, -0.25f, 0.0f));
+    const envmap::EnvMap probe =
+        envmap::sunAndSky({256, {{lamp, 0.08, glm::vec3(400.0f)}}, glm::vec3(1.0f), glm::vec3(0.2f), 8});
+    // The probe's own irradiance on a downward normal, by its texels.
+    double below = 0.0, above = 0.0;
+    for (int y = 0; y < probe.height(); ++y)
+        for (int x = 0; x < probe.width(); ++x) {
+            glm::vec3 d;
+            if (!probe.texelDirection(x, y, d)) continue;
+            const double l = luminance(probe.image().at(x, y)) * probe.texelSolidAngle(x, y);
+            (d.y < 0.0f ? below : above) += l * std::abs(d.y);
+        }
+    EXPECT_NEAR(above, PI, 0.01 * PI);
+    const GroundLit bare = litOver(probe, std::nullopt);
+    ASSERT_FALSE(bare.lights.empty());
+    EXPECT_LT(bare.lights[0].direction.y, 0.0f) << "the lamp is a light below the horizon";
+    // On a catcher: the ground the object sees is uniform at the probe's own downward irradiance / pi
+    // (the albedo the catcher estimates: below / above), and the lamp is no longer a light.
+    GroundPlane catcher;
+    catcher.catcher = true;
+    const GroundLit onCatcher = litOver(probe, catcher);
+    for (const sh::Light& l : onCatcher.lights) EXPECT_GE(l.direction.y, 0.0f);
+    // A sky of 1 over a uniform ground of L: the irradiance is pi/2 (1 + n.y) + pi/2 (1 - n.y) L, exact in
+    // the nine coefficients (the step's bands 3 and up meet zero cosine factors but for 4, 6: small).
+    const double groundL = below / PI;
+    for (const glm::vec3& n : {glm::vec3(0.0f, -1.0f, 0.0f), glm::vec3(1.0f, 0.0f, 0.0f), lamp,
+                               glm::normalize(glm::vec3(0.3f, -0.8f, -0.5f))}) {
+        const double want = PI / 2.0 * (1.0 + n.y) + PI / 2.0 * (1.0 - n.y) * groundL;
+        EXPECT_NEAR(luminance(sh::evaluate(onCatcher.irradiance, n)), want, 0.02 * want) << n.x << " " << n.y;
+    }
+    // Without the ground's light onto the object: the probe as it is, the lamp lighting from below.
+    catcher.lightsObject = false;
+    EXPECT_FALSE(litOver(probe, catcher).lights.empty());
+    // A drawn ground of albedo 0.5 lit by the sky (above = pi): a radiance of 0.5.
+    GroundPlane drawn;
+    drawn.material.baseColor = glm::vec3(0.5f);
+    const GroundLit onDrawn = litOver(probe, drawn);
+    EXPECT_NEAR(luminance(sh::evaluate(onDrawn.irradiance, glm::vec3(0.0f, -1.0f, 0.0f))), 0.5 * PI,
+                0.02 * PI);
+}

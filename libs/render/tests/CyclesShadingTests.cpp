@@ -1,11 +1,8 @@
 // The object's own shading against Cycles: the same probe, model and camera, a Lambertian albedo of 0.8, no
 // ground, path traced by scripts/blender/shading-reference.py (8 bounces; tests/data/cycles-object/NAME/
-// reference.exr: the object's radiance and its coverage). The measures (docs/interreflection.md), on the
-// luminance of the object's pixels that both renders cover whole, each a 3 x 3 box mean so that Cycles'
-// noise does not count:
-//   brightness  the sum of arlight's over the sum of Cycles'
-//   error       the mean of |arlight - Cycles| / Cycles
-// for the interreflection off (arlight before it), and one and two bounces (two is the default).
+// reference.exr: the object's radiance and its coverage). The measures (docs/interreflection.md;
+// RenderTestUtil.h: compareShading), brightness and error, for the interreflection off (arlight before it),
+// and one and two bounces (two is the default).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -22,51 +19,14 @@
 namespace fs = std::filesystem;
 using namespace arlight;
 using namespace arlight::render;
+using arlight::render::testing::compareShading;
+using arlight::render::testing::expectShadingNoWorse;
+using arlight::render::testing::renderSceneLayers;
 using arlight::render::testing::RenderTest;
+using arlight::render::testing::ShadingFigures;
 using arlight::render::testing::writeSideBySide;
 
 namespace {
-
-struct ShadingFigures {
-    double brightness = 0.0, error = 0.0;
-    int pixels = 0;
-};
-
-// The object's luminance, 3 x 3 box means over pixels whose whole box is covered (alpha above 0.999 in
-// both renders); -1 elsewhere.
-Image<float> boxLuminance(const ImageRGBA& img, const Image<unsigned char>& inside) {
-    Image<float> out(img.width(), img.height(), -1.0f);
-    for (int y = 1; y < img.height() - 1; ++y)
-        for (int x = 1; x < img.width() - 1; ++x) {
-            float s = 0.0f;
-            bool whole = true;
-            for (int j = -1; j <= 1; ++j)
-                for (int i = -1; i <= 1; ++i) {
-                    whole = whole && inside.at(x + i, y + j);
-                    s += luminance(glm::vec3(img.at(x + i, y + j)));
-                }
-            if (whole) out.at(x, y) = s / 9.0f;
-        }
-    return out;
-}
-
-ShadingFigures compare(const ImageRGBA& truth, const ImageRGBA& object) {
-    Image<unsigned char> inside(truth.width(), truth.height(), 0);
-    for (int y = 0; y < truth.height(); ++y)
-        for (int x = 0; x < truth.width(); ++x)
-            inside.at(x, y) = truth.at(x, y).a > 0.999f && object.at(x, y).a > 0.999f;
-    const Image<float> c = boxLuminance(truth, inside), a = boxLuminance(object, inside);
-    ShadingFigures f;
-    double sumA = 0.0, sumC = 0.0, err = 0.0;
-    for (std::size_t i = 0; i < c.size(); ++i) {
-        const float tc = c.data()[i], ta = a.data()[i];
-        if (!(tc > 1e-4f)) continue;
-        sumA += ta, sumC += tc, err += std::abs(ta - tc) / tc, ++f.pixels;
-    }
-    f.brightness = sumC > 0.0 ? sumA / sumC : 0.0;
-    f.error = f.pixels ? err / f.pixels : 0.0;
-    return f;
-}
 
 // Today's figures (llvmpipe; docs/interreflection.md), bounces 0, 1, 2: the test fails when a change takes a
 // scene further from Cycles than this by more than a margin.
@@ -83,14 +43,9 @@ const Recorded kRecorded[] = {
 };
 
 void expectNoWorse(const std::string& name, int bounces, const ShadingFigures& f) {
-    for (const Recorded& r : kRecorded) {
-        if (name != r.scene) continue;
-        const ShadingFigures& want = r.f[bounces];
-        EXPECT_LE(std::abs(f.brightness - 1.0), std::abs(want.brightness - 1.0) + 0.005)
-            << name << ", " << bounces << " bounces: the brightness";
-        EXPECT_LE(f.error, want.error + 0.003) << name << ", " << bounces << " bounces: the mean error";
-        return;
-    }
+    for (const Recorded& r : kRecorded)
+        if (name == r.scene)
+            return expectShadingNoWorse(name + ", " + std::to_string(bounces) + " bounces", f, r.f[bounces]);
     ADD_FAILURE() << name << ": no recorded figures for this scene";
 }
 
@@ -111,12 +66,9 @@ TEST_F(RenderTest, ObjectShadingAgainstCycles) {
         for (int bounces = 0; bounces <= 2; ++bounces) {
             scene.ao.interreflection = bounces;
             Renderer r;
-            applyScene(r, scene);
-            r.projectSh();
-            r.computeAo();
-            const ArPasses got = r.renderLayers(scene.camera, false);
+            const ArPasses got = renderSceneLayers(r, scene);
             ASSERT_EQ(truth.width(), got.object.width());
-            f[bounces] = compare(truth, got.object);
+            f[bounces] = compareShading(truth, got.object);
             if (bounces == 1) shown = got.object;
         }
         // Cycles left, arlight (one bounce) right, for a look.

@@ -1,7 +1,8 @@
 // arlight's AR shadow against Cycles: the same probe, model, camera and a shadow-catching ground, path traced
 // by scripts/blender/shadow-reference.py (its shadow catcher pass and the object's coverage, in
-// tests/data/cycles/NAME/reference.exr). The measures (docs/ar.md#contact-shadows-against-a-path-tracer),
-// over the pixels neither render covers with the object, on the ratios' luminance:
+// tests/data/cycles/NAME/reference.exr; the object's own radiance in object.exr). The measures
+// (docs/ar.md#contact-shadows-against-a-path-tracer), over the pixels neither render covers with the object,
+// on the ratios' luminance:
 //   taken     the light the shadow takes from the plate, sum of (1 - ratio), where Cycles' shadow takes more
 //             than 3% (its 5 x 5 box mean under 0.97): arlight's over Cycles'
 //   spill     the light arlight takes outside Cycles' shadow, over what Cycles' shadow takes
@@ -24,7 +25,11 @@
 namespace fs = std::filesystem;
 using namespace arlight;
 using namespace arlight::render;
+using arlight::render::testing::compareShading;
+using arlight::render::testing::expectShadingNoWorse;
+using arlight::render::testing::renderSceneLayers;
 using arlight::render::testing::RenderTest;
+using arlight::render::testing::ShadingFigures;
 using arlight::render::testing::writeSideBySide;
 
 namespace {
@@ -100,13 +105,19 @@ struct Recorded {
 // 26.5 px / 0.030 / 0.6116 and 0.41x / 2.90x / 36.5 px / 0.472 / 0.0903). Through the right camera, before
 // the object's light onto the ground: 1.84x / 4.01x / 17.8 px / 0.584 / 0.0810, 1.45x / 3.74x / 15.5 px /
 // 0.382 / 0.1044, 1.10x / 0.11x / 0.9 px / 0.031 / 0.0692 and 1.53x / 1.54x / 14.6 px / 0.519 / 0.0547.
-// Now: the ground's occlusion weighed by the sky (ground.environmentShadow) and the object's light onto
-// the ground (GroundReceiver::computeBounce, with the interreflection).
+// With the ground's occlusion weighed by the sky (ground.environmentShadow) and the object's light onto the
+// ground (GroundReceiver::computeBounce, with the interreflection), against references whose catcher had
+// Cycles' default albedo of 0.8 and the object a Principled BSDF: 0.87x / 0.56x / 3.9 px / 0.794 / 0.784 /
+// 0.0142, 1.30x / 1.08x / 6.8 px / 0.418 / 0.501 / 0.0608, 1.05x / 0.05x / 0.5 px / 0.058 / 0.071 / 0.0366
+// and 1.26x / 0.67x / 3.8 px / 0.626 / 0.697 / 0.0266. Since 2026-12-17 (evening) the references' catcher has
+// the real ground's albedo as the probe shows it, and the object is Lambertian, as arlight assumes: a bright
+// catcher had lit the object's lower side, which lit the ground under it back. Now, with the ground below
+// the object's horizon in its light (ground.lightsObject):
 const Recorded kRecorded[] = {
-    {"apartment-suzanne", {0.87, 0.56, 3.9, 0.794, 0.784, 0.0142}},
-    {"city-bunny", {1.30, 1.08, 6.8, 0.418, 0.501, 0.0608}},
-    {"studio-suzanne", {1.05, 0.05, 0.5, 0.058, 0.071, 0.0366}},
-    {"sunset-bunny", {1.26, 0.67, 3.8, 0.626, 0.697, 0.0266}},
+    {"apartment-suzanne", {0.78, 0.60, 5.6, 0.813, 0.782, 0.0180}},
+    {"city-bunny", {0.96, 0.28, 0.8, 0.419, 0.426, 0.0085}},
+    {"studio-suzanne", {1.00, 0.04, 0.0, 0.052, 0.052, 0.0063}},
+    {"sunset-bunny", {0.99, 0.38, 1.9, 0.626, 0.610, 0.0088}},
 };
 
 void expectNoWorse(const std::string& name, const ShadowFigures& f) {
@@ -135,10 +146,7 @@ TEST_F(RenderTest, ArShadowAgainstCycles) {
         const SceneDesc desc = readSceneFile(entry.path() / "scene.json");
         const Scene scene = loadScene(desc);
         Renderer r;
-        applyScene(r, scene);
-        r.projectSh();
-        r.computeAo();
-        const ArPasses got = r.renderLayers(scene.camera, false);
+        const ArPasses got = renderSceneLayers(r, scene);
         const ImageRGBA truth = io::readImage(entry.path() / "reference.exr");
         ASSERT_EQ(truth.width(), got.shadow.width());
         const ShadowFigures f = compare(truth, got);
@@ -150,4 +158,65 @@ TEST_F(RenderTest, ArShadowAgainstCycles) {
         ++scenes;
     }
     EXPECT_EQ(scenes, 4);
+}
+
+namespace {
+
+// The object's own pixels in the same scenes (object.exr: Cycles lights it by the probe and by the catcher
+// under it, whose albedo is the real ground's as the probe shows it, shadowed by the object), with the
+// ground's light onto the object (ground.lightsObject) off and on: today's figures (llvmpipe;
+// docs/ar.md#the-grounds-light-onto-the-object).
+struct RecordedObject {
+    const char* scene;
+    ShadingFigures off, on;
+};
+const RecordedObject kRecordedObject[] = {
+    {"apartment-suzanne", {1.150, 0.1472, 0}, {0.983, 0.0198, 0}},
+    {"city-bunny", {0.975, 0.0343, 0}, {0.987, 0.0266, 0}},
+    {"studio-suzanne", {1.065, 0.1501, 0}, {0.970, 0.0610, 0}},
+    {"sunset-bunny", {0.992, 0.0259, 0}, {0.985, 0.0262, 0}},
+};
+
+}  // namespace
+
+TEST_F(RenderTest, ArObjectAgainstCycles) {
+    const fs::path root = fs::path(ARLIGHT_RENDER_TEST_DATA) / "cycles";
+    int scenes = 0;
+    double gain = 0.0;
+    std::printf("%-20s %22s %22s %20s\n", "scene", "ground light off", "on", "ground albedo");
+    for (const auto& entry : fs::directory_iterator(root)) {
+        if (!fs::exists(entry.path() / "object.exr")) continue;
+        const std::string name = entry.path().filename().string();
+        const ImageRGBA truth = io::readImage(entry.path() / "object.exr");
+        Scene scene = loadScene(readSceneFile(entry.path() / "scene.json"));
+        ASSERT_TRUE(scene.ground.has_value()) << name;
+        ShadingFigures f[2];
+        glm::vec3 albedo(0.0f);
+        for (int on = 0; on <= 1; ++on) {
+            scene.ground->lightsObject = on != 0;
+            Renderer r;
+            const ArPasses got = renderSceneLayers(r, scene);
+            ASSERT_EQ(truth.width(), got.object.width());
+            f[on] = compareShading(truth, got.object);
+            if (on) {
+                albedo = RendererInspection(r).groundAlbedo();
+                writeSideBySide("cycles/" + name + "-object.exr", truth, got.object);
+            }
+        }
+        std::printf("%-20s %13.3fx %6.2f%% %13.3fx %6.2f%%   %.3f %.3f %.3f\n", name.c_str(), f[0].brightness,
+                    100.0 * f[0].error, f[1].brightness, 100.0 * f[1].error, albedo.r, albedo.g, albedo.b);
+        EXPECT_GT(f[1].pixels, 500) << name;
+        bool recorded = false;
+        for (const RecordedObject& r : kRecordedObject) {
+            if (name != r.scene) continue;
+            expectShadingNoWorse(name + ", ground light off", f[0], r.off);
+            expectShadingNoWorse(name + ", ground light on", f[1], r.on);
+            recorded = true;
+        }
+        EXPECT_TRUE(recorded) << name << ": no recorded figures for this scene";
+        gain += f[0].error - f[1].error;
+        ++scenes;
+    }
+    EXPECT_EQ(scenes, 4);
+    EXPECT_GT(gain, 0.0) << "the ground's light brings the object closer to Cycles on the whole";
 }

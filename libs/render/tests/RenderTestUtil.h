@@ -23,6 +23,7 @@
 #include "arlight/render/Inspection.h"
 #include "arlight/render/PlateMatch.h"
 #include "arlight/render/Renderer.h"
+#include "arlight/render/Scene.h"
 #include "arlight/render/Shading.h"
 #include "arlight/sh/Irradiance.h"
 #include "arlight/sh/Lights.h"
@@ -60,10 +61,10 @@ inline Camera frontCamera() {
 }
 
 // The radiance coefficients the renderer's GPU projection computes, on the CPU: the residual's exact
-// projection plus the lights' cap mismatch.
+// projection plus its offset (the lights' cap mismatch; under a ground, the ground below the horizon).
 inline sh::ShCoeffs residualCoefficients(const Renderer& r) {
     return sh::withCapMismatch(sh::projectExact(RendererInspection(r).residual()),
-                               RendererInspection(r).capMismatch());
+                               RendererInspection(r).shOffset());
 }
 
 // A w x h renderer (one sample) lit by park.exr with its lights and the exact SH projection, and the
@@ -138,6 +139,70 @@ inline void writeDiff(const std::string& name, const ImageRGBA& got, const Image
         diff.data()[i] = glm::vec4(glm::abs(glm::vec3(got.data()[i] - want.data()[i])) * 10.0f, 1.0f);
     io::writeImage(dir / (name + "-got.exr"), got);
     io::writeImage(dir / (name + "-diff.png"), diff);
+}
+
+struct ShadingFigures {
+    double brightness = 0.0, error = 0.0;
+    int pixels = 0;
+};
+
+// The object's luminance, 3 x 3 box means over pixels whose whole box is covered (alpha above 0.999 in
+// both renders); -1 elsewhere.
+inline Image<float> boxLuminance(const ImageRGBA& img, const Image<unsigned char>& inside) {
+    Image<float> out(img.width(), img.height(), -1.0f);
+    for (int y = 1; y < img.height() - 1; ++y)
+        for (int x = 1; x < img.width() - 1; ++x) {
+            float s = 0.0f;
+            bool whole = true;
+            for (int j = -1; j <= 1; ++j)
+                for (int i = -1; i <= 1; ++i) {
+                    whole = whole && inside.at(x + i, y + j);
+                    s += luminance(glm::vec3(img.at(x + i, y + j)));
+                }
+            if (whole) out.at(x, y) = s / 9.0f;
+        }
+    return out;
+}
+
+// A scene file's scene rendered as its layers (the object and the shadow catcher's ratio) by `r`, the SH
+// projected and the AO computed first.
+inline ArPasses renderSceneLayers(Renderer& r, const Scene& scene) {
+    applyScene(r, scene);
+    r.projectSh();
+    r.computeAo();
+    return r.renderLayers(scene.camera, false);
+}
+
+// The object's shading against a path tracer's (Cycles: the object's radiance over nothing, its coverage as
+// alpha), on the luminance of the object's pixels that both renders cover whole, each a 3 x 3 box mean so
+// that the path tracer's noise does not count:
+//   brightness  the sum of arlight's over the sum of the truth's
+//   error       the mean of |arlight - truth| / truth
+inline ShadingFigures compareShading(const ImageRGBA& truth, const ImageRGBA& object) {
+    Image<unsigned char> inside(truth.width(), truth.height(), 0);
+    for (int y = 0; y < truth.height(); ++y)
+        for (int x = 0; x < truth.width(); ++x)
+            inside.at(x, y) = truth.at(x, y).a > 0.999f && object.at(x, y).a > 0.999f;
+    const Image<float> c = boxLuminance(truth, inside), a = boxLuminance(object, inside);
+    ShadingFigures f;
+    double sumA = 0.0, sumC = 0.0, err = 0.0;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+        const float tc = c.data()[i], ta = a.data()[i];
+        if (!(tc > 1e-4f)) continue;
+        sumA += ta, sumC += tc, err += std::abs(ta - tc) / tc, ++f.pixels;
+    }
+    f.brightness = sumC > 0.0 ? sumA / sumC : 0.0;
+    f.error = f.pixels ? err / f.pixels : 0.0;
+    return f;
+}
+
+// The test fails when a change takes a scene's shading further from the truth than `recorded` by more than
+// a margin (0.005 of brightness, 0.3% of mean error).
+inline void expectShadingNoWorse(const std::string& what, const ShadingFigures& f,
+                                 const ShadingFigures& recorded) {
+    EXPECT_LE(std::abs(f.brightness - 1.0), std::abs(recorded.brightness - 1.0) + 0.005)
+        << what << ": the brightness";
+    EXPECT_LE(f.error, recorded.error + 0.003) << what << ": the mean error";
 }
 
 }  // namespace arlight::render::testing

@@ -21,7 +21,7 @@ TEST_F(RenderTest, GpuShProjectionMatchesCpu) {
             method == ShMethod::Exact
                 ? residualCoefficients(r)
                 : sh::withCapMismatch(sh::projectUniform(RendererInspection(r).residual(), n),
-                                      RendererInspection(r).capMismatch());
+                                      RendererInspection(r).shOffset());
         const sh::ShCoeffs cpuE = sh::convolveCosine(cpuL);
         // Exact: float against double sums. Uniform: GPU bilinear filtering has coarse fixed-point weights
         // (8 bits on llvmpipe), which matters when a few samples land next to the sun.

@@ -89,8 +89,10 @@ ShadowScene renderSphereOnPlane(double sunHalfAngle, int shadowedLights) {
     io::Mesh sphere = io::uvSphere(kSphereRadius, 96, 192);
     r.setMesh(sphere, glm::translate(glm::mat4(1.0f), kSphereCentre));
     r.setMaterialOverride(MaterialOverride{glm::vec3(kSphereAlbedo), 0.0f, 1.0f, 0.0f});
-    r.setGround(GroundPlane{0.0f, 6.0f, MaterialOverride{glm::vec3(kGroundAlbedo), 0.0f, 1.0f, 0.0f}, false,
-                            std::nullopt});
+    GroundPlane ground{0.0f, 6.0f, MaterialOverride{glm::vec3(kGroundAlbedo), 0.0f, 1.0f, 0.0f}, false,
+                       std::nullopt};
+    ground.lightsObject = false;  // the reference's sphere sees the probe's black ground below it
+    r.setGround(ground);
     AoOptions ao;
     ao.enabled = false;  // the sphere is convex, and the test is about the lights
     r.setAmbientOcclusion(ao);

@@ -67,6 +67,7 @@ void Viewer::applyControls() {
     r.setAmbientOcclusion(d.ao);
     r.setShadows(d.shadows);
     r.setGroundEnvironmentShadow(d.ground.environmentShadow);
+    r.setGroundLightsObject(d.ground.lightsObject);
     r.setMaterialOverride(d.material.enabled ? std::optional(render::materialOverride(d.material))
                                              : std::nullopt);
     r.setPost(render::postSettings(d), d.post.brighten, d.post.darken);

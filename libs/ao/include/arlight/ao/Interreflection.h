@@ -63,9 +63,29 @@ std::vector<glm::vec3> bounceAt(const Surfels& surfels, const SurfelTree& tree,
                                 std::span<const glm::vec3> normals, std::span<const float> accessibility,
                                 const InterreflectionSettings& settings = {});
 
+/// Discs that emit light from their front faces and are not surfels (a ground under the model): centres,
+/// unit normals, areas and radiosity (the irradiance units times albedo), one each per disc.
+struct DiscEmitters {
+    std::vector<glm::vec3> positions, normals;
+    std::vector<float> areas;
+    std::vector<glm::vec3> radiosity;
+};
+
+/// The irradiance `emitters` give each surfel (radiosity may be negative: a change of light), the
+/// disc-to-point form factor F = A cos_e cos_i / (pi r^2 + A) summed over every disc in front of the surfel
+/// and facing it, times the surfel's accessibility (the share of its hemisphere the surfels leave open:
+/// what they hide of the emitters). All pairs: O(surfels x discs). Throws Error on a size mismatch.
+std::vector<glm::vec3> irradianceFromDiscs(const Surfels& surfels, std::span<const float> accessibility,
+                                           const DiscEmitters& emitters);
+
+/// 1 when a ray from `origin` along the unit direction `dir` meets none of the surfels' discs but `skip`'s
+/// (radii grown by sqrt 2, so that the discs close the surface's gaps), else 0.
+float discVisibilityFrom(const Surfels& surfels, const SurfelTree& tree, glm::vec3 origin, glm::vec3 dir,
+                         std::uint32_t skip = UINT32_MAX);
+
 /// 1 when a ray from surfel i (lifted off it by half its disc radius) along the unit direction `dir`
-/// meets none of the other surfels' discs (radii grown by sqrt 2, so that the discs close the surface's
-/// gaps), else 0; 0 as well when `dir` is below the surfel's tangent plane.
+/// meets none of the other surfels' discs (discVisibilityFrom), else 0; 0 as well when `dir` is below the
+/// surfel's tangent plane.
 float discVisibility(const Surfels& surfels, const SurfelTree& tree, std::uint32_t i, glm::vec3 dir);
 
 }  // namespace arlight::ao

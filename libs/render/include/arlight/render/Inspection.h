@@ -21,8 +21,9 @@ class RendererInspection {
     /// The residual environment the GPU projection and the prefiltered cube read (the environment itself
     /// when no lights were extracted).
     const envmap::EnvMap& residual() const;
-    /// What the GPU projection adds to the residual's (the lights' cap mismatch, sh/Lights.h).
-    const sh::ShCoeffs& capMismatch() const;
+    /// What the GPU projection adds to the residual's: the lights' cap mismatch (sh/Lights.h) and, under a
+    /// ground, the probe's lower hemisphere replaced by the ground (GroundPlane::lightsObject).
+    const sh::ShCoeffs& shOffset() const;
     /// The prefiltered cube as uploaded by setEnvironment (CPU-built; empty after updateEnvironment).
     const envmap::PrefilteredCube& prefiltered() const;
     /// The prefiltered cube the shading reads, read back from the GPU (arlight's face layout).
@@ -36,6 +37,12 @@ class RendererInspection {
     /// The per-vertex interreflection the object is shaded with (mesh vertex order, probe units; all 0 when
     /// off).
     std::vector<glm::vec3> readBounce() const;
+    /// The per-vertex light the ground under the object changes (GroundPlane::lightsObject; mesh vertex
+    /// order, probe units; all 0 without a ground or when off), added to the interreflection's.
+    std::vector<glm::vec3> readGroundLight() const;
+    /// The ground's diffuse albedo as its light onto the object takes it (a catcher's estimated from the
+    /// probe); 0 without a ground.
+    glm::vec3 groundAlbedo() const;
     /// Whether AO runs on the GPU with the current options (AoDevice::Auto resolved).
     bool aoOnGpu() const;
     /// The ground's per-vertex accessibility (kGroundGrid^2, row-major, or the proxy's; empty without one).

@@ -3,11 +3,14 @@
 // each with the resources it reads and writes; the names are the timing's):
 //   sh projection      the residual probe onto 9 SH coefficients on the GPU (sh::GpuProjection: the
 //                      paper's uniform N x N sampling or the exact per-texel sum, plus the lights' cap
-//                      mismatch (sh/Lights.h), clamped-cosine factors,
-//                      optional window and temporal smoothing). A changing environment (updateEnvironment)
-//                      also has its prefiltered cube rebuilt on the GPU (envmap::GpuPrefilter).
+//                      mismatch (sh/Lights.h) and, under a ground, the ground below the horizon in place
+//                      of the probe's lower hemisphere (GroundPlane::lightsObject), clamped-cosine
+//                      factors, optional window and temporal smoothing). A changing environment
+//                      (updateEnvironment) also has its prefiltered cube rebuilt on the GPU
+//                      (envmap::GpuPrefilter).
 //   ambient occlusion  the object's per-vertex AO (ao module, GPU or CPU), when the mesh moved, and the
-//                      ground's, ray traced against it.
+//                      ground's, ray traced against it; the object's interreflection, its light onto the
+//                      ground, and what the object's shadow takes from the ground's light onto it.
 //   shadow maps        one orthographic depth map per shadowed light (the brightest kMaxShadowedLights of
 //                      the lights extracted from the probe), fitted to the object; object and ground cast.
 //   background         the environment through the camera, or a background plate texel for pixel.
@@ -112,6 +115,11 @@ struct GroundPlane {
     /// The object's occlusion of the ground weighed by the light of each direction (the residual
     /// environment's SH: the object takes more where it hides a brighter sky), not uniform.
     bool environmentShadow = true;
+    /// The ground lights the object as the object leaves it: the probe's ground lights the object from
+    /// below as it is without the object, so what the object's shadow takes from the ground's light (and
+    /// what its own light adds) is taken from the object's lower side, with the ground's albedo (a
+    /// catcher's estimated from the probe: GroundReceiver::albedo).
+    bool lightsObject = true;
 };
 
 /// Vertices per side of the ground's grid (its ambient occlusion is computed at them).
@@ -210,6 +218,8 @@ class Renderer {
     /// The ground's GroundPlane::environmentShadow: its occlusion weighed by the sky or uniform (no rays
     /// are cast again: the counts are weighed anew). Nothing without a ground.
     void setGroundEnvironmentShadow(bool on);
+    /// The ground's GroundPlane::lightsObject. Nothing without a ground.
+    void setGroundLightsObject(bool on);
     /// A background plate (a photograph, linear RGBA, row 0 at the top) drawn instead of the environment,
     /// texel for pixel, or none (nullopt). The frame must then be the plate's size (drawFrame throws
     /// otherwise). With a catcher ground, the frame is the AR composite.

@@ -113,6 +113,7 @@ struct SceneDesc {
         float metallic = 0.0f, roughness = 1.0f, reflectance = 0.0f;
         std::filesystem::path proxy;  ///< a mesh of the real surroundings, world metres, instead of the plane
         bool environmentShadow = true;  ///< the occlusion weighed by the sky's light (GroundPlane)
+        bool lightsObject = true;       ///< the ground's light onto the object (GroundPlane)
     } ground;
     struct Animation {
         DeformKind deform = DeformKind::None;
