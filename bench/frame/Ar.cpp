@@ -80,7 +80,8 @@ void printArTable(const gpu::HeadlessContext& context, const nlohmann::ordered_j
     }
     std::printf(
         "\n  the light transport held against a path tracer (interreflection, the object's light onto the "
-        "ground, the ground's occlusion weighed by the sky), against the frame without it, in the same "
+        "ground, the ground's occlusion weighed by the sky, the ground's light onto the object), against the "
+        "frame without it, in the same "
         "run:\n");
     for (const auto& s : sizes) {
         const auto& t = s["light_transport"];
@@ -182,7 +183,8 @@ nlohmann::ordered_json outputTimes(render::Renderer& r, const render::Scene& sce
 namespace {
 
 // The light transport held against a path tracer (the interreflection with the object's light onto the
-// ground, and the ground's occlusion weighed by the sky) against the frame without them: two renderers,
+// ground, the ground's occlusion weighed by the sky, and the ground's light onto the object) against the
+// frame without them: two renderers,
 // each keeping its own AO, bounce and maps, their frames taken in turn; still (nothing recomputed) and
 // moving (the AO, the bounce and the ground's rays redone every frame).
 nlohmann::ordered_json lightTransportTimes(const render::Scene& scene, int frames, float dt) {
@@ -193,9 +195,11 @@ nlohmann::ordered_json lightTransportTimes(const render::Scene& scene, int frame
     ao.interreflection = 0;
     off.setAmbientOcclusion(ao);
     off.setGroundEnvironmentShadow(false);
+    off.setGroundLightsObject(false);
     ao.interreflection = std::max(1, scene.ao.interreflection);
     on.setAmbientOcclusion(ao);
     on.setGroundEnvironmentShadow(true);
+    on.setGroundLightsObject(true);
     off.render(scene.camera, dt);
     on.render(scene.camera, dt);
     using Frame = std::function<void()>;
@@ -244,10 +248,7 @@ int runArBench(int frames, bool json) {
         });
         const double draw = timeMs(frames, [&] { r.drawFrame(scene.camera); });
         // The draw's passes (each fenced by glFinish, one more frame).
-        r.setTiming(true);
-        r.drawFrame(scene.camera);
-        const render::PassTimings passes = r.lastTimings();
-        r.setTiming(false);
+        const render::PassTimings passes = passTimes(r, [&] { r.drawFrame(scene.camera); });
         const double post = timeMs(frames, [&] { r.applyPost(static_cast<float>(dt)); });
         const double still = timeMs(frames, [&] { r.render(scene.camera, static_cast<float>(dt)); });
         const double moving = timeMs(frames, [&] {

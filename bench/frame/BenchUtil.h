@@ -5,7 +5,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <vector>
+
+#include "arlight/render/Renderer.h"
 
 namespace arlight::bench {
 
@@ -56,6 +59,16 @@ std::vector<double> timeInterleavedMs(int runs, const std::vector<F>& fs, int wa
         medians.push_back(t[t.size() / 2]);
     }
     return medians;
+}
+
+/// The time of each pass of one more run of `frame` on `r` (each pass fenced by glFinish, so that they add
+/// up to about the frame; the fences cost a little).
+inline render::PassTimings passTimes(render::Renderer& r, const std::function<void()>& frame) {
+    r.setTiming(true);
+    frame();
+    render::PassTimings t = r.lastTimings();
+    r.setTiming(false);
+    return t;
 }
 
 }  // namespace arlight::bench

@@ -2,6 +2,7 @@
 // technique alone (Figures 9 to 12), at 1280x720 and 1920x1080, beside the paper's own figures (a
 // GeForce 7900 GTX, 2008). Each row times the whole frame (Renderer::render: SH projection, AO, draw,
 // post) with that row's techniques on, in the same run, on one renderer.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -40,19 +41,83 @@ void printFrameTable(const gpu::HeadlessContext& context, const nlohmann::ordere
                      std::size_t vertices, std::size_t triangles, int samples) {
     std::printf(
         "arlight bench frame: the paper's Figure 13 setting, Suzanne (%zu vertices, %zu triangles), "
-        "park.exr, MSAA %d\n",
-        vertices, triangles, samples);
+        "park.exr, %d samples asked, anti-aliasing auto (%s)\n",
+        vertices, triangles, samples,
+        gpu::softwareRenderer() ? "a software rasteriser: FXAA at one sample" : "a GPU: MSAA");
     std::printf("GL renderer %s (EGL %s), CPU threads %d; paper: GeForce 7900 GTX, 2008\n",
                 context.renderer().c_str(), context.platform().c_str(), threadCount());
+    std::printf(
+        "baseline: the same frame with %dx MSAA (the frame before it was re-planned for a software "
+        "rasteriser), timed in turn with it in the same run\n",
+        samples);
     for (const auto& s : sizes) {
         std::printf(
-            "\n  %dx%d                                                     frame ms     FPS  x IBL   paper\n",
+            "\n  %dx%d                                                     frame ms     FPS  x IBL  baseline "
+            " ratio   "
+            "paper\n",
             s["width"].get<int>(), s["height"].get<int>());
-        for (const auto& row : s["rows"])
-            std::printf("  %-60s %8.1f %7.1f %6.2f   %s\n", row["technique"].get<std::string>().c_str(),
-                        row["frame_ms"].get<double>(), row["fps"].get<double>(),
-                        row["ratio_to_ibl_alone"].get<double>(), row["paper"].get<std::string>().c_str());
+        for (const auto& row : s["rows"]) {
+            std::printf("  %-60s %8.1f %7.1f %6.2f %9.1f %6.2fx   %s\n",
+                        row["technique"].get<std::string>().c_str(), row["frame_ms"].get<double>(),
+                        row["fps"].get<double>(), row["ratio_to_ibl_alone"].get<double>(),
+                        row["baseline_ms"].get<double>(), row["ratio_to_baseline"].get<double>(),
+                        row["paper"].get<std::string>().c_str());
+            std::printf("     ");
+            for (const auto& [name, ms] : row["passes_ms"].items())
+                if (ms.get<double>() >= 0.05) std::printf(" %s %.1f,", name.c_str(), ms.get<double>());
+            std::printf("\n");
+        }
+        const auto& d = s["display_and_read_ms"];
+        std::printf(
+            "  the display pass and its 8-bit read back (FXAA in it today): %.1f ms, baseline %.1f ms\n",
+            d["today"].get<double>(), d["baseline"].get<double>());
     }
+}
+
+// One row: its techniques set on today's renderer and the baseline's, their frames timed in turn, and
+// the passes of one more of today's frames.
+nlohmann::ordered_json measureRow(const Row& row, const render::Scene& scene, render::Renderer& r,
+                                  render::Renderer& base, int frames) {
+    render::AoOptions ao = scene.ao;
+    ao.enabled = row.ao;
+    render::ShadowSettings shadows = scene.shadows;
+    shadows.lights = row.shadows ? render::kMaxShadowedLights : 0;
+    std::optional<post::PostSettings> p;
+    if (row.post) {
+        post::PostSettings s;
+        s.exposure.manual = !row.autoExposure;
+        s.bloom.mode = row.bloom;
+        s.glare = post::glarePreset(row.glare);
+        p = s;
+    }
+    for (render::Renderer* q : {&r, &base}) {
+        q->setAmbientOcclusion(ao);
+        q->setShadows(shadows);
+        q->setPost(p);
+    }
+    const float dt = 1.0f / 30.0f;
+    const auto frameOf = [&](render::Renderer& q) {
+        if (row.ao) q.updateMeshVertices(scene.mesh.positions, scene.mesh.normals);  // deforming: AO redone
+        q.render(scene.camera, dt);
+    };
+    const auto frame = [&] { frameOf(r); };
+    const std::vector<double> both =
+        timeInterleavedMs(frames, std::vector<std::function<void()>>{frame, [&] { frameOf(base); }});
+    const double ms = both[0];
+    // Where the time goes: each pass of one more frame, and what no pass holds (the CPU's work between
+    // them, the fences).
+    nlohmann::ordered_json passes = nlohmann::ordered_json::object();
+    double inPasses = 0.0;
+    for (const render::PassTime& t : passTimes(r, frame).passes) passes[t.name] = t.ms, inPasses += t.ms;
+    passes["outside the passes"] = std::max(0.0, ms - inPasses);
+    return {{"technique", row.name},
+            {"frame_ms", ms},
+            {"fps", 1000.0 / ms},
+            {"baseline_ms", both[1]},
+            {"ratio_to_baseline", ms / both[1]},
+            {"paper", row.paper},
+            {"paper_fps", row.paperFps},
+            {"passes_ms", passes}};
 }
 
 }  // namespace
@@ -85,43 +150,31 @@ int runFrameBench(int frames, bool json) {
         render::Scene scene = render::loadScene(desc);
         vertices = scene.mesh.positions.size(), triangles = scene.mesh.triangleCount(),
         samples = scene.samples;
-        render::Renderer r;
+        // Today's frame (the scene's anti-aliasing: auto) and the baseline it is measured against in the
+        // same run: the frame before the re-planning for a software rasteriser (4x MSAA everywhere).
+        render::Renderer r, base;
         render::applyScene(r, scene);
-        r.setShProjection(render::ShMethod::Uniform, 32, scene.shWindow);
+        render::applyScene(base, scene);
+        base.setAntialiasing(render::Antialiasing::Msaa);
+        for (render::Renderer* q : {&r, &base})
+            q->setShProjection(render::ShMethod::Uniform, 32, scene.shWindow);
         nlohmann::ordered_json out = nlohmann::ordered_json::array();
         double first = 0.0;
         for (const Row& row : rows) {
-            render::AoOptions ao = scene.ao;
-            ao.enabled = row.ao;
-            r.setAmbientOcclusion(ao);
-            render::ShadowSettings shadows = scene.shadows;
-            shadows.lights = row.shadows ? render::kMaxShadowedLights : 0;
-            r.setShadows(shadows);
-            std::optional<post::PostSettings> p;
-            if (row.post) {
-                post::PostSettings s;
-                s.exposure.manual = !row.autoExposure;
-                s.bloom.mode = row.bloom;
-                s.glare = post::glarePreset(row.glare);
-                p = s;
-            }
-            r.setPost(p);
-            const float dt = 1.0f / 30.0f;
-            const double ms = timeMs(frames, [&] {
-                if (row.ao)
-                    r.updateMeshVertices(scene.mesh.positions,
-                                         scene.mesh.normals);  // a deforming mesh: AO redone
-                r.render(scene.camera, dt);
-            });
-            if (out.empty()) first = ms;
-            out.push_back({{"technique", row.name},
-                           {"frame_ms", ms},
-                           {"fps", 1000.0 / ms},
-                           {"ratio_to_ibl_alone", ms / first},
-                           {"paper", row.paper},
-                           {"paper_fps", row.paperFps}});
+            nlohmann::ordered_json m = measureRow(row, scene, r, base, frames);
+            if (out.empty()) first = m["frame_ms"].get<double>();
+            m["ratio_to_ibl_alone"] = m["frame_ms"].get<double>() / first;
+            out.push_back(m);
         }
-        sizes.push_back({{"width", w}, {"height", h}, {"rows", out}});
+        // The display pass (not in the frames above: Renderer::render leaves the HDR frame), which holds
+        // the FXAA, with the 8-bit read back that a picture needs, on the last row's frames.
+        const std::vector<double> display = timeInterleavedMs(
+            frames, std::vector<std::function<void()>>{[&] { (void)r.readDisplay(0.0f); },
+                                                       [&] { (void)base.readDisplay(0.0f); }});
+        sizes.push_back({{"width", w},
+                         {"height", h},
+                         {"rows", out},
+                         {"display_and_read_ms", {{"today", display[0]}, {"baseline", display[1]}}}});
     }
     nlohmann::ordered_json j;
     j["renderer"] = context->renderer();

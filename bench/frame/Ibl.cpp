@@ -72,10 +72,7 @@ int runIblBench(int frames, int width, int height, int samples, bool json) {
     }
     // Per-pass times (each fenced by glFinish) of one 32 x 32 frame.
     renderer.setShProjection(render::ShMethod::Uniform, 32);
-    renderer.setTiming(true);
-    renderer.render(scene.camera);
-    const render::PassTimings pt = renderer.lastTimings();
-    renderer.setTiming(false);
+    const render::PassTimings pt = passTimes(renderer, [&] { renderer.render(scene.camera); });
     j["passes_ms"] = nlohmann::json::object();
     for (const render::PassTime& p : pt.passes) j["passes_ms"][p.name] = p.ms;
     renderer.setShProjection(render::ShMethod::Exact, 1);

@@ -80,6 +80,7 @@ ShadowDepthProgram::ShadowDepthProgram(const gpu::ShaderLibrary& lib)
 
 DisplayProgram::DisplayProgram(const gpu::ShaderLibrary& lib)
     : program(lib.build({"fullscreen.vert", "display.frag"})),
-      exposureScale(program.id(), "uExposureScale") {}
+      exposureScale(program.id(), "uExposureScale"),
+      fxaa(program.id(), "uFxaa") {}
 
 }  // namespace arlight::render

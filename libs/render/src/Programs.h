@@ -68,6 +68,7 @@ struct ShadowDepthProgram {
 struct DisplayProgram {
     gpu::Program program;
     gpu::Uniform<float> exposureScale;
+    gpu::Uniform<int> fxaa;
     explicit DisplayProgram(const gpu::ShaderLibrary& lib);
 };
 

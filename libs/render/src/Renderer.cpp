@@ -19,6 +19,7 @@
 #include "ShaderInterface.h"
 #include "ShadowMaps.h"
 #include "arlight/core/Error.h"
+#include "arlight/core/Log.h"
 #include "arlight/core/Math.h"
 #include "arlight/gpu/Context.h"
 #include "arlight/post/GpuPost.h"
@@ -71,6 +72,13 @@ struct Renderer::Impl {
     bool onObjectDepth = false;
     // Whether the targets hold the layers of drawLayers (until the next draw or resize).
     bool layersDrawn = false;
+    // Anti-aliasing: the mode, the sample count asked for, whether this frame has FXAA, and whether the
+    // log has said what Auto chose.
+    Antialiasing antialiasing = Antialiasing::Auto;
+    int samples = 4;
+    bool fxaa = false, saidFxaa = false;
+    // Whether this frame gets one sample a pixel and FXAA; reallocates the targets when that changes.
+    void chooseAntialiasing();
     // Whether the ground's occlusion needs weighing by the sky again (a new probe, rotation or ground).
     bool skyChanged = true;
     // Whether the object's interreflection needs computing again (new AO, probe, rotation or material).
@@ -370,6 +378,7 @@ void Renderer::Impl::encodeDisplay(float exposureEv) {
     glUseProgram(display.program.id());
     // The post chain's display-linear result, or the HDR frame times 2^exposure.
     display.exposureScale.set(postDone ? 1.0f : std::exp2(exposureEv));
+    display.fxaa.set(fxaa && layer == Layer::Composite ? 1 : 0);
     glBindTextureUnit(0, postDone ? gpuPost->resultTexture() : targets.resolved());
     glBindVertexArray(emptyVao.id());
     glDrawArrays(GL_TRIANGLES, 0, 3);
@@ -380,8 +389,27 @@ Renderer::Renderer() : mImpl(std::make_unique<Impl>()) {}
 Renderer::~Renderer() = default;
 
 void Renderer::resize(int width, int height, int samples) {
-    mImpl->targets.resize(width, height, samples);
+    mImpl->samples = samples;
+    mImpl->targets.resize(width, height, mImpl->fxaa ? 1 : samples);
     mImpl->layersDrawn = false;
+}
+
+void Renderer::setAntialiasing(Antialiasing mode) {
+    mImpl->antialiasing = mode;
+}
+
+void Renderer::Impl::chooseAntialiasing() {
+    const bool software = gpu::softwareRenderer();
+    const bool on = antialiasing == Antialiasing::Fxaa ||
+                    (antialiasing == Antialiasing::Auto && layer == Layer::Composite && !plate.present() &&
+                     software && samples > 1);
+    if (on && antialiasing == Antialiasing::Auto && !saidFxaa) {
+        saidFxaa = true;
+        log::info("anti-aliasing: FXAA at one sample a pixel instead of " + std::to_string(samples) +
+                  "x MSAA on this software rasteriser (output.antialias auto; msaa keeps MSAA)");
+    }
+    fxaa = on;
+    targets.resize(targets.width(), targets.height(), on ? 1 : samples);
 }
 
 void Renderer::setEnvironment(const envmap::EnvMap& env, const EnvironmentSettings& settings) {
@@ -506,6 +534,7 @@ void Renderer::drawFrame(const Camera& camera) {
     m.postDone = false;
     m.layersDrawn = false;
     if (!m.targets.ready()) throw Error("Renderer: resize() was not called");
+    if (!m.onObjectDepth) m.chooseAntialiasing();  // (the shadow layer draws on the object layer's targets)
     FrameContext ctx;
     ctx.cameraPosition = camera.position;
     ctx.viewProj =

@@ -153,6 +153,7 @@ Scene loadScene(const SceneDesc& d, std::optional<envmap::EnvMap> environment,
     s.width = s.plate ? s.plate->width() : d.output.width;
     s.height = s.plate ? s.plate->height() : d.output.height;
     s.samples = d.output.samples;
+    s.antialias = d.output.antialias;
     s.exposure = d.output.exposure;
     s.ao = d.ao;
     ao::validate(s.ao.settings);
@@ -179,6 +180,7 @@ std::optional<post::PostSettings> postSettings(const SceneDesc& d) {
 }
 
 void applyScene(Renderer& r, const Scene& s) {
+    r.setAntialiasing(s.antialias);
     r.resize(s.width, s.height, s.samples);
     r.setEnvironment(s.environment, s.environmentSettings);
     r.setMesh(s.mesh, s.model);

@@ -215,6 +215,15 @@ const Schema<D::Output>& outputSchema() {
         s.integer("width", &D::Output::width, 1, 16384, "Width", "px").flag = "--width";
         s.integer("height", &D::Output::height, 1, 16384, "Height", "px").flag = "--height";
         s.integer("samples", &D::Output::samples, 1, 8, "MSAA samples: 1, 2, 4 or 8");
+        s.choice(
+             "antialias", &D::Output::antialias,
+             std::vector<std::pair<std::string, Antialiasing>>{
+                 {"auto", Antialiasing::Auto}, {"msaa", Antialiasing::Msaa}, {"fxaa", Antialiasing::Fxaa}},
+             "`msaa`: `samples` MSAA; `fxaa`: one sample a pixel and FXAA on the 8-bit picture (an EXR "
+             "stays unfiltered); `auto`: FXAA on a software rasteriser (llvmpipe, where MSAA multiplies "
+             "every draw) for a frame without a background plate, MSAA elsewhere "
+             "([post.md](post.md#anti-aliasing))")
+            .flag = "--antialias";
         auto& ev = s.number("exposure", &D::Output::exposure, -30, 30,
                             "The HDR frame times 2^exposure before sRGB encoding (PNG only; EXR stays "
                             "linear); with the post chain metering, a compensation",

@@ -105,4 +105,60 @@ glm::vec3 shadeCpu(const SurfacePoint& s, const glm::vec3& n, const glm::vec3& v
            spec * specAlbedo * specularOcclusion(NoV, s.occlusion, s.roughness) + directSpec + s.emission;
 }
 
+namespace {
+
+// display.frag's tap: the frame at pixel position p (y up from the bottom row, pixel centres at + 0.5),
+// bilinear between texel centres, clamped at the edges, each texel exposed and clamped to [0, 1] first.
+glm::vec3 fxaaTap(const ImageRGBA& up, float scale, glm::vec2 p) {
+    const glm::vec2 q = p - 0.5f;
+    const glm::ivec2 i(static_cast<int>(std::floor(q.x)), static_cast<int>(std::floor(q.y)));
+    const glm::vec2 f = q - glm::vec2(i);
+    glm::vec3 c[4];
+    for (int k = 0; k < 4; ++k) {
+        const int x = std::clamp(i.x + (k & 1), 0, up.width() - 1),
+                  y = std::clamp(i.y + (k >> 1), 0, up.height() - 1);
+        c[k] = glm::clamp(glm::vec3(up.at(x, y)) * scale, glm::vec3(0.0f), glm::vec3(1.0f));
+    }
+    return glm::mix(glm::mix(c[0], c[1], f.x), glm::mix(c[2], c[3], f.x), f.y);
+}
+
+float fxaaLuma(const glm::vec3& c) {
+    return std::sqrt(glm::dot(c, glm::vec3(0.299f, 0.587f, 0.114f)));
+}
+
+}  // namespace
+
+ImageRGBA fxaaCpu(const ImageRGBA& frame, float exposureScale) {
+    const int w = frame.width(), h = frame.height();
+    // As the GPU sees it: row 0 at the bottom.
+    ImageRGBA up(w, h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) up.at(x, y) = frame.at(x, h - 1 - y);
+    ImageRGBA out(w, h);
+    constexpr float kReduceMin = 1.0f / 128.0f, kReduceMul = 1.0f / 8.0f, kSpanMax = 8.0f;
+    const auto tap = [&](glm::vec2 p) { return fxaaTap(up, exposureScale, p); };
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const glm::vec2 p(x + 0.5f, y + 0.5f);
+            // (n: -y, s: +y, as display.frag)
+            const float nw = fxaaLuma(tap(p + glm::vec2(-1.0f, -1.0f))),
+                        ne = fxaaLuma(tap(p + glm::vec2(1.0f, -1.0f)));
+            const float sw = fxaaLuma(tap(p + glm::vec2(-1.0f, 1.0f))),
+                        se = fxaaLuma(tap(p + glm::vec2(1.0f, 1.0f)));
+            const float m = fxaaLuma(tap(p));
+            const float lo = std::min({m, nw, ne, sw, se}), hi = std::max({m, nw, ne, sw, se});
+            glm::vec2 dir(-((nw + ne) - (sw + se)), (nw + sw) - (ne + se));
+            const float reduce = std::max((nw + ne + sw + se) * 0.25f * kReduceMul, kReduceMin);
+            dir = glm::clamp(dir / (std::min(std::abs(dir.x), std::abs(dir.y)) + reduce),
+                             glm::vec2(-kSpanMax), glm::vec2(kSpanMax));
+            const glm::vec3 a =
+                0.5f * (tap(p + dir * (1.0f / 3.0f - 0.5f)) + tap(p + dir * (2.0f / 3.0f - 0.5f)));
+            const glm::vec3 b = 0.5f * a + 0.25f * (tap(p - 0.5f * dir) + tap(p + 0.5f * dir));
+            const float lb = fxaaLuma(b);
+            const glm::vec3 c = lb < lo || lb > hi ? a : b;
+            out.at(x, h - 1 - y) = glm::vec4(c, std::clamp(up.at(x, y).a, 0.0f, 1.0f));
+        }
+    return out;
+}
+
 }  // namespace arlight::render

@@ -202,6 +202,68 @@ TEST_F(RenderTest, DisplayEncodingMatchesCpu) {
     EXPECT_LE(maxDiff, 1);
 }
 
+namespace {
+
+// A dark sphere before a uniform white probe (its outline the only edge) at w x h, `samples` a pixel and
+// `mode`; the display bytes at `ev`.
+std::vector<unsigned char> sphereDisplay(Renderer& r, int w, int h, int samples, Antialiasing mode,
+                                         float ev) {
+    r.setAntialiasing(mode);
+    r.resize(w, h, samples);
+    r.setEnvironment(envmap::sunAndSky({64, {}, glm::vec3(1.0f), glm::vec3(1.0f), 1}),
+                     EnvironmentSettings{0.0f, 1.0f, 16, 2, 8, {}});
+    r.setMesh(io::uvSphere(0.6f, 24, 48), glm::mat4(1.0f));
+    r.setMaterialOverride(MaterialOverride{glm::vec3(0.05f), 0.0f, 1.0f, 0.0f});
+    r.setShProjection(ShMethod::Exact, 1);
+    r.render(frontCamera());
+    return r.readDisplay(ev);
+}
+
+// The jaggies: over the rows that cross the outline, the mean of each row's largest step between
+// neighbouring pixels (green channel, codes). A hard edge steps all the way at once; a smooth one in parts.
+double largestSteps(const std::vector<unsigned char>& img, int w, int h) {
+    double sum = 0.0;
+    int rows = 0;
+    for (int y = 0; y < h; ++y) {
+        int most = 0;
+        for (int x = 0; x + 1 < w; ++x)
+            most =
+                std::max(most, std::abs(int(img[4 * (y * w + x) + 1]) - int(img[4 * (y * w + x + 1) + 1])));
+        if (most > 8) sum += most, ++rows;
+    }
+    return rows ? sum / rows : 0.0;
+}
+
+}  // namespace
+
+TEST_F(RenderTest, FxaaMatchesTheCpuReferenceAndSoftensEdges) {
+    const int w = 96, h = 64;
+    const float ev = -1.0f;
+    Renderer r;
+    const std::vector<unsigned char> gpu = sphereDisplay(r, w, h, 4, Antialiasing::Fxaa, ev);
+    // The one-sample frame FXAA read, through the CPU reference.
+    const std::vector<unsigned char> cpu = io::encodeSrgb8(fxaaCpu(r.readHdr(), std::exp2(ev)));
+    ASSERT_EQ(gpu.size(), cpu.size());
+    int off = 0, maxDiff = 0;
+    for (std::size_t i = 0; i < gpu.size(); ++i) {
+        const int d = std::abs(int(gpu[i]) - int(cpu[i]));
+        maxDiff = std::max(maxDiff, d);
+        off += d > 1;
+    }
+    std::printf("FXAA, GPU against CPU: %d of %zu bytes differ by more than 1 code (largest %d)\n", off,
+                gpu.size(), maxDiff);
+    EXPECT_LE(off, static_cast<int>(gpu.size() / 500)) << "rounding may flip a pixel's choice, not more";
+    // The outline's steps: FXAA spreads them over pixels as MSAA does, where one sample takes them at once.
+    Renderer r8, r1;
+    const std::vector<unsigned char> ref = sphereDisplay(r8, w, h, 8, Antialiasing::Msaa, ev);
+    const std::vector<unsigned char> aliased = sphereDisplay(r1, w, h, 1, Antialiasing::Msaa, ev);
+    const double hard = largestSteps(aliased, w, h), soft = largestSteps(gpu, w, h),
+                 msaa = largestSteps(ref, w, h);
+    std::printf("the outline's largest steps: one sample %.1f codes, FXAA %.1f, 8x MSAA %.1f\n", hard, soft,
+                msaa);
+    EXPECT_LT(soft, 0.75 * hard);
+}
+
 TEST_F(RenderTest, BackgroundFollowsTheLatLongConvention) {
     // A camera looking along +X sees the lat-long image's centre texel.
     ImageRGB img(64, 32, glm::vec3(0.0f));

@@ -38,12 +38,15 @@ check() {
     fi
 }
 
-# render NAME ARGS...: renders OUT/NAME.png and checks it.
+# render NAME ARGS...: renders OUT/NAME.png and checks it. With MSAA, whatever the renderer (what they hold
+# is the shading; output.antialias auto would pick FXAA on llvmpipe and MSAA on a GPU): demo-fxaa holds
+# the FXAA path.
 render() {
     local name=$1
     shift
-    local err
-    if ! err=$("$ARLIGHT" render "$@" -o "$OUT/$name.png" 2>&1 >/dev/null); then
+    local err aa=(--antialias msaa)
+    [[ " $* " == *" --antialias "* ]] && aa=()
+    if ! err=$("$ARLIGHT" render "${aa[@]}" "$@" -o "$OUT/$name.png" 2>&1 >/dev/null); then
         echo "FAIL $name: render failed: $err"
         failures=$((failures + 1))
         return
@@ -53,6 +56,7 @@ render() {
 
 # The shipped demo scenes.
 render demo --demo demo "${small[@]}"
+render demo-fxaa --demo demo --antialias fxaa "${small[@]}"
 render shadows --demo shadows "${small[@]}"
 render dazzle --demo dazzle "${small[@]}"
 render twist --demo twist --frames 1 "${small[@]}"
@@ -84,7 +88,7 @@ for feature in base normal occlusion emissive mask blend all; do
 done
 
 # The EGL device platform (an NVIDIA machine's path; Mesa offers a software device) draws the same demo.
-if ARLIGHT_EGL_PLATFORM=device "$ARLIGHT" render --demo demo "${small[@]}" -o "$OUT/demo-device.png" >/dev/null 2>&1 \
+if ARLIGHT_EGL_PLATFORM=device "$ARLIGHT" render --antialias msaa --demo demo "${small[@]}" -o "$OUT/demo-device.png" >/dev/null 2>&1 \
     && report=$("$ARLIGHT" diff "$GOLDEN/demo.png" "$OUT/demo-device.png" --min-psnr "$MIN_PSNR" 2>&1); then
     echo "ok   demo on the EGL device platform: $report"
 elif [ "${ARLIGHT_UPDATE_GOLDEN:-0}" != 1 ]; then

@@ -69,6 +69,13 @@ struct MaterialOverride {
 /// SwiftShader), where the CPU code runs several times faster on the same cores.
 enum class AoDevice { Auto, Gpu, Cpu };
 
+/// How a composite frame is anti-aliased. Msaa: the resize's sample count. Fxaa: one sample a pixel and
+/// FXAA in the display pass (its 8-bit picture; readHdr is not filtered). Auto: Fxaa on a software
+/// rasteriser (llvmpipe, where MSAA multiplies the cost of every draw) for a frame without a plate, MSAA
+/// elsewhere; the layers for a compositor (drawLayers) keep MSAA unless Fxaa is asked (their coverage is
+/// the composite's edge).
+enum class Antialiasing { Auto, Msaa, Fxaa };
+
 /// Ambient occlusion of the object.
 struct AoOptions {
     bool enabled = true;
@@ -175,6 +182,8 @@ class Renderer {
 
     /// Sets the frame size and MSAA sample count (1, 2, 4, 8); throws Error on a bad size.
     void resize(int width, int height, int samples);
+    /// How composite frames are anti-aliased (default Auto; the log says once what Auto chose).
+    void setAntialiasing(Antialiasing mode);
     /// Uploads an environment (any projection; converted to lat-long on the GPU side) and builds its
     /// prefiltered specular cube on the CPU.
     void setEnvironment(const envmap::EnvMap& env, const EnvironmentSettings& settings);

@@ -24,6 +24,7 @@ struct Scene {
     glm::vec3 shWindow{1.0f};  ///< Lanczos factors per band (1 = off)
     double shWindowWidth = 0;  ///< 0 = off
     int width = 960, height = 540, samples = 4;
+    Antialiasing antialias = Antialiasing::Auto;
     float exposure = 0.0f;
     AoOptions ao;
     ShadowSettings shadows;

@@ -61,10 +61,11 @@ struct SceneDesc {
     } camera;
     struct Output {
         int width = 960, height = 540;
-        int samples = 4;                  ///< MSAA samples (1, 2, 4, 8)
-        float exposure = 0.0f;            ///< EV added before display encoding
-        std::string videoCodec = "auto";  ///< auto | h264 | mpeg4 | mjpeg (capture::VideoCodec)
-        int videoQuality = 18;            ///< H.264's constant rate factor, 0 (lossless) .. 51
+        int samples = 4;                              ///< MSAA samples (1, 2, 4, 8)
+        Antialiasing antialias = Antialiasing::Auto;  ///< Renderer::setAntialiasing
+        float exposure = 0.0f;                        ///< EV added before display encoding
+        std::string videoCodec = "auto";              ///< auto | h264 | mpeg4 | mjpeg (capture::VideoCodec)
+        int videoQuality = 18;                        ///< H.264's constant rate factor, 0 (lossless) .. 51
     } output;
     struct Sh {
         ShMethod method = ShMethod::Exact;

@@ -22,6 +22,7 @@
 #include <span>
 #include <vector>
 
+#include "arlight/core/Image.h"
 #include "arlight/envmap/Prefilter.h"
 #include "arlight/sh/Basis.h"
 #include "arlight/sh/Lights.h"
@@ -63,5 +64,10 @@ glm::vec3 shadeCpu(const SurfacePoint& s, const glm::vec3& n, const glm::vec3& v
                    const sh::ShCoeffs& irradianceCoeffs, const envmap::PrefilteredCube* prefiltered,
                    const Image<glm::vec2>* dfg, const std::vector<sh::Light>& lights = {},
                    std::span<const float> visibility = {});
+
+/// The display pass's FXAA (display.frag; Lottes 2009, the console variant) on the CPU: `frame` (linear,
+/// row 0 at the top) times `exposureScale`, each texel clamped to [0, 1], anti-aliased; linear, alpha kept.
+/// Encode it with io::encodeSrgb8 for what the display shows.
+ImageRGBA fxaaCpu(const ImageRGBA& frame, float exposureScale);
 
 }  // namespace arlight::render
