@@ -75,6 +75,7 @@ struct Renderer::Impl {
     // Anti-aliasing: the mode, the sample count asked for, whether this frame has FXAA, and whether the
     // log has said what Auto chose.
     Antialiasing antialiasing = Antialiasing::Auto;
+    const bool software = gpu::softwareRenderer();  // (the renderer's context does not change)
     int samples = 4;
     bool fxaa = false, saidFxaa = false;
     // Whether this frame gets one sample a pixel and FXAA; reallocates the targets when that changes.
@@ -161,9 +162,15 @@ void Renderer::Impl::computeAo() {
         ground.invalidateAo();
         bounceChanged = true;
     }
+    // The environment's light, read back from the GPU once, by the first step that needs it.
+    std::optional<SkyLight> sky;
+    const auto skyLight = [&]() -> const SkyLight& {
+        if (!sky) sky = environment.skyLight();
+        return *sky;
+    };
     if (bounceChanged && object.present() && environment.ready()) {
         bounceChanged = false;
-        const SkyLight light = environment.skyLight();
+        const SkyLight& light = skyLight();
         std::optional<glm::vec3> albedo;
         if (override_) albedo = override_->baseColor * (1.0f - override_->metallic);
         object.computeBounce(light, albedo);
@@ -187,8 +194,7 @@ void Renderer::Impl::computeAo() {
         const std::vector<float> acc = object.surfelAccessibility();
         if (!acc.empty() && environment.ready())
             object.setGroundLight(ground.lightOnObject(*object.surfels(), object.bounceTree(), acc,
-                                                       environment.skyLight(), object.centre(),
-                                                       object.radius()));
+                                                       skyLight(), object.centre(), object.radius()));
         else
             object.setGroundLight({});
     }
@@ -399,7 +405,6 @@ void Renderer::setAntialiasing(Antialiasing mode) {
 }
 
 void Renderer::Impl::chooseAntialiasing() {
-    const bool software = gpu::softwareRenderer();
     const bool on = antialiasing == Antialiasing::Fxaa ||
                     (antialiasing == Antialiasing::Auto && layer == Layer::Composite && !plate.present() &&
                      software && samples > 1);
