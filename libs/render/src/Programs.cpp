@@ -78,9 +78,9 @@ ShadowDepthProgram::ShadowDepthProgram(const gpu::ShaderLibrary& lib)
       material(program.id()),
       baseAlpha(program.id(), "uBaseAlpha") {}
 
-DisplayProgram::DisplayProgram(const gpu::ShaderLibrary& lib)
-    : program(lib.build({"fullscreen.vert", "display.frag"})),
-      exposureScale(program.id(), "uExposureScale"),
-      fxaa(program.id(), "uFxaa") {}
+DisplayProgram::DisplayProgram(const gpu::ShaderLibrary& lib, bool fxaa)
+    : program(lib.build({"fullscreen.vert", "display.frag"},
+                        fxaa ? std::vector<std::string>{"FXAA"} : std::vector<std::string>{})),
+      exposureScale(program.id(), "uExposureScale") {}
 
 }  // namespace arlight::render

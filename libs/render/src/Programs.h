@@ -64,12 +64,11 @@ struct ShadowDepthProgram {
     explicit ShadowDepthProgram(const gpu::ShaderLibrary& lib);
 };
 
-/// fullscreen.vert + display.frag: a frame encoded to 8-bit sRGB.
+/// fullscreen.vert + display.frag: a frame encoded to 8-bit sRGB, with FXAA first when `fxaa`.
 struct DisplayProgram {
     gpu::Program program;
     gpu::Uniform<float> exposureScale;
-    gpu::Uniform<int> fxaa;
-    explicit DisplayProgram(const gpu::ShaderLibrary& lib);
+    DisplayProgram(const gpu::ShaderLibrary& lib, bool fxaa);
 };
 
 }  // namespace arlight::render

@@ -49,7 +49,9 @@ struct Renderer::Impl {
     gpu::ShaderLibrary shaders = rendererShaders();
     BackgroundProgram background{shaders, false}, backgroundPlate{shaders, true};
     MeshProgram mesh{shaders, false}, catcher{shaders, true};
-    DisplayProgram display{shaders};
+    DisplayProgram display{shaders, false}, displayFxaa{shaders, true};
+    // FXAA's taps between texels (display.frag).
+    gpu::Sampler linearClamp = gpu::createSampler(GL_LINEAR, GL_CLAMP_TO_EDGE);
     IblEnvironment environment;
     ObjectMesh object;
     GroundReceiver ground;
@@ -381,13 +383,15 @@ void Renderer::Impl::encodeDisplay(float exposureEv) {
     glBindFramebuffer(GL_FRAMEBUFFER, targets.displayFramebuffer());
     glViewport(0, 0, targets.width(), targets.height());
     glDisable(GL_DEPTH_TEST);
-    glUseProgram(display.program.id());
+    const DisplayProgram& p = fxaa && layer == Layer::Composite ? displayFxaa : display;
+    glUseProgram(p.program.id());
     // The post chain's display-linear result, or the HDR frame times 2^exposure.
-    display.exposureScale.set(postDone ? 1.0f : std::exp2(exposureEv));
-    display.fxaa.set(fxaa && layer == Layer::Composite ? 1 : 0);
+    p.exposureScale.set(postDone ? 1.0f : std::exp2(exposureEv));
     glBindTextureUnit(0, postDone ? gpuPost->resultTexture() : targets.resolved());
+    glBindSampler(0, linearClamp.id());
     glBindVertexArray(emptyVao.id());
     glDrawArrays(GL_TRIANGLES, 0, 3);
+    glBindSampler(0, 0);
 }
 
 Renderer::Renderer() : mImpl(std::make_unique<Impl>()) {}

@@ -108,7 +108,8 @@ glm::vec3 shadeCpu(const SurfacePoint& s, const glm::vec3& n, const glm::vec3& v
 namespace {
 
 // display.frag's tap: the frame at pixel position p (y up from the bottom row, pixel centres at + 0.5),
-// bilinear between texel centres, clamped at the edges, each texel exposed and clamped to [0, 1] first.
+// bilinear between texel centres, clamped at the edges (the sampler's linear filter), then exposed and
+// clamped to [0, 1].
 glm::vec3 fxaaTap(const ImageRGBA& up, float scale, glm::vec2 p) {
     const glm::vec2 q = p - 0.5f;
     const glm::ivec2 i(static_cast<int>(std::floor(q.x)), static_cast<int>(std::floor(q.y)));
@@ -117,9 +118,10 @@ glm::vec3 fxaaTap(const ImageRGBA& up, float scale, glm::vec2 p) {
     for (int k = 0; k < 4; ++k) {
         const int x = std::clamp(i.x + (k & 1), 0, up.width() - 1),
                   y = std::clamp(i.y + (k >> 1), 0, up.height() - 1);
-        c[k] = glm::clamp(glm::vec3(up.at(x, y)) * scale, glm::vec3(0.0f), glm::vec3(1.0f));
+        c[k] = glm::vec3(up.at(x, y));
     }
-    return glm::mix(glm::mix(c[0], c[1], f.x), glm::mix(c[2], c[3], f.x), f.y);
+    return glm::clamp(glm::mix(glm::mix(c[0], c[1], f.x), glm::mix(c[2], c[3], f.x), f.y) * scale,
+                      glm::vec3(0.0f), glm::vec3(1.0f));
 }
 
 float fxaaLuma(const glm::vec3& c) {
