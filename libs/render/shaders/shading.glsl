@@ -9,7 +9,11 @@
 #include "latlong.glsl"
 #include "sh_basis.glsl"
 
-layout(std430, binding = SSBO_COEFFS) readonly buffer Coeffs { vec4 shRadiance[9]; vec4 shIrradiance[9]; };
+// Read as a uniform block, not a storage buffer: the compute pass writes it as one, but a uniform block's
+// loads are one for all the pixels of a draw on a software rasteriser, where a storage buffer's are a
+// gather per pixel (20 ms of the 63 ms object draw at 1280x720 on llvmpipe). vec4 arrays lay out alike in
+// std140 and std430.
+layout(std140, binding = UBO_COEFFS) uniform Coeffs { vec4 shRadiance[9]; vec4 shIrradiance[9]; };
 
 vec3 shIrradianceAt(vec3 n) {
     float b[9];

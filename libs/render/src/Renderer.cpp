@@ -368,8 +368,7 @@ void Renderer::Impl::drawObjectAndGround(const FrameContext& ctx) {
     glDepthFunc(GL_LESS);
     glUseProgram(mesh.program.id());
     setFrameUniforms(mesh, ctx);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, shader::SSBO_COEFFS,
-                     environment.projection().coefficientBuffer());
+    glBindBufferBase(GL_UNIFORM_BUFFER, shader::UBO_COEFFS, environment.projection().coefficientBuffer());
     glBindTextureUnit(shader::UNIT_PREFILTERED, environment.prefilter().cube());
     glBindTextureUnit(shader::UNIT_DFG, dfgTex.id());
     if (!onObjectDepth) drawObject(mesh, ctx.cameraPosition);

@@ -30,8 +30,7 @@
     X(ALPHA_OPAQUE, 0) /* io::AlphaMode, as uAlphaMode */                                    \
     X(ALPHA_MASK, 1)                                                                         \
     X(ALPHA_BLEND, 2)                                                                        \
-    X(SSBO_PARTIALS, 0) /* SH projection: per-group partial sums */                          \
-    X(SSBO_COEFFS, 1)   /* SH radiance and irradiance coefficients */
+    X(UBO_COEFFS, 1) /* SH radiance and irradiance coefficients (sh::GpuProjection's buffer) */
 
 namespace arlight::render::shader {
 

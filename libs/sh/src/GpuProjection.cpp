@@ -94,7 +94,8 @@ void GpuProjection::project(unsigned texture, int width, int height, GpuMethod m
     m.reduce.offset.set(std::span<const glm::vec3>(offset));
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, SSBO_COEFFS, m.coeffs.id());
     glDispatchCompute(1, 1, 1);
-    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
+    // (The renderer reads the coefficients as a uniform block.)
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT | GL_UNIFORM_BARRIER_BIT);
 }
 
 unsigned GpuProjection::coefficientBuffer() const {
