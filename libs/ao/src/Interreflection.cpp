@@ -39,44 +39,123 @@ std::vector<glm::vec3> nodeMeans(const Surfels& s, const SurfelTree& tree, std::
     return mean;
 }
 
-// What the surfels' radiosity `b` (node means `nodeB`) gives a receiver at p with normal n, surfel
-// `self` excluded (none: any value past the end), whose hemisphere is `blocked` hidden (the header's
-// formula).
-glm::vec3 gatherAt(const Surfels& s, const SurfelTree& tree, const std::vector<glm::vec3>& nodeB,
-                   std::span<const glm::vec3> b, glm::vec3 p, glm::vec3 n, std::uint32_t self, float blocked,
-                   const InterreflectionSettings& st) {
+// A group of receivers (TreeWalk.h: lanes) for the gather: each one's own surfel (`self`: none is any value
+// past the end) and the part of its hemisphere hidden (`blocked`).
+struct GatherGroup {
+    LaneReceivers r;
+    Lanes weight;
+    std::uint32_t self[kLanes];
+    float blocked[kLanes];
+};
+
+// A group's gathered light per channel, and its form factors' sum, lane by lane.
+struct GatherSums {
+    Lanes r{}, g{}, b{}, form{};
+    [[gnu::always_inline]] void add(const Lanes& f, glm::vec3 v) {
+#pragma omp simd
+        for (int l = 0; l < kLanes; ++l) {
+            r.v[l] += f.v[l] * v.x, g.v[l] += f.v[l] * v.y, b.v[l] += f.v[l] * v.z;
+            form.v[l] += f.v[l];
+        }
+    }
+    // The header's scale: the gathered light over the form factors' sum, times the blocked part.
+    void result(const float* blocked, glm::vec3* out) const {
+        for (int l = 0; l < kLanes; ++l)
+            out[l] =
+                glm::vec3(r.v[l], g.v[l], b.v[l]) *
+                std::min(std::clamp(blocked[l], 0.0f, 1.0f) / std::max(form.v[l], 1e-12f), kMaxBounceScale);
+    }
+};
+
+// What the surfels' radiosity `b` (node means `nodeB`) gives each receiver of the group (the header's
+// formula), into out[0 .. kLanes).
+__attribute__((target_clones("avx2", "default"))) void gatherLanes(
+    const Surfels& s, const SurfelTree& tree, const std::vector<glm::vec3>& nodeB,
+    std::span<const glm::vec3> b, const GatherGroup& g, const InterreflectionSettings& st, glm::vec3* out) {
     const auto& nodes = tree.nodes();
-    glm::vec3 sum(0.0f);
-    float form = 0.0f;
+    GatherSums sums;
     // The emitter's front faces the receiver: its normal negated in the occlusion's back-face term.
-    walkTree(
-        tree, p, st.opening, st.blendBand,
-        [&](const TreeNode& nd, glm::vec3 d, float w) {
-            const float f = w * discFormFactor(d, -glm::vec3(nd.nx, nd.ny, nd.nz), nd.area, n);
-            sum += f * nodeB[static_cast<std::size_t>(&nd - nodes.data())];
-            form += f;
+    walkTreeLanes(
+        tree, g.r.x, g.r.y, g.r.z, g.weight, st.opening, st.blendBand,
+        [&](const TreeNode& nd, const Lanes& w) {
+            Lanes f;
+            discFormFactorLanes(g.r, glm::vec3(nd.px, nd.py, nd.pz), -glm::vec3(nd.nx, nd.ny, nd.nz), nd.area,
+                                w, f);
+            sums.add(f, nodeB[static_cast<std::size_t>(&nd - nodes.data())]);
         },
-        [&](std::uint32_t j, float w) {
-            if (j == self) return;
-            const float f = w * discFormFactor(s.position(j) - p, -s.normal(j), s.area()[j], n);
-            sum += f * b[j];
-            form += f;
+        [&](std::uint32_t j, const Lanes& w) {
+            Lanes wj, f;
+#pragma omp simd
+            for (int l = 0; l < kLanes; ++l) wj.v[l] = g.self[l] == j ? 0.0f : w.v[l];
+            discFormFactorLanes(g.r, s.position(j), -s.normal(j), s.area()[j], wj, f);
+            sums.add(f, b[j]);
         });
-    return sum * std::min(std::clamp(blocked, 0.0f, 1.0f) / std::max(form, 1e-12f), kMaxBounceScale);
+    sums.result(g.blocked, out);
 }
 
-// One bounce onto the surfels themselves.
+// The gather for n receivers (point, normal, own surfel, hidden part of the hemisphere of receiver k:
+// receiver(k, p, n, self, blocked)), grouped in their order, into out.
+template <class Receiver>
+void gatherAll(const Surfels& s, const SurfelTree& tree, const std::vector<glm::vec3>& nodeB,
+               std::span<const glm::vec3> b, std::int64_t n, const InterreflectionSettings& st,
+               Receiver&& receiver, std::span<glm::vec3> out) {
+    forEachGroup(n, [&](std::int64_t first, int count) {
+        GatherGroup g;
+        std::size_t at[kLanes];
+        for (int l = 0; l < kLanes; ++l) {
+            glm::vec3 p, nr;
+            at[l] = receiver(first + std::min(l, count - 1), p, nr, g.self[l], g.blocked[l]);
+            setLane(g.r, g.weight, l, p, nr, l < count);
+        }
+        glm::vec3 result[kLanes];
+        gatherLanes(s, tree, nodeB, b, g, st, result);
+        for (int l = 0; l < count; ++l) out[at[l]] = result[l];
+    });
+}
+
+// The gather of one group of receivers from the occlusion's recorded walk (Interactions.h): the recorded
+// front-face form factors times the emitters' radiosity (the nodes' means `nodeB`, the surfels' `b`).
+__attribute__((target_clones("avx2", "default"))) void replayGather(const Interactions::Group& rec,
+                                                                    const std::vector<glm::vec3>& nodeB,
+                                                                    std::span<const glm::vec3> b,
+                                                                    const float* blocked, glm::vec3* out) {
+    GatherSums sums;
+    for (std::size_t k = 0; k < rec.nodes.size(); ++k) sums.add(rec.nodeGather[k], nodeB[rec.nodes[k]]);
+    for (std::size_t k = 0; k < rec.surfels.size(); ++k) sums.add(rec.surfelGather[k], b[rec.surfels[k]]);
+    sums.result(blocked, out);
+}
+
+// One bounce onto the surfels themselves (receivers in tree order: neighbours walk alike), from the
+// occlusion's recorded walk where it matches.
 std::vector<glm::vec3> gather(const Surfels& s, const SurfelTree& tree, std::span<const float> acc,
-                              std::span<const glm::vec3> b, const InterreflectionSettings& st) {
+                              std::span<const glm::vec3> b, const InterreflectionSettings& st,
+                              const Interactions* recorded) {
     const std::vector<glm::vec3> nodeB = nodeMeans(s, tree, b);
     std::vector<glm::vec3> out(s.size(), glm::vec3(0.0f));
-    parallelFor(
-        static_cast<std::int64_t>(s.size()),
-        [&](std::int64_t slot) {
+    const auto n = static_cast<std::int64_t>(s.size());
+    if (recorded && recorded->matches(s.size(), st.opening, st.blendBand)) {
+        forEachGroup(n, [&](std::int64_t first, int count) {
+            float blocked[kLanes];
+            std::uint32_t index[kLanes];
+            for (int l = 0; l < kLanes; ++l) {
+                index[l] = tree.order()[static_cast<std::size_t>(first + std::min(l, count - 1))];
+                blocked[l] = 1.0f - acc[index[l]];
+            }
+            glm::vec3 result[kLanes];
+            replayGather(recorded->groups[static_cast<std::size_t>(first / kLanes)], nodeB, b, blocked,
+                         result);
+            for (int l = 0; l < count; ++l) out[index[l]] = result[l];
+        });
+        return out;
+    }
+    gatherAll(
+        s, tree, nodeB, b, n, st,
+        [&](std::int64_t slot, glm::vec3& p, glm::vec3& nr, std::uint32_t& self, float& blocked) {
             const std::uint32_t i = tree.order()[static_cast<std::size_t>(slot)];
-            out[i] = gatherAt(s, tree, nodeB, b, s.position(i), s.normal(i), i, 1.0f - acc[i], st);
+            p = s.position(i), nr = s.normal(i), self = i, blocked = 1.0f - acc[i];
+            return static_cast<std::size_t>(i);
         },
-        16);
+        out);
     return out;
 }
 
@@ -93,7 +172,7 @@ void validate(const InterreflectionSettings& st) {
 
 std::vector<glm::vec3> bounceIrradiance(const Surfels& s, const SurfelTree& tree, std::span<const float> acc,
                                         std::span<const glm::vec3> direct, std::span<const glm::vec3> albedo,
-                                        const InterreflectionSettings& st) {
+                                        const InterreflectionSettings& st, const Interactions* recorded) {
     validate(st);
     const std::size_t n = s.size();
     if (acc.size() != n || direct.size() != n || albedo.size() != n)
@@ -103,7 +182,7 @@ std::vector<glm::vec3> bounceIrradiance(const Surfels& s, const SurfelTree& tree
     std::vector<glm::vec3> bounce(n, glm::vec3(0.0f)), radiosity(n);
     for (int k = 0; k < st.bounces; ++k) {
         for (std::size_t i = 0; i < n; ++i) radiosity[i] = albedo[i] * (direct[i] + bounce[i]);
-        bounce = gather(s, tree, acc, radiosity, st);
+        bounce = gather(s, tree, acc, radiosity, st, recorded);
     }
     return bounce;
 }
@@ -121,14 +200,14 @@ std::vector<glm::vec3> bounceAt(const Surfels& s, const SurfelTree& tree,
     if (s.empty()) return out;
     const std::vector<glm::vec3> nodeB = nodeMeans(s, tree, radiosity);
     const auto none = static_cast<std::uint32_t>(s.size());
-    parallelFor(
-        static_cast<std::int64_t>(points.size()),
-        [&](std::int64_t k) {
+    gatherAll(
+        s, tree, nodeB, radiosity, static_cast<std::int64_t>(points.size()), st,
+        [&](std::int64_t k, glm::vec3& p, glm::vec3& n, std::uint32_t& self, float& blocked) {
             const auto i = static_cast<std::size_t>(k);
-            out[i] = gatherAt(s, tree, nodeB, radiosity, points[i], glm::normalize(normals[i]), none,
-                              1.0f - accessibility[i], st);
+            p = points[i], n = glm::normalize(normals[i]), self = none, blocked = 1.0f - accessibility[i];
+            return i;
         },
-        64);
+        out);
     return out;
 }
 

@@ -31,11 +31,6 @@ Receiver makeReceiver(const Surfels& s, std::uint32_t i, EmitterSide side) {
     return {p, n, p + lift * n, i, side == EmitterSide::Back ? 1.0f : -1.0f};
 }
 
-// The far-field disc of a shadow model.
-float discTerm(ShadowModel m, glm::vec3 d, glm::vec3 nE, float area, glm::vec3 nR) {
-    return m == ShadowModel::Bunnell ? discShadow(d, nE, area, nR) : discFormFactor(d, nE, area, nR);
-}
-
 // Triangle model: how much of emitter j's disc is replaced by its exact triangles, 1 within nearDistance
 // disc radii, 0 beyond 1.5 times that, smooth between (and 1 for the receiver's own triangles).
 float nearWeight(const Surfels& s, std::uint32_t j, const Receiver& r, float nearDistance) {
@@ -46,45 +41,39 @@ float nearWeight(const Surfels& s, std::uint32_t j, const Receiver& r, float nea
     return 1.0f - smoothstep(nearDistance, 1.5f * nearDistance, dist / radius);
 }
 
-// The triangle model's near-field correction for one receiver: for each near emitter j (weight w_j),
+// The triangle model's near field of one receiver, for every pass: for each near emitter j (weight w_j),
 // w_j * (exact_j - disc_j) * A(j), exact_j being a third of the form factors of j's triangles. Each
-// triangle's form factor is computed once, for all its near corners together. `near` lists the
-// near emitters (found by the caller), the receiver's own surfel included.
-float nearCorrection(const Surfels& s, const Receiver& r, const Settings& st, const float* acc,
-                     const std::vector<std::uint32_t>& near) {
+// triangle's form factor is computed once, for all its near corners together. `near` lists the near
+// emitters (found by the caller), the receiver's own surfel included.
+void buildNearField(const Surfels& s, const Receiver& r, const Settings& st,
+                    const std::vector<std::uint32_t>& near, detail::NearField& out) {
     const auto& off = s.adjacencyOffsets();
     const auto& tris = s.triangles();
-    float sum = 0.0f;
+    out.discs.clear();
+    out.triangles.clear();
     for (std::uint32_t j : near) {
         const float w = nearWeight(s, j, r, st.nearDistance);
         if (!(w > 0.0f)) continue;
         if (j != r.index)
-            sum -= w * discFormFactor(s.position(j) - r.p, r.side * s.normal(j), s.area()[j], r.n) * acc[j];
+            out.discs.push_back(
+                {j, w * discFormFactor(s.position(j) - r.p, r.side * s.normal(j), s.area()[j], r.n)});
         for (std::uint32_t k = off[j]; k < off[j + 1]; ++k) {
             const std::uint32_t t = s.adjacentTriangles()[k] * 3;
-            const std::uint32_t c[3] = {tris[t], tris[t + 1], tris[t + 2]};
-            float wc[3], weighted = 0.0f;
+            detail::NearField::Triangle tri{{tris[t], tris[t + 1], tris[t + 2]}, {}, 0.0f};
             bool first = true;
             for (int q = 0; q < 3; ++q) {
-                wc[q] = c[q] == j ? w : nearWeight(s, c[q], r, st.nearDistance);
+                tri.weight[q] = tri.corner[q] == j ? w : nearWeight(s, tri.corner[q], r, st.nearDistance);
                 // Computed by the near corner of smallest index only.
-                if (wc[q] > 0.0f && c[q] < j) first = false;
-                weighted += wc[q] * acc[c[q]];
+                if (tri.weight[q] > 0.0f && tri.corner[q] < j) first = false;
             }
             if (!first) continue;
             // Front faces block when side = -1: the same triangle with the opposite winding.
-            const glm::vec3 a = s.position(c[0]), b = s.position(r.side > 0.0f ? c[1] : c[2]),
-                            cc = s.position(r.side > 0.0f ? c[2] : c[1]);
-            sum += triangleFormFactor(r.lifted, r.n, a, b, cc) * weighted / 3.0f * s.triangleOpacity()[t / 3];
+            const glm::vec3 a = s.position(tri.corner[0]), b = s.position(tri.corner[r.side > 0.0f ? 1 : 2]),
+                            c = s.position(tri.corner[r.side > 0.0f ? 2 : 1]);
+            tri.term = triangleFormFactor(r.lifted, r.n, a, b, c) / 3.0f * s.triangleOpacity()[t / 3];
+            if (tri.term > 0.0f) out.triangles.push_back(tri);
         }
     }
-    return sum;
-}
-
-// max(x, 0) without a branch: GCC does not if-convert std::clamp in this loop, and a branch stops it
-// from vectorising.
-inline float positivePart(float x) {
-    return 0.5f * (x + std::fabs(x));
 }
 
 // Sum over all emitters of the disc term times the emitter's accessibility, branch-free so that it
@@ -178,6 +167,133 @@ const char* toString(EmitterSide m) {
     return nameOf(emitterSideNames(), m);
 }
 
+namespace {
+
+// The triangle model's near emitters of a group of receivers (tree-order slots [first, first + count)),
+// each receiver's list in near[its surfel]: the surfels j with nearWeight > 0, found through the tree (a
+// node is skipped when even its largest disc, of the node's radius, would be too far from every lane).
+__attribute__((target_clones("avx2", "default"))) void findNearLanes(
+    const Surfels& s, const SurfelTree& tree, std::int64_t first, int count, float nearDistance,
+    std::vector<std::vector<std::uint32_t>>& near) {
+    const auto& nodes = tree.nodes();
+    const auto& order = tree.order();
+    Lanes x, y, z;
+    std::uint32_t index[kLanes];
+    for (int l = 0; l < kLanes; ++l) {
+        index[l] = order[static_cast<std::size_t>(first + std::min(l, count - 1))];
+        x.v[l] = s.px()[index[l]], y.v[l] = s.py()[index[l]], z.v[l] = s.pz()[index[l]];
+    }
+    for (int l = 0; l < count; ++l) near[index[l]].clear();
+    std::uint32_t stack[128];
+    int top = 0;
+    if (!nodes.empty()) stack[top++] = 0;
+    const float reach = 1.5f * nearDistance;
+    while (top > 0) {
+        const std::uint32_t k = stack[--top];
+        const TreeNode& nd = nodes[k];
+        float anyNear = 0.0f;
+#pragma omp simd reduction(+ : anyNear)
+        for (int l = 0; l < kLanes; ++l) {
+            const float dx = nd.px - x.v[l], dy = nd.py - y.v[l], dz = nd.pz - z.v[l];
+            anyNear += std::sqrt(dx * dx + dy * dy + dz * dz) - nd.radius < reach * nd.radius ? 1.0f : 0.0f;
+        }
+        if (!(anyNear > 0.0f)) continue;
+        if (nd.count == 0) {
+            stack[top++] = nd.right;
+            stack[top++] = k + 1;
+            continue;
+        }
+        for (std::uint32_t q = nd.first; q < nd.first + nd.count; ++q) {
+            const std::uint32_t j = order[q];
+            const float limit = reach * std::sqrt(s.area()[j] / PI_F);  // nearWeight's: dist / radius < reach
+            const float px = s.px()[j], py = s.py()[j], pz = s.pz()[j];
+            for (int l = 0; l < count; ++l) {
+                const float dx = px - x.v[l], dy = py - y.v[l], dz = pz - z.v[l];
+                if (j == index[l] || std::sqrt(dx * dx + dy * dy + dz * dz) < limit)
+                    near[index[l]].push_back(j);
+            }
+        }
+    }
+}
+
+// Bunnell's disc shadow of one emitter (centre e, normal nE times the side, area) on each lane's receiver,
+// times w: discShadow, branch-free (as pairsSum).
+[[gnu::always_inline]] inline void bunnellLanes(const LaneReceivers& r, glm::vec3 e, glm::vec3 nE, float area,
+                                                const Lanes& w, Lanes& f) {
+#pragma omp simd
+    for (int l = 0; l < kLanes; ++l) {
+        float d2, cosE, cosR;
+        laneGeometry(r, l, e, nE, d2, cosE, cosR);
+        f.v[l] = w.v[l] * (1.0f - 1.0f / std::sqrt(area / (PI_F * d2) + 1.0f)) * positivePart(cosE) *
+                 (1.0f - positivePart(1.0f - positivePart(4.0f * cosR)));
+    }
+}
+
+// The first pass's walk for one group of receivers (index: their surfels; spare lanes have weight 0),
+// recorded into `rec` (Interactions.h) as it goes: each node or surfel some lane uses, with every lane's
+// weighted far-field shadow term (discTerm of the model, emitter normals times `side`) and the gather's
+// front-face form factor. `sum` gets each lane's occlusion with every emitter at accessibility 1 (the
+// first pass's), which is the single receiver's walk's.
+__attribute__((target_clones("avx2", "default"))) void recordGroup(
+    const Surfels& s, const SurfelTree& tree, const LaneReceivers& r, const Lanes& weight,
+    const std::uint32_t* index, float side, const Settings& st, Interactions::Group& rec, Lanes& sum) {
+    rec.nodes.clear(), rec.surfels.clear();
+    rec.nodeShadow.clear(), rec.nodeGather.clear(), rec.surfelShadow.clear(), rec.surfelGather.clear();
+    for (float& v : sum.v) v = 0.0f;
+    const auto& nodes = tree.nodes();
+    // (A walk per model: a branch inside the lane loop stops the vectoriser.)
+    const auto walk = [&]<bool Bunnell>() {
+        const auto add = [&](glm::vec3 e, glm::vec3 n, float area, const Lanes& w, std::vector<Lanes>& shadow,
+                             std::vector<Lanes>& gather) {
+            Lanes fs, fg;
+            if constexpr (Bunnell)
+                bunnellLanes(r, e, side * n, area, w, fs);
+            else
+                discFormFactorLanes(r, e, side * n, area, w, fs);
+            discFormFactorLanes(r, e, -n, area, w, fg);
+#pragma omp simd
+            for (int l = 0; l < kLanes; ++l) sum.v[l] += fs.v[l];
+            shadow.push_back(fs);
+            gather.push_back(fg);
+        };
+        walkTreeLanes(
+            tree, r.x, r.y, r.z, weight, st.opening, st.blendBand,
+            [&](const TreeNode& nd, const Lanes& w) {
+                rec.nodes.push_back(static_cast<std::uint32_t>(&nd - nodes.data()));
+                add(glm::vec3(nd.px, nd.py, nd.pz), glm::vec3(nd.nx, nd.ny, nd.nz), nd.area, w,
+                    rec.nodeShadow, rec.nodeGather);
+            },
+            [&](std::uint32_t j, const Lanes& w) {
+                Lanes wj;  // (a receiver's own surfel casts nothing on it)
+#pragma omp simd
+                for (int l = 0; l < kLanes; ++l) wj.v[l] = index[l] == j ? 0.0f : w.v[l];
+                rec.surfels.push_back(j);
+                add(s.position(j), s.normal(j), s.area()[j], wj, rec.surfelShadow, rec.surfelGather);
+            });
+    };
+    if (st.shadow == ShadowModel::Bunnell)
+        walk.template operator()<true>();
+    else
+        walk.template operator()<false>();
+}
+
+// A later pass of one group: the recorded shadow terms times the emitters' accessibility now (the nodes'
+// refitted from the previous pass, the surfels' `acc`).
+__attribute__((target_clones("avx2", "default"))) void replayGroup(const Interactions::Group& rec,
+                                                                   const SurfelTree& tree, const float* acc,
+                                                                   Lanes& sum) {
+    for (float& v : sum.v) v = 0.0f;
+    const auto add = [&](const Lanes& f, float a) {
+#pragma omp simd
+        for (int l = 0; l < kLanes; ++l) sum.v[l] += f.v[l] * a;
+    };
+    for (std::size_t k = 0; k < rec.nodes.size(); ++k)
+        add(rec.nodeShadow[k], tree.nodes()[rec.nodes[k]].accessibility);
+    for (std::size_t k = 0; k < rec.surfels.size(); ++k) add(rec.surfelShadow[k], acc[rec.surfels[k]]);
+}
+
+}  // namespace
+
 Occlusion::Occlusion(const Settings& settings) {
     setSettings(settings);
 }
@@ -209,6 +325,24 @@ const std::vector<float>& Occlusion::compute(const Surfels& s) {
             mTree.refit(s);
         }
     }
+    // The triangle model's near emitters: geometry alone, found once for every pass, by groups of
+    // receivers consecutive in tree order.
+    if (mSettings.shadow == ShadowModel::Triangle) {
+        mNear.resize(n);
+        mNearField.resize(n);
+        parallelFor((static_cast<std::int64_t>(n) + kLanes - 1) / kLanes,
+                    [&](std::int64_t g) {
+                        const int count = static_cast<int>(
+                            std::min<std::int64_t>(kLanes, static_cast<std::int64_t>(n) - g * kLanes));
+                        findNearLanes(s, mTree, g * kLanes, count, mSettings.nearDistance, mNear);
+                        for (int l = 0; l < count; ++l) {
+                            const std::uint32_t i = mTree.order()[static_cast<std::size_t>(g * kLanes + l)];
+                            buildNearField(s, makeReceiver(s, i, mSettings.emitterSide), mSettings, mNear[i],
+                                           mNearField[i]);
+                        }
+                    },
+                    8);
+    }
     mPasses.assign(mSettings.passes, std::vector<float>(n));
     mDone->store(0, std::memory_order_relaxed);
     mTotal = static_cast<std::int64_t>(n) * mSettings.passes;
@@ -229,54 +363,6 @@ const std::vector<float>& Occlusion::compute(const Surfels& s) {
     return mResult;
 }
 
-namespace {
-
-// The triangle model's near emitters of a receiver, found through the tree (a node is skipped when even
-// its largest disc, of the node's radius, would be too far).
-void findNear(const Surfels& s, const SurfelTree& tree, const Receiver& r, float nearDistance,
-              std::vector<std::uint32_t>& near) {
-    const auto& nodes = tree.nodes();
-    const auto& order = tree.order();
-    near.clear();
-    std::uint32_t stack[128];
-    int top = 0;
-    if (!nodes.empty()) stack[top++] = 0;
-    const float reach = 1.5f * nearDistance;
-    while (top > 0) {
-        const std::uint32_t k = stack[--top];
-        const TreeNode& nd = nodes[k];
-        const float dist = glm::length(glm::vec3(nd.px, nd.py, nd.pz) - r.p);
-        if (dist - nd.radius >= reach * nd.radius) continue;
-        if (nd.count == 0) {
-            stack[top++] = nd.right;
-            stack[top++] = k + 1;
-            continue;
-        }
-        for (std::uint32_t q = nd.first; q < nd.first + nd.count; ++q)
-            if (nearWeight(s, order[q], r, nearDistance) > 0.0f) near.push_back(order[q]);
-    }
-}
-
-// The occlusion of receiver i by the tree (TreeWalk.h).
-float treeSum(const Surfels& s, const SurfelTree& tree, const Receiver& r, std::uint32_t i,
-              const Settings& st, const float* acc) {
-    float sum = 0.0f;
-    walkTree(
-        tree, r.p, st.opening, st.blendBand,
-        [&](const TreeNode& nd, glm::vec3 d, float w) {
-            sum += w * discTerm(st.shadow, d, r.side * glm::vec3(nd.nx, nd.ny, nd.nz), nd.area, r.n) *
-                   nd.accessibility;
-        },
-        [&](std::uint32_t j, float w) {
-            if (j != i)
-                sum += w * discTerm(st.shadow, s.position(j) - r.p, r.side * s.normal(j), s.area()[j], r.n) *
-                       acc[j];
-        });
-    return sum;
-}
-
-}  // namespace
-
 void Occlusion::pass(const Surfels& s, const std::vector<float>* previous, std::vector<float>& out) {
     const std::size_t n = s.size();
     std::vector<float> ones;
@@ -289,20 +375,19 @@ void Occlusion::pass(const Surfels& s, const std::vector<float>* previous, std::
     const float side = st.emitterSide == EmitterSide::Back ? 1.0f : -1.0f;
     const auto& order = mTree.order();
     if (st.method == Method::Pairs) {
+        mInteractions.surfelCount = 0;
         const float *px = s.px().data(), *py = s.py().data(), *pz = s.pz().data();
         const float *nx = s.nx().data(), *ny = s.ny().data(), *nz = s.nz().data(), *ar = s.area().data();
         parallelForChunks(
             static_cast<std::int64_t>(n),
             [&](std::int64_t b, std::int64_t e) {
-                std::vector<std::uint32_t> near;
                 for (std::int64_t i = b; i < e; ++i) {
                     // The vectorised all-pairs loop (the receiver's own surfel gives 0: its cos_R is 0).
                     float sum = pairsSum(st.shadow == ShadowModel::Bunnell, n, px, py, pz, nx, ny, nz, ar,
                                          acc, px[i], py[i], pz[i], nx[i], ny[i], nz[i], side);
                     if (st.shadow == ShadowModel::Triangle) {
-                        const Receiver r = makeReceiver(s, static_cast<std::uint32_t>(i), st.emitterSide);
-                        findNear(s, mTree, r, st.nearDistance, near);
-                        sum += nearCorrection(s, r, st, acc, near);
+                        const auto u = static_cast<std::uint32_t>(i);
+                        sum += mNearField[u].correction(acc);
                     }
                     out[i] = std::clamp(1.0f - sum, 0.0f, 1.0f);
                     if ((i - b) % kProgressStep == kProgressStep - 1)
@@ -313,27 +398,38 @@ void Occlusion::pass(const Surfels& s, const std::vector<float>* previous, std::
             16);
         return;
     }
-    // Tree traversal per receiver, receivers in tree order (neighbours traverse alike, which keeps the
-    // caches warm), with the parent/children blend carried as a weight on the stack.
-    parallelForChunks(
-        static_cast<std::int64_t>(n),
-        [&](std::int64_t b, std::int64_t e) {
-            std::vector<std::uint32_t> near;
-            for (std::int64_t slot = b; slot < e; ++slot) {
-                const std::uint32_t i = order[slot];
-                const Receiver r = makeReceiver(s, i, st.emitterSide);
-                float sum = treeSum(s, mTree, r, i, st, acc);
-                if (st.shadow == ShadowModel::Triangle) {
-                    findNear(s, mTree, r, st.nearDistance, near);
-                    sum += nearCorrection(s, r, st, acc, near);
-                }
-                out[i] = std::clamp(1.0f - sum, 0.0f, 1.0f);
-                if ((slot - b) % kProgressStep == kProgressStep - 1)
-                    mDone->fetch_add(kProgressStep, std::memory_order_relaxed);
-            }
-            mDone->fetch_add((e - b) % kProgressStep, std::memory_order_relaxed);
-        },
-        16);
+    // The tree walked by groups of kLanes receivers consecutive in tree order (neighbours, which walk
+    // alike: the group's walk visits little more than each one's), one receiver to a SIMD lane; walked on
+    // the first pass, replayed on the others (Interactions.h).
+    const bool first = previous == &ones;
+    if (first) {
+        mInteractions.groups.resize(static_cast<std::size_t>((n + kLanes - 1) / kLanes));
+        mInteractions.surfelCount = n, mInteractions.opening = st.opening,
+        mInteractions.blendBand = st.blendBand;
+    }
+    forEachGroup(static_cast<std::int64_t>(n), [&](std::int64_t start, int count) {
+        Interactions::Group& rec = mInteractions.groups[static_cast<std::size_t>(start / kLanes)];
+        Lanes sum;
+        std::uint32_t index[kLanes];
+        for (int l = 0; l < kLanes; ++l)  // (spare lanes repeat the last receiver)
+            index[l] = order[static_cast<std::size_t>(start + std::min(l, count - 1))];
+        if (first) {
+            LaneReceivers lanes;
+            Lanes weight;
+            for (int l = 0; l < kLanes; ++l)
+                setLane(lanes, weight, l, s.position(index[l]), s.normal(index[l]), l < count);
+            recordGroup(s, mTree, lanes, weight, index, side, st, rec, sum);
+        } else {
+            replayGroup(rec, mTree, acc, sum);
+        }
+        for (int l = 0; l < count; ++l) {
+            const std::uint32_t i = index[l];
+            float total = sum.v[l];
+            if (st.shadow == ShadowModel::Triangle) total += mNearField[i].correction(acc);
+            out[i] = std::clamp(1.0f - total, 0.0f, 1.0f);
+        }
+        mDone->fetch_add(count, std::memory_order_relaxed);
+    });
 }
 
 std::vector<float> vertexAccessibility(std::span<const glm::vec3> positions,

@@ -2,13 +2,17 @@
 // The walk of Bunnell's disc hierarchy that the occlusion and the interreflection share: a node is used
 // whole beyond `opening` of its radii from the receiver, blended with its children over the band
 // (opening to opening * (1 + blendBand), a smoothstep, so that moving geometry never pops), its surfels one
-// by one at the leaves. The blend is carried as a weight on the stack.
+// by one at the leaves. The blend is carried as a weight on the stack. Receivers close in tree order walk
+// it together, one to a SIMD lane.
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <glm/geometric.hpp>
 
+#include "arlight/ao/Interactions.h"
 #include "arlight/ao/SurfelTree.h"
+#include "arlight/core/Parallel.h"
 
 namespace arlight::ao {
 
@@ -17,39 +21,108 @@ inline float smoothstep(float e0, float e1, float x) {
     return t * t * (3.0f - 2.0f * t);
 }
 
-/// Calls whole(node, d, weight) for each node used whole (d = its centre - p) and leaf(surfel, weight)
-/// for each surfel of an opened leaf, the weights summing to 1 along every path.
+/// The receivers of a group: points and unit normals.
+struct LaneReceivers {
+    Lanes x, y, z, nx, ny, nz;
+};
+
+/// Lane l of a group: the receiver at p with normal n (weight 1; `used` false: a spare lane, weight 0).
+inline void setLane(LaneReceivers& r, Lanes& weight, int l, glm::vec3 p, glm::vec3 n, bool used) {
+    r.x.v[l] = p.x, r.y.v[l] = p.y, r.z.v[l] = p.z;
+    r.nx.v[l] = n.x, r.ny.v[l] = n.y, r.nz.v[l] = n.z;
+    weight.v[l] = used ? 1.0f : 0.0f;
+}
+
+/// Calls body(first, count) for the groups of kLanes consecutive receivers of [0, n) (the last one
+/// shorter), on every thread.
+template <class F>
+void forEachGroup(std::int64_t n, F&& body, std::int64_t minGroups = 2) {
+    parallelFor((n + kLanes - 1) / kLanes,
+                [&](std::int64_t g) {
+                    body(g * kLanes, static_cast<int>(std::min<std::int64_t>(kLanes, n - g * kLanes)));
+                },
+                minGroups);
+}
+
+/// max(x, 0) without a branch: GCC does not if-convert std::clamp in a lane loop, and a branch stops it
+/// from vectorising.
+inline float positivePart(float x) {
+    return 0.5f * (x + std::fabs(x));
+}
+
+/// The walk for a group of receivers at once (x, y, z: their points; `weight`: 1 for a receiver, 0 for an
+/// unused lane). whole(node, w) is called for each node some lane uses whole and leaf(surfel, w) for each
+/// surfel of a leaf some lane opens, with every lane's weight: what that receiver's own walk would give
+/// the node or surfel, 0 where its walk would not reach it. The weights sum to 1 along every path. The
+/// per-node work is done for kLanes receivers at once (vectorised, where the caller is built for AVX2),
+/// and receivers close in tree order visit nearly the same nodes.
 template <class Whole, class Leaf>
-void walkTree(const SurfelTree& tree, glm::vec3 p, float opening, float blendBand, Whole&& whole,
-              Leaf&& leaf) {
+[[gnu::always_inline]] inline void walkTreeLanes(const SurfelTree& tree, const Lanes& x, const Lanes& y,
+                                                 const Lanes& z, const Lanes& weight, float opening,
+                                                 float blendBand, Whole&& whole, Leaf&& leaf) {
     struct Item {
         std::uint32_t node;
-        float weight;
+        Lanes weight;
     };
     const auto& nodes = tree.nodes();
     const auto& order = tree.order();
     Item stack[128];
     int top = 0;
-    if (!nodes.empty()) stack[top++] = {0, 1.0f};
+    if (!nodes.empty()) stack[top++] = {0, weight};
+    const float band = 1.0f + blendBand;
     while (top > 0) {
         const Item it = stack[--top];
         const TreeNode& nd = nodes[it.node];
-        const glm::vec3 d = glm::vec3(nd.px, nd.py, nd.pz) - p;
-        const float dist = glm::length(d);
-        const float open = opening * nd.radius;
-        float childWeight = it.weight;
-        if (dist > open) {
-            const float sw = smoothstep(open, open * (1.0f + blendBand), dist);
-            whole(nd, d, it.weight * sw);
-            childWeight = it.weight * (1.0f - sw);
-            if (!(childWeight > 0.0f)) continue;
+        const float open = opening * nd.radius, range = open * band - open;
+        Lanes used, child;
+        float anyUsed = 0.0f, anyChild = 0.0f;
+#pragma omp simd reduction(+ : anyUsed, anyChild)
+        for (int l = 0; l < kLanes; ++l) {
+            const float dx = nd.px - x.v[l], dy = nd.py - y.v[l], dz = nd.pz - z.v[l];
+            const float dist = std::sqrt(dx * dx + dy * dy + dz * dz);
+            // smoothstep(open, open * band, dist) where dist > open (a zero band: a step), else 0
+            float t = range > 0.0f ? (dist - open) / range : 1.0f;
+            t = t < 0.0f ? 0.0f : (t > 1.0f ? 1.0f : t);
+            const float sw = dist > open ? t * t * (3.0f - 2.0f * t) : 0.0f;
+            used.v[l] = it.weight.v[l] * sw;
+            child.v[l] = dist > open ? it.weight.v[l] * (1.0f - sw) : it.weight.v[l];
+            anyUsed += used.v[l];
+            anyChild += child.v[l];
         }
+        if (anyUsed > 0.0f) whole(nd, used);
+        if (!(anyChild > 0.0f)) continue;
         if (nd.count > 0) {
-            for (std::uint32_t k = nd.first; k < nd.first + nd.count; ++k) leaf(order[k], childWeight);
+            for (std::uint32_t k = nd.first; k < nd.first + nd.count; ++k) leaf(order[k], child);
         } else {
-            stack[top++] = {nd.right, childWeight};
-            stack[top++] = {it.node + 1, childWeight};
+            stack[top++] = {nd.right, child};
+            stack[top++] = {it.node + 1, child};
         }
+    }
+}
+
+/// Lane l's view of an emitter at e with normal nE: the squared distance (plus 1e-20: never 0) and the
+/// cosines at the emitter (nE . v) and at the receiver (n_l . v) of the unit vector v from the receiver to
+/// the emitter, unclamped.
+[[gnu::always_inline]] inline void laneGeometry(const LaneReceivers& r, int l, glm::vec3 e, glm::vec3 nE,
+                                                float& d2, float& cosE, float& cosR) {
+    const float dx = e.x - r.x.v[l], dy = e.y - r.y.v[l], dz = e.z - r.z.v[l];
+    d2 = dx * dx + dy * dy + dz * dz + 1e-20f;
+    const float inv = 1.0f / std::sqrt(d2);
+    cosE = (nE.x * dx + nE.y * dy + nE.z * dz) * inv;
+    cosR = (r.nx.v[l] * dx + r.ny.v[l] * dy + r.nz.v[l] * dz) * inv;
+}
+
+/// f[l] = w[l] times the cosine-weighted disc form factor A sat(nE . v) sat(n_l . v) / (pi r^2 + A) of the
+/// emitter (centre e, normal nE, area) on lane l's receiver (ShadowTerm.h: discFormFactor, branch-free;
+/// nE no longer than 1).
+[[gnu::always_inline]] inline void discFormFactorLanes(const LaneReceivers& r, glm::vec3 e, glm::vec3 nE,
+                                                       float area, const Lanes& w, Lanes& f) {
+    constexpr float pi = 3.14159265358979f;
+#pragma omp simd
+    for (int l = 0; l < kLanes; ++l) {
+        float d2, cosE, cosR;
+        laneGeometry(r, l, e, nE, d2, cosE, cosR);
+        f.v[l] = w.v[l] * area * positivePart(cosE) * positivePart(cosR) / (pi * d2 + area);
     }
 }
 

@@ -251,3 +251,29 @@ TEST(Interreflection, DiscEmittersGiveTheFormFactorOfADisc) {
     d.areas.pop_back();
     EXPECT_THROW(irradianceFromDiscs(s, open, d), Error);
 }
+
+TEST(Interreflection, TheOcclusionsRecordedWalkGivesTheWalkedBounce) {
+    // The gather replayed from the occlusion's first pass (Interactions.h) against the tree walked again,
+    // for both shadow models' recordings and two bounces; a walk recorded with another opening is not used.
+    const io::Mesh mesh = io::readMesh(ARLIGHT_ASSET_DIR "/models/suzanne.obj");
+    const Surfels s(mesh.positions, mesh.indices);
+    for (ShadowModel model : {ShadowModel::Triangle, ShadowModel::Bunnell}) {
+        Settings st;
+        st.shadow = model;
+        const Solved solved(s, st);
+        ASSERT_TRUE(solved.occlusion.interactions().matches(s.size(), st.opening, st.blendBand));
+        const std::vector<glm::vec3> direct = skyDirect(s, solved.accessibility),
+                                     albedo(s.size(), glm::vec3(0.8f, 0.6f, 0.4f));
+        InterreflectionSettings two;
+        two.bounces = 2;
+        const auto& tree = solved.occlusion.tree();
+        const std::vector<glm::vec3> walked =
+            bounceIrradiance(s, tree, solved.accessibility, direct, albedo, two);
+        const std::vector<glm::vec3> replayed = bounceIrradiance(
+            s, tree, solved.accessibility, direct, albedo, two, &solved.occlusion.interactions());
+        EXPECT_LT(relativeError(replayed, walked), 1e-5) << toString(model);
+        EXPECT_GT(meanOf(walked), 0.01 * meanOf(direct)) << toString(model);
+        two.opening = 3.0f;
+        EXPECT_FALSE(solved.occlusion.interactions().matches(s.size(), two.opening, two.blendBand));
+    }
+}

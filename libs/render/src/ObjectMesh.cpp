@@ -268,7 +268,8 @@ void ObjectMesh::computeBounce(const SkyLight& light, const std::optional<glm::v
         std::vector<glm::vec3> direct(s.size());
         for (std::size_t i = 0; i < s.size(); ++i)
             direct[i] = mCpuAoSurfels[i] * mBounceEnv[i] + mBounceLights[i];
-        mBounceSurfels = ao::bounceIrradiance(s, tree, mCpuAoSurfels, direct, mBounceAlbedo, st);
+        mBounceSurfels =
+            ao::bounceIrradiance(s, tree, mCpuAoSurfels, direct, mBounceAlbedo, st, &mCpuAo.interactions());
         const auto& v2s = s.vertexToSurfel();
         mBounceValues.resize(v2s.size());
         for (std::size_t v = 0; v < v2s.size(); ++v) mBounceValues[v] = mBounceSurfels[v2s[v]];

@@ -29,6 +29,7 @@
 #include <span>
 #include <vector>
 
+#include "arlight/ao/Interactions.h"
 #include "arlight/ao/SurfelTree.h"
 #include "arlight/ao/Surfels.h"
 
@@ -49,11 +50,14 @@ void validate(const InterreflectionSettings& settings);
 /// Per-surfel irradiance (the units of `direct`) that the surfels bounce onto each other. `tree` is built
 /// and refitted for `surfels` (Occlusion::tree()); `accessibility`, `direct` (each surfel's irradiance
 /// from the environment, its occlusion already applied) and `albedo` (diffuse, per channel in [0, 1]) are
-/// per surfel. Throws Error on a size mismatch or bad settings.
+/// per surfel. `recorded`: the occlusion's walk of that tree (Occlusion::interactions()), replayed instead
+/// of walking the tree again where it was recorded for these surfels with this opening and blend band
+/// (the same result, faster). Throws Error on a size mismatch or bad settings.
 std::vector<glm::vec3> bounceIrradiance(const Surfels& surfels, const SurfelTree& tree,
                                         std::span<const float> accessibility,
                                         std::span<const glm::vec3> direct, std::span<const glm::vec3> albedo,
-                                        const InterreflectionSettings& settings = {});
+                                        const InterreflectionSettings& settings = {},
+                                        const Interactions* recorded = nullptr);
 
 /// What the surfels' `radiosity` gives other receivers (points with unit normals, such as a ground under
 /// the model), each with its accessibility against the surfels (1 - the part of its hemisphere they hide):

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "arlight/ao/Interactions.h"
 #include "arlight/ao/SurfelTree.h"
 #include "arlight/ao/Surfels.h"
 #include "arlight/core/Settings.h"
@@ -71,6 +72,33 @@ const char* toString(ShadowModel m);
 const char* toString(PassBlend m);
 const char* toString(EmitterSide m);
 
+namespace detail {
+/// The triangle model's near field of one receiver, geometry only (the same for every pass): the disc
+/// terms it replaces and the exact triangles' form factors, each times its corners' accessibility.
+struct NearField {
+    struct Disc {
+        std::uint32_t emitter;
+        float term;  ///< near weight times the disc term
+    };
+    struct Triangle {
+        std::uint32_t corner[3];
+        float weight[3];  ///< each corner's near weight
+        float term;       ///< a third of the form factor, times the triangle's opacity
+    };
+    std::vector<Disc> discs;
+    std::vector<Triangle> triangles;
+    /// The correction to the disc sum for the emitters' accessibility `acc` (indexed by surfel).
+    float correction(const float* acc) const {
+        float sum = 0.0f;
+        for (const Disc& d : discs) sum -= d.term * acc[d.emitter];
+        for (const Triangle& t : triangles)
+            sum += t.term * (t.weight[0] * acc[t.corner[0]] + t.weight[1] * acc[t.corner[1]] +
+                             t.weight[2] * acc[t.corner[2]]);
+        return sum;
+    }
+};
+}  // namespace detail
+
 /// CPU ambient occlusion that keeps its tree between frames: construct once per mesh topology, call
 /// compute() every frame with the updated surfels.
 class Occlusion {
@@ -93,6 +121,9 @@ class Occlusion {
     const std::vector<std::vector<float>>& passes() const { return mPasses; }
     /// The tree as last refitted (empty for Method::Pairs).
     const SurfelTree& tree() const { return mTree; }
+    /// The first pass's tree walk (Method::Tree; none for Pairs), which the later passes replay and the
+    /// interreflection's gather can (bounceIrradiance); valid until the next compute.
+    const Interactions& interactions() const { return mInteractions; }
 
   private:
     void pass(const Surfels& s, const std::vector<float>* previous, std::vector<float>& out);
@@ -102,6 +133,10 @@ class Occlusion {
     int mTreeLeafSize = 0;
     std::vector<std::vector<float>> mPasses;
     std::vector<float> mResult;
+    // The triangle model's near emitters of each receiver, and its near field.
+    std::vector<std::vector<std::uint32_t>> mNear;
+    std::vector<detail::NearField> mNearField;
+    Interactions mInteractions;
     // Receivers done by the running compute, and their total (shared by copies: a counter, not state).
     std::shared_ptr<std::atomic<std::int64_t>> mDone = std::make_shared<std::atomic<std::int64_t>>(0);
     std::int64_t mTotal = 0;
