@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 #include <malloc.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -67,6 +68,38 @@ static void BM_AoTree(benchmark::State& state) {
 }
 BENCHMARK(BM_AoPairs)->Arg(32)->Arg(64)->Arg(128)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AoTree)->Arg(32)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond);
+
+// The AO update of Suzanne deforming (7,503 vertices; issue 20's target: 20 ms on 2 cores), alone
+// (bounces 0) and with two bounces of interreflection whose gather replays the AO's recorded walk (replay 1,
+// as the renderer does) or walks the tree again (replay 0: the same result, the cost before the
+// recording).
+static void BM_AoSuzanne(benchmark::State& state) {
+    const int bounces = static_cast<int>(state.range(0));
+    const bool replay = state.range(1) != 0;
+    const io::Mesh mesh = io::readMesh(std::filesystem::path(ARLIGHT_ASSET_DIR) / "models" / "suzanne.obj");
+    ao::Surfels surfels(mesh.positions, mesh.indices);
+    ao::Occlusion occ;
+    occ.compute(surfels);
+    std::vector<glm::vec3> direct(surfels.size()), albedo(surfels.size(), glm::vec3(0.8f));
+    for (std::size_t i = 0; i < surfels.size(); ++i) direct[i] = glm::vec3(1.0f + 0.8f * surfels.normal(i).y);
+    ao::InterreflectionSettings st;
+    st.bounces = std::max(bounces, 1);
+    for (auto _ : state) {
+        surfels.update(mesh.positions);
+        const std::vector<float>& acc = occ.compute(surfels);
+        if (bounces > 0)
+            benchmark::DoNotOptimize(ao::bounceIrradiance(surfels, occ.tree(), acc, direct, albedo, st,
+                                                          replay ? &occ.interactions() : nullptr)
+                                         .data());
+    }
+    state.counters["vertices"] = static_cast<double>(mesh.positions.size());
+}
+BENCHMARK(BM_AoSuzanne)
+    ->ArgNames({"bounces", "replay"})
+    ->Args({0, 1})
+    ->Args({2, 0})
+    ->Args({2, 1})
+    ->Unit(benchmark::kMillisecond);
 
 // The interreflection (one bounce of a sky brighter above, albedo 0.8) on the AO's tree of the same torus:
 // against BM_AoTree of the same size, what the bounce adds to a deforming mesh's frame.

@@ -3,8 +3,14 @@
 // CPU's (row 0 first); uFlipY (where declared) flips the glare's vertical direction for bottom-up frames.
 const float POST_PI = 3.14159265358979;
 
-// The exposure of the current frame, written by post_exposure.comp.
+// The exposure of the current frame, written by post_exposure.comp (built with EXPOSURE_WRITE) and read
+// by the other passes as a uniform block: a software rasteriser loads a uniform block once per draw, a
+// storage buffer once per pixel. The layout is the same in std140 and std430 (scalars only).
+#ifdef EXPOSURE_WRITE
 layout(std430, binding = 0) buffer ExposureState {
+#else
+layout(std140, binding = 0) uniform ExposureState {
+#endif
     float eScale;   // exposure scale used this frame (adapted)
     float eWhite;   // white point, exposed units
     float eEv;      // adapted log2 scale

@@ -3,7 +3,10 @@
 #include "arlight/post/GpuPost.h"
 
 #include <algorithm>
+#include <map>
 #include <span>
+#include <string>
+#include <tuple>
 
 #include "arlight/core/Error.h"
 #include "arlight/gpu/Context.h"
@@ -26,21 +29,19 @@ gpu::ShaderLibrary postShaders() {
 }
 
 // The composite (post_final.frag): the frame plus the bloom and glare, exposed and tone mapped; one
-// variant per bloom mode and glare on or off.
+// variant per bloom mode, glare on or off and tone curve, each built when first used.
 struct CompositeProgram {
     gpu::Program program;
     gpu::Uniform<float> bloomStrength, bloomWeight, bloomLevels, glareStrength, whiteOverride;
-    gpu::Uniform<int> op;
-    CompositeProgram(const gpu::ShaderLibrary& lib, BloomMode bloom, bool glare)
-        : program(lib.build({"fullscreen.vert", "post_final.frag"}, defines(bloom, glare))),
+    CompositeProgram(const gpu::ShaderLibrary& lib, BloomMode bloom, bool glare, ToneOperator op)
+        : program(lib.build({"fullscreen.vert", "post_final.frag"}, defines(bloom, glare, op))),
           bloomStrength(program.id(), "uBloomStrength"),
           bloomWeight(program.id(), "uBloomWeight"),
           bloomLevels(program.id(), "uBloomLevels"),
           glareStrength(program.id(), "uGlareStrength"),
-          whiteOverride(program.id(), "uWhiteOverride"),
-          op(program.id(), "uOperator") {}
-    static std::vector<std::string> defines(BloomMode bloom, bool glare) {
-        std::vector<std::string> d;
+          whiteOverride(program.id(), "uWhiteOverride") {}
+    static std::vector<std::string> defines(BloomMode bloom, bool glare, ToneOperator op) {
+        std::vector<std::string> d{"TONE_OP " + std::to_string(static_cast<int>(op))};
         if (bloom == BloomMode::Paper) d.push_back("BLOOM_PAPER");
         if (bloom == BloomMode::Modern) d.push_back("BLOOM_MODERN");
         if (glare) d.push_back("GLARE");
@@ -57,7 +58,7 @@ struct GpuPost::Impl {
     gpupost::PaperBloom paperBloom{shaders, common};
     gpupost::ModernBloom modernBloom{shaders};
     gpupost::Glare glare{shaders, common};
-    std::vector<CompositeProgram> composites;  // [bloom mode * 2 + glare]
+    std::map<std::tuple<BloomMode, bool, ToneOperator>, CompositeProgram> composites;
     gpupost::Targets targets;
     gpupost::Target result;
     gpu::VertexArray vao = gpu::createVertexArray();
@@ -68,10 +69,7 @@ struct GpuPost::Impl {
     void composite(const gpupost::Frame& f, const PostSettings& s);
 };
 
-GpuPost::GpuPost() : mImpl(std::make_unique<Impl>()) {
-    for (BloomMode b : {BloomMode::Off, BloomMode::Paper, BloomMode::Modern})
-        for (bool g : {false, true}) mImpl->composites.emplace_back(mImpl->shaders, b, g);
-}
+GpuPost::GpuPost() : mImpl(std::make_unique<Impl>()) {}
 
 GpuPost::~GpuPost() = default;
 
@@ -87,14 +85,16 @@ void GpuPost::resetAdaptation() {
 
 void GpuPost::Impl::composite(const gpupost::Frame& f, const PostSettings& s) {
     if (result.width != f.width || result.height != f.height) result = gpupost::makeTarget(f.width, f.height);
-    const CompositeProgram& c = composites[static_cast<std::size_t>(s.bloom.mode) * 2 + (f.glare ? 1 : 0)];
+    const auto key = std::make_tuple(s.bloom.mode, f.glare != 0, s.exposure.op);
+    auto it = composites.find(key);
+    if (it == composites.end())
+        it = composites.try_emplace(key, shaders, s.bloom.mode, f.glare != 0, s.exposure.op).first;
+    const CompositeProgram& c = it->second;
     c.bloomStrength.set(s.bloom.strength);
     c.bloomWeight.set(s.bloom.weight);
     c.bloomLevels.set(f.bloomLevels);
     c.glareStrength.set(s.glare.strength / static_cast<float>(std::max(1, s.glare.streaks)));
-    c.op.set(static_cast<int>(s.exposure.op));
     c.whiteOverride.set(-1.0f);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, metering.state());
     glBindTextureUnit(0, f.source);
     glBindTextureUnit(1, f.bloomA ? f.bloomA : f.source);
     glBindTextureUnit(2, f.bloomB ? f.bloomB : f.source);
@@ -113,6 +113,7 @@ void GpuPost::process(unsigned source, int w, int h, const PostSettings& s, floa
     gpupost::Frame f;
     f.source = source, f.width = w, f.height = h, f.flipY = flipY, f.targets = &m.targets;
     m.metering.run(f, s.exposure, dt, m.brighten, m.darken);
+    glBindBufferBase(GL_UNIFORM_BUFFER, 0, m.metering.state());  // (post_common.glsl: ExposureState)
     if (s.bloom.mode == BloomMode::Paper) m.paperBloom.run(f, s.bloom, s.glare);
     if (s.bloom.mode == BloomMode::Modern) m.modernBloom.run(f, s.bloom);
     if (s.glare.preset != GlarePreset::Off) m.glare.run(f, s.glare);

@@ -10,6 +10,10 @@ in vec4 vTangent;
 in vec4 vColor;
 in float vAo;
 in vec3 vBounce;
+#ifdef CATCHER
+flat in vec3 vAmbient;
+flat in vec3 vCap[MAX_LIGHTS];
+#endif
 layout(location = 0) out vec4 oColor;
 layout(binding = UNIT_PREFILTERED) uniform samplerCube uPrefiltered;
 layout(binding = UNIT_DFG) uniform sampler2D uDfg;
@@ -44,6 +48,14 @@ void main() {
     // The shadow lookups' offset direction: the face's own normal, taken before any discard (derivatives).
     vec3 geometric = normalize(cross(dFdx(vWorldPos), dFdy(vWorldPos)));
     if (dot(geometric, n) < 0.0) geometric = -geometric;
+    float visibility[MAX_LIGHTS];
+    for (int i = 0; i < MAX_LIGHTS; ++i) visibility[i] = 1.0;
+#ifdef CATCHER
+    // The ground as a shadow catcher: the shadow ratio, multiplied onto the plate by blending. (No material:
+    // a software rasteriser would pay for the texture slots' reads even where they are off.)
+    for (int i = 0; i < uShadowCount; ++i) visibility[i] = shadowVisibility(i, vWorldPos, geometric);
+    oColor = vec4(shadowRatio(vAmbient, vCap, vAo, vBounce, visibility), 1.0);
+#else
     vec4 base = uBaseColor * vColor * materialTexel(uBaseColorTex, TEX_BASE_COLOR);
     if (uAlphaMode == ALPHA_MASK && base.a < uAlphaCutoff) discard;
     if (uTexOn[TEX_NORMAL] != 0) n = perturbNormal(n, tangent, materialTexel(uNormalTex, TEX_NORMAL).rgb, uNormalScale);
@@ -52,13 +64,7 @@ void main() {
     // The file's baked occlusion and the dynamic AO estimate the same thing: the smaller counts (io/Mesh.h).
     float ao = vAo;
     if (uTexOn[TEX_OCCLUSION] != 0) ao = min(ao, 1.0 + uOcclusionStrength * (materialTexel(uOcclusionTex, TEX_OCCLUSION).r - 1.0));
-    float visibility[MAX_LIGHTS];
-    for (int i = 0; i < MAX_LIGHTS; ++i) visibility[i] = 1.0;
     for (int i = 0; i < uShadowCount; ++i) visibility[i] = shadowVisibility(i, vWorldPos, geometric);
-#ifdef CATCHER
-    // The ground as a shadow catcher: the shadow ratio, multiplied onto the plate by blending.
-    oColor = vec4(shadowRatio(n, vAo, vBounce, uToEnv, visibility), 1.0);
-#else
     vec3 color = shadeIbl(n, v, base.rgb, metallic, roughness, uReflectance, uSpecularColor, ao, vBounce, uPrefiltered, uMaxLod, uDfg, uToEnv, visibility);
     vec3 emitted = uEmissive * materialTexel(uEmissiveTex, TEX_EMISSIVE).rgb;
     // BLEND: the surface covers alpha of what is behind it (blended by the renderer, back to front).

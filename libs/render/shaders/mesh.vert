@@ -18,6 +18,14 @@ out vec4 vTangent;
 out vec4 vColor;
 out float vAo;
 out vec3 vBounce;
+#ifdef CATCHER
+// The ground's light without the object (shading.glsl: receiverLight): the same at every vertex of a flat
+// ground, so computed here, not per pixel.
+#include "shading.glsl"
+uniform mat3 uToEnv;
+flat out vec3 vAmbient;
+flat out vec3 vCap[MAX_LIGHTS];
+#endif
 void main() {
     vec4 w = uModel * vec4(aPosition, 1.0);
     vWorldPos = w.xyz;
@@ -30,4 +38,7 @@ void main() {
     vAo = aAo;
     vBounce = aBounce + aGroundLight;
     gl_Position = uViewProj * w;
+#ifdef CATCHER
+    receiverLight(uToEnv * normalize(vNormal), vAmbient, vCap);
+#endif
 }

@@ -97,15 +97,24 @@ vec3 shadeIbl(vec3 n, vec3 v, vec3 baseColor, float metallic, float roughness, f
 // cap, and reflects `bounce` (ao/Interreflection.h: bounceAt). Exactly 1 where nothing is taken or
 // reflected, so the plate passes unchanged; above 1 where a bright object lights the ground more than it
 // shadows it.
-vec3 shadowRatio(vec3 n, float ao, vec3 bounce, mat3 toEnv, float visibility[MAX_LIGHTS]) {
-    vec3 nE = toEnv * n;
-    vec3 ambient = shIrradianceAt(nE);
-    vec3 full = ambient, taken = ambient * (1.0 - ao);
+// It comes in two parts: the receiver's light without the object, which depends on its normal alone
+// (nE, environment axes: the SH irradiance and each light's cap), and the ratio from that light, the
+// accessibility, the bounce and the lights' visibility. A flat ground has one normal, so the catcher
+// computes the first part per vertex (mesh.vert) and the second per pixel.
+void receiverLight(vec3 nE, out vec3 ambient, out vec3 cap[MAX_LIGHTS]) {
+    ambient = shIrradianceAt(nE);
+    for (int i = 0; i < MAX_LIGHTS; ++i) cap[i] = vec3(0.0);
     for (int i = 0; i < uLightCount; ++i) {
         float cosS = clamp(1.0 - uLightDir[i].w / (2.0 * PI), -1.0, 1.0);
-        vec3 cap = uLightPower[i] / uLightDir[i].w * capProjectedSolidAngle(clamp(dot(nE, uLightDir[i].xyz), -1.0, 1.0), cosS);
-        full += cap;
-        taken += cap * (1.0 - visibility[i]);
+        cap[i] = uLightPower[i] / uLightDir[i].w * capProjectedSolidAngle(clamp(dot(nE, uLightDir[i].xyz), -1.0, 1.0), cosS);
+    }
+}
+
+vec3 shadowRatio(vec3 ambient, vec3 cap[MAX_LIGHTS], float ao, vec3 bounce, float visibility[MAX_LIGHTS]) {
+    vec3 full = ambient, taken = ambient * (1.0 - ao);
+    for (int i = 0; i < uLightCount; ++i) {
+        full += cap[i];
+        taken += cap[i] * (1.0 - visibility[i]);
     }
     return clamp(1.0 + (bounce - taken) / max(full, vec3(1e-20)), 0.0, 4.0);
 }

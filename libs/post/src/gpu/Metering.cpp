@@ -15,7 +15,7 @@ Metering::Metering(const gpu::ShaderLibrary& lib) {
     mMeter.program = lib.build({"post_meter.comp"});
     mMeter.grid = gpu::Uniform<int>(mMeter.program.id(), "uGrid");
     ExposureProgram& e = mExposure;
-    e.program = lib.build({"post_exposure.comp"});
+    e.program = lib.build({"post_exposure.comp"}, {"EXPOSURE_WRITE"});
     const GLuint p = e.program.id();
     e.groups = {p, "uGroups"}, e.count = {p, "uCount"}, e.manual = {p, "uManual"};
     e.ev = {p, "uEv"}, e.key = {p, "uKey"}, e.white = {p, "uWhite"}, e.dt = {p, "uDt"};
