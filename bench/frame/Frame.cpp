@@ -31,6 +31,7 @@ struct Row {
     post::BloomMode bloom;
     bool autoExposure;
     post::GlarePreset glare;
+    bool still = false;  // the mesh does not move: its AO is computed once, not every frame
 };
 }  // namespace
 
@@ -97,7 +98,8 @@ nlohmann::ordered_json measureRow(const Row& row, const render::Scene& scene, re
     }
     const float dt = 1.0f / 30.0f;
     const auto frameOf = [&](render::Renderer& q) {
-        if (row.ao) q.updateMeshVertices(scene.mesh.positions, scene.mesh.normals);  // deforming: AO redone
+        if (row.ao && !row.still)
+            q.updateMeshVertices(scene.mesh.positions, scene.mesh.normals);  // deforming: AO redone
         q.render(scene.camera, dt);
     };
     const auto frame = [&] { frameOf(r); };
@@ -141,6 +143,8 @@ int runFrameBench(int frames, bool json) {
          post::BloomMode::Paper, true, post::GlarePreset::Cross},
         {"all + soft shadows of 4 probe lights (not in the paper)", "-", 0, true, true, true,
          post::BloomMode::Paper, true, post::GlarePreset::Cross},
+        {"all together, the mesh still (its AO computed once)", "-", 0, true, true, false,
+         post::BloomMode::Paper, true, post::GlarePreset::Cross, true},
     };
     nlohmann::ordered_json sizes = nlohmann::ordered_json::array();
     std::size_t vertices = 0, triangles = 0;

@@ -96,7 +96,29 @@ void FrameTargets::allocate(int width, int height, int samples) {
     glNamedFramebufferReadBuffer(mDepthFbo.id(), GL_NONE);
     gpu::checkFramebuffer(mDepthFbo.id(), "resolved depth");
     makeTarget(GL_RGBA8, width, height, mDisplayTex, mDisplayFbo, "display");
+    mBackground = gpu::Renderbuffer();  // (allocated by the first keepBackground at this size)
+    mBackgroundFbo = gpu::Framebuffer();
     gpu::checkGlError("Renderer::resize");
+}
+
+void FrameTargets::keepBackground() {
+    if (!mBackgroundFbo.id()) {
+        mBackground = makeRenderbuffer(GL_RGBA16F, mWidth, mHeight, mSamples);
+        mBackgroundFbo = gpu::createFramebuffer();
+        glNamedFramebufferRenderbuffer(mBackgroundFbo.id(), GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                                       mBackground.id());
+        gpu::checkFramebuffer(mBackgroundFbo.id(), "background copy");
+    }
+    // (Equal sample counts: a copy, allowed between multisampled targets.)
+    glBlitNamedFramebuffer(mMsaaFbo.id(), mBackgroundFbo.id(), 0, 0, mWidth, mHeight, 0, 0, mWidth, mHeight,
+                           GL_COLOR_BUFFER_BIT, GL_NEAREST);
+}
+
+bool FrameTargets::restoreBackground() const {
+    if (!mBackgroundFbo.id()) return false;
+    glBlitNamedFramebuffer(mBackgroundFbo.id(), mMsaaFbo.id(), 0, 0, mWidth, mHeight, 0, 0, mWidth, mHeight,
+                           GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    return true;
 }
 
 void FrameTargets::resolve() const {

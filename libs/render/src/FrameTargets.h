@@ -45,13 +45,18 @@ class FrameTargets {
     Image<float> readDepth(const Camera& camera) const;
     /// The display image as 8-bit sRGB RGBA bytes, row 0 at the top.
     std::vector<unsigned char> readDisplay() const;
+    /// Copies the multisampled colour (a background just drawn) into a copy of the same size and samples,
+    /// allocated on first use; restoreBackground() copies it back (one blit for the full-screen pass), or
+    /// returns false when there is none (none kept since the targets were allocated).
+    void keepBackground();
+    bool restoreBackground() const;
 
   private:
     void allocate(int width, int height, int samples);
     ImageRGBA read(GLuint texture) const;
     int mWidth = 0, mHeight = 0, mSamples = 1;
-    gpu::Framebuffer mMsaaFbo, mResolveFbo, mKeptFbo, mDisplayFbo, mDepthFbo;
-    gpu::Renderbuffer mDepthResolved, mMsaaColor, mMsaaDepth;
+    gpu::Framebuffer mMsaaFbo, mResolveFbo, mKeptFbo, mDisplayFbo, mDepthFbo, mBackgroundFbo;
+    gpu::Renderbuffer mDepthResolved, mMsaaColor, mMsaaDepth, mBackground;
     gpu::Texture mResolveTex, mKeptTex, mDisplayTex;
 };
 

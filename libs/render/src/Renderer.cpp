@@ -72,6 +72,20 @@ struct Renderer::Impl {
     // The shadow layer drawn on the object layer's depth (renderLayers), into the one-sample target: the
     // object is not drawn again.
     bool onObjectDepth = false;
+    // The background depends on the camera, the environment and the plate alone: a frame whose camera and
+    // inputs are the last frame's copies it back (one blit instead of the full-screen pass). The copy is
+    // taken on the second frame in a row with the same inputs, so a moving camera pays nothing for it.
+    // backgroundVersion counts the changes of the environment and the plate.
+    struct BackgroundInputs {
+        glm::mat4 viewProj;
+        glm::mat3 toEnv;
+        glm::vec3 camera;
+        std::uint64_t version;
+        int width, height, samples;
+        bool operator==(const BackgroundInputs&) const = default;
+    };
+    std::uint64_t backgroundVersion = 0;
+    std::optional<BackgroundInputs> lastBackground, keptBackground;
     // Whether the targets hold the layers of drawLayers (until the next draw or resize).
     bool layersDrawn = false;
     // Anti-aliasing: the mode, the sample count asked for, whether this frame has FXAA, and whether the
@@ -221,6 +235,10 @@ void Renderer::Impl::drawBackground(const FrameContext& ctx) {
         throw Error("Renderer: the frame is " + std::to_string(w) + "x" + std::to_string(h) +
                     " but the background plate is " + std::to_string(plate.width()) + "x" +
                     std::to_string(plate.height()));
+    if (layer != Layer::Composite) return;
+    const BackgroundInputs inputs{ctx.viewProj,     ctx.toEnv, ctx.cameraPosition, backgroundVersion, w, h,
+                                  targets.samples()};
+    if (keptBackground == inputs && targets.restoreBackground()) return;
     const BackgroundProgram& bg = plate.present() ? backgroundPlate : background;
     glUseProgram(bg.program.id());
     bg.invViewProj.set(glm::inverse(ctx.viewProj));
@@ -230,7 +248,12 @@ void Renderer::Impl::drawBackground(const FrameContext& ctx) {
     glBindTextureUnit(shader::UNIT_ENV, environment.envTexture());
     glBindTextureUnit(shader::UNIT_PLATE, plate.texture());
     glBindVertexArray(emptyVao.id());
-    if (layer == Layer::Composite) glDrawArrays(GL_TRIANGLES, 0, 3);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    if (lastBackground == inputs) {
+        targets.keepBackground();
+        keptBackground = inputs;
+    }
+    lastBackground = inputs;
 }
 
 // The frame's uniforms, for the mesh program and the shadow catcher's.
@@ -422,6 +445,7 @@ void Renderer::Impl::chooseAntialiasing() {
 
 void Renderer::setEnvironment(const envmap::EnvMap& env, const EnvironmentSettings& settings) {
     mImpl->environment.set(env, settings);
+    ++mImpl->backgroundVersion;
     mImpl->shadows.invalidate();
     mImpl->skyChanged = true;
     mImpl->bounceChanged = true;
@@ -429,6 +453,7 @@ void Renderer::setEnvironment(const envmap::EnvMap& env, const EnvironmentSettin
 
 void Renderer::updateEnvironment(const envmap::EnvMap& env) {
     mImpl->environment.update(env);
+    ++mImpl->backgroundVersion;
     mImpl->shadows.invalidate();
     mImpl->skyChanged = true;
     mImpl->bounceChanged = true;
@@ -438,6 +463,7 @@ void Renderer::setEnvironmentRotation(float radians) {
     if (!std::isfinite(radians)) throw Error("the environment's rotation must be finite");
     if (mImpl->environment.settings().rotation == radians) return;  // (the viewer sets it with every control)
     mImpl->environment.setRotation(radians);
+    ++mImpl->backgroundVersion;
     mImpl->shadows.invalidate();  // the lights turn with the probe
     mImpl->skyChanged = true;
     mImpl->bounceChanged = true;
@@ -447,6 +473,7 @@ void Renderer::setEnvironmentIntensity(float intensity) {
     if (!(intensity > 0.0f) || !std::isfinite(intensity))
         throw Error("the environment's intensity must be a finite number > 0");
     mImpl->environment.setIntensity(intensity);
+    ++mImpl->backgroundVersion;
 }
 
 void Renderer::setShSmoothing(float timeConstant) {
@@ -507,6 +534,7 @@ void Renderer::setGroundLightsObject(bool on) {
 }
 
 void Renderer::setPlate(std::optional<ImageRGBA> plate) {
+    ++mImpl->backgroundVersion;
     if (plate)
         mImpl->plate.set(*plate);
     else
@@ -514,6 +542,7 @@ void Renderer::setPlate(std::optional<ImageRGBA> plate) {
 }
 
 void Renderer::setPlate(const ImageRGBA& plate) {
+    ++mImpl->backgroundVersion;
     mImpl->plate.set(plate);
 }
 

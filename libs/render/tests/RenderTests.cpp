@@ -290,6 +290,53 @@ TEST_F(RenderTest, BackgroundFollowsTheLatLongConvention) {
     EXPECT_LT(r.readHdr().at(16, 16).r, 0.1f);
 }
 
+TEST_F(RenderTest, AStillBackgroundIsCopiedBackAndRedrawnWhenItsInputsChange) {
+    // From the third frame with the same camera, environment and plate, the background is a copy of the
+    // second's: it must equal a fresh draw, and any change of those inputs must draw it again.
+    ImageRGB img(64, 32);
+    for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 64; ++x) img.at(x, y) = glm::vec3(0.05f + x / 64.0f, 0.1f + y / 32.0f, 0.3f);
+    const envmap::EnvMap env(img, envmap::Projection::LatLong);
+    for (int samples : {1, 4}) {
+        Renderer r, fresh;
+        for (Renderer* q : {&r, &fresh}) {
+            q->resize(40, 24, samples);
+            q->setAntialiasing(Antialiasing::Msaa);
+            q->setEnvironment(env, EnvironmentSettings{0.0f, 1.0f, 16, 2, 8, {}});
+            q->setShProjection(ShMethod::Exact, 1);
+        }
+        Camera c;
+        c.position = glm::vec3(0.0f), c.target = glm::vec3(1, 0.2f, 0), c.fovY = 1.0f;
+        const auto frame = [&](Renderer& q) {
+            q.render(c);
+            return q.readHdr();
+        };
+        const auto same = [](const ImageRGBA& a, const ImageRGBA& b) {
+            for (int y = 0; y < a.height(); ++y)
+                for (int x = 0; x < a.width(); ++x)
+                    if (a.at(x, y) != b.at(x, y)) return false;
+            return true;
+        };
+        const ImageRGBA first = frame(r);
+        for (int k = 0; k < 3; ++k)
+            EXPECT_TRUE(same(frame(r), first)) << samples << " samples, frame " << k + 2;
+        r.setEnvironmentIntensity(2.0f), fresh.setEnvironmentIntensity(2.0f);
+        EXPECT_NEAR(frame(r).at(20, 12).r, 2.0f * first.at(20, 12).r, 0.01f * first.at(20, 12).r);
+        (void)frame(r), (void)frame(r);
+        r.setEnvironmentRotation(0.5f), fresh.setEnvironmentRotation(0.5f);
+        (void)frame(r), (void)frame(r);
+        EXPECT_TRUE(same(frame(r), frame(fresh))) << samples << " samples: turned";
+        c.target = glm::vec3(1, -0.3f, 0.4f);
+        EXPECT_TRUE(same(frame(r), frame(fresh))) << samples << " samples: the camera moved";
+        ImageRGBA plate(40, 24, glm::vec4(0.25f, 0.5f, 0.75f, 1.0f));
+        r.setPlate(plate), fresh.setPlate(plate);
+        EXPECT_NEAR(frame(r).at(7, 5).g, 0.5f, 0.01f) << samples << " samples: the plate";
+        plate.at(7, 5) = glm::vec4(2.0f);
+        r.setPlate(plate);
+        EXPECT_NEAR(frame(r).at(7, 5).g, 2.0f, 0.05f) << samples << " samples: a new plate";
+    }
+}
+
 TEST_F(RenderTest, RejectsBadFrameSizes) {
     Renderer r;
     EXPECT_THROW(r.resize(0, 10, 1), Error);
