@@ -193,13 +193,19 @@ int runAoBench(const AoBenchOptions& o) {
             row[v.name] = {{"ms", ms}, {"fps", 1000.0 / ms}};
             last[v.name] = {static_cast<double>(n), ms};
             points[v.name].push_back({static_cast<double>(n), ms});
-            if (!v.gpu) results[v.name] = cpu.compute(surfels);
+            // (The errors are taken on one shape, the second frame's: the timing leaves the surfels at
+            // whichever frame its iteration count ends on.)
+            if (!v.gpu) {
+                surfels.update(frames.frame[1]);
+                results[v.name] = cpu.compute(surfels);
+            }
             log::info("bench ao: " + std::to_string(n) + " vertices, " + v.name + ": " + std::to_string(ms) +
                       " ms");
         }
         for (const char* device : {"cpu", "gpu"}) addSpeedup(row, device);
-        // Error against Embree where it is affordable (on the last frame's shape).
+        // Error against Embree where it is affordable (on the second frame's shape).
         if (n <= o.raytraceMaxVertices) {
+            surfels.update(frames.frame[1]);
             const ao::RayTraceResult truth = ao::rayTracedAccessibility(surfels);
             nlohmann::ordered_json err;
             for (const auto& [name, values] : results) err[name] = meanAbs(values, truth.accessibility);

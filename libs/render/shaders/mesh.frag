@@ -12,7 +12,7 @@ in float vAo;
 in vec3 vBounce;
 #ifdef CATCHER
 flat in vec3 vAmbient;
-flat in vec3 vCap[MAX_LIGHTS];
+flat in vec4 vCaps[CAP_VECS];  // mesh.vert: each light's cap, packed
 #endif
 layout(location = 0) out vec4 oColor;
 layout(binding = UNIT_PREFILTERED) uniform samplerCube uPrefiltered;
@@ -54,7 +54,9 @@ void main() {
     // The ground as a shadow catcher: the shadow ratio, multiplied onto the plate by blending. (No material:
     // a software rasteriser would pay for the texture slots' reads even where they are off.)
     for (int i = 0; i < uShadowCount; ++i) visibility[i] = shadowVisibility(i, vWorldPos, geometric);
-    oColor = vec4(shadowRatio(vAmbient, vCap, vAo, vBounce, visibility), 1.0);
+    vec3 cap[MAX_LIGHTS];
+    for (int k = 0; k < 3 * MAX_LIGHTS; ++k) cap[k / 3][k % 3] = vCaps[k / 4][k % 4];
+    oColor = vec4(shadowRatio(vAmbient, cap, vAo, vBounce, visibility), 1.0);
 #else
     vec4 base = uBaseColor * vColor * materialTexel(uBaseColorTex, TEX_BASE_COLOR);
     if (uAlphaMode == ALPHA_MASK && base.a < uAlphaCutoff) discard;

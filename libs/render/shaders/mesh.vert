@@ -23,8 +23,10 @@ out vec3 vBounce;
 // ground, so computed here, not per pixel.
 #include "shading.glsl"
 uniform mat3 uToEnv;
+// (The caps packed four components to a vec4: the catcher's outputs stay within the 16 vec4 that GL 4.5
+// promises.)
 flat out vec3 vAmbient;
-flat out vec3 vCap[MAX_LIGHTS];
+flat out vec4 vCaps[CAP_VECS];
 #endif
 void main() {
     vec4 w = uModel * vec4(aPosition, 1.0);
@@ -39,6 +41,8 @@ void main() {
     vBounce = aBounce + aGroundLight;
     gl_Position = uViewProj * w;
 #ifdef CATCHER
-    receiverLight(uToEnv * normalize(vNormal), vAmbient, vCap);
+    vec3 cap[MAX_LIGHTS];
+    receiverLight(uToEnv * normalize(vNormal), vAmbient, cap);
+    for (int k = 0; k < 3 * MAX_LIGHTS; ++k) vCaps[k / 4][k % 4] = cap[k / 3][k % 3];
 #endif
 }

@@ -7,29 +7,30 @@
 #include "arlight/render/Renderer.h"
 
 // X(NAME, VALUE): the shared constants.
-#define ARLIGHT_RENDER_SHADER_CONSTANTS(X)                                                   \
-    X(MAX_LIGHTS, 8)                   /* lights shaded per pixel (the brightest first) */   \
-    X(MAX_SHADOWS, kMaxShadowedLights) /* shadow-map layers */                               \
-    X(UNIT_ENV, 0)                     /* lat-long radiance; compute passes' source */       \
-    X(UNIT_PLATE, 1)                   /* background plate */                                \
-    X(UNIT_PREFILTERED, 1)             /* prefiltered specular cube */                       \
-    X(UNIT_DFG, 2)                     /* split-sum DFG table */                             \
-    X(UNIT_BASE_COLOR, 3)              /* material base-colour texture */                    \
-    X(UNIT_METAL_ROUGH, 4)             /* material metallic-roughness texture */             \
-    X(UNIT_SHADOW_DEPTH, 5)            /* shadow maps, nearest depth */                      \
-    X(UNIT_SHADOW_COMPARE, 6)          /* shadow maps, bilinear comparison */                \
-    X(UNIT_EMISSIVE, 7)                /* material emissive texture */                       \
-    X(UNIT_OCCLUSION, 8)               /* material baked-occlusion texture */                \
-    X(UNIT_NORMAL, 9)                  /* material normal map */                             \
-    X(TEX_BASE_COLOR, 0)               /* material texture slots (uTexOn[], uTexSet[]...) */ \
-    X(TEX_METAL_ROUGH, 1)                                                                    \
-    X(TEX_NORMAL, 2)                                                                         \
-    X(TEX_OCCLUSION, 3)                                                                      \
-    X(TEX_EMISSIVE, 4)                                                                       \
-    X(TEX_SLOTS, 5)                                                                          \
-    X(ALPHA_OPAQUE, 0) /* io::AlphaMode, as uAlphaMode */                                    \
-    X(ALPHA_MASK, 1)                                                                         \
-    X(ALPHA_BLEND, 2)                                                                        \
+#define ARLIGHT_RENDER_SHADER_CONSTANTS(X)                                                      \
+    X(MAX_LIGHTS, 8)                      /* lights shaded per pixel (the brightest first) */   \
+    X(CAP_VECS, (3 * MAX_LIGHTS + 3) / 4) /* vec4s holding MAX_LIGHTS caps (mesh.vert) */       \
+    X(MAX_SHADOWS, kMaxShadowedLights)    /* shadow-map layers */                               \
+    X(UNIT_ENV, 0)                        /* lat-long radiance; compute passes' source */       \
+    X(UNIT_PLATE, 1)                      /* background plate */                                \
+    X(UNIT_PREFILTERED, 1)                /* prefiltered specular cube */                       \
+    X(UNIT_DFG, 2)                        /* split-sum DFG table */                             \
+    X(UNIT_BASE_COLOR, 3)                 /* material base-colour texture */                    \
+    X(UNIT_METAL_ROUGH, 4)                /* material metallic-roughness texture */             \
+    X(UNIT_SHADOW_DEPTH, 5)               /* shadow maps, nearest depth */                      \
+    X(UNIT_SHADOW_COMPARE, 6)             /* shadow maps, bilinear comparison */                \
+    X(UNIT_EMISSIVE, 7)                   /* material emissive texture */                       \
+    X(UNIT_OCCLUSION, 8)                  /* material baked-occlusion texture */                \
+    X(UNIT_NORMAL, 9)                     /* material normal map */                             \
+    X(TEX_BASE_COLOR, 0)                  /* material texture slots (uTexOn[], uTexSet[]...) */ \
+    X(TEX_METAL_ROUGH, 1)                                                                       \
+    X(TEX_NORMAL, 2)                                                                            \
+    X(TEX_OCCLUSION, 3)                                                                         \
+    X(TEX_EMISSIVE, 4)                                                                          \
+    X(TEX_SLOTS, 5)                                                                             \
+    X(ALPHA_OPAQUE, 0) /* io::AlphaMode, as uAlphaMode */                                       \
+    X(ALPHA_MASK, 1)                                                                            \
+    X(ALPHA_BLEND, 2)                                                                           \
     X(UBO_COEFFS, 1) /* SH radiance and irradiance coefficients (sh::GpuProjection's buffer) */
 
 namespace arlight::render::shader {
