@@ -330,18 +330,14 @@ const std::vector<float>& Occlusion::compute(const Surfels& s) {
     if (mSettings.shadow == ShadowModel::Triangle) {
         mNear.resize(n);
         mNearField.resize(n);
-        parallelFor((static_cast<std::int64_t>(n) + kLanes - 1) / kLanes,
-                    [&](std::int64_t g) {
-                        const int count = static_cast<int>(
-                            std::min<std::int64_t>(kLanes, static_cast<std::int64_t>(n) - g * kLanes));
-                        findNearLanes(s, mTree, g * kLanes, count, mSettings.nearDistance, mNear);
-                        for (int l = 0; l < count; ++l) {
-                            const std::uint32_t i = mTree.order()[static_cast<std::size_t>(g * kLanes + l)];
-                            buildNearField(s, makeReceiver(s, i, mSettings.emitterSide), mSettings, mNear[i],
-                                           mNearField[i]);
-                        }
-                    },
-                    8);
+        forEachGroup(static_cast<std::int64_t>(n), [&](std::int64_t first, int count) {
+            findNearLanes(s, mTree, first, count, mSettings.nearDistance, mNear);
+            for (int l = 0; l < count; ++l) {
+                const std::uint32_t i = mTree.order()[static_cast<std::size_t>(first + l)];
+                buildNearField(s, makeReceiver(s, i, mSettings.emitterSide), mSettings, mNear[i],
+                               mNearField[i]);
+            }
+        });
     }
     mPasses.assign(mSettings.passes, std::vector<float>(n));
     mDone->store(0, std::memory_order_relaxed);

@@ -9,12 +9,12 @@ layout(location = 0) out vec4 oColor;
 layout(binding = 0) uniform sampler2D uHdr;
 uniform float uExposureScale;
 
+#ifdef FXAA
 // The texel t (clamped to the frame) times the exposure, clamped to [0, 1] (what the display shows).
 vec3 texel(ivec2 t, ivec2 size) {
     return clamp(texelFetch(uHdr, clamp(t, ivec2(0), size - 1), 0).rgb * uExposureScale, 0.0, 1.0);
 }
 
-#ifdef FXAA
 // The frame at pixel position p (pixel centres at + 0.5), bilinear between texel centres (the sampler's
 // linear filter), clamped at the edges, then exposed and clamped to [0, 1].
 vec3 tap(vec2 p, vec2 size) {
