@@ -10,8 +10,10 @@ layout(location = 1) out vec4 oColor2;
 #endif
 void main() {
     ivec2 c = 2 * ivec2(gl_FragCoord.xy);
-    vec3 t[4] = vec3[4](fetchClamped(uSource, c).rgb, fetchClamped(uSource, c + ivec2(1, 0)).rgb,
-                        fetchClamped(uSource, c + ivec2(0, 1)).rgb, fetchClamped(uSource, c + ivec2(1, 1)).rgb);
+    ivec2 last = textureSize(uSource, 0) - 1;
+    vec3 t[4] = vec3[4](fetchClamped(uSource, c, last).rgb, fetchClamped(uSource, c + ivec2(1, 0), last).rgb,
+                        fetchClamped(uSource, c + ivec2(0, 1), last).rgb,
+                        fetchClamped(uSource, c + ivec2(1, 1), last).rgb);
     vec3 a = vec3(0.0), b = vec3(0.0);
     for (int i = 0; i < 4; ++i) {
         a += brightPass(t[i] * eScale, uThreshold, uKnee);

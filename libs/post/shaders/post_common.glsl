@@ -21,17 +21,22 @@ layout(std140, binding = 0) uniform ExposureState {
 
 float luminance(vec3 c) { return dot(c, vec3(0.2126, 0.7152, 0.0722)); }
 
-vec4 fetchClamped(sampler2D t, ivec2 p) { return texelFetch(t, clamp(p, ivec2(0), textureSize(t, 0) - 1), 0); }
+// The helpers take the texture's size (its last texel, its inverse size) from the caller, which queries
+// it once: on llvmpipe a size query and a division per tap cost more than the tap (the composite's three
+// taps, measured: the chain at 1280x720 went from 52 to 43 ms).
+vec4 fetchClamped(sampler2D t, ivec2 p, ivec2 last) { return texelFetch(t, clamp(p, ivec2(0), last), 0); }
 
-// Bilinear at continuous pixel coordinates f (texel centres at integer + 0.5), by the texture unit's
-// sampler: GpuPost binds linear clamp-to-edge samplers (Post.cpp bilinearClamped), and a zero border for
+// Bilinear at continuous pixel coordinates f (texel centres at integer + 0.5; inv = 1 / the texture's
+// size), by the texture unit's sampler: GpuPost binds linear clamp-to-edge samplers (Post.cpp bilinearClamped), and a zero border for
 // the glare source (bilinearZero). Hardware weights may be fixed point (8 fractional bits on most GPUs).
 // Measured on llvmpipe: one filtered tap costs less than four texelFetch and the weights, except in the
 // blur, whose integer-offset texelFetch taps beat half as many filtered ones (post_blur.frag).
-vec4 bilinear(sampler2D t, vec2 f) { return textureLod(t, f / vec2(textureSize(t, 0)), 0.0); }
+vec4 bilinear(sampler2D t, vec2 f, vec2 inv) { return textureLod(t, f * inv, 0.0); }
+
+vec2 inverseSize(sampler2D t) { return 1.0 / vec2(textureSize(t, 0)); }
 
 // Average of the 2 x 2 texels around the corner (c.x, c.y): one bilinear tap at the corner (weights 1/2).
-vec4 box4(sampler2D t, ivec2 c) { return bilinear(t, vec2(c)); }
+vec4 box4(sampler2D t, ivec2 c, vec2 inv) { return bilinear(t, vec2(c), inv); }
 
 vec3 brightPass(vec3 c, float threshold, float knee) {
     float br = max(c.r, max(c.g, c.b));

@@ -3,14 +3,16 @@
 #include "post_common.glsl"
 layout(binding = 0) uniform sampler2D uSource;
 layout(location = 0) out vec4 oColor;
+vec2 inv;
 vec4 tap(ivec2 c) {
 #ifdef SCALED
-    return box4(uSource, c) * vec4(vec3(eScale), 1.0);
+    return box4(uSource, c, inv) * vec4(vec3(eScale), 1.0);
 #else
-    return box4(uSource, c);
+    return box4(uSource, c, inv);
 #endif
 }
 void main() {
+    inv = inverseSize(uSource);
     ivec2 c = 2 * ivec2(gl_FragCoord.xy) + 1;
     vec4 a = tap(c + ivec2(-2, -2)), b = tap(c + ivec2(0, -2)), cc = tap(c + ivec2(2, -2));
     vec4 d = tap(c + ivec2(-1, -1)), e = tap(c + ivec2(1, -1));

@@ -9,18 +9,21 @@ layout(binding = 3) uniform sampler2D uGlare;
 uniform float uBloomStrength, uBloomWeight, uBloomLevels, uGlareStrength;
 uniform float uWhiteOverride;  // > 0: this white point; else the metered one
 layout(location = 0) out vec4 oColor;
-vec4 up(sampler2D t, vec2 p) { return bilinear(t, (p + 0.5) * vec2(textureSize(t, 0)) / vec2(textureSize(uSource, 0))); }
 void main() {
     ivec2 p = ivec2(gl_FragCoord.xy);
     vec4 src = texelFetch(uSource, p, 0);
+    // Every image added covers the frame, so one normalised coordinate addresses them all: bilinear at
+    // each one's own pixel (p + 0.5) * its size / the frame's (Post.cpp upsample), without a size query
+    // and a division per image (on llvmpipe, the whole chain at 1280x720 went from 52 to 43 ms).
+    vec2 uv = gl_FragCoord.xy / vec2(textureSize(uSource, 0));
     vec3 c = src.rgb * eScale;
 #if defined(BLOOM_PAPER)
-    c += uBloomStrength * (up(uBloomA, vec2(p)).rgb + up(uBloomB, vec2(p)).rgb);
+    c += uBloomStrength * (textureLod(uBloomA, uv, 0.0).rgb + textureLod(uBloomB, uv, 0.0).rgb);
 #elif defined(BLOOM_MODERN)
-    c = mix(c, up(uBloomA, vec2(p)).rgb / uBloomLevels, uBloomWeight);
+    c = mix(c, textureLod(uBloomA, uv, 0.0).rgb / uBloomLevels, uBloomWeight);
 #endif
 #ifdef GLARE
-    c += uGlareStrength * up(uGlare, vec2(p)).rgb;
+    c += uGlareStrength * textureLod(uGlare, uv, 0.0).rgb;
 #endif
     float white = uWhiteOverride > 0.0 ? uWhiteOverride : eWhite;
     oColor = vec4(toneMap(c, TONE_OP, white), clamp(src.a, 0.0, 1.0));

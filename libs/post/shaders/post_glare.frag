@@ -14,11 +14,11 @@ layout(location = 0) out vec4 oColor;
 layout(location = 0) out vec4 oColor[STREAKS];
 #endif
 void main() {
-    vec2 f = gl_FragCoord.xy;
+    vec2 f = gl_FragCoord.xy, inv = inverseSize(uSource[0]);  // (the streaks are all the same size)
     vec3 total = vec3(0.0);
     for (int s = 0; s < STREAKS; ++s) {
         vec3 acc = vec3(0.0);
-        for (int k = 0; k < 4; ++k) acc += uWeights[k] * uTints[k] * bilinear(uSource[s], f + uDirs[s] * (uStep * float(k))).rgb;
+        for (int k = 0; k < 4; ++k) acc += uWeights[k] * uTints[k] * bilinear(uSource[s], f + uDirs[s] * (uStep * float(k)), inv).rgb;
 #ifdef SUM
         total += acc;
 #else

@@ -147,11 +147,12 @@ LuminanceStats measureLuminance(const ImageRGBA& hdr, int grid) {
     if (grid <= 0) {
         for (const glm::vec4& p : hdr.pixels()) add(glm::vec3(p));
     } else {
-        // The pixel under the centre of each cell of an N x N grid.
-        for (int j = 0; j < grid; ++j)
-            for (int i = 0; i < grid; ++i) {
-                const int x = std::min(hdr.width() - 1, static_cast<int>((i + 0.5f) * hdr.width() / grid));
-                const int y = std::min(hdr.height() - 1, static_cast<int>((j + 0.5f) * hdr.height() / grid));
+        // The pixel under the centre of each cell of an N x N grid, at most one cell a pixel on each axis.
+        const int gx = std::min(grid, hdr.width()), gy = std::min(grid, hdr.height());
+        for (int j = 0; j < gy; ++j)
+            for (int i = 0; i < gx; ++i) {
+                const int x = std::min(hdr.width() - 1, static_cast<int>((i + 0.5f) * hdr.width() / gx));
+                const int y = std::min(hdr.height() - 1, static_cast<int>((j + 0.5f) * hdr.height() / gy));
                 add(glm::vec3(hdr.at(x, y)));
             }
     }

@@ -79,7 +79,9 @@ const settings::Schema<PostOptions>& postSchema() {
             .control = "exposure";
         auto& samples = s.integer(
             "samples", [](PostOptions & p) -> auto& { return p.settings.exposure.sampleGrid; }, 0, 4096,
-            "Metering on an N x N grid (the paper's 64); 0: every pixel");
+            "Metering on an N x N grid of pixels (the paper's 64; at most one a pixel on each axis); 0: "
+            "every "
+            "pixel");
         samples.flag = "--samples";
         auto& bloom = s.choice(
             "bloom", [](PostOptions & p) -> auto& { return p.settings.bloom.mode; }, bloomModeNames(),

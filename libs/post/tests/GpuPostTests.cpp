@@ -84,6 +84,12 @@ TEST_F(GpuPostTest, ChainMatchesTheCpuReference) {
     PostSettings sampled;
     sampled.exposure.sampleGrid = 64;
     cases.push_back({"64 x 64 metering", sampled});
+    PostSettings capped;  // (150 columns of the 203, every one of the 117 rows)
+    capped.exposure.sampleGrid = 150;
+    cases.push_back({"150 x 150 metering, rows capped", capped});
+    PostSettings everyPixel;
+    everyPixel.exposure.sampleGrid = 0;
+    cases.push_back({"metering every pixel", everyPixel});
     PostSettings manual;
     manual.exposure.manual = true;
     manual.exposure.ev = 1.5f;
@@ -112,7 +118,7 @@ TEST_F(GpuPostTest, ChainMatchesTheCpuReference) {
         if (ce.white < 1e20f) {
             EXPECT_NEAR(ge.white / ce.white, 1.0, 1e-4) << c.name;
         }
-        // Half-float intermediates against float: display values within a few 1e-3.
+        // The intermediates (half floats on a GPU) against float: display values within a few 1e-3.
         compare(gpuPost.readResult(), applyPost(frame, c.s, ce), c.name, 1e-2, 1e-3);
     }
 }

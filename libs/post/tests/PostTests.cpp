@@ -125,6 +125,33 @@ TEST(Exposure, UniformImageMapsItsLogAverageToTheKey) {
     }
 }
 
+TEST(Exposure, AGridWiderThanTheFrameReadsEachPixelOnceOnThatAxis) {
+    // Luminance 2^(x + 7y) / 1000 at (x, y): every pixel's value is its own, so the statistics say which
+    // pixels were read and how often.
+    ImageRGBA img(5, 3);
+    for (int y = 0; y < 3; ++y)
+        for (int x = 0; x < 5; ++x) {
+            const float l = std::exp2(static_cast<float>(x + 7 * y)) / 1000.0f;
+            img.at(x, y) = glm::vec4(l, l, l, 1);
+        }
+    const LuminanceStats all = measureLuminance(img, 0);
+    for (int grid : {5, 6, 64, 256}) {
+        const LuminanceStats g = measureLuminance(img, grid);
+        EXPECT_EQ(g.count, 15u) << grid;
+        EXPECT_NEAR(g.logAverage, all.logAverage, 1e-6 * all.logAverage) << grid;
+        EXPECT_EQ(g.low, all.low) << grid;
+        EXPECT_EQ(g.high, all.high) << grid;
+    }
+    // Narrower on one axis only: 4 of the 5 columns (the cell centres 0.625, 1.875, 3.125, 4.375 fall in
+    // columns 0, 1, 3, 4), every row.
+    const LuminanceStats four = measureLuminance(img, 4);
+    EXPECT_EQ(four.count, 12u);
+    double logSum = 0.0;
+    for (int y = 0; y < 3; ++y)
+        for (int x : {0, 1, 3, 4}) logSum += x + 7 * y - std::log2(1000.0);
+    EXPECT_NEAR(std::log2(four.logAverage), logSum / 12.0, 1e-4);
+}
+
 TEST(Exposure, AutomaticKeyAndWhite) {
     // A frame of two halves, 2^-4 and 2^4: log-average 1, percentiles 2^-4 and 2^4 (bin centres), so the
     // key is 0.18 (a centred histogram) and the white 1.5 * 2^(8 - 5) = 12.

@@ -32,7 +32,8 @@ void Metering::reset() {
 }
 
 void Metering::run(const Frame& f, const ExposureSettings& s, float dt, float brighten, float darken) {
-    const int count = s.sampleGrid > 0 ? s.sampleGrid * s.sampleGrid : f.width * f.height;
+    const int count = s.sampleGrid > 0 ? std::min(s.sampleGrid, f.width) * std::min(s.sampleGrid, f.height)
+                                       : f.width * f.height;
     const int groups = std::clamp((count + 255) / 256, 1, METER_GROUPS_MAX);
     const GLuint zero = 0;
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, mState.id());

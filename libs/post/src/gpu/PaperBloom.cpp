@@ -10,14 +10,21 @@
 namespace arlight::post::gpupost {
 
 PaperBloom::PaperBloom(const gpu::ShaderLibrary& lib, const SharedPrograms& shared)
-    : mShared(shared), mBrightDual(lib, true) {
-    mBlur.program = lib.build({"fullscreen.vert", "post_blur.frag"});
-    const GLuint p = mBlur.program.id();
-    mBlur.radius = {p, "uRadius"}, mBlur.weights = {p, "uWeights"};
-    mBlur.direction = glGetUniformLocation(p, "uDirection");
+    : mShared(shared), mBrightDual(lib, true), mLib(lib) {
     mDualFbo = gpu::createFramebuffer();
     const GLenum both[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
     glNamedFramebufferDrawBuffers(mDualFbo.id(), 2, both);
+}
+
+const PaperBloom::Blur& PaperBloom::blur(int radius) {
+    std::unique_ptr<Blur>& b = mBlurs[radius];
+    if (!b) {
+        b = std::make_unique<Blur>();
+        b->program = mLib.build({"fullscreen.vert", "post_blur.frag"}, {"RADIUS " + std::to_string(radius)});
+        b->weights = {b->program.id(), "uWeights"};
+        b->direction = glGetUniformLocation(b->program.id(), "uDirection");
+    }
+    return *b;
 }
 
 void PaperBloom::run(Frame& f, const BloomSettings& b, const GlareSettings& glare) {
@@ -30,9 +37,9 @@ void PaperBloom::run(Frame& f, const BloomSettings& b, const GlareSettings& glar
     for (int k = 0; k <= r; ++k)
         wts[static_cast<std::size_t>(k)] =
             std::exp(-0.5f * static_cast<float>(k * k) / (b.sigma * b.sigma)) / wsum;
-    const GLuint bl = mBlur.program.id();
-    mBlur.radius.set(r);
-    mBlur.weights.set(std::span<const float>(wts));
+    const Blur& blurR = blur(r);
+    const GLuint bl = blurR.program.id();
+    blurR.weights.set(std::span<const float>(wts));
     mShared.bright.threshold.set(b.threshold);
     mShared.bright.knee.set(b.knee);
     Target* level0 = &f.targets->get("paperdown0", half(f.width), half(f.height));
@@ -69,10 +76,10 @@ void PaperBloom::run(Frame& f, const BloomSettings& b, const GlareSettings& glar
         Target& t = level == 0 ? *level0 : quarter;
         Target& tmp = f.targets->get("paper" + std::to_string(level) + "tmp", t.width, t.height);
         for (int i = 0; i < b.iterations; ++i) {
-            glProgramUniform2i(bl, mBlur.direction, 1, 0);
+            glProgramUniform2i(bl, blurR.direction, 1, 0);
             glBindTextureUnit(0, t.texture.id());
             draw(bl, tmp);
-            glProgramUniform2i(bl, mBlur.direction, 0, 1);
+            glProgramUniform2i(bl, blurR.direction, 0, 1);
             glBindTextureUnit(0, tmp.texture.id());
             draw(bl, t);
         }

@@ -1,5 +1,7 @@
 #include "PostPasses.h"
 
+#include "arlight/gpu/Context.h"
+
 namespace arlight::post::gpupost {
 
 Target makeTarget(int w, int h) {
@@ -7,7 +9,7 @@ Target makeTarget(int w, int h) {
     t.width = w;
     t.height = h;
     t.texture = gpu::createTexture(GL_TEXTURE_2D);
-    glTextureStorage2D(t.texture.id(), 1, GL_RGBA16F, w, h);
+    glTextureStorage2D(t.texture.id(), 1, gpu::hdrFormat(), w, h);
     glTextureParameteri(t.texture.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTextureParameteri(t.texture.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     t.fbo = gpu::createFramebuffer();

@@ -15,7 +15,7 @@
 
 namespace arlight::post::gpupost {
 
-/// An RGBA16F render target.
+/// A render target in gpu::hdrFormat().
 struct Target {
     gpu::Texture texture;
     gpu::Framebuffer fbo;
@@ -101,12 +101,16 @@ class PaperBloom {
   private:
     const SharedPrograms& mShared;
     BrightProgram mBrightDual;
+    // The separable Gaussian of one radius (a constant of the program: llvmpipe runs a loop of constant
+    // count unrolled), built on first use.
     struct Blur {
         gpu::Program program;
-        gpu::Uniform<int> radius;
         gpu::Uniform<float> weights;
         GLint direction = -1;
-    } mBlur;
+    };
+    const Blur& blur(int radius);
+    const gpu::ShaderLibrary& mLib;
+    std::map<int, std::unique_ptr<Blur>> mBlurs;
     gpu::Framebuffer mDualFbo;
 };
 

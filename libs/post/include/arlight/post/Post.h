@@ -39,7 +39,11 @@ struct ExposureSettings {
     float ev = 0.0f;                   ///< EV100-style exposure compensation (stops)
     std::optional<float> key = 0.18f;  ///< Reinhard's key a; nullopt = automatic (JGT eq. 4)
     std::optional<float> white = {};  ///< Reinhard's Lwhite in exposed units; nullopt = automatic (JGT eq. 5)
-    int sampleGrid = 0;               ///< 0: every pixel; N: the paper's N x N samples (64)
+    /// Metering samples: the pixels under the cell centres of an N x N grid, at most one per pixel along
+    /// each axis (a frame narrower than N is read at every column); 0: every pixel. The paper's is 64. 256
+    /// reads 1/14 of a 1280x720 frame, and its pictures are within 1 code of every pixel's metering
+    /// (67 dB and above on the shipped demos; docs/post.md).
+    int sampleGrid = 256;
     ToneOperator op = ToneOperator::Reinhard;
 };
 
@@ -114,7 +118,8 @@ struct LuminanceStats {
 inline constexpr int HISTOGRAM_BINS = 256;
 inline constexpr float LOG2_MIN = -20.0f, LOG2_MAX = 20.0f;
 
-/// Statistics over every pixel (sampleGrid 0) or an N x N grid of pixel centres.
+/// Statistics over every pixel (sampleGrid 0) or the pixels under the cell centres of an
+/// min(N, width) x min(N, height) grid (ExposureSettings::sampleGrid).
 LuminanceStats measureLuminance(const ImageRGBA& hdr, int sampleGrid);
 
 /// Reinhard's automatic key (JGT 2002 eq. 4): 0.18 * 4^((2 log2 Lavg - log2 L1 - log2 L99) / (log2 L99 - log2
