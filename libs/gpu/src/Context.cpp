@@ -177,11 +177,6 @@ bool softwareRenderer() {
            name.find("SwiftShader") != std::string::npos;
 }
 
-unsigned int hdrFormat() {
-    static const GLenum format = softwareRenderer() ? GL_RGBA32F : GL_RGBA16F;
-    return format;
-}
-
 void checkGlError(const char* what) {
     const GLenum e = glGetError();
     if (e != GL_NO_ERROR) throw Error(std::string("OpenGL error ") + glEnumName(e) + " in " + what);

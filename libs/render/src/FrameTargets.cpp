@@ -64,11 +64,9 @@ void FrameTargets::resize(int width, int height, int samples) {
     try {
         allocate(width, height, samples);
     } catch (const Error& e) {
-        // What the frame asks of the GPU: colour (8 or 16 bytes) and depth per sample, then the resolved
-        // copies (two colours, a depth, the 8-bit display).
-        const double colour = gpu::hdrFormat() == GL_RGBA32F ? 16.0 : 8.0;
-        const double gb =
-            static_cast<double>(width) * height * ((colour + 4.0) * samples + 2.0 * colour + 8.0) / 1e9;
+        // What the frame asks of the GPU: half-float colour and depth per sample, then the resolved copies
+        // (two half-float colours, a depth, the 8-bit display).
+        const double gb = static_cast<double>(width) * height * (12.0 * samples + 24.0) / 1e9;
         char need[32];
         std::snprintf(need, sizeof need, "%.1f GB", gb);
         mWidth = mHeight = mSamples = 0;
@@ -78,14 +76,14 @@ void FrameTargets::resize(int width, int height, int samples) {
 }
 
 void FrameTargets::allocate(int width, int height, int samples) {
-    mMsaaColor = makeRenderbuffer(gpu::hdrFormat(), width, height, samples);
+    mMsaaColor = makeRenderbuffer(GL_RGBA16F, width, height, samples);
     mMsaaDepth = makeRenderbuffer(GL_DEPTH_COMPONENT24, width, height, samples);
     mMsaaFbo = gpu::createFramebuffer();
     glNamedFramebufferRenderbuffer(mMsaaFbo.id(), GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, mMsaaColor.id());
     glNamedFramebufferRenderbuffer(mMsaaFbo.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, mMsaaDepth.id());
     gpu::checkFramebuffer(mMsaaFbo.id(), "multisampled HDR");
-    makeTarget(gpu::hdrFormat(), width, height, mResolveTex, mResolveFbo, "resolved HDR");
-    makeTarget(gpu::hdrFormat(), width, height, mKeptTex, mKeptFbo, "kept HDR");
+    makeTarget(GL_RGBA16F, width, height, mResolveTex, mResolveFbo, "resolved HDR");
+    makeTarget(GL_RGBA16F, width, height, mKeptTex, mKeptFbo, "kept HDR");
     // One-sample depth for the depth pass, and the depth of both one-sample colours.
     mDepthResolved = makeRenderbuffer(GL_DEPTH_COMPONENT24, width, height, 0);
     for (const gpu::Framebuffer* fbo : {&mResolveFbo, &mKeptFbo}) {
@@ -105,7 +103,7 @@ void FrameTargets::allocate(int width, int height, int samples) {
 
 void FrameTargets::keepBackground() {
     if (!mBackgroundFbo.id()) {
-        mBackground = makeRenderbuffer(gpu::hdrFormat(), mWidth, mHeight, mSamples);
+        mBackground = makeRenderbuffer(GL_RGBA16F, mWidth, mHeight, mSamples);
         mBackgroundFbo = gpu::createFramebuffer();
         glNamedFramebufferRenderbuffer(mBackgroundFbo.id(), GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
                                        mBackground.id());
@@ -159,27 +157,14 @@ void halfToFloat(const std::uint16_t* in, float* out, std::size_t n) {
 
 }  // namespace
 
-// Read in the targets' own format (a copy on llvmpipe, where asking for another makes the driver convert
-// every texel on one thread), converted and flipped on every thread.
+// Read as half floats, the targets' own format (a copy on llvmpipe, where asking for floats makes the
+// driver convert every texel on one thread), converted and flipped on every thread.
 ImageRGBA FrameTargets::read(GLuint texture) const {
     ImageRGBA img(mWidth, mHeight);
-    const std::size_t row = static_cast<std::size_t>(mWidth) * 4;
-    if (gpu::hdrFormat() == GL_RGBA32F) {
-        std::vector<float> raw(img.size() * 4);
-        glGetTextureImage(texture, 0, GL_RGBA, GL_FLOAT, static_cast<GLsizei>(raw.size() * sizeof(float)),
-                          raw.data());
-        parallelFor(
-            mHeight,
-            [&](std::int64_t y) {
-                std::memcpy(&img.at(0, static_cast<int>(y)).x,
-                            &raw[static_cast<std::size_t>(mHeight - 1 - y) * row], row * sizeof(float));
-            },
-            16);
-        return img;
-    }
     std::vector<std::uint16_t> raw(img.size() * 4);
     glGetTextureImage(texture, 0, GL_RGBA, GL_HALF_FLOAT,
                       static_cast<GLsizei>(raw.size() * sizeof(std::uint16_t)), raw.data());
+    const std::size_t row = static_cast<std::size_t>(mWidth) * 4;
     parallelFor(
         mHeight,
         [&](std::int64_t y) {

@@ -1,9 +1,9 @@
 #pragma once
 // FrameTargets: the frame's render targets - the multisampled HDR colour and depth the passes draw into,
-// the resolved HDR frame (gpu::hdrFormat(); the post chain's input, readHdr), a second resolved frame that
-// keeps a resolve while the next frame is drawn (the object layer while the shadow layer is), a one-sample
-// depth (the compositor's depth layer, and the depth the shadow layer is drawn on at one sample), and the
-// 8-bit sRGB display image.
+// the resolved HDR frame (RGBA16F; the post chain's input, readHdr), a second resolved frame that keeps a
+// resolve while the next frame is drawn (the object layer while the shadow layer is), a one-sample depth (the
+// compositor's depth layer, and the depth the shadow layer is drawn on at one sample), and the 8-bit sRGB
+// display image.
 
 #include "arlight/core/Image.h"
 #include "arlight/gpu/Gl.h"

@@ -396,9 +396,8 @@ if [ "$(md5sum <"$OUT/inout/plate.png")" = "$plate_sum" ]; then pass "the plate 
 expect_error "tonemap: the output is the input" "" "frame.exr: is also an input" -- "$ARLIGHT" tonemap "$OUT/inout/frame.exr" -o "$OUT/inout/frame.exr"
 touch "$OUT/inout/afile"
 expect_error "render: --passes names a file" "$OUT/inout/main.png" "afile: cannot write the passes there: it is a file" -- "$ARLIGHT" render --demo ar --passes "$OUT/inout/afile" -o "$OUT/inout/main.png"
-# A frame the GPU cannot hold (here: llvmpipe in 6 GB of address space) is named with what it asked for:
-# 19.3 GB in half floats (a GPU), 32.2 GB in floats (a software rasteriser; gpu::hdrFormat).
-expect_error "render: a frame beyond the GPU's memory" "$OUT/inout/huge.png" "frame size 16384x16384 with 4 samples (about \(19.3\|32.2\) GB of GPU memory)" -- bash -c "ulimit -v 6000000; exec \"\$0\" \"\$@\"" "$ARLIGHT" render --demo demo --width 16384 --height 16384 -o "$OUT/inout/huge.png"
+# A frame the GPU cannot hold (here: llvmpipe in 6 GB of address space) is named with what it asked for.
+expect_error "render: a frame beyond the GPU's memory" "$OUT/inout/huge.png" "frame size 16384x16384 with 4 samples (about 19.3 GB of GPU memory)" -- bash -c "ulimit -v 6000000; exec \"\$0\" \"\$@\"" "$ARLIGHT" render --demo demo --width 16384 --height 16384 -o "$OUT/inout/huge.png"
 # Ctrl-C (INT) and TERM while a video is written remove its hidden partial file.
 for sig in INT TERM; do
     rm -rf "$OUT/sig" && mkdir -p "$OUT/sig"

@@ -4,12 +4,17 @@
 
 namespace arlight::post::gpupost {
 
+GLenum targetFormat() {
+    static const GLenum format = gpu::softwareRenderer() ? GL_RGBA32F : GL_RGBA16F;
+    return format;
+}
+
 Target makeTarget(int w, int h) {
     Target t;
     t.width = w;
     t.height = h;
     t.texture = gpu::createTexture(GL_TEXTURE_2D);
-    glTextureStorage2D(t.texture.id(), 1, gpu::hdrFormat(), w, h);
+    glTextureStorage2D(t.texture.id(), 1, targetFormat(), w, h);
     glTextureParameteri(t.texture.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTextureParameteri(t.texture.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     t.fbo = gpu::createFramebuffer();

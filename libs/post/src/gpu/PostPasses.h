@@ -15,7 +15,12 @@
 
 namespace arlight::post::gpupost {
 
-/// A render target in gpu::hdrFormat().
+/// The targets' format: RGBA32F on a software rasteriser, which converts every half float it reads,
+/// filters or writes on the CPU (the chain at 1280x720 on llvmpipe: 53 ms in RGBA16F, 47 ms in RGBA32F),
+/// RGBA16F on a GPU (half the memory traffic). Decided once, from the first context that asks.
+GLenum targetFormat();
+
+/// A render target in targetFormat().
 struct Target {
     gpu::Texture texture;
     gpu::Framebuffer fbo;

@@ -43,12 +43,6 @@ class HeadlessContext {
 /// where a pass that is cheap on a GPU can cost more than the same work in C++ on the same cores.
 bool softwareRenderer();
 
-/// The colour format of the frame's HDR targets and the post chain's images: GL_RGBA32F on a software
-/// rasteriser, which converts every half float it reads, filters or writes on the CPU (the post chain at
-/// 1280x720 on llvmpipe: 63 ms in RGBA16F, 53 ms in RGBA32F), GL_RGBA16F on a GPU (half the memory
-/// traffic). Decided once, from the first context that asks.
-unsigned int hdrFormat();
-
 /// Throws Error if glGetError reports anything, naming `what`.
 void checkGlError(const char* what);
 /// An OpenGL error or status by name (GL_OUT_OF_MEMORY, ...), or in hex when it has none here.

@@ -2,8 +2,8 @@
 // GpuPost: the post chain of Post.h on the GPU (OpenGL 4.5): metering (compute: log-average and a
 // luminance histogram, then key, white and eye adaptation into a GPU buffer, no readback), bloom (paper or
 // modern), glare streaks and the tone curve (fragment passes). Each pass has its CPU reference in Post.h;
-// the shaders are in libs/post/shaders. Intermediate images are in gpu::hdrFormat() (RGBA16F on a GPU,
-// RGBA32F on a software rasteriser). Requires a current GL 4.5 context; this header includes no GL header.
+// the shaders are in libs/post/shaders. Intermediate images are RGBA16F on a GPU,
+// RGBA32F on a software rasteriser. Requires a current GL 4.5 context; this header includes no GL header.
 
 #include <memory>
 
@@ -26,13 +26,13 @@ class GpuPost {
     void resetAdaptation();
 
     /// Runs the chain on a w x h texture (GL name; read with texelFetch, rows as stored) into the result
-    /// texture: display-linear, in [0, 1], gpu::hdrFormat(). dt: seconds since the previous frame for
-    /// adaptation (negative: no adaptation, this frame's exposure). flipY: the texture is bottom-up (a GL
+    /// texture: display-linear, in [0, 1], the intermediates' format. dt: seconds since the previous frame
+    /// for adaptation (negative: no adaptation, this frame's exposure). flipY: the texture is bottom-up (a GL
     /// frame), so the glare's vertical direction is flipped to match the picture.
     void process(unsigned hdrTexture, int width, int height, const PostSettings& settings, float dt = -1.0f,
                  bool flipY = false);
 
-    /// GL name of the result texture (gpu::hdrFormat(), the input's size).
+    /// GL name of the result texture (the intermediates' format, the input's size).
     unsigned resultTexture() const;
     /// The result read back (rows as stored).
     ImageRGBA readResult() const;
