@@ -79,6 +79,18 @@ void printArTable(const gpu::HeadlessContext& context, const nlohmann::ordered_j
                     st["draw"].get<double>(), st["post"].get<double>());
     }
     std::printf(
+        "\n  the still frame against the same frame at the scene's MSAA (the baseline, timed in the same "
+        "run), "
+        "each with its display pass and 8-bit read back (FXAA in it when the frame has one sample):\n");
+    for (const auto& s : sizes) {
+        const double a = s["still_frame_ms"].get<double>() + s["display_ms"].get<double>();
+        const double b = s["msaa_still_frame_ms"].get<double>() + s["msaa_display_ms"].get<double>();
+        std::printf("  %4dx%-5d today %.1f + %.1f ms; MSAA %.1f + %.1f ms; ratio %.2fx\n",
+                    s["width"].get<int>(), s["height"].get<int>(), s["still_frame_ms"].get<double>(),
+                    s["display_ms"].get<double>(), s["msaa_still_frame_ms"].get<double>(),
+                    s["msaa_display_ms"].get<double>(), a / b);
+    }
+    std::printf(
         "\n  the light transport held against a path tracer (interreflection, the object's light onto the "
         "ground, the ground's occlusion weighed by the sky, the ground's light onto the object), against the "
         "frame without it, in the same "
@@ -219,6 +231,27 @@ nlohmann::ordered_json lightTransportTimes(const render::Scene& scene, int frame
 
 }  // namespace
 
+namespace {
+
+// The still frame (nothing recomputed) and its display pass with 8-bit read back, then the baseline in the
+// same run: the same frame at the scene's MSAA (FXAA at one sample is `auto`'s choice on a software
+// rasteriser), its display pass without FXAA.
+nlohmann::ordered_json stillTimes(render::Renderer& r, const render::Scene& scene, int frames, float dt) {
+    const double still = timeMs(frames, [&] { r.render(scene.camera, dt); });
+    const double display = timeMs(frames, [&] { (void)r.readDisplay(0.0f); });
+    r.setAntialiasing(render::Antialiasing::Msaa);
+    const double stillMsaa = timeMs(frames, [&] { r.render(scene.camera, dt); });
+    const double displayMsaa = timeMs(frames, [&] { (void)r.readDisplay(0.0f); });
+    r.setAntialiasing(scene.antialias);
+    r.render(scene.camera, dt);
+    return {{"still_frame_ms", still},
+            {"display_ms", display},
+            {"msaa_still_frame_ms", stillMsaa},
+            {"msaa_display_ms", displayMsaa}};
+}
+
+}  // namespace
+
 int runArBench(int frames, bool json) {
     auto context = gpu::HeadlessContext::create(false);
     render::SceneDesc desc = render::readSceneFile(assetDirectory() / "scenes" / "ar.json");
@@ -250,7 +283,7 @@ int runArBench(int frames, bool json) {
         // The draw's passes (each fenced by glFinish, one more frame).
         const render::PassTimings passes = passTimes(r, [&] { r.drawFrame(scene.camera); });
         const double post = timeMs(frames, [&] { r.applyPost(static_cast<float>(dt)); });
-        const double still = timeMs(frames, [&] { r.render(scene.camera, static_cast<float>(dt)); });
+        const nlohmann::ordered_json still = stillTimes(r, scene, frames, static_cast<float>(dt));
         const double moving = timeMs(frames, [&] {
             r.updateMeshVertices(scene.mesh.positions, scene.mesh.normals);
             r.setShadows(scene.shadows);
@@ -263,8 +296,11 @@ int runArBench(int frames, bool json) {
         const nlohmann::ordered_json output = outputTimes(r, scene, frames);
         sizes.push_back({{"width", w},
                          {"height", h},
-                         {"still_frame_ms", still},
-                         {"still_fps", 1000.0 / still},
+                         {"still_frame_ms", still["still_frame_ms"]},
+                         {"still_fps", 1000.0 / still["still_frame_ms"].get<double>()},
+                         {"display_ms", still["display_ms"]},
+                         {"msaa_still_frame_ms", still["msaa_still_frame_ms"]},
+                         {"msaa_display_ms", still["msaa_display_ms"]},
                          {"moving_frame_ms", moving},
                          {"moving_fps", 1000.0 / moving},
                          {"steps_ms",

@@ -78,9 +78,12 @@ ShadowDepthProgram::ShadowDepthProgram(const gpu::ShaderLibrary& lib)
       material(program.id()),
       baseAlpha(program.id(), "uBaseAlpha") {}
 
-DisplayProgram::DisplayProgram(const gpu::ShaderLibrary& lib, bool fxaa)
-    : program(lib.build({"fullscreen.vert", "display.frag"},
-                        fxaa ? std::vector<std::string>{"FXAA"} : std::vector<std::string>{})),
-      exposureScale(program.id(), "uExposureScale") {}
+DisplayProgram::DisplayProgram(const gpu::ShaderLibrary& lib, bool fxaa, bool masked)
+    : program(lib.build(
+          {"fullscreen.vert", "display.frag"},
+          fxaa ? (masked ? std::vector<std::string>{"FXAA", "MASKED"} : std::vector<std::string>{"FXAA"})
+               : std::vector<std::string>{})),
+      exposureScale(program.id(), "uExposureScale"),
+      alphaFloor(program.id(), "uAlphaFloor") {}
 
 }  // namespace arlight::render

@@ -67,8 +67,9 @@ struct ShadowDepthProgram {
 /// fullscreen.vert + display.frag: a frame encoded to 8-bit sRGB, with FXAA first when `fxaa`.
 struct DisplayProgram {
     gpu::Program program;
-    gpu::Uniform<float> exposureScale;
-    DisplayProgram(const gpu::ShaderLibrary& lib, bool fxaa);
+    gpu::Uniform<float> exposureScale, alphaFloor;
+    /// masked (with fxaa): FXAA only where the frame's alpha says the renderer drew (a frame over a plate).
+    DisplayProgram(const gpu::ShaderLibrary& lib, bool fxaa, bool masked = false);
 };
 
 }  // namespace arlight::render

@@ -49,7 +49,8 @@ struct Renderer::Impl {
     gpu::ShaderLibrary shaders = rendererShaders();
     BackgroundProgram background{shaders, false}, backgroundPlate{shaders, true};
     MeshProgram mesh{shaders, false}, catcher{shaders, true};
-    DisplayProgram display{shaders, false}, displayFxaa{shaders, true};
+    DisplayProgram display{shaders, false}, displayFxaa{shaders, true},
+        displayFxaaMasked{shaders, true, true};
     // FXAA's taps between texels (display.frag).
     gpu::Sampler linearClamp = gpu::createSampler(GL_LINEAR, GL_CLAMP_TO_EDGE);
     IblEnvironment environment;
@@ -405,8 +406,10 @@ void Renderer::Impl::encodeDisplay(float exposureEv) {
     glBindFramebuffer(GL_FRAMEBUFFER, targets.displayFramebuffer());
     glViewport(0, 0, targets.width(), targets.height());
     glDisable(GL_DEPTH_TEST);
-    const DisplayProgram& p = fxaa && layer == Layer::Composite ? displayFxaa : display;
+    const bool aa = fxaa && layer == Layer::Composite;
+    const DisplayProgram& p = !aa ? display : plate.present() ? displayFxaaMasked : displayFxaa;
     glUseProgram(p.program.id());
+    p.alphaFloor.set(plate.present() ? 1.0f : 0.0f);  // (over a plate, alpha is the renderer's coverage)
     // The post chain's display-linear result, or the HDR frame times 2^exposure.
     p.exposureScale.set(postDone ? 1.0f : std::exp2(exposureEv));
     glBindTextureUnit(0, postDone ? gpuPost->resultTexture() : targets.resolved());
@@ -431,9 +434,9 @@ void Renderer::setAntialiasing(Antialiasing mode) {
 }
 
 void Renderer::Impl::chooseAntialiasing() {
-    const bool on = antialiasing == Antialiasing::Fxaa ||
-                    (antialiasing == Antialiasing::Auto && layer == Layer::Composite && !plate.present() &&
-                     software && samples > 1);
+    const bool on =
+        antialiasing == Antialiasing::Fxaa ||
+        (antialiasing == Antialiasing::Auto && layer == Layer::Composite && software && samples > 1);
     if (on && antialiasing == Antialiasing::Auto && !saidFxaa) {
         saidFxaa = true;
         log::info("anti-aliasing: FXAA at one sample a pixel instead of " + std::to_string(samples) +

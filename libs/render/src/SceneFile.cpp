@@ -219,9 +219,9 @@ const Schema<D::Output>& outputSchema() {
              "antialias", &D::Output::antialias,
              std::vector<std::pair<std::string, Antialiasing>>{
                  {"auto", Antialiasing::Auto}, {"msaa", Antialiasing::Msaa}, {"fxaa", Antialiasing::Fxaa}},
-             "`msaa`: `samples` MSAA; `fxaa`: one sample a pixel and FXAA on the 8-bit picture (an EXR "
-             "stays unfiltered); `auto`: FXAA on a software rasteriser (llvmpipe, where MSAA multiplies "
-             "every draw) for a frame without a background plate, MSAA elsewhere "
+             "`msaa`: `samples` MSAA; `fxaa`: one sample a pixel and FXAA on the 8-bit picture (over a "
+             "plate only where the renderer drew; an EXR stays unfiltered); `auto`: FXAA on a software "
+             "rasteriser (llvmpipe, where MSAA multiplies every draw), MSAA elsewhere "
              "([post.md](post.md#anti-aliasing))")
             .flag = "--antialias";
         auto& ev = s.number("exposure", &D::Output::exposure, -30, 30,

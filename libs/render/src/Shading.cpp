@@ -130,7 +130,7 @@ float fxaaLuma(const glm::vec3& c) {
 
 }  // namespace
 
-ImageRGBA fxaaCpu(const ImageRGBA& frame, float exposureScale) {
+ImageRGBA fxaaCpu(const ImageRGBA& frame, float exposureScale, bool masked) {
     const int w = frame.width(), h = frame.height();
     // As the GPU sees it: row 0 at the bottom.
     ImageRGBA up(w, h);
@@ -157,8 +157,17 @@ ImageRGBA fxaaCpu(const ImageRGBA& frame, float exposureScale) {
                 0.5f * (tap(p + dir * (1.0f / 3.0f - 0.5f)) + tap(p + dir * (2.0f / 3.0f - 0.5f)));
             const glm::vec3 b = 0.5f * a + 0.25f * (tap(p - 0.5f * dir) + tap(p + 0.5f * dir));
             const float lb = fxaaLuma(b);
-            const glm::vec3 c = lb < lo || lb > hi ? a : b;
-            out.at(x, h - 1 - y) = glm::vec4(c, std::clamp(up.at(x, y).a, 0.0f, 1.0f));
+            glm::vec3 c = lb < lo || lb > hi ? a : b;
+            const float alpha = std::clamp(up.at(x, y).a, 0.0f, 1.0f);
+            if (masked) {
+                float cover = up.at(x, y).a;
+                for (int k = 0; k < 4; ++k)
+                    cover = std::max(cover, up.at(std::clamp(x + (k & 1 ? 1 : -1), 0, w - 1),
+                                                  std::clamp(y + (k & 2 ? 1 : -1), 0, h - 1))
+                                                .a);
+                if (!(cover > 0.0f)) c = tap(p);
+            }
+            out.at(x, h - 1 - y) = glm::vec4(c, masked ? 1.0f : alpha);
         }
     return out;
 }

@@ -264,6 +264,64 @@ TEST_F(RenderTest, FxaaMatchesTheCpuReferenceAndSoftensEdges) {
     EXPECT_LT(soft, 0.75 * hard);
 }
 
+TEST_F(RenderTest, FxaaOverAPlateSoftensTheObjectAndLeavesThePhotographAlone) {
+    // A plate of noise, as grainy as a photograph can be (FXAA would smear it), behind the dark sphere.
+    const int w = 96, h = 64;
+    const float ev = -1.0f;
+    ImageRGBA plate(w, h);
+    std::uint32_t seed = 12345u;
+    for (glm::vec4& p : plate.pixels()) {
+        seed = seed * 1664525u + 1013904223u;
+        p = glm::vec4(glm::vec3(0.05f + 1.5f * static_cast<float>(seed >> 8) / 16777216.0f), 1.0f);
+    }
+    Renderer r;
+    r.setPlate(plate);
+    const std::vector<unsigned char> gpu = sphereDisplay(r, w, h, 4, Antialiasing::Fxaa, ev);
+    const ImageRGBA hdr = r.readHdr();
+    const std::vector<unsigned char> cpu = io::encodeSrgb8(fxaaCpu(hdr, std::exp2(ev), true));
+    ASSERT_EQ(gpu.size(), cpu.size());
+    int off = 0, plateOff = 0, plateTexels = 0, objectTexels = 0, opaque = 0;
+    // The photograph as the frame holds it (half floats on a GPU), exposed and encoded without FXAA.
+    ImageRGBA exposedPlate = hdr;
+    for (glm::vec4& p : exposedPlate.pixels()) p = glm::vec4(glm::vec3(p) * std::exp2(ev), 1.0f);
+    const std::vector<unsigned char> photo = io::encodeSrgb8(exposedPlate);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const std::size_t i = 4 * (static_cast<std::size_t>(y) * w + x);
+            for (int c = 0; c < 4; ++c) off += std::abs(int(gpu[i + c]) - int(cpu[i + c])) > 1;
+            opaque += gpu[i + 3] == 255;
+            // The frame's alpha is the sphere's coverage: 0 on the plate.
+            float cover = 0.0f;
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx)
+                    cover =
+                        std::max(cover, hdr.at(std::clamp(x + dx, 0, w - 1), std::clamp(y + dy, 0, h - 1)).a);
+            if (cover > 0.0f) {
+                ++objectTexels;
+                continue;
+            }
+            ++plateTexels;
+            for (int c = 0; c < 3; ++c) plateOff += gpu[i + c] != photo[i + c];
+        }
+    std::printf(
+        "FXAA over a plate: %d plate pixels (%d bytes off the photograph), %d at the sphere; %d bytes "
+        "off the CPU reference\n",
+        plateTexels, plateOff, objectTexels, off);
+    EXPECT_GT(plateTexels, w * h / 2);
+    EXPECT_GT(objectTexels, w * h / 20);
+    EXPECT_EQ(plateOff, 0) << "the photograph away from the object is shown as it is";
+    EXPECT_EQ(opaque, w * h) << "a picture over a plate is opaque";
+    EXPECT_LE(off, static_cast<int>(gpu.size() / 500));
+    // The sphere's outline is still softened: on the rows that cross it, FXAA against one sample.
+    Renderer r1;
+    r1.setPlate(ImageRGBA(w, h, glm::vec4(1.0f, 1.0f, 1.0f, 1.0f)));
+    const std::vector<unsigned char> aliased = sphereDisplay(r1, w, h, 1, Antialiasing::Msaa, ev);
+    Renderer rf;
+    rf.setPlate(ImageRGBA(w, h, glm::vec4(1.0f, 1.0f, 1.0f, 1.0f)));
+    const std::vector<unsigned char> soft = sphereDisplay(rf, w, h, 4, Antialiasing::Fxaa, ev);
+    EXPECT_LT(largestSteps(soft, w, h), 0.75 * largestSteps(aliased, w, h));
+}
+
 TEST_F(RenderTest, BackgroundFollowsTheLatLongConvention) {
     // A camera looking along +X sees the lat-long image's centre texel.
     ImageRGB img(64, 32, glm::vec3(0.0f));

@@ -70,10 +70,11 @@ struct MaterialOverride {
 enum class AoDevice { Auto, Gpu, Cpu };
 
 /// How a composite frame is anti-aliased. Msaa: the resize's sample count. Fxaa: one sample a pixel and
-/// FXAA in the display pass (its 8-bit picture; readHdr is not filtered). Auto: Fxaa on a software
-/// rasteriser (llvmpipe, where MSAA multiplies the cost of every draw) for a frame without a plate, MSAA
-/// elsewhere; the layers for a compositor (drawLayers) keep MSAA unless Fxaa is asked (their coverage is
-/// the composite's edge).
+/// FXAA in the display pass (its 8-bit picture; readHdr is not filtered); over a plate only where the
+/// renderer drew (the frame's alpha, at a pixel or a diagonal neighbour), so that the photograph passes as
+/// it is. Auto: Fxaa on a software rasteriser (llvmpipe, where MSAA multiplies the cost of every draw),
+/// MSAA elsewhere; the layers for a compositor (drawLayers) keep MSAA unless Fxaa is asked (their coverage
+/// is the composite's edge).
 enum class Antialiasing { Auto, Msaa, Fxaa };
 
 /// Ambient occlusion of the object.
@@ -259,7 +260,9 @@ class Renderer {
     /// projectSh(dt), computeAo(), drawFrame(), then applyPost(dt).
     void render(const Camera& camera, float dt = -1.0f);
 
-    /// The resolved linear HDR frame (RGBA, row 0 at the top).
+    /// The resolved linear HDR frame (RGBA, row 0 at the top). Over a plate, alpha is the coverage of what
+    /// the renderer drew (0 where the plate shows, through the catcher's shadow too); readDisplay's alpha is
+    /// 1 there.
     ImageRGBA readHdr() const;
     /// The display frame as 8-bit sRGB RGBA bytes: the post chain's result when post is set (exposureEv
     /// unused: the post settings hold the exposure), else HDR * 2^exposureEv, clamped.

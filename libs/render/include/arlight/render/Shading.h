@@ -67,7 +67,9 @@ glm::vec3 shadeCpu(const SurfacePoint& s, const glm::vec3& n, const glm::vec3& v
 
 /// The display pass's FXAA (display.frag; Lottes 2009, the console variant) on the CPU: `frame` (linear,
 /// row 0 at the top) times `exposureScale`, each texel clamped to [0, 1], anti-aliased; linear, alpha kept.
-/// Encode it with io::encodeSrgb8 for what the display shows.
-ImageRGBA fxaaCpu(const ImageRGBA& frame, float exposureScale);
+/// Encode it with io::encodeSrgb8 for what the display shows. masked (a frame over a plate, its alpha the
+/// renderer's coverage): a pixel whose alpha and whose diagonal neighbours' are all 0 keeps its own value,
+/// and alpha is 1.
+ImageRGBA fxaaCpu(const ImageRGBA& frame, float exposureScale, bool masked = false);
 
 }  // namespace arlight::render
