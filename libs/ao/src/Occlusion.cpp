@@ -1,6 +1,7 @@
 #include "arlight/ao/Occlusion.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <glm/geometric.hpp>
 
@@ -44,15 +45,20 @@ float nearWeight(const Surfels& s, std::uint32_t j, const Receiver& r, float nea
 // The triangle model's near field of one receiver, for every pass: for each near emitter j (weight w_j),
 // w_j * (exact_j - disc_j) * A(j), exact_j being a third of the form factors of j's triangles. Each
 // triangle's form factor is computed once, for all its near corners together. `near` lists the near
-// emitters (found by the caller), the receiver's own surfel included.
+// emitters (found by the caller), the receiver's own surfel included: every surfel of weight above 0, so a
+// triangle's corner outside it weighs 0. `weightOf` (one entry per surfel, all 0) holds the near
+// emitters' weights while the receiver is built, each computed once (a corner is shared by about six
+// triangles), and is all 0 again on return.
 void buildNearField(const Surfels& s, const Receiver& r, const Settings& st,
-                    const std::vector<std::uint32_t>& near, detail::NearField& out) {
+                    const std::vector<std::uint32_t>& near, std::vector<float>& weightOf,
+                    detail::NearField& out) {
     const auto& off = s.adjacencyOffsets();
     const auto& tris = s.triangles();
     out.discs.clear();
     out.triangles.clear();
+    for (std::uint32_t j : near) weightOf[j] = nearWeight(s, j, r, st.nearDistance);
     for (std::uint32_t j : near) {
-        const float w = nearWeight(s, j, r, st.nearDistance);
+        const float w = weightOf[j];
         if (!(w > 0.0f)) continue;
         if (j != r.index)
             out.discs.push_back(
@@ -62,7 +68,7 @@ void buildNearField(const Surfels& s, const Receiver& r, const Settings& st,
             detail::NearField::Triangle tri{{tris[t], tris[t + 1], tris[t + 2]}, {}, 0.0f};
             bool first = true;
             for (int q = 0; q < 3; ++q) {
-                tri.weight[q] = tri.corner[q] == j ? w : nearWeight(s, tri.corner[q], r, st.nearDistance);
+                tri.weight[q] = weightOf[tri.corner[q]];
                 // Computed by the near corner of smallest index only.
                 if (tri.weight[q] > 0.0f && tri.corner[q] < j) first = false;
             }
@@ -74,6 +80,7 @@ void buildNearField(const Surfels& s, const Receiver& r, const Settings& st,
             if (tri.term > 0.0f) out.triangles.push_back(tri);
         }
     }
+    for (std::uint32_t j : near) weightOf[j] = 0.0f;
 }
 
 // Sum over all emitters of the disc term times the emitter's accessibility, branch-free so that it
@@ -207,11 +214,18 @@ __attribute__((target_clones("avx2", "default"))) void findNearLanes(
             const std::uint32_t j = order[q];
             const float limit = reach * std::sqrt(s.area()[j] / PI_F);  // nearWeight's: dist / radius < reach
             const float px = s.px()[j], py = s.py()[j], pz = s.pz()[j];
-            for (int l = 0; l < count; ++l) {
+            // The lanes' tests side by side into a mask, then the lists of the lanes that pass, in lane
+            // order.
+            std::uint32_t pass[kLanes];
+#pragma omp simd
+            for (int l = 0; l < kLanes; ++l) {
                 const float dx = px - x.v[l], dy = py - y.v[l], dz = pz - z.v[l];
-                if (j == index[l] || std::sqrt(dx * dx + dy * dy + dz * dz) < limit)
-                    near[index[l]].push_back(j);
+                pass[l] = (j == index[l]) | (std::sqrt(dx * dx + dy * dy + dz * dz) < limit);
             }
+            unsigned mask = 0;
+            for (int l = 0; l < kLanes; ++l) mask |= pass[l] << l;
+            for (mask &= (1u << count) - 1u; mask != 0; mask &= mask - 1u)
+                near[index[std::countr_zero(mask)]].push_back(j);
         }
     }
 }
@@ -331,10 +345,12 @@ const std::vector<float>& Occlusion::compute(const Surfels& s) {
         mNear.resize(n);
         mNearField.resize(n);
         forEachGroup(static_cast<std::int64_t>(n), [&](std::int64_t first, int count) {
+            thread_local std::vector<float> weightOf;  // (buildNearField: all 0 between receivers)
+            if (weightOf.size() < n) weightOf.assign(n, 0.0f);
             findNearLanes(s, mTree, first, count, mSettings.nearDistance, mNear);
             for (int l = 0; l < count; ++l) {
                 const std::uint32_t i = mTree.order()[static_cast<std::size_t>(first + l)];
-                buildNearField(s, makeReceiver(s, i, mSettings.emitterSide), mSettings, mNear[i],
+                buildNearField(s, makeReceiver(s, i, mSettings.emitterSide), mSettings, mNear[i], weightOf,
                                mNearField[i]);
             }
         });
