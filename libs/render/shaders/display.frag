@@ -22,9 +22,10 @@ vec4 texel(ivec2 t, ivec2 size) {
 }
 
 // The frame at pixel position p (pixel centres at + 0.5), bilinear between texel centres (the sampler's
-// linear filter), clamped at the edges, then exposed and clamped to [0, 1].
-vec3 tap(vec2 p, vec2 size) {
-    return clamp(texture(uHdr, p / size).rgb * uExposureScale, 0.0, 1.0);
+// linear filter), clamped at the edges, then exposed and clamped to [0, 1]. inv: 1 / the frame's size (at
+// level 0 explicitly, and no division per tap).
+vec3 tap(vec2 p, vec2 inv) {
+    return clamp(textureLod(uHdr, p * inv, 0.0).rgb * uExposureScale, 0.0, 1.0);
 }
 
 // Perceived lightness, near enough for the edge test: the square root of the luma.
@@ -50,7 +51,7 @@ vec3 fxaa(ivec2 t, ivec2 size, vec3 hdr, out float cover) {
     vec2 dir = vec2(-((nw + ne) - (sw + se)), (nw + sw) - (ne + se));
     float reduce = max((nw + ne + sw + se) * 0.25 * reduceMul, reduceMin);
     dir = clamp(dir / (min(abs(dir.x), abs(dir.y)) + reduce), vec2(-spanMax), vec2(spanMax));
-    vec2 s = vec2(size);
+    vec2 s = 1.0 / vec2(size);
     vec3 a = 0.5 * (tap(p + dir * (1.0 / 3.0 - 0.5), s) + tap(p + dir * (2.0 / 3.0 - 0.5), s));
     vec3 b = 0.5 * a + 0.25 * (tap(p - 0.5 * dir, s) + tap(p + 0.5 * dir, s));
     float lb = fxaaLuma(b);
