@@ -1,6 +1,7 @@
 // The composite and tone curve (Post.cpp applyPost): exposed frame, plus the paper's bloom (BLOOM_PAPER)
 // or mixed with the modern one (BLOOM_MODERN), plus glare (GLARE), through the tone curve TONE_OP (a
-// constant: llvmpipe would run every curve of a switch on a uniform).
+// constant: llvmpipe would run every curve of a switch on a uniform). BLOOM_A_IN_GLARE: the glare image
+// already holds the paper bloom's first image, both scaled (post_glare.frag BLOOM_A).
 #include "post_common.glsl"
 layout(binding = 0) uniform sampler2D uSource;
 layout(binding = 1) uniform sampler2D uBloomA;  // paper: half; modern: the accumulated level 0
@@ -18,7 +19,11 @@ void main() {
     vec2 uv = gl_FragCoord.xy / vec2(textureSize(uSource, 0));
     vec3 c = src.rgb * eScale;
 #if defined(BLOOM_PAPER)
+#ifdef BLOOM_A_IN_GLARE
+    c += uBloomStrength * textureLod(uBloomB, uv, 0.0).rgb;
+#else
     c += uBloomStrength * (textureLod(uBloomA, uv, 0.0).rgb + textureLod(uBloomB, uv, 0.0).rgb);
+#endif
 #elif defined(BLOOM_MODERN)
     c = mix(c, textureLod(uBloomA, uv, 0.0).rgb / uBloomLevels, uBloomWeight);
 #endif

@@ -10,12 +10,18 @@
 
 namespace arlight::post::gpupost {
 
-Glare::Streaks::Streaks(const gpu::ShaderLibrary& lib, int n, bool sum)
+Glare::Streaks::Streaks(const gpu::ShaderLibrary& lib, int n, bool sum, bool bloomA)
     : program(lib.build({"fullscreen.vert", "post_glare.frag"},
-                        sum ? std::vector<std::string>{"STREAKS " + std::to_string(n), "SUM"}
-                            : std::vector<std::string>{"STREAKS " + std::to_string(n)})),
+                        [&] {
+                            std::vector<std::string> d{"STREAKS " + std::to_string(n)};
+                            if (sum) d.push_back("SUM");
+                            if (bloomA) d.push_back("BLOOM_A");
+                            return d;
+                        }())),
       step(program.id(), "uStep"),
       weights(program.id(), "uWeights"),
+      glareScale(program.id(), "uGlareScale"),
+      bloomScale(program.id(), "uBloomScale"),
       tints(program.id(), "uTints"),
       dirs(program.id(), "uDirs") {}
 
@@ -27,7 +33,9 @@ Glare::Glare(const gpu::ShaderLibrary& lib, const SharedPrograms& shared) : mLib
 
 Glare::Programs& Glare::programs(int n) {
     auto& p = mPrograms[n];
-    if (!p) p = std::make_unique<Programs>(Programs{Streaks(mLib, n, false), Streaks(mLib, n, true)});
+    if (!p)
+        p = std::make_unique<Programs>(
+            Programs{Streaks(mLib, n, false), Streaks(mLib, n, true), Streaks(mLib, n, true, true)});
     return *p;
 }
 
@@ -64,9 +72,12 @@ void Glare::run(Frame& f, const GlareSettings& g) {
         glBindSampler(static_cast<GLuint>(st), mLinearZero.id());
         glBindTextureUnit(static_cast<GLuint>(st), q.texture.id());
     }
+    // The paper bloom's first image, the streaks' size: added by the last pass (one tap less in the
+    // composite).
+    const bool addBloom = f.bloomA != 0 && f.bloomAWidth == qw && f.bloomAHeight == qh;
     for (int p = 0; p < g.passes; ++p) {
         const bool last = p + 1 == g.passes;
-        const Streaks& s = last ? prog.sum : prog.split;
+        const Streaks& s = last ? (addBloom ? prog.sumBloom : prog.sum) : prog.split;
         const float step = std::pow(4.0f, static_cast<float>(p));
         float wk[4], wsum = 0.0f;
         for (int k = 0; k < 4; ++k) wsum += wk[k] = std::pow(g.attenuation, step * static_cast<float>(k));
@@ -76,6 +87,11 @@ void Glare::run(Frame& f, const GlareSettings& g) {
         s.tints.set(std::span<const glm::vec3>(last ? tints : white));
         s.dirs.set(std::span<const glm::vec2>(dirs));
         if (last) {
+            if (addBloom) {
+                s.glareScale.set(g.strength / static_cast<float>(n));
+                s.bloomScale.set(f.bloomStrength);
+                glBindTextureUnit(static_cast<GLuint>(n), f.bloomA);
+            }
             draw(s.program.id(), acc);
             break;
         }
@@ -100,6 +116,7 @@ void Glare::run(Frame& f, const GlareSettings& g) {
     for (int st = 0; st < MAX_STREAKS; ++st)
         glBindSampler(static_cast<GLuint>(st), st < 4 ? mShared.linearClamp.id() : 0);
     f.glare = acc.texture.id();
+    f.bloomAInGlare = addBloom;
 }
 
 }  // namespace arlight::post::gpupost

@@ -85,6 +85,7 @@ void PaperBloom::run(Frame& f, const BloomSettings& b, const GlareSettings& glar
         }
         (level == 0 ? f.bloomA : f.bloomB) = t.texture.id();
     }
+    f.bloomAWidth = level0->width, f.bloomAHeight = level0->height, f.bloomStrength = b.strength;
 }
 
 }  // namespace arlight::post::gpupost

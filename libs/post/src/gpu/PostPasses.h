@@ -54,6 +54,9 @@ struct Frame {
     bool flipY = false;  // the source is bottom-up (a GL frame)
     Targets* targets = nullptr;
     GLuint bloomA = 0, bloomB = 0, glare = 0;  // the composite's inputs (0: none)
+    int bloomAWidth = 0, bloomAHeight = 0;     // the paper bloom's first image's size
+    float bloomStrength = 0.0f;                // the paper bloom's
+    bool bloomAInGlare = false;                // the glare image holds bloomA too, both scaled
     float bloomLevels = 1.0f;                  // modern bloom: the mip levels summed
     bool glareBrightDone = false;              // the paper bloom's bright pass also wrote the glare's
 };
@@ -138,13 +141,13 @@ class Glare {
   private:
     struct Streaks {
         gpu::Program program;
-        gpu::Uniform<float> step, weights;
+        gpu::Uniform<float> step, weights, glareScale, bloomScale;
         gpu::Uniform<glm::vec3> tints;
         gpu::Uniform<glm::vec2> dirs;
-        Streaks(const gpu::ShaderLibrary& lib, int n, bool sum);
+        Streaks(const gpu::ShaderLibrary& lib, int n, bool sum, bool bloomA = false);
     };
     struct Programs {
-        Streaks split, sum;
+        Streaks split, sum, sumBloom;  // sumBloom: the last pass adding the paper bloom's first image
     };
     Programs& programs(int n);  // built on first use for n directions
     const gpu::ShaderLibrary& mLib;
