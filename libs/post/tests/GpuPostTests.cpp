@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "arlight/gpu/Gl.h"
 #include "arlight/gpu/GlTest.h"
@@ -67,7 +68,7 @@ TEST_F(GpuPostTest, ChainMatchesTheCpuReference) {
     const gpu::Texture tex = upload(frame);
     GpuPost gpuPost;
     struct Case {
-        const char* name;
+        std::string name;
         PostSettings s;
     };
     std::vector<Case> cases;
@@ -104,6 +105,15 @@ TEST_F(GpuPostTest, ChainMatchesTheCpuReference) {
         PostSettings s;
         s.glare = glarePreset(g);
         cases.push_back({"glare", s});
+    }
+    // The bright pass at half the frame (the first level), at a quarter with a halving after it (the third),
+    // each with the glare sharing it.
+    for (int level : {1, 3}) {
+        PostSettings levels;
+        levels.bloom.mode = BloomMode::Paper;
+        levels.bloom.firstLevel = level;
+        levels.glare = glarePreset(GlarePreset::Cross);
+        cases.push_back({"paper bloom from level " + std::to_string(level) + ", glare", levels});
     }
     PostSettings all;
     all.bloom.mode = BloomMode::Paper;
