@@ -3,6 +3,7 @@
 // 1920x1080, with each step's share; for a still object (AO and shadow maps kept) and a moving one
 // (both redone every frame), measured in the same run.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -67,17 +68,26 @@ void printArTable(const gpu::HeadlessContext& context, const nlohmann::ordered_j
         "GL renderer %s, CPU threads %d; target on llvmpipe: 30 FPS at 1280x720 with everything on\n\n",
         context.renderer().c_str(), threadCount());
     std::printf(
-        "  size         still ms   FPS   moving ms   FPS  | SH ms  AO ms  maps ms  draw ms  post ms (moving: "
-        "all of them)\n");
+        "  size         still ms   FPS   camera ms   FPS   moving ms   FPS  | SH ms  AO ms  maps ms  draw ms "
+        " post "
+        "ms  bake ms\n");
     for (const auto& s : sizes) {
         const auto& st = s["steps_ms"];
-        std::printf("  %4dx%-5d %9.1f %6.1f %10.1f %6.1f | %5.2f %6.1f %8.1f %8.1f %8.1f\n",
-                    s["width"].get<int>(), s["height"].get<int>(), s["still_frame_ms"].get<double>(),
-                    s["still_fps"].get<double>(), s["moving_frame_ms"].get<double>(),
-                    s["moving_fps"].get<double>(), st["sh_projection"].get<double>(),
-                    st["ao_object_and_ground"].get<double>(), st["shadow_maps"].get<double>(),
-                    st["draw"].get<double>(), st["post"].get<double>());
+        std::printf(
+            "  %4dx%-5d %9.1f %6.1f %10.1f %6.1f %10.1f %6.1f | %5.2f %6.1f %8.1f %8.1f %8.1f %8.1f\n",
+            s["width"].get<int>(), s["height"].get<int>(), s["still_frame_ms"].get<double>(),
+            s["still_fps"].get<double>(), s["camera_moving_frame_ms"].get<double>(),
+            1000.0 / s["camera_moving_frame_ms"].get<double>(), s["moving_frame_ms"].get<double>(),
+            s["moving_fps"].get<double>(), st["sh_projection"].get<double>(),
+            st["ao_object_and_ground"].get<double>(), st["shadow_maps"].get<double>(),
+            st["draw"].get<double>(), st["post"].get<double>(), st["ground_bake"].get<double>());
     }
+    std::printf(
+        "  (camera: the camera turns every frame, the scene is still; moving: the object moves, every step "
+        "each frame. maps: a frame with the shadow maps redrawn, whose catcher looks them "
+        "up per pixel, less a still one, whose catcher reads the shadows baked over the ground; bake: once, "
+        "on "
+        "the first still frame)\n");
     std::printf(
         "\n  the still frame against the same frame at the scene's MSAA (the baseline, timed in the same "
         "run), "
@@ -252,6 +262,69 @@ nlohmann::ordered_json stillTimes(render::Renderer& r, const render::Scene& scen
 
 }  // namespace
 
+namespace {
+
+// Each step of the frame alone: the SH projection (a still frame skips it: the probe does not change), the
+// AO of a moving mesh, the shadow maps, the still draw, the ground's bake, the post chain; and the draw's
+// passes (each fenced by glFinish, one more frame).
+nlohmann::ordered_json stepTimes(render::Renderer& r, const render::Scene& scene, int frames, float dt) {
+    r.setShEveryFrame(true);
+    const double projection = timeMs(frames, [&] { r.projectSh(dt); });
+    r.setShEveryFrame(false);
+    const double ao = timeMs(frames, [&] {
+        r.updateMeshVertices(scene.mesh.positions, scene.mesh.normals);  // a moving mesh: AO and ground AO
+        r.computeAo();
+    });
+    const double shadowMaps = timeMs(frames, [&] {
+        r.setShadows(scene.shadows);  // stale maps: redrawn by the next frame
+        r.drawFrame(scene.camera);
+    });
+    const double draw = timeMs(frames, [&] { r.drawFrame(scene.camera); });
+    // The frame after the maps were drawn bakes the catcher's shadows over the ground (once per still
+    // scene): the pair of frames less a frame with new maps and a still one.
+    const double redrawAndBake = timeMs(frames, [&] {
+        r.setShadows(scene.shadows);
+        r.drawFrame(scene.camera);
+        r.drawFrame(scene.camera);
+    });
+    const render::PassTimings passes = passTimes(r, [&] { r.drawFrame(scene.camera); });
+    const double post = timeMs(frames, [&] { r.applyPost(dt); });
+    return {{"steps_ms",
+             {{"sh_projection", projection},
+              {"ao_object_and_ground", ao},
+              {"shadow_maps", std::max(0.0, shadowMaps - draw)},
+              {"ground_bake", std::max(0.0, redrawAndBake - shadowMaps - draw)},
+              {"draw", draw},
+              {"post", post}}},
+            {"draw_passes_ms",
+             {{"background", passes.ms("background")},
+              {"object_and_ground", passes.ms("object and ground")},
+              {"resolve", passes.ms("msaa resolve")}}}};
+}
+
+// A tracked camera over a still scene (footage): the camera turns by 0.5 degrees about its target, back and
+// forth, every frame; the AO, the shadow maps and the shadows baked over the ground stay. Then a moving
+// object: every step each frame.
+nlohmann::ordered_json motionTimes(render::Renderer& r, const render::Scene& scene, int frames, float dt) {
+    int turn = 0;
+    const double cameraMoving = timeMs(frames, [&] {
+        render::Camera c = scene.camera;
+        const float a = (++turn % 2 ? 1.0f : -1.0f) * 0.00872665f;
+        const glm::vec3 d = c.position - c.target;
+        c.position = c.target + glm::vec3(std::cos(a) * d.x + std::sin(a) * d.z, d.y,
+                                          -std::sin(a) * d.x + std::cos(a) * d.z);
+        r.render(c, dt);
+    });
+    const double moving = timeMs(frames, [&] {
+        r.updateMeshVertices(scene.mesh.positions, scene.mesh.normals);
+        r.setShadows(scene.shadows);
+        r.render(scene.camera, dt);
+    });
+    return {{"camera_moving_frame_ms", cameraMoving}, {"moving_frame_ms", moving}};
+}
+
+}  // namespace
+
 int runArBench(int frames, bool json) {
     auto context = gpu::HeadlessContext::create(false);
     render::SceneDesc desc = render::readSceneFile(assetDirectory() / "scenes" / "ar.json");
@@ -268,29 +341,11 @@ int runArBench(int frames, bool json) {
         render::Renderer r;
         render::applyScene(r, scene);
         r.render(scene.camera);
-        const double dt = 1.0 / 30.0;
-        const double projection = timeMs(frames, [&] { r.projectSh(static_cast<float>(dt)); });
-        const double ao = timeMs(frames, [&] {
-            r.updateMeshVertices(scene.mesh.positions,
-                                 scene.mesh.normals);  // a moving mesh: AO and ground AO redone
-            r.computeAo();
-        });
-        const double shadowMaps = timeMs(frames, [&] {
-            r.setShadows(scene.shadows);  // stale maps: redrawn by the next frame
-            r.drawFrame(scene.camera);
-        });
-        const double draw = timeMs(frames, [&] { r.drawFrame(scene.camera); });
-        // The draw's passes (each fenced by glFinish, one more frame).
-        const render::PassTimings passes = passTimes(r, [&] { r.drawFrame(scene.camera); });
-        const double post = timeMs(frames, [&] { r.applyPost(static_cast<float>(dt)); });
-        const nlohmann::ordered_json still = stillTimes(r, scene, frames, static_cast<float>(dt));
-        const double moving = timeMs(frames, [&] {
-            r.updateMeshVertices(scene.mesh.positions, scene.mesh.normals);
-            r.setShadows(scene.shadows);
-            r.render(scene.camera, static_cast<float>(dt));
-        });
-        const double maps = std::max(0.0, shadowMaps - draw);
-        const nlohmann::ordered_json transport = lightTransportTimes(scene, frames, static_cast<float>(dt));
+        const float dt = 1.0f / 30.0f;
+        const nlohmann::ordered_json steps = stepTimes(r, scene, frames, dt);
+        const nlohmann::ordered_json still = stillTimes(r, scene, frames, dt);
+        const nlohmann::ordered_json motion = motionTimes(r, scene, frames, dt);
+        const nlohmann::ordered_json transport = lightTransportTimes(scene, frames, dt);
         // The output path over the plate, without the post chain.
         r.setPost(std::nullopt);
         const nlohmann::ordered_json output = outputTimes(r, scene, frames);
@@ -301,20 +356,13 @@ int runArBench(int frames, bool json) {
                          {"display_ms", still["display_ms"]},
                          {"msaa_still_frame_ms", still["msaa_still_frame_ms"]},
                          {"msaa_display_ms", still["msaa_display_ms"]},
-                         {"moving_frame_ms", moving},
-                         {"moving_fps", 1000.0 / moving},
-                         {"steps_ms",
-                          {{"sh_projection", projection},
-                           {"ao_object_and_ground", ao},
-                           {"shadow_maps", maps},
-                           {"draw", draw},
-                           {"post", post}}},
+                         {"camera_moving_frame_ms", motion["camera_moving_frame_ms"]},
+                         {"moving_frame_ms", motion["moving_frame_ms"]},
+                         {"moving_fps", 1000.0 / motion["moving_frame_ms"].get<double>()},
+                         {"steps_ms", steps["steps_ms"]},
                          {"output", output},
                          {"light_transport", transport},
-                         {"draw_passes_ms",
-                          {{"background", passes.ms("background")},
-                           {"object_and_ground", passes.ms("object and ground")},
-                           {"resolve", passes.ms("msaa resolve")}}}});
+                         {"draw_passes_ms", steps["draw_passes_ms"]}});
     }
     nlohmann::ordered_json j;
     j["renderer"] = context->renderer();

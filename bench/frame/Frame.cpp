@@ -160,8 +160,10 @@ int runFrameBench(int frames, bool json) {
         render::applyScene(r, scene);
         render::applyScene(base, scene);
         base.setAntialiasing(render::Antialiasing::Msaa);
-        for (render::Renderer* q : {&r, &base})
+        for (render::Renderer* q : {&r, &base}) {
             q->setShProjection(render::ShMethod::Uniform, 32, scene.shWindow);
+            q->setShEveryFrame(true);  // as the paper's frames: the SH projection every frame
+        }
         nlohmann::ordered_json out = nlohmann::ordered_json::array();
         double first = 0.0;
         for (const Row& row : rows) {

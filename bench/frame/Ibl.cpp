@@ -54,6 +54,7 @@ int runIblBench(int frames, int width, int height, int samples, bool json) {
     auto context = gpu::HeadlessContext::create(false);
     render::Renderer renderer;
     render::applyScene(renderer, scene);
+    renderer.setShEveryFrame(true);  // Figure 9: the projection every frame
 
     nlohmann::json j;
     j["renderer"] = context->renderer();

@@ -69,6 +69,7 @@ int runProbeBench(int frames, bool json) {
         render::Renderer r;
         r.resize(8, 8, 1);
         r.setEnvironment(env, settings);
+        r.setShEveryFrame(true);  // (the projection alone is timed on an unchanged probe)
         const int cpuRuns = width <= 512 ? 5 : 2;
         nlohmann::ordered_json row;
         row["probe"] = std::to_string(width) + "x" + std::to_string(width / 2);

@@ -13,6 +13,10 @@ in vec3 vBounce;
 #ifdef CATCHER
 flat in vec3 vAmbient;
 flat in vec4 vCaps[CAP_VECS];  // mesh.vert: each light's cap, packed
+#ifdef GROUND_VISIBILITY
+layout(binding = UNIT_GROUND_VISIBILITY) uniform sampler2D uGroundVisibility;
+uniform vec4 uGroundUv;  // world (x, z) -> the baked texture's uv: xz * xy + zw
+#endif
 #endif
 layout(location = 0) out vec4 oColor;
 layout(binding = UNIT_PREFILTERED) uniform samplerCube uPrefiltered;
@@ -53,7 +57,14 @@ void main() {
 #ifdef CATCHER
     // The ground as a shadow catcher: the shadow ratio, multiplied onto the plate by blending. (No material:
     // a software rasteriser would pay for the texture slots' reads even where they are off.)
+#ifdef GROUND_VISIBILITY
+    // Each light's visibility as ground_visibility.frag baked it over the ground (1 outside its rectangle:
+    // no map reaches there), one filtered tap for all of them.
+    vec4 baked = texture(uGroundVisibility, vWorldPos.xz * uGroundUv.xy + uGroundUv.zw);
+    for (int i = 0; i < uShadowCount; ++i) visibility[i] = baked[i];
+#else
     for (int i = 0; i < uShadowCount; ++i) visibility[i] = shadowVisibility(i, vWorldPos, geometric);
+#endif
     vec3 cap[MAX_LIGHTS];
     for (int k = 0; k < 3 * MAX_LIGHTS; ++k) cap[k / 3][k % 3] = vCaps[k / 4][k % 4];
     oColor = vec4(shadowRatio(vAmbient, cap, vAo, vBounce, visibility), 1.0);

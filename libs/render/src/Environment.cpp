@@ -12,6 +12,7 @@ namespace arlight::render {
 
 // The lights leave the probe: SH projection and prefiltered cube read the residual.
 void IblEnvironment::extract(const envmap::EnvMap& env, bool lightsWanted) {
+    mPending = 1.0;
     mEnv = toLatLong(env);
     if (lightsWanted) {
         sh::LightExtraction extraction = sh::extractLights(mEnv, mSettings.lights);
@@ -54,16 +55,21 @@ void IblEnvironment::update(const envmap::EnvMap& env) {
 void IblEnvironment::setProjection(ShMethod method, int uniformN, glm::vec3 window) {
     if (uniformN < 1) throw Error("SH uniform sampling needs N >= 1");
     mMethod = method, mUniformN = uniformN, mWindow = window;
+    mPending = 1.0;
 }
 
 void IblEnvironment::project(float dt) {
     if (!ready()) throw Error("Renderer: no environment set");
+    if (!mEveryFrame && mProjected && mPending < 1e-6) return;
     // First projection, no elapsed time, or no smoothing: the new coefficients as they are.
     const bool smooth = mTimeConstant > 0.0f && dt >= 0.0f && mProjected;
+    const float weight = smooth ? 1.0f - std::exp(-dt / mTimeConstant) : 1.0f;
     mProjection.project(residualTexture(), mResidual.width(), mResidual.height(),
                         mMethod == ShMethod::Uniform ? sh::GpuMethod::Uniform : sh::GpuMethod::Exact,
-                        mUniformN, mOffset, mWindow, smooth ? 1.0f - std::exp(-dt / mTimeConstant) : 1.0f);
+                        mUniformN, mOffset, mWindow, weight);
     mProjected = true;
+    mPending *= 1.0 - static_cast<double>(weight);
+    ++mProjections;
 }
 
 void IblEnvironment::measureHemispheres() {
@@ -110,6 +116,7 @@ bool IblEnvironment::setGroundRadiance(std::optional<glm::vec3> radiance) {
     if (radiance == mGroundRadiance) return false;
     mGroundRadiance = radiance;
     applyGround();
+    mPending = 1.0;
     return true;
 }
 

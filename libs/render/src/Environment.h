@@ -40,8 +40,16 @@ class IblEnvironment {
     void setIntensity(float intensity) { mSettings.intensity = intensity; }
     void setProjection(ShMethod method, int uniformN, glm::vec3 window);
     void setSmoothing(float timeConstant) { mTimeConstant = timeConstant; }
+    /// Whether project() runs even when it would give the coefficients it gave last (the paper's Figure 9
+    /// measures the projection every frame).
+    void setProjectEveryFrame(bool on) { mEveryFrame = on; }
     /// The SH projection of the residual (dt: seconds since the last one, for the smoothing; < 0: none).
+    /// Skipped, unless setProjectEveryFrame, once the coefficients hold the projection of the current
+    /// residual, settings and offset: after a change, the first projection without smoothing, or the
+    /// smoothed ones until what is left of the change is below 1e-6 of it (float precision).
     void project(float dt);
+    /// How many projections ran (the skipped ones not counted).
+    int projections() const { return mProjections; }
 
     /// The last projection's light (its coefficients read back from the GPU), the lights and the axes.
     SkyLight skyLight() const;
@@ -95,6 +103,11 @@ class IblEnvironment {
     glm::vec3 mWindow{1.0f};
     float mTimeConstant = 0.0f;  // seconds; 0: no temporal smoothing
     bool mProjected = false;     // the coefficient buffer holds a projection to blend with
+    // The share of the last change of the projection's inputs that the coefficients have not yet taken (1
+    // after a change; each projection multiplies it by 1 - its blend weight).
+    double mPending = 1.0;
+    bool mEveryFrame = false;
+    int mProjections = 0;
 };
 
 }  // namespace arlight::render

@@ -41,8 +41,26 @@ BackgroundProgram::BackgroundProgram(const gpu::ShaderLibrary& lib, bool plate)
       cameraPos(program.id(), "uCameraPos"),
       intensity(program.id(), "uIntensity") {}
 
-MeshProgram::MeshProgram(const gpu::ShaderLibrary& lib, bool catcher)
-    : program(lib.build({"mesh.vert", "mesh.frag"}, variant(catcher, "CATCHER"))),
+ShadowUniforms::ShadowUniforms(GLuint program)
+    : count(program, "uShadowCount"),
+      blockerSamples(program, "uBlockerSamples"),
+      filterSamples(program, "uFilterSamples"),
+      matrix(program, "uShadowMatrix"),
+      rotation(program, "uShadowRotation"),
+      params(program, "uShadowParams"),
+      blockerDisc(program, "uBlockerDisc"),
+      filterDisc(program, "uFilterDisc") {}
+
+namespace {
+std::vector<std::string> meshDefines(MeshVariant v) {
+    if (v == MeshVariant::Shaded) return {};
+    if (v == MeshVariant::Catcher) return {"CATCHER"};
+    return {"CATCHER", "GROUND_VISIBILITY"};
+}
+}  // namespace
+
+MeshProgram::MeshProgram(const gpu::ShaderLibrary& lib, MeshVariant v)
+    : program(lib.build({"mesh.vert", "mesh.frag"}, meshDefines(v))),
       viewProj(program.id(), "uViewProj"),
       model(program.id(), "uModel"),
       normalMatrix(program.id(), "uNormalMatrix"),
@@ -62,14 +80,14 @@ MeshProgram::MeshProgram(const gpu::ShaderLibrary& lib, bool catcher)
       lightCount(program.id(), "uLightCount"),
       lightDir(program.id(), "uLightDir"),
       lightPower(program.id(), "uLightPower"),
-      shadowCount(program.id(), "uShadowCount"),
-      blockerSamples(program.id(), "uBlockerSamples"),
-      filterSamples(program.id(), "uFilterSamples"),
-      shadowMatrix(program.id(), "uShadowMatrix"),
-      shadowRotation(program.id(), "uShadowRotation"),
-      shadowParams(program.id(), "uShadowParams"),
-      blockerDisc(program.id(), "uBlockerDisc"),
-      filterDisc(program.id(), "uFilterDisc") {}
+      shadow(program.id()),
+      groundUv(program.id(), "uGroundUv") {}
+
+GroundVisibilityProgram::GroundVisibilityProgram(const gpu::ShaderLibrary& lib)
+    : program(lib.build({"fullscreen.vert", "ground_visibility.frag"})),
+      shadow(program.id()),
+      groundUv(program.id(), "uGroundUv"),
+      groundHeight(program.id(), "uGroundHeight") {}
 
 ShadowDepthProgram::ShadowDepthProgram(const gpu::ShaderLibrary& lib)
     : program(lib.build({"shadow.vert", "shadow.frag"})),

@@ -32,8 +32,23 @@ struct MaterialUniforms {
     explicit MaterialUniforms(GLuint program);
 };
 
+/// The shadow lookups' uniforms (shadow.glsl), in each program that reads the shadow maps.
+struct ShadowUniforms {
+    gpu::Uniform<int> count, blockerSamples, filterSamples;
+    gpu::Uniform<glm::mat4> matrix;
+    gpu::Uniform<glm::mat3> rotation;
+    gpu::Uniform<glm::vec4> params;
+    gpu::Uniform<glm::vec2> blockerDisc, filterDisc;
+    explicit ShadowUniforms(GLuint program);
+};
+
+/// What a MeshProgram draws: the object (or a drawn ground), the shadow catcher's ratio with its own
+/// shadow lookups, or the catcher's ratio with the lights' visibility read from the ground's baked
+/// texture (ShadowMaps::bakeGround).
+enum class MeshVariant { Shaded, Catcher, CatcherBaked };
+
 /// mesh.vert/.frag: the shading model (shading.glsl) with the lights and their shadows (shadow.glsl);
-/// CATCHER: the shadow catcher's ratio only.
+/// CATCHER: the shadow catcher's ratio only (GROUND_VISIBILITY: the visibility baked in ground space).
 struct MeshProgram {
     gpu::Program program;
     gpu::Uniform<glm::mat4> viewProj, model;
@@ -47,12 +62,19 @@ struct MeshProgram {
     gpu::Uniform<int> lightCount;
     gpu::Uniform<glm::vec4> lightDir;
     gpu::Uniform<glm::vec3> lightPower;
-    gpu::Uniform<int> shadowCount, blockerSamples, filterSamples;
-    gpu::Uniform<glm::mat4> shadowMatrix;
-    gpu::Uniform<glm::mat3> shadowRotation;
-    gpu::Uniform<glm::vec4> shadowParams;
-    gpu::Uniform<glm::vec2> blockerDisc, filterDisc;
-    MeshProgram(const gpu::ShaderLibrary& lib, bool catcher);
+    ShadowUniforms shadow;
+    gpu::Uniform<glm::vec4> groundUv;  // CatcherBaked: world (x, z) -> the baked texture's uv, xy * s + zw
+    MeshProgram(const gpu::ShaderLibrary& lib, MeshVariant variant);
+};
+
+/// fullscreen.vert + ground_visibility.frag: each shadowed light's visibility over a rectangle of a flat
+/// ground (ShadowMaps::bakeGround).
+struct GroundVisibilityProgram {
+    gpu::Program program;
+    ShadowUniforms shadow;
+    gpu::Uniform<glm::vec4> groundUv;  // as MeshProgram's
+    gpu::Uniform<float> groundHeight;  // world y
+    explicit GroundVisibilityProgram(const gpu::ShaderLibrary& lib);
 };
 
 /// shadow.vert/.frag: depth from a light, less what a cut-out's alpha removes.

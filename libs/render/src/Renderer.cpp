@@ -48,7 +48,8 @@ struct FramePass {
 struct Renderer::Impl {
     gpu::ShaderLibrary shaders = rendererShaders();
     BackgroundProgram background{shaders, false}, backgroundPlate{shaders, true};
-    MeshProgram mesh{shaders, false}, catcher{shaders, true};
+    MeshProgram mesh{shaders, MeshVariant::Shaded}, catcher{shaders, MeshVariant::Catcher},
+        catcherBaked{shaders, MeshVariant::CatcherBaked};
     DisplayProgram display{shaders, false}, displayFxaa{shaders, true},
         displayFxaaMasked{shaders, true, true};
     // FXAA's taps between texels (display.frag).
@@ -73,6 +74,10 @@ struct Renderer::Impl {
     // The shadow layer drawn on the object layer's depth (renderLayers), into the one-sample target: the
     // object is not drawn again.
     bool onObjectDepth = false;
+    // Frames drawn (the composite, or a set of layers; renderPasses' composite after its layers is the same
+    // frame): the shadow maps bake the ground's visibility on the first frame after the one that drew them.
+    std::uint64_t frame = 0;
+    bool sameFrame = false;
     // The background depends on the camera, the environment and the plate alone: a frame whose camera and
     // inputs are the last frame's copies it back (one blit instead of the full-screen pass). The copy is
     // taken on the second frame in a row with the same inputs, so a moving camera pays nothing for it.
@@ -133,7 +138,8 @@ Renderer::Impl::Impl() {
     pass("ambient occlusion", {"object mesh", "ground", "sh coefficients", "lights"},
          {"object ao", "object bounce", "ground ao"}, [this](const FrameContext&) { computeAo(); });
     pass("shadow maps", {"lights", "object mesh", "ground"}, {"shadow maps"}, [this](const FrameContext& c) {
-        shadows.render(object, ground, environment.lights(), c.toEnv, !override_);
+        shadows.render(object, ground, environment.lights(), c.toEnv, !override_, frame);
+        shadows.bakeGround(ground, object.centre(), frame);
     });
     pass("background", {"environment", "plate"}, {"hdr msaa"},
          [this](const FrameContext& c) { drawBackground(c); });
@@ -278,7 +284,7 @@ void Renderer::Impl::setFrameUniforms(const MeshProgram& p, const FrameContext& 
         p.lightDir.set(std::span<const glm::vec4>(dirs));
         p.lightPower.set(std::span<const glm::vec3>(powers));
     }
-    shadows.bind(p);
+    shadows.bind(p.shadow);
 }
 
 void setCapability(GLenum capability, bool on) {
@@ -356,11 +362,12 @@ void Renderer::Impl::drawObject(const MeshProgram& p, const glm::vec3& cameraPos
 // The ground: drawn with the object's program, or (CATCHER) the shadow ratio multiplying what is behind.
 void Renderer::Impl::drawGround(const MeshProgram& p, const FrameContext& ctx) const {
     const GroundPlane& g = ground.plane();
-    const MeshProgram& q = g.catcher ? catcher : p;
+    const MeshProgram& q = !g.catcher ? p : shadows.groundBaked() ? catcherBaked : catcher;
     if (&q != &p) {
         glUseProgram(q.program.id());
         setFrameUniforms(q, ctx);
     }
+    if (&q == &catcherBaked) shadows.bindGround(q);
     q.model.set(ground.model(object.centre()));
     q.normalMatrix.set(glm::mat3(1.0f));
     q.baseColor.set(glm::vec4(g.material.baseColor, 1.0f));
@@ -559,6 +566,10 @@ void Renderer::setPost(std::optional<post::PostSettings> settings, float brighte
     m.postDone = false;
 }
 
+void Renderer::setShEveryFrame(bool on) {
+    mImpl->environment.setProjectEveryFrame(on);
+}
+
 void Renderer::projectSh(float dt) {
     FrameContext ctx;
     ctx.dt = dt;
@@ -575,6 +586,7 @@ void Renderer::drawFrame(const Camera& camera) {
     m.layersDrawn = false;
     if (!m.targets.ready()) throw Error("Renderer: resize() was not called");
     if (!m.onObjectDepth) m.chooseAntialiasing();  // (the shadow layer draws on the object layer's targets)
+    if (!m.onObjectDepth && !m.sameFrame) ++m.frame;
     FrameContext ctx;
     ctx.cameraPosition = camera.position;
     ctx.viewProj =
@@ -659,7 +671,14 @@ LayerTextures Renderer::layerTextures() const {
 
 ArPasses Renderer::renderPasses(const Camera& camera) {
     ArPasses out = renderLayers(camera, true);
-    drawFrame(camera);
+    mImpl->sameFrame = true;
+    try {
+        drawFrame(camera);
+    } catch (...) {
+        mImpl->sameFrame = false;
+        throw;
+    }
+    mImpl->sameFrame = false;
     gpu::checkGlError("Renderer::renderPasses");
     return out;
 }
@@ -770,6 +789,14 @@ bool RendererInspection::aoOnGpu() const {
 std::vector<float> RendererInspection::readGroundAo() const {
     const Renderer::Impl& m = *mRenderer.mImpl;
     return m.ground.present() ? m.ground.ao() : std::vector<float>{};
+}
+
+int RendererInspection::shProjections() const {
+    return mRenderer.mImpl->environment.projections();
+}
+
+glm::ivec2 RendererInspection::bakedGroundTexels() const {
+    return mRenderer.mImpl->shadows.groundTexels();
 }
 
 int RendererInspection::shadowedLightCount() const {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
+#include <limits>
+#include <optional>
 
 #include "ShaderInterface.h"
 #include "arlight/core/Error.h"
@@ -44,6 +46,25 @@ std::vector<glm::vec2> vogelDisc(int n) {
     return disc;
 }
 
+// The rectangle of the plane y = height (world x and z, least and greatest) that the map of `v` reaches: its
+// square carried along the light onto the plane. None for a light within about 1 degree of the horizon or
+// below it, whose footprint is unbounded.
+std::optional<std::pair<glm::vec2, glm::vec2>> mapFootprint(const ShadowView& v, float height) {
+    const glm::vec3 towardLight = glm::transpose(v.rotation) * glm::vec3(0.0f, 0.0f, 1.0f);
+    if (!(towardLight.y > 0.02f)) return std::nullopt;
+    const glm::mat4 fromMap = glm::inverse(v.toMap);
+    glm::vec2 lo(std::numeric_limits<float>::infinity()), hi(-std::numeric_limits<float>::infinity());
+    for (int k = 0; k < 4; ++k) {
+        const glm::vec4 q =
+            fromMap * glm::vec4(static_cast<float>(k & 1), static_cast<float>(k >> 1), 0.5f, 1.0f);
+        const glm::vec3 p = glm::vec3(q) / q.w;
+        const glm::vec3 g = p + (height - p.y) / towardLight.y * towardLight;
+        lo = glm::min(lo, glm::vec2(g.x, g.z));
+        hi = glm::max(hi, glm::vec2(g.x, g.z));
+    }
+    return std::pair{lo, hi};
+}
+
 }  // namespace
 
 void validate(const ShadowSettings& s) {
@@ -58,12 +79,16 @@ void validate(const ShadowSettings& s) {
     check(s.filterSamples, 1, 64, "filterSamples");
 }
 
-ShadowMaps::ShadowMaps(const gpu::ShaderLibrary& shaders) : mDepth(shaders) {
+ShadowMaps::ShadowMaps(const gpu::ShaderLibrary& shaders) : mDepth(shaders), mGroundProgram(shaders) {
     setSettings(ShadowSettings{});
     mDepthSampler = gpu::createSampler(GL_NEAREST, GL_CLAMP_TO_EDGE);
     mCompareSampler = gpu::createSampler(GL_LINEAR, GL_CLAMP_TO_EDGE);
     glSamplerParameteri(mCompareSampler.id(), GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
     glSamplerParameteri(mCompareSampler.id(), GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+    // Outside the baked rectangle no map reaches: every light is visible there.
+    mGroundSampler = gpu::createSampler(GL_LINEAR, GL_CLAMP_TO_BORDER);
+    const glm::vec4 visible(1.0f);
+    glSamplerParameterfv(mGroundSampler.id(), GL_TEXTURE_BORDER_COLOR, &visible.x);
 }
 
 void ShadowMaps::setSettings(const ShadowSettings& settings) {
@@ -96,10 +121,13 @@ void ShadowMaps::allocate(int size) {
 }
 
 void ShadowMaps::render(const ObjectMesh& object, const GroundReceiver& ground,
-                        const std::vector<sh::Light>& lights, const glm::mat3& toEnv, bool ownMaterials) {
+                        const std::vector<sh::Light>& lights, const glm::mat3& toEnv, bool ownMaterials,
+                        std::uint64_t frame) {
     if (!mDirty) return;
     mDirty = false;
     mViews.clear();
+    mGroundBaked = false;
+    mDrawnFrame = frame;
     const int n = count(lights.size(), object);
     if (n == 0) return;
     const int size = mSettings.mapSize;
@@ -145,9 +173,60 @@ void ShadowMaps::render(const ObjectMesh& object, const GroundReceiver& ground,
     gpu::checkGlError("Renderer: shadow maps");
 }
 
-void ShadowMaps::bind(const MeshProgram& p) const {
+void ShadowMaps::bakeGround(const GroundReceiver& ground, glm::vec3 objectCentre, std::uint64_t frame) {
+    static_assert(shader::MAX_SHADOWS <= 4, "the baked visibility holds one light per channel");
+    if (mGroundBaked || frame == mDrawnFrame || mViews.empty() || !ground.present() ||
+        !ground.plane().catcher || ground.plane().proxy)
+        return;
+    const GroundPlane& g = ground.plane();
+    const glm::vec2 centre(objectCentre.x, objectCentre.z);
+    glm::vec2 lo = centre - 0.5f * g.size, hi = centre + 0.5f * g.size;
+    glm::vec2 reachLo(std::numeric_limits<float>::infinity()),
+        reachHi(-std::numeric_limits<float>::infinity());
+    float texel = std::numeric_limits<float>::infinity();
+    for (const ShadowView& v : mViews) {
+        texel = std::min(texel, 2.0f * v.texel);
+        const auto f = mapFootprint(v, g.height);
+        reachLo = glm::min(reachLo, f ? f->first : lo);
+        reachHi = glm::max(reachHi, f ? f->second : hi);
+    }
+    lo = glm::max(lo, reachLo), hi = glm::min(hi, reachHi);
+    // (No map reaches the ground: one texel, every light visible.)
+    const glm::vec2 extent = glm::max(hi - lo, glm::vec2(texel));
+    const glm::ivec2 size =
+        glm::clamp(glm::ivec2(glm::ceil(extent / texel)), glm::ivec2(1), glm::ivec2(kMaxGroundTexels));
+    if (!mGroundTexture.id() || size != mGroundSize) {
+        mGroundTexture = gpu::createTexture(GL_TEXTURE_2D);
+        glTextureStorage2D(mGroundTexture.id(), 1, GL_RGBA8, size.x, size.y);
+        mGroundFbo = gpu::createFramebuffer();
+        glNamedFramebufferTexture(mGroundFbo.id(), GL_COLOR_ATTACHMENT0, mGroundTexture.id(), 0);
+        gpu::checkFramebuffer(mGroundFbo.id(), "baked ground visibility");
+        mGroundSize = size;
+    }
+    mGroundUv = glm::vec4(1.0f / extent, -lo / extent);
+    glBindFramebuffer(GL_FRAMEBUFFER, mGroundFbo.id());
+    glViewport(0, 0, size.x, size.y);
+    glDisable(GL_DEPTH_TEST);
+    glUseProgram(mGroundProgram.program.id());
+    bind(mGroundProgram.shadow);
+    mGroundProgram.groundUv.set(mGroundUv);
+    mGroundProgram.groundHeight.set(g.height);
+    glBindVertexArray(mEmptyVao.id());
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    unbind();
+    mGroundBaked = true;
+    gpu::checkGlError("Renderer: baked ground visibility");
+}
+
+void ShadowMaps::bindGround(const MeshProgram& p) const {
+    p.groundUv.set(mGroundUv);
+    glBindTextureUnit(shader::UNIT_GROUND_VISIBILITY, mGroundTexture.id());
+    glBindSampler(shader::UNIT_GROUND_VISIBILITY, mGroundSampler.id());
+}
+
+void ShadowMaps::bind(const ShadowUniforms& p) const {
     const int n = static_cast<int>(mViews.size());
-    p.shadowCount.set(n);
+    p.count.set(n);
     if (n == 0) return;
     std::vector<glm::mat4> toMap;
     std::vector<glm::mat3> rotation;
@@ -157,9 +236,9 @@ void ShadowMaps::bind(const MeshProgram& p) const {
         rotation.push_back(v.rotation);
         params.emplace_back(v.extent, v.range, v.tanHalfAngle, v.texel);
     }
-    p.shadowMatrix.set(std::span<const glm::mat4>(toMap));
-    p.shadowRotation.set(std::span<const glm::mat3>(rotation));
-    p.shadowParams.set(std::span<const glm::vec4>(params));
+    p.matrix.set(std::span<const glm::mat4>(toMap));
+    p.rotation.set(std::span<const glm::mat3>(rotation));
+    p.params.set(std::span<const glm::vec4>(params));
     p.blockerSamples.set(mSettings.blockerSamples);
     p.filterSamples.set(mSettings.filterSamples);
     p.blockerDisc.set(std::span<const glm::vec2>(mBlockerDisc));
@@ -173,6 +252,7 @@ void ShadowMaps::bind(const MeshProgram& p) const {
 void ShadowMaps::unbind() {
     glBindSampler(shader::UNIT_SHADOW_DEPTH, 0);
     glBindSampler(shader::UNIT_SHADOW_COMPARE, 0);
+    glBindSampler(shader::UNIT_GROUND_VISIBILITY, 0);
 }
 
 }  // namespace arlight::render

@@ -209,6 +209,8 @@ TEST_F(RenderTest, ArPassesRebuildTheComposite) {
     g.catcher = true;
     r.setGround(g);
     r.setShProjection(ShMethod::Exact, 1);
+    // (A still scene: from the second frame on, the catcher reads the shadows baked over the ground.)
+    r.render(s.camera);
     r.render(s.camera);
     const ImageRGBA composite = r.readHdr();
     const ArPasses passes = r.renderPasses(s.camera);
@@ -250,6 +252,104 @@ TEST_F(RenderTest, ArPassesRebuildTheComposite) {
     const float want = -(s.camera.view() * glm::vec4(hit, 1.0f)).z;
     EXPECT_NEAR(passes.depth.at(cx, cy), want, 0.01f * want);
     EXPECT_GT(passes.depth.at(2, 2), 1e9f) << "nothing in the corner";
+}
+
+namespace {
+
+// The difference of two frames' colours over the pixels the ground covers beyond the ball, in units of the
+// plate: its mean, and the largest mean over 4 x 4 pixel blocks (each frame's soft shadows are noisy at the
+// pixel: their taps turn per pixel, or per texel of the baked texture). `count`: the pixels.
+void groundDifference(const ArScene& s, const ImageRGBA& a, const ImageRGBA& b, double& mean, double& worst,
+                      int& count) {
+    mean = worst = 0.0;
+    count = 0;
+    for (int by = 0; by + 4 <= s.height; by += 4)
+        for (int bx = 0; bx + 4 <= s.width; bx += 4) {
+            double block = 0.0;
+            int n = 0;
+            for (int y = by; y < by + 4; ++y)
+                for (int x = bx; x < bx + 4; ++x) {
+                    glm::vec3 p;
+                    if (!groundAt(s, x, y, p) || std::hypot(p.x, p.z) < 0.32f) continue;
+                    const double plate = luminance(glm::vec3(s.plate.at(x, y)));
+                    if (plate < 0.02) continue;
+                    const double e = std::abs(luminance(glm::vec3(a.at(x, y) - b.at(x, y)))) / plate;
+                    block += e, mean += e;
+                    ++n;
+                }
+            count += n;
+            if (n == 16) worst = std::max(worst, block / n);
+        }
+    mean /= std::max(count, 1);
+}
+
+}  // namespace
+
+// A still scene's catcher reads each light's visibility baked over the ground (ShadowMaps::bakeGround) from
+// the second frame on, also from a camera that moves; a moving object goes back to the per-pixel lookups.
+// The baked shadow is the per-pixel one, resampled.
+TEST_F(RenderTest, ArStillFramesReadTheShadowsBakedOverTheGround) {
+    ArScene s = arScene();
+    const glm::vec3 sun = glm::normalize(glm::vec3(1.0f, 1.4f, 0.4f));
+    const envmap::EnvMap probe =
+        envmap::sunAndSky({256,
+                           {{sun, 0.05, glm::vec3(800.0f)},
+                            {glm::normalize(glm::vec3(-1.0f, 2.0f, 1.0f)), 0.1, glm::vec3(200.0f)}},
+                           glm::vec3(0.4f),
+                           glm::vec3(0.2f),
+                           8});
+    const io::Mesh ball = io::uvSphere(0.3f, 48, 96);
+    const auto setUp = [&](Renderer& r) {
+        r.resize(s.width, s.height, 4);
+        r.setEnvironment(probe, EnvironmentSettings{0.0f, 1.0f, 16, 2, 8, {}});
+        r.setPlate(s.plate);
+        r.setMesh(ball, glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 0.3f, 0.0f)));
+        GroundPlane g;
+        g.size = 6.0f;
+        g.catcher = true;
+        r.setGround(g);
+        r.setShProjection(ShMethod::Exact, 1);
+    };
+    Renderer r;
+    setUp(r);
+    const RendererInspection inspect(r);
+    ASSERT_GE(inspect.shadowedLightCount(), 2);
+    r.render(s.camera);
+    EXPECT_EQ(inspect.bakedGroundTexels(), glm::ivec2(0)) << "the frame that draws the maps looks them up";
+    const ImageRGBA perPixel = r.readHdr();
+    r.render(s.camera);
+    const glm::ivec2 texels = inspect.bakedGroundTexels();
+    EXPECT_GT(texels.x, 256);
+    EXPECT_GT(texels.y, 256);
+    const ImageRGBA baked = r.readHdr();
+    double mean = 0.0, worst = 0.0;
+    int count = 0;
+    groundDifference(s, perPixel, baked, mean, worst, count);
+    double loss = 0.0;
+    (void)lossCentroid(s, r.readDisplay(0.0f), loss);
+    EXPECT_GT(loss, 1000.0) << "the ball shadows the ground";
+    std::printf(
+        "baked ground visibility %dx%d: %.3f%% off the per-pixel frame on average, %.2f%% at worst (%d "
+        "ground pixels)\n",
+        texels.x, texels.y, 100.0 * mean, 100.0 * worst, count);
+    EXPECT_GT(count, 20000);
+    EXPECT_LT(mean, 0.001);
+    EXPECT_LT(worst, 0.03);
+    // A moving camera keeps the bake: against a renderer that has only drawn this view, per pixel.
+    s.camera.position = {0.8f, 1.2f, 2.4f};
+    r.render(s.camera);
+    EXPECT_EQ(inspect.bakedGroundTexels(), texels);
+    Renderer fresh;
+    setUp(fresh);
+    fresh.render(s.camera);
+    groundDifference(s, fresh.readHdr(), r.readHdr(), mean, worst, count);
+    std::printf("moved camera: %.3f%% off on average, %.2f%% at worst\n", 100.0 * mean, 100.0 * worst);
+    EXPECT_LT(mean, 0.001);
+    EXPECT_LT(worst, 0.03);
+    // A moving object draws the maps again and looks them up per pixel.
+    r.updateMeshVertices(ball.positions, ball.normals);
+    r.render(s.camera);
+    EXPECT_EQ(inspect.bakedGroundTexels(), glm::ivec2(0));
 }
 
 // A proxy of the real surroundings instead of the plane: the same plane as a proxy gives the same

@@ -378,14 +378,27 @@ TEST_F(RenderTest, RotatingEnvironmentGivesRotatingCoefficients) {
     EXPECT_LT(worstRotation, 1e-3);
 }
 
-TEST_F(RenderTest, SmoothedCoefficientsFollowAStepWithTheirTimeConstant) {
-    const envmap::EnvMap dim(ImageRGB(64, 32, glm::vec3(1.0f)), envmap::Projection::LatLong);
-    const envmap::EnvMap bright(ImageRGB(64, 32, glm::vec3(3.0f)), envmap::Projection::LatLong);
+namespace {
+
+// A uniform probe of `radiance`.
+envmap::EnvMap uniformProbe(float radiance) {
+    return envmap::EnvMap(ImageRGB(64, 32, glm::vec3(radiance)), envmap::Projection::LatLong);
+}
+
+// An 8 x 8 renderer with `probe` as it is (no lights extracted).
+void setUpLightless(Renderer& r, const envmap::EnvMap& probe) {
     EnvironmentSettings settings{0.0f, 1.0f, 16, 2, 8, {}};
     settings.lights.maxLights = 0;
-    Renderer r;
     r.resize(8, 8, 1);
-    r.setEnvironment(dim, settings);
+    r.setEnvironment(probe, settings);
+}
+
+}  // namespace
+
+TEST_F(RenderTest, SmoothedCoefficientsFollowAStepWithTheirTimeConstant) {
+    const envmap::EnvMap dim = uniformProbe(1.0f), bright = uniformProbe(3.0f);
+    Renderer r;
+    setUpLightless(r, dim);
     r.setShProjection(ShMethod::Exact, 1);
     const float tau = 0.5f, dt = 1.0f / 30.0f;
     r.setShSmoothing(tau);
@@ -406,6 +419,36 @@ TEST_F(RenderTest, SmoothedCoefficientsFollowAStepWithTheirTimeConstant) {
         }
     }
     EXPECT_THROW(r.setShSmoothing(-1.0f), Error);
+}
+
+// projectSh does only what changed: an unchanged probe is not projected again once its smoothing has
+// settled (to float precision), a change is; setShEveryFrame projects every time.
+TEST_F(RenderTest, AnUnchangedProbeIsProjectedOnlyUntilItsCoefficientsSettle) {
+    Renderer r;
+    setUpLightless(r, uniformProbe(1.0f));
+    const RendererInspection inspect(r);
+    r.projectSh();
+    r.projectSh();
+    EXPECT_EQ(inspect.shProjections(), 1) << "the same probe again";
+    r.setShProjection(ShMethod::Uniform, 16);
+    r.projectSh();
+    r.projectSh();
+    EXPECT_EQ(inspect.shProjections(), 2) << "new projection settings";
+    // Smoothed toward a new probe: 1 - exp(-dt / tau) of what is left each frame, until 1e-6 of the step
+    // is left: ln(1e-6) / ln(exp(-1/15)) = 207.2, so 208 projections, then none.
+    r.setShProjection(ShMethod::Exact, 1);
+    r.projectSh();
+    r.setShSmoothing(0.5f);
+    r.updateEnvironment(uniformProbe(3.0f));
+    for (int frame = 0; frame < 400; ++frame) r.projectSh(1.0f / 30.0f);
+    EXPECT_EQ(inspect.shProjections(), 3 + 208);
+    sh::ShCoeffs L, E;
+    inspect.readShCoefficients(L, E);
+    EXPECT_NEAR(L[0].g, 3.0f * std::sqrt(4.0f * PI_F), 1e-5f) << "settled on the bright probe";
+    r.setShEveryFrame(true);
+    r.projectSh(1.0f / 30.0f);
+    r.projectSh(1.0f / 30.0f);
+    EXPECT_EQ(inspect.shProjections(), 3 + 208 + 2);
 }
 
 // ---------------------------------------------------------------------------------------------------------

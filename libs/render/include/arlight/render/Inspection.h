@@ -30,6 +30,8 @@ class RendererInspection {
     envmap::PrefilteredCube readPrefiltered() const;
     /// The DFG table as uploaded.
     const Image<glm::vec2>& dfg() const;
+    /// How many SH projections projectSh ran (it skips those that would change nothing).
+    int shProjections() const;
     /// The SH radiance and irradiance coefficients the GPU computed last.
     void readShCoefficients(sh::ShCoeffs& radiance, sh::ShCoeffs& irradiance) const;
     /// The per-vertex accessibility the object is shaded with (mesh vertex order; all 1 when AO is off).
@@ -49,6 +51,9 @@ class RendererInspection {
     std::vector<float> readGroundAo() const;
     /// How many of lights() cast shadows in the next frame (the first ones: they are brightest first).
     int shadowedLightCount() const;
+    /// The size of the lights' visibility baked over a shadow catcher (a still scene's), 0 x 0 while the
+    /// catcher looks the shadow maps up per pixel.
+    glm::ivec2 bakedGroundTexels() const;
     /// The exposure the post chain used last (read back).
     post::Exposure postExposure() const;
     /// The post chain's display-linear result (RGBA, row 0 at the top); throws Error without post.

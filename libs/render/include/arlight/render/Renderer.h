@@ -242,8 +242,13 @@ class Renderer {
     void setShProjection(ShMethod method, int uniformN, glm::vec3 windowFactors = glm::vec3(1.0f));
 
     /// Runs the GPU SH projection (step 1); dt = seconds since the previous projection, for the temporal
-    /// smoothing (negative: none, the coefficients are replaced).
+    /// smoothing (negative: none, the coefficients are replaced). Only what changed: nothing while the
+    /// coefficients already hold the projection of the environment, the projection's settings and the
+    /// ground's light (a still probe costs nothing after its first frame, or after its smoothing settled).
     void projectSh(float dt = -1.0f);
+    /// Whether projectSh projects every time, changed or not (the paper's system, and what `arlight bench
+    /// ibl` and `bench frame` time). Off by default.
+    void setShEveryFrame(bool on);
     /// Draws background and object into the HDR target and resolves it (steps 2, 3).
     void drawFrame(const Camera& camera);
     /// The compositor's layers of the frame drawFrame(camera) would draw, without the composite: the
