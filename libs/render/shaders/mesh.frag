@@ -13,10 +13,10 @@ in vec3 vBounce;
 #ifdef CATCHER
 flat in vec3 vAmbient;
 flat in vec4 vCaps[CAP_VECS];  // mesh.vert: each light's cap, packed
+#endif
 #ifdef GROUND_VISIBILITY
 layout(binding = UNIT_GROUND_VISIBILITY) uniform sampler2D uGroundVisibility;
 uniform vec4 uGroundUv;  // world (x, z) -> the baked texture's uv: xz * xy + zw
-#endif
 #endif
 layout(location = 0) out vec4 oColor;
 layout(binding = UNIT_PREFILTERED) uniform samplerCube uPrefiltered;
@@ -43,6 +43,19 @@ vec4 materialTexel(sampler2D s, int slot) {
     return uTexOn[slot] != 0 ? texture(s, materialUv(slot, vUv, vUv1)) : vec4(1.0);
 }
 
+// Each shadowed light's visibility at this point (1 for the others): the maps' PCSS lookups (shadow.glsl),
+// or (GROUND_VISIBILITY, a flat ground in a still scene) as ground_visibility.frag baked them over the
+// ground, one filtered tap for all of them (1 outside the baked rectangle: no map reaches there).
+void lightVisibility(vec3 geometric, out float visibility[MAX_LIGHTS]) {
+    for (int i = 0; i < MAX_LIGHTS; ++i) visibility[i] = 1.0;
+#ifdef GROUND_VISIBILITY
+    vec4 baked = texture(uGroundVisibility, vWorldPos.xz * uGroundUv.xy + uGroundUv.zw);
+    for (int i = 0; i < uShadowCount; ++i) visibility[i] = baked[i];
+#else
+    for (int i = 0; i < uShadowCount; ++i) visibility[i] = shadowVisibility(i, vWorldPos, geometric);
+#endif
+}
+
 void main() {
     vec3 n = normalize(vNormal);
     vec3 v = normalize(uCameraPos - vWorldPos);
@@ -53,18 +66,10 @@ void main() {
     vec3 geometric = normalize(cross(dFdx(vWorldPos), dFdy(vWorldPos)));
     if (dot(geometric, n) < 0.0) geometric = -geometric;
     float visibility[MAX_LIGHTS];
-    for (int i = 0; i < MAX_LIGHTS; ++i) visibility[i] = 1.0;
 #ifdef CATCHER
     // The ground as a shadow catcher: the shadow ratio, multiplied onto the plate by blending. (No material:
     // a software rasteriser would pay for the texture slots' reads even where they are off.)
-#ifdef GROUND_VISIBILITY
-    // Each light's visibility as ground_visibility.frag baked it over the ground (1 outside its rectangle:
-    // no map reaches there), one filtered tap for all of them.
-    vec4 baked = texture(uGroundVisibility, vWorldPos.xz * uGroundUv.xy + uGroundUv.zw);
-    for (int i = 0; i < uShadowCount; ++i) visibility[i] = baked[i];
-#else
-    for (int i = 0; i < uShadowCount; ++i) visibility[i] = shadowVisibility(i, vWorldPos, geometric);
-#endif
+    lightVisibility(geometric, visibility);
     vec3 cap[MAX_LIGHTS];
     for (int k = 0; k < 3 * MAX_LIGHTS; ++k) cap[k / 3][k % 3] = vCaps[k / 4][k % 4];
     oColor = vec4(shadowRatio(vAmbient, cap, vAo, vBounce, visibility), 1.0);
@@ -77,7 +82,7 @@ void main() {
     // The file's baked occlusion and the dynamic AO estimate the same thing: the smaller counts (io/Mesh.h).
     float ao = vAo;
     if (uTexOn[TEX_OCCLUSION] != 0) ao = min(ao, 1.0 + uOcclusionStrength * (materialTexel(uOcclusionTex, TEX_OCCLUSION).r - 1.0));
-    for (int i = 0; i < uShadowCount; ++i) visibility[i] = shadowVisibility(i, vWorldPos, geometric);
+    lightVisibility(geometric, visibility);
     vec3 color = shadeIbl(n, v, base.rgb, metallic, roughness, uReflectance, uSpecularColor, ao, vBounce, uPrefiltered, uMaxLod, uDfg, uToEnv, visibility);
     vec3 emitted = uEmissive * materialTexel(uEmissiveTex, TEX_EMISSIVE).rgb;
     // BLEND: the surface covers alpha of what is behind it (blended by the renderer, back to front).

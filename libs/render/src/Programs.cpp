@@ -52,15 +52,15 @@ ShadowUniforms::ShadowUniforms(GLuint program)
       filterDisc(program, "uFilterDisc") {}
 
 namespace {
-std::vector<std::string> meshDefines(MeshVariant v) {
-    if (v == MeshVariant::Shaded) return {};
-    if (v == MeshVariant::Catcher) return {"CATCHER"};
-    return {"CATCHER", "GROUND_VISIBILITY"};
+std::vector<std::string> meshDefines(MeshVariant v, bool bakedGround) {
+    std::vector<std::string> defines = variant(v == MeshVariant::Catcher, "CATCHER");
+    if (bakedGround) defines.emplace_back("GROUND_VISIBILITY");
+    return defines;
 }
 }  // namespace
 
-MeshProgram::MeshProgram(const gpu::ShaderLibrary& lib, MeshVariant v)
-    : program(lib.build({"mesh.vert", "mesh.frag"}, meshDefines(v))),
+MeshProgram::MeshProgram(const gpu::ShaderLibrary& lib, MeshVariant v, bool bakedGround)
+    : program(lib.build({"mesh.vert", "mesh.frag"}, meshDefines(v, bakedGround))),
       viewProj(program.id(), "uViewProj"),
       model(program.id(), "uModel"),
       normalMatrix(program.id(), "uNormalMatrix"),

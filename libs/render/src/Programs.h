@@ -42,13 +42,12 @@ struct ShadowUniforms {
     explicit ShadowUniforms(GLuint program);
 };
 
-/// What a MeshProgram draws: the object (or a drawn ground), the shadow catcher's ratio with its own
-/// shadow lookups, or the catcher's ratio with the lights' visibility read from the ground's baked
-/// texture (ShadowMaps::bakeGround).
-enum class MeshVariant { Shaded, Catcher, CatcherBaked };
+/// What a MeshProgram draws: the object or a drawn ground, shaded, or the shadow catcher's ratio.
+enum class MeshVariant { Shaded, Catcher };
 
 /// mesh.vert/.frag: the shading model (shading.glsl) with the lights and their shadows (shadow.glsl);
-/// CATCHER: the shadow catcher's ratio only (GROUND_VISIBILITY: the visibility baked in ground space).
+/// CATCHER: the shadow catcher's ratio only. bakedGround (GROUND_VISIBILITY): a flat ground's, with the
+/// lights' visibility read from the texture ShadowMaps::bakeGround baked instead of the maps.
 struct MeshProgram {
     gpu::Program program;
     gpu::Uniform<glm::mat4> viewProj, model;
@@ -63,8 +62,8 @@ struct MeshProgram {
     gpu::Uniform<glm::vec4> lightDir;
     gpu::Uniform<glm::vec3> lightPower;
     ShadowUniforms shadow;
-    gpu::Uniform<glm::vec4> groundUv;  // CatcherBaked: world (x, z) -> the baked texture's uv, xy * s + zw
-    MeshProgram(const gpu::ShaderLibrary& lib, MeshVariant variant);
+    gpu::Uniform<glm::vec4> groundUv;  // bakedGround: world (x, z) -> the baked texture's uv, xz * xy + zw
+    MeshProgram(const gpu::ShaderLibrary& lib, MeshVariant variant, bool bakedGround = false);
 };
 
 /// fullscreen.vert + ground_visibility.frag: each shadowed light's visibility over a rectangle of a flat

@@ -48,8 +48,10 @@ struct FramePass {
 struct Renderer::Impl {
     gpu::ShaderLibrary shaders = rendererShaders();
     BackgroundProgram background{shaders, false}, backgroundPlate{shaders, true};
-    MeshProgram mesh{shaders, MeshVariant::Shaded}, catcher{shaders, MeshVariant::Catcher},
-        catcherBaked{shaders, MeshVariant::CatcherBaked};
+    MeshProgram mesh{shaders, MeshVariant::Shaded}, catcher{shaders, MeshVariant::Catcher};
+    // A flat ground in a still scene: its lights' visibility read from ShadowMaps::bakeGround's texture.
+    MeshProgram groundBaked{shaders, MeshVariant::Shaded, true},
+        catcherBaked{shaders, MeshVariant::Catcher, true};
     DisplayProgram display{shaders, false}, displayFxaa{shaders, true},
         displayFxaaMasked{shaders, true, true};
     // FXAA's taps between texels (display.frag).
@@ -362,12 +364,13 @@ void Renderer::Impl::drawObject(const MeshProgram& p, const glm::vec3& cameraPos
 // The ground: drawn with the object's program, or (CATCHER) the shadow ratio multiplying what is behind.
 void Renderer::Impl::drawGround(const MeshProgram& p, const FrameContext& ctx) const {
     const GroundPlane& g = ground.plane();
-    const MeshProgram& q = !g.catcher ? p : shadows.groundBaked() ? catcherBaked : catcher;
+    const bool baked = shadows.groundBaked();
+    const MeshProgram& q = g.catcher ? (baked ? catcherBaked : catcher) : (baked ? groundBaked : p);
     if (&q != &p) {
         glUseProgram(q.program.id());
         setFrameUniforms(q, ctx);
     }
-    if (&q == &catcherBaked) shadows.bindGround(q);
+    if (baked) shadows.bindGround(q);
     q.model.set(ground.model(object.centre()));
     q.normalMatrix.set(glm::mat3(1.0f));
     q.baseColor.set(glm::vec4(g.material.baseColor, 1.0f));

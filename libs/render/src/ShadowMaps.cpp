@@ -175,8 +175,7 @@ void ShadowMaps::render(const ObjectMesh& object, const GroundReceiver& ground,
 
 void ShadowMaps::bakeGround(const GroundReceiver& ground, glm::vec3 objectCentre, std::uint64_t frame) {
     static_assert(shader::MAX_SHADOWS <= 4, "the baked visibility holds one light per channel");
-    if (mGroundBaked || frame == mDrawnFrame || mViews.empty() || !ground.present() ||
-        !ground.plane().catcher || ground.plane().proxy)
+    if (mGroundBaked || frame == mDrawnFrame || mViews.empty() || !ground.present() || ground.plane().proxy)
         return;
     const GroundPlane& g = ground.plane();
     const glm::vec2 centre(objectCentre.x, objectCentre.z);

@@ -1,9 +1,9 @@
 #pragma once
 // ShadowMaps: one orthographic depth map per shadowed light (the brightest ShadowSettings::lights of the
 // lights extracted from the probe), fitted to the object's bounding sphere; object and ground both cast.
-// The shading reads them as percentage-closer soft shadows (shadow.glsl, docs/lights.md). A flat shadow
-// catcher's lookups depend on the ground point alone: in a still scene they are baked once over the part of
-// the ground the maps reach (bakeGround), and the catcher reads them with one tap from any camera.
+// The shading reads them as percentage-closer soft shadows (shadow.glsl, docs/lights.md). A flat ground's
+// lookups depend on the ground point alone: in a still scene they are baked once over the part of the
+// ground the maps reach (bakeGround), and the ground reads them with one tap from any camera.
 
 #include <cstdint>
 #include <vector>
@@ -42,13 +42,14 @@ class ShadowMaps {
     /// frame: the renderer's frame count, for bakeGround).
     void render(const ObjectMesh& object, const GroundReceiver& ground, const std::vector<sh::Light>& lights,
                 const glm::mat3& toEnv, bool ownMaterials, std::uint64_t frame);
-    /// Bakes the lights' visibility over a flat shadow catcher (not a proxy) from the maps, on the first
-    /// frame after the one that drew them: the scene is still (a moving camera does not redraw them), and
-    /// the catcher then reads the baked texture (groundBaked) until the maps are redrawn; a scene that moves
-    /// every frame never pays for a bake. The rectangle is each map's square carried along its light onto
-    /// the ground's plane, within the ground, in texels of twice the maps' finest (a penumbra is at least
-    /// two map texels wide: the filter's least radius is one, and each tap is bilinear), at most
-    /// kMaxGroundTexels a side. Outside it no map reaches, and the visibility is 1.
+    /// Bakes the lights' visibility over a flat ground (a catcher or drawn; not a proxy) from the maps, on
+    /// the first frame after the one that drew them: the scene is still (a moving camera does not redraw
+    /// them), and the ground then reads the baked texture (groundBaked) until the maps are redrawn; a
+    /// scene that moves every frame never pays for a bake. (The object's own shadows keep the maps.) The
+    /// rectangle is each map's square carried along its light onto the ground's plane, within the ground, in
+    /// texels of twice the maps' finest (a penumbra is at least two map texels wide: the filter's least
+    /// radius is one, and each tap is bilinear), at most kMaxGroundTexels a side. Outside it no map reaches,
+    /// and the visibility is 1.
     void bakeGround(const GroundReceiver& ground, glm::vec3 objectCentre, std::uint64_t frame);
     static constexpr int kMaxGroundTexels = 1024;
     bool groundBaked() const { return mGroundBaked; }
@@ -56,7 +57,7 @@ class ShadowMaps {
     glm::ivec2 groundTexels() const { return mGroundBaked ? mGroundSize : glm::ivec2(0); }
     /// Sets a shading program's shadow uniforms and binds the maps (no-op without shadowed lights).
     void bind(const ShadowUniforms& p) const;
-    /// Binds the baked visibility (groundBaked) and sets the catcher's mapping to it.
+    /// Binds the baked visibility (groundBaked) and sets the ground program's mapping to it.
     void bindGround(const MeshProgram& p) const;
     /// Unbinds the samplers bind() and bindGround() bound.
     static void unbind();

@@ -68,10 +68,12 @@ struct ShadowScene {
     Camera camera;
     int size = 384;
     ImageRGBA hdr;
+    glm::ivec2 bakedGround{0};  // RendererInspection::bakedGroundTexels after the last frame
 };
 
-// Renders the scene seen from straight above.
-ShadowScene renderSphereOnPlane(double sunHalfAngle, int shadowedLights) {
+// Renders the scene seen from straight above, `frames` times (still: from the second on, the ground reads
+// its shadows baked).
+ShadowScene renderSphereOnPlane(double sunHalfAngle, int shadowedLights, int frames = 1) {
     ShadowScene s;
     s.camera.position = {0.0f, 6.0f, 0.0f};
     s.camera.target = {0.0f, 0.0f, 0.0f};
@@ -100,8 +102,9 @@ ShadowScene renderSphereOnPlane(double sunHalfAngle, int shadowedLights) {
     shadows.lights = shadowedLights;
     r.setShadows(shadows);
     r.setShProjection(ShMethod::Exact, 1);
-    r.render(s.camera);
+    for (int k = 0; k < frames; ++k) r.render(s.camera);
     s.hdr = r.readHdr();
+    s.bakedGround = RendererInspection(r).bakedGroundTexels();
     return s;
 }
 
@@ -236,6 +239,47 @@ TEST_F(RenderTest, SphereOnPlaneShadowFollowsTheSunAndMatchesRayTracing) {
         std::printf("mean visibility error along the edge (%.0f deg): %.3f\n", angle * 180.0 / PI, diff / k);
         EXPECT_LT(diff / k, 0.05);
     }
+}
+
+// A drawn ground in a still scene reads its shadows baked over it (ShadowMaps::bakeGround) from the second
+// frame on: the same shading as the per-pixel lookups of the first frame, and the same penumbra.
+TEST_F(RenderTest, ADrawnGroundInAStillSceneReadsItsBakedShadows) {
+    const double halfAngle = 3.0 * PI / 180.0;
+    const ShadowScene first = renderSphereOnPlane(halfAngle, 1, 1),
+                      later = renderSphereOnPlane(halfAngle, 1, 2);
+    EXPECT_EQ(first.bakedGround, glm::ivec2(0));
+    EXPECT_GT(later.bakedGround.x, 256);
+    // The difference in units of the sun's light on the ground: its mean, and the largest mean over 4 x 4
+    // pixel blocks (the soft shadows' taps turn per pixel in one frame, per texel in the other).
+    const float lit = kGroundAlbedo / PI_F * kSunPower * kSunDir.y;
+    double sum = 0.0, worst = 0.0;
+    int count = 0;
+    for (int by = 0; by + 4 <= first.size; by += 4)
+        for (int bx = 0; bx + 4 <= first.size; bx += 4) {
+            double block = 0.0;
+            int n = 0;
+            for (int y = by; y < by + 4; ++y)
+                for (int x = bx; x < bx + 4; ++x) {
+                    glm::vec3 p, normal;
+                    bool onSphere = false;
+                    if (!surfaceAt(first, x, y, p, normal, onSphere) || onSphere) continue;
+                    block += std::abs(first.hdr.at(x, y).g - later.hdr.at(x, y).g) / lit;
+                    ++n;
+                }
+            sum += block, count += n;
+            if (n == 16) worst = std::max(worst, block / n);
+        }
+    const float wFirst = penumbraWidth([&](float x) { return renderedVisibility(first, x); });
+    const float wLater = penumbraWidth([&](float x) { return renderedVisibility(later, x); });
+    std::printf(
+        "baked ground %dx%d: %.4f%% of the sun's light off the per-pixel frame on average, %.2f%% in the "
+        "worst "
+        "4x4 block; penumbra %.3f m (per pixel %.3f m, ray traced 0.124 m)\n",
+        later.bakedGround.x, later.bakedGround.y, 100.0 * sum / count, 100.0 * worst, wLater, wFirst);
+    ASSERT_GT(count, 50000);
+    EXPECT_LT(sum / count, 0.002);
+    EXPECT_LT(worst, 0.06);
+    EXPECT_NEAR(wLater, wFirst, 0.2f * wFirst);
 }
 
 TEST_F(RenderTest, ObjectShadowsItselfAndTheGroundWithoutAcne) {
