@@ -257,30 +257,15 @@ TEST_F(RenderTest, ArPassesRebuildTheComposite) {
 namespace {
 
 // The difference of two frames' colours over the pixels the ground covers beyond the ball, in units of the
-// plate: its mean, and the largest mean over 4 x 4 pixel blocks (each frame's soft shadows are noisy at the
-// pixel: their taps turn per pixel, or per texel of the baked texture). `count`: the pixels.
-void groundDifference(const ArScene& s, const ImageRGBA& a, const ImageRGBA& b, double& mean, double& worst,
-                      int& count) {
-    mean = worst = 0.0;
-    count = 0;
-    for (int by = 0; by + 4 <= s.height; by += 4)
-        for (int bx = 0; bx + 4 <= s.width; bx += 4) {
-            double block = 0.0;
-            int n = 0;
-            for (int y = by; y < by + 4; ++y)
-                for (int x = bx; x < bx + 4; ++x) {
-                    glm::vec3 p;
-                    if (!groundAt(s, x, y, p) || std::hypot(p.x, p.z) < 0.32f) continue;
-                    const double plate = luminance(glm::vec3(s.plate.at(x, y)));
-                    if (plate < 0.02) continue;
-                    const double e = std::abs(luminance(glm::vec3(a.at(x, y) - b.at(x, y)))) / plate;
-                    block += e, mean += e;
-                    ++n;
-                }
-            count += n;
-            if (n == 16) worst = std::max(worst, block / n);
-        }
-    mean /= std::max(count, 1);
+// plate (blockedError).
+BlockedError groundDifference(const ArScene& s, const ImageRGBA& a, const ImageRGBA& b) {
+    return blockedError(s.width, s.height, [&](int x, int y) -> std::optional<double> {
+        glm::vec3 p;
+        if (!groundAt(s, x, y, p) || std::hypot(p.x, p.z) < 0.32f) return std::nullopt;
+        const double plate = luminance(glm::vec3(s.plate.at(x, y)));
+        if (plate < 0.02) return std::nullopt;
+        return std::abs(luminance(glm::vec3(a.at(x, y) - b.at(x, y)))) / plate;
+    });
 }
 
 }  // namespace
@@ -322,19 +307,17 @@ TEST_F(RenderTest, ArStillFramesReadTheShadowsBakedOverTheGround) {
     EXPECT_GT(texels.x, 256);
     EXPECT_GT(texels.y, 256);
     const ImageRGBA baked = r.readHdr();
-    double mean = 0.0, worst = 0.0;
-    int count = 0;
-    groundDifference(s, perPixel, baked, mean, worst, count);
+    const BlockedError still = groundDifference(s, perPixel, baked);
     double loss = 0.0;
     (void)lossCentroid(s, r.readDisplay(0.0f), loss);
     EXPECT_GT(loss, 1000.0) << "the ball shadows the ground";
     std::printf(
         "baked ground visibility %dx%d: %.3f%% off the per-pixel frame on average, %.2f%% at worst (%d "
         "ground pixels)\n",
-        texels.x, texels.y, 100.0 * mean, 100.0 * worst, count);
-    EXPECT_GT(count, 20000);
-    EXPECT_LT(mean, 0.001);
-    EXPECT_LT(worst, 0.03);
+        texels.x, texels.y, 100.0 * still.mean, 100.0 * still.worstBlock, still.count);
+    EXPECT_GT(still.count, 20000);
+    EXPECT_LT(still.mean, 0.001);
+    EXPECT_LT(still.worstBlock, 0.03);
     // A moving camera keeps the bake: against a renderer that has only drawn this view, per pixel.
     s.camera.position = {0.8f, 1.2f, 2.4f};
     r.render(s.camera);
@@ -342,10 +325,11 @@ TEST_F(RenderTest, ArStillFramesReadTheShadowsBakedOverTheGround) {
     Renderer fresh;
     setUp(fresh);
     fresh.render(s.camera);
-    groundDifference(s, fresh.readHdr(), r.readHdr(), mean, worst, count);
-    std::printf("moved camera: %.3f%% off on average, %.2f%% at worst\n", 100.0 * mean, 100.0 * worst);
-    EXPECT_LT(mean, 0.001);
-    EXPECT_LT(worst, 0.03);
+    const BlockedError moved = groundDifference(s, fresh.readHdr(), r.readHdr());
+    std::printf("moved camera: %.3f%% off on average, %.2f%% at worst\n", 100.0 * moved.mean,
+                100.0 * moved.worstBlock);
+    EXPECT_LT(moved.mean, 0.001);
+    EXPECT_LT(moved.worstBlock, 0.03);
     // A moving object draws the maps again and looks them up per pixel.
     r.updateMeshVertices(ball.positions, ball.normals);
     r.render(s.camera);

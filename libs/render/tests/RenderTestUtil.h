@@ -9,6 +9,7 @@
 #include <functional>
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
+#include <optional>
 
 #include "arlight/ao/Occlusion.h"
 #include "arlight/core/Color.h"
@@ -203,6 +204,30 @@ inline void expectShadingNoWorse(const std::string& what, const ShadingFigures& 
     EXPECT_LE(std::abs(f.brightness - 1.0), std::abs(recorded.brightness - 1.0) + 0.005)
         << what << ": the brightness";
     EXPECT_LE(f.error, recorded.error + 0.003) << what << ": the mean error";
+}
+
+// A difference between two noisy frames (soft shadows whose taps turn per pixel in one and per texel of a
+// baked texture in the other): its mean over the pixels where `error(x, y)` gives one, and the largest
+// mean over the 4 x 4 pixel blocks where it gives all 16.
+struct BlockedError {
+    double mean = 0.0, worstBlock = 0.0;
+    int count = 0;
+};
+template <class Error>
+BlockedError blockedError(int width, int height, Error&& error) {
+    BlockedError out;
+    for (int by = 0; by + 4 <= height; by += 4)
+        for (int bx = 0; bx + 4 <= width; bx += 4) {
+            double block = 0.0;
+            int n = 0;
+            for (int y = by; y < by + 4; ++y)
+                for (int x = bx; x < bx + 4; ++x)
+                    if (const std::optional<double> e = error(x, y)) block += *e, ++n;
+            out.mean += block, out.count += n;
+            if (n == 16) out.worstBlock = std::max(out.worstBlock, block / n);
+        }
+    out.mean /= std::max(out.count, 1);
+    return out;
 }
 
 }  // namespace arlight::render::testing

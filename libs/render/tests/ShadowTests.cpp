@@ -249,36 +249,24 @@ TEST_F(RenderTest, ADrawnGroundInAStillSceneReadsItsBakedShadows) {
                       later = renderSphereOnPlane(halfAngle, 1, 2);
     EXPECT_EQ(first.bakedGround, glm::ivec2(0));
     EXPECT_GT(later.bakedGround.x, 256);
-    // The difference in units of the sun's light on the ground: its mean, and the largest mean over 4 x 4
-    // pixel blocks (the soft shadows' taps turn per pixel in one frame, per texel in the other).
+    // The difference in units of the sun's light on the ground (blockedError).
     const float lit = kGroundAlbedo / PI_F * kSunPower * kSunDir.y;
-    double sum = 0.0, worst = 0.0;
-    int count = 0;
-    for (int by = 0; by + 4 <= first.size; by += 4)
-        for (int bx = 0; bx + 4 <= first.size; bx += 4) {
-            double block = 0.0;
-            int n = 0;
-            for (int y = by; y < by + 4; ++y)
-                for (int x = bx; x < bx + 4; ++x) {
-                    glm::vec3 p, normal;
-                    bool onSphere = false;
-                    if (!surfaceAt(first, x, y, p, normal, onSphere) || onSphere) continue;
-                    block += std::abs(first.hdr.at(x, y).g - later.hdr.at(x, y).g) / lit;
-                    ++n;
-                }
-            sum += block, count += n;
-            if (n == 16) worst = std::max(worst, block / n);
-        }
+    const BlockedError d = blockedError(first.size, first.size, [&](int x, int y) -> std::optional<double> {
+        glm::vec3 p, normal;
+        bool onSphere = false;
+        if (!surfaceAt(first, x, y, p, normal, onSphere) || onSphere) return std::nullopt;
+        return std::abs(first.hdr.at(x, y).g - later.hdr.at(x, y).g) / lit;
+    });
     const float wFirst = penumbraWidth([&](float x) { return renderedVisibility(first, x); });
     const float wLater = penumbraWidth([&](float x) { return renderedVisibility(later, x); });
     std::printf(
         "baked ground %dx%d: %.4f%% of the sun's light off the per-pixel frame on average, %.2f%% in the "
         "worst "
         "4x4 block; penumbra %.3f m (per pixel %.3f m, ray traced 0.124 m)\n",
-        later.bakedGround.x, later.bakedGround.y, 100.0 * sum / count, 100.0 * worst, wLater, wFirst);
-    ASSERT_GT(count, 50000);
-    EXPECT_LT(sum / count, 0.002);
-    EXPECT_LT(worst, 0.06);
+        later.bakedGround.x, later.bakedGround.y, 100.0 * d.mean, 100.0 * d.worstBlock, wLater, wFirst);
+    ASSERT_GT(d.count, 50000);
+    EXPECT_LT(d.mean, 0.002);
+    EXPECT_LT(d.worstBlock, 0.06);
     EXPECT_NEAR(wLater, wFirst, 0.2f * wFirst);
 }
 
