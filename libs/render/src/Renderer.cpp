@@ -5,7 +5,9 @@
 #include <cmath>
 #include <functional>
 #include <glm/gtc/matrix_inverse.hpp>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "Environment.h"
@@ -123,6 +125,13 @@ struct Renderer::Impl {
     void drawObject(const MeshProgram& p, const glm::vec3& cameraPosition) const;
     void drawGround(const MeshProgram& p, const FrameContext& ctx) const;
     void encodeDisplay(float exposureEv);
+    // The last frame's camera (world -> clip), for the display pass's FXAA rectangle.
+    glm::mat4 frameViewProj{1.0f};
+    // The pixels (GL window coordinates: x, y, width, height) that can hold what the renderer drew over a
+    // plate: the object's bounding sphere on screen and 2 pixels around it (FXAA MASKED changes no pixel
+    // farther from it); the whole frame with a drawn ground, or when the sphere reaches behind the camera;
+    // none without an object.
+    std::optional<glm::ivec4> drawnOverPlate() const;
     // The object layer (kept, with its depth when asked), then the shadow layer on its depth.
     void drawLayers(Renderer& self, const Camera& camera, Image<float>* depth);
 };
@@ -412,21 +421,54 @@ void Renderer::Impl::drawObjectAndGround(const FrameContext& ctx) {
     ShadowMaps::unbind();
 }
 
+std::optional<glm::ivec4> Renderer::Impl::drawnOverPlate() const {
+    const int w = targets.width(), h = targets.height();
+    const glm::ivec4 all(0, 0, w, h);
+    if (ground.present() && !ground.plane().catcher) return all;
+    if (!object.present()) return std::nullopt;
+    glm::vec2 lo(std::numeric_limits<float>::infinity()), hi(-std::numeric_limits<float>::infinity());
+    for (int k = 0; k < 8; ++k) {
+        const glm::vec3 corner =
+            object.centre() +
+            object.radius() * glm::vec3(k & 1 ? 1.0f : -1.0f, k & 2 ? 1.0f : -1.0f, k & 4 ? 1.0f : -1.0f);
+        const glm::vec4 clip = frameViewProj * glm::vec4(corner, 1.0f);
+        if (!(clip.w > 1e-6f)) return all;
+        const glm::vec2 px = (glm::vec2(clip) / clip.w * 0.5f + 0.5f) * glm::vec2(w, h);
+        lo = glm::min(lo, px), hi = glm::max(hi, px);
+    }
+    const glm::ivec2 a = glm::clamp(glm::ivec2(glm::floor(lo)) - 2, glm::ivec2(0), glm::ivec2(w, h));
+    const glm::ivec2 b = glm::clamp(glm::ivec2(glm::ceil(hi)) + 2, glm::ivec2(0), glm::ivec2(w, h));
+    if (b.x <= a.x || b.y <= a.y) return std::nullopt;
+    return glm::ivec4(a, b - a);
+}
+
 void Renderer::Impl::encodeDisplay(float exposureEv) {
     glBindFramebuffer(GL_FRAMEBUFFER, targets.displayFramebuffer());
     glViewport(0, 0, targets.width(), targets.height());
     glDisable(GL_DEPTH_TEST);
     const bool aa = fxaa && layer == Layer::Composite;
-    const DisplayProgram& p = !aa ? display : plate.present() ? displayFxaaMasked : displayFxaa;
-    glUseProgram(p.program.id());
-    p.alphaFloor.set(plate.present() ? 1.0f : 0.0f);  // (over a plate, alpha is the renderer's coverage)
-    // The post chain's display-linear result, or the HDR frame times 2^exposure.
-    p.exposureScale.set(postDone ? 1.0f : std::exp2(exposureEv));
-    glBindTextureUnit(0, postDone ? gpuPost->resultTexture() : targets.resolved());
-    glBindSampler(0, linearClamp.id());
-    glBindVertexArray(emptyVao.id());
-    glDrawArrays(GL_TRIANGLES, 0, 3);
-    glBindSampler(0, 0);
+    // Over a plate, FXAA (MASKED) changes only the pixels the renderer drew and their neighbours, and gives
+    // the plain encode's bytes everywhere else: the plain encode over the frame, then FXAA within the
+    // rectangle that can hold them (a software rasteriser would pay FXAA's taps at every pixel).
+    const bool masked = aa && plate.present();
+    const auto pass = [&](const DisplayProgram& p) {
+        glUseProgram(p.program.id());
+        p.alphaFloor.set(plate.present() ? 1.0f : 0.0f);  // (over a plate, alpha is the renderer's coverage)
+        // The post chain's display-linear result, or the HDR frame times 2^exposure.
+        p.exposureScale.set(postDone ? 1.0f : std::exp2(exposureEv));
+        glBindTextureUnit(0, postDone ? gpuPost->resultTexture() : targets.resolved());
+        glBindSampler(0, linearClamp.id());
+        glBindVertexArray(emptyVao.id());
+        glDrawArrays(GL_TRIANGLES, 0, 3);
+        glBindSampler(0, 0);
+    };
+    pass(aa && !masked ? displayFxaa : display);
+    const std::optional<glm::ivec4> rect = masked ? drawnOverPlate() : std::nullopt;
+    if (!rect) return;
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(rect->x, rect->y, rect->z, rect->w);
+    pass(displayFxaaMasked);
+    glDisable(GL_SCISSOR_TEST);
 }
 
 Renderer::Renderer() : mImpl(std::make_unique<Impl>()) {}
@@ -596,6 +638,7 @@ void Renderer::drawFrame(const Camera& camera) {
         camera.projection(static_cast<float>(m.targets.width()) / static_cast<float>(m.targets.height())) *
         camera.view();
     ctx.toEnv = m.environment.toEnv();
+    m.frameViewProj = ctx.viewProj;
     m.run("shadow maps", "shadow maps", ctx);
     // On the object layer's depth (the shadow layer), one sample a pixel: nothing to resolve.
     glBindFramebuffer(GL_FRAMEBUFFER,
