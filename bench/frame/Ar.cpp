@@ -108,11 +108,13 @@ void printArTable(const gpu::HeadlessContext& context, const nlohmann::ordered_j
     for (const auto& s : sizes) {
         const auto& t = s["light_transport"];
         std::printf(
-            "  %4dx%-5d still %.1f ms against %.1f ms (%.2fx); moving %.1f ms against %.1f ms (%.2fx)\n",
+            "  %4dx%-5d still %.1f ms against %.1f ms (%.2fx); moving %.1f ms against %.1f ms (%.2fx); "
+            "lights %d "
+            "against %d (the ground's light drops those below the horizon)\n",
             s["width"].get<int>(), s["height"].get<int>(), t["still_with_ms"].get<double>(),
             t["still_without_ms"].get<double>(), t["still_ratio"].get<double>(),
             t["moving_with_ms"].get<double>(), t["moving_without_ms"].get<double>(),
-            t["moving_ratio"].get<double>());
+            t["moving_ratio"].get<double>(), t["lights_with"].get<int>(), t["lights_without"].get<int>());
     }
     std::printf("\n  the draw's passes (each fenced by glFinish):\n");
     for (const auto& s : sizes) {
@@ -234,9 +236,12 @@ nlohmann::ordered_json lightTransportTimes(const render::Scene& scene, int frame
     };
     const std::vector<double> moving =
         timeInterleavedMs(frames, std::vector<Frame>{[&] { moved(off); }, [&] { moved(on); }});
-    return {{"still_without_ms", still[0]},       {"still_with_ms", still[1]},
-            {"still_ratio", still[1] / still[0]}, {"moving_without_ms", moving[0]},
-            {"moving_with_ms", moving[1]},        {"moving_ratio", moving[1] / moving[0]}};
+    // With the ground's light onto the object, the lights below the horizon leave (the ground's light
+    // replaces the probe's lower hemisphere): the frame without the transport draws more lights.
+    return {{"lights_without", off.lights().size()}, {"lights_with", on.lights().size()},
+            {"still_without_ms", still[0]},          {"still_with_ms", still[1]},
+            {"still_ratio", still[1] / still[0]},    {"moving_without_ms", moving[0]},
+            {"moving_with_ms", moving[1]},           {"moving_ratio", moving[1] / moving[0]}};
 }
 
 }  // namespace
