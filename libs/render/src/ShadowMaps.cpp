@@ -205,7 +205,12 @@ void ShadowMaps::bakeGround(const GroundReceiver& ground, glm::vec3 objectCentre
     mGroundUv = glm::vec4(1.0f / extent, -lo / extent);
     glBindFramebuffer(GL_FRAMEBUFFER, mGroundFbo.id());
     glViewport(0, 0, size.x, size.y);
+    // Every texel written as it is, whatever a caller (a UI) left on.
     glDisable(GL_DEPTH_TEST);
+    glDisable(GL_BLEND);
+    glDisable(GL_SCISSOR_TEST);
+    glDisable(GL_CULL_FACE);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     glUseProgram(mGroundProgram.program.id());
     bind(mGroundProgram.shadow);
     mGroundProgram.groundUv.set(mGroundUv);
