@@ -1,6 +1,6 @@
-// The shadow catcher's visibility of each shadowed light (shadow.glsl's PCSS), baked over a rectangle of a
-// flat ground, one texel per ground point: it depends on the ground point alone, not on the camera, so the
-// catcher of a still scene reads it with one filtered tap from any view (ShadowMaps::bakeGround). The
+// Each shadowed light's visibility on a flat ground (shadow.glsl's PCSS), baked over a rectangle of it, one
+// texel per ground point: it depends on the ground point alone, not on the camera, so the ground of a still
+// scene, a catcher or drawn, reads it with one filtered tap from any view (ShadowMaps::bakeGround). The
 // ground's geometric normal is +Y. Channel i is light i (1 for the lights that cast no shadow).
 #include "shadow.glsl"
 in vec2 vNdc;

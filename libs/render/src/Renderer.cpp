@@ -39,6 +39,20 @@ struct FrameContext {
     float dt = -1.0f;
 };
 
+// Sets `value` for the scope, then puts back what it was (also when the scope throws).
+template <class T>
+class ScopedValue {
+  public:
+    ScopedValue(T& value, T during) : mValue(value), mBefore(value) { mValue = during; }
+    ~ScopedValue() { mValue = mBefore; }
+    ScopedValue(const ScopedValue&) = delete;
+    ScopedValue& operator=(const ScopedValue&) = delete;
+
+  private:
+    T& mValue;
+    T mBefore;
+};
+
 // One pass: PassInfo and what it does.
 struct FramePass {
     PassInfo info;
@@ -673,14 +687,9 @@ void Renderer::render(const Camera& camera, float dt) {
 
 void Renderer::Impl::drawLayers(Renderer& self, const Camera& camera, Image<float>* depth) {
     const auto draw = [&](Layer l, bool onDepth) {
-        layer = l, onObjectDepth = onDepth;
-        try {
-            self.drawFrame(camera);
-        } catch (...) {
-            layer = Layer::Composite, onObjectDepth = false;
-            throw;
-        }
-        layer = Layer::Composite, onObjectDepth = false;
+        const ScopedValue<Layer> drawn(layer, l);
+        const ScopedValue<bool> depthOnly(onObjectDepth, onDepth);
+        self.drawFrame(camera);
     };
     draw(Layer::Object, false);
     targets.keepResolved();
@@ -717,14 +726,10 @@ LayerTextures Renderer::layerTextures() const {
 
 ArPasses Renderer::renderPasses(const Camera& camera) {
     ArPasses out = renderLayers(camera, true);
-    mImpl->sameFrame = true;
-    try {
+    {
+        const ScopedValue<bool> same(mImpl->sameFrame, true);
         drawFrame(camera);
-    } catch (...) {
-        mImpl->sameFrame = false;
-        throw;
     }
-    mImpl->sameFrame = false;
     gpu::checkGlError("Renderer::renderPasses");
     return out;
 }

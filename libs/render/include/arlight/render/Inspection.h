@@ -51,8 +51,8 @@ class RendererInspection {
     std::vector<float> readGroundAo() const;
     /// How many of lights() cast shadows in the next frame (the first ones: they are brightest first).
     int shadowedLightCount() const;
-    /// The size of the lights' visibility baked over a shadow catcher (a still scene's), 0 x 0 while the
-    /// catcher looks the shadow maps up per pixel.
+    /// The size of the lights' visibility baked over a flat ground, catcher or drawn (a still scene's), 0 x 0
+    /// while the ground looks the shadow maps up per pixel.
     glm::ivec2 bakedGroundTexels() const;
     /// The exposure the post chain used last (read back).
     post::Exposure postExposure() const;
