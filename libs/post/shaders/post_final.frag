@@ -1,11 +1,11 @@
-// The composite and tone curve (Post.cpp applyPost): exposed frame, plus the paper's bloom (BLOOM_PAPER)
-// or mixed with the modern one (BLOOM_MODERN), plus glare (GLARE), through the tone curve TONE_OP (a
-// constant: llvmpipe would run every curve of a switch on a uniform). BLOOM_A_IN_GLARE: the glare image
-// already holds the paper bloom's first image, both scaled (post_glare.frag BLOOM_A).
+// The composite and tone curve (Post.cpp applyPost): exposed frame, plus the paper's bloom (BLOOM_PAPER: its
+// two levels in one image, post_blur.frag ADD_LOWER) or mixed with the modern one (BLOOM_MODERN), plus glare
+// (GLARE), through the tone curve TONE_OP (a constant: llvmpipe would run every curve of a switch on a
+// uniform). BLOOM_A_IN_GLARE: the glare image already holds the paper bloom's image, both scaled
+// (post_glare.frag BLOOM_A), and the composite reads one image where it would read two.
 #include "post_common.glsl"
 layout(binding = 0) uniform sampler2D uSource;
-layout(binding = 1) uniform sampler2D uBloomA;  // paper: half; modern: the accumulated level 0
-layout(binding = 2) uniform sampler2D uBloomB;  // paper: quarter
+layout(binding = 1) uniform sampler2D uBloomA;  // paper: its two levels summed; modern: the accumulated level 0
 layout(binding = 3) uniform sampler2D uGlare;
 uniform float uBloomStrength, uBloomWeight, uBloomLevels, uGlareStrength;
 uniform float uWhiteOverride;  // > 0: this white point; else the metered one
@@ -18,12 +18,8 @@ void main() {
     // and a division per image (on llvmpipe, the whole chain at 1280x720 went from 52 to 43 ms).
     vec2 uv = gl_FragCoord.xy / vec2(textureSize(uSource, 0));
     vec3 c = src.rgb * eScale;
-#if defined(BLOOM_PAPER)
-#ifdef BLOOM_A_IN_GLARE
-    c += uBloomStrength * textureLod(uBloomB, uv, 0.0).rgb;
-#else
-    c += uBloomStrength * (textureLod(uBloomA, uv, 0.0).rgb + textureLod(uBloomB, uv, 0.0).rgb);
-#endif
+#if defined(BLOOM_PAPER) && !defined(BLOOM_A_IN_GLARE)
+    c += uBloomStrength * textureLod(uBloomA, uv, 0.0).rgb;
 #elif defined(BLOOM_MODERN)
     c = mix(c, textureLod(uBloomA, uv, 0.0).rgb / uBloomLevels, uBloomWeight);
 #endif

@@ -2,7 +2,7 @@
 // 4 samples uStep pixels apart along uDirs[s] from uSource[s] with the normalised weights uWeights
 // (attenuation^(step k) / sum) and per-sample tints. Each streak goes to its own output, or with SUM (the
 // last pass) all of them are added into one. One draw per pass instead of one per pass and direction.
-// BLOOM_A (with SUM, when the paper bloom's first image is the streaks' size): the sum times uGlareScale plus
+// BLOOM_A (with SUM, when the paper bloom's image, its two levels summed, is the streaks' size): the sum times uGlareScale plus
 // that image times uBloomScale, so that the composite reads one image where it would read two (on llvmpipe a
 // full-frame filtered tap costs about 5 ms at 1280x720).
 #include "post_common.glsl"

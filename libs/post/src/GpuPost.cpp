@@ -105,7 +105,6 @@ void GpuPost::Impl::composite(const gpupost::Frame& f, const PostSettings& s) {
     c.whiteOverride.set(-1.0f);
     glBindTextureUnit(0, f.source);
     glBindTextureUnit(1, f.bloomA ? f.bloomA : f.source);
-    glBindTextureUnit(2, f.bloomB ? f.bloomB : f.source);
     glBindTextureUnit(3, f.glare ? f.glare : f.source);
     gpupost::draw(c.program.id(), result);
 }

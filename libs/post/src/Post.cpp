@@ -361,7 +361,9 @@ ImageRGBA bloom(const ImageRGBA& frame, const BloomSettings& b) {
     const int w = frame.width(), h = frame.height();
     if (b.mode == BloomMode::Paper) {
         // Bright pass, then the images at 1/2^firstLevel and 1/2^(firstLevel + 1) of the frame blurred
-        // `iterations` times each, summed at full size.
+        // `iterations` times each, summed at the first one's size (the second upsampled to it), then
+        // upsampled to the frame's: the GPU's composite then reads one image, not two (about 5 ms at
+        // 1280x720 on llvmpipe for each).
         ImageRGBA half = mapPixels(w, h, [&](int x, int y) {
             return glm::vec4(brightPass(glm::vec3(frame.at(x, y)), b.threshold, b.knee), 1.0f);
         });
@@ -371,8 +373,10 @@ ImageRGBA bloom(const ImageRGBA& frame, const BloomSettings& b) {
             half = gaussianBlur(half, b.sigma);
             quarter = gaussianBlur(quarter, b.sigma);
         }
-        const ImageRGBA a = upsample(half, w, h), c = upsample(quarter, w, h);
-        return mapPixels(w, h, [&](int x, int y) { return b.strength * (a.at(x, y) + c.at(x, y)); });
+        const ImageRGBA lower = upsample(quarter, half.width(), half.height());
+        for (std::size_t i = 0; i < half.size(); ++i) half.data()[i] += lower.data()[i];
+        const ImageRGBA a = upsample(half, w, h);
+        return mapPixels(w, h, [&](int x, int y) { return b.strength * a.at(x, y); });
     }
     if (b.mode == BloomMode::Modern) {
         // Downsample chain (Karis average on the first level), then tent upsamples accumulating every

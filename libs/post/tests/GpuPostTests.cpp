@@ -115,6 +115,10 @@ TEST_F(GpuPostTest, ChainMatchesTheCpuReference) {
         levels.glare = glarePreset(GlarePreset::Cross);
         cases.push_back({"paper bloom from level " + std::to_string(level) + ", glare", levels});
     }
+    // No blur: the second level added to the first by a pass of its own.
+    PostSettings unblurred = paper;
+    unblurred.bloom.iterations = 0;
+    cases.push_back({"paper bloom, no blur", unblurred});
     PostSettings all;
     all.bloom.mode = BloomMode::Paper;
     all.glare = glarePreset(GlarePreset::Sunny);

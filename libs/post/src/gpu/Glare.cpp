@@ -72,8 +72,8 @@ void Glare::run(Frame& f, const GlareSettings& g) {
         glBindSampler(static_cast<GLuint>(st), mLinearZero.id());
         glBindTextureUnit(static_cast<GLuint>(st), q.texture.id());
     }
-    // The paper bloom's first image, the streaks' size: added by the last pass (one tap less in the
-    // composite).
+    // The paper bloom's image (its two levels summed), the streaks' size: added by the last pass (one tap
+    // less in the composite).
     const bool addBloom = f.bloomA != 0 && f.bloomAWidth == qw && f.bloomAHeight == qh;
     for (int p = 0; p < g.passes; ++p) {
         const bool last = p + 1 == g.passes;

@@ -1,6 +1,7 @@
 // The paper's bloom (Post.h: paperBloom): the bright pass fused with the first downsample (and, with glare
 // on, the glare's bright pass from the same reads: one pass, two outputs), further halvings to
-// 1/2^firstLevel and the next level from it, each blurred by a separable Gaussian `iterations` times.
+// 1/2^firstLevel and the next level from it, each blurred by a separable Gaussian `iterations` times; the
+// first level's last pass adds the next level (bilinear), so that what follows reads one image.
 #include <cmath>
 #include <string>
 
@@ -16,11 +17,13 @@ PaperBloom::PaperBloom(const gpu::ShaderLibrary& lib, const SharedPrograms& shar
     glNamedFramebufferDrawBuffers(mDualFbo.id(), 2, both);
 }
 
-const PaperBloom::Blur& PaperBloom::blur(int radius) {
-    std::unique_ptr<Blur>& b = mBlurs[radius];
+const PaperBloom::Blur& PaperBloom::blur(int radius, bool addLower) {
+    std::unique_ptr<Blur>& b = mBlurs[{radius, addLower}];
     if (!b) {
         b = std::make_unique<Blur>();
-        b->program = mLib.build({"fullscreen.vert", "post_blur.frag"}, {"RADIUS " + std::to_string(radius)});
+        std::vector<std::string> defines{"RADIUS " + std::to_string(radius)};
+        if (addLower) defines.emplace_back("ADD_LOWER");
+        b->program = mLib.build({"fullscreen.vert", "post_blur.frag"}, defines);
         b->weights = {b->program.id(), "uWeights"};
         b->direction = glGetUniformLocation(b->program.id(), "uDirection");
     }
@@ -37,9 +40,6 @@ void PaperBloom::run(Frame& f, const BloomSettings& b, const GlareSettings& glar
     for (int k = 0; k <= r; ++k)
         wts[static_cast<std::size_t>(k)] =
             std::exp(-0.5f * static_cast<float>(k * k) / (b.sigma * b.sigma)) / wsum;
-    const Blur& blurR = blur(r);
-    const GLuint bl = blurR.program.id();
-    blurR.weights.set(std::span<const float>(wts));
     mShared.bright.threshold.set(b.threshold);
     mShared.bright.knee.set(b.knee);
     Target* level0 = &f.targets->get("paperdown0", half(f.width), half(f.height));
@@ -69,22 +69,39 @@ void PaperBloom::run(Frame& f, const BloomSettings& b, const GlareSettings& glar
         draw(mShared.down2.id(), *next);
         level0 = next;
     }
-    Target& quarter = f.targets->get("paper1", half(level0->width), half(level0->height));
+    Target& next = f.targets->get("paper1", half(level0->width), half(level0->height));
     glBindTextureUnit(0, level0->texture.id());
-    draw(mShared.down2.id(), quarter);
-    for (int level = 0; level < 2; ++level) {
-        Target& t = level == 0 ? *level0 : quarter;
-        Target& tmp = f.targets->get("paper" + std::to_string(level) + "tmp", t.width, t.height);
+    draw(mShared.down2.id(), next);
+    // One pass of `prog` (direction d) from `in` into `out`.
+    const auto pass = [&](const Blur& prog, glm::ivec2 d, const Target& in, const Target& out) {
+        prog.weights.set(std::span<const float>(wts));
+        glProgramUniform2i(prog.program.id(), prog.direction, d.x, d.y);
+        glBindTextureUnit(0, in.texture.id());
+        draw(prog.program.id(), out);
+    };
+    // The next level first: the first level's last pass adds it (post_blur.frag ADD_LOWER).
+    const Blur &plain = blur(r, false), &adding = blur(r, true);
+    for (Target* t : {&next, level0}) {
+        Target& tmp = f.targets->get(t == level0 ? "paper0tmp" : "paper1tmp", t->width, t->height);
         for (int i = 0; i < b.iterations; ++i) {
-            glProgramUniform2i(bl, blurR.direction, 1, 0);
-            glBindTextureUnit(0, t.texture.id());
-            draw(bl, tmp);
-            glProgramUniform2i(bl, blurR.direction, 0, 1);
-            glBindTextureUnit(0, tmp.texture.id());
-            draw(bl, t);
+            pass(plain, {1, 0}, *t, tmp);
+            const bool last = t == level0 && i + 1 == b.iterations;
+            if (last) glBindTextureUnit(1, next.texture.id());
+            pass(last ? adding : plain, {0, 1}, tmp, *t);
         }
-        (level == 0 ? f.bloomA : f.bloomB) = t.texture.id();
     }
+    if (b.iterations < 1) {  // (no blur to add it in: a pass of radius 0, a copy plus the next level)
+        Target& sum = f.targets->get("paper0tmp", level0->width, level0->height);
+        const float one = 1.0f;
+        const Blur& copy = blur(0, true);
+        copy.weights.set(std::span<const float>(&one, 1));
+        glProgramUniform2i(copy.program.id(), copy.direction, 1, 0);
+        glBindTextureUnit(0, level0->texture.id());
+        glBindTextureUnit(1, next.texture.id());
+        draw(copy.program.id(), sum);
+        level0 = &sum;
+    }
+    f.bloomA = level0->texture.id();
     f.bloomAWidth = level0->width, f.bloomAHeight = level0->height, f.bloomStrength = b.strength;
 }
 

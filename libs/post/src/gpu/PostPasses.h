@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "arlight/gpu/Gl.h"
@@ -53,12 +54,12 @@ struct Frame {
     int width = 0, height = 0;
     bool flipY = false;  // the source is bottom-up (a GL frame)
     Targets* targets = nullptr;
-    GLuint bloomA = 0, bloomB = 0, glare = 0;  // the composite's inputs (0: none)
-    int bloomAWidth = 0, bloomAHeight = 0;     // the paper bloom's first image's size
-    float bloomStrength = 0.0f;                // the paper bloom's
-    bool bloomAInGlare = false;                // the glare image holds bloomA too, both scaled
-    float bloomLevels = 1.0f;                  // modern bloom: the mip levels summed
-    bool glareBrightDone = false;              // the paper bloom's bright pass also wrote the glare's
+    GLuint bloomA = 0, glare = 0;           // the composite's inputs (0: none)
+    int bloomAWidth = 0, bloomAHeight = 0;  // the paper bloom's image's size (its first level's)
+    float bloomStrength = 0.0f;             // the paper bloom's
+    bool bloomAInGlare = false;             // the glare image holds bloomA too, both scaled
+    float bloomLevels = 1.0f;               // modern bloom: the mip levels summed
+    bool glareBrightDone = false;           // the paper bloom's bright pass also wrote the glare's
 };
 
 /// The bright pass (threshold and soft knee; DUAL: two thresholds into two outputs).
@@ -100,7 +101,8 @@ class Metering {
     gpu::Buffer mState, mHistogram, mPartials;
 };
 
-/// The paper's bloom: a bright pass, blurred reductions at 1/2 and 1/4 (Post.h: paperBloom).
+/// The paper's bloom: a bright pass, two blurred reductions (1/2^firstLevel and half that), summed at the
+/// first one's size (Post.h: paperBloom).
 class PaperBloom {
   public:
     PaperBloom(const gpu::ShaderLibrary& lib, const SharedPrograms& shared);
@@ -110,15 +112,15 @@ class PaperBloom {
     const SharedPrograms& mShared;
     BrightProgram mBrightDual;
     // The separable Gaussian of one radius (a constant of the program: llvmpipe runs a loop of constant
-    // count unrolled), built on first use.
+    // count unrolled), built on first use; addLower: plus the image at unit 1 (post_blur.frag ADD_LOWER).
     struct Blur {
         gpu::Program program;
         gpu::Uniform<float> weights;
         GLint direction = -1;
     };
-    const Blur& blur(int radius);
+    const Blur& blur(int radius, bool addLower);
     const gpu::ShaderLibrary& mLib;
-    std::map<int, std::unique_ptr<Blur>> mBlurs;
+    std::map<std::pair<int, bool>, std::unique_ptr<Blur>> mBlurs;
     gpu::Framebuffer mDualFbo;
 };
 

@@ -5,7 +5,8 @@
 //      99th percentile luminances, Reinhard 2002 JGT eq. 4), giving the exposure scale s = a / Lavg; or a
 //      manual exposure, s = 2^EV; with eye adaptation over time in EV (Adaptation.h).
 //   2. Bloom on the exposed frame s * L: the paper's (bright pass with a soft knee, separable Gaussian
-//      blurs of two reduced images, 1/4 and 1/8 of the frame by default, repeated, added with a strength;
+//      blurs of two reduced images, 1/4 and 1/8 of the frame by default, repeated, the second added to the
+//      first at its size, added with a strength;
 //      the paper used 512 and 256 textures), or the energy-conserving
 //      chain of Jimenez 2014 (13-tap downsamples with Karis' firefly average on the first level, 3x3 tent
 //      upsamples, mixed with a small weight, no threshold).
