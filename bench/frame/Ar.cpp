@@ -85,9 +85,10 @@ void printArTable(const gpu::HeadlessContext& context, const nlohmann::ordered_j
     std::printf(
         "  (camera: the camera turns every frame, the scene is still; moving: the object moves, every step "
         "each frame. maps: a frame with the shadow maps redrawn, whose catcher looks them "
-        "up per pixel, less a still one, whose catcher reads the shadows baked over the ground; bake: once, "
-        "on "
-        "the first still frame)\n");
+        "up per pixel, less a still one, whose catcher reads the shadows baked over the ground and whose "
+        "object "
+        "reads its own kept on screen; bake: once, on the first still frame, the ground's bake and the "
+        "object's lookups kept)\n");
     std::printf(
         "\n  the still frame against the same frame at the scene's MSAA (the baseline, timed in the same "
         "run), "
@@ -285,8 +286,9 @@ nlohmann::ordered_json stepTimes(render::Renderer& r, const render::Scene& scene
         r.drawFrame(scene.camera);
     });
     const double draw = timeMs(frames, [&] { r.drawFrame(scene.camera); });
-    // The frame after the maps were drawn bakes the catcher's shadows over the ground (once per still
-    // scene): the pair of frames less a frame with new maps and a still one.
+    // The frame after the maps were drawn bakes the catcher's shadows over the ground and keeps the
+    // object's lookups on screen (once per still scene; a still frame reads both): the pair of frames less a
+    // frame with new maps and a still one.
     const double redrawAndBake = timeMs(frames, [&] {
         r.setShadows(scene.shadows);
         r.drawFrame(scene.camera);

@@ -18,7 +18,13 @@ flat in vec4 vCaps[CAP_VECS];  // mesh.vert: each light's cap, packed
 layout(binding = UNIT_GROUND_VISIBILITY) uniform sampler2D uGroundVisibility;
 uniform vec4 uGroundUv;  // world (x, z) -> the baked texture's uv: xz * xy + zw
 #endif
+#ifdef SCREEN_VISIBILITY_READ
+layout(binding = UNIT_SCREEN_VISIBILITY) uniform sampler2D uScreenVisibility;
+#endif
 layout(location = 0) out vec4 oColor;
+#ifdef SCREEN_VISIBILITY_WRITE
+layout(location = 1) out vec4 oVisibility;
+#endif
 layout(binding = UNIT_PREFILTERED) uniform samplerCube uPrefiltered;
 layout(binding = UNIT_DFG) uniform sampler2D uDfg;
 layout(binding = UNIT_BASE_COLOR) uniform sampler2D uBaseColorTex;
@@ -45,14 +51,22 @@ vec4 materialTexel(sampler2D s, int slot) {
 
 // Each shadowed light's visibility at this point (1 for the others): the maps' PCSS lookups (shadow.glsl),
 // or (GROUND_VISIBILITY, a flat ground in a still scene) as ground_visibility.frag baked them over the
-// ground, one filtered tap for all of them (1 outside the baked rectangle: no map reaches there).
+// ground, one filtered tap for all of them (1 outside the baked rectangle: no map reaches there), or
+// (SCREEN_VISIBILITY_READ, the object in a still view) as the same pixel's lookups of an earlier frame kept
+// them (SCREEN_VISIBILITY_WRITE), one fetch for all of them.
 void lightVisibility(vec3 geometric, out float visibility[MAX_LIGHTS]) {
     for (int i = 0; i < MAX_LIGHTS; ++i) visibility[i] = 1.0;
-#ifdef GROUND_VISIBILITY
+#if defined(GROUND_VISIBILITY)
     vec4 baked = texture(uGroundVisibility, vWorldPos.xz * uGroundUv.xy + uGroundUv.zw);
     for (int i = 0; i < uShadowCount; ++i) visibility[i] = baked[i];
+#elif defined(SCREEN_VISIBILITY_READ)
+    vec4 kept = texelFetch(uScreenVisibility, ivec2(gl_FragCoord.xy), 0);
+    for (int i = 0; i < uShadowCount; ++i) visibility[i] = kept[i];
 #else
     for (int i = 0; i < uShadowCount; ++i) visibility[i] = shadowVisibility(i, vWorldPos, geometric);
+#endif
+#ifdef SCREEN_VISIBILITY_WRITE
+    oVisibility = vec4(visibility[0], visibility[1], visibility[2], visibility[3]);
 #endif
 }
 

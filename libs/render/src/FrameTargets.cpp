@@ -98,7 +98,30 @@ void FrameTargets::allocate(int width, int height, int samples) {
     makeTarget(GL_RGBA8, width, height, mDisplayTex, mDisplayFbo, "display");
     mBackground = gpu::Renderbuffer();  // (allocated by the first keepBackground at this size)
     mBackgroundFbo = gpu::Framebuffer();
+    mVisibilityTex = gpu::Texture();  // (allocated by the first visibilityFramebuffer at this size)
+    mVisibilityFbo = gpu::Framebuffer();
+    ++mGeneration;
     gpu::checkGlError("Renderer::resize");
+}
+
+GLuint FrameTargets::visibilityFramebuffer() {
+    if (mSamples != 1) throw Error("FrameTargets: the visibility kept on screen needs one sample a pixel");
+    if (!mVisibilityFbo.id()) {
+        mVisibilityTex = gpu::createTexture(GL_TEXTURE_2D);
+        glTextureStorage2D(mVisibilityTex.id(), 1, GL_RGBA8, mWidth, mHeight);
+        glTextureParameteri(mVisibilityTex.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        glTextureParameteri(mVisibilityTex.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        mVisibilityFbo = gpu::createFramebuffer();
+        glNamedFramebufferRenderbuffer(mVisibilityFbo.id(), GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                                       mMsaaColor.id());
+        glNamedFramebufferTexture(mVisibilityFbo.id(), GL_COLOR_ATTACHMENT1, mVisibilityTex.id(), 0);
+        glNamedFramebufferRenderbuffer(mVisibilityFbo.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
+                                       mMsaaDepth.id());
+        const GLenum both[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+        glNamedFramebufferDrawBuffers(mVisibilityFbo.id(), 2, both);
+        gpu::checkFramebuffer(mVisibilityFbo.id(), "visibility kept on screen");
+    }
+    return mVisibilityFbo.id();
 }
 
 void FrameTargets::keepBackground() {

@@ -2,8 +2,10 @@
 // FrameTargets: the frame's render targets - the multisampled HDR colour and depth the passes draw into,
 // the resolved HDR frame (RGBA16F; the post chain's input, readHdr), a second resolved frame that keeps a
 // resolve while the next frame is drawn (the object layer while the shadow layer is), a one-sample depth (the
-// compositor's depth layer, and the depth the shadow layer is drawn on at one sample), and the 8-bit sRGB
-// display image.
+// compositor's depth layer, and the depth the shadow layer is drawn on at one sample), the 8-bit sRGB
+// display image, and at one sample the object's lights' visibility kept on screen.
+
+#include <cstdint>
 
 #include "arlight/core/Image.h"
 #include "arlight/gpu/Gl.h"
@@ -50,14 +52,22 @@ class FrameTargets {
     /// returns false when there is none (none kept since the targets were allocated).
     void keepBackground();
     bool restoreBackground() const;
+    /// At one sample a pixel: a framebuffer with the frame's colour and depth and, as its colour attachment
+    /// 1, an RGBA8 texture (visibility()) where the object's draw keeps its lights' visibility. Allocated on
+    /// first use; throws Error with MSAA.
+    GLuint visibilityFramebuffer();
+    GLuint visibility() const { return mVisibilityTex.id(); }
+    /// Counts the allocations: what the targets held is gone once it changes.
+    std::uint64_t generation() const { return mGeneration; }
 
   private:
     void allocate(int width, int height, int samples);
     ImageRGBA read(GLuint texture) const;
     int mWidth = 0, mHeight = 0, mSamples = 1;
-    gpu::Framebuffer mMsaaFbo, mResolveFbo, mKeptFbo, mDisplayFbo, mDepthFbo, mBackgroundFbo;
+    std::uint64_t mGeneration = 0;
+    gpu::Framebuffer mMsaaFbo, mResolveFbo, mKeptFbo, mDisplayFbo, mDepthFbo, mBackgroundFbo, mVisibilityFbo;
     gpu::Renderbuffer mDepthResolved, mMsaaColor, mMsaaDepth, mBackground;
-    gpu::Texture mResolveTex, mKeptTex, mDisplayTex;
+    gpu::Texture mResolveTex, mKeptTex, mDisplayTex, mVisibilityTex;
 };
 
 }  // namespace arlight::render

@@ -52,15 +52,17 @@ ShadowUniforms::ShadowUniforms(GLuint program)
       filterDisc(program, "uFilterDisc") {}
 
 namespace {
-std::vector<std::string> meshDefines(MeshVariant v, bool bakedGround) {
+std::vector<std::string> meshDefines(MeshVariant v, VisibilitySource visibility) {
     std::vector<std::string> defines = variant(v == MeshVariant::Catcher, "CATCHER");
-    if (bakedGround) defines.emplace_back("GROUND_VISIBILITY");
+    if (visibility == VisibilitySource::BakedGround) defines.emplace_back("GROUND_VISIBILITY");
+    if (visibility == VisibilitySource::MapsKeptOnScreen) defines.emplace_back("SCREEN_VISIBILITY_WRITE");
+    if (visibility == VisibilitySource::KeptOnScreen) defines.emplace_back("SCREEN_VISIBILITY_READ");
     return defines;
 }
 }  // namespace
 
-MeshProgram::MeshProgram(const gpu::ShaderLibrary& lib, MeshVariant v, bool bakedGround)
-    : program(lib.build({"mesh.vert", "mesh.frag"}, meshDefines(v, bakedGround))),
+MeshProgram::MeshProgram(const gpu::ShaderLibrary& lib, MeshVariant v, VisibilitySource visibility)
+    : program(lib.build({"mesh.vert", "mesh.frag"}, meshDefines(v, visibility))),
       viewProj(program.id(), "uViewProj"),
       model(program.id(), "uModel"),
       normalMatrix(program.id(), "uNormalMatrix"),

@@ -45,9 +45,16 @@ struct ShadowUniforms {
 /// What a MeshProgram draws: the object or a drawn ground, shaded, or the shadow catcher's ratio.
 enum class MeshVariant { Shaded, Catcher };
 
+/// Where a MeshProgram takes the lights' visibility from (mesh.frag lightVisibility).
+enum class VisibilitySource {
+    Maps,              ///< the shadow maps' PCSS lookups (shadow.glsl)
+    BakedGround,       ///< GROUND_VISIBILITY: a flat ground's, from the texture ShadowMaps::bakeGround baked
+    MapsKeptOnScreen,  ///< SCREEN_VISIBILITY_WRITE: the maps' lookups, also written to output 1 (RGBA)
+    KeptOnScreen,      ///< SCREEN_VISIBILITY_READ: the same pixel's, as MapsKeptOnScreen wrote them
+};
+
 /// mesh.vert/.frag: the shading model (shading.glsl) with the lights and their shadows (shadow.glsl);
-/// CATCHER: the shadow catcher's ratio only. bakedGround (GROUND_VISIBILITY): a flat ground's, with the
-/// lights' visibility read from the texture ShadowMaps::bakeGround baked instead of the maps.
+/// CATCHER: the shadow catcher's ratio only.
 struct MeshProgram {
     gpu::Program program;
     gpu::Uniform<glm::mat4> viewProj, model;
@@ -62,8 +69,9 @@ struct MeshProgram {
     gpu::Uniform<glm::vec4> lightDir;
     gpu::Uniform<glm::vec3> lightPower;
     ShadowUniforms shadow;
-    gpu::Uniform<glm::vec4> groundUv;  // bakedGround: world (x, z) -> the baked texture's uv, xz * xy + zw
-    MeshProgram(const gpu::ShaderLibrary& lib, MeshVariant variant, bool bakedGround = false);
+    gpu::Uniform<glm::vec4> groundUv;  // BakedGround: world (x, z) -> the baked texture's uv, xz * xy + zw
+    MeshProgram(const gpu::ShaderLibrary& lib, MeshVariant variant,
+                VisibilitySource visibility = VisibilitySource::Maps);
 };
 
 /// fullscreen.vert + ground_visibility.frag: each shadowed light's visibility over a rectangle of a flat

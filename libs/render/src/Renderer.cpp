@@ -2,6 +2,7 @@
 // Programs.h) and the frame as a list of named passes over them.
 #include "arlight/render/Renderer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <glm/gtc/matrix_inverse.hpp>
@@ -66,8 +67,8 @@ struct Renderer::Impl {
     BackgroundProgram background{shaders, false}, backgroundPlate{shaders, true};
     MeshProgram mesh{shaders, MeshVariant::Shaded}, catcher{shaders, MeshVariant::Catcher};
     // A flat ground in a still scene: its lights' visibility read from ShadowMaps::bakeGround's texture.
-    MeshProgram groundBaked{shaders, MeshVariant::Shaded, true},
-        catcherBaked{shaders, MeshVariant::Catcher, true};
+    MeshProgram groundBaked{shaders, MeshVariant::Shaded, VisibilitySource::BakedGround},
+        catcherBaked{shaders, MeshVariant::Catcher, VisibilitySource::BakedGround};
     DisplayProgram display{shaders, false}, displayFxaa{shaders, true},
         displayFxaaMasked{shaders, true, true};
     // FXAA's taps between texels (display.frag).
@@ -110,6 +111,23 @@ struct Renderer::Impl {
     };
     std::uint64_t backgroundVersion = 0;
     std::optional<BackgroundInputs> lastBackground, keptBackground;
+    // The object's lights' visibility kept on screen. At one sample a pixel, each pixel's lookups depend on
+    // the view and the shadow maps alone (shadow.glsl turns its taps by the pixel), so a frame whose view
+    // and maps are the last frame's reads them, one fetch instead of the PCSS taps
+    // (VisibilitySource::KeptOnScreen). They are written (MapsKeptOnScreen) on the second frame in a row
+    // with the same view, so a moving camera pays nothing for them. The composite only, and not with
+    // see-through primitives (blended over what they cover, they would leave their own visibility there).
+    struct ScreenVisibilityView {
+        glm::mat4 viewProj, model;
+        std::uint64_t maps, targets;  // ShadowMaps::version, FrameTargets::generation
+        bool operator==(const ScreenVisibilityView&) const = default;
+    };
+    std::optional<ScreenVisibilityView> lastView, keptVisibility;
+    std::optional<MeshProgram> meshKeepingVisibility, meshKeptVisibility;  // (built on first use)
+    bool visibilityRead = false;  // whether the last frame's object read it
+    // The object's program for this frame, with the lookups, the lookups kept (its framebuffer bound), or
+    // the kept ones read (bound).
+    const MeshProgram& objectProgram(const FrameContext& ctx);
     // Whether the targets hold the layers of drawLayers (until the next draw or resize).
     bool layersDrawn = false;
     // Anti-aliasing: the mode, the sample count asked for, whether this frame has FXAA, and whether the
@@ -418,17 +436,51 @@ void Renderer::Impl::drawGround(const MeshProgram& p, const FrameContext& ctx) c
     }
 }
 
+const MeshProgram& Renderer::Impl::objectProgram(const FrameContext& ctx) {
+    visibilityRead = false;
+    const auto& prims = object.primitives();
+    const bool blended = !override_ && std::any_of(prims.begin(), prims.end(), [&](const io::Primitive& p) {
+        return object.material(p).alphaMode == io::AlphaMode::Blend;
+    });
+    if (layer != Layer::Composite || onObjectDepth || targets.samples() != 1 || shadows.mapCount() == 0 ||
+        blended)
+        return mesh;
+    const ScreenVisibilityView view{ctx.viewProj, object.model(), shadows.version(), targets.generation()};
+    const bool read = keptVisibility == view, keep = !read && lastView == view;
+    lastView = view;
+    if (read) {
+        if (!meshKeptVisibility)
+            meshKeptVisibility.emplace(shaders, MeshVariant::Shaded, VisibilitySource::KeptOnScreen);
+        glBindTextureUnit(shader::UNIT_SCREEN_VISIBILITY, targets.visibility());
+        visibilityRead = true;
+        return *meshKeptVisibility;
+    }
+    if (!keep) return mesh;
+    if (!meshKeepingVisibility)
+        meshKeepingVisibility.emplace(shaders, MeshVariant::Shaded, VisibilitySource::MapsKeptOnScreen);
+    glBindFramebuffer(GL_FRAMEBUFFER, targets.visibilityFramebuffer());
+    keptVisibility = view;
+    return *meshKeepingVisibility;
+}
+
 void Renderer::Impl::drawObjectAndGround(const FrameContext& ctx) {
     if (!object.present()) return;
     glEnable(GL_DEPTH_TEST);
     glDepthMask(GL_TRUE);
     glDepthFunc(GL_LESS);
-    glUseProgram(mesh.program.id());
-    setFrameUniforms(mesh, ctx);
     glBindBufferBase(GL_UNIFORM_BUFFER, shader::UBO_COEFFS, environment.projection().coefficientBuffer());
     glBindTextureUnit(shader::UNIT_PREFILTERED, environment.prefilter().cube());
     glBindTextureUnit(shader::UNIT_DFG, dfgTex.id());
-    if (!onObjectDepth) drawObject(mesh, ctx.cameraPosition);
+    const MeshProgram& p = objectProgram(ctx);
+    glUseProgram(p.program.id());
+    setFrameUniforms(p, ctx);
+    if (!onObjectDepth) drawObject(p, ctx.cameraPosition);
+    if (&p != &mesh) {  // (the object's visibility kept or read: the ground has its own)
+        glBindFramebuffer(GL_FRAMEBUFFER, targets.msaaFramebuffer());
+        glBindTextureUnit(shader::UNIT_SCREEN_VISIBILITY, 0);
+        glUseProgram(mesh.program.id());
+        setFrameUniforms(mesh, ctx);
+    }
     // The catcher belongs to the shadow layer and the composite; a drawn ground to the object layer too.
     if (ground.present() && (ground.plane().catcher ? layer != Layer::Object : layer != Layer::Shadow))
         drawGround(mesh, ctx);
@@ -848,6 +900,10 @@ int RendererInspection::shProjections() const {
 
 glm::ivec2 RendererInspection::bakedGroundTexels() const {
     return mRenderer.mImpl->shadows.groundTexels();
+}
+
+bool RendererInspection::objectVisibilityRead() const {
+    return mRenderer.mImpl->visibilityRead;
 }
 
 int RendererInspection::shadowedLightCount() const {

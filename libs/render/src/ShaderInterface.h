@@ -23,6 +23,7 @@
     X(UNIT_OCCLUSION, 8)                  /* material baked-occlusion texture */                \
     X(UNIT_NORMAL, 9)                     /* material normal map */                             \
     X(UNIT_GROUND_VISIBILITY, 10)         /* the lights' visibility baked over the ground */    \
+    X(UNIT_SCREEN_VISIBILITY, 11)         /* the object's lights' visibility kept on screen */  \
     X(TEX_BASE_COLOR, 0)                  /* material texture slots (uTexOn[], uTexSet[]...) */ \
     X(TEX_METAL_ROUGH, 1)                                                                       \
     X(TEX_NORMAL, 2)                                                                            \

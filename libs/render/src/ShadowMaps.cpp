@@ -128,6 +128,7 @@ void ShadowMaps::render(const ObjectMesh& object, const GroundReceiver& ground,
     mViews.clear();
     mGroundBaked = false;
     mDrawnFrame = frame;
+    ++mVersion;
     const int n = count(lights.size(), object);
     if (n == 0) return;
     const int size = mSettings.mapSize;

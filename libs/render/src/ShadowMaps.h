@@ -55,6 +55,10 @@ class ShadowMaps {
     bool groundBaked() const { return mGroundBaked; }
     /// The baked texture's size (0 x 0 until baked).
     glm::ivec2 groundTexels() const { return mGroundBaked ? mGroundSize : glm::ivec2(0); }
+    /// How many maps render() drew (0: no shadowed light), and how many times it drew them: the lookups of
+    /// every point are what they were while version() is the same.
+    int mapCount() const { return static_cast<int>(mViews.size()); }
+    std::uint64_t version() const { return mVersion; }
     /// Sets a shading program's shadow uniforms and binds the maps (no-op without shadowed lights).
     void bind(const ShadowUniforms& p) const;
     /// Binds the baked visibility (groundBaked) and sets the ground program's mapping to it.
@@ -72,7 +76,7 @@ class ShadowMaps {
     gpu::VertexArray mEmptyVao = gpu::createVertexArray();
     glm::ivec2 mGroundSize{0};
     glm::vec4 mGroundUv{0.0f};  // world (x, z) -> uv: xz * xy + zw
-    std::uint64_t mDrawnFrame = 0;
+    std::uint64_t mDrawnFrame = 0, mVersion = 0;
     bool mGroundBaked = false;
     ShadowSettings mSettings;
     gpu::Texture mTexture;

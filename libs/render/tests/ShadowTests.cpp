@@ -270,9 +270,10 @@ TEST_F(RenderTest, ADrawnGroundInAStillSceneReadsItsBakedShadows) {
     EXPECT_NEAR(wLater, wFirst, 0.2f * wFirst);
 }
 
-TEST_F(RenderTest, ObjectShadowsItselfAndTheGroundWithoutAcne) {
-    // One mesh: a floor tile with a ball floating over it, under a sun straight above; and a ground receiver
-    // beside it. The tile's centre is in the ball's umbra, its corners and the ground are fully lit.
+namespace {
+
+// One mesh: a 2 m floor tile with a ball of radius 0.3 m floating over it, its centre 0.8 m up.
+io::Mesh ballOverTile() {
     io::Mesh mesh = io::planeGrid(2.0f, 8);
     const io::Mesh ball = io::uvSphere(0.3f, 48, 96);
     const auto offset = static_cast<std::uint32_t>(mesh.positions.size());
@@ -283,6 +284,15 @@ TEST_F(RenderTest, ObjectShadowsItselfAndTheGroundWithoutAcne) {
     }
     for (std::uint32_t idx : ball.indices) mesh.indices.push_back(idx + offset);
     mesh.primitives = {io::Primitive{0, static_cast<std::uint32_t>(mesh.indices.size()), 0}};
+    return mesh;
+}
+
+}  // namespace
+
+TEST_F(RenderTest, ObjectShadowsItselfAndTheGroundWithoutAcne) {
+    // One mesh: a floor tile with a ball floating over it, under a sun straight above; and a ground receiver
+    // beside it. The tile's centre is in the ball's umbra, its corners and the ground are fully lit.
+    const io::Mesh mesh = ballOverTile();
     const float sunPower = 4.0f, sky = 0.25f;
     const double halfAngle = 2.0 * PI / 180.0;
     const float omega = static_cast<float>(TWO_PI * (1.0 - std::cos(halfAngle)));
@@ -485,3 +495,111 @@ TEST_F(RenderTest, AnUnchangedProbeIsProjectedOnlyUntilItsCoefficientsSettle) {
 
 // ---------------------------------------------------------------------------------------------------------
 // AR: a plate behind the object, the ground as a shadow catcher (differential rendering).
+
+// At one sample a pixel, a still view reads the object's lights' visibility as the frame before it kept it
+// on screen (one fetch instead of the PCSS taps): the frame it reads differs from the one that looked the
+// maps up by the 8-bit rounding of each light's visibility alone. A moved camera, redrawn maps or new
+// targets look the maps up again, and MSAA never keeps it.
+TEST_F(RenderTest, AStillViewReadsTheObjectsShadowsKeptOnScreen) {
+    const io::Mesh mesh = ballOverTile();
+    const double halfAngle = 4.0 * PI / 180.0;
+    const float omega = static_cast<float>(TWO_PI * (1.0 - std::cos(halfAngle)));
+    const envmap::EnvMap probe = envmap::sunAndSky(
+        {512,
+         {{glm::normalize(glm::vec3(0.6f, 1.0f, 0.3f)), halfAngle, glm::vec3(4.0f / omega)},
+          {glm::normalize(glm::vec3(-0.5f, 1.0f, -0.2f)), halfAngle, glm::vec3(2.0f / omega)}},
+         glm::vec3(0.25f),
+         glm::vec3(0.0f),
+         8});
+    const int w = 320, h = 240;
+    const auto setUp = [&](Renderer& r, int samples) {
+        r.resize(w, h, samples);
+        r.setAntialiasing(samples == 1 ? Antialiasing::Fxaa : Antialiasing::Msaa);
+        r.setEnvironment(probe, EnvironmentSettings{0.0f, 1.0f, 16, 2, 8, {}});
+        r.setPlate(ImageRGBA(
+            w, h,
+            glm::vec4(0.1f, 0.1f, 0.1f, 1.0f)));  // (alpha 0 in the frame: what the object does not cover)
+        r.setMesh(mesh, glm::mat4(1.0f));
+        r.setMaterialOverride(MaterialOverride{glm::vec3(0.8f), 0.0f, 0.5f, 0.5f});
+        AoOptions ao;
+        ao.enabled = false;
+        r.setAmbientOcclusion(ao);
+        r.setShProjection(ShMethod::Exact, 1);
+    };
+    Camera cam;
+    cam.position = {1.2f, 2.4f, 2.6f};
+    cam.target = {0.0f, 0.3f, 0.0f};
+    cam.fovY = 0.8f;
+    Renderer r;
+    setUp(r, 1);
+    const RendererInspection inspect(r);
+    ASSERT_EQ(inspect.shadowedLightCount(), 2);
+    const auto frame = [&](const Camera& c) {
+        r.render(c);
+        return r.readHdr();
+    };
+    const ImageRGBA looked = frame(cam);
+    EXPECT_FALSE(inspect.objectVisibilityRead()) << "the first frame of a view looks the maps up";
+    const ImageRGBA kept = frame(cam);
+    EXPECT_FALSE(inspect.objectVisibilityRead()) << "the second keeps what it looks up";
+    const ImageRGBA read = frame(cam);
+    EXPECT_TRUE(inspect.objectVisibilityRead());
+    // The difference in units of the brightest pixel; the object's shadows are there to be kept.
+    float brightest = 0.0f;
+    int shadowed = 0, drawn = 0;
+    for (std::size_t i = 0; i < looked.size(); ++i) brightest = std::max(brightest, looked.data()[i].g);
+    double keptOff = 0.0, readOff = 0.0, readSum = 0.0;
+    for (std::size_t i = 0; i < looked.size(); ++i) {
+        const float g = looked.data()[i].g;
+        if (looked.data()[i].a < 0.5f) continue;
+        ++drawn;
+        shadowed += g > 0.05f * brightest && g < 0.6f * brightest;
+        keptOff = std::max(keptOff, static_cast<double>(std::abs(kept.data()[i].g - g)));
+        const double d = std::abs(read.data()[i].g - g);
+        readOff = std::max(readOff, d);
+        readSum += d;
+    }
+    std::printf(
+        "visibility kept on screen: %d object pixels, %d of them shadowed; the frame that keeps it %.5f off "
+        "the one that looks the maps up at worst, the one that reads it %.5f at worst and %.6f on average "
+        "(units of the brightest pixel)\n",
+        drawn, shadowed, keptOff / brightest, readOff / brightest, readSum / drawn / brightest);
+    ASSERT_GT(drawn, 15000);
+    ASSERT_GT(shadowed, 1500);
+    EXPECT_LT(keptOff, 1e-4 * brightest);
+    EXPECT_LT(readOff, 1.0 / 255.0 * brightest);  // (each light's share rounded to 1/255)
+    EXPECT_LT(readSum / drawn, 0.05 / 255.0 * brightest);
+    // A moved camera looks the maps up again: the frame of a renderer that has only drawn that view.
+    Camera moved = cam;
+    moved.position = {-1.5f, 2.0f, 2.4f};
+    const ImageRGBA movedFrame = frame(moved);
+    EXPECT_FALSE(inspect.objectVisibilityRead());
+    Renderer fresh;
+    setUp(fresh, 1);
+    fresh.render(moved);
+    const ImageRGBA freshFrame = fresh.readHdr();
+    double movedOff = 0.0;
+    for (std::size_t i = 0; i < freshFrame.size(); ++i)
+        movedOff =
+            std::max(movedOff, static_cast<double>(glm::length(freshFrame.data()[i] - movedFrame.data()[i])));
+    EXPECT_LT(movedOff, 1e-4 * brightest);
+    (void)frame(moved);
+    (void)frame(moved);
+    EXPECT_TRUE(inspect.objectVisibilityRead()) << "still again from the third frame";
+    // Redrawn maps (the lights turn with the probe) and new targets each start over.
+    r.setEnvironmentRotation(0.3f);
+    (void)frame(moved);
+    EXPECT_FALSE(inspect.objectVisibilityRead());
+    (void)frame(moved);
+    (void)frame(moved);
+    EXPECT_TRUE(inspect.objectVisibilityRead());
+    r.resize(w + 2, h, 1);
+    r.resize(w, h, 1);
+    (void)frame(moved);
+    EXPECT_FALSE(inspect.objectVisibilityRead());
+    // MSAA looks the maps up in every frame.
+    Renderer msaa;
+    setUp(msaa, 4);
+    for (int k = 0; k < 3; ++k) msaa.render(cam);
+    EXPECT_FALSE(RendererInspection(msaa).objectVisibilityRead());
+}

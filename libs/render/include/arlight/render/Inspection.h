@@ -54,6 +54,9 @@ class RendererInspection {
     /// The size of the lights' visibility baked over a flat ground, catcher or drawn (a still scene's), 0 x 0
     /// while the ground looks the shadow maps up per pixel.
     glm::ivec2 bakedGroundTexels() const;
+    /// Whether the last frame's object read its lights' visibility as an earlier frame of the same view kept
+    /// it on screen (one sample a pixel, a still view and scene), not from the shadow maps.
+    bool objectVisibilityRead() const;
     /// The exposure the post chain used last (read back).
     post::Exposure postExposure() const;
     /// The post chain's display-linear result (RGBA, row 0 at the top); throws Error without post.
