@@ -255,10 +255,12 @@ __attribute__((target_clones("avx2", "default"))) void recordGroup(
     rec.nodeShadow.clear(), rec.nodeGather.clear(), rec.surfelShadow.clear(), rec.surfelGather.clear();
     for (float& v : sum.v) v = 0.0f;
     const auto& nodes = tree.nodes();
-    // (A walk per model: a branch inside the lane loop stops the vectoriser.)
-    const auto walk = [&]<bool Bunnell>() {
+    // (A walk per model: a branch inside the lane loop stops the vectoriser. Every lambda is inlined: one
+    // of its own would be built for the default target alone, not for each of target_clones', and the walk
+    // would run at SSE width: 57% of the AO's time, measured.)
+    const auto walk = [&]<bool Bunnell>() __attribute__((always_inline)) {
         const auto add = [&](glm::vec3 e, glm::vec3 n, float area, const Lanes& w, std::vector<Lanes>& shadow,
-                             std::vector<Lanes>& gather) {
+                             std::vector<Lanes>& gather) __attribute__((always_inline)) {
             Lanes fs, fg;
             if constexpr (Bunnell)
                 bunnellLanes(r, e, side * n, area, w, fs);
@@ -272,12 +274,12 @@ __attribute__((target_clones("avx2", "default"))) void recordGroup(
         };
         walkTreeLanes(
             tree, r.x, r.y, r.z, weight, st.opening, st.blendBand,
-            [&](const TreeNode& nd, const Lanes& w) {
+            [&](const TreeNode& nd, const Lanes& w) __attribute__((always_inline)) {
                 rec.nodes.push_back(static_cast<std::uint32_t>(&nd - nodes.data()));
                 add(glm::vec3(nd.px, nd.py, nd.pz), glm::vec3(nd.nx, nd.ny, nd.nz), nd.area, w,
                     rec.nodeShadow, rec.nodeGather);
             },
-            [&](std::uint32_t j, const Lanes& w) {
+            [&](std::uint32_t j, const Lanes& w) __attribute__((always_inline)) {
                 Lanes wj;  // (a receiver's own surfel casts nothing on it)
 #pragma omp simd
                 for (int l = 0; l < kLanes; ++l) wj.v[l] = index[l] == j ? 0.0f : w.v[l];

@@ -74,18 +74,20 @@ template <class Whole, class Leaf>
         const Item it = stack[--top];
         const TreeNode& nd = nodes[it.node];
         const float open = opening * nd.radius, range = open * band - open;
+        // sw = smoothstep(open, open * band, dist), 0 up to open; a zero band: a step (a steep ramp). The
+        // lane loop has no branch and no select, so that GCC vectorises it (it does not if-convert
+        // floating-point work under a condition, which may trap): before, the walk ran a lane at a time.
+        const float invRange = range > 0.0f ? 1.0f / range : 1e20f;
         Lanes used, child;
         float anyUsed = 0.0f, anyChild = 0.0f;
 #pragma omp simd reduction(+ : anyUsed, anyChild)
         for (int l = 0; l < kLanes; ++l) {
             const float dx = nd.px - x.v[l], dy = nd.py - y.v[l], dz = nd.pz - z.v[l];
             const float dist = std::sqrt(dx * dx + dy * dy + dz * dz);
-            // smoothstep(open, open * band, dist) where dist > open (a zero band: a step), else 0
-            float t = range > 0.0f ? (dist - open) / range : 1.0f;
-            t = t < 0.0f ? 0.0f : (t > 1.0f ? 1.0f : t);
-            const float sw = dist > open ? t * t * (3.0f - 2.0f * t) : 0.0f;
+            const float t = 1.0f - positivePart(1.0f - positivePart((dist - open) * invRange));
+            const float sw = t * t * (3.0f - 2.0f * t);
             used.v[l] = it.weight.v[l] * sw;
-            child.v[l] = dist > open ? it.weight.v[l] * (1.0f - sw) : it.weight.v[l];
+            child.v[l] = it.weight.v[l] - used.v[l];  // (the weight times 1 - sw)
             anyUsed += used.v[l];
             anyChild += child.v[l];
         }
