@@ -45,8 +45,13 @@ uniform vec3 uEmissive;  // emitted radiance, added after the lighting (not scal
 uniform float uOcclusionStrength;
 uniform float uNormalScale;
 
+// A material texture's texel (1 where the slot is off; UNTEXTURED, a material without textures: always).
 vec4 materialTexel(sampler2D s, int slot) {
+#ifdef UNTEXTURED
+    return vec4(1.0);
+#else
     return uTexOn[slot] != 0 ? texture(s, materialUv(slot, vUv, vUv1)) : vec4(1.0);
+#endif
 }
 
 // Each shadowed light's visibility at this point (1 for the others): the maps' PCSS lookups (shadow.glsl),
@@ -90,12 +95,16 @@ void main() {
 #else
     vec4 base = uBaseColor * vColor * materialTexel(uBaseColorTex, TEX_BASE_COLOR);
     if (uAlphaMode == ALPHA_MASK && base.a < uAlphaCutoff) discard;
+#ifndef UNTEXTURED
     if (uTexOn[TEX_NORMAL] != 0) n = perturbNormal(n, tangent, materialTexel(uNormalTex, TEX_NORMAL).rgb, uNormalScale);
+#endif
     vec4 mr = materialTexel(uMetalRoughTex, TEX_METAL_ROUGH);
     float metallic = uMetallic * mr.b, roughness = uRoughness * mr.g;
     // The file's baked occlusion and the dynamic AO estimate the same thing: the smaller counts (io/Mesh.h).
     float ao = vAo;
+#ifndef UNTEXTURED
     if (uTexOn[TEX_OCCLUSION] != 0) ao = min(ao, 1.0 + uOcclusionStrength * (materialTexel(uOcclusionTex, TEX_OCCLUSION).r - 1.0));
+#endif
     lightVisibility(geometric, visibility);
     vec3 color = shadeIbl(n, v, base.rgb, metallic, roughness, uReflectance, uSpecularColor, ao, vBounce, uPrefiltered, uMaxLod, uDfg, uToEnv, visibility);
     vec3 emitted = uEmissive * materialTexel(uEmissiveTex, TEX_EMISSIVE).rgb;

@@ -3,6 +3,7 @@
 // materials, its world bounding sphere, and its per-vertex ambient occlusion (the ao module's surfels,
 // on the GPU or the CPU reference), recomputed when the mesh or the options change.
 
+#include <algorithm>
 #include <array>
 #include <memory>
 #include <optional>
@@ -108,6 +109,13 @@ class ObjectMesh {
     float radius() const { return mRadius; }
     GLuint vertexArray() const { return mVao.id(); }
     const std::vector<io::Primitive>& primitives() const { return mPrimitives; }
+    /// Whether a material of the object has a texture (the shading then reads material textures).
+    bool textured() const {
+        return std::any_of(mMaterials.begin(), mMaterials.end(), [](const GpuMaterial& m) {
+            return std::any_of(m.textures.begin(), m.textures.end(),
+                               [](const GpuTexture& t) { return t.texture.id() != 0; });
+        });
+    }
     const GpuMaterial& material(const io::Primitive& p) const {
         return mMaterials[static_cast<std::size_t>(p.material)];
     }

@@ -52,8 +52,9 @@ ShadowUniforms::ShadowUniforms(GLuint program)
       filterDisc(program, "uFilterDisc") {}
 
 namespace {
-std::vector<std::string> meshDefines(MeshVariant v, VisibilitySource visibility) {
+std::vector<std::string> meshDefines(MeshVariant v, VisibilitySource visibility, bool textured) {
     std::vector<std::string> defines = variant(v == MeshVariant::Catcher, "CATCHER");
+    if (!textured) defines.emplace_back("UNTEXTURED");
     if (visibility == VisibilitySource::BakedGround) defines.emplace_back("GROUND_VISIBILITY");
     if (visibility == VisibilitySource::MapsKeptOnScreen) defines.emplace_back("SCREEN_VISIBILITY_WRITE");
     if (visibility == VisibilitySource::KeptOnScreen) defines.emplace_back("SCREEN_VISIBILITY_READ");
@@ -61,8 +62,9 @@ std::vector<std::string> meshDefines(MeshVariant v, VisibilitySource visibility)
 }
 }  // namespace
 
-MeshProgram::MeshProgram(const gpu::ShaderLibrary& lib, MeshVariant v, VisibilitySource visibility)
-    : program(lib.build({"mesh.vert", "mesh.frag"}, meshDefines(v, visibility))),
+MeshProgram::MeshProgram(const gpu::ShaderLibrary& lib, MeshVariant v, VisibilitySource visibility,
+                         bool textured)
+    : program(lib.build({"mesh.vert", "mesh.frag"}, meshDefines(v, visibility, textured))),
       viewProj(program.id(), "uViewProj"),
       model(program.id(), "uModel"),
       normalMatrix(program.id(), "uNormalMatrix"),

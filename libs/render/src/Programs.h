@@ -54,7 +54,9 @@ enum class VisibilitySource {
 };
 
 /// mesh.vert/.frag: the shading model (shading.glsl) with the lights and their shadows (shadow.glsl);
-/// CATCHER: the shadow catcher's ratio only.
+/// CATCHER: the shadow catcher's ratio only. textured false (UNTEXTURED): for materials without textures,
+/// it reads none (a software rasteriser pays for every slot's read, and the normal map's, even where the
+/// slot is off: 6 of the 40 ms of Suzanne's draw at 1280x720 on llvmpipe).
 struct MeshProgram {
     gpu::Program program;
     gpu::Uniform<glm::mat4> viewProj, model;
@@ -71,7 +73,7 @@ struct MeshProgram {
     ShadowUniforms shadow;
     gpu::Uniform<glm::vec4> groundUv;  // BakedGround: world (x, z) -> the baked texture's uv, xz * xy + zw
     MeshProgram(const gpu::ShaderLibrary& lib, MeshVariant variant,
-                VisibilitySource visibility = VisibilitySource::Maps);
+                VisibilitySource visibility = VisibilitySource::Maps, bool textured = true);
 };
 
 /// fullscreen.vert + ground_visibility.frag: each shadowed light's visibility over a rectangle of a flat

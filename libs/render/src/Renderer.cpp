@@ -7,9 +7,11 @@
 #include <functional>
 #include <glm/gtc/matrix_inverse.hpp>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "Environment.h"
 #include "FrameTargets.h"
@@ -65,10 +67,14 @@ struct FramePass {
 struct Renderer::Impl {
     gpu::ShaderLibrary shaders = rendererShaders();
     BackgroundProgram background{shaders, false}, backgroundPlate{shaders, true};
-    MeshProgram mesh{shaders, MeshVariant::Shaded}, catcher{shaders, MeshVariant::Catcher};
+    MeshProgram catcher{shaders, MeshVariant::Catcher};
     // A flat ground in a still scene: its lights' visibility read from ShadowMaps::bakeGround's texture.
-    MeshProgram groundBaked{shaders, MeshVariant::Shaded, VisibilitySource::BakedGround},
+    MeshProgram groundBaked{shaders, MeshVariant::Shaded, VisibilitySource::BakedGround, false},
         catcherBaked{shaders, MeshVariant::Catcher, VisibilitySource::BakedGround};
+    // The shaded programs of the object and a drawn ground, by where the lights' visibility comes from and
+    // whether they read material textures, each built on first use.
+    std::map<std::pair<VisibilitySource, bool>, MeshProgram> meshPrograms;
+    const MeshProgram& meshProgram(VisibilitySource visibility, bool textured);
     DisplayProgram display{shaders, false}, displayFxaa{shaders, true},
         displayFxaaMasked{shaders, true, true};
     // FXAA's taps between texels (display.frag).
@@ -123,8 +129,7 @@ struct Renderer::Impl {
         bool operator==(const ScreenVisibilityView&) const = default;
     };
     std::optional<ScreenVisibilityView> lastView, keptVisibility;
-    std::optional<MeshProgram> meshKeepingVisibility, meshKeptVisibility;  // (built on first use)
-    bool visibilityRead = false;  // whether the last frame's object read it
+    bool visibilityRead = false, visibilityWritten = false;  // whether the last frame's object read, wrote it
     // The object's program for this frame, with the lookups, the lookups kept (its framebuffer bound), or
     // the kept ones read (bound).
     const MeshProgram& objectProgram(const FrameContext& ctx);
@@ -436,31 +441,37 @@ void Renderer::Impl::drawGround(const MeshProgram& p, const FrameContext& ctx) c
     }
 }
 
+const MeshProgram& Renderer::Impl::meshProgram(VisibilitySource visibility, bool textured) {
+    const auto key = std::make_pair(visibility, textured);
+    auto it = meshPrograms.find(key);
+    if (it == meshPrograms.end())
+        it = meshPrograms.try_emplace(key, shaders, MeshVariant::Shaded, visibility, textured).first;
+    return it->second;
+}
+
 const MeshProgram& Renderer::Impl::objectProgram(const FrameContext& ctx) {
-    visibilityRead = false;
+    visibilityRead = visibilityWritten = false;
+    const bool textured = !override_ && object.textured();
     const auto& prims = object.primitives();
     const bool blended = !override_ && std::any_of(prims.begin(), prims.end(), [&](const io::Primitive& p) {
         return object.material(p).alphaMode == io::AlphaMode::Blend;
     });
     if (layer != Layer::Composite || onObjectDepth || targets.samples() != 1 || shadows.mapCount() == 0 ||
         blended)
-        return mesh;
+        return meshProgram(VisibilitySource::Maps, textured);
     const ScreenVisibilityView view{ctx.viewProj, object.model(), shadows.version(), targets.generation()};
     const bool read = keptVisibility == view, keep = !read && lastView == view;
     lastView = view;
     if (read) {
-        if (!meshKeptVisibility)
-            meshKeptVisibility.emplace(shaders, MeshVariant::Shaded, VisibilitySource::KeptOnScreen);
         glBindTextureUnit(shader::UNIT_SCREEN_VISIBILITY, targets.visibility());
         visibilityRead = true;
-        return *meshKeptVisibility;
+        return meshProgram(VisibilitySource::KeptOnScreen, textured);
     }
-    if (!keep) return mesh;
-    if (!meshKeepingVisibility)
-        meshKeepingVisibility.emplace(shaders, MeshVariant::Shaded, VisibilitySource::MapsKeptOnScreen);
+    if (!keep) return meshProgram(VisibilitySource::Maps, textured);
     glBindFramebuffer(GL_FRAMEBUFFER, targets.visibilityFramebuffer());
     keptVisibility = view;
-    return *meshKeepingVisibility;
+    visibilityWritten = true;
+    return meshProgram(VisibilitySource::MapsKeptOnScreen, textured);
 }
 
 void Renderer::Impl::drawObjectAndGround(const FrameContext& ctx) {
@@ -475,15 +486,20 @@ void Renderer::Impl::drawObjectAndGround(const FrameContext& ctx) {
     glUseProgram(p.program.id());
     setFrameUniforms(p, ctx);
     if (!onObjectDepth) drawObject(p, ctx.cameraPosition);
-    if (&p != &mesh) {  // (the object's visibility kept or read: the ground has its own)
+    if (visibilityRead || visibilityWritten) {  // (the ground has its own visibility)
         glBindFramebuffer(GL_FRAMEBUFFER, targets.msaaFramebuffer());
         glBindTextureUnit(shader::UNIT_SCREEN_VISIBILITY, 0);
-        glUseProgram(mesh.program.id());
-        setFrameUniforms(mesh, ctx);
     }
-    // The catcher belongs to the shadow layer and the composite; a drawn ground to the object layer too.
-    if (ground.present() && (ground.plane().catcher ? layer != Layer::Object : layer != Layer::Shadow))
-        drawGround(mesh, ctx);
+    // The catcher belongs to the shadow layer and the composite; a drawn ground to the object layer too
+    // (the ground has no textures).
+    if (ground.present() && (ground.plane().catcher ? layer != Layer::Object : layer != Layer::Shadow)) {
+        const MeshProgram& g = meshProgram(VisibilitySource::Maps, false);
+        if (&g != &p) {
+            glUseProgram(g.program.id());
+            setFrameUniforms(g, ctx);
+        }
+        drawGround(g, ctx);
+    }
     ShadowMaps::unbind();
 }
 
