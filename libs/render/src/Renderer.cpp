@@ -164,11 +164,11 @@ struct Renderer::Impl {
     void encodeDisplay(float exposureEv);
     // The last frame's camera (world -> clip), for the display pass's FXAA rectangle.
     glm::mat4 frameViewProj{1.0f};
-    // The pixels (GL window coordinates: x, y, width, height) that can hold what the renderer drew over a
-    // plate: the object's bounding sphere on screen and 2 pixels around it (FXAA MASKED changes no pixel
-    // farther from it); the whole frame with a drawn ground, or when the sphere reaches behind the camera;
-    // none without an object.
-    std::optional<glm::ivec4> drawnOverPlate() const;
+    // The pixels (GL window coordinates: x, y, width, height) that can hold what the renderer drew over the
+    // background (the environment or a plate): the object's bounding sphere on screen and 2 pixels around
+    // it (FXAA changes no pixel farther from its edges); the whole frame with a drawn ground, or when the
+    // sphere reaches behind the camera; none without an object.
+    std::optional<glm::ivec4> drawnOverBackground() const;
     // The object layer (kept, with its depth when asked), then the shadow layer on its depth.
     void drawLayers(Renderer& self, const Camera& camera, Image<float>* depth);
 };
@@ -503,7 +503,7 @@ void Renderer::Impl::drawObjectAndGround(const FrameContext& ctx) {
     ShadowMaps::unbind();
 }
 
-std::optional<glm::ivec4> Renderer::Impl::drawnOverPlate() const {
+std::optional<glm::ivec4> Renderer::Impl::drawnOverBackground() const {
     const int w = targets.width(), h = targets.height();
     const glm::ivec4 all(0, 0, w, h);
     if (ground.present() && !ground.plane().catcher) return all;
@@ -529,10 +529,14 @@ void Renderer::Impl::encodeDisplay(float exposureEv) {
     glViewport(0, 0, targets.width(), targets.height());
     glDisable(GL_DEPTH_TEST);
     const bool aa = fxaa && layer == Layer::Composite;
-    // Over a plate, FXAA (MASKED) changes only the pixels the renderer drew and their neighbours, and gives
-    // the plain encode's bytes everywhere else: the plain encode over the frame, then FXAA within the
-    // rectangle that can hold them (a software rasteriser would pay FXAA's taps at every pixel).
-    const bool masked = aa && plate.present();
+    // FXAA smooths the edges of what the renderer drew over the background. The background itself, the
+    // environment or a plate, has no edges of the renderer's: MSAA leaves it as it is, and FXAA would only
+    // soften its own detail (over a plate it is kept exact: MASKED). So the plain encode goes over the
+    // frame, then FXAA within the rectangle that can hold those edges (a software rasteriser would pay
+    // FXAA's taps at every pixel); the whole frame with a drawn ground.
+    const std::optional<glm::ivec4> rect = aa ? drawnOverBackground() : std::nullopt;
+    const bool whole = rect && rect->x == 0 && rect->y == 0 && rect->z == targets.width() &&
+                       rect->w == targets.height() && !plate.present();
     const auto pass = [&](const DisplayProgram& p) {
         glUseProgram(p.program.id());
         p.alphaFloor.set(plate.present() ? 1.0f : 0.0f);  // (over a plate, alpha is the renderer's coverage)
@@ -544,12 +548,11 @@ void Renderer::Impl::encodeDisplay(float exposureEv) {
         glDrawArrays(GL_TRIANGLES, 0, 3);
         glBindSampler(0, 0);
     };
-    pass(aa && !masked ? displayFxaa : display);
-    const std::optional<glm::ivec4> rect = masked ? drawnOverPlate() : std::nullopt;
-    if (!rect) return;
+    pass(whole ? displayFxaa : display);
+    if (!rect || whole) return;
     glEnable(GL_SCISSOR_TEST);
     glScissor(rect->x, rect->y, rect->z, rect->w);
-    pass(displayFxaaMasked);
+    pass(plate.present() ? displayFxaaMasked : displayFxaa);
     glDisable(GL_SCISSOR_TEST);
 }
 

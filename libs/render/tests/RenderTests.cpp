@@ -264,6 +264,65 @@ TEST_F(RenderTest, FxaaMatchesTheCpuReferenceAndSoftensEdges) {
     EXPECT_LT(soft, 0.75 * hard);
 }
 
+// Without a plate, FXAA smooths the object's edges and leaves the environment's own detail as the plain
+// encode has it (so does MSAA): an environment of hard slanted stripes, which FXAA would soften, around a
+// small sphere.
+TEST_F(RenderTest, FxaaSoftensTheObjectAndLeavesTheEnvironmentAlone) {
+    const int w = 160, h = 96;
+    const float ev = -1.0f;
+    ImageRGB stripes(256, 128);
+    for (int y = 0; y < stripes.height(); ++y)
+        for (int x = 0; x < stripes.width(); ++x)
+            stripes.at(x, y) = glm::vec3(((x + 2 * y) / 8) % 2 ? 4.0f : 1.0f);
+    Renderer r;
+    r.setAntialiasing(Antialiasing::Fxaa);
+    r.resize(w, h, 4);
+    r.setEnvironment(envmap::EnvMap(stripes, envmap::Projection::LatLong),
+                     EnvironmentSettings{0.0f, 1.0f, 16, 2, 8, {}});
+    r.setMesh(io::uvSphere(0.3f, 24, 48), glm::mat4(1.0f));
+    r.setMaterialOverride(MaterialOverride{glm::vec3(0.05f), 0.0f, 1.0f, 0.0f});
+    r.setShProjection(ShMethod::Exact, 1);
+    r.render(frontCamera());
+    const std::vector<unsigned char> gpu = r.readDisplay(ev);
+    const ImageRGBA hdr = r.readHdr();
+    const std::vector<unsigned char> fxaa = io::encodeSrgb8(fxaaCpu(hdr, std::exp2(ev)));
+    ImageRGBA exposed = hdr;
+    for (glm::vec4& p : exposed.pixels()) p = glm::vec4(glm::vec3(p) * std::exp2(ev), 1.0f);
+    const std::vector<unsigned char> plain = io::encodeSrgb8(exposed);
+    // The sphere (dark against the stripes) and the box around it, 4 pixels wider.
+    glm::ivec2 lo(w, h), hi(-1);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            if (luminance(glm::vec3(hdr.at(x, y))) < 0.5f)
+                lo = glm::min(lo, glm::ivec2(x, y)), hi = glm::max(hi, glm::ivec2(x, y));
+    ASSERT_GT(hi.x - lo.x, 10) << "the sphere is in the frame";
+    int touched = 0, farOff = 0, nearOff = 0, near = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const bool inBox = x >= lo.x - 4 && x <= hi.x + 4 && y >= lo.y - 4 && y <= hi.y + 4;
+            for (int c = 0; c < 3; ++c) {
+                const std::size_t i = 4 * (static_cast<std::size_t>(y) * w + x) + c;
+                const int toPlain = std::abs(int(gpu[i]) - int(plain[i])),
+                          toFxaa = std::abs(int(gpu[i]) - int(fxaa[i]));
+                if (inBox) {
+                    ++near;
+                    nearOff += toFxaa > 1;
+                } else {
+                    touched += std::abs(int(fxaa[i]) - int(plain[i])) > 1;
+                    farOff += toPlain > 1;
+                }
+            }
+        }
+    std::printf(
+        "FXAA without a plate: %d environment bytes FXAA would change, %d changed; by the sphere %d of %d "
+        "bytes "
+        "off the CPU's FXAA\n",
+        touched, farOff, nearOff, near);
+    EXPECT_GT(touched, 200) << "the stripes have edges FXAA softens";
+    EXPECT_EQ(farOff, 0);
+    EXPECT_LE(nearOff, near / 500);
+}
+
 TEST_F(RenderTest, FxaaOverAPlateSoftensTheObjectAndLeavesThePhotographAlone) {
     // A plate of noise, as grainy as a photograph can be (FXAA would smear it), behind the dark sphere.
     const int w = 96, h = 64;
