@@ -103,10 +103,10 @@ struct Renderer::Impl {
     // frame): the shadow maps bake the ground's visibility on the first frame after the one that drew them.
     std::uint64_t frame = 0;
     bool sameFrame = false;
-    // The background depends on the camera, the environment and the plate alone: a frame whose camera and
-    // inputs are the last frame's copies it back (one blit instead of the full-screen pass). The copy is
-    // taken on the second frame in a row with the same inputs, so a moving camera pays nothing for it.
-    // backgroundVersion counts the changes of the environment and the plate.
+    // The background depends on the camera, the environment and the plate alone (a plate on none but
+    // itself): a frame whose inputs are the last frame's copies it back (one blit instead of the full-screen
+    // pass). The copy is taken on the second frame in a row with the same inputs, so a moving camera pays
+    // nothing for it. backgroundVersion counts the changes of the environment and the plate.
     struct BackgroundInputs {
         glm::mat4 viewProj;
         glm::mat3 toEnv;
@@ -291,7 +291,15 @@ void Renderer::Impl::drawBackground(const FrameContext& ctx) {
                     " but the background plate is " + std::to_string(plate.width()) + "x" +
                     std::to_string(plate.height()));
     if (layer != Layer::Composite) return;
-    const BackgroundInputs inputs{ctx.viewProj,     ctx.toEnv, ctx.cameraPosition, backgroundVersion, w, h,
+    // A plate is drawn texel for pixel: the camera does not change it (a tracked camera over a still plate
+    // keeps the copy).
+    const bool seen = !plate.present();
+    const BackgroundInputs inputs{seen ? ctx.viewProj : glm::mat4(1.0f),
+                                  seen ? ctx.toEnv : glm::mat3(1.0f),
+                                  seen ? ctx.cameraPosition : glm::vec3(0.0f),
+                                  backgroundVersion,
+                                  w,
+                                  h,
                                   targets.samples()};
     if (keptBackground == inputs && targets.restoreBackground()) return;
     const BackgroundProgram& bg = plate.present() ? backgroundPlate : background;

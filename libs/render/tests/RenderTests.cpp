@@ -409,7 +409,8 @@ TEST_F(RenderTest, BackgroundFollowsTheLatLongConvention) {
 
 TEST_F(RenderTest, AStillBackgroundIsCopiedBackAndRedrawnWhenItsInputsChange) {
     // From the third frame with the same camera, environment and plate, the background is a copy of the
-    // second's: it must equal a fresh draw, and any change of those inputs must draw it again.
+    // second's: it must equal a fresh draw, and any change of those inputs must draw it again (of the
+    // camera, only without a plate).
     ImageRGB img(64, 32);
     for (int y = 0; y < 32; ++y)
         for (int x = 0; x < 64; ++x) img.at(x, y) = glm::vec3(0.05f + x / 64.0f, 0.1f + y / 32.0f, 0.3f);
@@ -451,6 +452,12 @@ TEST_F(RenderTest, AStillBackgroundIsCopiedBackAndRedrawnWhenItsInputsChange) {
         plate.at(7, 5) = glm::vec4(2.0f);
         r.setPlate(plate);
         EXPECT_NEAR(frame(r).at(7, 5).g, 2.0f, 0.05f) << samples << " samples: a new plate";
+        // A plate does not depend on the camera: a moving camera over it keeps the copy, and the frame is
+        // the fresh one.
+        fresh.setPlate(plate);
+        (void)frame(r), (void)frame(r);
+        c.target = glm::vec3(1, 0.1f, -0.2f);
+        EXPECT_TRUE(same(frame(r), frame(fresh))) << samples << " samples: the camera moved over a plate";
     }
 }
 
