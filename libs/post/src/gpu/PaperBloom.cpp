@@ -72,9 +72,10 @@ void PaperBloom::run(Frame& f, const BloomSettings& b, const GlareSettings& glar
     Target& next = f.targets->get("paper1", half(level0->width), half(level0->height));
     glBindTextureUnit(0, level0->texture.id());
     draw(mShared.down2.id(), next);
-    // One pass of `prog` (direction d) from `in` into `out`.
-    const auto pass = [&](const Blur& prog, glm::ivec2 d, const Target& in, const Target& out) {
-        prog.weights.set(std::span<const float>(wts));
+    // One pass of `prog` (its weights w, direction d) from `in` into `out`.
+    const auto pass = [&](const Blur& prog, std::span<const float> w, glm::ivec2 d, const Target& in,
+                          const Target& out) {
+        prog.weights.set(w);
         glProgramUniform2i(prog.program.id(), prog.direction, d.x, d.y);
         glBindTextureUnit(0, in.texture.id());
         draw(prog.program.id(), out);
@@ -84,21 +85,17 @@ void PaperBloom::run(Frame& f, const BloomSettings& b, const GlareSettings& glar
     for (Target* t : {&next, level0}) {
         Target& tmp = f.targets->get(t == level0 ? "paper0tmp" : "paper1tmp", t->width, t->height);
         for (int i = 0; i < b.iterations; ++i) {
-            pass(plain, {1, 0}, *t, tmp);
+            pass(plain, wts, {1, 0}, *t, tmp);
             const bool last = t == level0 && i + 1 == b.iterations;
             if (last) glBindTextureUnit(1, next.texture.id());
-            pass(last ? adding : plain, {0, 1}, tmp, *t);
+            pass(last ? adding : plain, wts, {0, 1}, tmp, *t);
         }
     }
     if (b.iterations < 1) {  // (no blur to add it in: a pass of radius 0, a copy plus the next level)
         Target& sum = f.targets->get("paper0tmp", level0->width, level0->height);
         const float one = 1.0f;
-        const Blur& copy = blur(0, true);
-        copy.weights.set(std::span<const float>(&one, 1));
-        glProgramUniform2i(copy.program.id(), copy.direction, 1, 0);
-        glBindTextureUnit(0, level0->texture.id());
         glBindTextureUnit(1, next.texture.id());
-        draw(copy.program.id(), sum);
+        pass(blur(0, true), std::span<const float>(&one, 1), {1, 0}, *level0, sum);
         level0 = &sum;
     }
     f.bloomA = level0->texture.id();
