@@ -13,6 +13,6 @@ if(ARLIGHT_WITH_GPU)
   arlight_embed_shaders(arlight_post_gpu FILES
     shaders/post_common.glsl shaders/post_bright.frag shaders/post_down2.frag shaders/post_blur.frag
     shaders/post_down13.frag shaders/post_tent.frag shaders/post_glare.frag shaders/post_final.frag
-    shaders/post_meter.comp shaders/post_exposure.comp)
+    shaders/post_meter.comp shaders/post_exposure.comp shaders/post_bounds.comp shaders/post_rect.vert)
   arlight_add_test(post_gpu_tests SOURCES tests/GpuPostTests.cpp DEPS arlight::post_gpu arlight::gpu_testing arlight::io LABELS gpu)
 endif()

@@ -29,27 +29,22 @@ gpu::ShaderLibrary postShaders() {
 }
 
 // The composite (post_final.frag): the frame plus the bloom and glare, exposed and tone mapped; one
-// variant per bloom mode, glare on or off (its image holding the paper bloom's first image or not) and
-// tone curve, each built when first used.
+// variant per bloom mode, glare image or none (the glare added onto the paper bloom's image) and tone
+// curve, each built when first used.
 struct CompositeProgram {
     gpu::Program program;
-    gpu::Uniform<float> bloomStrength, bloomWeight, bloomLevels, glareStrength, whiteOverride;
-    CompositeProgram(const gpu::ShaderLibrary& lib, BloomMode bloom, bool glare, bool bloomAInGlare,
-                     ToneOperator op)
-        : program(
-              lib.build({"fullscreen.vert", "post_final.frag"}, defines(bloom, glare, bloomAInGlare, op))),
+    gpu::Uniform<float> bloomStrength, bloomWeight, bloomLevels, whiteOverride;
+    CompositeProgram(const gpu::ShaderLibrary& lib, BloomMode bloom, bool glare, ToneOperator op)
+        : program(lib.build({"fullscreen.vert", "post_final.frag"}, defines(bloom, glare, op))),
           bloomStrength(program.id(), "uBloomStrength"),
           bloomWeight(program.id(), "uBloomWeight"),
           bloomLevels(program.id(), "uBloomLevels"),
-          glareStrength(program.id(), "uGlareStrength"),
           whiteOverride(program.id(), "uWhiteOverride") {}
-    static std::vector<std::string> defines(BloomMode bloom, bool glare, bool bloomAInGlare,
-                                            ToneOperator op) {
+    static std::vector<std::string> defines(BloomMode bloom, bool glare, ToneOperator op) {
         std::vector<std::string> d{"TONE_OP " + std::to_string(static_cast<int>(op))};
         if (bloom == BloomMode::Paper) d.push_back("BLOOM_PAPER");
         if (bloom == BloomMode::Modern) d.push_back("BLOOM_MODERN");
         if (glare) d.push_back("GLARE");
-        if (bloomAInGlare) d.push_back("BLOOM_A_IN_GLARE");
         return d;
     }
 };
@@ -63,7 +58,7 @@ struct GpuPost::Impl {
     gpupost::PaperBloom paperBloom{shaders, common};
     gpupost::ModernBloom modernBloom{shaders};
     gpupost::Glare glare{shaders, common};
-    std::map<std::tuple<BloomMode, bool, bool, ToneOperator>, CompositeProgram> composites;
+    std::map<std::tuple<BloomMode, bool, ToneOperator>, CompositeProgram> composites;
     gpupost::Targets targets;
     gpupost::Target result;
     gpu::VertexArray vao = gpu::createVertexArray();
@@ -90,18 +85,14 @@ void GpuPost::resetAdaptation() {
 
 void GpuPost::Impl::composite(const gpupost::Frame& f, const PostSettings& s) {
     if (result.width != f.width || result.height != f.height) result = gpupost::makeTarget(f.width, f.height);
-    const auto key = std::make_tuple(s.bloom.mode, f.glare != 0, f.bloomAInGlare, s.exposure.op);
+    const auto key = std::make_tuple(s.bloom.mode, f.glare != 0, s.exposure.op);
     auto it = composites.find(key);
     if (it == composites.end())
-        it = composites.try_emplace(key, shaders, s.bloom.mode, f.glare != 0, f.bloomAInGlare, s.exposure.op)
-                 .first;
+        it = composites.try_emplace(key, shaders, s.bloom.mode, f.glare != 0, s.exposure.op).first;
     const CompositeProgram& c = it->second;
     c.bloomStrength.set(s.bloom.strength);
     c.bloomWeight.set(s.bloom.weight);
     c.bloomLevels.set(f.bloomLevels);
-    // (A glare image holding the bloom's first image is scaled already.)
-    c.glareStrength.set(
-        f.bloomAInGlare ? 1.0f : s.glare.strength / static_cast<float>(std::max(1, s.glare.streaks)));
     c.whiteOverride.set(-1.0f);
     glBindTextureUnit(0, f.source);
     glBindTextureUnit(1, f.bloomA ? f.bloomA : f.source);

@@ -156,3 +156,35 @@ TEST_F(GpuPostTest, AdaptationFollowsTheCpu) {
         ASSERT_NEAR(gpuPost.readExposure().scale / want, 1.0, 1e-4) << "frame " << frame;
     }
 }
+
+TEST_F(GpuPostTest, GlareIsDrawnNearItsSourcesAloneAndKeepsNothingOfTheFrameBefore) {
+    // The streak passes draw only the box of the bright pass's non-zero texels, grown by their reach: the
+    // frame with a sun, then one with no texel above the glare's threshold (no streak may be left of the
+    // sun's), then two lamps in opposite corners (the box the whole frame, the streaks leaving it), with the
+    // streaks in an image of their own and added onto the paper bloom's.
+    const ImageRGBA sun = testFrame();
+    ImageRGBA dim = sun;
+    for (glm::vec4& p : dim.pixels()) p = glm::vec4(glm::min(glm::vec3(p), glm::vec3(0.5f)), 1.0f);
+    ImageRGBA corners = dim;
+    corners.at(0, 0) = glm::vec4(500.0f, 400.0f, 300.0f, 1.0f);
+    corners.at(corners.width() - 1, corners.height() - 2) = glm::vec4(200.0f, 300.0f, 500.0f, 1.0f);
+    struct Frame {
+        const char* name;
+        const ImageRGBA* image;
+        gpu::Texture texture;
+    };
+    const Frame frames[] = {
+        {"sun", &sun, upload(sun)}, {"no glare", &dim, upload(dim)}, {"corners", &corners, upload(corners)}};
+    for (BloomMode bloom : {BloomMode::Off, BloomMode::Paper}) {
+        PostSettings s;
+        s.bloom.mode = bloom;
+        s.glare = glarePreset(GlarePreset::Cross);
+        GpuPost gpuPost;
+        for (const Frame& f : frames) {
+            gpuPost.process(f.texture.id(), f.image->width(), f.image->height(), s);
+            const Exposure e = computeExposure(measureLuminance(*f.image, s.exposure.sampleGrid), s.exposure);
+            compare(gpuPost.readResult(), applyPost(*f.image, s, e),
+                    std::string(f.name) + (bloom == BloomMode::Off ? "" : ", bloom"), 1e-2, 1e-3);
+        }
+    }
+}

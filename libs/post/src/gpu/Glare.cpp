@@ -1,6 +1,8 @@
 // Glare streaks (Post.h: glareStreaks; Kawase 2003): from the quarter-size bright pass, `passes` passes of
 // 4 taps along each direction at step 4^pass, every direction in one draw with one output each (the last
-// pass sums them, tinted when chromatic).
+// pass sums them, tinted when chromatic, onto the paper bloom's image or into one of their own). Each pass
+// draws only the box of the source's non-zero texels grown by the streaks' reach so far: a glare source is
+// small (on llvmpipe at 1280x720, the three passes over the whole image took about 9 ms).
 #include <array>
 #include <cmath>
 #include <string>
@@ -10,22 +12,24 @@
 
 namespace arlight::post::gpupost {
 
-Glare::Streaks::Streaks(const gpu::ShaderLibrary& lib, int n, bool sum, bool bloomA)
-    : program(lib.build({"fullscreen.vert", "post_glare.frag"},
+Glare::Streaks::Streaks(const gpu::ShaderLibrary& lib, int n, bool sum)
+    : program(lib.build({"post_rect.vert", "post_glare.frag"},
                         [&] {
                             std::vector<std::string> d{"STREAKS " + std::to_string(n)};
                             if (sum) d.push_back("SUM");
-                            if (bloomA) d.push_back("BLOOM_A");
                             return d;
                         }())),
       step(program.id(), "uStep"),
       weights(program.id(), "uWeights"),
       glareScale(program.id(), "uGlareScale"),
-      bloomScale(program.id(), "uBloomScale"),
       tints(program.id(), "uTints"),
-      dirs(program.id(), "uDirs") {}
+      dirs(program.id(), "uDirs"),
+      grow(program.id(), "uGrow"),
+      size(program.id(), "uSize") {}
 
-Glare::Glare(const gpu::ShaderLibrary& lib, const SharedPrograms& shared) : mLib(lib), mShared(shared) {
+Glare::Glare(const gpu::ShaderLibrary& lib, const SharedPrograms& shared)
+    : mLib(lib), mShared(shared), mBoxProgram(lib.build({"post_bounds.comp"})) {
+    mBox = gpu::createBuffer(4 * sizeof(GLint), nullptr);
     mStreakFbo[0] = gpu::createFramebuffer();
     mStreakFbo[1] = gpu::createFramebuffer();
     mLinearZero = gpu::createSampler(GL_LINEAR, GL_CLAMP_TO_BORDER);
@@ -33,10 +37,40 @@ Glare::Glare(const gpu::ShaderLibrary& lib, const SharedPrograms& shared) : mLib
 
 Glare::Programs& Glare::programs(int n) {
     auto& p = mPrograms[n];
-    if (!p)
-        p = std::make_unique<Programs>(
-            Programs{Streaks(mLib, n, false), Streaks(mLib, n, true), Streaks(mLib, n, true, true)});
+    if (!p) p = std::make_unique<Programs>(Programs{Streaks(mLib, n, false), Streaks(mLib, n, true)});
     return *p;
+}
+
+void Glare::findSourceBox(const Target& source) {
+    const GLint empty[4] = {source.width, source.height, -1, -1};
+    glNamedBufferSubData(mBox.id(), 0, sizeof empty, empty);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, mBox.id());
+    glBindTextureUnit(0, source.texture.id());
+    glUseProgram(mBoxProgram.id());
+    glDispatchCompute(static_cast<GLuint>((source.width + 15) / 16),
+                      static_cast<GLuint>((source.height + 15) / 16), 1);
+    glMemoryBarrier(GL_UNIFORM_BARRIER_BIT);
+    glBindBufferBase(GL_UNIFORM_BUFFER, 1, mBox.id());  // (post_rect.vert)
+}
+
+void Glare::drawStreaks(const Streaks& s, std::span<Target* const> out, const gpu::Framebuffer& fbo) {
+    const int n = static_cast<int>(out.size());
+    std::array<GLenum, MAX_STREAKS> buffers{};
+    for (int st = 0; st < n; ++st) {
+        glNamedFramebufferTexture(fbo.id(), GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(st),
+                                  out[static_cast<std::size_t>(st)]->texture.id(), 0);
+        buffers[static_cast<std::size_t>(st)] = GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(st);
+    }
+    glNamedFramebufferDrawBuffers(fbo.id(), n, buffers.data());
+    gpu::checkFramebuffer(fbo.id(), "glare streaks");
+    const float zero[4] = {};
+    for (int st = 0; st < n; ++st) glClearNamedFramebufferfv(fbo.id(), GL_COLOR, st, zero);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo.id());
+    glViewport(0, 0, out[0]->width, out[0]->height);
+    glUseProgram(s.program.id());
+    glDrawArrays(GL_TRIANGLES, 0, 6);  // (post_rect.vert: the box)
+    for (int st = 0; st < n; ++st)
+        glBindTextureUnit(static_cast<GLuint>(st), out[static_cast<std::size_t>(st)]->texture.id());
 }
 
 void Glare::run(Frame& f, const GlareSettings& g) {
@@ -51,7 +85,9 @@ void Glare::run(Frame& f, const GlareSettings& g) {
     Target& q = f.targets->get("gquarter", qw, qh);
     glBindTextureUnit(0, h2.texture.id());
     draw(mShared.down2.id(), q);
-    // The streaks' ping-pong targets (one per direction, drawn together) and the sum.
+    // The streaks are zero but near the source's non-zero texels (a sun, a lamp, a highlight): each pass
+    // draws their box, grown by the reach of every pass so far, into targets cleared to zero.
+    findSourceBox(q);
     const int n = g.streaks;
     if (n < 1 || n > MAX_STREAKS || g.passes < 1)
         throw Error("post: glare needs 1 to 8 streaks and at least one pass");
@@ -59,26 +95,31 @@ void Glare::run(Frame& f, const GlareSettings& g) {
     std::array<Target*, 2 * MAX_STREAKS> ping{};
     for (int i = 0; i < 2 * n; ++i)
         ping[static_cast<std::size_t>(i)] = &f.targets->get("gstreak" + std::to_string(i), qw, qh);
-    Target& acc = f.targets->get("gacc", qw, qh);
     const std::array<glm::vec3, 4> tints = glareTints(g.chromatic), white = glareTints(false);
     std::vector<glm::vec2> dirs(static_cast<std::size_t>(n));
+    glm::vec2 widest(0.0f);  // the largest |component| of a direction, per axis
     for (int st = 0; st < n; ++st) {
         const float angle =
             g.rotation + 2.0f * 3.14159265358979f * static_cast<float>(st) / static_cast<float>(n);
         dirs[static_cast<std::size_t>(st)] =
             glm::vec2(std::cos(angle), f.flipY ? std::sin(angle) : -std::sin(angle));
+        widest = glm::max(widest, glm::abs(dirs[static_cast<std::size_t>(st)]));
     }
     for (int st = 0; st < n; ++st) {
         glBindSampler(static_cast<GLuint>(st), mLinearZero.id());
         glBindTextureUnit(static_cast<GLuint>(st), q.texture.id());
     }
-    // The paper bloom's image (its two levels summed), the streaks' size: added by the last pass (one tap
-    // less in the composite).
-    const bool addBloom = f.bloomA != 0 && f.bloomAWidth == qw && f.bloomAHeight == qh;
+    // The last pass adds the streaks onto the paper bloom's image when it has their size, so that the
+    // composite reads one image; else into an image of their own.
+    const Target* onto = f.paperBloom;
+    const bool intoBloom = onto && onto->width == qw && onto->height == qh && f.bloomStrength > 0.0f;
+    glm::vec2 grow(0.0f);
     for (int p = 0; p < g.passes; ++p) {
         const bool last = p + 1 == g.passes;
-        const Streaks& s = last ? (addBloom ? prog.sumBloom : prog.sum) : prog.split;
+        const Streaks& s = last ? prog.sum : prog.split;
         const float step = std::pow(4.0f, static_cast<float>(p));
+        // A tap 3 step |d| texels away at most, bilinear: a texel more.
+        grow += glm::ceil(3.0f * step * widest) + 1.0f;
         float wk[4], wsum = 0.0f;
         for (int k = 0; k < 4; ++k) wsum += wk[k] = std::pow(g.attenuation, step * static_cast<float>(k));
         for (float& v : wk) v /= wsum;
@@ -86,37 +127,24 @@ void Glare::run(Frame& f, const GlareSettings& g) {
         s.weights.set(std::span<const float>(wk));
         s.tints.set(std::span<const glm::vec3>(last ? tints : white));
         s.dirs.set(std::span<const glm::vec2>(dirs));
+        s.grow.set(grow);
+        s.size.set(glm::vec2(qw, qh));
         if (last) {
-            if (addBloom) {
-                s.glareScale.set(g.strength / static_cast<float>(n));
-                s.bloomScale.set(f.bloomStrength);
-                glBindTextureUnit(static_cast<GLuint>(n), f.bloomA);
-            }
-            draw(s.program.id(), acc);
+            const float scale = g.strength / static_cast<float>(n);
+            s.glareScale.set(intoBloom ? scale / f.bloomStrength : scale);
+            const Target& out = intoBloom ? *onto : f.targets->get("gacc", qw, qh);
+            drawBox(s.program.id(), out, intoBloom);
+            f.glare = intoBloom ? 0 : out.texture.id();
             break;
         }
         // Pass p writes set p % 2, which pass p + 1 reads.
-        const int set = p % 2;
-        std::array<GLenum, MAX_STREAKS> buffers{};
-        for (int st = 0; st < n; ++st) {
-            glNamedFramebufferTexture(mStreakFbo[set].id(), GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(st),
-                                      ping[static_cast<std::size_t>(set * n + st)]->texture.id(), 0);
-            buffers[static_cast<std::size_t>(st)] = GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(st);
-        }
-        glNamedFramebufferDrawBuffers(mStreakFbo[set].id(), n, buffers.data());
-        gpu::checkFramebuffer(mStreakFbo[set].id(), "glare streaks");
-        glBindFramebuffer(GL_FRAMEBUFFER, mStreakFbo[set].id());
-        glViewport(0, 0, qw, qh);
-        glUseProgram(s.program.id());
-        glDrawArrays(GL_TRIANGLES, 0, 3);
-        for (int st = 0; st < n; ++st)
-            glBindTextureUnit(static_cast<GLuint>(st),
-                              ping[static_cast<std::size_t>(set * n + st)]->texture.id());
+        drawStreaks(s,
+                    std::span<Target* const>(ping).subspan(static_cast<std::size_t>(p % 2 * n),
+                                                           static_cast<std::size_t>(n)),
+                    mStreakFbo[p % 2]);
     }
     for (int st = 0; st < MAX_STREAKS; ++st)
         glBindSampler(static_cast<GLuint>(st), st < 4 ? mShared.linearClamp.id() : 0);
-    f.glare = acc.texture.id();
-    f.bloomAInGlare = addBloom;
 }
 
 }  // namespace arlight::post::gpupost

@@ -99,7 +99,7 @@ void PaperBloom::run(Frame& f, const BloomSettings& b, const GlareSettings& glar
         level0 = &sum;
     }
     f.bloomA = level0->texture.id();
-    f.bloomAWidth = level0->width, f.bloomAHeight = level0->height, f.bloomStrength = b.strength;
+    f.paperBloom = level0, f.bloomStrength = b.strength;
 }
 
 }  // namespace arlight::post::gpupost

@@ -36,6 +36,22 @@ void draw(GLuint program, const Target& out) {
     glDrawArrays(GL_TRIANGLES, 0, 3);
 }
 
+void drawBox(GLuint program, const Target& out, bool add) {
+    glBindFramebuffer(GL_FRAMEBUFFER, out.fbo.id());
+    glViewport(0, 0, out.width, out.height);
+    if (add) {
+        glEnable(GL_BLEND);
+        glBlendFunc(GL_ONE, GL_ONE);
+        glBlendEquation(GL_FUNC_ADD);
+    } else {
+        const float zero[4] = {};
+        glClearNamedFramebufferfv(out.fbo.id(), GL_COLOR, 0, zero);
+    }
+    glUseProgram(program);
+    glDrawArrays(GL_TRIANGLES, 0, 6);
+    glDisable(GL_BLEND);
+}
+
 BrightProgram::BrightProgram(const gpu::ShaderLibrary& lib, bool dual)
     : program(lib.build({"fullscreen.vert", "post_bright.frag"},
                         dual ? std::vector<std::string>{"DUAL"} : std::vector<std::string>{})),

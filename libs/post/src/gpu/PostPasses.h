@@ -6,6 +6,7 @@
 
 #include <map>
 #include <memory>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -46,6 +47,9 @@ class Targets {
 
 /// Draws `program` (a full-screen fragment pass) over the whole of `out`.
 void draw(GLuint program, const Target& out);
+/// Draws `program` (its vertex shader post_rect.vert: a box of the glare's source, grown) into `out`,
+/// added onto what it holds (`add`), or over it cleared to zero.
+void drawBox(GLuint program, const Target& out, bool add);
 
 /// What the stages of one frame share: the source frame, its size, the targets, and what earlier stages
 /// left for later ones.
@@ -54,12 +58,11 @@ struct Frame {
     int width = 0, height = 0;
     bool flipY = false;  // the source is bottom-up (a GL frame)
     Targets* targets = nullptr;
-    GLuint bloomA = 0, glare = 0;           // the composite's inputs (0: none)
-    int bloomAWidth = 0, bloomAHeight = 0;  // the paper bloom's image's size (its first level's)
-    float bloomStrength = 0.0f;             // the paper bloom's
-    bool bloomAInGlare = false;             // the glare image holds bloomA too, both scaled
-    float bloomLevels = 1.0f;               // modern bloom: the mip levels summed
-    bool glareBrightDone = false;           // the paper bloom's bright pass also wrote the glare's
+    GLuint bloomA = 0, glare = 0;        // the composite's inputs (0: none)
+    const Target* paperBloom = nullptr;  // the paper bloom's image (bloomA), its two levels summed
+    float bloomStrength = 0.0f;          // the paper bloom's
+    float bloomLevels = 1.0f;            // modern bloom: the mip levels summed
+    bool glareBrightDone = false;        // the paper bloom's bright pass also wrote the glare's
 };
 
 /// The bright pass (threshold and soft knee; DUAL: two thresholds into two outputs).
@@ -134,7 +137,8 @@ class ModernBloom {
     gpu::Program mDownFirst, mDown, mTent;
 };
 
-/// Glare streaks (Kawase): from the quarter-size bright pass, every direction in each pass's one draw.
+/// Glare streaks (Kawase): from the quarter-size bright pass, every direction in each pass's one draw,
+/// drawn only over the bright pass's box of non-zero texels grown by the streaks' reach.
 class Glare {
   public:
     Glare(const gpu::ShaderLibrary& lib, const SharedPrograms& shared);
@@ -143,18 +147,24 @@ class Glare {
   private:
     struct Streaks {
         gpu::Program program;
-        gpu::Uniform<float> step, weights, glareScale, bloomScale;
+        gpu::Uniform<float> step, weights, glareScale;
         gpu::Uniform<glm::vec3> tints;
-        gpu::Uniform<glm::vec2> dirs;
-        Streaks(const gpu::ShaderLibrary& lib, int n, bool sum, bool bloomA = false);
+        gpu::Uniform<glm::vec2> dirs, grow, size;
+        Streaks(const gpu::ShaderLibrary& lib, int n, bool sum);
     };
     struct Programs {
-        Streaks split, sum, sumBloom;  // sumBloom: the last pass adding the paper bloom's first image
+        Streaks split, sum;  // sum: the last pass, every streak added into one image
     };
     Programs& programs(int n);  // built on first use for n directions
+    void findSourceBox(const Target& source);
+    // One pass of split streaks into `out` (one per direction, through `fbo`), cleared to zero first;
+    // leaves them bound to units 0.. for the next pass.
+    void drawStreaks(const Streaks& s, std::span<Target* const> out, const gpu::Framebuffer& fbo);
     const gpu::ShaderLibrary& mLib;
     const SharedPrograms& mShared;
     std::map<int, std::unique_ptr<Programs>> mPrograms;
+    gpu::Program mBoxProgram;  // post_bounds.comp
+    gpu::Buffer mBox;          // the source's box of non-zero texels (post_rect.vert reads it)
     gpu::Framebuffer mStreakFbo[2];
     gpu::Sampler mLinearZero;
 };
