@@ -177,8 +177,10 @@ const char* toString(EmitterSide m) {
 namespace {
 
 // The triangle model's near emitters of a group of receivers (tree-order slots [first, first + count)),
-// each receiver's list in near[its surfel]: the surfels j with nearWeight > 0, found through the tree (a
-// node is skipped when even its largest disc, of the node's radius, would be too far from every lane).
+// each receiver's list in near[its surfel]: the surfels j with nearWeight > 0 (nearer than `reach` of their
+// disc radii), found through the tree. A node is skipped when every lane is farther from its centre than
+// its radius plus `reach` of its largest disc radius, so none of its surfels can be near. (The node's
+// radius standing for the disc's, (reach + 1) node radii, tested 3.7 times as many nodes on Suzanne.)
 __attribute__((target_clones("avx2", "default"))) void findNearLanes(
     const Surfels& s, const SurfelTree& tree, std::int64_t first, int count, float nearDistance,
     std::vector<std::vector<std::uint32_t>>& near) {
@@ -195,16 +197,20 @@ __attribute__((target_clones("avx2", "default"))) void findNearLanes(
     int top = 0;
     if (!nodes.empty()) stack[top++] = 0;
     const float reach = 1.5f * nearDistance;
+    // (Squared distances against squared limits, and an integer reduction: the sum of floats the test
+    // was reduced by ran lane by lane.)
+    const float reach2 = reach * reach / PI_F;
     while (top > 0) {
         const std::uint32_t k = stack[--top];
         const TreeNode& nd = nodes[k];
-        float anyNear = 0.0f;
-#pragma omp simd reduction(+ : anyNear)
+        const float nodeLimit = nd.radius + reach * nd.discMax, nodeLimit2 = nodeLimit * nodeLimit;
+        std::uint32_t anyNear = 0;
+#pragma omp simd reduction(| : anyNear)
         for (int l = 0; l < kLanes; ++l) {
             const float dx = nd.px - x.v[l], dy = nd.py - y.v[l], dz = nd.pz - z.v[l];
-            anyNear += std::sqrt(dx * dx + dy * dy + dz * dz) - nd.radius < reach * nd.radius ? 1.0f : 0.0f;
+            anyNear |= static_cast<std::uint32_t>(dx * dx + dy * dy + dz * dz < nodeLimit2);
         }
-        if (!(anyNear > 0.0f)) continue;
+        if (anyNear == 0) continue;
         if (nd.count == 0) {
             stack[top++] = nd.right;
             stack[top++] = k + 1;
@@ -212,7 +218,7 @@ __attribute__((target_clones("avx2", "default"))) void findNearLanes(
         }
         for (std::uint32_t q = nd.first; q < nd.first + nd.count; ++q) {
             const std::uint32_t j = order[q];
-            const float limit = reach * std::sqrt(s.area()[j] / PI_F);  // nearWeight's: dist / radius < reach
+            const float limit2 = reach2 * s.area()[j];  // nearWeight's: dist / radius < reach
             const float px = s.px()[j], py = s.py()[j], pz = s.pz()[j];
             // The lanes' tests side by side into a mask, then the lists of the lanes that pass, in lane
             // order.
@@ -220,7 +226,7 @@ __attribute__((target_clones("avx2", "default"))) void findNearLanes(
 #pragma omp simd
             for (int l = 0; l < kLanes; ++l) {
                 const float dx = px - x.v[l], dy = py - y.v[l], dz = pz - z.v[l];
-                pass[l] = (j == index[l]) | (std::sqrt(dx * dx + dy * dy + dz * dz) < limit);
+                pass[l] = (j == index[l]) | (dx * dx + dy * dy + dz * dz < limit2);
             }
             unsigned mask = 0;
             for (int l = 0; l < kLanes; ++l) mask |= pass[l] << l;

@@ -89,18 +89,22 @@ void SurfelTree::refit(const Surfels& s) {
         // A node without area still needs a centre for the bounds below.
         const glm::vec3 c = a > 0.0f ? p / a : centroid;
         const glm::vec3 mean = a > 0.0f ? nrm / a : glm::vec3(0.0f);
-        float radius = 0.0f;
+        float radius = 0.0f, discMax = 0.0f;
         if (n.count > 0) {
             for (std::uint32_t i = n.first; i < n.first + n.count; ++i) {
                 const std::uint32_t j = mOrder[i];
-                radius = std::max(radius, glm::length(s.position(j) - c) + std::sqrt(area[j] / 3.14159265f));
+                const float disc = std::sqrt(area[j] / 3.14159265f);
+                radius = std::max(radius, glm::length(s.position(j) - c) + disc);
+                discMax = std::max(discMax, disc);
             }
         } else {
-            for (const TreeNode* ch : {&mNodes[k + 1], &mNodes[n.right]})
+            for (const TreeNode* ch : {&mNodes[k + 1], &mNodes[n.right]}) {
                 radius = std::max(radius, glm::length(glm::vec3(ch->px, ch->py, ch->pz) - c) + ch->radius);
+                discMax = std::max(discMax, ch->discMax);
+            }
         }
         n.px = c.x, n.py = c.y, n.pz = c.z, n.area = a;
-        n.nx = mean.x, n.ny = mean.y, n.nz = mean.z, n.radius = radius;
+        n.nx = mean.x, n.ny = mean.y, n.nz = mean.z, n.radius = radius, n.discMax = discMax;
     }
 }
 

@@ -3,6 +3,7 @@
 // against Embree on the shipped models.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -543,4 +544,39 @@ TEST(Occlusion, SeeThroughTrianglesOccludeByTheirOpacity) {
     }
     EXPECT_THROW(Surfels(scene.positions, scene.indices, std::vector<float>(3, 1.0f)), Error)
         << "one opacity per triangle";
+}
+
+TEST(Occlusion, TheNearSearchFindsEveryNearEmitterThroughTheTree) {
+    // The triangle model's near emitters, found through the tree (a node skipped when no lane is within its
+    // radius plus the reach of its largest disc), against every surfel tried: Suzanne (creases, ears near
+    // the head) and a ball just above a floor (emitters of another part near the receiver).
+    io::Mesh ball = io::uvSphere(0.5f, 20, 40);
+    for (glm::vec3& p : ball.positions) p.y += 0.52f;
+    io::Mesh scene = io::planeGrid(3.0f, 48);
+    const auto base = static_cast<std::uint32_t>(scene.positions.size());
+    scene.positions.insert(scene.positions.end(), ball.positions.begin(), ball.positions.end());
+    for (std::uint32_t i : ball.indices) scene.indices.push_back(base + i);
+    for (const io::Mesh& mesh : {io::readMesh(ARLIGHT_ASSET_DIR "/models/suzanne.obj"), scene}) {
+        const Surfels s(mesh.positions, mesh.indices);
+        Occlusion occ(settingsFor(Method::Tree, ShadowModel::Triangle, 1));
+        occ.compute(s);
+        const float reach = 1.5f * occ.settings().nearDistance;
+        std::size_t total = 0;
+        for (std::uint32_t i = 0; i < s.size(); ++i) {
+            std::vector<std::uint32_t> found = occ.nearEmitters(i);
+            std::sort(found.begin(), found.end());
+            ASSERT_TRUE(std::adjacent_find(found.begin(), found.end()) == found.end()) << "receiver " << i;
+            for (std::uint32_t j = 0; j < s.size(); ++j) {
+                const float ratio =
+                    glm::length(s.position(j) - s.position(i)) / std::sqrt(s.area()[j] / PI_F);
+                const bool listed = std::binary_search(found.begin(), found.end(), j);
+                const bool near = j == i || ratio < reach * (1.0f - 1e-4f);
+                const bool far = j != i && !(ratio < reach * (1.0f + 1e-4f));
+                ASSERT_FALSE((near && !listed) || (far && listed)) << "receiver " << i << ", emitter " << j;
+            }
+            total += found.size();
+        }
+        std::printf("%zu surfels: %.1f near emitters each\n", s.size(),
+                    static_cast<double>(total) / s.size());
+    }
 }

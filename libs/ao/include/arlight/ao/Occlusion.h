@@ -124,6 +124,12 @@ class Occlusion {
     /// The first pass's tree walk (Method::Tree; none for Pairs), which the later passes replay and the
     /// interreflection's gather can (bounceIrradiance); valid until the next compute.
     const Interactions& interactions() const { return mInteractions; }
+    /// The triangle model's near emitters of `receiver` from the last compute (its own surfel included, in
+    /// no particular order; empty for the other models): every surfel nearer than 1.5 nearDistance of its
+    /// own disc radii.
+    const std::vector<std::uint32_t>& nearEmitters(std::uint32_t receiver) const {
+        return mNear.at(receiver);
+    }
 
   private:
     void pass(const Surfels& s, const std::vector<float>* previous, std::vector<float>& out);

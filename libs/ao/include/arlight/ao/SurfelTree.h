@@ -20,7 +20,9 @@ namespace arlight::ao {
 struct TreeNode {
     float px, py, pz, area;    ///< area-weighted centre; summed area
     float nx, ny, nz, radius;  ///< area-weighted mean normal; bounding radius of the children's discs
-    float accessibility, pad0, pad1, pad2;  ///< area-weighted mean accessibility of the last pass
+    float accessibility;       ///< area-weighted mean accessibility of the last pass
+    float discMax;             ///< the largest disc radius of the node's surfels (the near search's bound)
+    float pad1, pad2;
     std::uint32_t first, count;  ///< leaf: surfel range [first, first + count) in order(); inner: count 0
     std::uint32_t right, skip;   ///< inner: right child; both: next node after this subtree
 };
