@@ -228,9 +228,10 @@ __attribute__((target_clones("avx2", "default"))) void findNearLanes(
                 const float dx = px - x.v[l], dy = py - y.v[l], dz = pz - z.v[l];
                 pass[l] = (j == index[l]) | (dx * dx + dy * dy + dz * dz < limit2);
             }
-            unsigned mask = 0;
-            for (int l = 0; l < kLanes; ++l) mask |= pass[l] << l;
-            for (mask &= (1u << count) - 1u; mask != 0; mask &= mask - 1u)
+            static_assert(kLanes < 64, "the lanes' mask is 64 bits");
+            std::uint64_t mask = 0;
+            for (int l = 0; l < kLanes; ++l) mask |= static_cast<std::uint64_t>(pass[l]) << l;
+            for (mask &= (std::uint64_t{1} << count) - 1u; mask != 0; mask &= mask - 1u)
                 near[index[std::countr_zero(mask)]].push_back(j);
         }
     }

@@ -11,7 +11,7 @@
 namespace arlight::ao {
 
 /// Receivers walked together, one to a SIMD lane.
-inline constexpr int kLanes = 8;
+inline constexpr int kLanes = 32;
 /// One value per lane of a group.
 struct Lanes {
     alignas(32) float v[kLanes];
