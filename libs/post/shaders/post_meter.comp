@@ -36,11 +36,12 @@ void main() {
     sSum[lid] = sum;
     memoryBarrierShared();
     barrier();
-    for (uint s = 128u; s > 0u; s >>= 1) {
-        if (lid < s) sSum[lid] += sSum[lid + s];
-        memoryBarrierShared();
-        barrier();
+    // One invocation sums the group's: on llvmpipe each barrier of a tree reduction costs more than it
+    // saves.
+    if (lid == 0u) {
+        float total = 0.0;
+        for (int i = 0; i < 256; ++i) total += sSum[i];
+        partials[gl_WorkGroupID.x] = total;
     }
-    if (lid == 0u) partials[gl_WorkGroupID.x] = sSum[0];
     if (sHist[lid] > 0u) atomicAdd(histogram[lid], sHist[lid]);
 }

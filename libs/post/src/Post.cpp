@@ -257,23 +257,77 @@ ImageRGBA downsample2(const ImageRGBA& in) {
     return mapPixels(w, h, [&](int x, int y) { return box4(in, 2 * x + 1, 2 * y + 1); });
 }
 
-ImageRGBA gaussianBlur(const ImageRGBA& in, float sigma) {
+namespace {
+
+// The normalised Gaussian of radius ceil(3 sigma), offsets -r..r.
+std::vector<double> gaussianKernel(float sigma) {
     const int r = std::max(1, static_cast<int>(std::ceil(3.0f * sigma)));
-    std::vector<float> wts(static_cast<std::size_t>(2 * r + 1));
-    float sum = 0.0f;
-    for (int k = -r; k <= r; ++k)
-        sum += wts[static_cast<std::size_t>(k + r)] = std::exp(-0.5f * k * k / (sigma * sigma));
-    for (float& v : wts) v /= sum;
+    std::vector<double> k(static_cast<std::size_t>(2 * r + 1));
+    double sum = 0.0;
+    for (int i = -r; i <= r; ++i)
+        sum += k[static_cast<std::size_t>(i + r)] = std::exp(-0.5 * i * i / (double(sigma) * sigma));
+    for (double& v : k) v /= sum;
+    return k;
+}
+
+// `kernel` (offsets -r..r) convolved with itself m times, cut at `radius` and normalised: the weights of
+// offsets 0..radius.
+std::vector<float> repeatedKernel(const std::vector<double>& kernel, int m, int radius) {
+    std::vector<double> sum = kernel;
+    for (int i = 1; i < m; ++i) {
+        std::vector<double> next(sum.size() + kernel.size() - 1, 0.0);
+        for (std::size_t a = 0; a < sum.size(); ++a)
+            for (std::size_t b = 0; b < kernel.size(); ++b) next[a + b] += sum[a] * kernel[b];
+        sum = std::move(next);
+    }
+    const int centre = static_cast<int>(sum.size() / 2);
+    radius = std::min(radius, centre);
+    double total = 0.0;
+    for (int k = -radius; k <= radius; ++k) total += sum[static_cast<std::size_t>(centre + k)];
+    std::vector<float> w(static_cast<std::size_t>(radius + 1));
+    for (int k = 0; k <= radius; ++k)
+        w[static_cast<std::size_t>(k)] =
+            static_cast<float>(sum[static_cast<std::size_t>(centre + k)] / total);
+    return w;
+}
+
+int cutRadius(float sigma, int m) {
+    return std::max(1, static_cast<int>(std::ceil(3.0 * sigma * std::sqrt(double(m)))));
+}
+
+}  // namespace
+
+std::vector<std::vector<float>> repeatedGaussian(float sigma, int iterations) {
+    if (!(sigma > 0.0f) || cutRadius(sigma, 1) > MAX_BLUR_RADIUS)
+        throw Error("post: bloom sigma must be above 0 and at most 10.6 pixels (a blur's radius is 3 sigma)");
+    int m = 1;  // blurs a pass
+    while (m < iterations && cutRadius(sigma, m + 1) <= MAX_BLUR_RADIUS) ++m;
+    const std::vector<double> kernel = gaussianKernel(sigma);
+    std::vector<std::vector<float>> passes;
+    for (int left = iterations; left > 0; left -= m) {
+        const int here = std::min(m, left);
+        passes.push_back(repeatedKernel(kernel, here, cutRadius(sigma, here)));
+    }
+    return passes;
+}
+
+ImageRGBA separableBlur(const ImageRGBA& in, std::span<const float> weights) {
+    const int r = static_cast<int>(weights.size()) - 1;
+    const auto w = [&](int k) { return weights[static_cast<std::size_t>(std::abs(k))]; };
     const ImageRGBA h = mapPixels(in.width(), in.height(), [&](int x, int y) {
         glm::vec4 s(0.0f);
-        for (int k = -r; k <= r; ++k) s += wts[static_cast<std::size_t>(k + r)] * clampedAt(in, x + k, y);
+        for (int k = -r; k <= r; ++k) s += w(k) * clampedAt(in, x + k, y);
         return s;
     });
     return mapPixels(in.width(), in.height(), [&](int x, int y) {
         glm::vec4 s(0.0f);
-        for (int k = -r; k <= r; ++k) s += wts[static_cast<std::size_t>(k + r)] * clampedAt(h, x, y + k);
+        for (int k = -r; k <= r; ++k) s += w(k) * clampedAt(h, x, y + k);
         return s;
     });
+}
+
+ImageRGBA gaussianBlur(const ImageRGBA& in, float sigma) {
+    return separableBlur(in, repeatedGaussian(sigma, 1).front());
 }
 
 ImageRGBA upsample(const ImageRGBA& in, int w, int h) {
@@ -361,17 +415,17 @@ ImageRGBA bloom(const ImageRGBA& frame, const BloomSettings& b) {
     const int w = frame.width(), h = frame.height();
     if (b.mode == BloomMode::Paper) {
         // Bright pass, then the images at 1/2^firstLevel and 1/2^(firstLevel + 1) of the frame blurred
-        // `iterations` times each, summed at the first one's size (the second upsampled to it), then
-        // upsampled to the frame's: the GPU's composite then reads one image, not two (about 5 ms at
-        // 1280x720 on llvmpipe for each).
+        // `iterations` times each (in as few passes: repeatedGaussian), summed at the first one's size (the
+        // second upsampled to it), then upsampled to the frame's: the GPU's composite then reads one image,
+        // not two (about 5 ms at 1280x720 on llvmpipe for each).
         ImageRGBA half = mapPixels(w, h, [&](int x, int y) {
             return glm::vec4(brightPass(glm::vec3(frame.at(x, y)), b.threshold, b.knee), 1.0f);
         });
         for (int l = 0; l < b.firstLevel; ++l) half = downsample2(half);
         ImageRGBA quarter = downsample2(half);
-        for (int i = 0; i < b.iterations; ++i) {
-            half = gaussianBlur(half, b.sigma);
-            quarter = gaussianBlur(quarter, b.sigma);
+        for (const std::vector<float>& kernel : repeatedGaussian(b.sigma, std::max(b.iterations, 0))) {
+            half = separableBlur(half, kernel);
+            quarter = separableBlur(quarter, kernel);
         }
         const ImageRGBA lower = upsample(quarter, half.width(), half.height());
         for (std::size_t i = 0; i < half.size(); ++i) half.data()[i] += lower.data()[i];

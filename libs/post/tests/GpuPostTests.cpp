@@ -115,6 +115,15 @@ TEST_F(GpuPostTest, ChainMatchesTheCpuReference) {
         levels.glare = glarePreset(GlarePreset::Cross);
         cases.push_back({"paper bloom from level " + std::to_string(level) + ", glare", levels});
     }
+    // Blurs in passes of their own (sigma 10: radius 30, one a pass), and five in one (sigma 1.5).
+    PostSettings wide = paper;
+    wide.bloom.sigma = 10.0f;
+    wide.bloom.iterations = 3;
+    cases.push_back({"paper bloom, three blurs of sigma 10", wide});
+    PostSettings five = paper;
+    five.bloom.sigma = 1.5f;
+    five.bloom.iterations = 5;
+    cases.push_back({"paper bloom, five blurs of sigma 1.5", five});
     // No blur: the second level added to the first by a pass of its own.
     PostSettings unblurred = paper;
     unblurred.bloom.iterations = 0;

@@ -12,6 +12,7 @@
 #include <string>
 #include <tuple>
 
+#include "arlight/core/Error.h"
 #include "arlight/io/ImageIO.h"
 #include "arlight/post/Adaptation.h"
 #include "arlight/post/Post.h"
@@ -58,6 +59,39 @@ TEST(Bloom, GaussianBlurOfAPointIsTheGaussian) {
         for (int x = 0; x < 41; ++x) var += twice.at(x, y).g * (x - 20) * (x - 20);
     EXPECT_NEAR(var, 2.0 * kernelVar, 1e-4);
     EXPECT_NEAR(kernelVar, sigma * sigma, 0.03 * sigma * sigma);
+}
+
+TEST(Bloom, RepeatedBlursInOnePassAreTheBlurRepeated) {
+    // A pass standing for m blurs applies the kernel convolved with itself m times, cut at 3 sigma sqrt(m):
+    // against blurring m times, the point's spread differs by the tails beyond the cut alone, and its
+    // variance is m times the kernel's.
+    const float sigma = 2.0f;
+    const std::vector<std::vector<float>> two = repeatedGaussian(sigma, 2);
+    ASSERT_EQ(two.size(), 1u);
+    EXPECT_EQ(two[0].size(), 10u);  // radius ceil(6 sqrt(2)) = 9, where two blurs reach 12
+    const ImageRGBA p = point(61, 61, 30, 30, 1.0f);
+    const ImageRGBA once = separableBlur(p, two[0]), twice = gaussianBlur(gaussianBlur(p, sigma), sigma);
+    double peak = 0, worst = 0, var = 0, kernelVar = 0;
+    for (int y = 0; y < 61; ++y)
+        for (int x = 0; x < 61; ++x) {
+            peak = std::max(peak, double(twice.at(x, y).g));
+            worst = std::max(worst, std::abs(double(once.at(x, y).g) - twice.at(x, y).g));
+            var += once.at(x, y).g * (x - 30) * (x - 30);
+        }
+    EXPECT_LT(worst, 2e-3 * peak);
+    EXPECT_NEAR(total(once), 1.0, 1e-5);
+    const std::vector<float> base = repeatedGaussian(sigma, 1)[0];
+    ASSERT_EQ(base.size(), 7u);
+    for (int k = -6; k <= 6; ++k) kernelVar += k * k * base[static_cast<std::size_t>(std::abs(k))];
+    EXPECT_NEAR(var, 2.0 * kernelVar, 0.01 * 2.0 * kernelVar);  // (the tails cut carry 0.6% of it)
+    // As many blurs a pass as the widest pass allows: sigma 10 (radius 30) is one a pass; sigma 3, five
+    // blurs, one pass of radius ceil(9 sqrt(5)) = 21.
+    EXPECT_EQ(repeatedGaussian(10.0f, 3).size(), 3u);
+    const std::vector<std::vector<float>> five = repeatedGaussian(3.0f, 5);
+    ASSERT_EQ(five.size(), 1u);
+    EXPECT_EQ(five[0].size(), 22u);
+    EXPECT_TRUE(repeatedGaussian(2.0f, 0).empty());
+    EXPECT_THROW(repeatedGaussian(11.0f, 1), Error);
 }
 
 TEST(Bloom, PaperBloomLeavesAFrameBelowThresholdUnchanged) {

@@ -12,6 +12,11 @@
 
 namespace arlight::post::gpupost {
 
+namespace {
+// A group of post_bounds.comp: this many columns, this many rows in each.
+constexpr int BOX_COLUMNS = 64, BOX_ROWS = 16;
+}  // namespace
+
 Glare::Streaks::Streaks(const gpu::ShaderLibrary& lib, int n, bool sum)
     : program(lib.build({"post_rect.vert", "post_glare.frag"},
                         [&] {
@@ -28,7 +33,10 @@ Glare::Streaks::Streaks(const gpu::ShaderLibrary& lib, int n, bool sum)
       size(program.id(), "uSize") {}
 
 Glare::Glare(const gpu::ShaderLibrary& lib, const SharedPrograms& shared)
-    : mLib(lib), mShared(shared), mBoxProgram(lib.build({"post_bounds.comp"})) {
+    : mLib(lib),
+      mShared(shared),
+      mBoxProgram(lib.build({"post_bounds.comp"},
+                            {"COLUMNS " + std::to_string(BOX_COLUMNS), "ROWS " + std::to_string(BOX_ROWS)})) {
     mBox = gpu::createBuffer(4 * sizeof(GLint), nullptr);
     mStreakFbo[0] = gpu::createFramebuffer();
     mStreakFbo[1] = gpu::createFramebuffer();
@@ -47,8 +55,8 @@ void Glare::findSourceBox(const Target& source) {
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, mBox.id());
     glBindTextureUnit(0, source.texture.id());
     glUseProgram(mBoxProgram.id());
-    glDispatchCompute(static_cast<GLuint>((source.width + 15) / 16),
-                      static_cast<GLuint>((source.height + 15) / 16), 1);
+    glDispatchCompute(static_cast<GLuint>((source.width + BOX_COLUMNS - 1) / BOX_COLUMNS),
+                      static_cast<GLuint>((source.height + BOX_ROWS - 1) / BOX_ROWS), 1);
     glMemoryBarrier(GL_UNIFORM_BARRIER_BIT);
     glBindBufferBase(GL_UNIFORM_BUFFER, 1, mBox.id());  // (post_rect.vert)
 }
@@ -74,17 +82,25 @@ void Glare::drawStreaks(const Streaks& s, std::span<Target* const> out, const gp
 }
 
 void Glare::run(Frame& f, const GlareSettings& g) {
-    Target& h2 = f.targets->get("ghalf", half(f.width), half(f.height));
-    if (!f.glareBrightDone) {
-        mShared.bright.threshold.set(g.threshold);
-        mShared.bright.knee.set(GLARE_KNEE);
-        glBindTextureUnit(0, f.source);
-        draw(mShared.bright.program.id(), h2);
-    }
+    // The quarter-size bright pass: the paper bloom's pass wrote it, or wrote it at half size (its first
+    // level 1), or this pass writes it.
     const int qw = half(half(f.width)), qh = half(half(f.height));
-    Target& q = f.targets->get("gquarter", qw, qh);
-    glBindTextureUnit(0, h2.texture.id());
-    draw(mShared.down2.id(), q);
+    const Target* source = f.glareBright;
+    if (!source || source->width != qw || source->height != qh) {
+        Target& quarter = f.targets->get("gquarter", qw, qh);
+        if (source) {
+            glBindTextureUnit(0, source->texture.id());
+            draw(mShared.down2.id(), quarter);
+        } else {
+            const BrightProgram& bright = mShared.bright(false, 2);
+            bright.threshold.set(g.threshold);
+            bright.knee.set(GLARE_KNEE);
+            glBindTextureUnit(0, f.source);
+            draw(bright.program.id(), quarter);
+        }
+        source = &quarter;
+    }
+    const Target& q = *source;
     // The streaks are zero but near the source's non-zero texels (a sun, a lamp, a highlight): each pass
     // draws their box, grown by the reach of every pass so far, into targets cleared to zero.
     findSourceBox(q);

@@ -1,8 +1,8 @@
-// The paper's bloom (Post.h: paperBloom): the bright pass fused with the first downsample (and, with glare
+// The paper's bloom (Post.h: bloom): the bright pass fused with the first two downsamples (and, with glare
 // on, the glare's bright pass from the same reads: one pass, two outputs), further halvings to
-// 1/2^firstLevel and the next level from it, each blurred by a separable Gaussian `iterations` times; the
-// first level's last pass adds the next level (bilinear), so that what follows reads one image.
-#include <cmath>
+// 1/2^firstLevel and the next level from it, each blurred by a separable Gaussian `iterations` times (in
+// as few passes: Post.h repeatedGaussian); the first level's last pass adds the next level (bilinear), so
+// that what follows reads one image.
 #include <string>
 
 #include "PostPasses.h"
@@ -11,7 +11,7 @@
 namespace arlight::post::gpupost {
 
 PaperBloom::PaperBloom(const gpu::ShaderLibrary& lib, const SharedPrograms& shared)
-    : mShared(shared), mBrightDual(lib, true), mLib(lib) {
+    : mShared(shared), mLib(lib) {
     mDualFbo = gpu::createFramebuffer();
     const GLenum both[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
     glNamedFramebufferDrawBuffers(mDualFbo.id(), 2, both);
@@ -30,39 +30,41 @@ const PaperBloom::Blur& PaperBloom::blur(int radius, bool addLower) {
     return *b;
 }
 
-void PaperBloom::run(Frame& f, const BloomSettings& b, const GlareSettings& glare) {
-    const int r = std::max(1, static_cast<int>(std::ceil(3.0f * b.sigma)));
-    if (r > 32) throw Error("post: bloom sigma too large (at most 10.6 pixels)");
-    if (b.firstLevel < 1) throw Error("post: bloom firstLevel must be at least 1");
-    std::vector<float> wts(static_cast<std::size_t>(r + 1));
-    float wsum = 0.0f;
-    for (int k = -r; k <= r; ++k) wsum += std::exp(-0.5f * static_cast<float>(k * k) / (b.sigma * b.sigma));
-    for (int k = 0; k <= r; ++k)
-        wts[static_cast<std::size_t>(k)] =
-            std::exp(-0.5f * static_cast<float>(k * k) / (b.sigma * b.sigma)) / wsum;
-    mShared.bright.threshold.set(b.threshold);
-    mShared.bright.knee.set(b.knee);
-    Target* level0 = &f.targets->get("paperdown0", half(f.width), half(f.height));
+Target& PaperBloom::brightPass(Frame& f, const BloomSettings& b, const GlareSettings& glare) {
+    // Into level min(firstLevel, 2) at once (post_bright.frag), with the glare's bright pass from the
+    // same reads when glare is on (the glare's source is at level 2).
+    const int levels = std::min(b.firstLevel, 2);
+    int w = f.width, h = f.height;
+    for (int l = 0; l < levels; ++l) w = half(w), h = half(h);
+    Target& out = f.targets->get("paperdown" + std::to_string(levels - 1), w, h);
+    const bool dual = glare.preset != GlarePreset::Off;
+    const BrightProgram& bright = mShared.bright(dual, levels);
+    bright.threshold.set(b.threshold);
+    bright.knee.set(b.knee);
     glBindTextureUnit(0, f.source);
-    if (glare.preset != GlarePreset::Off) {
-        const BrightProgram& d = mBrightDual;
-        d.threshold.set(b.threshold);
-        d.knee.set(b.knee);
-        d.threshold2.set(glare.threshold);
-        d.knee2.set(GLARE_KNEE);
-        Target& glareHalf = f.targets->get("ghalf", half(f.width), half(f.height));
-        glNamedFramebufferTexture(mDualFbo.id(), GL_COLOR_ATTACHMENT0, level0->texture.id(), 0);
-        glNamedFramebufferTexture(mDualFbo.id(), GL_COLOR_ATTACHMENT1, glareHalf.texture.id(), 0);
-        gpu::checkFramebuffer(mDualFbo.id(), "bright passes");
-        glBindFramebuffer(GL_FRAMEBUFFER, mDualFbo.id());
-        glViewport(0, 0, level0->width, level0->height);
-        glUseProgram(d.program.id());
-        glDrawArrays(GL_TRIANGLES, 0, 3);
-        f.glareBrightDone = true;
-    } else {
-        draw(mShared.bright.program.id(), *level0);
+    if (!dual) {
+        draw(bright.program.id(), out);
+        return out;
     }
-    for (int l = 1; l < b.firstLevel; ++l) {
+    bright.threshold2.set(glare.threshold);
+    bright.knee2.set(GLARE_KNEE);
+    Target& glareOut = f.targets->get(levels == 2 ? "gquarter" : "ghalf", w, h);
+    glNamedFramebufferTexture(mDualFbo.id(), GL_COLOR_ATTACHMENT0, out.texture.id(), 0);
+    glNamedFramebufferTexture(mDualFbo.id(), GL_COLOR_ATTACHMENT1, glareOut.texture.id(), 0);
+    gpu::checkFramebuffer(mDualFbo.id(), "bright passes");
+    glBindFramebuffer(GL_FRAMEBUFFER, mDualFbo.id());
+    glViewport(0, 0, w, h);
+    glUseProgram(bright.program.id());
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    f.glareBright = &glareOut;
+    return out;
+}
+
+void PaperBloom::run(Frame& f, const BloomSettings& b, const GlareSettings& glare) {
+    if (b.firstLevel < 1) throw Error("post: bloom firstLevel must be at least 1");
+    const std::vector<std::vector<float>> blurs = repeatedGaussian(b.sigma, std::max(b.iterations, 0));
+    Target* level0 = &brightPass(f, b, glare);
+    for (int l = std::min(b.firstLevel, 2); l < b.firstLevel; ++l) {
         Target* next =
             &f.targets->get("paperdown" + std::to_string(l), half(level0->width), half(level0->height));
         glBindTextureUnit(0, level0->texture.id());
@@ -81,17 +83,18 @@ void PaperBloom::run(Frame& f, const BloomSettings& b, const GlareSettings& glar
         draw(prog.program.id(), out);
     };
     // The next level first: the first level's last pass adds it (post_blur.frag ADD_LOWER).
-    const Blur &plain = blur(r, false), &adding = blur(r, true);
     for (Target* t : {&next, level0}) {
         Target& tmp = f.targets->get(t == level0 ? "paper0tmp" : "paper1tmp", t->width, t->height);
-        for (int i = 0; i < b.iterations; ++i) {
-            pass(plain, wts, {1, 0}, *t, tmp);
-            const bool last = t == level0 && i + 1 == b.iterations;
+        for (std::size_t i = 0; i < blurs.size(); ++i) {
+            const std::vector<float>& w = blurs[i];
+            const int r = static_cast<int>(w.size()) - 1;
+            pass(blur(r, false), w, {1, 0}, *t, tmp);
+            const bool last = t == level0 && i + 1 == blurs.size();
             if (last) glBindTextureUnit(1, next.texture.id());
-            pass(last ? adding : plain, wts, {0, 1}, tmp, *t);
+            pass(blur(r, last), w, {0, 1}, tmp, *t);
         }
     }
-    if (b.iterations < 1) {  // (no blur to add it in: a pass of radius 0, a copy plus the next level)
+    if (blurs.empty()) {  // (no blur to add it in: a pass of radius 0, a copy plus the next level)
         Target& sum = f.targets->get("paper0tmp", level0->width, level0->height);
         const float one = 1.0f;
         glBindTextureUnit(1, next.texture.id());

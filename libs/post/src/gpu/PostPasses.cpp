@@ -52,12 +52,22 @@ void drawBox(GLuint program, const Target& out, bool add) {
     glDisable(GL_BLEND);
 }
 
-BrightProgram::BrightProgram(const gpu::ShaderLibrary& lib, bool dual)
+BrightProgram::BrightProgram(const gpu::ShaderLibrary& lib, bool dual, int levels)
     : program(lib.build({"fullscreen.vert", "post_bright.frag"},
-                        dual ? std::vector<std::string>{"DUAL"} : std::vector<std::string>{})),
+                        [&] {
+                            std::vector<std::string> d{"LEVELS " + std::to_string(levels)};
+                            if (dual) d.emplace_back("DUAL");
+                            return d;
+                        }())),
       threshold(program.id(), "uThreshold"),
       knee(program.id(), "uKnee"),
       threshold2(program.id(), "uThreshold2"),
       knee2(program.id(), "uKnee2") {}
+
+const BrightProgram& SharedPrograms::bright(bool dual, int levels) const {
+    std::unique_ptr<BrightProgram>& b = mBright[{dual, levels}];
+    if (!b) b = std::make_unique<BrightProgram>(mLib, dual, levels);
+    return *b;
+}
 
 }  // namespace arlight::post::gpupost

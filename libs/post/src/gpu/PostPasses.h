@@ -58,28 +58,35 @@ struct Frame {
     int width = 0, height = 0;
     bool flipY = false;  // the source is bottom-up (a GL frame)
     Targets* targets = nullptr;
-    GLuint bloomA = 0, glare = 0;        // the composite's inputs (0: none)
-    const Target* paperBloom = nullptr;  // the paper bloom's image (bloomA), its two levels summed
-    float bloomStrength = 0.0f;          // the paper bloom's
-    float bloomLevels = 1.0f;            // modern bloom: the mip levels summed
-    bool glareBrightDone = false;        // the paper bloom's bright pass also wrote the glare's
+    GLuint bloomA = 0, glare = 0;         // the composite's inputs (0: none)
+    const Target* paperBloom = nullptr;   // the paper bloom's image (bloomA), its two levels summed
+    float bloomStrength = 0.0f;           // the paper bloom's
+    float bloomLevels = 1.0f;             // modern bloom: the mip levels summed
+    const Target* glareBright = nullptr;  // the glare's bright pass, when the paper bloom's also wrote it
 };
 
-/// The bright pass (threshold and soft knee; DUAL: two thresholds into two outputs).
+/// The bright pass (threshold and soft knee; DUAL: two thresholds into two outputs) fused with the first
+/// `levels` 2 x 2 downsamples (1 or 2).
 struct BrightProgram {
     gpu::Program program;
     gpu::Uniform<float> threshold, knee, threshold2, knee2;
-    BrightProgram(const gpu::ShaderLibrary& lib, bool dual);
+    BrightProgram(const gpu::ShaderLibrary& lib, bool dual, int levels);
 };
 
-/// The programs and sampler more than one stage uses, built once: the bright pass, the 2 x 2 downsample,
-/// and bilinear edge-clamped taps.
-struct SharedPrograms {
-    BrightProgram bright;
+/// The programs and sampler more than one stage uses: the bright passes (each built on first use), the
+/// 2 x 2 downsample, and bilinear edge-clamped taps.
+class SharedPrograms {
+  public:
+    explicit SharedPrograms(const gpu::ShaderLibrary& lib)
+        : down2(lib.build({"fullscreen.vert", "post_down2.frag"})), mLib(lib) {}
+    /// The bright pass into level `levels` (1 or 2), of one threshold or two (dual).
+    const BrightProgram& bright(bool dual, int levels) const;
     gpu::Program down2;
     gpu::Sampler linearClamp = gpu::createSampler(GL_LINEAR, GL_CLAMP_TO_EDGE);
-    explicit SharedPrograms(const gpu::ShaderLibrary& lib)
-        : bright(lib, false), down2(lib.build({"fullscreen.vert", "post_down2.frag"})) {}
+
+  private:
+    const gpu::ShaderLibrary& mLib;
+    mutable std::map<std::pair<bool, int>, std::unique_ptr<BrightProgram>> mBright;
 };
 
 /// Metering (log-average and histogram) and exposure with eye adaptation, into the state buffer.
@@ -105,15 +112,16 @@ class Metering {
 };
 
 /// The paper's bloom: a bright pass, two blurred reductions (1/2^firstLevel and half that), summed at the
-/// first one's size (Post.h: paperBloom).
+/// first one's size (Post.h: bloom).
 class PaperBloom {
   public:
     PaperBloom(const gpu::ShaderLibrary& lib, const SharedPrograms& shared);
     void run(Frame& f, const BloomSettings& b, const GlareSettings& glare);
 
   private:
+    // The bright pass into the first level (the glare's too, when on); returns the first level's target.
+    Target& brightPass(Frame& f, const BloomSettings& b, const GlareSettings& glare);
     const SharedPrograms& mShared;
-    BrightProgram mBrightDual;
     // The separable Gaussian of one radius (a constant of the program: llvmpipe runs a loop of constant
     // count unrolled), built on first use; addLower: plus the image at unit 1 (post_blur.frag ADD_LOWER).
     struct Blur {

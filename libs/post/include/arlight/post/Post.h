@@ -23,6 +23,7 @@
 #include <array>
 #include <glm/vec3.hpp>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -150,6 +151,20 @@ glm::vec3 brightPass(glm::vec3 exposed, float threshold, float knee);
 ImageRGBA downsample2(const ImageRGBA& in);
 /// Separable Gaussian, horizontal then vertical, radius ceil(3 sigma), edge-clamped, normalised weights.
 ImageRGBA gaussianBlur(const ImageRGBA& in, float sigma);
+/// A separable blur by a symmetric kernel, horizontal then vertical, edge-clamped: weights[k] is that of
+/// offsets +k and -k.
+ImageRGBA separableBlur(const ImageRGBA& in, std::span<const float> weights);
+
+/// The widest blur pass's radius (the GPU's kernels are constants of their programs).
+inline constexpr int MAX_BLUR_RADIUS = 32;
+/// The kernels of `iterations` Gaussian blurs of `sigma` (each of radius ceil(3 sigma)) in as few passes as
+/// MAX_BLUR_RADIUS allows: a pass that stands for m of them applies the kernel convolved with itself m
+/// times, which has the same interior result, cut at ceil(3 sigma sqrt(m)) (the 3 sigma of the repeated
+/// kernel, whose sigma is sqrt(m) times the kernel's) and normalised. Paper bloom's 2 blurs of sigma 2 are
+/// one pass of radius 9, against two of radius 6: 19 taps a pixel and direction instead of 26. What
+/// differs from repeating the blur: the tails beyond the cut (1e-3 of the weight) and the edges, clamped
+/// once instead of once a blur. Throws when one blur alone is wider than MAX_BLUR_RADIUS.
+std::vector<std::vector<float>> repeatedGaussian(float sigma, int iterations);
 /// Bilinear upsample to w x h (pixel centres aligned), edge-clamped.
 ImageRGBA upsample(const ImageRGBA& in, int w, int h);
 /// Jimenez's 13-tap downsample (optionally with Karis' per-box weights 1 / (1 + luma)).
