@@ -30,26 +30,31 @@ uniform float uSide;        // +1: back faces block (Bunnell); -1: front faces b
 uniform float uNearDistance;
 uniform int uBlend;         // -1: no blend (not the last pass); else PassBlend: 0 last, 1 average, 2 weighted, 3 minmax
 
+// A tree node's addition to its emitter factor (ShadowTerm.h nodeSpread): (1 - |m|) / 4 for its
+// area-weighted mean normal m; the disc terms take it as `spread` (0 for a surfel).
+float nodeSpread(vec3 m) { return 0.25 * (1.0 - min(1.0, length(m))); }
+
 // Bunnell's disc; d = emitter - receiver, nE already multiplied by uSide.
-float discShadow(vec3 d, vec3 nE, float area, vec3 nR) {
+float discShadow(vec3 d, vec3 nE, float area, vec3 nR, float spread) {
     float d2 = dot(d, d) + 1e-20;
     float inv = inversesqrt(d2);
     float solid = 1.0 - inversesqrt(area / (AO_PI * d2) + 1.0);
-    return solid * clamp(dot(nE, d) * inv, 0.0, 1.0) * clamp(4.0 * dot(nR, d) * inv, 0.0, 1.0);
+    return solid * (clamp(dot(nE, d) * inv, 0.0, 1.0) + spread) * clamp(4.0 * dot(nR, d) * inv, 0.0, 1.0);
 }
 
 // Cosine-weighted disc form factor.
-float discFormFactor(vec3 d, vec3 nE, float area, vec3 nR) {
+float discFormFactor(vec3 d, vec3 nE, float area, vec3 nR, float spread) {
     float d2 = dot(d, d) + 1e-20;
     float inv = inversesqrt(d2);
-    return area * clamp(dot(nE, d) * inv, 0.0, 1.0) * clamp(dot(nR, d) * inv, 0.0, 1.0) / (AO_PI * d2 + area);
+    return area * (clamp(dot(nE, d) * inv, 0.0, 1.0) + spread) * clamp(dot(nR, d) * inv, 0.0, 1.0) /
+           (AO_PI * d2 + area);
 }
 
-float discTerm(vec3 d, vec3 nE, float area, vec3 nR) {
+float discTerm(vec3 d, vec3 nE, float area, vec3 nR, float spread) {
 #if MODEL == 0
-    return discShadow(d, nE, area, nR);
+    return discShadow(d, nE, area, nR, spread);
 #else
-    return discFormFactor(d, nE, area, nR);
+    return discFormFactor(d, nE, area, nR, spread);
 #endif
 }
 
@@ -106,7 +111,7 @@ float nearWeight(uint i, uint j, vec3 p) {
 // the exact form factor of each of its triangles of which it is the near corner of smallest slot.
 float nearEmitter(uint i, uint j, float w, vec3 p, vec3 lifted, vec3 n) {
     float sum = 0.0;
-    if (j != i) sum -= w * discFormFactor(posArea[j].xyz - p, uSide * normals[j].xyz, posArea[j].w, n) * prevAcc[j];
+    if (j != i) sum -= w * discFormFactor(posArea[j].xyz - p, uSide * normals[j].xyz, posArea[j].w, n, 0.0) * prevAcc[j];
     for (uint k = adjOffsets[j]; k < adjOffsets[j + 1u]; ++k) {
         uvec4 t = triangles[adjTriangles[k]];
         uint c[3] = uint[3](t.x, t.y, t.z);

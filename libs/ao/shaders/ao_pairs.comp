@@ -22,7 +22,7 @@ void main() {
         for (uint k = 0u; k < 128u; ++k) {
             vec4 e = sPosArea[k];
             vec4 na = sNormalAcc[k];
-            sum += discTerm(e.xyz - p, na.xyz, e.w, n) * na.w;
+            sum += discTerm(e.xyz - p, na.xyz, e.w, n, 0.0) * na.w;
         }
         memoryBarrierShared();
         barrier();

@@ -31,7 +31,8 @@ void main() {
         float childWeight = w;
         if (dist > open) {
             float sw = smoothstep(open, open * (1.0 + uBlendBand), dist);
-            sum += w * sw * discTerm(d, uSide * nd.normalRadius.xyz, nd.posArea.w, n) * nodeAcc[k];
+            sum += w * sw * discTerm(d, uSide * nd.normalRadius.xyz, nd.posArea.w, n, nodeSpread(nd.normalRadius.xyz)) *
+                   nodeAcc[k];
             childWeight = w * (1.0 - sw);
             if (!(childWeight > 0.0)) continue;
         }
@@ -39,7 +40,7 @@ void main() {
             float leaf = 0.0;
             for (uint j = nd.range.x; j < nd.range.x + nd.range.y; ++j) {
                 vec4 e = posArea[j];
-                if (j != i) leaf += discTerm(e.xyz - p, uSide * normals[j].xyz, e.w, n) * prevAcc[j];
+                if (j != i) leaf += discTerm(e.xyz - p, uSide * normals[j].xyz, e.w, n, 0.0) * prevAcc[j];
             }
             sum += childWeight * leaf;
         } else if (top + 2 <= 64) {

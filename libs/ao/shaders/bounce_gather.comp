@@ -36,7 +36,7 @@ void main() {
         float childWeight = w;
         if (dist > open) {
             float sw = smoothstep(open, open * (1.0 + uBlendBand), dist);
-            float f = w * sw * discFormFactor(d, -nd.normalRadius.xyz, nd.posArea.w, n);
+            float f = w * sw * discFormFactor(d, -nd.normalRadius.xyz, nd.posArea.w, n, 0.0);  // (no spread)
             sum += f * nodeRadiosity[k].rgb;
             form += f;
             childWeight = w * (1.0 - sw);
@@ -46,7 +46,7 @@ void main() {
             for (uint j = nd.range.x; j < nd.range.x + nd.range.y; ++j) {
                 if (j == i) continue;
                 vec4 e = posArea[j];
-                float f = childWeight * discFormFactor(e.xyz - p, -normals[j].xyz, e.w, n);
+                float f = childWeight * discFormFactor(e.xyz - p, -normals[j].xyz, e.w, n, 0.0);
                 sum += f * radiosity[j].rgb;
                 form += f;
             }

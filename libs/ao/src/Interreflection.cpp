@@ -78,16 +78,16 @@ __attribute__((target_clones("avx2", "default"))) void gatherLanes(
     walkTreeLanes(
         tree, g.r.x, g.r.y, g.r.z, g.weight, st.opening, st.blendBand,
         [&](const TreeNode& nd, const Lanes& w) {
-            Lanes f;
+            Lanes f;  // (a node with its mean normal alone, no spread: Interreflection.h)
             discFormFactorLanes(g.r, glm::vec3(nd.px, nd.py, nd.pz), -glm::vec3(nd.nx, nd.ny, nd.nz), nd.area,
-                                w, f);
+                                0.0f, w, f);
             sums.add(f, nodeB[static_cast<std::size_t>(&nd - nodes.data())]);
         },
         [&](std::uint32_t j, const Lanes& w) {
             Lanes wj, f;
 #pragma omp simd
             for (int l = 0; l < kLanes; ++l) wj.v[l] = g.self[l] == j ? 0.0f : w.v[l];
-            discFormFactorLanes(g.r, s.position(j), -s.normal(j), s.area()[j], wj, f);
+            discFormFactorLanes(g.r, s.position(j), -s.normal(j), s.area()[j], 0.0f, wj, f);
             sums.add(f, b[j]);
         });
     sums.result(g.blocked, out);

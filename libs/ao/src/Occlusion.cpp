@@ -237,16 +237,16 @@ __attribute__((target_clones("avx2", "default"))) void findNearLanes(
     }
 }
 
-// Bunnell's disc shadow of one emitter (centre e, normal nE times the side, area) on each lane's receiver,
-// times w: discShadow, branch-free (as pairsSum).
+// Bunnell's disc shadow of one emitter (centre e, normal nE times the side, area; spread: a node's
+// nodeSpread, 0 for a surfel) on each lane's receiver, times w: discShadow, branch-free (as pairsSum).
 [[gnu::always_inline]] inline void bunnellLanes(const LaneReceivers& r, glm::vec3 e, glm::vec3 nE, float area,
-                                                const Lanes& w, Lanes& f) {
+                                                float spread, const Lanes& w, Lanes& f) {
 #pragma omp simd
     for (int l = 0; l < kLanes; ++l) {
         float d2, cosE, cosR;
         laneGeometry(r, l, e, nE, d2, cosE, cosR);
-        f.v[l] = w.v[l] * (1.0f - 1.0f / std::sqrt(area / (PI_F * d2) + 1.0f)) * positivePart(cosE) *
-                 (1.0f - positivePart(1.0f - positivePart(4.0f * cosR)));
+        f.v[l] = w.v[l] * (1.0f - 1.0f / std::sqrt(area / (PI_F * d2) + 1.0f)) *
+                 (positivePart(cosE) + spread) * (1.0f - positivePart(1.0f - positivePart(4.0f * cosR)));
     }
 }
 
@@ -266,14 +266,16 @@ __attribute__((target_clones("avx2", "default"))) void recordGroup(
     // of its own would be built for the default target alone, not for each of target_clones', and the walk
     // would run at SSE width: 57% of the AO's time, measured.)
     const auto walk = [&]<bool Bunnell>() __attribute__((always_inline)) {
-        const auto add = [&](glm::vec3 e, glm::vec3 n, float area, const Lanes& w, std::vector<Lanes>& shadow,
-                             std::vector<Lanes>& gather) __attribute__((always_inline)) {
+        // (spread: a node's nodeSpread for the shadow term, 0 for a surfel)
+        const auto add = [&](glm::vec3 e, glm::vec3 n, float area, float spread, const Lanes& w,
+                             std::vector<Lanes>& shadow, std::vector<Lanes>& gather)
+            __attribute__((always_inline)) {
             Lanes fs, fg;
             if constexpr (Bunnell)
-                bunnellLanes(r, e, side * n, area, w, fs);
+                bunnellLanes(r, e, side * n, area, spread, w, fs);
             else
-                discFormFactorLanes(r, e, side * n, area, w, fs);
-            discFormFactorLanes(r, e, -n, area, w, fg);
+                discFormFactorLanes(r, e, side * n, area, spread, w, fs);
+            discFormFactorLanes(r, e, -n, area, 0.0f, w, fg);  // (the gather's: no spread; Interreflection.h)
 #pragma omp simd
             for (int l = 0; l < kLanes; ++l) sum.v[l] += fs.v[l];
             shadow.push_back(fs);
@@ -283,15 +285,16 @@ __attribute__((target_clones("avx2", "default"))) void recordGroup(
             tree, r.x, r.y, r.z, weight, st.opening, st.blendBand,
             [&](const TreeNode& nd, const Lanes& w) __attribute__((always_inline)) {
                 rec.nodes.push_back(static_cast<std::uint32_t>(&nd - nodes.data()));
-                add(glm::vec3(nd.px, nd.py, nd.pz), glm::vec3(nd.nx, nd.ny, nd.nz), nd.area, w,
-                    rec.nodeShadow, rec.nodeGather);
+                const glm::vec3 n(nd.nx, nd.ny, nd.nz);
+                add(glm::vec3(nd.px, nd.py, nd.pz), n, nd.area, nodeSpread(n), w, rec.nodeShadow,
+                    rec.nodeGather);
             },
             [&](std::uint32_t j, const Lanes& w) __attribute__((always_inline)) {
                 Lanes wj;  // (a receiver's own surfel casts nothing on it)
 #pragma omp simd
                 for (int l = 0; l < kLanes; ++l) wj.v[l] = index[l] == j ? 0.0f : w.v[l];
                 rec.surfels.push_back(j);
-                add(s.position(j), s.normal(j), s.area()[j], wj, rec.surfelShadow, rec.surfelGather);
+                add(s.position(j), s.normal(j), s.area()[j], 0.0f, wj, rec.surfelShadow, rec.surfelGather);
             });
     };
     if (st.shadow == ShadowModel::Bunnell)

@@ -114,17 +114,17 @@ template <class Whole, class Leaf>
     cosR = (r.nx.v[l] * dx + r.ny.v[l] * dy + r.nz.v[l] * dz) * inv;
 }
 
-/// f[l] = w[l] times the cosine-weighted disc form factor A sat(nE . v) sat(n_l . v) / (pi r^2 + A) of the
-/// emitter (centre e, normal nE, area) on lane l's receiver (ShadowTerm.h: discFormFactor, branch-free;
-/// nE no longer than 1).
+/// f[l] = w[l] times the cosine-weighted disc form factor A (sat(nE . v) + spread) sat(n_l . v) / (pi r^2 +
+/// A) of the emitter (centre e, normal nE, area) on lane l's receiver (ShadowTerm.h: discFormFactor,
+/// branch-free; nE no longer than 1; spread: a tree node's nodeSpread, 0 for a surfel).
 [[gnu::always_inline]] inline void discFormFactorLanes(const LaneReceivers& r, glm::vec3 e, glm::vec3 nE,
-                                                       float area, const Lanes& w, Lanes& f) {
+                                                       float area, float spread, const Lanes& w, Lanes& f) {
     constexpr float pi = 3.14159265358979f;
 #pragma omp simd
     for (int l = 0; l < kLanes; ++l) {
         float d2, cosE, cosR;
         laneGeometry(r, l, e, nE, d2, cosE, cosR);
-        f.v[l] = w.v[l] * area * positivePart(cosE) * positivePart(cosR) / (pi * d2 + area);
+        f.v[l] = w.v[l] * area * (positivePart(cosE) + spread) * positivePart(cosR) / (pi * d2 + area);
     }
 }
 

@@ -10,6 +10,7 @@
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 #include <numeric>
+#include <string>
 
 #include "arlight/ao/Occlusion.h"
 #include "arlight/ao/RayTraced.h"
@@ -255,6 +256,27 @@ TEST(Occlusion, TreeConvergesToAllPairs) {
             if (opening == 2.0f) {
                 EXPECT_LT(err, 0.02);
             }
+        }
+    }
+}
+
+TEST(Occlusion, TheTreeBlocksAsMuchAsAllPairs) {
+    // A node's shadow with its mean normal alone is less than its surfels' (sat is convex), and the tree
+    // came out light: the bunny's and Suzanne's blocked part 13% and 12% under all pairs'. With the nodes'
+    // spread (ShadowTerm.h nodeSpread) it is within 5% at the default opening, on every shadow model.
+    for (const char* name : {"bunny", "suzanne"}) {
+        const io::Mesh mesh = io::readMesh(std::string(ARLIGHT_ASSET_DIR "/models/") + name + ".obj");
+        for (ShadowModel sm : {ShadowModel::Bunnell, ShadowModel::Disc, ShadowModel::Triangle}) {
+            const auto blocked = [](const std::vector<float>& a) {
+                double b = 0.0;
+                for (float v : a) b += 1.0 - v;
+                return b / static_cast<double>(a.size());
+            };
+            const double pairs = blocked(solve(mesh, settingsFor(Method::Pairs, sm, 2)));
+            const double tree = blocked(solve(mesh, settingsFor(Method::Tree, sm, 2)));
+            std::printf("%s [%s]: blocked part, tree %.4f, all pairs %.4f\n", name, toString(sm), tree,
+                        pairs);
+            EXPECT_NEAR(tree / pairs, 1.0, 0.05) << name << " " << toString(sm);
         }
     }
 }

@@ -29,17 +29,19 @@ using arlight::render::testing::writeSideBySide;
 namespace {
 
 // Today's figures (llvmpipe; docs/interreflection.md), bounces 0, 1, 2: the test fails when a change takes a
-// scene further from Cycles than this by more than a margin.
+// scene further from Cycles than this by more than a margin. Since the tree's nodes count their normals'
+// spread (ao/ShadowTerm.h nodeSpread: the AO against Embree 0.0123 to 0.0051 on the bunny), the frame
+// without interreflection is darker, further from Cycles (which has the bounce), and the default closer.
 struct Recorded {
     const char* scene;
     ShadingFigures f[3];
 };
 const Recorded kRecorded[] = {
-    {"apartment-bunny", {{0.931, 0.0792, 0}, {0.973, 0.0352, 0}, {0.979, 0.0306, 0}}},
-    {"city-suzanne", {{0.929, 0.0831, 0}, {0.970, 0.0557, 0}, {0.978, 0.0514, 0}}},
-    {"studio-bunny", {{0.933, 0.0783, 0}, {0.980, 0.0359, 0}, {0.988, 0.0307, 0}}},
-    {"sunrise-suzanne", {{0.947, 0.0647, 0}, {0.975, 0.0363, 0}, {0.981, 0.0306, 0}}},
-    {"sunset-suzanne", {{0.926, 0.0759, 0}, {0.960, 0.0456, 0}, {0.967, 0.0399, 0}}},
+    {"apartment-bunny", {{0.928, 0.0828, 0}, {0.972, 0.0356, 0}, {0.978, 0.0304, 0}}},
+    {"city-suzanne", {{0.925, 0.0864, 0}, {0.968, 0.0559, 0}, {0.978, 0.0506, 0}}},
+    {"studio-bunny", {{0.932, 0.0791, 0}, {0.983, 0.0348, 0}, {0.991, 0.0295, 0}}},
+    {"sunrise-suzanne", {{0.946, 0.0663, 0}, {0.976, 0.0359, 0}, {0.983, 0.0293, 0}}},
+    {"sunset-suzanne", {{0.921, 0.0809, 0}, {0.956, 0.0482, 0}, {0.965, 0.0414, 0}}},
 };
 
 void expectNoWorse(const std::string& name, int bounces, const ShadingFigures& f) {

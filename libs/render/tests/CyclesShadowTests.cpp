@@ -114,7 +114,7 @@ struct Recorded {
 // catcher had lit the object's lower side, which lit the ground under it back. Now, with the ground below
 // the object's horizon in its light (ground.lightsObject):
 const Recorded kRecorded[] = {
-    {"apartment-suzanne", {0.78, 0.60, 5.6, 0.813, 0.782, 0.0180}},
+    {"apartment-suzanne", {0.79, 0.61, 5.4, 0.812, 0.782, 0.0178}},
     {"city-bunny", {0.96, 0.28, 0.8, 0.419, 0.426, 0.0085}},
     {"studio-suzanne", {1.00, 0.04, 0.0, 0.052, 0.052, 0.0063}},
     {"sunset-bunny", {0.99, 0.38, 1.9, 0.626, 0.610, 0.0088}},
@@ -171,10 +171,10 @@ struct RecordedObject {
     ShadingFigures off, on;
 };
 const RecordedObject kRecordedObject[] = {
-    {"apartment-suzanne", {1.150, 0.1472, 0}, {0.983, 0.0198, 0}},
-    {"city-bunny", {0.975, 0.0343, 0}, {0.987, 0.0266, 0}},
-    {"studio-suzanne", {1.065, 0.1501, 0}, {0.970, 0.0610, 0}},
-    {"sunset-bunny", {0.992, 0.0259, 0}, {0.985, 0.0262, 0}},
+    {"apartment-suzanne", {1.149, 0.1460, 0}, {0.982, 0.0207, 0}},
+    {"city-bunny", {0.975, 0.0339, 0}, {0.987, 0.0262, 0}},
+    {"studio-suzanne", {1.071, 0.1518, 0}, {0.975, 0.0580, 0}},
+    {"sunset-bunny", {0.990, 0.0264, 0}, {0.983, 0.0267, 0}},
 };
 
 }  // namespace

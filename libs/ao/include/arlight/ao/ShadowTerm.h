@@ -29,6 +29,18 @@
 
 namespace arlight::ao {
 
+/// What an aggregate disc (a tree node: surfels of summed area A whose area-weighted mean normal is m,
+/// |m| <= 1) adds to its emitter factor sat(m . v). The node stands for the sum of A_j sat(n_j . v) over its
+/// surfels, which is never less than A sat(m . v) (sat is convex) and is more the more their normals
+/// spread: with the mean normal alone the tree's occlusion came out light (the bunny's blocked part 13%
+/// under the pairs', Suzanne's 12%; docs/ambient-occlusion.md). Taking a share |m| of the node's normals
+/// along m and the rest spread evenly over the sphere, the sum is A (sat(m . v) + (1 - |m|) / 4): exact
+/// for a flat node and for normals spread evenly, and right on average over directions for any node (the
+/// mean of sat(n . v) over the directions v is 1/4 for every unit n). Returns (1 - |m|) / 4.
+inline float nodeSpread(glm::vec3 meanNormal) {
+    return 0.25f * (1.0f - std::min(1.0f, glm::length(meanNormal)));
+}
+
 /// Bunnell's disc shadow of an emitter (area, unit normal nE, at offset d = emitter - receiver) on a
 /// receiver with unit normal nR; 0 unless the receiver is behind the emitter.
 inline float discShadow(glm::vec3 d, glm::vec3 nE, float area, glm::vec3 nR) {
