@@ -227,22 +227,22 @@ RayTraceResult rayTracedAccessibilityAt(const Surfels& occluders, std::span<cons
     return r;
 }
 
-std::vector<glm::vec3> rayTracedBounce(const Surfels& s, std::span<const glm::vec3> radiosity, int rays,
-                                       std::uint32_t seed) {
+std::vector<glm::vec3> rayTracedBounceAt(const Surfels& s, std::span<const glm::vec3> radiosity,
+                                         std::span<const glm::vec3> points,
+                                         std::span<const glm::vec3> normals, int rays, std::uint32_t seed) {
     if (radiosity.size() != s.size()) throw Error("ao: one radiosity per surfel");
+    if (normals.size() != points.size()) throw Error("ao: one normal per receiver point");
     if (rays < 1) throw Error("ao: ray count must be positive");
-    std::vector<glm::vec3> out(s.size(), glm::vec3(0.0f));
+    std::vector<glm::vec3> out(points.size(), glm::vec3(0.0f));
     const EmbreeScene e = buildScene(s);
     if (!e.scene) return out;
     const auto& tris = s.triangles();
     const float g = 1.32471795724474602596f, a1 = 1.0f / g, a2 = 1.0f / (g * g);
     parallelFor(
-        static_cast<std::int64_t>(s.size()),
+        static_cast<std::int64_t>(points.size()),
         [&](std::int64_t ii) {
             const std::size_t i = static_cast<std::size_t>(ii);
-            const glm::vec3 n = s.normal(i);
-            const float lift = 1e-3f * std::sqrt(std::max(s.area()[i], 1e-12f) / static_cast<float>(PI_D));
-            const glm::vec3 origin = s.position(i) + lift * n;
+            const glm::vec3 n = normals[i], origin = points[i];
             glm::vec3 t, b, sum(0.0f);
             basis(n, t, b);
             const float shift1 = hashUnit(static_cast<std::uint32_t>(i) * 2 + seed * 7919u);
@@ -274,6 +274,18 @@ std::vector<glm::vec3> rayTracedBounce(const Surfels& s, std::span<const glm::ve
         },
         8);
     return out;
+}
+
+std::vector<glm::vec3> rayTracedBounce(const Surfels& s, std::span<const glm::vec3> radiosity, int rays,
+                                       std::uint32_t seed) {
+    if (radiosity.size() != s.size()) throw Error("ao: one radiosity per surfel");
+    std::vector<glm::vec3> points(s.size()), normals(s.size());
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        const float lift = 1e-3f * std::sqrt(std::max(s.area()[i], 1e-12f) / static_cast<float>(PI_D));
+        normals[i] = s.normal(i);
+        points[i] = s.position(i) + lift * normals[i];
+    }
+    return rayTracedBounceAt(s, radiosity, points, normals, rays, seed);
 }
 
 std::vector<float> rayTracedVisibility(const Surfels& s, std::span<const glm::vec3> points,

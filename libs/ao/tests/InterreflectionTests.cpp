@@ -113,6 +113,10 @@ TEST(Interreflection, BadInputIsRefused) {
     three.bounces = 3;
     EXPECT_THROW(bounceIrradiance(s, solved.occlusion.tree(), solved.accessibility, ones, ones, three),
                  Error);
+    const std::vector<glm::vec3> two(2, glm::vec3(0.0f, 1.0f, 0.0f));
+    EXPECT_THROW(rayTracedBounceAt(s, ones, two, std::span<const glm::vec3>(two).first(1), 8), Error);
+    EXPECT_THROW(rayTracedBounceAt(s, std::vector<glm::vec3>(3), two, two, 8), Error);
+    EXPECT_THROW(rayTracedBounceAt(s, ones, two, two, 0), Error);
 }
 
 TEST(Interreflection, AgainstARayTracedBounceOnShippedModels) {
@@ -275,5 +279,49 @@ TEST(Interreflection, TheOcclusionsRecordedWalkGivesTheWalkedBounce) {
         EXPECT_GT(meanOf(walked), 0.01 * meanOf(direct)) << toString(model);
         two.opening = 3.0f;
         EXPECT_FALSE(solved.occlusion.interactions().matches(s.size(), two.opening, two.blendBand));
+    }
+}
+
+TEST(Interreflection, TheGroundsBounceAgainstARayTracedOne) {
+    // The object's light onto a ground it stands on (bounceAt, with the ground's accessibility ray traced as
+    // GroundReceiver has it) against Embree gathering the same radiosity from the ground points, 1024 rays a
+    // point: 0.835x and 0.924x of it, 19.8% and 11.3% of error (docs/interreflection.md; with the
+    // occlusion's node spread in the gather too, 0.991x and 1.024x). The test fails when it gets worse.
+    for (const char* name : {"bunny", "suzanne"}) {
+        const io::Mesh mesh = io::readMesh(std::string(ARLIGHT_ASSET_DIR "/models/") + name + ".obj");
+        const Surfels s(mesh.positions, mesh.indices);
+        const Solved solved(s);
+        glm::vec3 lo(1e30f), hi(-1e30f);
+        for (std::size_t i = 0; i < s.size(); ++i)
+            lo = glm::min(lo, s.position(i)), hi = glm::max(hi, s.position(i));
+        const glm::vec3 c = 0.5f * (lo + hi);
+        const float r = 0.5f * glm::length(hi - lo);
+        std::vector<glm::vec3> points, normals;
+        for (int j = 0; j < 48; ++j)
+            for (int i = 0; i < 48; ++i) {
+                points.emplace_back(c.x + r * (-3.0f + 6.0f * (i + 0.5f) / 48.0f), lo.y - 1e-4f,
+                                    c.z + r * (-3.0f + 6.0f * (j + 0.5f) / 48.0f));
+                normals.emplace_back(0.0f, 1.0f, 0.0f);
+            }
+        const std::vector<glm::vec3> direct = skyDirect(s, solved.accessibility),
+                                     albedo(s.size(), glm::vec3(0.8f));
+        InterreflectionSettings two;
+        two.bounces = 2;
+        const std::vector<glm::vec3> bounce =
+            bounceIrradiance(s, solved.occlusion.tree(), solved.accessibility, direct, albedo, two);
+        std::vector<glm::vec3> radiosity(s.size());
+        for (std::size_t i = 0; i < s.size(); ++i) radiosity[i] = albedo[i] * (direct[i] + bounce[i]);
+        RayTraceSettings rt;
+        rt.rays = 256;
+        const RayTraceResult acc = rayTracedAccessibilityAt(s, points, normals, rt);
+        const std::vector<glm::vec3> ours =
+            bounceAt(s, solved.occlusion.tree(), radiosity, points, normals, acc.accessibility, two);
+        const std::vector<glm::vec3> truth = rayTracedBounceAt(s, radiosity, points, normals, 1024);
+        const double ratio = meanOf(ours) / meanOf(truth), err = relativeError(ours, truth);
+        std::printf("%s: the ground's bounce, arlight / Embree %.3f, error %.3f (of the mean)\n", name, ratio,
+                    err);
+        EXPECT_GT(ratio, std::string(name) == "bunny" ? 0.82 : 0.91) << name;
+        EXPECT_LT(ratio, 1.1) << name;
+        EXPECT_LT(err, std::string(name) == "bunny" ? 0.21 : 0.125) << name;
     }
 }

@@ -19,11 +19,12 @@
 // bounce on the shipped models (1: 19% on both; 1.25: 15% and 17%; 1.5: 14% and 17%). Inside a closed
 // surface (accessibility 0) this is exact: E = B. Not modelled: which of two overlapping surfaces is in front
 // (their mean is taken), and the near-field triangle correction of the occlusion (discs only). A node
-// gathers with its mean normal alone, without the occlusion's spread (ShadowTerm.h nodeSpread): here the
-// form factors are the weights of a mean, and with the spread the bounce against Embree was no closer (7.7%
-// against 7.4% on the bunny) and the ground's bounce lit the AR shadows past Cycles'
-// (docs/interreflection.md). docs/interreflection.md gives the measured error against a ray-traced bounce
-// (Embree) and Cycles.
+// gathers with its mean normal alone, without the occlusion's spread (ShadowTerm.h nodeSpread). With the
+// spread, the bounce onto the model was no closer to Embree's (8.0% against 7.7% of error on the bunny);
+// the bounce onto a ground came closer (0.99x against 0.84x of Embree's on the bunny), but it lit the AR
+// shadows past Cycles' on all four scenes, so some other part of the AR shadow errs the other way, and
+// this one is left until that is found. docs/interreflection.md gives the measured error against a
+// ray-traced bounce (Embree) and Cycles.
 //
 // The direct light of a surfel from a small bright source (an extracted light) needs that surfel's view
 // of it: discVisibility casts a ray against the surfels' discs through the same tree.

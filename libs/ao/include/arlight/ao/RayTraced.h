@@ -65,6 +65,13 @@ RayTraceResult rayTracedAccessibilityAt(const Surfels& occluders, std::span<cons
 std::vector<glm::vec3> rayTracedBounce(const Surfels& surfels, std::span<const glm::vec3> radiosity, int rays,
                                        std::uint32_t seed = 1);
 
+/// The same at other receivers (points with unit normals, such as a ground under the mesh; rays leave each
+/// point as given): what the mesh's front faces bounce onto them (Interreflection.h bounceAt's reference).
+std::vector<glm::vec3> rayTracedBounceAt(const Surfels& surfels, std::span<const glm::vec3> radiosity,
+                                         std::span<const glm::vec3> points,
+                                         std::span<const glm::vec3> normals, int rays,
+                                         std::uint32_t seed = 1);
+
 /// 1 where the ray from points[k] along the unit dirs[k] meets none of the surfels' triangles, else 0
 /// (Embree's occlusion ray; both faces block). Throws Error on a size mismatch.
 std::vector<float> rayTracedVisibility(const Surfels& surfels, std::span<const glm::vec3> points,
