@@ -1,5 +1,7 @@
 #pragma once
-// parallelFor: splits an index range over a fixed pool of std::threads (one per hardware thread).
+// parallelFor: splits an index range into one contiguous chunk per worker: the calling thread and
+// threadCount() - 1 std::threads started for the call (not a pool: about 25 us a call on 2 cores, and the
+// AO makes a few calls an update).
 
 #include <cstdint>
 #include <functional>
