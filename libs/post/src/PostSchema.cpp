@@ -85,9 +85,8 @@ const settings::Schema<PostOptions>& postSchema() {
         samples.flag = "--samples";
         auto& bloom = s.choice(
             "bloom", [](PostOptions & p) -> auto& { return p.settings.bloom.mode; }, bloomModeNames(),
-            "`off`, `paper` (bright pass, blurs at 1/4 and 1/8 of the frame, added) or `modern` (Jimenez "
-            "2014, "
-            "energy-conserving)");
+            "`off`, `paper` (bright pass, blurs at 1/4 and 1/8 of the frame, added) or `modern` "
+            "(Jimenez 2014, energy-conserving)");
         bloom.flag = "--bloom", bloom.control = "bloom";
         auto& bloomStrength = s.number(
             "bloomStrength", [](PostOptions & p) -> auto& { return p.settings.bloom.strength; }, 0.0, 10.0,
