@@ -54,7 +54,8 @@ vec4 materialTexel(sampler2D s, int slot) {
 #endif
 }
 
-// Each shadowed light's visibility at this point (1 for the others): the maps' PCSS lookups (shadow.glsl),
+// Each shadowed light's visibility at this point (1 for the others, and for the lights the ground traces at
+// its vertices, whose shadow mesh.vert took into vBounce): the maps' PCSS lookups (shadow.glsl),
 // or (GROUND_VISIBILITY, a flat ground in a still scene) as ground_visibility.frag baked them over the
 // ground, one filtered tap for all of them (1 outside the baked rectangle: no map reaches there), or
 // (SCREEN_VISIBILITY_READ, the object in a still view) as the same pixel's lookups of an earlier frame kept
@@ -63,12 +64,13 @@ void lightVisibility(vec3 geometric, out float visibility[MAX_LIGHTS]) {
     for (int i = 0; i < MAX_LIGHTS; ++i) visibility[i] = 1.0;
 #if defined(GROUND_VISIBILITY)
     vec4 baked = texture(uGroundVisibility, vWorldPos.xz * uGroundUv.xy + uGroundUv.zw);
-    for (int i = 0; i < uShadowCount; ++i) visibility[i] = baked[i];
+    for (int i = 0; i < uShadowCount; ++i) visibility[i] = uTracedLights[i] > 0.5 ? 1.0 : baked[i];
 #elif defined(SCREEN_VISIBILITY_READ)
     vec4 kept = texelFetch(uScreenVisibility, ivec2(gl_FragCoord.xy), 0);
     for (int i = 0; i < uShadowCount; ++i) visibility[i] = kept[i];
 #else
-    for (int i = 0; i < uShadowCount; ++i) visibility[i] = shadowVisibility(i, vWorldPos, geometric);
+    for (int i = 0; i < uShadowCount; ++i)
+        if (!(uTracedLights[i] > 0.5)) visibility[i] = shadowVisibility(i, vWorldPos, geometric);
 #endif
 #ifdef SCREEN_VISIBILITY_WRITE
     oVisibility = vec4(visibility[0], visibility[1], visibility[2], visibility[3]);

@@ -104,6 +104,8 @@ gpu::VertexArray meshVertexArray(GLuint vertices, GLuint indices) {
     glVertexArrayAttribBinding(id, 7, 2);
     glVertexArrayAttribFormat(id, 8, 3, GL_FLOAT, GL_FALSE, 0);
     glVertexArrayAttribBinding(id, 8, 3);
+    glVertexArrayAttribFormat(id, 9, 4, GL_FLOAT, GL_FALSE, 0);
+    glVertexArrayAttribBinding(id, 9, 4);
     return vao;
 }
 

@@ -37,8 +37,14 @@ void GroundReceiver::set(std::optional<GroundPlane> ground) {
         const float third = glm::length(glm::cross(b - a, c - a)) / 6.0f;
         for (int k = 0; k < 3; ++k) mArea[plane.indices[t + static_cast<std::size_t>(k)]] += third;
     }
+    double areaSum = 0.0;
+    for (float a : mArea) areaSum += a;
+    mSpacing =
+        static_cast<float>(std::sqrt(areaSum / static_cast<double>(std::max<std::size_t>(1, mArea.size()))));
     mAo.assign(plane.positions.size(), 1.0f);
     mUniformAo = mAo;
+    mLightVisibility.assign(plane.positions.size(), glm::vec4(1.0f));
+    mLightsDirty = true;
     mSeen.assign(static_cast<std::size_t>(kSkyBins) * mAo.size(), 0.0f);
     mBlocked = mSeen;
     mAoDirty = true;
@@ -54,7 +60,73 @@ void GroundReceiver::set(std::optional<GroundPlane> ground) {
     mAoBuffer = gpu::createBuffer(mAo.size() * sizeof(float), mAo.data(), GL_DYNAMIC_STORAGE_BIT);
     glVertexArrayVertexBuffer(mVao.id(), 1, mAoBuffer.id(), 0, sizeof(float));
     glEnableVertexArrayAttrib(mVao.id(), 3);
+    // Attribute 9: the traced lights' visibility (traceLights).
+    mLightBuffer = gpu::createBuffer(mLightVisibility.size() * sizeof(glm::vec4), mLightVisibility.data(),
+                                     GL_DYNAMIC_STORAGE_BIT);
+    glVertexArrayVertexBuffer(mVao.id(), 4, mLightBuffer.id(), 0, sizeof(glm::vec4));
+    glEnableVertexArrayAttrib(mVao.id(), 9);
     gpu::checkGlError("Renderer::setGround");
+}
+
+bool GroundReceiver::tracesLight(double halfAngle, float objectRadius) const {
+    return mGround && 2.0 * objectRadius * std::tan(std::min(halfAngle, 1.5)) >= 2.0 * mSpacing;
+}
+
+void GroundReceiver::setTracedLights(std::vector<std::vector<glm::vec3>> directions) {
+    if (directions.size() > static_cast<std::size_t>(kMaxShadowedLights))
+        directions.resize(static_cast<std::size_t>(kMaxShadowedLights));
+    if (directions == mTraced) return;
+    mTraced = std::move(directions);
+    mLightsDirty = true;
+}
+
+glm::vec4 GroundReceiver::tracedLights() const {
+    glm::vec4 mask(0.0f);
+    for (std::size_t i = 0; i < mTraced.size(); ++i)
+        mask[static_cast<int>(i)] = mTraced[i].empty() ? 0.0f : 1.0f;
+    return mask;
+}
+
+void GroundReceiver::traceLights(const ao::Surfels* surfels, glm::vec3 centre, float radius) {
+    mLightsDirty = false;
+    mLightVisibility.assign(mLocal.size(), glm::vec4(1.0f));
+    std::vector<glm::vec3> points, normals;
+    const std::vector<std::size_t> which = surfels && !surfels->empty()
+                                               ? nearVertices(centre, radius, points, normals)
+                                               : std::vector<std::size_t>{};
+    for (std::size_t l = 0; l < mTraced.size(); ++l) {
+        const std::vector<glm::vec3>& dirs = mTraced[l];
+        if (dirs.empty() || which.empty()) continue;
+        // Each vertex's rays along the light's shape, from the point the AO's rays leave; each counts its
+        // share of the light times its cosine at the vertex (the shape's directions are equal shares).
+        // Only the rays that pass within the object's bounding sphere are cast; the rest are seen.
+        std::vector<glm::vec3> from, along;
+        std::vector<std::size_t> cast;  // (vertex, direction) as k * dirs.size() + j
+        for (std::size_t k = 0; k < which.size(); ++k)
+            for (std::size_t j = 0; j < dirs.size(); ++j) {
+                const glm::vec3 o = points[k] + 1e-5f * normals[k], toCentre = centre - o;
+                const float along_ = glm::dot(toCentre, dirs[j]);
+                if (glm::dot(normals[k], dirs[j]) <= 0.0f ||
+                    glm::dot(toCentre, toCentre) - std::max(0.0f, along_) * std::max(0.0f, along_) >
+                        radius * radius)
+                    continue;
+                from.push_back(o), along.push_back(dirs[j]), cast.push_back(k * dirs.size() + j);
+            }
+        std::vector<float> seen(which.size() * dirs.size(), 1.0f);
+        const std::vector<float> hits = ao::rayTracedVisibility(*surfels, from, along);
+        for (std::size_t r = 0; r < cast.size(); ++r) seen[cast[r]] = hits[r];
+        for (std::size_t k = 0; k < which.size(); ++k) {
+            double lit = 0.0, all = 0.0;
+            for (std::size_t j = 0; j < dirs.size(); ++j) {
+                const double c = std::max(0.0f, glm::dot(normals[k], dirs[j]));
+                lit += c * seen[k * dirs.size() + j], all += c;
+            }
+            if (all > 0.0) mLightVisibility[which[k]][static_cast<int>(l)] = static_cast<float>(lit / all);
+        }
+    }
+    glNamedBufferSubData(mLightBuffer.id(), 0,
+                         static_cast<GLsizeiptr>(mLightVisibility.size() * sizeof(glm::vec4)),
+                         mLightVisibility.data());
 }
 
 glm::mat4 GroundReceiver::model(glm::vec3 objectCentre) const {
@@ -89,7 +161,9 @@ std::vector<std::size_t> GroundReceiver::nearVertices(glm::vec3 centre, float ra
 }
 
 void GroundReceiver::computeAo(const ao::Surfels* surfels, glm::vec3 centre, float radius) {
-    if (!mGround || !mAoDirty) return;
+    if (!mGround) return;
+    if (mAoDirty || mLightsDirty) traceLights(surfels, centre, radius);
+    if (!mAoDirty) return;
     mAoDirty = false;
     mBounceDirty = true;  // (its blocked part of the sky)
     constexpr auto kBins = static_cast<std::size_t>(kSkyBins);
@@ -152,25 +226,42 @@ glm::vec3 GroundReceiver::albedo(glm::vec3 above, glm::vec3 below) const {
 
 namespace {
 
-// The share of a light's cap a ground point sees past the object: 16 rays over the cap (equal solid
-// angles: a Fibonacci spiral in cos theta and phi about its axis) against the surfels' discs.
-float capVisibility(const ao::Surfels& surfels, const ao::SurfelTree& tree, glm::vec3 origin, glm::vec3 axis,
-                    float cosHalfAngle) {
-    constexpr int kRays = 16;
+// `count` directions over a cap (equal solid angles: a Fibonacci spiral in cos theta and phi about its axis).
+std::vector<glm::vec3> capDirections(glm::vec3 axis, float cosHalfAngle, int count) {
     const glm::vec3 helper =
         std::abs(axis.y) < 0.9f ? glm::vec3(0.0f, 1.0f, 0.0f) : glm::vec3(1.0f, 0.0f, 0.0f);
     const glm::vec3 t = glm::normalize(glm::cross(helper, axis)), b = glm::cross(axis, t);
-    int seen = 0;
-    for (int k = 0; k < kRays; ++k) {
-        const float c = 1.0f - (k + 0.5f) / kRays * (1.0f - cosHalfAngle);
+    std::vector<glm::vec3> dirs;
+    for (int k = 0; k < count; ++k) {
+        const float c =
+            1.0f - (static_cast<float>(k) + 0.5f) / static_cast<float>(count) * (1.0f - cosHalfAngle);
         const float sn = std::sqrt(std::max(0.0f, 1.0f - c * c)), phi = 2.39996323f * static_cast<float>(k);
-        const glm::vec3 d = c * axis + sn * (std::cos(phi) * t + std::sin(phi) * b);
-        seen += ao::discVisibilityFrom(surfels, tree, origin, d) > 0.0f ? 1 : 0;
+        dirs.push_back(c * axis + sn * (std::cos(phi) * t + std::sin(phi) * b));
     }
+    return dirs;
+}
+
+// The share of a light's cap a ground point sees past the object: 16 rays over the cap against the
+// surfels' discs.
+float capVisibility(const ao::Surfels& surfels, const ao::SurfelTree& tree, glm::vec3 origin, glm::vec3 axis,
+                    float cosHalfAngle) {
+    constexpr int kRays = 16;
+    int seen = 0;
+    for (const glm::vec3& d : capDirections(axis, cosHalfAngle, kRays))
+        seen += ao::discVisibilityFrom(surfels, tree, origin, d) > 0.0f ? 1 : 0;
     return static_cast<float>(seen) / kRays;
 }
 
 }  // namespace
+
+std::vector<glm::vec3> GroundReceiver::lightDirections(const sh::Light& light, const glm::mat3& toWorld) {
+    std::vector<glm::vec3> dirs =
+        light.shape.empty() ? capDirections(light.direction, static_cast<float>(std::cos(light.halfAngle())),
+                                            sh::kShapeSamples)
+                            : light.shape;
+    for (glm::vec3& d : dirs) d = glm::normalize(toWorld * d);
+    return dirs;
+}
 
 std::vector<glm::vec3> GroundReceiver::lightOnObject(const ao::Surfels& surfels, const ao::SurfelTree& tree,
                                                      std::span<const float> accessibility,

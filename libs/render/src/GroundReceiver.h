@@ -5,7 +5,9 @@
 // with the sky's light (the residual environment), the share of the vertex's irradiance from it that the
 // object leaves: the rays are counted per region of directions (kSkyBins), seen and blocked, and weighed by
 // the sky's mean light in each region, so that a new sky or rotation costs no rays; without a sky, the
-// uniform (cosine-weighted) accessibility.
+// uniform (cosine-weighted) accessibility. A shadowed light too wide for its shadow maps to be needed (its
+// penumbra spans several vertices: tracesLight) is ray traced at the vertices too, along its shape (the
+// probe's own texels: sh::Light::shape), and the ground takes that visibility instead of the maps'.
 
 #include <optional>
 #include <span>
@@ -76,6 +78,23 @@ class GroundReceiver {
     std::vector<glm::vec3> lightOnObject(const ao::Surfels& surfels, const ao::SurfelTree& tree,
                                          std::span<const float> accessibility, const SkyLight& sky,
                                          glm::vec3 centre, float radius) const;
+    /// Whether the ground ray traces a light of this half-angle (radians) under an object of this bounding
+    /// radius instead of taking its shadow maps' PCSS: when the penumbra one radius behind the object,
+    /// 2 r tan s, spans at least two of the ground's vertex spacings, so that the vertices resolve it. Those
+    /// penumbrae are wide; PCSS takes one mean blocker depth for its whole filter, which for a low, wide
+    /// source (a window) under a tall object spreads the shadow and moves it away from the object.
+    bool tracesLight(double halfAngle, float objectRadius) const;
+    /// The shadowed lights the ground ray traces (index: the shadow map's; at most kMaxShadowedLights),
+    /// each its shape's directions (world axes; empty: that light keeps its maps). A change is ray traced
+    /// at the next computeAo.
+    void setTracedLights(std::vector<std::vector<glm::vec3>> directions);
+    /// A light's directions for setTracedLights: its shape, or its cap's (64 over equal solid angles) for a
+    /// light without one; `toWorld`: probe -> world axes.
+    static std::vector<glm::vec3> lightDirections(const sh::Light& light, const glm::mat3& toWorld);
+    /// Per shadowed light, 1 where the ground takes its vertices' ray-traced visibility, else 0.
+    glm::vec4 tracedLights() const;
+    /// The per-vertex visibility of the traced lights (grid or proxy order; 1 for the others).
+    const std::vector<glm::vec4>& lightVisibility() const { return mLightVisibility; }
     /// The per-vertex light from the object (grid or proxy order; empty until computed, or none).
     const std::vector<glm::vec3>& bounce() const { return mBounce; }
     /// The per-vertex accessibility (grid or proxy order).
@@ -91,7 +110,7 @@ class GroundReceiver {
                                           std::vector<glm::vec3>& normals) const;
     std::optional<GroundPlane> mGround;
     gpu::VertexArray mVao;
-    gpu::Buffer mVertices, mIndices, mAoBuffer, mBounceBuffer;
+    gpu::Buffer mVertices, mIndices, mAoBuffer, mBounceBuffer, mLightBuffer;
     GLsizei mIndexCount = 0;
     void weigh();
     std::vector<glm::vec3> mLocal, mNormals;  // grid (or proxy) vertices and normals, ground space
@@ -101,6 +120,11 @@ class GroundReceiver {
     std::vector<float> mSeen, mBlocked;  // per vertex and sky region, the share of its rays, and blocked
     std::vector<float> mSky;             // per sky region, its mean luminance (empty: uniform)
     bool mAoDirty = true;
+    std::vector<std::vector<glm::vec3>> mTraced;  // per shadowed light, its directions (world; empty: maps)
+    std::vector<glm::vec4> mLightVisibility;      // per vertex, the traced lights' visibility
+    float mSpacing = 0.0f;                        // the vertices' spacing (the root of their mean area)
+    bool mLightsDirty = true;
+    void traceLights(const ao::Surfels* surfels, glm::vec3 centre, float radius);
     std::vector<glm::vec3> mBounce;  // the object's light, per vertex
     bool mBounceDirty = true;
 };

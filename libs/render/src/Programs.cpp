@@ -85,7 +85,8 @@ MeshProgram::MeshProgram(const gpu::ShaderLibrary& lib, MeshVariant v, Visibilit
       lightDir(program.id(), "uLightDir"),
       lightPower(program.id(), "uLightPower"),
       shadow(program.id()),
-      groundUv(program.id(), "uGroundUv") {}
+      groundUv(program.id(), "uGroundUv"),
+      tracedLights(program.id(), "uTracedLights") {}
 
 GroundVisibilityProgram::GroundVisibilityProgram(const gpu::ShaderLibrary& lib)
     : program(lib.build({"fullscreen.vert", "ground_visibility.frag"})),

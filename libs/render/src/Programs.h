@@ -72,6 +72,7 @@ struct MeshProgram {
     gpu::Uniform<glm::vec3> lightPower;
     ShadowUniforms shadow;
     gpu::Uniform<glm::vec4> groundUv;  // BakedGround: world (x, z) -> the baked texture's uv, xz * xy + zw
+    gpu::Uniform<glm::vec4> tracedLights;  // the ground's ray-traced lights (GroundReceiver::tracedLights)
     MeshProgram(const gpu::ShaderLibrary& lib, MeshVariant variant,
                 VisibilitySource visibility = VisibilitySource::Maps, bool textured = true);
 };

@@ -252,6 +252,17 @@ void Renderer::Impl::computeAo() {
         ground.setSky(ground.plane().environmentShadow ? &environment.residual() : nullptr,
                       environment.toEnv());
     }
+    // The wide shadowed lights the ground ray traces (also when the lights or the object's size changed).
+    if (ground.present() && environment.ready()) {
+        const std::vector<sh::Light>& lights = environment.lights();
+        std::vector<std::vector<glm::vec3>> traced(
+            static_cast<std::size_t>(shadows.count(lights.size(), object)));
+        const glm::mat3 toWorld = glm::transpose(environment.toEnv());
+        for (std::size_t i = 0; i < traced.size(); ++i)
+            if (ground.tracesLight(lights[i].halfAngle(), object.radius()))
+                traced[i] = GroundReceiver::lightDirections(lights[i], toWorld);
+        ground.setTracedLights(std::move(traced));
+    }
     // (Also a ground set after the object's AO.)
     ground.computeAo(object.aoOptions().enabled ? object.surfels() : nullptr, object.centre(),
                      object.radius());
@@ -329,6 +340,7 @@ void Renderer::Impl::setFrameUniforms(const MeshProgram& p, const FrameContext& 
     const std::vector<sh::Light>& lights = environment.lights();
     const int lightCount = static_cast<int>(std::min<std::size_t>(lights.size(), shader::MAX_LIGHTS));
     p.lightCount.set(lightCount);
+    p.tracedLights.set(glm::vec4(0.0f));  // (the ground's, set by drawGround)
     if (lightCount > 0) {
         std::vector<glm::vec4> dirs;
         std::vector<glm::vec3> powers;
@@ -435,6 +447,7 @@ void Renderer::Impl::drawGround(const MeshProgram& p, const FrameContext& ctx) c
     q.specularColor.set(glm::vec3(1.0f));
     bindMaterial(q.material, GpuMaterial{}, false);
     glVertexAttrib3f(7, 0.0f, 0.0f, 0.0f);  // no light from the object (attribute 7 disabled)
+    q.tracedLights.set(ground.tracedLights());
     if (g.catcher) {
         // What is behind (the plate) times the share of light the object leaves the ground; the object,
         // drawn first, hides the ground by depth.

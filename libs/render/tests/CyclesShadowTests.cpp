@@ -17,6 +17,8 @@
 #include <vector>
 
 #include "RenderTestUtil.h"
+#include "arlight/ao/RayTraced.h"
+#include "arlight/ao/Surfels.h"
 #include "arlight/core/Color.h"
 #include "arlight/io/ImageIO.h"
 #include "arlight/render/Scene.h"
@@ -27,6 +29,7 @@ using namespace arlight;
 using namespace arlight::render;
 using arlight::render::testing::compareShading;
 using arlight::render::testing::expectShadingNoWorse;
+using arlight::render::testing::groundPointAt;
 using arlight::render::testing::renderSceneLayers;
 using arlight::render::testing::RenderTest;
 using arlight::render::testing::ShadingFigures;
@@ -111,10 +114,12 @@ struct Recorded {
 // 0.0142, 1.30x / 1.08x / 6.8 px / 0.418 / 0.501 / 0.0608, 1.05x / 0.05x / 0.5 px / 0.058 / 0.071 / 0.0366
 // and 1.26x / 0.67x / 3.8 px / 0.626 / 0.697 / 0.0266. Since 2026-12-17 (evening) the references' catcher has
 // the real ground's albedo as the probe shows it, and the object is Lambertian, as arlight assumes: a bright
-// catcher had lit the object's lower side, which lit the ground under it back. Now, with the ground below
-// the object's horizon in its light (ground.lightsObject):
+// catcher had lit the object's lower side, which lit the ground under it back. With the ground below the
+// object's horizon in its light (ground.lightsObject): 0.79x / 0.61x / 5.4 px / 0.812 / 0.782 / 0.0178 for
+// the apartment. Since 2026-12-18 the ground ray traces its wide lights along their shape
+// (GroundReceiver::tracesLight: the apartment's window):
 const Recorded kRecorded[] = {
-    {"apartment-suzanne", {0.79, 0.61, 5.4, 0.812, 0.782, 0.0178}},
+    {"apartment-suzanne", {0.92, 0.68, 6.1, 0.811, 0.782, 0.0079}},
     {"city-bunny", {0.96, 0.28, 0.8, 0.419, 0.426, 0.0085}},
     {"studio-suzanne", {1.00, 0.04, 0.0, 0.052, 0.052, 0.0063}},
     {"sunset-bunny", {0.99, 0.38, 1.9, 0.626, 0.610, 0.0088}},
@@ -219,4 +224,98 @@ TEST_F(RenderTest, ArObjectAgainstCycles) {
     }
     EXPECT_EQ(scenes, 4);
     EXPECT_GT(gain, 0.0) << "the ground's light brings the object closer to Cycles on the whole";
+}
+
+namespace {
+
+// The catcher's ratio as the object's shadow alone makes it (no light from the object), ray traced: at
+// each ground pixel that neither render covers with the object, 256 cosine-weighted rays (a Fibonacci
+// spiral turned per pixel) against the model's triangles, each carrying the probe's own radiance (no lights
+// extracted, no SH): the share of the ground's irradiance the object leaves it. 1 elsewhere.
+Image<float> rayTracedRatio(const Scene& scene, const ArPasses& got) {
+    const int w = got.shadow.width(), h = got.shadow.height();
+    std::vector<glm::vec3> world;
+    for (const glm::vec3& p : scene.mesh.positions) world.emplace_back(scene.model * glm::vec4(p, 1.0f));
+    const ao::Surfels surfels(world, scene.mesh.indices);
+    const float c = std::cos(-scene.environmentSettings.rotation),
+                s = std::sin(-scene.environmentSettings.rotation);
+    const glm::mat3 toEnv(glm::vec3(c, 0.0f, -s), glm::vec3(0.0f, 1.0f, 0.0f), glm::vec3(s, 0.0f, c));
+    constexpr int kRays = 256;
+    std::vector<glm::vec3> points, dirs;
+    std::vector<glm::ivec2> pixels;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            if (got.object.at(x, y).a > 0.01f) continue;
+            glm::vec3 p;
+            if (!groundPointAt(scene.camera, w, h, x, y, scene.ground->height, p)) continue;
+            pixels.emplace_back(x, y);
+            const float turn =
+                6.2831853f * static_cast<float>((x * 73856093u ^ y * 19349663u) % 1000u) / 1000.0f;
+            for (int k = 0; k < kRays; ++k) {
+                const float u = (k + 0.5f) / kRays, r = std::sqrt(u), phi = 2.39996323f * k + turn;
+                points.push_back(p + glm::vec3(0.0f, 1e-5f, 0.0f));
+                dirs.emplace_back(r * std::cos(phi), std::sqrt(1.0f - u), r * std::sin(phi));
+            }
+        }
+    const std::vector<float> seen = ao::rayTracedVisibility(surfels, points, dirs);
+    Image<float> out(w, h, 1.0f);
+    for (std::size_t i = 0; i < pixels.size(); ++i) {
+        double lit = 0.0, all = 0.0;
+        for (std::size_t k = i * kRays; k < (i + 1) * kRays; ++k) {
+            const double l = luminance(scene.environment.sample(toEnv * dirs[k]));
+            lit += seen[k] * l, all += l;
+        }
+        out.at(pixels[i].x, pixels[i].y) = all > 0.0 ? static_cast<float>(lit / all) : 1.0f;
+    }
+    return out;
+}
+
+// Today's figures (llvmpipe; docs/ar.md#the-shadow-alone-against-ray-tracing): the shadow alone, arlight's
+// against the ray-traced one, in ShadowFigures' measures with the ray-traced ratio as the truth.
+// Before the ground ray traced its wide lights (2026-12-18; 0.97x / 0.4 px / 0.0068 for the apartment, the
+// others the same):
+const Recorded kRecordedAlone[] = {
+    {"apartment-suzanne", {1.00, 0.43, 0.8, 0.559, 0.555, 0.0039}},
+    {"city-bunny", {0.84, 0.32, 2.2, 0.369, 0.528, 0.0291}},
+    {"studio-suzanne", {1.02, 0.04, 2.0, 0.038, 0.065, 0.0541}},
+    {"sunset-bunny", {1.02, 0.37, 1.9, 0.471, 0.497, 0.0072}},
+};
+
+}  // namespace
+
+// The shadow alone (interreflection off: the object reflects no light onto the ground) against ray tracing
+// the probe itself: what arlight's lights, their shadows (maps, or rays along their shape on the ground),
+// the sky's weighed occlusion and its per-vertex interpolation make of the light the object blocks.
+TEST_F(RenderTest, ArShadowAloneAgainstRayTracing) {
+    const fs::path root = fs::path(ARLIGHT_RENDER_TEST_DATA) / "cycles";
+    int scenes = 0;
+    std::printf("%-20s %8s %8s %8s %9s %9s %8s\n", "scene", "taken", "spill", "offset", "darkest", "(traced)",
+                "error");
+    for (const auto& entry : fs::directory_iterator(root)) {
+        if (!fs::exists(entry.path() / "scene.json")) continue;
+        const std::string name = entry.path().filename().string();
+        Scene scene = loadScene(readSceneFile(entry.path() / "scene.json"));
+        ASSERT_TRUE(scene.ground.has_value()) << name;
+        scene.ao.interreflection = 0;
+        Renderer r;
+        const ArPasses got = renderSceneLayers(r, scene);
+        const Image<float> traced = rayTracedRatio(scene, got);
+        ImageRGBA truth(traced.width(), traced.height());
+        for (int y = 0; y < traced.height(); ++y)
+            for (int x = 0; x < traced.width(); ++x)
+                truth.at(x, y) = glm::vec4(glm::vec3(traced.at(x, y)), 0.0f);
+        const ShadowFigures f = compare(truth, got);
+        writeSideBySide("cycles/" + name + "-alone.png", truth, got.shadow);
+        std::printf("%-20s %7.2fx %7.2fx %6.1fpx %9.3f %9.3f %8.4f\n", name.c_str(), f.taken, f.spill,
+                    f.offset, f.darkest, f.darkestTruth, f.error);
+        for (const Recorded& rec : kRecordedAlone) {
+            if (name != rec.scene) continue;
+            EXPECT_LE(std::abs(f.taken - 1.0), std::abs(rec.f.taken - 1.0) + 0.03)
+                << name << ": the light taken";
+            EXPECT_LE(f.offset, rec.f.offset + 1.0) << name << ": the shadow's position";
+            EXPECT_LE(f.error, 1.1 * rec.f.error) << name << ": the mean error";
+        }
+        ++scenes;
+    }
+    EXPECT_EQ(scenes, 4);
 }

@@ -90,6 +90,21 @@ inline glm::ivec2 pixelOfPoint(const Camera& cam, int w, const glm::vec3& p) {
             static_cast<int>(std::floor((0.5f - ndc.y * 0.5f) * static_cast<float>(w)))};
 }
 
+// The point of the plane y = height that pixel (x, y) (row 0 at the top) of a w x h frame shows, if any.
+inline bool groundPointAt(const Camera& cam, int w, int h, int x, int y, float height, glm::vec3& p) {
+    const glm::mat4 inv =
+        glm::inverse(cam.projection(static_cast<float>(w) / static_cast<float>(h)) * cam.view());
+    const glm::vec2 ndc(2.0f * (static_cast<float>(x) + 0.5f) / static_cast<float>(w) - 1.0f,
+                        1.0f - 2.0f * (static_cast<float>(y) + 0.5f) / static_cast<float>(h));
+    const glm::vec4 a = inv * glm::vec4(ndc, -1.0f, 1.0f), b = inv * glm::vec4(ndc, 1.0f, 1.0f);
+    const glm::vec3 o = glm::vec3(a) / a.w, d = glm::vec3(b) / b.w - o;
+    if (!(std::abs(d.y) > 1e-12f)) return false;
+    const float t = (height - o.y) / d.y;
+    if (!(t > 0.0f)) return false;
+    p = o + t * d;
+    return true;
+}
+
 // Ray through pixel (x, y) (row 0 at the top) hits the unit sphere? Gives the normal there.
 inline bool sphereNormalAt(const Camera& cam, int w, int h, int x, int y, glm::vec3& n) {
     const glm::mat4 inv =

@@ -193,6 +193,29 @@ std::optional<Light> regionLight(const envmap::EnvMap& env, const Region& region
     return l;
 }
 
+// kShapeSamples directions of a region's texels, at the quantiles (k + 1/2) / kShapeSamples of its
+// luminance power above `fill` (`power` in all), in the texels' order: the region's light in equal shares.
+std::vector<glm::vec3> regionShape(const envmap::EnvMap& env, const Region& region,
+                                   const std::vector<double>& solid, glm::vec3 fill, double power) {
+    const int w = env.width();
+    std::vector<glm::vec3> shape;
+    shape.reserve(kShapeSamples);
+    double below = 0.0;  // the power of the texels before this one
+    for (int t : region.texels) {
+        const glm::vec3 c = env.image().data()[t];
+        const double share = lum(c - glm::min(c, fill)) * solid[static_cast<std::size_t>(t / w)];
+        glm::vec3 d;
+        env.texelDirection(t % w, t / w, d);
+        while (static_cast<int>(shape.size()) < kShapeSamples &&
+               (static_cast<double>(shape.size()) + 0.5) / kShapeSamples * power < below + share)
+            shape.push_back(d);
+        below += share;
+    }
+    // (Rounding can leave the last quantiles past the sum: they are the last texel's.)
+    while (!shape.empty() && static_cast<int>(shape.size()) < kShapeSamples) shape.push_back(shape.back());
+    return shape;
+}
+
 // Extraction at one threshold factor (times the mean luminance), steps 1-6.
 LightExtraction extractAt(const envmap::EnvMap& env, float factor, const LightOptions& o) {
     LightExtraction out;
@@ -242,7 +265,9 @@ LightExtraction extractAt(const envmap::EnvMap& env, float factor, const LightOp
         const Region& region = regions[static_cast<std::size_t>(c.region)];
         const glm::vec3 fill =
             region.ringWeight > 0.0 ? glm::vec3(region.ring / region.ringWeight) : glm::vec3(out.threshold);
-        // 6. What the region gives up, projected, less the cap that replaces it.
+        // (5.) The region's shape; 6. what it gives up, projected, less the cap that replaces it.
+        Light light = c.light;
+        light.shape = regionShape(env, region, solid, fill, c.luminancePower);
         for (int t : region.texels) {
             residual.data()[t] = glm::min(img.data()[t], fill);
             glm::vec3 d;
@@ -254,7 +279,7 @@ LightExtraction extractAt(const envmap::EnvMap& env, float factor, const LightOp
         }
         const ShCoeffs cap = capProjection(c.light);
         for (std::size_t k = 0; k < 9; ++k) out.capMismatch[k] -= cap[k];
-        out.lights.push_back(c.light);
+        out.lights.push_back(std::move(light));
     }
     out.residual = envmap::EnvMap(residual, envmap::Projection::LatLong);
     return out;

@@ -330,3 +330,46 @@ TEST(Lights, ResidualWithMismatchKeepsTheProbesBandsUpToTwo) {
             EXPECT_NEAR(glm::length(got[k] - want[k]), 0.0, 1e-4 * glm::length(want[0])) << name << " " << k;
     }
 }
+
+TEST(Lights, ALightsShapeIsItsRegionInEqualShares) {
+    // A window: a bright rectangle 40 degrees wide and 10 high in azimuth and elevation, its left half twice
+    // as bright as its right. The cap stands in for it as a disc; its shape must be the rectangle, with
+    // each half's share of the directions its share of the light (2/3 and 1/3).
+    const int w = 512, h = 256;
+    const envmap::EnvMap grid(ImageRGB(w, h), envmap::Projection::LatLong);
+    ImageRGB img(w, h, glm::vec3(1.0f));
+    const float deg = PI_F / 180.0f;
+    const auto inside = [&](const glm::vec3& d, float& azimuth) {
+        azimuth = std::atan2(d.z, d.x);
+        const float elevation = std::asin(std::clamp(d.y, -1.0f, 1.0f));
+        return std::abs(azimuth) < 20.0f * deg && elevation > 10.0f * deg && elevation < 20.0f * deg;
+    };
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            glm::vec3 d;
+            grid.texelDirection(x, y, d);
+            float azimuth = 0.0f;
+            if (inside(d, azimuth)) img.at(x, y) = glm::vec3(azimuth < 0.0f ? 400.0f : 200.0f);
+        }
+    LightOptions o;
+    o.threshold = 8.0f;
+    const LightExtraction x = extractLights(envmap::EnvMap(img, envmap::Projection::LatLong), o);
+    ASSERT_EQ(x.lights.size(), 1u);
+    const std::vector<glm::vec3>& shape = x.lights[0].shape;
+    ASSERT_EQ(shape.size(), static_cast<std::size_t>(kShapeSamples));
+    int left = 0;
+    float lowest = 1.0f, highest = -1.0f, leftmost = 1.0f, rightmost = -1.0f;
+    for (const glm::vec3& d : shape) {
+        float azimuth = 0.0f;
+        EXPECT_TRUE(inside(d, azimuth)) << "a direction outside the window";
+        left += azimuth < 0.0f ? 1 : 0;
+        lowest = std::min(lowest, d.y), highest = std::max(highest, d.y);
+        leftmost = std::min(leftmost, azimuth), rightmost = std::max(rightmost, azimuth);
+    }
+    EXPECT_NEAR(static_cast<double>(left) / kShapeSamples, 2.0 / 3.0, 0.02);
+    // It spans the window (the cap of the same solid angle is 2 x 11.3 degrees across).
+    EXPECT_GT(rightmost - leftmost, 36.0f * deg);
+    EXPECT_GT(std::asin(highest) - std::asin(lowest), 8.0f * deg);
+    // A light made by hand has none: the cap stands in for it.
+    EXPECT_TRUE(Light{}.shape.empty());
+}

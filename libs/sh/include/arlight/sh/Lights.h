@@ -24,6 +24,10 @@
 //      are not a cap between them; they stay in the residual).
 //   5. Regions are kept brightest first (by luminance power), up to `maxLights`, while a region holds at
 //      least `minShare` of the probe's total luminance power and its cap subtends at most `maxSolidAngle`.
+//      Each kept light carries its shape: kShapeSamples directions, each an equal share of the region's
+//      luminance power above its fill (the quantiles of the region's texels, in their order), so that what
+//      needs the light as it is (a window's shadow on the ground: render's GroundReceiver) need not take
+//      the cap for it.
 //   6. The caps' mismatch: the SH projection of the light the regions gave up minus the projection of the
 //      caps that replace it (`capMismatch`, bands 0 to 2). Added to the residual's projection, SH9 keeps the
 //      probe's own bands 0 to 2 exactly, and a cap changes only the bands above them: a bright region that
@@ -51,9 +55,15 @@ struct Light {
     glm::vec3 radiance{0.0f};               ///< probe units (power / solidAngle)
     glm::dvec3 power{0.0};                  ///< integral of radiance over the light's solid angle (RGB)
     int texels = 0;                         ///< texels of the region
+    /// The region as it is (step 5): directions (probe axes), each 1 / size() of its luminance power. Empty
+    /// for a light not extracted from a probe (the cap stands in for it).
+    std::vector<glm::vec3> shape;
     /// Half-angle of the cap (radians).
     double halfAngle() const;
 };
+
+/// Directions in a light's shape (Light::shape).
+inline constexpr int kShapeSamples = 256;
 
 /// Extraction parameters; the defaults are automatic.
 struct LightOptions {
