@@ -116,10 +116,38 @@ bool occluded(const EmbreeScene& e, RTCIntersectContext& ctx, const glm::vec3& o
     return ray.tfar == -std::numeric_limits<float>::infinity();
 }
 
+// Where the ray from `origin` along `dir` first meets a triangle, if it does.
+bool nearestHit(const EmbreeScene& e, RTCIntersectContext& ctx, const glm::vec3& origin, const glm::vec3& dir,
+                float maxDistance, RTCRayHit& rh) {
+    rh = RTCRayHit{};
+    rh.ray.org_x = origin.x, rh.ray.org_y = origin.y, rh.ray.org_z = origin.z;
+    rh.ray.dir_x = dir.x, rh.ray.dir_y = dir.y, rh.ray.dir_z = dir.z;
+    rh.ray.tnear = 0.0f;
+    rh.ray.tfar = maxDistance;
+    rh.ray.mask = 0xFFFFFFFFu;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(e.scene.get(), &ctx, &rh);
+    return rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+}
+
+// Whether a ray along `dir` meets triangle t's front face (its corners in Surfels::triangles' winding).
+bool frontFace(const Surfels& s, std::uint32_t t, const glm::vec3& dir) {
+    const std::uint32_t* c = &s.triangles()[static_cast<std::size_t>(t) * 3];
+    const glm::vec3 face =
+        glm::cross(s.position(c[1]) - s.position(c[0]), s.position(c[2]) - s.position(c[0]));
+    return glm::dot(face, dir) < 0.0f;
+}
+
+// The radiosity at a hit, interpolated from its triangle's corners.
+glm::vec3 hitRadiosity(const Surfels& s, const RayHit& h, std::span<const glm::vec3> radiosity) {
+    const std::uint32_t* c = &s.triangles()[static_cast<std::size_t>(h.triangle) * 3];
+    return (1.0f - h.u - h.v) * radiosity[c[0]] + h.u * radiosity[c[1]] + h.v * radiosity[c[2]];
+}
+
 // Cosine-weighted rays from `count` receivers; receiver(i, origin, normal) gives each one's ray origin
 // (already lifted off its surface) and unit normal.
 template <class Receiver>
-RayTraceResult trace(const EmbreeScene& e, std::size_t count, Receiver&& receiver,
+RayTraceResult trace(const Surfels& s, const EmbreeScene& e, std::size_t count, Receiver&& receiver,
                      const RayTraceSettings& st) {
     RayTraceResult result;
     result.accessibility.assign(count, 1.0f);
@@ -129,6 +157,7 @@ RayTraceResult trace(const EmbreeScene& e, std::size_t count, Receiver&& receive
     if (count == 0 || !e.scene) return result;
     std::atomic<double> totalRays{0.0};
     std::vector<float> stdError(count, 0.0f);
+    std::vector<std::vector<RayHit>> hitsOf(st.recordHits ? count : 0);
     const float g = 1.32471795724474602596f;  // plastic number: the R2 sequence
     const float a1 = 1.0f / g, a2 = 1.0f / (g * g);
     parallelFor(
@@ -148,6 +177,7 @@ RayTraceResult trace(const EmbreeScene& e, std::size_t count, Receiver&& receive
             int cast = 0, hits = 0;
             const std::size_t k = static_cast<std::size_t>(st.bins);
             std::vector<int> all(k, 0), blocked(k, 0);
+            std::vector<RayHit> own;
             const int fixed = st.rays;
             const int batch = 256;
             while (true) {
@@ -158,7 +188,15 @@ RayTraceResult trace(const EmbreeScene& e, std::size_t count, Receiver&& receive
                     u1 -= std::floor(u1);
                     u2 -= std::floor(u2);
                     const glm::vec3 dir = cosineDirection(u1, u2, t, b, nrm);
-                    const bool hit = occluded(e, ctx, origin, dir, st.maxDistance);
+                    bool hit = false;
+                    if (st.recordHits) {
+                        RTCRayHit rh;
+                        hit = nearestHit(e, ctx, origin, dir, st.maxDistance, rh);
+                        if (hit && frontFace(s, rh.hit.primID, dir))
+                            own.push_back({rh.hit.primID, rh.hit.u, rh.hit.v});
+                    } else {
+                        hit = occluded(e, ctx, origin, dir, st.maxDistance);
+                    }
                     hits += hit ? 1 : 0;
                     if (k > 0) {
                         const int bin = st.binOf(dir);
@@ -183,9 +221,17 @@ RayTraceResult trace(const EmbreeScene& e, std::size_t count, Receiver&& receive
                 }
             }
             result.rays[static_cast<std::size_t>(i)] = cast;
+            if (st.recordHits) hitsOf[static_cast<std::size_t>(i)] = std::move(own);
             totalRays.fetch_add(static_cast<double>(cast), std::memory_order_relaxed);
         },
         8);
+    if (st.recordHits) {
+        result.hitStart.assign(1, 0);
+        for (std::vector<RayHit>& h : hitsOf) {
+            result.hits.insert(result.hits.end(), h.begin(), h.end());
+            result.hitStart.push_back(result.hits.size());
+        }
+    }
     result.totalRays = totalRays.load();
     result.maxStandardError = *std::max_element(stdError.begin(), stdError.end());
     return result;
@@ -197,7 +243,7 @@ RayTraceResult rayTracedAccessibility(const Surfels& s, const RayTraceSettings& 
     checkSettings(st);
     const EmbreeScene scene = buildScene(s);
     return trace(
-        scene, scene.scene ? s.size() : 0,
+        s, scene, scene.scene ? s.size() : 0,
         [&](std::size_t i, glm::vec3& origin, glm::vec3& nrm) {
             nrm = s.normal(i);
             const float lift = 1e-3f * std::sqrt(std::max(s.area()[i], 1e-12f) / static_cast<float>(PI_D));
@@ -212,7 +258,7 @@ RayTraceResult rayTracedAccessibilityAt(const Surfels& occluders, std::span<cons
     if (points.size() != normals.size()) throw Error("ao: one normal per receiver point");
     const EmbreeScene scene = buildScene(occluders);
     RayTraceResult r = trace(
-        scene, points.size(),
+        occluders, scene, points.size(),
         [&](std::size_t i, glm::vec3& origin, glm::vec3& nrm) {
             nrm = glm::normalize(normals[i]);
             origin = points[i] + 1e-5f * nrm;
@@ -223,8 +269,25 @@ RayTraceResult rayTracedAccessibilityAt(const Surfels& occluders, std::span<cons
         r.rays.assign(points.size(), 0);
         r.binned.assign(points.size() * static_cast<std::size_t>(st.bins), 0.0f);
         r.binnedBlocked = r.binned;
+        if (st.recordHits) r.hitStart.assign(points.size() + 1, 0);
     }
     return r;
+}
+
+std::vector<glm::vec3> bounceFromHits(const Surfels& s, const RayTraceResult& traced,
+                                      std::span<const glm::vec3> radiosity) {
+    if (radiosity.size() != s.size()) throw Error("ao: one radiosity per surfel");
+    const std::size_t n = traced.rays.size();
+    if (traced.hitStart.size() != n + 1) throw Error("ao: the rays' hits were not recorded");
+    std::vector<glm::vec3> out(n, glm::vec3(0.0f));
+    for (std::size_t i = 0; i < n; ++i) {
+        if (traced.rays[i] == 0) continue;
+        glm::vec3 sum(0.0f);
+        for (std::size_t h = traced.hitStart[i]; h < traced.hitStart[i + 1]; ++h)
+            sum += hitRadiosity(s, traced.hits[h], radiosity);
+        out[i] = sum / static_cast<float>(traced.rays[i]);
+    }
+    return out;
 }
 
 std::vector<glm::vec3> rayTracedBounceAt(const Surfels& s, std::span<const glm::vec3> radiosity,
@@ -236,7 +299,6 @@ std::vector<glm::vec3> rayTracedBounceAt(const Surfels& s, std::span<const glm::
     std::vector<glm::vec3> out(points.size(), glm::vec3(0.0f));
     const EmbreeScene e = buildScene(s);
     if (!e.scene) return out;
-    const auto& tris = s.triangles();
     const float g = 1.32471795724474602596f, a1 = 1.0f / g, a2 = 1.0f / (g * g);
     parallelFor(
         static_cast<std::int64_t>(points.size()),
@@ -254,21 +316,10 @@ std::vector<glm::vec3> rayTracedBounceAt(const Surfels& s, std::span<const glm::
                 u1 -= std::floor(u1);
                 u2 -= std::floor(u2);
                 const glm::vec3 dir = cosineDirection(u1, u2, t, b, n);
-                RTCRayHit rh{};
-                rh.ray.org_x = origin.x, rh.ray.org_y = origin.y, rh.ray.org_z = origin.z;
-                rh.ray.dir_x = dir.x, rh.ray.dir_y = dir.y, rh.ray.dir_z = dir.z;
-                rh.ray.tnear = 0.0f;
-                rh.ray.tfar = std::numeric_limits<float>::infinity();
-                rh.ray.mask = 0xFFFFFFFFu;
-                rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-                rtcIntersect1(e.scene.get(), &ctx, &rh);
-                if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
-                const std::uint32_t* c = &tris[static_cast<std::size_t>(rh.hit.primID) * 3];
-                const glm::vec3 face =
-                    glm::cross(s.position(c[1]) - s.position(c[0]), s.position(c[2]) - s.position(c[0]));
-                if (!(glm::dot(face, dir) < 0.0f)) continue;  // a back face emits nothing
-                const float u = rh.hit.u, v = rh.hit.v;
-                sum += (1.0f - u - v) * radiosity[c[0]] + u * radiosity[c[1]] + v * radiosity[c[2]];
+                RTCRayHit rh;
+                if (!nearestHit(e, ctx, origin, dir, std::numeric_limits<float>::infinity(), rh)) continue;
+                if (!frontFace(s, rh.hit.primID, dir)) continue;  // a back face emits nothing
+                sum += hitRadiosity(s, {rh.hit.primID, rh.hit.u, rh.hit.v}, radiosity);
             }
             out[i] = sum / static_cast<float>(rays);
         },

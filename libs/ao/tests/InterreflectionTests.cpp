@@ -283,10 +283,15 @@ TEST(Interreflection, TheOcclusionsRecordedWalkGivesTheWalkedBounce) {
 }
 
 TEST(Interreflection, TheGroundsBounceAgainstARayTracedOne) {
-    // The object's light onto a ground it stands on (bounceAt, with the ground's accessibility ray traced as
-    // GroundReceiver has it) against Embree gathering the same radiosity from the ground points, 1024 rays a
-    // point: 0.835x and 0.924x of it, 19.8% and 11.3% of error (docs/interreflection.md; with the
-    // occlusion's node spread in the gather too, 0.991x and 1.024x). The test fails when it gets worse.
+    // The object's light onto a ground it stands on against Embree gathering the same radiosity from the
+    // ground points, 1024 rays a point (docs/interreflection.md). Two ways:
+    // - the surfels' gather (bounceAt, with the ground's accessibility ray traced as GroundReceiver has it):
+    //   0.835x and 0.924x of it, 19.8% and 11.3% of error (with the occlusion's node spread in the gather
+    //   too, 0.991x and 1.024x);
+    // - what render's ground does since 2026-12-18: the hits of its own 256 rays a vertex, cast for its
+    //   occlusion (the same directions at every point, counted per sky region), gathered for the radiosity
+    //   (bounceFromHits): 1.002x and 1.001x, 9.4% and 10.7% of error, the noise of 256 rays.
+    // The test fails when either gets worse.
     for (const char* name : {"bunny", "suzanne"}) {
         const io::Mesh mesh = io::readMesh(std::string(ARLIGHT_ASSET_DIR "/models/") + name + ".obj");
         const Surfels s(mesh.positions, mesh.indices);
@@ -313,15 +318,53 @@ TEST(Interreflection, TheGroundsBounceAgainstARayTracedOne) {
         for (std::size_t i = 0; i < s.size(); ++i) radiosity[i] = albedo[i] * (direct[i] + bounce[i]);
         RayTraceSettings rt;
         rt.rays = 256;
+        rt.bins = 8;
+        rt.binOf = [](const glm::vec3& d) {
+            return d.x > 0.0f ? (d.z > 0.0f ? 0 : 1) : (d.z > 0.0f ? 2 : 3);
+        };
+        rt.recordHits = true;
         const RayTraceResult acc = rayTracedAccessibilityAt(s, points, normals, rt);
         const std::vector<glm::vec3> ours =
             bounceAt(s, solved.occlusion.tree(), radiosity, points, normals, acc.accessibility, two);
+        const std::vector<glm::vec3> hits = bounceFromHits(s, acc, radiosity);
         const std::vector<glm::vec3> truth = rayTracedBounceAt(s, radiosity, points, normals, 1024);
         const double ratio = meanOf(ours) / meanOf(truth), err = relativeError(ours, truth);
-        std::printf("%s: the ground's bounce, arlight / Embree %.3f, error %.3f (of the mean)\n", name, ratio,
-                    err);
+        const double hitRatio = meanOf(hits) / meanOf(truth), hitErr = relativeError(hits, truth);
+        std::printf(
+            "%s: the ground's bounce against Embree: the gather %.3f, error %.3f; its rays' hits %.3f, "
+            "error %.3f (of the mean)\n",
+            name, ratio, err, hitRatio, hitErr);
         EXPECT_GT(ratio, std::string(name) == "bunny" ? 0.82 : 0.91) << name;
         EXPECT_LT(ratio, 1.1) << name;
         EXPECT_LT(err, std::string(name) == "bunny" ? 0.21 : 0.125) << name;
+        EXPECT_NEAR(hitRatio, 1.0, 0.02) << name;
+        // (Its error is the rays' noise: 256 a point against 1024.)
+        EXPECT_LT(hitErr, std::min(err, 0.12)) << name;
     }
+    // A point 1 above a wide plane of uniform radiosity B, facing it, takes B times the part of its cosine
+    // hemisphere the plane fills (1 - 1 / (1 + (s/2)^2) for a disc of diameter s; a 1000-wide square is
+    // within 1e-5 of 1). From below, its back faces send nothing.
+    const io::Mesh quad = io::planeGrid(1000.0f, 2);
+    const Surfels q(quad.positions, quad.indices);
+    const glm::vec3 b(0.3f, 0.5f, 0.7f);
+    RayTraceSettings facing;
+    facing.rays = 256;
+    facing.recordHits = true;
+    const std::vector<glm::vec3> above{glm::vec3(0.0f, 1.0f, 0.0f)}, down{glm::vec3(0.0f, -1.0f, 0.0f)};
+    const glm::vec3 e = bounceFromHits(q, rayTracedAccessibilityAt(q, above, down, facing),
+                                       std::vector<glm::vec3>(q.size(), b))[0];
+    EXPECT_NEAR(e.x, b.x, 1e-3f);
+    EXPECT_NEAR(e.z, b.z, 1e-3f);
+    const std::vector<glm::vec3> under{glm::vec3(0.0f, -1.0f, 0.0f)}, upward{glm::vec3(0.0f, 1.0f, 0.0f)};
+    EXPECT_EQ(bounceFromHits(q, rayTracedAccessibilityAt(q, under, upward, facing),
+                             std::vector<glm::vec3>(q.size(), b))[0],
+              glm::vec3(0.0f));
+    // Recorded hits are needed, and one radiosity per surfel.
+    const std::vector<glm::vec3> below{glm::vec3(0.0f, -1.0f, 0.0f)}, up{glm::vec3(0.0f, 1.0f, 0.0f)};
+    EXPECT_THROW(bounceFromHits(q, rayTracedAccessibilityAt(q, below, up), std::vector<glm::vec3>(q.size())),
+                 Error);
+    RayTraceSettings keep;
+    keep.rays = 64;
+    keep.recordHits = true;
+    EXPECT_THROW(bounceFromHits(q, rayTracedAccessibilityAt(q, below, up, keep), {}), Error);
 }

@@ -7,7 +7,7 @@ layout(location = 5) in vec4 aTangent;  // xyz along +u, w: bitangent = w n x t 
 layout(location = 6) in vec4 aColor;    // vertex colour (1 when the mesh has none)
 layout(location = 7) in vec3 aBounce;   // irradiance the object bounces onto itself (0 when off)
 layout(location = 8) in vec3 aGroundLight;  // what the ground under it changes of its light (0 when none)
-layout(location = 9) in vec4 aLightVisibility;  // the ground's: its traced lights' visibility (uTracedLights)
+layout(location = 9) in vec4 aLightHidden;  // the ground's: what the object hides of its traced lights
 uniform mat4 uModel;
 uniform mat3 uNormalMatrix;
 uniform mat4 uViewProj;
@@ -20,10 +20,10 @@ out vec4 vColor;
 out float vAo;
 out vec3 vBounce;
 #include "shading.glsl"
-uniform mat3 uToEnv;
 #ifdef CATCHER
 // The ground's light without the object (shading.glsl: receiverLight): the same at every vertex of a flat
 // ground, so computed here, not per pixel.
+uniform mat3 uToEnv;
 // (The caps packed four components to a vec4: the catcher's outputs stay within the 16 vec4 that GL 4.5
 // promises.)
 flat out vec3 vAmbient;
@@ -40,9 +40,9 @@ void main() {
     vColor = aColor;
     vAo = aAo;
     vBounce = aBounce + aGroundLight;
-    // The ground's traced lights: what the object takes of their caps, at the vertex (the pixels take them
-    // as unshadowed).
-    if (any(greaterThan(uTracedLights, vec4(0.0)))) vBounce -= tracedLightsTaken(uToEnv * normalize(vNormal), aLightVisibility);
+    // The ground's traced lights: what the object takes of them, at the vertex (the pixels take them as
+    // unshadowed).
+    if (any(greaterThan(uTracedLights, vec4(0.0)))) vBounce -= tracedLightsTaken(aLightHidden);
     gl_Position = uViewProj * w;
 #ifdef CATCHER
     vec3 cap[MAX_LIGHTS];

@@ -110,19 +110,16 @@ void receiverLight(vec3 nE, out vec3 ambient, out vec3 cap[MAX_LIGHTS]) {
     }
 }
 
-// The shadowed lights a ground ray traces at its vertices (GroundReceiver::tracesLight): 1 for each whose
-// visibility is the vertex's, taken into the vertex's light (tracedLightsTaken), not the maps'; 0 elsewhere.
+// The shadowed lights a ground ray traces at its vertices (GroundReceiver::tracesLight): 1 for each that the
+// vertex's light takes (tracedLightsTaken) instead of the maps; 0 elsewhere.
 uniform vec4 uTracedLights;
 
-// What the object takes of the traced lights' caps at a vertex of normal nE (environment axes), each light's
-// visibility there in `visibility`.
-vec3 tracedLightsTaken(vec3 nE, vec4 visibility) {
+// What the object takes of the traced lights at a vertex: each light's power times `hidden`, the share of
+// it the vertex's rays along the light's shape found blocked, cosine-weighted (GroundReceiver::lightHidden).
+vec3 tracedLightsTaken(vec4 hidden) {
     vec3 taken = vec3(0.0);
-    for (int i = 0; i < min(uLightCount, MAX_SHADOWS); ++i) {
-        if (!(uTracedLights[i] > 0.5)) continue;
-        float cosS = clamp(1.0 - uLightDir[i].w / (2.0 * PI), -1.0, 1.0);
-        taken += (1.0 - visibility[i]) * uLightPower[i] / uLightDir[i].w * capProjectedSolidAngle(clamp(dot(nE, uLightDir[i].xyz), -1.0, 1.0), cosS);
-    }
+    for (int i = 0; i < min(uLightCount, MAX_SHADOWS); ++i)
+        if (uTracedLights[i] > 0.5) taken += hidden[i] * uLightPower[i];
     return taken;
 }
 

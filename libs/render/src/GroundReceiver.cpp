@@ -43,7 +43,7 @@ void GroundReceiver::set(std::optional<GroundPlane> ground) {
         static_cast<float>(std::sqrt(areaSum / static_cast<double>(std::max<std::size_t>(1, mArea.size()))));
     mAo.assign(plane.positions.size(), 1.0f);
     mUniformAo = mAo;
-    mLightVisibility.assign(plane.positions.size(), glm::vec4(1.0f));
+    mLightHidden.assign(plane.positions.size(), glm::vec4(0.0f));
     mLightsDirty = true;
     mSeen.assign(static_cast<std::size_t>(kSkyBins) * mAo.size(), 0.0f);
     mBlocked = mSeen;
@@ -60,8 +60,8 @@ void GroundReceiver::set(std::optional<GroundPlane> ground) {
     mAoBuffer = gpu::createBuffer(mAo.size() * sizeof(float), mAo.data(), GL_DYNAMIC_STORAGE_BIT);
     glVertexArrayVertexBuffer(mVao.id(), 1, mAoBuffer.id(), 0, sizeof(float));
     glEnableVertexArrayAttrib(mVao.id(), 3);
-    // Attribute 9: the traced lights' visibility (traceLights).
-    mLightBuffer = gpu::createBuffer(mLightVisibility.size() * sizeof(glm::vec4), mLightVisibility.data(),
+    // Attribute 9: what the object hides of the traced lights (traceLights).
+    mLightBuffer = gpu::createBuffer(mLightHidden.size() * sizeof(glm::vec4), mLightHidden.data(),
                                      GL_DYNAMIC_STORAGE_BIT);
     glVertexArrayVertexBuffer(mVao.id(), 4, mLightBuffer.id(), 0, sizeof(glm::vec4));
     glEnableVertexArrayAttrib(mVao.id(), 9);
@@ -89,7 +89,7 @@ glm::vec4 GroundReceiver::tracedLights() const {
 
 void GroundReceiver::traceLights(const ao::Surfels* surfels, glm::vec3 centre, float radius) {
     mLightsDirty = false;
-    mLightVisibility.assign(mLocal.size(), glm::vec4(1.0f));
+    mLightHidden.assign(mLocal.size(), glm::vec4(0.0f));
     std::vector<glm::vec3> points, normals;
     const std::vector<std::size_t> which = surfels && !surfels->empty()
                                                ? nearVertices(centre, radius, points, normals)
@@ -97,8 +97,9 @@ void GroundReceiver::traceLights(const ao::Surfels* surfels, glm::vec3 centre, f
     for (std::size_t l = 0; l < mTraced.size(); ++l) {
         const std::vector<glm::vec3>& dirs = mTraced[l];
         if (dirs.empty() || which.empty()) continue;
-        // Each vertex's rays along the light's shape, from the point the AO's rays leave; each counts its
-        // share of the light times its cosine at the vertex (the shape's directions are equal shares).
+        // Each vertex's rays along the light's shape, from the point the AO's rays leave. The directions are
+        // equal shares of the light's power, so the irradiance the object hides is the power times the mean
+        // over them of the cosine at the vertex where a ray is blocked: the region's own, not its cap's.
         // Only the rays that pass within the object's bounding sphere are cast; the rest are seen.
         std::vector<glm::vec3> from, along;
         std::vector<std::size_t> cast;  // (vertex, direction) as k * dirs.size() + j
@@ -116,17 +117,16 @@ void GroundReceiver::traceLights(const ao::Surfels* surfels, glm::vec3 centre, f
         const std::vector<float> hits = ao::rayTracedVisibility(*surfels, from, along);
         for (std::size_t r = 0; r < cast.size(); ++r) seen[cast[r]] = hits[r];
         for (std::size_t k = 0; k < which.size(); ++k) {
-            double lit = 0.0, all = 0.0;
-            for (std::size_t j = 0; j < dirs.size(); ++j) {
-                const double c = std::max(0.0f, glm::dot(normals[k], dirs[j]));
-                lit += c * seen[k * dirs.size() + j], all += c;
-            }
-            if (all > 0.0) mLightVisibility[which[k]][static_cast<int>(l)] = static_cast<float>(lit / all);
+            double hidden = 0.0;
+            for (std::size_t j = 0; j < dirs.size(); ++j)
+                hidden += std::max(0.0f, glm::dot(normals[k], dirs[j])) * (1.0f - seen[k * dirs.size() + j]);
+            mLightHidden[which[k]][static_cast<int>(l)] =
+                static_cast<float>(hidden / static_cast<double>(dirs.size()));
         }
     }
     glNamedBufferSubData(mLightBuffer.id(), 0,
-                         static_cast<GLsizeiptr>(mLightVisibility.size() * sizeof(glm::vec4)),
-                         mLightVisibility.data());
+                         static_cast<GLsizeiptr>(mLightHidden.size() * sizeof(glm::vec4)),
+                         mLightHidden.data());
 }
 
 glm::mat4 GroundReceiver::model(glm::vec3 objectCentre) const {
@@ -170,6 +170,8 @@ void GroundReceiver::computeAo(const ao::Surfels* surfels, glm::vec3 centre, flo
     mUniformAo.assign(mLocal.size(), 1.0f);
     mSeen.assign(kBins * mLocal.size(), 0.0f);
     mBlocked = mSeen;
+    mHits = {};
+    mHitVertices.clear();
     if (surfels && !surfels->empty()) {
         // Rays from the grid vertices against the object (cosine-weighted, 256 each: a ray is 0.4%), for
         // the vertices near the object's centre; beyond 10 bounding radii a sphere of that radius hides at
@@ -183,35 +185,33 @@ void GroundReceiver::computeAo(const ao::Surfels* surfels, glm::vec3 centre, flo
         st.rays = 256;
         st.bins = kSkyBins;
         st.binOf = skyBin;
-        const ao::RayTraceResult near = ao::rayTracedAccessibilityAt(*surfels, points, normals, st);
+        st.recordHits = true;  // (the object's light onto the ground comes back along them: computeBounce)
+        ao::RayTraceResult near = ao::rayTracedAccessibilityAt(*surfels, points, normals, st);
         for (std::size_t k = 0; k < which.size(); ++k) {
             mUniformAo[which[k]] = near.accessibility[k];
             std::copy_n(&near.binned[kBins * k], kBins, &mSeen[kBins * which[k]]);
             std::copy_n(&near.binnedBlocked[kBins * k], kBins, &mBlocked[kBins * which[k]]);
         }
+        mHits.rays = std::move(near.rays);
+        mHits.hits = std::move(near.hits);
+        mHits.hitStart = std::move(near.hitStart);
+        mHitVertices = which;
     }
     weigh();
 }
 
-void GroundReceiver::computeBounce(const ao::Surfels* surfels, const ao::SurfelTree* tree,
-                                   std::span<const glm::vec3> radiosity, glm::vec3 centre, float radius,
-                                   const ao::InterreflectionSettings& settings) {
+void GroundReceiver::computeBounce(const ao::Surfels* surfels, std::span<const glm::vec3> radiosity) {
     if (!mGround || !mBounceDirty) return;
     mBounceDirty = false;
     mBounce.assign(mLocal.size(), glm::vec3(0.0f));
-    if (!surfels || !tree || surfels->empty() || radiosity.size() != surfels->size()) {
+    if (!surfels || surfels->empty() || radiosity.size() != surfels->size() || mHits.hitStart.empty()) {
         glDisableVertexArrayAttrib(mVao.id(), 7);
         return;
     }
-    // The vertices the rays reached (computeAo): beyond 30 bounding radii the object's light is below
-    // (1/30)^2 of its radiosity.
-    std::vector<glm::vec3> points, normals;
-    const std::vector<std::size_t> which = nearVertices(centre, radius, points, normals);
-    std::vector<float> acc;
-    for (std::size_t i : which) acc.push_back(mUniformAo[i]);
-    const std::vector<glm::vec3> near =
-        ao::bounceAt(*surfels, *tree, radiosity, points, normals, acc, settings);
-    for (std::size_t k = 0; k < which.size(); ++k) mBounce[which[k]] = near[k];
+    // Along the rays computeAo cast (the vertices within 30 bounding radii: beyond, the object's light is
+    // below (1/30)^2 of its radiosity), the radiosity where they met the object's front faces.
+    const std::vector<glm::vec3> near = ao::bounceFromHits(*surfels, mHits, radiosity);
+    for (std::size_t k = 0; k < mHitVertices.size(); ++k) mBounce[mHitVertices[k]] = near[k];
     mBounceBuffer = gpu::createBuffer(mBounce.size() * sizeof(glm::vec3), mBounce.data());
     glVertexArrayVertexBuffer(mVao.id(), 2, mBounceBuffer.id(), 0, sizeof(glm::vec3));
     glEnableVertexArrayAttrib(mVao.id(), 7);

@@ -7,7 +7,8 @@
 // the sky's mean light in each region, so that a new sky or rotation costs no rays; without a sky, the
 // uniform (cosine-weighted) accessibility. A shadowed light too wide for its shadow maps to be needed (its
 // penumbra spans several vertices: tracesLight) is ray traced at the vertices too, along its shape (the
-// probe's own texels: sh::Light::shape), and the ground takes that visibility instead of the maps'.
+// probe's own texels: sh::Light::shape), and the ground takes what the object hides of it from those rays
+// instead of its maps.
 
 #include <optional>
 #include <span>
@@ -15,6 +16,7 @@
 
 #include "Environment.h"
 #include "arlight/ao/Interreflection.h"
+#include "arlight/ao/RayTraced.h"
 #include "arlight/ao/SurfelTree.h"
 #include "arlight/ao/Surfels.h"
 #include "arlight/envmap/EnvMap.h"
@@ -57,13 +59,12 @@ class GroundReceiver {
     /// computeBounce.
     void invalidateBounce() { mBounceDirty = true; }
     bool bounceDirty() const { return mGround && mBounceDirty; }
-    /// The light the object reflects onto the ground (ao::bounceAt from the object's per-surfel radiosity,
-    /// each vertex's blocked part of the sky from its rays) into the vertex array (attribute 7), if
-    /// invalidated; none (0) without `surfels`. A drawn ground adds it to its irradiance, and a catcher's
-    /// ratio to the light it keeps: near a bright object the ratio is above 1, as a path tracer's is.
-    void computeBounce(const ao::Surfels* surfels, const ao::SurfelTree* tree,
-                       std::span<const glm::vec3> radiosity, glm::vec3 centre, float radius,
-                       const ao::InterreflectionSettings& settings);
+    /// The light the object reflects onto the ground, from the object's per-surfel radiosity gathered along
+    /// the rays computeAo cast (ao::bounceFromHits: the radiosity where each ray met a front face), into the
+    /// vertex array (attribute 7), if invalidated; none (0) without `surfels` (those computeAo traced).
+    /// A drawn ground adds it to its irradiance, and a catcher's ratio to the light it keeps: near a bright
+    /// object the ratio is above 1, as a path tracer's is. A new radiosity casts no rays.
+    void computeBounce(const ao::Surfels* surfels, std::span<const glm::vec3> radiosity);
     /// The ground's diffuse albedo: a drawn ground's material; a catcher's, the real ground's as the probe
     /// shows it: the irradiance the probe gives a downward normal over an upward one's (`below`, `above`:
     /// the ground under the probe, lit by the sky above it), per channel, clamped to [0, 1].
@@ -93,8 +94,9 @@ class GroundReceiver {
     static std::vector<glm::vec3> lightDirections(const sh::Light& light, const glm::mat3& toWorld);
     /// Per shadowed light, 1 where the ground takes its vertices' ray-traced visibility, else 0.
     glm::vec4 tracedLights() const;
-    /// The per-vertex visibility of the traced lights (grid or proxy order; 1 for the others).
-    const std::vector<glm::vec4>& lightVisibility() const { return mLightVisibility; }
+    /// Per vertex (grid or proxy order), per traced light, the irradiance the object hides of it over the
+    /// light's power (the mean over its directions of the cosine where a ray is blocked; 0 for the others).
+    const std::vector<glm::vec4>& lightHidden() const { return mLightHidden; }
     /// The per-vertex light from the object (grid or proxy order; empty until computed, or none).
     const std::vector<glm::vec3>& bounce() const { return mBounce; }
     /// The per-vertex accessibility (grid or proxy order).
@@ -121,11 +123,13 @@ class GroundReceiver {
     std::vector<float> mSky;             // per sky region, its mean luminance (empty: uniform)
     bool mAoDirty = true;
     std::vector<std::vector<glm::vec3>> mTraced;  // per shadowed light, its directions (world; empty: maps)
-    std::vector<glm::vec4> mLightVisibility;      // per vertex, the traced lights' visibility
+    std::vector<glm::vec4> mLightHidden;          // per vertex, what the object hides of each (lightHidden)
     float mSpacing = 0.0f;                        // the vertices' spacing (the root of their mean area)
     bool mLightsDirty = true;
     void traceLights(const ao::Surfels* surfels, glm::vec3 centre, float radius);
-    std::vector<glm::vec3> mBounce;  // the object's light, per vertex
+    ao::RayTraceResult mHits;               // computeAo's rays: their count and front-face hits
+    std::vector<std::size_t> mHitVertices;  // the vertex of each of its receivers
+    std::vector<glm::vec3> mBounce;         // the object's light, per vertex
     bool mBounceDirty = true;
 };
 

@@ -269,9 +269,8 @@ void Renderer::Impl::computeAo() {
     // The object's light onto the ground, from its radiosity (with the interreflection).
     if (ground.present() && ground.bounceDirty()) {
         const bool lit = object.hasBounce() && object.aoOptions().enabled;
-        ground.computeBounce(lit ? object.surfels() : nullptr, lit ? &object.bounceTree() : nullptr,
-                             lit ? object.surfelRadiosity() : std::vector<glm::vec3>{}, object.centre(),
-                             object.radius(), object.bounceSettings());
+        ground.computeBounce(lit ? object.surfels() : nullptr,
+                             lit ? object.surfelRadiosity() : std::vector<glm::vec3>{});
         // The ground's light onto the object, as the object leaves the ground (with its AO on).
         const std::vector<float> acc = object.surfelAccessibility();
         if (!acc.empty() && environment.ready())

@@ -117,12 +117,15 @@ struct Recorded {
 // catcher had lit the object's lower side, which lit the ground under it back. With the ground below the
 // object's horizon in its light (ground.lightsObject): 0.79x / 0.61x / 5.4 px / 0.812 / 0.782 / 0.0178 for
 // the apartment. Since 2026-12-18 the ground ray traces its wide lights along their shape
-// (GroundReceiver::tracesLight: the apartment's window):
+// (GroundReceiver::tracesLight: the apartment's window; 0.92x / 0.68x / 6.1 px / 0.811 / 0.782 / 0.0079),
+// and gathers the object's light along its own rays' hits (GroundReceiver::computeBounce; before, the
+// surfels' gather: the other three were 0.96x / 0.28x / 0.8 px / 0.419 / 0.426 / 0.0085, 1.00x / 0.04x /
+// 0.0 px / 0.052 / 0.052 / 0.0063 and 0.99x / 0.38x / 1.9 px / 0.626 / 0.610 / 0.0088):
 const Recorded kRecorded[] = {
-    {"apartment-suzanne", {0.92, 0.68, 6.1, 0.811, 0.782, 0.0079}},
-    {"city-bunny", {0.96, 0.28, 0.8, 0.419, 0.426, 0.0085}},
-    {"studio-suzanne", {1.00, 0.04, 0.0, 0.052, 0.052, 0.0063}},
-    {"sunset-bunny", {0.99, 0.38, 1.9, 0.626, 0.610, 0.0088}},
+    {"apartment-suzanne", {0.91, 0.49, 4.1, 0.812, 0.782, 0.0071}},
+    {"city-bunny", {0.98, 0.28, 0.9, 0.417, 0.426, 0.0075}},
+    {"studio-suzanne", {1.00, 0.02, 0.1, 0.052, 0.052, 0.0068}},
+    {"sunset-bunny", {0.99, 0.31, 1.7, 0.623, 0.610, 0.0084}},
 };
 
 void expectNoWorse(const std::string& name, const ShadowFigures& f) {
@@ -170,13 +173,14 @@ namespace {
 // The object's own pixels in the same scenes (object.exr: Cycles lights it by the probe and by the catcher
 // under it, whose albedo is the real ground's as the probe shows it, shadowed by the object), with the
 // ground's light onto the object (ground.lightsObject) off and on: today's figures (llvmpipe;
-// docs/ar.md#the-grounds-light-onto-the-object).
+// docs/ar.md#the-grounds-light-onto-the-object). Before 2026-12-18, with the object's light onto the ground
+// from the surfels' gather, the apartment's was 0.982x / 2.07% on.
 struct RecordedObject {
     const char* scene;
     ShadingFigures off, on;
 };
 const RecordedObject kRecordedObject[] = {
-    {"apartment-suzanne", {1.149, 0.1460, 0}, {0.982, 0.0207, 0}},
+    {"apartment-suzanne", {1.149, 0.1460, 0}, {0.983, 0.0200, 0}},
     {"city-bunny", {0.975, 0.0339, 0}, {0.987, 0.0262, 0}},
     {"studio-suzanne", {1.071, 0.1518, 0}, {0.975, 0.0580, 0}},
     {"sunset-bunny", {0.990, 0.0264, 0}, {0.983, 0.0267, 0}},

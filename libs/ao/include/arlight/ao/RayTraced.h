@@ -34,6 +34,18 @@ struct RayTraceSettings {
     /// smoothly as an occluder's outline crosses a region.
     int bins = 0;
     std::function<int(const glm::vec3&)> binOf;
+    /// Optional: keep where each receiver's rays first meet a front face (RayTraceResult::hits), so that
+    /// the light the surfaces send back along the same rays can be gathered afterwards, for any radiosity,
+    /// without casting again (bounceFromHits; render's ground). The rays then find the nearest hit
+    /// instead of any.
+    bool recordHits = false;
+};
+
+/// A ray's first meeting with a triangle's front face: the triangle (Surfels::triangles, a third of the
+/// index) and Embree's barycentrics there (the second and third corners' weights).
+struct RayHit {
+    std::uint32_t triangle = 0;
+    float u = 0.0f, v = 0.0f;
 };
 
 struct RayTraceResult {
@@ -44,7 +56,18 @@ struct RayTraceResult {
     /// With RayTraceSettings::bins: per receiver (receiver-major), the share of its rays in each region,
     /// and the share in each region that was blocked.
     std::vector<float> binned, binnedBlocked;
+    /// With RayTraceSettings::recordHits: the front-face hits, receiver-major; receiver i's are
+    /// hits[hitStart[i] .. hitStart[i + 1]) (hitStart has one entry more than there are receivers).
+    std::vector<RayHit> hits;
+    std::vector<std::size_t> hitStart;
 };
+
+/// The light `radiosity` (per surfel) sends a receiver along its recorded rays: the mean over its rays
+/// (RayTraceResult::rays) of the radiosity at each front-face hit, interpolated from the triangle's corners;
+/// what rayTracedBounceAt gives for the same rays. Per receiver of `traced` (cast with recordHits); throws
+/// Error on a size mismatch or a result without hits recorded.
+std::vector<glm::vec3> bounceFromHits(const Surfels& surfels, const RayTraceResult& traced,
+                                      std::span<const glm::vec3> radiosity);
 
 /// Ray-traced accessibility of every surfel against the surfels' own triangles.
 RayTraceResult rayTracedAccessibility(const Surfels& surfels, const RayTraceSettings& settings = {});
