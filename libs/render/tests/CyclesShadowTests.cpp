@@ -23,6 +23,7 @@
 #include "arlight/io/ImageIO.h"
 #include "arlight/render/Scene.h"
 #include "arlight/render/SceneFile.h"
+#include "arlight/sh/Lights.h"
 
 namespace fs = std::filesystem;
 using namespace arlight;
@@ -233,9 +234,12 @@ TEST_F(RenderTest, ArObjectAgainstCycles) {
 namespace {
 
 // The catcher's ratio as the object's shadow alone makes it (no light from the object), ray traced: at
-// each ground pixel that neither render covers with the object, 256 cosine-weighted rays (a Fibonacci
-// spiral turned per pixel) against the model's triangles, each carrying the probe's own radiance (no lights
-// extracted, no SH): the share of the ground's irradiance the object leaves it. 1 elsewhere.
+// each ground pixel that neither render covers with the object, rays against the model's triangles, each
+// carrying the probe's own light: the share of the ground's irradiance the object leaves it (1 elsewhere).
+// The probe is split as the light extraction splits it, so that a small sun is not left to a few random
+// rays: the residual by 256 cosine-weighted rays (a Fibonacci spiral turned per pixel), and each light by
+// rays along its shape (sh::Light::shape: its region's texels in equal shares of its power, each weighed by
+// its cosine). No SH, no cap, no shadow map and no per-vertex value are in it.
 Image<float> rayTracedRatio(const Scene& scene, const ArPasses& got) {
     const int w = got.shadow.width(), h = got.shadow.height();
     std::vector<glm::vec3> world;
@@ -244,7 +248,16 @@ Image<float> rayTracedRatio(const Scene& scene, const ArPasses& got) {
     const float c = std::cos(-scene.environmentSettings.rotation),
                 s = std::sin(-scene.environmentSettings.rotation);
     const glm::mat3 toEnv(glm::vec3(c, 0.0f, -s), glm::vec3(0.0f, 1.0f, 0.0f), glm::vec3(s, 0.0f, c));
+    const sh::LightExtraction split = sh::extractLights(scene.environment, scene.environmentSettings.lights);
+    std::vector<glm::vec3> shapes;  // every light's directions (world), kShapeSamples each
+    std::vector<double> share;      // and the luminance power each carries
+    for (const sh::Light& l : split.lights)
+        for (const glm::vec3& d : l.shape)
+            if ((glm::transpose(toEnv) * d).y > 0.0f)  // (below the ground's horizon: nothing)
+                shapes.push_back(glm::transpose(toEnv) * d),
+                    share.push_back(luminance(glm::vec3(l.power)) / static_cast<double>(l.shape.size()));
     constexpr int kRays = 256;
+    const std::size_t per = kRays + shapes.size();
     std::vector<glm::vec3> points, dirs;
     std::vector<glm::ivec2> pixels;
     for (int y = 0; y < h; ++y)
@@ -257,17 +270,22 @@ Image<float> rayTracedRatio(const Scene& scene, const ArPasses& got) {
                 6.2831853f * static_cast<float>((x * 73856093u ^ y * 19349663u) % 1000u) / 1000.0f;
             for (int k = 0; k < kRays; ++k) {
                 const float u = (k + 0.5f) / kRays, r = std::sqrt(u), phi = 2.39996323f * k + turn;
-                points.push_back(p + glm::vec3(0.0f, 1e-5f, 0.0f));
                 dirs.emplace_back(r * std::cos(phi), std::sqrt(1.0f - u), r * std::sin(phi));
             }
+            dirs.insert(dirs.end(), shapes.begin(), shapes.end());
+            points.insert(points.end(), per, p + glm::vec3(0.0f, 1e-5f, 0.0f));
         }
     const std::vector<float> seen = ao::rayTracedVisibility(surfels, points, dirs);
     Image<float> out(w, h, 1.0f);
     for (std::size_t i = 0; i < pixels.size(); ++i) {
         double lit = 0.0, all = 0.0;
-        for (std::size_t k = i * kRays; k < (i + 1) * kRays; ++k) {
-            const double l = luminance(scene.environment.sample(toEnv * dirs[k]));
-            lit += seen[k] * l, all += l;
+        for (std::size_t k = i * per; k < i * per + kRays; ++k) {
+            const double e = PI * luminance(split.residual.sample(toEnv * dirs[k])) / kRays;
+            lit += seen[k] * e, all += e;
+        }
+        for (std::size_t j = 0; j < shapes.size(); ++j) {
+            const double e = share[j] * std::max(0.0f, shapes[j].y);
+            lit += seen[i * per + kRays + j] * e, all += e;
         }
         out.at(pixels[i].x, pixels[i].y) = all > 0.0 ? static_cast<float>(lit / all) : 1.0f;
     }
@@ -276,13 +294,13 @@ Image<float> rayTracedRatio(const Scene& scene, const ArPasses& got) {
 
 // Today's figures (llvmpipe; docs/ar.md#the-shadow-alone-against-ray-tracing): the shadow alone, arlight's
 // against the ray-traced one, in ShadowFigures' measures with the ray-traced ratio as the truth.
-// Before the ground ray traced its wide lights (2026-12-18; 0.97x / 0.4 px / 0.0068 for the apartment, the
-// others the same):
+// Before the ground ray traced its wide lights (2026-12-18): 0.97x / 0.3 px / 0.0065 for the apartment, the
+// others the same.
 const Recorded kRecordedAlone[] = {
-    {"apartment-suzanne", {1.00, 0.43, 0.8, 0.559, 0.555, 0.0039}},
-    {"city-bunny", {0.84, 0.32, 2.2, 0.369, 0.528, 0.0291}},
-    {"studio-suzanne", {1.02, 0.04, 2.0, 0.038, 0.065, 0.0541}},
-    {"sunset-bunny", {1.02, 0.37, 1.9, 0.471, 0.497, 0.0072}},
+    {"apartment-suzanne", {1.01, 0.43, 0.8, 0.559, 0.558, 0.0034}},
+    {"city-bunny", {1.02, 0.49, 1.2, 0.369, 0.383, 0.0054}},
+    {"studio-suzanne", {1.00, 0.06, 0.1, 0.038, 0.036, 0.0063}},
+    {"sunset-bunny", {1.02, 0.37, 1.9, 0.471, 0.499, 0.0071}},
 };
 
 }  // namespace
