@@ -284,10 +284,15 @@ std::vector<glm::vec3> GroundReceiver::lightOnObject(const ao::Surfels& surfels,
             const glm::vec3 ambient = glm::max(sh::evaluate(sky.irradiance, nEnv), glm::vec3(0.0f));
             glm::vec3 full = ambient, taken = ambient * (1.0f - mAo[v]);
             const glm::vec3 origin = points[k] + 1e-4f * radius * normals[k];
-            for (const sh::Light& l : sky.lights) {
+            for (std::size_t i = 0; i < sky.lights.size(); ++i) {
+                const sh::Light& l = sky.lights[i];
                 const glm::vec3 cap = sh::capIrradiance(l, nEnv);
                 if (!(luminance(cap) > 0.0f)) continue;
                 full += cap;
+                if (i < mTraced.size() && !mTraced[i].empty()) {  // (its shape's rays: traceLights)
+                    taken += glm::vec3(l.power) * mLightHidden[v][static_cast<int>(i)];
+                    continue;
+                }
                 if (tree.nodes().empty()) continue;
                 const auto cosHalf = static_cast<float>(std::cos(l.halfAngle()));
                 taken += cap * (1.0f - capVisibility(surfels, tree, origin, toWorld * l.direction, cosHalf));

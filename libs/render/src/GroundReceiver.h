@@ -73,9 +73,10 @@ class GroundReceiver {
     /// surfel of `surfels`: the probe's ground already lights the object from below, as the ground is
     /// without it; here the ground reflects, albedo times, what the object takes from its irradiance
     /// (the sky it hides, 1 - the vertex's accessibility, and each light's cap where 16 rays within the cap
-    /// meet the surfels) less what the object's light adds (computeBounce's), each ground vertex a disc
-    /// of its area (ao::irradianceFromDiscs; `accessibility` is the surfels'). Negative under the object.
-    /// Zero without a ground or with lightsObject off. Call after computeAo and computeBounce.
+    /// meet the surfels, or a traced light's hidden share: lightHidden) less what the object's light adds
+    /// (computeBounce's), each ground vertex a disc of its area (ao::irradianceFromDiscs; `accessibility` is
+    /// the surfels'). Negative under the object. Zero without a ground or with lightsObject off. Call after
+    /// computeAo and computeBounce.
     std::vector<glm::vec3> lightOnObject(const ao::Surfels& surfels, const ao::SurfelTree& tree,
                                          std::span<const float> accessibility, const SkyLight& sky,
                                          glm::vec3 centre, float radius) const;
