@@ -296,35 +296,17 @@ std::vector<glm::vec3> rayTracedBounceAt(const Surfels& s, std::span<const glm::
     if (radiosity.size() != s.size()) throw Error("ao: one radiosity per surfel");
     if (normals.size() != points.size()) throw Error("ao: one normal per receiver point");
     if (rays < 1) throw Error("ao: ray count must be positive");
-    std::vector<glm::vec3> out(points.size(), glm::vec3(0.0f));
+    // The occlusion's rays (each receiver its own shift of the sequence), their front-face hits kept.
+    RayTraceSettings st;
+    st.rays = rays;
+    st.seed = seed;
+    st.recordHits = true;
     const EmbreeScene e = buildScene(s);
-    if (!e.scene) return out;
-    const float g = 1.32471795724474602596f, a1 = 1.0f / g, a2 = 1.0f / (g * g);
-    parallelFor(
-        static_cast<std::int64_t>(points.size()),
-        [&](std::int64_t ii) {
-            const std::size_t i = static_cast<std::size_t>(ii);
-            const glm::vec3 n = normals[i], origin = points[i];
-            glm::vec3 t, b, sum(0.0f);
-            basis(n, t, b);
-            const float shift1 = hashUnit(static_cast<std::uint32_t>(i) * 2 + seed * 7919u);
-            const float shift2 = hashUnit(static_cast<std::uint32_t>(i) * 2 + 1 + seed * 7919u);
-            RTCIntersectContext ctx;
-            rtcInitIntersectContext(&ctx);
-            for (int k = 1; k <= rays; ++k) {
-                float u1 = shift1 + a1 * static_cast<float>(k), u2 = shift2 + a2 * static_cast<float>(k);
-                u1 -= std::floor(u1);
-                u2 -= std::floor(u2);
-                const glm::vec3 dir = cosineDirection(u1, u2, t, b, n);
-                RTCRayHit rh;
-                if (!nearestHit(e, ctx, origin, dir, std::numeric_limits<float>::infinity(), rh)) continue;
-                if (!frontFace(s, rh.hit.primID, dir)) continue;  // a back face emits nothing
-                sum += hitRadiosity(s, {rh.hit.primID, rh.hit.u, rh.hit.v}, radiosity);
-            }
-            out[i] = sum / static_cast<float>(rays);
-        },
-        8);
-    return out;
+    if (!e.scene) return std::vector<glm::vec3>(points.size(), glm::vec3(0.0f));
+    const RayTraceResult traced = trace(
+        s, e, points.size(),
+        [&](std::size_t i, glm::vec3& origin, glm::vec3& nrm) { origin = points[i], nrm = normals[i]; }, st);
+    return bounceFromHits(s, traced, radiosity);
 }
 
 std::vector<glm::vec3> rayTracedBounce(const Surfels& s, std::span<const glm::vec3> radiosity, int rays,
