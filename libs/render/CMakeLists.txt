@@ -1,7 +1,7 @@
 arlight_add_module(render
   SOURCES src/Camera.cpp src/Shading.cpp src/Scene.cpp src/SceneFile.cpp src/Deformation.cpp src/PlateMatch.cpp
           src/Renderer.cpp src/Environment.cpp src/ObjectMesh.cpp src/GroundReceiver.cpp src/ShadowMaps.cpp
-          src/FrameTargets.cpp src/Plate.cpp src/Programs.cpp src/GlUpload.cpp
+          src/FrameTargets.cpp src/SkyRegions.cpp src/Plate.cpp src/Programs.cpp src/GlUpload.cpp
   PUBLIC_DEPS arlight::sh arlight::envmap arlight::io arlight::ao arlight::post
   PRIVATE_DEPS arlight::gpu arlight::ao_gpu arlight::post_gpu arlight::sh_gpu arlight::envmap_gpu)
 arlight_embed_shaders(arlight_render FILES

@@ -239,6 +239,11 @@ RayTraceResult trace(const Surfels& s, const EmbreeScene& e, std::size_t count, 
 
 }  // namespace
 
+glm::vec3 rayOrigin(const Surfels& s, std::size_t i) {
+    const float lift = 1e-3f * std::sqrt(std::max(s.area()[i], 1e-12f) / static_cast<float>(PI_D));
+    return s.position(i) + lift * s.normal(i);
+}
+
 RayTraceResult rayTracedAccessibility(const Surfels& s, const RayTraceSettings& st) {
     checkSettings(st);
     const EmbreeScene scene = buildScene(s);
@@ -246,8 +251,7 @@ RayTraceResult rayTracedAccessibility(const Surfels& s, const RayTraceSettings& 
         s, scene, scene.scene ? s.size() : 0,
         [&](std::size_t i, glm::vec3& origin, glm::vec3& nrm) {
             nrm = s.normal(i);
-            const float lift = 1e-3f * std::sqrt(std::max(s.area()[i], 1e-12f) / static_cast<float>(PI_D));
-            origin = s.position(i) + lift * nrm;
+            origin = rayOrigin(s, i);
         },
         st);
 }
@@ -313,11 +317,7 @@ std::vector<glm::vec3> rayTracedBounce(const Surfels& s, std::span<const glm::ve
                                        std::uint32_t seed) {
     if (radiosity.size() != s.size()) throw Error("ao: one radiosity per surfel");
     std::vector<glm::vec3> points(s.size()), normals(s.size());
-    for (std::size_t i = 0; i < s.size(); ++i) {
-        const float lift = 1e-3f * std::sqrt(std::max(s.area()[i], 1e-12f) / static_cast<float>(PI_D));
-        normals[i] = s.normal(i);
-        points[i] = s.position(i) + lift * normals[i];
-    }
+    for (std::size_t i = 0; i < s.size(); ++i) normals[i] = s.normal(i), points[i] = rayOrigin(s, i);
     return rayTracedBounceAt(s, radiosity, points, normals, rays, seed);
 }
 

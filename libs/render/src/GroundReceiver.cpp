@@ -45,7 +45,7 @@ void GroundReceiver::set(std::optional<GroundPlane> ground) {
     mUniformAo = mAo;
     mLightHidden.assign(plane.positions.size(), glm::vec4(0.0f));
     mLightsDirty = true;
-    mSeen.assign(static_cast<std::size_t>(kSkyBins) * mAo.size(), 0.0f);
+    mSeen.assign(static_cast<std::size_t>(SkyRegions::kCount) * mAo.size(), 0.0f);
     mBlocked = mSeen;
     mAoDirty = true;
     mBounce.clear();
@@ -166,7 +166,7 @@ void GroundReceiver::computeAo(const ao::Surfels* surfels, glm::vec3 centre, flo
     if (!mAoDirty) return;
     mAoDirty = false;
     mBounceDirty = true;  // (its blocked part of the sky)
-    constexpr auto kBins = static_cast<std::size_t>(kSkyBins);
+    constexpr auto kBins = static_cast<std::size_t>(SkyRegions::kCount);
     mUniformAo.assign(mLocal.size(), 1.0f);
     mSeen.assign(kBins * mLocal.size(), 0.0f);
     mBlocked = mSeen;
@@ -183,8 +183,7 @@ void GroundReceiver::computeAo(const ao::Surfels* surfels, glm::vec3 centre, flo
         const std::vector<std::size_t> which = nearVertices(centre, radius, points, normals);
         ao::RayTraceSettings st;
         st.rays = 256;
-        st.bins = kSkyBins;
-        st.binOf = skyBin;
+        SkyRegions::countIn(st);
         st.recordHits = true;  // (the object's light onto the ground comes back along them: computeBounce)
         ao::RayTraceResult near = ao::rayTracedAccessibilityAt(*surfels, points, normals, st);
         for (std::size_t k = 0; k < which.size(); ++k) {
@@ -313,54 +312,18 @@ std::vector<glm::vec3> GroundReceiver::lightOnObject(const ao::Surfels& surfels,
     return ao::irradianceFromDiscs(surfels, accessibility, e);
 }
 
-int GroundReceiver::skyBin(const glm::vec3& d) {
-    constexpr float kTwoPi = 6.28318531f;
-    float phi = std::atan2(d.z, d.x);
-    if (phi < 0.0f) phi += kTwoPi;
-    const int column = std::min(kSkyColumns - 1, static_cast<int>(phi / kTwoPi * kSkyColumns));
-    const int row = std::clamp(static_cast<int>((d.y + 1.0f) * 0.5f * kSkyRows), 0, kSkyRows - 1);
-    return row * kSkyColumns + column;
-}
-
 void GroundReceiver::setSky(const envmap::EnvMap* residual, const glm::mat3& toEnv) {
-    mSky.clear();
-    if (residual) {
-        // Each region's mean luminance: 8 x 8 equal-area samples (its cells in azimuth and height).
-        constexpr int kSub = 8;
-        mSky.assign(static_cast<std::size_t>(kSkyBins), 0.0f);
-        for (int row = 0; row < kSkyRows; ++row)
-            for (int column = 0; column < kSkyColumns; ++column) {
-                double sum = 0.0;
-                for (int a = 0; a < kSub; ++a)
-                    for (int b = 0; b < kSub; ++b) {
-                        const float y = -1.0f + 2.0f * (row + (b + 0.5f) / kSub) / kSkyRows;
-                        const float phi = 6.28318531f * (column + (a + 0.5f) / kSub) / kSkyColumns;
-                        const float r = std::sqrt(std::max(0.0f, 1.0f - y * y));
-                        sum += luminance(
-                            residual->sample(toEnv * glm::vec3(r * std::cos(phi), y, r * std::sin(phi))));
-                    }
-                mSky[static_cast<std::size_t>(row * kSkyColumns + column)] =
-                    static_cast<float>(sum / (kSub * kSub));
-            }
-    }
+    mSky.set(residual, toEnv);
     if (mGround && !mAoDirty) weigh();
 }
 
 void GroundReceiver::weigh() {
-    mAo = mUniformAo;
-    if (!mSky.empty()) {
-        // Per vertex: the sky's light it would see, and what the object hides of it, region by region.
-        constexpr auto kBins = static_cast<std::size_t>(kSkyBins);
-        for (std::size_t i = 0; i < mAo.size(); ++i) {
-            if (mUniformAo[i] >= 1.0f) continue;
-            double seen = 0.0, hidden = 0.0;
-            for (std::size_t b = 0; b < kBins; ++b) {
-                seen += static_cast<double>(mSeen[kBins * i + b]) * mSky[b];
-                hidden += static_cast<double>(mBlocked[kBins * i + b]) * mSky[b];
-            }
-            if (seen > 0.0) mAo[i] = static_cast<float>(std::clamp(1.0 - hidden / seen, 0.0, 1.0));
-        }
-    }
+    // Per vertex: the sky's light it would see, and what the object hides of it, region by region.
+    constexpr auto kBins = static_cast<std::size_t>(SkyRegions::kCount);
+    mAo.resize(mUniformAo.size());
+    for (std::size_t i = 0; i < mAo.size(); ++i)
+        mAo[i] = mSky.accessibility(std::span(mSeen).subspan(kBins * i, kBins),
+                                    std::span(mBlocked).subspan(kBins * i, kBins), mUniformAo[i]);
     glNamedBufferSubData(mAoBuffer.id(), 0, static_cast<GLsizeiptr>(mAo.size() * sizeof(float)), mAo.data());
 }
 

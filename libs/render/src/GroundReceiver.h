@@ -3,7 +3,7 @@
 // of the real surroundings) that is drawn shaded or, as a shadow catcher, multiplies what is behind it -
 // and its per-vertex accessibility, ray traced against the object's surfels (ao::rayTracedAccessibilityAt):
 // with the sky's light (the residual environment), the share of the vertex's irradiance from it that the
-// object leaves: the rays are counted per region of directions (kSkyBins), seen and blocked, and weighed by
+// object leaves: the rays are counted per region of directions (SkyRegions), seen and blocked, and weighed by
 // the sky's mean light in each region, so that a new sky or rotation costs no rays; without a sky, the
 // uniform (cosine-weighted) accessibility. A shadowed light too wide for its shadow maps to be needed (its
 // penumbra spans several vertices: tracesLight) is ray traced at the vertices too, along its shape (the
@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "Environment.h"
+#include "SkyRegions.h"
 #include "arlight/ao/Interreflection.h"
 #include "arlight/ao/RayTraced.h"
 #include "arlight/ao/SurfelTree.h"
@@ -52,9 +53,6 @@ class GroundReceiver {
     /// The light the occlusion is weighed by: the residual environment (`toEnv`: world direction ->
     /// its direction), or none (nullptr: uniform). Weighs the last rays again (no rays are cast).
     void setSky(const envmap::EnvMap* residual, const glm::mat3& toEnv);
-    /// The regions the sky is weighed in: equal-area cells, kSkyColumns in azimuth by kSkyRows in height.
-    static constexpr int kSkyColumns = 16, kSkyRows = 8, kSkyBins = kSkyColumns * kSkyRows;
-    static int skyBin(const glm::vec3& worldDirection);
     /// The object's radiosity changed: the light it reflects onto the ground is redone at the next
     /// computeBounce.
     void invalidateBounce() { mBounceDirty = true; }
@@ -121,7 +119,7 @@ class GroundReceiver {
     std::vector<float> mAo;
     std::vector<float> mUniformAo;       // the rays' uniform accessibility
     std::vector<float> mSeen, mBlocked;  // per vertex and sky region, the share of its rays, and blocked
-    std::vector<float> mSky;             // per sky region, its mean luminance (empty: uniform)
+    SkyRegions mSky;                     // the sky's light per region (or uniform)
     bool mAoDirty = true;
     std::vector<std::vector<glm::vec3>> mTraced;  // per shadowed light, its directions (world; empty: maps)
     std::vector<glm::vec4> mLightHidden;          // per vertex, what the object hides of each (lightHidden)

@@ -150,6 +150,7 @@ void ObjectMesh::setAo(const AoOptions& options) {
 }
 
 bool ObjectMesh::aoOnGpu() const {
+    if (mAo.rayTraced) return false;
     if (mAo.device != AoDevice::Auto) return mAo.device == AoDevice::Gpu;
     static const bool software = gpu::softwareRenderer();
     return !software;
@@ -159,6 +160,8 @@ void ObjectMesh::computeAo() {
     const GLuint vao = mVao.id();
     if (!mAo.enabled) {
         glDisableVertexArrayAttrib(vao, 3);
+    } else if (mAo.rayTraced) {
+        traceAo();
     } else if (aoOnGpu()) {
         if (!mGpuAo) mGpuAo = std::make_unique<ao::GpuOcclusion>();
         mGpuAo->setSettings(mAo.settings);
@@ -168,14 +171,46 @@ void ObjectMesh::computeAo() {
     } else {
         mCpuAo.setSettings(mAo.settings);
         mCpuAoSurfels = mCpuAo.compute(*mSurfels);
-        mCpuAoValues = mSurfels->toVertices(mCpuAoSurfels);
-        const std::size_t bytes = std::max<std::size_t>(mCpuAoValues.size(), 1) * sizeof(float);
-        mCpuAoBuffer = gpu::createBuffer(bytes, mCpuAoValues.empty() ? nullptr : mCpuAoValues.data());
-        glVertexArrayVertexBuffer(vao, 1, mCpuAoBuffer.id(), 0, sizeof(float));
-        glEnableVertexArrayAttrib(vao, 3);
+        uploadCpuAo();
     }
     mAoDirty = false;
     gpu::checkGlError("Renderer::computeAo");
+}
+
+void ObjectMesh::uploadCpuAo() {
+    const GLuint vao = mVao.id();
+    mCpuAoValues = mSurfels->toVertices(mCpuAoSurfels);
+    const std::size_t bytes = std::max<std::size_t>(mCpuAoValues.size(), 1) * sizeof(float);
+    mCpuAoBuffer = gpu::createBuffer(bytes, mCpuAoValues.empty() ? nullptr : mCpuAoValues.data());
+    glVertexArrayVertexBuffer(vao, 1, mCpuAoBuffer.id(), 0, sizeof(float));
+    glEnableVertexArrayAttrib(vao, 3);
+}
+
+void ObjectMesh::traceAo() {
+    // kObjectRays cosine-weighted rays a surfel against the object's triangles, counted per sky region
+    // (weighed by the sky's light: weighRays), their front-face hits kept for the bounces (computeBounce).
+    ao::RayTraceSettings st;
+    st.rays = kObjectRays;
+    SkyRegions::countIn(st);
+    st.recordHits = true;
+    mRays = ao::rayTracedAccessibility(*mSurfels, st);
+    mRayTree.build(*mSurfels);
+    weighRays();
+}
+
+void ObjectMesh::weighRays() {
+    constexpr auto kBins = static_cast<std::size_t>(SkyRegions::kCount);
+    const std::span<const float> seen(mRays.binned), blocked(mRays.binnedBlocked);
+    mCpuAoSurfels.resize(mRays.accessibility.size());
+    for (std::size_t i = 0; i < mCpuAoSurfels.size(); ++i)
+        mCpuAoSurfels[i] = mSky.accessibility(seen.subspan(kBins * i, kBins),
+                                              blocked.subspan(kBins * i, kBins), mRays.accessibility[i]);
+    uploadCpuAo();
+}
+
+void ObjectMesh::setSky(const envmap::EnvMap* residual, const glm::mat3& toEnv) {
+    mSky.set(residual, toEnv);
+    if (aoRayTraced() && !mAoDirty && mSurfels && mRays.accessibility.size() == mSurfels->size()) weighRays();
 }
 
 std::vector<float> ObjectMesh::readAo() const {
@@ -241,27 +276,33 @@ void ObjectMesh::computeBounce(const SkyLight& light, const std::optional<glm::v
     const ao::Surfels& s = *mSurfels;
     const bool gpu = aoOnGpu();
     // The tree of the AO just computed (refitted to these surfels), on either device.
-    const ao::SurfelTree& tree = gpu ? mGpuAo->tree() : mCpuAo.tree();
+    const ao::SurfelTree& tree = bounceTree();
     // Each surfel's light before the occlusion: the residual's irradiance, and the lights' where a ray
     // toward them leaves the model.
-    const glm::mat3 toWorld = glm::transpose(light.toEnv);
-    std::vector<glm::vec3> env(s.size()), lights(s.size(), glm::vec3(0.0f));
+    mBounceEnv.resize(s.size());
     parallelFor(
         static_cast<std::int64_t>(s.size()),
-        [&](std::int64_t ii) {
-            const auto i = static_cast<std::uint32_t>(ii);
-            const glm::vec3 nEnv = light.toEnv * s.normal(i);
-            env[i] = glm::max(sh::evaluate(light.irradiance, nEnv), glm::vec3(0.0f));
-            for (const sh::Light& l : light.lights)
-                lights[i] +=
-                    sh::capIrradiance(l, nEnv) * ao::discVisibility(s, tree, i, toWorld * l.direction);
+        [&](std::int64_t i) {
+            const glm::vec3 nEnv = light.toEnv * s.normal(static_cast<std::size_t>(i));
+            mBounceEnv[static_cast<std::size_t>(i)] =
+                glm::max(sh::evaluate(light.irradiance, nEnv), glm::vec3(0.0f));
         },
-        64);
+        256);
+    mBounceLights = visibleLights(light, tree);
     const ao::InterreflectionSettings st = bounceSettings();
     mBounceAlbedo = surfelAlbedo(overrideAlbedo);
-    mBounceEnv = std::move(env);
-    mBounceLights = std::move(lights);
-    if (gpu) {
+    if (aoRayTraced()) {
+        // Each bounce's radiosity gathered where the surfels' rays met the object's front faces.
+        std::vector<glm::vec3> radiosity(s.size());
+        mBounceSurfels.assign(s.size(), glm::vec3(0.0f));
+        for (int b = 0; b < st.bounces; ++b) {
+            for (std::size_t i = 0; i < s.size(); ++i)
+                radiosity[i] = mBounceAlbedo[i] *
+                               (mCpuAoSurfels[i] * mBounceEnv[i] + mBounceLights[i] + mBounceSurfels[i]);
+            mBounceSurfels = ao::bounceFromHits(s, mRays, radiosity);
+        }
+        uploadCpuBounce();
+    } else if (gpu) {
         mGpuAo->computeBounce(mBounceAlbedo, mBounceEnv, mBounceLights, st);
         glVertexArrayVertexBuffer(vao, 2, mGpuAo->bounceVertexBuffer(), 0, sizeof(glm::vec4));
     } else {
@@ -270,15 +311,55 @@ void ObjectMesh::computeBounce(const SkyLight& light, const std::optional<glm::v
             direct[i] = mCpuAoSurfels[i] * mBounceEnv[i] + mBounceLights[i];
         mBounceSurfels =
             ao::bounceIrradiance(s, tree, mCpuAoSurfels, direct, mBounceAlbedo, st, &mCpuAo.interactions());
-        const auto& v2s = s.vertexToSurfel();
-        mBounceValues.resize(v2s.size());
-        for (std::size_t v = 0; v < v2s.size(); ++v) mBounceValues[v] = mBounceSurfels[v2s[v]];
-        const std::size_t bytes = std::max<std::size_t>(mBounceValues.size(), 1) * sizeof(glm::vec3);
-        mBounceBuffer = gpu::createBuffer(bytes, mBounceValues.data());
-        glVertexArrayVertexBuffer(vao, 2, mBounceBuffer.id(), 0, sizeof(glm::vec3));
+        uploadCpuBounce();
     }
     glEnableVertexArrayAttrib(vao, 7);
     gpu::checkGlError("Renderer::computeBounce");
+}
+
+void ObjectMesh::uploadCpuBounce() {
+    const auto& v2s = mSurfels->vertexToSurfel();
+    mBounceValues.resize(v2s.size());
+    for (std::size_t v = 0; v < v2s.size(); ++v) mBounceValues[v] = mBounceSurfels[v2s[v]];
+    const std::size_t bytes = std::max<std::size_t>(mBounceValues.size(), 1) * sizeof(glm::vec3);
+    mBounceBuffer = gpu::createBuffer(bytes, mBounceValues.data());
+    glVertexArrayVertexBuffer(mVao.id(), 2, mBounceBuffer.id(), 0, sizeof(glm::vec3));
+}
+
+std::vector<glm::vec3> ObjectMesh::visibleLights(const SkyLight& light, const ao::SurfelTree& tree) const {
+    const ao::Surfels& s = *mSurfels;
+    const glm::mat3 toWorld = glm::transpose(light.toEnv);
+    std::vector<glm::vec3> out(s.size(), glm::vec3(0.0f));
+    if (!aoRayTraced()) {  // a ray toward each light against the other surfels' discs
+        parallelFor(
+            static_cast<std::int64_t>(s.size()),
+            [&](std::int64_t ii) {
+                const auto i = static_cast<std::uint32_t>(ii);
+                const glm::vec3 nEnv = light.toEnv * s.normal(i);
+                for (const sh::Light& l : light.lights)
+                    out[i] +=
+                        sh::capIrradiance(l, nEnv) * ao::discVisibility(s, tree, i, toWorld * l.direction);
+            },
+            64);
+        return out;
+    }
+    // Ray traced: toward each light's centre against the object's triangles, from where the AO's rays leave
+    // (a light below the surfel's tangent plane is not seen, as discVisibility).
+    std::vector<glm::vec3> from, along;
+    std::vector<std::pair<std::size_t, std::size_t>> cast;  // (surfel, light)
+    for (std::size_t i = 0; i < s.size(); ++i)
+        for (std::size_t k = 0; k < light.lights.size(); ++k) {
+            const glm::vec3 d = glm::normalize(toWorld * light.lights[k].direction), n = s.normal(i);
+            if (glm::dot(d, n) <= 0.0f) continue;
+            from.push_back(ao::rayOrigin(s, i));
+            along.push_back(d), cast.emplace_back(i, k);
+        }
+    const std::vector<float> seen = ao::rayTracedVisibility(s, from, along);
+    for (std::size_t r = 0; r < cast.size(); ++r)
+        if (seen[r] > 0.0f)
+            out[cast[r].first] +=
+                sh::capIrradiance(light.lights[cast[r].second], light.toEnv * s.normal(cast[r].first));
+    return out;
 }
 
 ao::InterreflectionSettings ObjectMesh::bounceSettings() const {
@@ -303,6 +384,7 @@ std::vector<glm::vec3> ObjectMesh::surfelRadiosity() const {
 
 std::vector<float> ObjectMesh::surfelAccessibility() const {
     if (!mAo.enabled || !mSurfels || mSurfels->empty()) return {};
+    if (mAo.rayTraced) return mRays.accessibility;  // (unweighed: what the object hides of the ground)
     return aoOnGpu() ? mGpuAo->read() : mCpuAoSurfels;
 }
 

@@ -12,9 +12,11 @@
 
 #include "Environment.h"
 #include "GlUpload.h"
+#include "SkyRegions.h"
 #include "arlight/ao/GpuOcclusion.h"
 #include "arlight/ao/Interreflection.h"
 #include "arlight/ao/Occlusion.h"
+#include "arlight/ao/RayTraced.h"
 #include "arlight/ao/Surfels.h"
 #include "arlight/gpu/Gl.h"
 #include "arlight/io/Mesh.h"
@@ -66,8 +68,15 @@ class ObjectMesh {
 
     void setAo(const AoOptions& options);
     const AoOptions& aoOptions() const { return mAo; }
-    /// Whether AO runs on the GPU with the current options (Auto: not on a software rasteriser).
+    /// Whether AO runs on the GPU with the current options (Auto: not on a software rasteriser; never
+    /// when ray traced).
     bool aoOnGpu() const;
+    /// Whether the occlusion and the interreflection are ray traced (AoOptions::rayTraced, AO on).
+    bool aoRayTraced() const { return mAo.enabled && mAo.rayTraced; }
+    /// The light the ray-traced occlusion is weighed by (AoOptions::rayTraced): the residual environment
+    /// (`toEnv`: world direction -> its direction), or none (nullptr: uniform). Weighs the last rays again
+    /// (no rays are cast); the bounce follows at the next computeBounce.
+    void setSky(const envmap::EnvMap* residual, const glm::mat3& toEnv);
     /// Whether the mesh or the options changed since the last computeAo.
     bool aoDirty() const { return mAoDirty && mSurfels && present(); }
     /// The per-vertex accessibility into the vertex array (attribute 3).
@@ -98,8 +107,11 @@ class ObjectMesh {
     void setGroundLight(std::span<const glm::vec3> perSurfel);
     /// The per-vertex ground light of the last setGroundLight (all 0 when none).
     std::vector<glm::vec3> readGroundLight() const;
-    /// The tree the last computeBounce gathered on (that of the AO's device).
-    const ao::SurfelTree& bounceTree() const { return aoOnGpu() ? mGpuAo->tree() : mCpuAo.tree(); }
+    /// The tree of the surfels' discs as the last computeAo left it (the AO's device's; built for the
+    /// discs alone when ray traced).
+    const ao::SurfelTree& bounceTree() const {
+        return aoRayTraced() ? mRayTree : aoOnGpu() ? mGpuAo->tree() : mCpuAo.tree();
+    }
     /// The interreflection settings of the AO options.
     ao::InterreflectionSettings bounceSettings() const;
 
@@ -152,7 +164,17 @@ class ObjectMesh {
     ao::Occlusion mCpuAo;
     gpu::Buffer mCpuAoBuffer;
     std::vector<float> mCpuAoValues;
-    std::vector<float> mCpuAoSurfels;  // the CPU AO's per-surfel result
+    std::vector<float> mCpuAoSurfels;  // the CPU AO's per-surfel result (ray traced: weighed by the sky)
+    // Ray traced (AoOptions::rayTraced): the rays' counts per sky region and front-face hits, the sky
+    // they are weighed by, and the surfels' disc tree (for the ground's rays toward the lights).
+    void traceAo();
+    void weighRays();
+    std::vector<glm::vec3> visibleLights(const SkyLight& light, const ao::SurfelTree& tree) const;
+    ao::RayTraceResult mRays;
+    SkyRegions mSky;
+    ao::SurfelTree mRayTree;
+    void uploadCpuAo();
+    void uploadCpuBounce();
     // Interreflection: the per-surfel albedo; the CPU result's per-vertex buffer (the GPU keeps its own).
     void computeVertexAlbedo(const io::Mesh& mesh);
     std::vector<glm::vec3> surfelAlbedo(const std::optional<glm::vec3>& overrideAlbedo) const;

@@ -244,6 +244,7 @@ void Renderer::Impl::computeAo() {
         const SkyLight& light = skyLight();
         std::optional<glm::vec3> albedo;
         if (override_) albedo = override_->baseColor * (1.0f - override_->metallic);
+        object.setSky(&environment.residual(), environment.toEnv());
         object.computeBounce(light, albedo);
         ground.invalidateBounce();
     }

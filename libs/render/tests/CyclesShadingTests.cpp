@@ -1,8 +1,9 @@
 // The object's own shading against Cycles: the same probe, model and camera, a Lambertian albedo of 0.8, no
 // ground, path traced by scripts/blender/shading-reference.py (8 bounces; tests/data/cycles-object/NAME/
 // reference.exr: the object's radiance and its coverage). The measures (docs/interreflection.md;
-// RenderTestUtil.h: compareShading), brightness and error, for the interreflection off (arlight before it),
-// and one and two bounces (two is the default).
+// RenderTestUtil.h: compareShading), brightness and error: with the occlusion ray traced (the default,
+// AoOptions::rayTraced) for the interreflection off, one and two bounces (two is the default), and with
+// the surfels' occlusion and two bounces (what a deforming mesh can have every frame).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -28,26 +29,32 @@ using arlight::render::testing::writeSideBySide;
 
 namespace {
 
-// Today's figures (llvmpipe; docs/interreflection.md), bounces 0, 1, 2: the test fails when a change takes a
-// scene further from Cycles than this by more than a margin. Since the tree's nodes count their normals'
-// spread (ao/ShadowTerm.h nodeSpread: the AO against Embree 0.0123 to 0.0051 on the bunny), the frame
-// without interreflection is darker, further from Cycles (which has the bounce), and the default closer.
+// Today's figures (llvmpipe; docs/interreflection.md): the test fails when a change takes a scene further
+// from Cycles than this by more than a margin.
+struct Variant {
+    const char* name;
+    bool rays;
+    int bounces;
+};
+constexpr Variant kVariants[] = {
+    {"rays, no bounce", true, 0}, {"rays, one", true, 1}, {"rays, two", true, 2}, {"surfels, two", false, 2}};
+constexpr int kVariantCount = 4;
 struct Recorded {
     const char* scene;
-    ShadingFigures f[3];
+    ShadingFigures f[kVariantCount];
 };
 const Recorded kRecorded[] = {
-    {"apartment-bunny", {{0.928, 0.0828, 0}, {0.972, 0.0356, 0}, {0.978, 0.0304, 0}}},
-    {"city-suzanne", {{0.925, 0.0864, 0}, {0.968, 0.0559, 0}, {0.978, 0.0506, 0}}},
-    {"studio-bunny", {{0.932, 0.0791, 0}, {0.983, 0.0348, 0}, {0.991, 0.0295, 0}}},
-    {"sunrise-suzanne", {{0.946, 0.0663, 0}, {0.976, 0.0359, 0}, {0.983, 0.0293, 0}}},
-    {"sunset-suzanne", {{0.921, 0.0809, 0}, {0.956, 0.0482, 0}, {0.965, 0.0414, 0}}},
+    {"apartment-bunny", {{0.938, 0.0730, 0}, {0.988, 0.0202, 0}, {0.994, 0.0144, 0}, {0.978, 0.0304, 0}}},
+    {"city-suzanne", {{0.932, 0.0792, 0}, {0.979, 0.0316, 0}, {0.991, 0.0218, 0}, {0.978, 0.0506, 0}}},
+    {"studio-bunny", {{0.939, 0.0727, 0}, {0.992, 0.0262, 0}, {1.001, 0.0225, 0}, {0.991, 0.0295, 0}}},
+    {"sunrise-suzanne", {{0.950, 0.0638, 0}, {0.982, 0.0325, 0}, {0.990, 0.0257, 0}, {0.983, 0.0293, 0}}},
+    {"sunset-suzanne", {{0.939, 0.0652, 0}, {0.979, 0.0273, 0}, {0.989, 0.0193, 0}, {0.965, 0.0414, 0}}},
 };
 
-void expectNoWorse(const std::string& name, int bounces, const ShadingFigures& f) {
+void expectNoWorse(const std::string& name, int variant, const ShadingFigures& f) {
     for (const Recorded& r : kRecorded)
         if (name == r.scene)
-            return expectShadingNoWorse(name + ", " + std::to_string(bounces) + " bounces", f, r.f[bounces]);
+            return expectShadingNoWorse(name + ", " + kVariants[variant].name, f, r.f[variant]);
     ADD_FAILURE() << name << ": no recorded figures for this scene";
 }
 
@@ -57,30 +64,33 @@ TEST_F(RenderTest, ObjectShadingAgainstCycles) {
     const fs::path root = fs::path(ARLIGHT_RENDER_TEST_DATA) / "cycles-object";
     int scenes = 0;
     double gain = 0.0;
-    std::printf("%-18s %22s %22s %22s\n", "scene", "no interreflection", "one bounce", "two bounces");
+    std::printf("%-18s", "scene");
+    for (const Variant& v : kVariants) std::printf(" %21s", v.name);
+    std::printf("\n");
     for (const auto& entry : fs::directory_iterator(root)) {
         if (!fs::exists(entry.path() / "reference.exr")) continue;
         const std::string name = entry.path().filename().string();
         const ImageRGBA truth = io::readImage(entry.path() / "reference.exr");
         Scene scene = loadScene(readSceneFile(entry.path() / "scene.json"));
-        ShadingFigures f[3];
+        ShadingFigures f[kVariantCount];
         ImageRGBA shown;
-        for (int bounces = 0; bounces <= 2; ++bounces) {
-            scene.ao.interreflection = bounces;
+        for (int k = 0; k < kVariantCount; ++k) {
+            scene.ao.rayTraced = kVariants[k].rays;
+            scene.ao.interreflection = kVariants[k].bounces;
             Renderer r;
             const ArPasses got = renderSceneLayers(r, scene);
             ASSERT_EQ(truth.width(), got.object.width());
-            f[bounces] = compareShading(truth, got.object);
-            if (bounces == 1) shown = got.object;
+            f[k] = compareShading(truth, got.object);
+            if (k == 2) shown = got.object;
         }
-        // Cycles left, arlight (one bounce) right, for a look.
+        // Cycles left, arlight (the default) right, for a look.
         writeSideBySide("cycles-object/" + name + ".exr", truth, shown);
         std::printf("%-18s", name.c_str());
         for (const ShadingFigures& g : f) std::printf("   %6.3fx %6.2f%% err", g.brightness, 100.0 * g.error);
-        std::printf("   (%d pixels)\n", f[1].pixels);
-        EXPECT_GT(f[1].pixels, 500) << name;
-        for (int b = 0; b <= 2; ++b) expectNoWorse(name, b, f[b]);
-        gain += std::abs(f[0].brightness - 1.0) - std::abs(f[1].brightness - 1.0);
+        std::printf("   (%d pixels)\n", f[2].pixels);
+        EXPECT_GT(f[2].pixels, 500) << name;
+        for (int k = 0; k < kVariantCount; ++k) expectNoWorse(name, k, f[k]);
+        gain += std::abs(f[0].brightness - 1.0) - std::abs(f[2].brightness - 1.0);
         ++scenes;
     }
     EXPECT_EQ(scenes, 5);

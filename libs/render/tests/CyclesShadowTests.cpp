@@ -121,12 +121,16 @@ struct Recorded {
 // (GroundReceiver::tracesLight: the apartment's window; 0.92x / 0.68x / 6.1 px / 0.811 / 0.782 / 0.0079),
 // and gathers the object's light along its own rays' hits (GroundReceiver::computeBounce; before, the
 // surfels' gather: the other three were 0.96x / 0.28x / 0.8 px / 0.419 / 0.426 / 0.0085, 1.00x / 0.04x /
-// 0.0 px / 0.052 / 0.052 / 0.0063 and 0.99x / 0.38x / 1.9 px / 0.626 / 0.610 / 0.0088):
+// 0.0 px / 0.052 / 0.052 / 0.0063 and 0.99x / 0.38x / 1.9 px / 0.626 / 0.610 / 0.0088). Since the object's
+// occlusion and bounce are ray traced (AoOptions::rayTraced), so is the radiosity it sends the ground
+// (before: 0.91x / 0.49x / 4.1 px / 0.812 / 0.782 / 0.0071, 0.98x / 0.28x / 0.9 px / 0.417 / 0.426 /
+// 0.0075, 1.00x / 0.02x / 0.1 px / 0.052 / 0.052 / 0.0068 and 0.99x / 0.31x / 1.7 px / 0.623 / 0.610 /
+// 0.0084):
 const Recorded kRecorded[] = {
-    {"apartment-suzanne", {0.91, 0.49, 4.1, 0.812, 0.782, 0.0071}},
-    {"city-bunny", {0.98, 0.28, 0.9, 0.417, 0.426, 0.0075}},
-    {"studio-suzanne", {1.00, 0.02, 0.1, 0.052, 0.052, 0.0068}},
-    {"sunset-bunny", {0.99, 0.31, 1.7, 0.623, 0.610, 0.0084}},
+    {"apartment-suzanne", {0.93, 0.49, 3.1, 0.808, 0.782, 0.0059}},
+    {"city-bunny", {0.98, 0.29, 0.7, 0.414, 0.426, 0.0072}},
+    {"studio-suzanne", {1.00, 0.02, 0.0, 0.052, 0.052, 0.0069}},
+    {"sunset-bunny", {1.00, 0.31, 1.7, 0.623, 0.610, 0.0084}},
 };
 
 void expectNoWorse(const std::string& name, const ShadowFigures& f) {
@@ -175,16 +179,18 @@ namespace {
 // under it, whose albedo is the real ground's as the probe shows it, shadowed by the object), with the
 // ground's light onto the object (ground.lightsObject) off and on: today's figures (llvmpipe;
 // docs/ar.md#the-grounds-light-onto-the-object). Before 2026-12-18, with the object's light onto the ground
-// from the surfels' gather, the apartment's was 0.982x / 2.07% on.
+// from the surfels' gather, the apartment's was 0.982x / 2.07% on. Before the object's occlusion and bounce
+// were ray traced (AoOptions::rayTraced): off / on 1.149x 14.60% / 0.983x 2.00%, 0.975x 3.39% / 0.987x
+// 2.62%, 1.071x 15.18% / 0.975x 5.80% and 0.990x 2.64% / 0.983x 2.67%.
 struct RecordedObject {
     const char* scene;
     ShadingFigures off, on;
 };
 const RecordedObject kRecordedObject[] = {
-    {"apartment-suzanne", {1.149, 0.1460, 0}, {0.983, 0.0200, 0}},
-    {"city-bunny", {0.975, 0.0339, 0}, {0.987, 0.0262, 0}},
-    {"studio-suzanne", {1.071, 0.1518, 0}, {0.975, 0.0580, 0}},
-    {"sunset-bunny", {0.990, 0.0264, 0}, {0.983, 0.0267, 0}},
+    {"apartment-suzanne", {1.152, 0.1467, 0}, {0.984, 0.0219, 0}},
+    {"city-bunny", {0.989, 0.0186, 0}, {1.001, 0.0136, 0}},
+    {"studio-suzanne", {1.076, 0.1676, 0}, {0.978, 0.0532, 0}},
+    {"sunset-bunny", {1.007, 0.0118, 0}, {1.000, 0.0103, 0}},
 };
 
 }  // namespace

@@ -1,6 +1,8 @@
 // GPU passes against their CPU references, on a headless context (llvmpipe without a GPU): SH
 // projection, shading, display, ambient occlusion, the post chain.
 #include "RenderTestUtil.h"
+#include "arlight/ao/RayTraced.h"
+#include "arlight/ao/Surfels.h"
 
 using namespace arlight;
 using namespace arlight::render;
@@ -473,11 +475,20 @@ io::Mesh suzanne() {
     return io::readMesh(fs::path(ARLIGHT_ASSET_DIR) / "models" / "suzanne.obj");
 }
 
-std::vector<float> cpuAo(const io::Mesh& mesh, const glm::mat4& model, const ao::Settings& st) {
+std::vector<glm::vec3> worldPositions(const io::Mesh& mesh, const glm::mat4& model) {
     std::vector<glm::vec3> world(mesh.positions.size());
     for (std::size_t i = 0; i < world.size(); ++i)
         world[i] = glm::vec3(model * glm::vec4(mesh.positions[i], 1.0f));
-    return ao::vertexAccessibility(world, mesh.indices, st);
+    return world;
+}
+
+std::vector<float> cpuAo(const io::Mesh& mesh, const glm::mat4& model, const ao::Settings& st) {
+    return ao::vertexAccessibility(worldPositions(mesh, model), mesh.indices, st);
+}
+
+// The surfels of a mesh placed by `model` (world space), as the renderer builds them for opaque materials.
+ao::Surfels worldSurfels(const io::Mesh& mesh, const glm::mat4& model) {
+    return ao::Surfels(worldPositions(mesh, model), mesh.indices);
 }
 
 }  // namespace
@@ -494,6 +505,7 @@ TEST_F(RenderTest, AmbientOcclusionGpuAndCpuPathsAgree) {
     for (bool gpu : {true, false}) {
         AoOptions o;
         o.device = gpu ? AoDevice::Gpu : AoDevice::Cpu;
+        o.rayTraced = false;  // (the surfels: RayTracedOcclusion* below test the rays)
         r.setAmbientOcclusion(o);
         r.render(cam);
         images[gpu ? 0 : 1] = r.readHdr();
@@ -601,6 +613,7 @@ TEST_F(RenderTest, InterreflectionIsTheSameOnBothAoDevices) {
     for (AoDevice device : {AoDevice::Cpu, AoDevice::Gpu}) {
         AoOptions o;
         o.device = device;
+        o.rayTraced = false;
         r.setAmbientOcclusion(o);
         r.render(frontCamera());
         perDevice[device == AoDevice::Gpu] = render::RendererInspection(r).readBounce();
@@ -656,6 +669,7 @@ TEST_F(RenderTest, DeformingMeshUpdatesTheOcclusion) {
     // All pairs: the result does not depend on how the tree was refitted, so a fresh solve must match.
     AoOptions o;
     o.settings.method = ao::Method::Pairs;
+    o.rayTraced = false;  // (the rays: RayTracedOcclusionFollowsADeformingMesh)
     r.setAmbientOcclusion(o);
     r.computeAo();
     const std::vector<float> rest = render::RendererInspection(r).readAo();
@@ -673,6 +687,171 @@ TEST_F(RenderTest, DeformingMeshUpdatesTheOcclusion) {
     EXPECT_GT(change, 0.02) << "the occlusion follows the motion";
     EXPECT_LT(maxErr, 1e-4) << "and equals a fresh CPU solve of the moved mesh";
     EXPECT_THROW(r.updateMeshVertices(std::vector<glm::vec3>(3), std::vector<glm::vec3>(3)), Error);
+}
+
+namespace {
+
+// Per surfel, one of its vertices' values (every vertex of a surfel has its value).
+template <class T>
+std::vector<T> perSurfel(const ao::Surfels& s, const std::vector<T>& perVertex) {
+    std::vector<T> out(s.size());
+    const auto& v2s = s.vertexToSurfel();
+    for (std::size_t v = 0; v < v2s.size(); ++v) out[v2s[v]] = perVertex[v];
+    return out;
+}
+
+// `count` cosine-weighted directions about the unit `n` (a Fibonacci spiral in cos^2 theta and phi).
+std::vector<glm::vec3> cosineDirections(glm::vec3 n, int count) {
+    const glm::vec3 helper = std::abs(n.y) < 0.9f ? glm::vec3(0.0f, 1.0f, 0.0f) : glm::vec3(1.0f, 0.0f, 0.0f);
+    const glm::vec3 t = glm::normalize(glm::cross(helper, n)), b = glm::cross(n, t);
+    std::vector<glm::vec3> dirs;
+    for (int k = 0; k < count; ++k) {
+        const float u = (static_cast<float>(k) + 0.5f) / static_cast<float>(count);
+        const float sn = std::sqrt(u), phi = 2.39996323f * static_cast<float>(k);
+        dirs.push_back(std::sqrt(1.0f - u) * n + sn * (std::cos(phi) * t + std::sin(phi) * b));
+    }
+    return dirs;
+}
+
+}  // namespace
+
+TEST_F(RenderTest, RayTracedOcclusionIsWeighedByTheSkysLight) {
+    // AoOptions::rayTraced (the default): each surfel's accessibility is the share of its irradiance from
+    // the residual sky that the model leaves it, counted per sky region. Against a brute force that carries
+    // the residual's own radiance along 1024 cosine-weighted rays a surfel (Embree, no regions), on Suzanne
+    // in park.exr, whose sky is brighter than its ground: weighed, the accessibility is further from the
+    // uniform one than the two disagree with each other.
+    const io::Mesh mesh = suzanne();
+    const glm::mat4 model = glm::scale(glm::mat4(1.0f), glm::vec3(0.5f));
+    Renderer r;
+    r.resize(32, 32, 1);
+    r.setEnvironment(park(), EnvironmentSettings{0.0f, 1.0f, 16, 2, 8, {}});
+    r.setMesh(mesh, model);
+    AoOptions o;
+    EXPECT_TRUE(o.rayTraced);
+    o.interreflection = 0;
+    r.setAmbientOcclusion(o);
+    r.render(frontCamera());
+    const ao::Surfels s = worldSurfels(mesh, model);
+    const std::vector<float> got = perSurfel(s, render::RendererInspection(r).readAo());
+    const envmap::EnvMap& residual = render::RendererInspection(r).residual();
+    ao::RayTraceSettings uniformRays;
+    uniformRays.rays = kObjectRays;
+    const std::vector<float> uniform = ao::rayTracedAccessibility(s, uniformRays).accessibility;
+    constexpr int kRays = 1024;
+    std::vector<glm::vec3> from, along;
+    for (std::size_t i = 0; i < s.size(); ++i)
+        for (const glm::vec3& d : cosineDirections(s.normal(i), kRays))
+            from.push_back(ao::rayOrigin(s, i)), along.push_back(d);
+    const std::vector<float> seen = ao::rayTracedVisibility(s, from, along);
+    double err = 0.0, weighing = 0.0;
+    int occluded = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        double all = 0.0, visible = 0.0;
+        for (int k = 0; k < kRays; ++k) {
+            const std::size_t j = i * kRays + static_cast<std::size_t>(k);
+            const double l = luminance(residual.sample(along[j]));
+            all += l, visible += l * seen[j];
+        }
+        const double want = all > 0.0 ? visible / all : 1.0;
+        if (want > 0.99) continue;
+        ++occluded;
+        err += std::abs(got[i] - want);
+        weighing += std::abs(uniform[i] - want);
+    }
+    ASSERT_GT(occluded, 100);
+    err /= occluded, weighing /= occluded;
+    std::printf(
+        "ray-traced accessibility against a brute force with the sky's light: %.4f mean error "
+        "(uniform: %.4f), over %d occluded surfels\n",
+        err, weighing, occluded);
+    EXPECT_LT(err, 0.02);
+    EXPECT_LT(err, 0.5 * weighing) << "the weighing is what brings it to the brute force";
+}
+
+TEST_F(RenderTest, RayTracedInterreflectionMatchesAnIndependentRayTrace) {
+    // The ray-traced bounces (each gathered where the surfels' 256 rays met a front face) against two
+    // bounces of ao::rayTracedBounce with 1024 fresh rays a surfel from the same direct light (no lights
+    // extracted: each surfel's accessibility times the SH irradiance at its normal), albedo 0.8; and
+    // against the surfels' bounce (AoOptions::rayTraced off) from the same.
+    const io::Mesh mesh = suzanne();
+    const glm::mat4 model = glm::scale(glm::mat4(1.0f), glm::vec3(0.5f));
+    Renderer r;
+    r.resize(32, 32, 1);
+    EnvironmentSettings env{0.0f, 1.0f, 16, 2, 8, {}};
+    env.lights.maxLights = 0;
+    r.setEnvironment(park(), env);
+    r.setMesh(mesh, model);
+    r.setMaterialOverride(MaterialOverride{glm::vec3(0.8f), 0.0f, 1.0f, 0.0f});
+    r.render(frontCamera());
+    const ao::Surfels s = worldSurfels(mesh, model);
+    const render::RendererInspection look(r);
+    const std::vector<float> acc = perSurfel(s, look.readAo());
+    const std::vector<glm::vec3> got = perSurfel(s, look.readBounce());
+    sh::ShCoeffs radiance, irradiance;
+    look.readShCoefficients(radiance, irradiance);
+    std::vector<glm::vec3> direct(s.size()), want(s.size(), glm::vec3(0.0f)), radiosity(s.size());
+    for (std::size_t i = 0; i < s.size(); ++i)
+        direct[i] = acc[i] * glm::max(sh::evaluate(irradiance, s.normal(i)), glm::vec3(0.0f));
+    for (int b = 0; b < 2; ++b) {
+        for (std::size_t i = 0; i < s.size(); ++i) radiosity[i] = 0.8f * (direct[i] + want[i]);
+        want = ao::rayTracedBounce(s, radiosity, 1024, 11 + static_cast<std::uint32_t>(b));
+    }
+    AoOptions o;
+    o.rayTraced = false;
+    r.setAmbientOcclusion(o);
+    r.render(frontCamera());
+    const std::vector<glm::vec3> surfels = perSurfel(s, look.readBounce());
+    const auto measure = [&](const std::vector<glm::vec3>& v, double& ratio) {
+        double sumGot = 0.0, sumWant = 0.0, err = 0.0;
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            sumGot += v[i].g, sumWant += want[i].g;
+            err += std::abs(v[i].g - want[i].g);
+        }
+        ratio = sumGot / sumWant;
+        return err / sumWant;
+    };
+    double raysRatio = 0.0, surfelsRatio = 0.0;
+    const double raysErr = measure(got, raysRatio), surfelsErr = measure(surfels, surfelsRatio);
+    std::printf(
+        "ray-traced bounces against 1024 fresh rays: %.3fx, %.1f%% error (the surfels': %.3fx, "
+        "%.1f%%)\n",
+        raysRatio, 100.0 * raysErr, surfelsRatio, 100.0 * surfelsErr);
+    EXPECT_NEAR(raysRatio, 1.0, 0.02);
+    EXPECT_LT(raysErr, 0.12);
+    EXPECT_LT(raysErr, surfelsErr);
+}
+
+TEST_F(RenderTest, RayTracedOcclusionFollowsADeformingMesh) {
+    // Under a sky of one radiance the weighing changes nothing: the accessibility is the rays' own, cast
+    // again for the moved vertices (the same as a fresh ao::rayTracedAccessibility of the moved mesh).
+    io::Mesh torus = io::torus(1.0f, 0.4f, 48, 24);
+    Renderer r;
+    r.resize(32, 32, 1);
+    r.setEnvironment(envmap::EnvMap(ImageRGB(64, 32, glm::vec3(1.0f)), envmap::Projection::LatLong),
+                     EnvironmentSettings{0.0f, 1.0f, 16, 2, 8, {}});
+    r.setMesh(torus, glm::mat4(1.0f));
+    r.render(frontCamera());
+    const std::vector<float> rest = render::RendererInspection(r).readAo();
+    for (auto& p : torus.positions) p = glm::vec3(p.x, p.y + 0.6f * p.x * p.x, p.z);  // bend the ring up
+    io::computeNormals(torus);
+    r.updateMeshVertices(torus.positions, torus.normals);
+    r.render(frontCamera());
+    const std::vector<float> moved = render::RendererInspection(r).readAo();
+    const ao::Surfels s = worldSurfels(torus, glm::mat4(1.0f));
+    ao::RayTraceSettings st;
+    st.rays = kObjectRays;
+    st.bins = 1;  // (counted in regions, every surfel casts the same directions about its normal)
+    st.binOf = [](const glm::vec3&) { return 0; };
+    const std::vector<float> want = s.toVertices(ao::rayTracedAccessibility(s, st).accessibility);
+    ASSERT_EQ(moved.size(), want.size());
+    double change = 0, maxErr = 0;
+    for (std::size_t i = 0; i < moved.size(); ++i) {
+        change = std::max(change, static_cast<double>(std::abs(moved[i] - rest[i])));
+        maxErr = std::max(maxErr, static_cast<double>(std::abs(moved[i] - want[i])));
+    }
+    EXPECT_GT(change, 0.02) << "the occlusion follows the motion";
+    EXPECT_LT(maxErr, 1e-6) << "and equals a fresh ray trace of the moved mesh";
 }
 
 TEST_F(RenderTest, PostChainOnTheFrameMatchesTheCpuReference) {

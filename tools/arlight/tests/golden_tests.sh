@@ -72,8 +72,8 @@ done
 render street
 # Features, one at a time, on the IBL demo.
 render ao-off --demo demo --ao off "${small[@]}"
-render ao-gpu-tree --demo demo --ao-device gpu --ao-method tree --ao-passes 2 "${small[@]}"
-render ao-cpu-pairs --demo demo --ao-device cpu --ao-method pairs --ao-passes 3 "${small[@]}"
+render ao-gpu-tree --demo demo --ao-rays off --ao-device gpu --ao-method tree --ao-passes 2 "${small[@]}"
+render ao-cpu-pairs --demo demo --ao-rays off --ao-device cpu --ao-method pairs --ao-passes 3 "${small[@]}"
 render post-off --demo demo --post off "${small[@]}"
 render bloom-paper --demo demo --post on --bloom paper "${small[@]}"
 render bloom-modern --demo demo --post on --bloom modern --operator aces "${small[@]}"

@@ -69,6 +69,9 @@ struct RayTraceResult {
 std::vector<glm::vec3> bounceFromHits(const Surfels& surfels, const RayTraceResult& traced,
                                       std::span<const glm::vec3> radiosity);
 
+/// Where surfel i's rays leave: its position lifted 1e-3 disc radii along its normal.
+glm::vec3 rayOrigin(const Surfels& surfels, std::size_t i);
+
 /// Ray-traced accessibility of every surfel against the surfels' own triangles.
 RayTraceResult rayTracedAccessibility(const Surfels& surfels, const RayTraceSettings& settings = {});
 

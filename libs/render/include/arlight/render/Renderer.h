@@ -86,8 +86,21 @@ struct AoOptions {
     /// Computed with the AO (and again when the environment changes); needs the AO on. Two by default: the
     /// second brings every Cycles scene closer (docs/interreflection.md) for 1 to 2% of a moving frame.
     int interreflection = 2;
+    /// The occlusion and the interreflection ray traced against the object's own triangles (Embree, on
+    /// the CPU; ao/RayTraced.h) instead of carried by the surfels (`settings` and `device` then unused):
+    /// kObjectRays rays a surfel, counted per region of the sky and weighed by the residual environment's
+    /// light (a surfel loses more where it hides a brighter part of the sky, as GroundPlane::
+    /// environmentShadow does for the ground), and each bounce gathered where the same rays meet the
+    /// object's front faces (ao::bounceFromHits). Cast again whenever the surfels change (the object moved
+    /// or deformed); a new sky or radiosity casts none. Off: Bunnell's surfels, which follow a deforming
+    /// mesh every frame for less (and run on the GPU where there is one). docs/interreflection.md gives both
+    /// against Cycles.
+    bool rayTraced = true;
     bool operator==(const AoOptions&) const = default;
 };
+
+/// Rays a surfel of the object when its occlusion is ray traced (AoOptions::rayTraced).
+inline constexpr int kObjectRays = 256;
 
 /// At most this many lights cast shadows (shading.glsl MAX_SHADOWS).
 inline constexpr int kMaxShadowedLights = 4;
