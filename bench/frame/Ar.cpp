@@ -102,10 +102,10 @@ void printArTable(const gpu::HeadlessContext& context, const nlohmann::ordered_j
                     s["msaa_display_ms"].get<double>(), a / b);
     }
     std::printf(
-        "\n  the light transport held against a path tracer (interreflection, the object's light onto the "
-        "ground, the ground's occlusion weighed by the sky, the ground's light onto the object), against the "
-        "frame without it, in the same "
-        "run:\n");
+        "\n  the light transport held against a path tracer (the object's occlusion and interreflection ray "
+        "traced, its light onto the ground, the ground's occlusion weighed by the sky, the ground's light "
+        "onto "
+        "the object), against the frame without it (the surfels' occlusion alone), in the same run:\n");
     for (const auto& s : sizes) {
         const auto& t = s["light_transport"];
         std::printf(
@@ -207,9 +207,9 @@ nlohmann::ordered_json outputTimes(render::Renderer& r, const render::Scene& sce
 
 namespace {
 
-// The light transport held against a path tracer (the interreflection with the object's light onto the
-// ground, the ground's occlusion weighed by the sky, and the ground's light onto the object) against the
-// frame without them: two renderers,
+// The light transport held against a path tracer (the object's occlusion and interreflection ray traced,
+// its light onto the ground, the ground's occlusion weighed by the sky, and the ground's light onto the
+// object) against the frame without them (the surfels' occlusion alone): two renderers,
 // each keeping its own AO, bounce and maps, their frames taken in turn; still (nothing recomputed) and
 // moving (the AO, the bounce and the ground's rays redone every frame).
 nlohmann::ordered_json lightTransportTimes(const render::Scene& scene, int frames, float dt) {
@@ -218,10 +218,12 @@ nlohmann::ordered_json lightTransportTimes(const render::Scene& scene, int frame
     render::applyScene(on, scene);
     render::AoOptions ao = scene.ao;
     ao.interreflection = 0;
+    ao.rays = render::AoRays::Off;
     off.setAmbientOcclusion(ao);
     off.setGroundEnvironmentShadow(false);
     off.setGroundLightsObject(false);
     ao.interreflection = std::max(1, scene.ao.interreflection);
+    ao.rays = scene.ao.rays;
     on.setAmbientOcclusion(ao);
     on.setGroundEnvironmentShadow(true);
     on.setGroundLightsObject(true);

@@ -339,4 +339,36 @@ std::vector<float> rayTracedVisibility(const Surfels& s, std::span<const glm::ve
     return out;
 }
 
+std::vector<float> rayTracedHiddenShare(const Surfels& s, std::span<const glm::vec3> points,
+                                        std::span<const glm::vec3> normals,
+                                        std::span<const glm::vec3> directions, const glm::vec4* bound) {
+    if (points.size() != normals.size()) throw Error("ao: one normal per receiver");
+    std::vector<float> out(points.size(), 0.0f);
+    const EmbreeScene e = buildScene(s);
+    if (!e.scene || directions.empty()) return out;
+    const auto passes = [&](glm::vec3 o, glm::vec3 d) {  // (a ray that misses the bound meets nothing)
+        if (!bound) return true;
+        const glm::vec3 toCentre = glm::vec3(*bound) - o;
+        const float along = std::max(0.0f, glm::dot(toCentre, d));
+        return glm::dot(toCentre, toCentre) - along * along <= bound->w * bound->w;
+    };
+    parallelFor(
+        static_cast<std::int64_t>(points.size()),
+        [&](std::int64_t k) {
+            RTCIntersectContext ctx;
+            rtcInitIntersectContext(&ctx);
+            const auto i = static_cast<std::size_t>(k);
+            double hidden = 0.0;
+            for (const glm::vec3& d : directions) {
+                const float c = glm::dot(normals[i], d);
+                if (c > 0.0f && passes(points[i], d) &&
+                    occluded(e, ctx, points[i], d, std::numeric_limits<float>::infinity()))
+                    hidden += c;
+            }
+            out[i] = static_cast<float>(hidden / static_cast<double>(directions.size()));
+        },
+        16);
+    return out;
+}
+
 }  // namespace arlight::ao

@@ -535,6 +535,39 @@ TEST(RayTraced, BinnedRaysCountTheCapWhereItIs) {
     EXPECT_THROW(ao::rayTracedAccessibilityAt(s, std::span(&point, 1), std::span(&up, 1), half), Error);
 }
 
+TEST(RayTraced, HiddenShareOfALightIsTheCosineWhereItsRaysAreBlocked) {
+    // The same ball over a ground point; a "light" of 4096 directions over the zenith's cap of 30 degrees
+    // (equal solid angles). The share of its power the ball hides is the mean over the directions of the
+    // cosine where they meet the ball: the ball's cap of half-angle asin(1/4) holds a share
+    // (1 - cos 14.48) / (1 - cos 30) of the directions, with a mean cosine of (1 + cos 14.48) / 2. A point
+    // far away, a receiver facing away from the light and rays culled by a bound that holds the ball hide
+    // nothing more.
+    const io::Mesh ball = io::uvSphere(0.5f, 64, 128);
+    std::vector<glm::vec3> moved;
+    for (const glm::vec3& p : ball.positions) moved.push_back(p + glm::vec3(0.0f, 2.0f, 0.0f));
+    const ao::Surfels s(moved, ball.indices);
+    std::vector<glm::vec3> light;
+    const float cosEdge = std::cos(glm::radians(30.0f));
+    for (int k = 0; k < 4096; ++k) {
+        const float c = 1.0f - (k + 0.5f) / 4096.0f * (1.0f - cosEdge), sn = std::sqrt(1.0f - c * c);
+        const float phi = 2.39996323f * static_cast<float>(k);
+        light.emplace_back(sn * std::cos(phi), c, sn * std::sin(phi));
+    }
+    const std::vector<glm::vec3> points{glm::vec3(0.0f), glm::vec3(10.0f, 0.0f, 0.0f)},
+        normals(2, glm::vec3(0.0f, 1.0f, 0.0f));
+    const std::vector<float> hidden = ao::rayTracedHiddenShare(s, points, normals, light);
+    const double cosCap = std::cos(std::asin(0.25));
+    const double want = (1.0 - cosCap) / (1.0 - cosEdge) * (1.0 + cosCap) / 2.0;
+    EXPECT_NEAR(hidden[0], want, 0.01 * want);
+    EXPECT_EQ(hidden[1], 0.0f);
+    const glm::vec4 bound(0.0f, 2.0f, 0.0f, 0.51f);
+    EXPECT_EQ(ao::rayTracedHiddenShare(s, points, normals, light, &bound), hidden);
+    EXPECT_EQ(ao::rayTracedHiddenShare(s, points, std::vector<glm::vec3>(2, glm::vec3(0, -1, 0)), light)[0],
+              0.0f)
+        << "the light behind the receiver's surface";
+    EXPECT_THROW(ao::rayTracedHiddenShare(s, points, std::vector<glm::vec3>(1), light), Error);
+}
+
 // A see-through occluder occludes by its opacity (a MASK cut-out's holes, a BLEND surface's alpha): a
 // sphere above the middle of a floor takes from the floor's centre in proportion to its triangles'
 // opacity (exactly so for far discs and the exact triangles; the disc term is nearly linear in area at

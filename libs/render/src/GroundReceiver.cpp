@@ -94,35 +94,18 @@ void GroundReceiver::traceLights(const ao::Surfels* surfels, glm::vec3 centre, f
     const std::vector<std::size_t> which = surfels && !surfels->empty()
                                                ? nearVertices(centre, radius, points, normals)
                                                : std::vector<std::size_t>{};
+    for (std::size_t k = 0; k < which.size(); ++k) points[k] += 1e-5f * normals[k];  // (where the AO's leave)
+    const glm::vec4 bound(centre, radius);
     for (std::size_t l = 0; l < mTraced.size(); ++l) {
-        const std::vector<glm::vec3>& dirs = mTraced[l];
-        if (dirs.empty() || which.empty()) continue;
-        // Each vertex's rays along the light's shape, from the point the AO's rays leave. The directions are
-        // equal shares of the light's power, so the irradiance the object hides is the power times the mean
-        // over them of the cosine at the vertex where a ray is blocked: the region's own, not its cap's.
-        // Only the rays that pass within the object's bounding sphere are cast; the rest are seen.
-        std::vector<glm::vec3> from, along;
-        std::vector<std::size_t> cast;  // (vertex, direction) as k * dirs.size() + j
+        if (mTraced[l].empty() || which.empty()) continue;
+        // Each vertex's rays along the light's shape. The directions are equal shares of the light's power,
+        // so the irradiance the object hides is the power times the mean over them of the cosine at the
+        // vertex where a ray is blocked: the region's own, not its cap's. Only the rays that pass within the
+        // object's bounding sphere are cast; the rest are seen.
+        const std::vector<float> hidden =
+            ao::rayTracedHiddenShare(*surfels, points, normals, mTraced[l], &bound);
         for (std::size_t k = 0; k < which.size(); ++k)
-            for (std::size_t j = 0; j < dirs.size(); ++j) {
-                const glm::vec3 o = points[k] + 1e-5f * normals[k], toCentre = centre - o;
-                const float along_ = glm::dot(toCentre, dirs[j]);
-                if (glm::dot(normals[k], dirs[j]) <= 0.0f ||
-                    glm::dot(toCentre, toCentre) - std::max(0.0f, along_) * std::max(0.0f, along_) >
-                        radius * radius)
-                    continue;
-                from.push_back(o), along.push_back(dirs[j]), cast.push_back(k * dirs.size() + j);
-            }
-        std::vector<float> seen(which.size() * dirs.size(), 1.0f);
-        const std::vector<float> hits = ao::rayTracedVisibility(*surfels, from, along);
-        for (std::size_t r = 0; r < cast.size(); ++r) seen[cast[r]] = hits[r];
-        for (std::size_t k = 0; k < which.size(); ++k) {
-            double hidden = 0.0;
-            for (std::size_t j = 0; j < dirs.size(); ++j)
-                hidden += std::max(0.0f, glm::dot(normals[k], dirs[j])) * (1.0f - seen[k * dirs.size() + j]);
-            mLightHidden[which[k]][static_cast<int>(l)] =
-                static_cast<float>(hidden / static_cast<double>(dirs.size()));
-        }
+            mLightHidden[which[k]][static_cast<int>(l)] = hidden[k];
     }
     glNamedBufferSubData(mLightBuffer.id(), 0,
                          static_cast<GLsizeiptr>(mLightHidden.size() * sizeof(glm::vec4)),

@@ -98,6 +98,7 @@ void ObjectMesh::set(const io::Mesh& mesh, const glm::mat4& model) {
     mModel = model;
     mAttributes = StaticAttributes::of(mesh);
     mVertexCount = mesh.positions.size();
+    mDeforming = false;
     mGroundLight.clear();
     mVertices.reset();
     upload(mesh.positions, mesh.normals);
@@ -137,6 +138,7 @@ void ObjectMesh::updateVertices(std::span<const glm::vec3> positions, std::span<
     placeInWorld(positions);
     mSurfels->update(mWorld);
     mAoDirty = true;
+    mDeforming = true;
 }
 
 void ObjectMesh::setAo(const AoOptions& options) {
@@ -150,7 +152,7 @@ void ObjectMesh::setAo(const AoOptions& options) {
 }
 
 bool ObjectMesh::aoOnGpu() const {
-    if (mAo.rayTraced) return false;
+    if (aoRayTraced()) return false;
     if (mAo.device != AoDevice::Auto) return mAo.device == AoDevice::Gpu;
     static const bool software = gpu::softwareRenderer();
     return !software;
@@ -160,7 +162,7 @@ void ObjectMesh::computeAo() {
     const GLuint vao = mVao.id();
     if (!mAo.enabled) {
         glDisableVertexArrayAttrib(vao, 3);
-    } else if (mAo.rayTraced) {
+    } else if (aoRayTraced()) {
         traceAo();
     } else if (aoOnGpu()) {
         if (!mGpuAo) mGpuAo = std::make_unique<ao::GpuOcclusion>();
@@ -384,7 +386,7 @@ std::vector<glm::vec3> ObjectMesh::surfelRadiosity() const {
 
 std::vector<float> ObjectMesh::surfelAccessibility() const {
     if (!mAo.enabled || !mSurfels || mSurfels->empty()) return {};
-    if (mAo.rayTraced) return mRays.accessibility;  // (unweighed: what the object hides of the ground)
+    if (aoRayTraced()) return mRays.accessibility;  // (unweighed: what the object hides of the ground)
     return aoOnGpu() ? mGpuAo->read() : mCpuAoSurfels;
 }
 

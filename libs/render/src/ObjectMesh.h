@@ -71,9 +71,12 @@ class ObjectMesh {
     /// Whether AO runs on the GPU with the current options (Auto: not on a software rasteriser; never
     /// when ray traced).
     bool aoOnGpu() const;
-    /// Whether the occlusion and the interreflection are ray traced (AoOptions::rayTraced, AO on).
-    bool aoRayTraced() const { return mAo.enabled && mAo.rayTraced; }
-    /// The light the ray-traced occlusion is weighed by (AoOptions::rayTraced): the residual environment
+    /// Whether the occlusion and the interreflection are ray traced (AoOptions::rays, AO on; Auto: until
+    /// the mesh deforms).
+    bool aoRayTraced() const {
+        return mAo.enabled && (mAo.rays == AoRays::On || (mAo.rays == AoRays::Auto && !mDeforming));
+    }
+    /// The light the ray-traced occlusion is weighed by (AoOptions::rays): the residual environment
     /// (`toEnv`: world direction -> its direction), or none (nullptr: uniform). Weighs the last rays again
     /// (no rays are cast); the bounce follows at the next computeBounce.
     void setSky(const envmap::EnvMap* residual, const glm::mat3& toEnv);
@@ -160,12 +163,13 @@ class ObjectMesh {
     AoOptions mAo;
     std::optional<ao::Surfels> mSurfels;
     bool mAoDirty = true;
+    bool mDeforming = false;  // updateVertices since set
     std::unique_ptr<ao::GpuOcclusion> mGpuAo;
     ao::Occlusion mCpuAo;
     gpu::Buffer mCpuAoBuffer;
     std::vector<float> mCpuAoValues;
     std::vector<float> mCpuAoSurfels;  // the CPU AO's per-surfel result (ray traced: weighed by the sky)
-    // Ray traced (AoOptions::rayTraced): the rays' counts per sky region and front-face hits, the sky
+    // Ray traced (AoOptions::rays): the rays' counts per sky region and front-face hits, the sky
     // they are weighed by, and the surfels' disc tree (for the ground's rays toward the lights).
     void traceAo();
     void weighRays();

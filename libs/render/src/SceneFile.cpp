@@ -320,15 +320,19 @@ const Schema<AoOptions>& aoSchema() {
                       "Bounces of diffuse light between the model's own surfaces, carried by the AO's "
                       "surfels ([interreflection.md](interreflection.md)); 0: off. Needs the AO on");
         bounce.flag = "--interreflection", bounce.control = "ao.bounce";
-        auto& rays =
-            s.boolean("rays", &AoOptions::rayTraced,
-                      "Ray trace the model's occlusion and interreflection (Embree, CPU) against its "
-                      "own triangles, weighed by the sky's light, instead of the surfels: closer to "
-                      "a path tracer; cast again when the model moves or deforms "
-                      "([interreflection.md](interreflection.md))");
+        auto& rays = s.choice(
+            "rays", &AoOptions::rays,
+            std::vector<std::pair<std::string, AoRays>>{
+                {"auto", AoRays::Auto}, {"on", AoRays::On}, {"off", AoRays::Off}},
+            "`on`: ray trace the model's occlusion and interreflection (Embree, CPU) against its own "
+            "triangles, "
+            "weighed by the sky's light: closer to a path tracer, cast again when the model moves or "
+            "deforms; "
+            "`off`: the surfels (on `device`); `auto`: the rays until the mesh deforms, then the surfels "
+            "([interreflection.md](interreflection.md#ray-traced-the-default))");
         rays.flag = "--ao-rays", rays.control = "ao.rays";
         s.example =
-            R"("ao": {"enabled": true, "method": "tree", "passes": 2, "shadow": "triangle", "device": "auto", "interreflection": 2, "rays": true})";
+            R"("ao": {"enabled": true, "method": "tree", "passes": 2, "shadow": "triangle", "device": "auto", "interreflection": 2, "rays": "auto"})";
         return s;
     }();
     return schema;

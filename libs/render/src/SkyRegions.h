@@ -3,7 +3,7 @@
 // bins), and the residual environment's mean light in each, so that an occlusion counted once can be
 // weighed by any sky (a new probe, a rotation) without casting again: the share of a receiver's irradiance
 // from the sky that an occluder hides is its blocked rays' light over its rays' light, region by region.
-// The ground's occlusion by the object and the object's own (AoOptions::rayTraced) are weighed this way.
+// The ground's occlusion by the object and the object's own (AoOptions::rays) are weighed this way.
 
 #include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>

@@ -2,7 +2,7 @@
 // ground, path traced by scripts/blender/shading-reference.py (8 bounces; tests/data/cycles-object/NAME/
 // reference.exr: the object's radiance and its coverage). The measures (docs/interreflection.md;
 // RenderTestUtil.h: compareShading), brightness and error: with the occlusion ray traced (the default,
-// AoOptions::rayTraced) for the interreflection off, one and two bounces (two is the default), and with
+// AoOptions::rays) for the interreflection off, one and two bounces (two is the default), and with
 // the surfels' occlusion and two bounces (what a deforming mesh can have every frame).
 #include <gtest/gtest.h>
 
@@ -75,7 +75,7 @@ TEST_F(RenderTest, ObjectShadingAgainstCycles) {
         ShadingFigures f[kVariantCount];
         ImageRGBA shown;
         for (int k = 0; k < kVariantCount; ++k) {
-            scene.ao.rayTraced = kVariants[k].rays;
+            scene.ao.rays = kVariants[k].rays ? AoRays::On : AoRays::Off;
             scene.ao.interreflection = kVariants[k].bounces;
             Renderer r;
             const ArPasses got = renderSceneLayers(r, scene);

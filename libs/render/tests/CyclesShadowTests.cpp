@@ -122,7 +122,7 @@ struct Recorded {
 // and gathers the object's light along its own rays' hits (GroundReceiver::computeBounce; before, the
 // surfels' gather: the other three were 0.96x / 0.28x / 0.8 px / 0.419 / 0.426 / 0.0085, 1.00x / 0.04x /
 // 0.0 px / 0.052 / 0.052 / 0.0063 and 0.99x / 0.38x / 1.9 px / 0.626 / 0.610 / 0.0088). Since the object's
-// occlusion and bounce are ray traced (AoOptions::rayTraced), so is the radiosity it sends the ground
+// occlusion and bounce are ray traced (AoOptions::rays), so is the radiosity it sends the ground
 // (before: 0.91x / 0.49x / 4.1 px / 0.812 / 0.782 / 0.0071, 0.98x / 0.28x / 0.9 px / 0.417 / 0.426 /
 // 0.0075, 1.00x / 0.02x / 0.1 px / 0.052 / 0.052 / 0.0068 and 0.99x / 0.31x / 1.7 px / 0.623 / 0.610 /
 // 0.0084):
@@ -180,7 +180,7 @@ namespace {
 // ground's light onto the object (ground.lightsObject) off and on: today's figures (llvmpipe;
 // docs/ar.md#the-grounds-light-onto-the-object). Before 2026-12-18, with the object's light onto the ground
 // from the surfels' gather, the apartment's was 0.982x / 2.07% on. Before the object's occlusion and bounce
-// were ray traced (AoOptions::rayTraced): off / on 1.149x 14.60% / 0.983x 2.00%, 0.975x 3.39% / 0.987x
+// were ray traced (AoOptions::rays): off / on 1.149x 14.60% / 0.983x 2.00%, 0.975x 3.39% / 0.987x
 // 2.62%, 1.071x 15.18% / 0.975x 5.80% and 0.990x 2.64% / 0.983x 2.67%.
 struct RecordedObject {
     const char* scene;

@@ -505,7 +505,7 @@ TEST_F(RenderTest, AmbientOcclusionGpuAndCpuPathsAgree) {
     for (bool gpu : {true, false}) {
         AoOptions o;
         o.device = gpu ? AoDevice::Gpu : AoDevice::Cpu;
-        o.rayTraced = false;  // (the surfels: RayTracedOcclusion* below test the rays)
+        o.rays = AoRays::Off;  // (the surfels: RayTracedOcclusion* below test the rays)
         r.setAmbientOcclusion(o);
         r.render(cam);
         images[gpu ? 0 : 1] = r.readHdr();
@@ -613,7 +613,7 @@ TEST_F(RenderTest, InterreflectionIsTheSameOnBothAoDevices) {
     for (AoDevice device : {AoDevice::Cpu, AoDevice::Gpu}) {
         AoOptions o;
         o.device = device;
-        o.rayTraced = false;
+        o.rays = AoRays::Off;
         r.setAmbientOcclusion(o);
         r.render(frontCamera());
         perDevice[device == AoDevice::Gpu] = render::RendererInspection(r).readBounce();
@@ -669,7 +669,7 @@ TEST_F(RenderTest, DeformingMeshUpdatesTheOcclusion) {
     // All pairs: the result does not depend on how the tree was refitted, so a fresh solve must match.
     AoOptions o;
     o.settings.method = ao::Method::Pairs;
-    o.rayTraced = false;  // (the rays: RayTracedOcclusionFollowsADeformingMesh)
+    o.rays = AoRays::Off;  // (the rays: RayTracedOcclusionFollowsADeformingMesh)
     r.setAmbientOcclusion(o);
     r.computeAo();
     const std::vector<float> rest = render::RendererInspection(r).readAo();
@@ -713,10 +713,22 @@ std::vector<glm::vec3> cosineDirections(glm::vec3 n, int count) {
     return dirs;
 }
 
+// The object's ray-traced accessibility per vertex (AoRays) under a sky of one radiance, where the weighing
+// changes nothing: its rays' own (counted in regions, every surfel casts the same directions about its
+// normal).
+std::vector<float> objectRays(const io::Mesh& mesh) {
+    const ao::Surfels s = worldSurfels(mesh, glm::mat4(1.0f));
+    ao::RayTraceSettings st;
+    st.rays = kObjectRays;
+    st.bins = 1;
+    st.binOf = [](const glm::vec3&) { return 0; };
+    return s.toVertices(ao::rayTracedAccessibility(s, st).accessibility);
+}
+
 }  // namespace
 
 TEST_F(RenderTest, RayTracedOcclusionIsWeighedByTheSkysLight) {
-    // AoOptions::rayTraced (the default): each surfel's accessibility is the share of its irradiance from
+    // AoOptions::rays (the default): each surfel's accessibility is the share of its irradiance from
     // the residual sky that the model leaves it, counted per sky region. Against a brute force that carries
     // the residual's own radiance along 1024 cosine-weighted rays a surfel (Embree, no regions), on Suzanne
     // in park.exr, whose sky is brighter than its ground: weighed, the accessibility is further from the
@@ -728,7 +740,7 @@ TEST_F(RenderTest, RayTracedOcclusionIsWeighedByTheSkysLight) {
     r.setEnvironment(park(), EnvironmentSettings{0.0f, 1.0f, 16, 2, 8, {}});
     r.setMesh(mesh, model);
     AoOptions o;
-    EXPECT_TRUE(o.rayTraced);
+    EXPECT_EQ(o.rays, AoRays::Auto);
     o.interreflection = 0;
     r.setAmbientOcclusion(o);
     r.render(frontCamera());
@@ -773,7 +785,7 @@ TEST_F(RenderTest, RayTracedInterreflectionMatchesAnIndependentRayTrace) {
     // The ray-traced bounces (each gathered where the surfels' 256 rays met a front face) against two
     // bounces of ao::rayTracedBounce with 1024 fresh rays a surfel from the same direct light (no lights
     // extracted: each surfel's accessibility times the SH irradiance at its normal), albedo 0.8; and
-    // against the surfels' bounce (AoOptions::rayTraced off) from the same.
+    // against the surfels' bounce (AoOptions::rays off) from the same.
     const io::Mesh mesh = suzanne();
     const glm::mat4 model = glm::scale(glm::mat4(1.0f), glm::vec3(0.5f));
     Renderer r;
@@ -798,7 +810,7 @@ TEST_F(RenderTest, RayTracedInterreflectionMatchesAnIndependentRayTrace) {
         want = ao::rayTracedBounce(s, radiosity, 1024, 11 + static_cast<std::uint32_t>(b));
     }
     AoOptions o;
-    o.rayTraced = false;
+    o.rays = AoRays::Off;
     r.setAmbientOcclusion(o);
     r.render(frontCamera());
     const std::vector<glm::vec3> surfels = perSurfel(s, look.readBounce());
@@ -822,36 +834,49 @@ TEST_F(RenderTest, RayTracedInterreflectionMatchesAnIndependentRayTrace) {
     EXPECT_LT(raysErr, surfelsErr);
 }
 
-TEST_F(RenderTest, RayTracedOcclusionFollowsADeformingMesh) {
-    // Under a sky of one radiance the weighing changes nothing: the accessibility is the rays' own, cast
-    // again for the moved vertices (the same as a fresh ao::rayTracedAccessibility of the moved mesh).
-    io::Mesh torus = io::torus(1.0f, 0.4f, 48, 24);
-    Renderer r;
-    r.resize(32, 32, 1);
-    r.setEnvironment(envmap::EnvMap(ImageRGB(64, 32, glm::vec3(1.0f)), envmap::Projection::LatLong),
-                     EnvironmentSettings{0.0f, 1.0f, 16, 2, 8, {}});
-    r.setMesh(torus, glm::mat4(1.0f));
-    r.render(frontCamera());
-    const std::vector<float> rest = render::RendererInspection(r).readAo();
-    for (auto& p : torus.positions) p = glm::vec3(p.x, p.y + 0.6f * p.x * p.x, p.z);  // bend the ring up
-    io::computeNormals(torus);
-    r.updateMeshVertices(torus.positions, torus.normals);
-    r.render(frontCamera());
-    const std::vector<float> moved = render::RendererInspection(r).readAo();
-    const ao::Surfels s = worldSurfels(torus, glm::mat4(1.0f));
-    ao::RayTraceSettings st;
-    st.rays = kObjectRays;
-    st.bins = 1;  // (counted in regions, every surfel casts the same directions about its normal)
-    st.binOf = [](const glm::vec3&) { return 0; };
-    const std::vector<float> want = s.toVertices(ao::rayTracedAccessibility(s, st).accessibility);
-    ASSERT_EQ(moved.size(), want.size());
-    double change = 0, maxErr = 0;
-    for (std::size_t i = 0; i < moved.size(); ++i) {
-        change = std::max(change, static_cast<double>(std::abs(moved[i] - rest[i])));
-        maxErr = std::max(maxErr, static_cast<double>(std::abs(moved[i] - want[i])));
+TEST_F(RenderTest, RayTracedOcclusionOfADeformingMesh) {
+    // Under a sky of one radiance the weighing changes nothing, so the ray-traced accessibility is the
+    // rays' own (objectRays). AoRays::On casts them again for the moved vertices; Auto (the default) gives
+    // way to the surfels (a fresh CPU solve of the moved mesh) once the mesh deforms, and takes the rays
+    // again for a new mesh.
+    const auto largestDifference = [](const std::vector<float>& a, const std::vector<float>& b) {
+        EXPECT_EQ(a.size(), b.size());
+        double d = 0.0;
+        for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i)
+            d = std::max(d, static_cast<double>(std::abs(a[i] - b[i])));
+        return d;
+    };
+    for (const AoRays rays : {AoRays::On, AoRays::Auto}) {
+        const char* name = rays == AoRays::On ? "on" : "auto";
+        io::Mesh torus = io::torus(1.0f, 0.4f, 48, 24);
+        const io::Mesh rest = torus;
+        Renderer r;
+        r.resize(32, 32, 1);
+        r.setEnvironment(envmap::EnvMap(ImageRGB(64, 32, glm::vec3(1.0f)), envmap::Projection::LatLong),
+                         EnvironmentSettings{0.0f, 1.0f, 16, 2, 8, {}});
+        r.setMesh(torus, glm::mat4(1.0f));
+        AoOptions o;
+        o.device = AoDevice::Cpu;
+        o.rays = rays;
+        r.setAmbientOcclusion(o);
+        r.render(frontCamera());
+        const std::vector<float> before = render::RendererInspection(r).readAo();
+        EXPECT_LT(largestDifference(before, objectRays(torus)), 1e-6) << name << ": the rays as set";
+        for (auto& p : torus.positions) p = glm::vec3(p.x, p.y + 0.6f * p.x * p.x, p.z);  // bend the ring up
+        io::computeNormals(torus);
+        r.updateMeshVertices(torus.positions, torus.normals);
+        r.render(frontCamera());
+        const std::vector<float> moved = render::RendererInspection(r).readAo();
+        EXPECT_GT(largestDifference(moved, before), 0.02) << name << ": the occlusion follows the motion";
+        const std::vector<float> want =
+            rays == AoRays::On ? objectRays(torus) : cpuAo(torus, glm::mat4(1.0f), o.settings);
+        EXPECT_LT(largestDifference(moved, want), 1e-6)
+            << name << ": " << (rays == AoRays::On ? "the rays cast again" : "the surfels while it deforms");
+        r.setMesh(rest, glm::mat4(1.0f));
+        r.render(frontCamera());
+        EXPECT_LT(largestDifference(render::RendererInspection(r).readAo(), objectRays(rest)), 1e-6)
+            << name << ": the rays for a new mesh";
     }
-    EXPECT_GT(change, 0.02) << "the occlusion follows the motion";
-    EXPECT_LT(maxErr, 1e-6) << "and equals a fresh ray trace of the moved mesh";
 }
 
 TEST_F(RenderTest, PostChainOnTheFrameMatchesTheCpuReference) {

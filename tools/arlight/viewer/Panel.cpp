@@ -128,7 +128,7 @@ void Viewer::drawPanel() {
                          {"method", "ao.method"},
                          {"passes", "ao.passes"},
                          {"bounces", "ao.bounce"},
-                         {"ray traced", "ao.rays"},
+                         {"rays", "ao.rays"},
                          {"sky", "ground.sky"}});
         if (mScene.deformation.kind != render::DeformKind::None) rows({{"animate the mesh", "animate"}});
     }

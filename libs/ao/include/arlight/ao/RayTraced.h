@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <glm/vec4.hpp>
 #include <limits>
 #include <span>
 #include <vector>
@@ -102,5 +103,16 @@ std::vector<glm::vec3> rayTracedBounceAt(const Surfels& surfels, std::span<const
 /// (Embree's occlusion ray; both faces block). Throws Error on a size mismatch.
 std::vector<float> rayTracedVisibility(const Surfels& surfels, std::span<const glm::vec3> points,
                                        std::span<const glm::vec3> dirs);
+
+/// Per receiver (points, already lifted off their surface, with unit normals), the mean over `directions`
+/// (unit, world) of max(0, n . d) where the ray along d meets the surfels' triangles (both faces block).
+/// For directions that are equal shares of a light's power (sh::Light::shape), that is the share of the
+/// light's power the surfels hide from the receiver: its irradiance hidden, over the power. `bound`
+/// (optional; centre xyz, radius w) holds every triangle: rays that pass outside it are not cast. All 0
+/// without triangles or directions; throws Error on a count mismatch.
+std::vector<float> rayTracedHiddenShare(const Surfels& surfels, std::span<const glm::vec3> points,
+                                        std::span<const glm::vec3> normals,
+                                        std::span<const glm::vec3> directions,
+                                        const glm::vec4* bound = nullptr);
 
 }  // namespace arlight::ao

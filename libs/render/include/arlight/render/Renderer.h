@@ -77,6 +77,16 @@ enum class AoDevice { Auto, Gpu, Cpu };
 /// is the composite's edge).
 enum class Antialiasing { Auto, Msaa, Fxaa };
 
+/// How the object's occlusion and interreflection are computed. Rays (On): kObjectRays rays a surfel against
+/// its triangles, counted per region of the sky and weighed by the residual environment's light (a surfel
+/// loses more where it hides a brighter part of the sky, as GroundPlane::environmentShadow does for the
+/// ground), and each bounce gathered where the same rays meet the object's front faces (ao::bounceFromHits).
+/// They are cast again whenever the surfels change; a new sky or radiosity casts none. Off: Bunnell's
+/// surfels (`settings`, on `device`), which follow a deforming mesh every frame for less. Auto: the rays,
+/// until the mesh deforms (Renderer::updateMeshVertices), then the surfels, until a new mesh is set.
+/// docs/interreflection.md gives both against Cycles.
+enum class AoRays { Auto, On, Off };
+
 /// Ambient occlusion of the object.
 struct AoOptions {
     bool enabled = true;
@@ -86,20 +96,13 @@ struct AoOptions {
     /// Computed with the AO (and again when the environment changes); needs the AO on. Two by default: the
     /// second brings every Cycles scene closer (docs/interreflection.md) for 1 to 2% of a moving frame.
     int interreflection = 2;
-    /// The occlusion and the interreflection ray traced against the object's own triangles (Embree, on
-    /// the CPU; ao/RayTraced.h) instead of carried by the surfels (`settings` and `device` then unused):
-    /// kObjectRays rays a surfel, counted per region of the sky and weighed by the residual environment's
-    /// light (a surfel loses more where it hides a brighter part of the sky, as GroundPlane::
-    /// environmentShadow does for the ground), and each bounce gathered where the same rays meet the
-    /// object's front faces (ao::bounceFromHits). Cast again whenever the surfels change (the object moved
-    /// or deformed); a new sky or radiosity casts none. Off: Bunnell's surfels, which follow a deforming
-    /// mesh every frame for less (and run on the GPU where there is one). docs/interreflection.md gives both
-    /// against Cycles.
-    bool rayTraced = true;
+    /// Whether the occlusion and the interreflection are ray traced against the object's own triangles
+    /// (Embree, on the CPU; ao/RayTraced.h) instead of carried by the surfels (AoRays).
+    AoRays rays = AoRays::Auto;
     bool operator==(const AoOptions&) const = default;
 };
 
-/// Rays a surfel of the object when its occlusion is ray traced (AoOptions::rayTraced).
+/// Rays a surfel of the object when its occlusion is ray traced (AoRays).
 inline constexpr int kObjectRays = 256;
 
 /// At most this many lights cast shadows (shading.glsl MAX_SHADOWS).
