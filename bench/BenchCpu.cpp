@@ -16,6 +16,7 @@
 #include "arlight/envmap/EnvMap.h"
 #include "arlight/io/MeshIO.h"
 #include "arlight/io/Shapes.h"
+#include "arlight/sh/Band4.h"
 #include "arlight/sh/Projection.h"
 
 using namespace arlight;
@@ -35,6 +36,14 @@ static void BM_ShProjectExact(benchmark::State& state) {
     state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(env.width()) * env.height());
 }
 BENCHMARK(BM_ShProjectExact)->Arg(512)->Arg(2048)->Unit(benchmark::kMillisecond);
+
+// Band 4 (sh/Band4.h), projected on the CPU with each new probe, against the nine coefficients above.
+static void BM_ShProjectBand4(benchmark::State& state) {
+    const envmap::EnvMap& env = probe(static_cast<int>(state.range(0)));
+    for (auto _ : state) benchmark::DoNotOptimize(sh::projectBand4(env));
+    state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(env.width()) * env.height());
+}
+BENCHMARK(BM_ShProjectBand4)->Arg(512)->Arg(2048)->Unit(benchmark::kMillisecond);
 
 static void BM_ShProjectUniform(benchmark::State& state) {
     const envmap::EnvMap& env = probe(512);

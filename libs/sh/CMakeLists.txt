@@ -1,5 +1,5 @@
 arlight_add_module(sh
-  SOURCES src/Basis.cpp src/Projection.cpp src/Irradiance.cpp src/Lights.cpp src/Interchange.cpp
+  SOURCES src/Basis.cpp src/Band4.cpp src/Projection.cpp src/Irradiance.cpp src/Lights.cpp src/Interchange.cpp
   PUBLIC_DEPS arlight::envmap
   PRIVATE_DEPS nlohmann_json::nlohmann_json
   PACKAGES "nlohmann_json 3")

@@ -1,5 +1,5 @@
 // The shading model of render/Shading.h (CPU reference: shadeCpu), written once for every pass.
-// Diffuse: albedo / pi * E(n) with E from the nine irradiance coefficients. Specular: split sum,
+// Diffuse: albedo / pi * E(n) with E from the nine irradiance coefficients and band 4's. Specular: split sum,
 // prefiltered(R, roughness) * (f0 A + f90 B), f90 = saturate(50 * 0.33 * f0) (Filament), and the diffuse
 // part scaled by (1 - specular albedo) so that energy is not created. Ambient accessibility `ao` scales the
 // diffuse part, and the specular part through Lagarde's specular occlusion (Shading.h); `bounce`, the
@@ -15,11 +15,16 @@
 // std140 and std430.
 layout(std140, binding = UBO_COEFFS) uniform Coeffs { vec4 shRadiance[9]; vec4 shIrradiance[9]; };
 
+// The residual's band-4 irradiance coefficients (sh/Band4.h: what the nine leave out; the CPU projects
+// them with each probe).
+uniform vec3 uShBand4[9];
+
 vec3 shIrradianceAt(vec3 n) {
-    float b[9];
+    float b[9], b4[9];
     shBasis(n, b);
+    shBand4Basis(n, b4);
     vec3 e = vec3(0.0);
-    for (int k = 0; k < 9; ++k) e += shIrradiance[k].rgb * b[k];
+    for (int k = 0; k < 9; ++k) e += shIrradiance[k].rgb * b[k] + uShBand4[k] * b4[k];
     return max(e, vec3(0.0));
 }
 

@@ -110,6 +110,7 @@ void IblEnvironment::applyGround() {
     }
     if (mGroundRadiance)
         for (int i = 0; i < 9; ++i) mOffset[i] += *mGroundRadiance * mLowerUnit[i] - mLowerProjection[i];
+    mBand4 = sh::convolveCosine(sh::projectBand4(mResidual, mGroundRadiance));
 }
 
 bool IblEnvironment::setGroundRadiance(std::optional<glm::vec3> radiance) {
@@ -130,6 +131,7 @@ SkyLight IblEnvironment::skyLight() const {
     sh::ShCoeffs radiance;
     mProjection.read(radiance, light.irradiance);
     light.lights = mLights;
+    light.band4 = band4();
     light.toEnv = toEnv();
     light.above = mAbove, light.below = mBelow;
     return light;

@@ -21,6 +21,9 @@ namespace arlight::render {
 /// probe axes.
 struct SkyLight {
     sh::ShCoeffs irradiance{};
+    sh::Band4 band4{};  ///< the residual's band-4 irradiance (IblEnvironment::band4)
+    /// The residual's diffuse irradiance at a normal (environment axes): the nine coefficients and band 4.
+    glm::vec3 ambient(const glm::vec3& nEnv) const { return sh::Irradiance(irradiance, band4).at(nEnv); }
     std::vector<sh::Light> lights;
     glm::mat3 toEnv{1.0f};
     /// The probe's own irradiance on an upward and a downward normal (IblEnvironment::above, below).
@@ -63,6 +66,10 @@ class IblEnvironment {
     /// Added to the residual's projection: the caps' mismatch (Lights.h, step 6; zero without lights), and
     /// under a ground the probe's lower hemisphere replaced by the ground's radiance.
     const sh::ShCoeffs& shOffset() const { return mOffset; }
+    /// The residual's band-4 irradiance coefficients (sh/Band4.h: what the nine leave out), projected on
+    /// the CPU with each new probe; under a ground, with the lower hemisphere the ground's. Zero under a
+    /// deringing window (setProjection's window other than 1: the ringing it removes is band 4's too).
+    sh::Band4 band4() const { return mWindow == glm::vec3(1.0f) ? mBand4 : sh::Band4{}; }
     /// The irradiance the whole probe (lights and all) gives an upward normal and a downward one: cosine
     /// integrals over its texels.
     glm::vec3 above() const { return mAbove; }
@@ -93,6 +100,7 @@ class IblEnvironment {
     glm::vec3 mAbove{0.0f}, mBelow{0.0f};
     // The radiance SH projection of the probe's lower hemisphere, and of a unit radiance over it.
     sh::ShCoeffs mLowerProjection{}, mLowerUnit{};
+    sh::Band4 mBand4{};
     std::optional<glm::vec3> mGroundRadiance;
     envmap::PrefilteredCube mCube;
     gpu::Texture mEnvTex, mResidualTex;

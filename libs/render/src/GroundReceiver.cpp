@@ -263,7 +263,7 @@ std::vector<glm::vec3> GroundReceiver::lightOnObject(const ao::Surfels& surfels,
             const auto k = static_cast<std::size_t>(kk);
             const std::size_t v = which[k];
             const glm::vec3 nEnv = sky.toEnv * normals[k];
-            const glm::vec3 ambient = glm::max(sh::evaluate(sky.irradiance, nEnv), glm::vec3(0.0f));
+            const glm::vec3 ambient = sky.ambient(nEnv);
             glm::vec3 full = ambient, taken = ambient * (1.0f - mAo[v]);
             const glm::vec3 origin = points[k] + 1e-4f * radius * normals[k];
             for (std::size_t i = 0; i < sky.lights.size(); ++i) {

@@ -286,8 +286,7 @@ void ObjectMesh::computeBounce(const SkyLight& light, const std::optional<glm::v
         static_cast<std::int64_t>(s.size()),
         [&](std::int64_t i) {
             const glm::vec3 nEnv = light.toEnv * s.normal(static_cast<std::size_t>(i));
-            mBounceEnv[static_cast<std::size_t>(i)] =
-                glm::max(sh::evaluate(light.irradiance, nEnv), glm::vec3(0.0f));
+            mBounceEnv[static_cast<std::size_t>(i)] = light.ambient(nEnv);
         },
         256);
     mBounceLights = visibleLights(light, tree);

@@ -86,7 +86,8 @@ MeshProgram::MeshProgram(const gpu::ShaderLibrary& lib, MeshVariant v, Visibilit
       lightPower(program.id(), "uLightPower"),
       shadow(program.id()),
       groundUv(program.id(), "uGroundUv"),
-      tracedLights(program.id(), "uTracedLights") {}
+      tracedLights(program.id(), "uTracedLights"),
+      shBand4(program.id(), "uShBand4") {}
 
 GroundVisibilityProgram::GroundVisibilityProgram(const gpu::ShaderLibrary& lib)
     : program(lib.build({"fullscreen.vert", "ground_visibility.frag"})),

@@ -73,6 +73,7 @@ struct MeshProgram {
     ShadowUniforms shadow;
     gpu::Uniform<glm::vec4> groundUv;  // BakedGround: world (x, z) -> the baked texture's uv, xz * xy + zw
     gpu::Uniform<glm::vec4> tracedLights;  // the ground's ray-traced lights (GroundReceiver::tracedLights)
+    gpu::Uniform<glm::vec3> shBand4;       // the residual's band-4 irradiance (IblEnvironment::band4)
     MeshProgram(const gpu::ShaderLibrary& lib, MeshVariant variant,
                 VisibilitySource visibility = VisibilitySource::Maps, bool textured = true);
 };

@@ -341,6 +341,7 @@ void Renderer::Impl::setFrameUniforms(const MeshProgram& p, const FrameContext& 
     const int lightCount = static_cast<int>(std::min<std::size_t>(lights.size(), shader::MAX_LIGHTS));
     p.lightCount.set(lightCount);
     p.tracedLights.set(glm::vec4(0.0f));  // (the ground's, set by drawGround)
+    p.shBand4.set(std::span<const glm::vec3>(environment.band4().c));
     if (lightCount > 0) {
         std::vector<glm::vec4> dirs;
         std::vector<glm::vec3> powers;
@@ -923,6 +924,10 @@ glm::vec3 RendererInspection::groundAlbedo() const {
     return m.ground.present() && m.environment.ready()
                ? m.ground.albedo(m.environment.above(), m.environment.below())
                : glm::vec3(0.0f);
+}
+
+sh::Band4 RendererInspection::band4() const {
+    return mRenderer.mImpl->environment.band4();
 }
 
 bool RendererInspection::aoOnGpu() const {

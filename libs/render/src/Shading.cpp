@@ -70,7 +70,7 @@ glm::vec3 lightSpecular(const sh::Light& light, const glm::vec3& n, const glm::v
     return D * Vis * F * NoL * energy * glm::vec3(light.power);
 }
 
-glm::vec3 shadeCpu(const SurfacePoint& s, const glm::vec3& n, const glm::vec3& v, const sh::ShCoeffs& E,
+glm::vec3 shadeCpu(const SurfacePoint& s, const glm::vec3& n, const glm::vec3& v, const sh::Irradiance& E,
                    const envmap::PrefilteredCube* prefiltered, const Image<glm::vec2>* dfg,
                    const std::vector<sh::Light>& lights, std::span<const float> visibility) {
     const float NoV = std::clamp(glm::dot(n, v), 1e-4f, 1.0f);
@@ -91,7 +91,7 @@ glm::vec3 shadeCpu(const SurfacePoint& s, const glm::vec3& n, const glm::vec3& v
         spec = (1 - t) * envmap::sampleCube(prefiltered->levels[static_cast<std::size_t>(l0)], r) +
                t * envmap::sampleCube(prefiltered->levels[static_cast<std::size_t>(l1)], r);
     }
-    const glm::vec3 irradiance = glm::max(sh::evaluate(E, n), glm::vec3(0.0f));
+    const glm::vec3 irradiance = E.at(n);
     const glm::vec3 diffuseColor = s.baseColor * (1.0f - s.metallic);
     // The lights: cap irradiance (direct light: not ambient-occluded) and their GGX highlights.
     glm::vec3 direct(0.0f), directSpec(0.0f);

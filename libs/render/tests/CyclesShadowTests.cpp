@@ -125,12 +125,14 @@ struct Recorded {
 // occlusion and bounce are ray traced (AoOptions::rays), so is the radiosity it sends the ground
 // (before: 0.91x / 0.49x / 4.1 px / 0.812 / 0.782 / 0.0071, 0.98x / 0.28x / 0.9 px / 0.417 / 0.426 /
 // 0.0075, 1.00x / 0.02x / 0.1 px / 0.052 / 0.052 / 0.0068 and 0.99x / 0.31x / 1.7 px / 0.623 / 0.610 /
-// 0.0084):
+// 0.0084). With the residual's band 4 in the irradiance (sh/Band4.h; before: 0.93x / 0.49x / 3.1 px / 0.808
+// / 0.782 / 0.0059, 0.98x / 0.29x / 0.7 px / 0.414 / 0.426 / 0.0072, 1.00x / 0.02x / 0.0 px / 0.052 / 0.052 /
+// 0.0069 and 1.00x / 0.31x / 1.7 px / 0.623 / 0.610 / 0.0084):
 const Recorded kRecorded[] = {
-    {"apartment-suzanne", {0.93, 0.49, 3.1, 0.808, 0.782, 0.0059}},
-    {"city-bunny", {0.98, 0.29, 0.7, 0.414, 0.426, 0.0072}},
-    {"studio-suzanne", {1.00, 0.02, 0.0, 0.052, 0.052, 0.0069}},
-    {"sunset-bunny", {1.00, 0.31, 1.7, 0.623, 0.610, 0.0084}},
+    {"apartment-suzanne", {0.93, 0.48, 3.3, 0.809, 0.782, 0.0061}},
+    {"city-bunny", {0.99, 0.29, 0.8, 0.415, 0.426, 0.0070}},
+    {"studio-suzanne", {1.00, 0.02, 0.1, 0.050, 0.052, 0.0067}},
+    {"sunset-bunny", {1.00, 0.31, 1.6, 0.623, 0.610, 0.0083}},
 };
 
 void expectNoWorse(const std::string& name, const ShadowFigures& f) {
@@ -181,16 +183,18 @@ namespace {
 // docs/ar.md#the-grounds-light-onto-the-object). Before 2026-12-18, with the object's light onto the ground
 // from the surfels' gather, the apartment's was 0.982x / 2.07% on. Before the object's occlusion and bounce
 // were ray traced (AoOptions::rays): off / on 1.149x 14.60% / 0.983x 2.00%, 0.975x 3.39% / 0.987x
-// 2.62%, 1.071x 15.18% / 0.975x 5.80% and 0.990x 2.64% / 0.983x 2.67%.
+// 2.62%, 1.071x 15.18% / 0.975x 5.80% and 0.990x 2.64% / 0.983x 2.67%. Ray traced, before the residual's
+// band 4 (sh/Band4.h): 1.152x 14.67% / 0.984x 2.19%, 0.989x 1.86% / 1.001x 1.36%, 1.076x 16.76% / 0.978x
+// 5.32% and 1.007x 1.18% / 1.000x 1.03%.
 struct RecordedObject {
     const char* scene;
     ShadingFigures off, on;
 };
 const RecordedObject kRecordedObject[] = {
-    {"apartment-suzanne", {1.152, 0.1467, 0}, {0.984, 0.0219, 0}},
-    {"city-bunny", {0.989, 0.0186, 0}, {1.001, 0.0136, 0}},
-    {"studio-suzanne", {1.076, 0.1676, 0}, {0.978, 0.0532, 0}},
-    {"sunset-bunny", {1.007, 0.0118, 0}, {1.000, 0.0103, 0}},
+    {"apartment-suzanne", {1.151, 0.1458, 0}, {0.985, 0.0211, 0}},
+    {"city-bunny", {0.989, 0.0178, 0}, {1.001, 0.0133, 0}},
+    {"studio-suzanne", {1.077, 0.1716, 0}, {0.979, 0.0521, 0}},
+    {"sunset-bunny", {1.006, 0.0111, 0}, {0.999, 0.0094, 0}},
 };
 
 }  // namespace

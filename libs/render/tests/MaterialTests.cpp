@@ -80,7 +80,7 @@ TEST_F(RenderTest, NormalMapTiltsNormalsInTheTangentFrame) {
     const Camera cam = frontCamera();
     ParkRenderer lit(128, 128);
     Renderer& r = lit.r;
-    const sh::ShCoeffs& E = lit.irradiance;
+    const sh::Irradiance& E = lit.irradiance;
     const glm::vec3 texel(0.8f, 0.6f, 0.9f), m = 2.0f * texel - 1.0f;
     io::Mesh sphere = io::uvSphere(1.0f, 96, 192);
     sphere.materials[0].baseColor = glm::vec4(0.7f, 0.6f, 0.5f, 1.0f);

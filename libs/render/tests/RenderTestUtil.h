@@ -73,12 +73,12 @@ inline sh::ShCoeffs residualCoefficients(const Renderer& r) {
 
 struct ParkRenderer {
     Renderer r;
-    sh::ShCoeffs irradiance;
+    sh::Irradiance irradiance{sh::ShCoeffs{}};  // the residual's, as the shading takes it (and band 4)
     ParkRenderer(int w, int h) {
         r.resize(w, h, 1);
         r.setEnvironment(park(), EnvironmentSettings{0.0f, 1.0f, 64, 6, 64, {}});
         r.setShProjection(ShMethod::Exact, 1);
-        irradiance = sh::convolveCosine(residualCoefficients(r));
+        irradiance = {sh::convolveCosine(residualCoefficients(r)), RendererInspection(r).band4()};
     }
 };
 

@@ -60,7 +60,7 @@ TEST_F(RenderTest, DiffuseAndGlossySphereMatchCpuShading) {
     r.setShProjection(ShMethod::Exact, 1);
     ASSERT_FALSE(r.lights().empty())
         << "park.exr's sun is extracted, and its light is held against the CPU shading too";
-    const sh::ShCoeffs E = sh::convolveCosine(residualCoefficients(r));
+    const sh::Irradiance E(sh::convolveCosine(residualCoefficients(r)), RendererInspection(r).band4());
     const Camera cam = frontCamera();
     for (const MaterialOverride& m : {MaterialOverride{glm::vec3(0.8f, 0.5f, 0.3f), 0.0f, 1.0f, 0.0f},
                                       MaterialOverride{glm::vec3(0.6f), 0.0f, 0.4f, 0.5f},
@@ -115,7 +115,7 @@ TEST_F(RenderTest, EmissionAddsAfterTheLighting) {
     r.setEnvironment(park(), EnvironmentSettings{0.0f, 0.5f, 64, 6, 64, {}});
     r.render(cam);
     const ImageRGBA hdr = r.readHdr();
-    const sh::ShCoeffs E = sh::convolveCosine(residualCoefficients(r));
+    const sh::Irradiance E(sh::convolveCosine(residualCoefficients(r)), RendererInspection(r).band4());
     const SphereComparison c = compareOnSphere(hdr, cam, [&](const glm::vec3& normal, const glm::vec3& v) {
         const glm::vec3 reflected = shadeCpu({glm::vec3(0.8f, 0.5f, 0.3f), 0.0f, 1.0f, 0.5f}, normal, v, E,
                                              &render::RendererInspection(r).prefiltered(),
@@ -132,7 +132,7 @@ TEST_F(RenderTest, BakedOcclusionDarkensLikeTheCpuReference) {
     const Camera cam = frontCamera();
     ParkRenderer lit(96, 96);
     Renderer& r = lit.r;
-    const sh::ShCoeffs& E = lit.irradiance;
+    const sh::Irradiance& E = lit.irradiance;
     for (const float strength : {1.0f, 0.5f}) {
         io::Mesh sphere = io::uvSphere(1.0f);
         sphere.materials[0].baseColor = glm::vec4(0.7f, 0.7f, 0.7f, 1.0f);

@@ -402,9 +402,14 @@ glm::vec3 capIrradiance(const Light& light, const glm::vec3& n) {
     return light.radiance * static_cast<float>(f);
 }
 
-glm::vec3 irradianceWithLights(const ShCoeffs& residualIrradiance, const std::vector<Light>& lights,
+Irradiance residualIrradiance(const LightExtraction& x) {
+    return {convolveCosine(withCapMismatch(projectExact(x.residual), x.capMismatch)),
+            convolveCosine(projectBand4(x.residual))};
+}
+
+glm::vec3 irradianceWithLights(const Irradiance& residualIrradiance, const std::vector<Light>& lights,
                                const glm::vec3& n) {
-    glm::vec3 e = glm::max(irradiance(residualIrradiance, n), glm::vec3(0.0f));
+    glm::vec3 e = residualIrradiance.at(n);
     for (const Light& l : lights) e += capIrradiance(l, n);
     return e;
 }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <vector>
 
+#include "TexelSum.h"
 #include "arlight/core/Error.h"
 #include "arlight/core/Math.h"
 #include "arlight/core/Parallel.h"
@@ -32,28 +33,7 @@ ShCoeffs projectUniform(const envmap::EnvMap& env, int n) {
 }
 
 ShCoeffs projectExact(const envmap::EnvMap& env) {
-    const int H = env.height(), W = env.width();
-    // Rows in parallel, each into its own partial sum; then a fixed-order reduction (deterministic).
-    std::vector<std::array<glm::dvec3, 9>> rows(static_cast<std::size_t>(H));
-    parallelFor(H, [&](std::int64_t yy) {
-        const int y = static_cast<int>(yy);
-        std::array<glm::dvec3, 9> s{};
-        for (int x = 0; x < W; ++x) {
-            glm::vec3 d;
-            if (!env.texelDirection(x, y, d)) continue;
-            const double dw = env.texelSolidAngle(x, y);
-            const glm::dvec3 L = glm::dvec3(env.image().at(x, y)) * dw;
-            const auto b = basisD(d.x, d.y, d.z);
-            for (std::size_t k = 0; k < 9; ++k) s[k] += L * b[k];
-        }
-        rows[static_cast<std::size_t>(y)] = s;
-    });
-    std::array<glm::dvec3, 9> sum{};
-    for (const auto& r : rows)
-        for (std::size_t k = 0; k < 9; ++k) sum[k] += r[k];
-    ShCoeffs out;
-    for (std::size_t k = 0; k < 9; ++k) out[k] = glm::vec3(sum[k]);
-    return out;
+    return detail::projectTexels(env, basisD);
 }
 
 }  // namespace arlight::sh

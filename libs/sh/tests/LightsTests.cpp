@@ -79,7 +79,7 @@ ProbeErrors probeErrors(const envmap::EnvMap& env) {
     const std::vector<glm::dvec3> ref = bruteForce(env, normals);
     const ShCoeffs before = convolveCosine(projectExact(env));
     const LightExtraction x = extractLights(env);
-    const ShCoeffs after = convolveCosine(withCapMismatch(projectExact(x.residual), x.capMismatch));
+    const Irradiance after = residualIrradiance(x);
     std::vector<glm::vec3> a, b;
     for (const glm::vec3& n : normals) {
         a.push_back(glm::max(irradiance(before, n), glm::vec3(0.0f)));
@@ -109,9 +109,9 @@ TEST(Lights, ReportIrradianceAccuracyOnHeldOutProbes) {
     // Blender's world probes (tests/data/held-out/README.md), not looked at while the extraction was built.
     std::printf("\n  held-out probes, 1024 normals (mean relative error):\n");
     std::printf("  %-15s %10s %14s %8s\n", "probe", "SH9 only", "SH9 + lights", "lights");
-    // The bound is the 2% goal, except where the goal is missed: forest.exr (a low sun behind leaves) is
-    // held to the figure recorded when it was first measured (2.50%; 2.51% before the caps' mismatch).
-    const std::pair<const char*, double> probes[] = {{"courtyard", 0.02},      {"forest", 0.0255},
+    // The bound is the 2% goal. forest.exr (a low sun behind leaves) missed it with the residual's SH9 alone
+    // (2.50%; 2.51% before the caps' mismatch); with the residual's band 4 it is 0.83%.
+    const std::pair<const char*, double> probes[] = {{"courtyard", 0.02},      {"forest", 0.02},
                                                      {"interior", 0.02},       {"night", 0.02},
                                                      {"blender-studio", 0.02}, {"blender-sunset", 0.02}};
     for (const auto& [name, bound] : probes) {

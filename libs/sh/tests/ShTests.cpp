@@ -5,6 +5,7 @@
 #include <random>
 
 #include "arlight/core/Math.h"
+#include "arlight/sh/Band4.h"
 #include "arlight/sh/Irradiance.h"
 #include "arlight/sh/Projection.h"
 
@@ -124,4 +125,78 @@ TEST(Sh, DiemStoresIrradiancePerTexel) {
     ASSERT_TRUE(diem.texelDirection(12, 12, d));
     EXPECT_NEAR(diem.image().at(12, 12).r, PI, 1e-4);
     EXPECT_EQ(diem.image().at(0, 0).r, 0.0f);  // empty cross cell
+}
+
+namespace {
+// A lat-long map of width 2h whose radiance at each texel is f(direction).
+template <class F>
+EnvMap mapOf(int h, F&& f) {
+    ImageRGB img(2 * h, h);
+    EnvMap env(img, Projection::LatLong);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < 2 * h; ++x) {
+            glm::vec3 d;
+            if (env.texelDirection(x, y, d)) img.at(x, y) = glm::vec3(f(d));
+        }
+    return EnvMap(img, Projection::LatLong);
+}
+}  // namespace
+
+TEST(Sh, BandFourIsOrthonormalAndOrthogonalToBandsZeroToTwo) {
+    // Gauss-Legendre in cos(theta) (8 nodes) x 24 azimuths integrates products of band-4 functions exactly.
+    static const double gx[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290,
+                                 -0.1834346424956498, 0.1834346424956498,  0.5255324099163290,
+                                 0.7966664774136267,  0.9602898564975363};
+    static const double gw[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873,
+                                 0.3626837833783620, 0.3626837833783620, 0.3137066458778873,
+                                 0.2223810344533745, 0.1012285362903763};
+    double g[9][9] = {}, cross[9][9] = {};
+    for (int i = 0; i < 8; ++i)
+        for (int j = 0; j < 24; ++j) {
+            const double ct = gx[i], st = std::sqrt(1 - ct * ct), phi = TWO_PI * j / 24;
+            const double x = st * std::cos(phi), y = st * std::sin(phi), z = ct, w = gw[i] * TWO_PI / 24;
+            const auto b4 = band4Basis(x, y, z);
+            const auto b2 = basisD(x, y, z);
+            for (std::size_t a = 0; a < 9; ++a)
+                for (std::size_t c = 0; c < 9; ++c)
+                    g[a][c] += b4[a] * b4[c] * w, cross[a][c] += b4[a] * b2[c] * w;
+        }
+    for (int a = 0; a < 9; ++a)
+        for (int c = 0; c < 9; ++c) {
+            EXPECT_NEAR(g[a][c], a == c ? 1.0 : 0.0, 1e-9) << a << ", " << c;
+            EXPECT_NEAR(cross[a][c], 0.0, 1e-9) << a << ", " << c;
+        }
+}
+
+TEST(Sh, BandFourProjectsItsOwnFunctionsAndGivesTheCosineIntegral) {
+    // A map holding 1 + Y_4m: its band-4 projection is the unit coefficient m, and the irradiance to band 4
+    // (SH9's and band 4's) is pi + A_4 Y_4m(n), A_4 = -pi / 24 (Funk-Hecke), against a brute-force cosine
+    // integral of the map's texels.
+    for (int m = 0; m < 9; ++m) {
+        const EnvMap env = mapOf(256, [m](const glm::vec3& d) {
+            return 1.0 + band4Basis(d.x, d.y, d.z)[static_cast<std::size_t>(m)];
+        });
+        const Band4 L4 = projectBand4(env);
+        for (int k = 0; k < 9; ++k)
+            EXPECT_NEAR(L4.c[static_cast<std::size_t>(k)].g, k == m ? 1.0f : 0.0f, 2e-3) << m << ", " << k;
+        const Irradiance E(convolveCosine(projectExact(env)), convolveCosine(L4));
+        for (const glm::vec3& n : directions(4)) {
+            double brute = 0.0;
+            for (int y = 0; y < env.height(); ++y)
+                for (int x = 0; x < env.width(); ++x) {
+                    glm::vec3 d;
+                    if (!env.texelDirection(x, y, d)) continue;
+                    brute +=
+                        env.image().at(x, y).g * std::max(0.0f, glm::dot(d, n)) * env.texelSolidAngle(x, y);
+                }
+            const double want = PI + kCosineBand4 * band4Basis(n.x, n.y, n.z)[static_cast<std::size_t>(m)];
+            EXPECT_NEAR(want, brute, 2e-3 * PI) << "the analytic value against the texels";
+            EXPECT_NEAR(E.at(n).g, brute, 2e-3 * PI) << m;
+        }
+    }
+    // A ground below the horizon: the map's lower half replaced by a uniform radiance.
+    const EnvMap sky = mapOf(128, [](const glm::vec3& d) { return d.y >= 0.0f ? 1.0 + d.y * d.y : 0.25; });
+    const EnvMap other = mapOf(128, [](const glm::vec3& d) { return d.y >= 0.0f ? 1.0 + d.y * d.y : 7.0; });
+    const Band4 a = projectBand4(sky), b = projectBand4(other, glm::vec3(0.25f));
+    for (std::size_t k = 0; k < 9; ++k) EXPECT_NEAR(a.c[k].g, b.c[k].g, 1e-6) << k;
 }

@@ -69,7 +69,9 @@ void bakeProbe(const envmap::EnvMap& env, const BakeOptions& o) {
         progress.step();
         const sh::ShCoeffs L = sh::withCapMismatch(sh::projectExact(x.residual), x.capMismatch),
                            E = sh::convolveCosine(L);
-        // The diffuse irradiance the renderer uses at every normal (residual SH9 + the lights' caps).
+        // The diffuse irradiance the renderer uses at every normal (the residual's SH9 and band 4 + the
+        // lights' caps).
+        const sh::Irradiance residual = sh::residualIrradiance(x);
         const glm::ivec2 dims = envmap::imageSizeFor(envmap::Projection::LatLong, o.diemWidth);
         ImageRGBA diem(dims.x, dims.y);
         const envmap::EnvMap grid(ImageRGB(dims.x, dims.y), envmap::Projection::LatLong);
@@ -77,7 +79,7 @@ void bakeProbe(const envmap::EnvMap& env, const BakeOptions& o) {
             for (int xx = 0; xx < dims.x; ++xx) {
                 glm::vec3 d;
                 grid.texelDirection(xx, y, d);
-                diem.at(xx, y) = glm::vec4(sh::irradianceWithLights(E, x.lights, d), 1.0f);
+                diem.at(xx, y) = glm::vec4(sh::irradianceWithLights(residual, x.lights, d), 1.0f);
             }
         io::writeImage(scratch / "irradiance.exr", diem, io::ExrPixelType::Float);
         progress.step();
@@ -93,7 +95,8 @@ void bakeProbe(const envmap::EnvMap& env, const BakeOptions& o) {
         j["irradiance_map"] = {
             {"file", "irradiance.exr"},
             {"projection", "latlong"},
-            {"meaning", "diffuse irradiance E(n) at each normal: SH9 of the residual plus the lights' caps"}};
+            {"meaning",
+             "diffuse irradiance E(n) at each normal: the residual's SH9 and band 4 plus the lights' caps"}};
         j["specular"] = {
             {"levels", levels},
             {"meaning",
@@ -105,6 +108,7 @@ void bakeProbe(const envmap::EnvMap& env, const BakeOptions& o) {
         };
         j["sh"] = {{"radiance", coeffs(L)},
                    {"irradiance", coeffs(E)},
+                   {"irradiance_band4", coeffs(residual.band4.c)},
                    {"arcore", sh::toArcore(L)},
                    {"of", x.lights.empty() ? "the probe" : "the residual (lights removed)"}};
         j["lights"] = nlohmann::ordered_json::array();

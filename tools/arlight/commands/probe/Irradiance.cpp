@@ -45,8 +45,7 @@ Action addProbeIrradianceCommand(CLI::App& probe) {
         const envmap::EnvMap env =
             envmap::loadEnvMap(o->env, envmap::parseProjectionOrAuto(o->projection, "--projection"));
         const sh::LightExtraction x = sh::extractLights(env, options);
-        const sh::ShCoeffs E =
-            sh::convolveCosine(sh::withCapMismatch(sh::projectExact(x.residual), x.capMismatch));
+        const sh::Irradiance E = sh::residualIrradiance(x);
         nlohmann::json out = nlohmann::json::array();
         for (const glm::vec3& n : normals) {
             const glm::vec3 e = sh::irradianceWithLights(E, x.lights, n);

@@ -9,6 +9,7 @@
 #include "arlight/envmap/Prefilter.h"
 #include "arlight/post/Post.h"
 #include "arlight/render/Renderer.h"
+#include "arlight/sh/Band4.h"
 #include "arlight/sh/Basis.h"
 
 namespace arlight::render {
@@ -34,6 +35,8 @@ class RendererInspection {
     int shProjections() const;
     /// The SH radiance and irradiance coefficients the GPU computed last.
     void readShCoefficients(sh::ShCoeffs& radiance, sh::ShCoeffs& irradiance) const;
+    /// The residual's band-4 irradiance coefficients the shading adds to readShCoefficients' (sh/Band4.h).
+    sh::Band4 band4() const;
     /// The per-vertex accessibility the object is shaded with (mesh vertex order; all 1 when AO is off).
     std::vector<float> readAo() const;
     /// The per-vertex interreflection the object is shaded with (mesh vertex order, probe units; all 0 when

@@ -3,10 +3,10 @@
 //   L_o = diffuseColor / pi * E(n) * (1 - S) + prefiltered(R, roughness) * S,
 //   S = f0 A(NoV, roughness) + f90 B(NoV, roughness), f0 = mix(0.16 reflectance^2, baseColor, metallic),
 //   f90 = saturate(50 * 0.33 * (f0.r + f0.g + f0.b)), diffuseColor = baseColor (1 - metallic).
-// E(n) is the nine-coefficient irradiance (clamped at 0); A, B the split-sum DFG table; reflectance 0
-// gives a pure Lambertian surface.
-// Ambient occlusion (accessibility `occlusion` in [0, 1], from the ao module) multiplies the diffuse
-// term, and the specular term through Lagarde's specular occlusion (Moving Frostbite to PBR, 2014),
+// E(n) is the irradiance of the nine coefficients and band 4's (sh/Band4.h; clamped at 0); A, B the split-sum
+// DFG table; reflectance 0 gives a pure Lambertian surface. Ambient occlusion (accessibility `occlusion` in
+// [0, 1], from the ao module) multiplies the diffuse term, and the specular term through Lagarde's specular
+// occlusion (Moving Frostbite to PBR, 2014),
 //   so = saturate((NoV + ao)^(2^(-16 alpha - 1)) - 1 + ao), alpha = roughness^2,
 // which is 1 when ao is 1 and 0 when ao is 0, leaves a smooth surface seen head-on less occluded than
 // its diffuse part (sqrt(NoV + ao) - 1 + ao at roughness 0: a narrow reflected lobe around the normal
@@ -24,6 +24,7 @@
 
 #include "arlight/core/Image.h"
 #include "arlight/envmap/Prefilter.h"
+#include "arlight/sh/Band4.h"
 #include "arlight/sh/Basis.h"
 #include "arlight/sh/Lights.h"
 
@@ -61,7 +62,7 @@ glm::vec3 lightSpecular(const sh::Light& light, const glm::vec3& n, const glm::v
 /// highlight times its visibility (the fraction of the cap not in shadow; `visibility` empty or shorter
 /// than `lights`: 1 for the rest).
 glm::vec3 shadeCpu(const SurfacePoint& s, const glm::vec3& n, const glm::vec3& v,
-                   const sh::ShCoeffs& irradianceCoeffs, const envmap::PrefilteredCube* prefiltered,
+                   const sh::Irradiance& irradiance, const envmap::PrefilteredCube* prefiltered,
                    const Image<glm::vec2>* dfg, const std::vector<sh::Light>& lights = {},
                    std::span<const float> visibility = {});
 

@@ -44,6 +44,7 @@
 #include <vector>
 
 #include "arlight/envmap/EnvMap.h"
+#include "arlight/sh/Band4.h"
 #include "arlight/sh/Basis.h"
 
 namespace arlight::sh {
@@ -100,9 +101,13 @@ ShCoeffs capProjection(const Light& light);
 /// Irradiance (probe units) at unit normal n from one light (a cap; horizon-clipped).
 glm::vec3 capIrradiance(const Light& light, const glm::vec3& n);
 
-/// The diffuse irradiance the renderer uses: the residual's nine irradiance coefficients (with the caps'
-/// mismatch, clamped at 0) plus each light's cap irradiance.
-glm::vec3 irradianceWithLights(const ShCoeffs& residualIrradiance, const std::vector<Light>& lights,
+/// The residual's diffuse irradiance as the renderer takes it: the nine coefficients of its exact projection
+/// with the caps' mismatch, and its band 4 (Band4.h), convolved with the clamped cosine.
+Irradiance residualIrradiance(const LightExtraction& extraction);
+
+/// The diffuse irradiance the renderer uses: the residual's irradiance (its nine coefficients with the caps'
+/// mismatch, and its band 4: Band4.h; clamped at 0) plus each light's cap irradiance.
+glm::vec3 irradianceWithLights(const Irradiance& residualIrradiance, const std::vector<Light>& lights,
                                const glm::vec3& n);
 
 }  // namespace arlight::sh
