@@ -371,7 +371,7 @@ ao::InterreflectionSettings ObjectMesh::bounceSettings() const {
     return st;
 }
 
-std::vector<glm::vec3> ObjectMesh::surfelRadiosity() const {
+std::vector<glm::vec3> ObjectMesh::surfelRadiosity(bool groundLight) const {
     if (!hasBounce()) return {};
     const bool gpu = aoOnGpu();
     // The GPU's accessibility and bounce are read back (the ground's bounce runs on the CPU).
@@ -380,6 +380,8 @@ std::vector<glm::vec3> ObjectMesh::surfelRadiosity() const {
     std::vector<glm::vec3> out(acc.size());
     for (std::size_t i = 0; i < out.size(); ++i)
         out[i] = mBounceAlbedo[i] * (acc[i] * mBounceEnv[i] + mBounceLights[i] + bounce[i]);
+    if (groundLight && mGroundLightSurfels.size() == out.size())
+        for (std::size_t i = 0; i < out.size(); ++i) out[i] += mBounceAlbedo[i] * mGroundLightSurfels[i];
     return out;
 }
 
@@ -392,11 +394,13 @@ std::vector<float> ObjectMesh::surfelAccessibility() const {
 void ObjectMesh::setGroundLight(std::span<const glm::vec3> perSurfel) {
     const GLuint vao = mVao.id();
     mGroundLight.clear();
+    mGroundLightSurfels.clear();
     if (!present()) return;
     if (perSurfel.empty() || !mSurfels || perSurfel.size() != mSurfels->size()) {
         glDisableVertexArrayAttrib(vao, 8);
         return;
     }
+    mGroundLightSurfels.assign(perSurfel.begin(), perSurfel.end());
     const auto& v2s = mSurfels->vertexToSurfel();
     mGroundLight.resize(v2s.size());
     for (std::size_t v = 0; v < v2s.size(); ++v) mGroundLight[v] = perSurfel[v2s[v]];

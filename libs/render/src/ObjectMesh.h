@@ -100,8 +100,9 @@ class ObjectMesh {
     /// Whether the last computeBounce computed one (interreflection and AO on, a mesh).
     bool hasBounce() const { return !mBounceAlbedo.empty(); }
     /// Per surfel, the light the object's surfaces leave after the last computeBounce: albedo times
-    /// (the occluded environment + the visible lights + the bounce); what lights a ground under it.
-    std::vector<glm::vec3> surfelRadiosity() const;
+    /// (the occluded environment + the visible lights + the bounce, + with `groundLight` what the ground
+    /// under it changes of its light: setGroundLight's); what lights a ground under it.
+    std::vector<glm::vec3> surfelRadiosity(bool groundLight = false) const;
     /// Per surfel, the accessibility of the last computeAo (read back where the AO runs on the GPU; empty
     /// without surfels or with AO off).
     std::vector<float> surfelAccessibility() const;
@@ -187,7 +188,8 @@ class ObjectMesh {
     gpu::Buffer mBounceBuffer;
     std::vector<glm::vec3> mBounceValues;
     gpu::Buffer mGroundLightBuffer;
-    std::vector<glm::vec3> mGroundLight;  // per vertex (setGroundLight)
+    std::vector<glm::vec3> mGroundLight;         // per vertex (setGroundLight)
+    std::vector<glm::vec3> mGroundLightSurfels;  // per surfel
 };
 
 }  // namespace arlight::render

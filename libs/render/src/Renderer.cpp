@@ -279,6 +279,13 @@ void Renderer::Impl::computeAo() {
                                                        skyLight(), object.centre(), object.radius()));
         else
             object.setGroundLight({});
+        // One more round of the light between them: the object's light onto the ground gathered again with
+        // what the ground changes of the object's (its lower side in its own shadow on the ground sends the
+        // ground less). Along the same rays, none cast.
+        if (lit && !acc.empty() && environment.ready()) {
+            ground.invalidateBounce();
+            ground.computeBounce(object.surfels(), object.surfelRadiosity(true));
+        }
     }
 }
 

@@ -127,12 +127,15 @@ struct Recorded {
 // 0.0075, 1.00x / 0.02x / 0.1 px / 0.052 / 0.052 / 0.0068 and 0.99x / 0.31x / 1.7 px / 0.623 / 0.610 /
 // 0.0084). With the residual's band 4 in the irradiance (sh/Band4.h; before: 0.93x / 0.49x / 3.1 px / 0.808
 // / 0.782 / 0.0059, 0.98x / 0.29x / 0.7 px / 0.414 / 0.426 / 0.0072, 1.00x / 0.02x / 0.0 px / 0.052 / 0.052 /
-// 0.0069 and 1.00x / 0.31x / 1.7 px / 0.623 / 0.610 / 0.0084):
+// 0.0069 and 1.00x / 0.31x / 1.7 px / 0.623 / 0.610 / 0.0084). With one more round of the light between
+// the object and the ground (the object's radiosity with the ground's light onto it, gathered again;
+// before: 0.93x / 0.48x / 3.3 px / 0.809 / 0.782 / 0.0061, 0.99x / 0.29x / 0.8 px / 0.415 / 0.426 / 0.0070,
+// 1.00x / 0.02x / 0.1 px / 0.050 / 0.052 / 0.0067 and 1.00x / 0.31x / 1.6 px / 0.623 / 0.610 / 0.0083):
 const Recorded kRecorded[] = {
-    {"apartment-suzanne", {0.93, 0.48, 3.3, 0.809, 0.782, 0.0061}},
-    {"city-bunny", {0.99, 0.29, 0.8, 0.415, 0.426, 0.0070}},
-    {"studio-suzanne", {1.00, 0.02, 0.1, 0.050, 0.052, 0.0067}},
-    {"sunset-bunny", {1.00, 0.31, 1.6, 0.623, 0.610, 0.0083}},
+    {"apartment-suzanne", {0.99, 0.50, 1.9, 0.792, 0.782, 0.0039}},
+    {"city-bunny", {1.00, 0.30, 1.0, 0.411, 0.426, 0.0070}},
+    {"studio-suzanne", {1.00, 0.02, 0.0, 0.050, 0.052, 0.0063}},
+    {"sunset-bunny", {1.01, 0.31, 1.4, 0.617, 0.610, 0.0083}},
 };
 
 void expectNoWorse(const std::string& name, const ShadowFigures& f) {
